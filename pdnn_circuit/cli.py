@@ -1,0 +1,160 @@
+"""Command-line interface ``pdnn-circuit`` (also ``python -m pdnn_circuit``).
+
+Exit codes: 0 success; 2 invalid input or usage (one line on stderr, no traceback);
+3 computed but did not meet its tolerance (not settled, infeasible, unbounded).
+Every computing command accepts ``--json`` and then prints exactly one JSON object.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+
+from ._version import __version__
+
+__all__ = ["main", "EXIT_OK", "EXIT_INPUT", "EXIT_TOLERANCE"]
+
+EXIT_OK = 0
+EXIT_INPUT = 2
+EXIT_TOLERANCE = 3
+
+
+class UsageError(Exception):
+    """Invalid command-line usage or input (exit code 2)."""
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message):  # one clear line, exit 2
+        raise UsageError(f"{self.prog}: {message} (see --help)")
+
+
+def _emit_json(obj) -> None:
+    from .solution import _jsonable
+
+    sys.stdout.write(json.dumps(_jsonable(obj), allow_nan=False) + "\n")
+
+
+def _fmt_vec(v, prec=6):
+    return "[" + ", ".join(f"{x:.{prec}g}" for x in v) + "]"
+
+
+# ----------------------------------------------------------------------- solve
+def _load_problem(args):
+    """QP from a file argument or ``--example`` (exactly one of them)."""
+    from .examples import EXAMPLES, example_problem
+    from .qp import load_qp
+
+    if args.qp and args.example:
+        raise UsageError("give either QP.npz or --example, not both")
+    if args.example:
+        if args.example not in EXAMPLES:
+            raise UsageError(f"--example: unknown example {args.example!r} (choose from {', '.join(EXAMPLES)})")
+        return example_problem(args.example), f"example {args.example}"
+    if not args.qp:
+        raise UsageError("give a QP.npz file or --example NAME")
+    return load_qp(args.qp), args.qp
+
+
+def _circuit_args(p):
+    p.add_argument("--circuit", default="ideal", metavar="ideal|typical|FILE.toml",
+                   help="circuit specification: a preset name or a TOML file (default: ideal)")
+    p.add_argument("--seed", type=int, default=0, help="seed of the sampled component values (default 0)")
+
+
+def _cmd_solve(args) -> int:
+    from .pdnn import solve
+
+    qp, source = _load_problem(args)
+    sol = solve(qp, lam=args.lam, tol=args.tol, circuit=args.circuit, seed=args.seed,
+                check=not args.no_check, max_wall=args.max_wall, sparse=args.sparse)
+    code = EXIT_OK if sol.status == "solved" else EXIT_TOLERANCE
+    if args.json:
+        out = sol.to_dict()
+        out.update(source=source, n=qp.n, m=qp.m, meq=qp.meq, k=qp.n + qp.m + qp.meq, tol=args.tol)
+        _emit_json(out)
+        return code
+    print(f"problem      {source}: n = {qp.n}, m = {qp.m}, meq = {qp.meq}, k = {qp.n + qp.m + qp.meq}")
+    print(f"circuit      {sol.circuit}, λ = {sol.lam:g} s, tol = {args.tol:g}")
+    print(f"status       {sol.status} ({sol.message})")
+    if sol.status in ("solved", "not_settled"):
+        print(f"u            {_fmt_vec(sol.u)}")
+        print(f"objective    {sol.objective:.10g}")
+        print(f"residual     {sol.residual:.3g}   (‖P_Ω(d − (Md + p)) − d‖∞)")
+        print(f"violation    {sol.violation:.3g}")
+        print(f"settle time  {sol.settle_time:.4g} s = {sol.settle_time_lambda:.4g} λ (circuit time)")
+    print(f"wall time    {sol.wall_time * 1e3:.3g} ms (emulation on this computer)")
+    return code
+
+
+# ------------------------------------------------------------------- the parser
+_EPILOG_MAIN = """\
+examples:
+  pdnn-circuit solve --example paper-circle          the paper's MPC QP, ideal circuit
+  pdnn-circuit solve problem.npz --lambda 1e-6 --json
+  pdnn-circuit solve --example paper-circle --circuit typical --seed 3
+
+exit codes: 0 success, 2 invalid input or usage, 3 computed but not within tolerance
+"""
+
+_EPILOG_SOLVE = """\
+The .npz holds W, c and optionally E with b, lb, ub (missing bounds are ±inf) and
+Aeq with beq. The circuit starts discharged (d = 0) and runs until its integrators are
+quiescent, ‖λ ḋ‖₂ ≤ tol, which implies a projection residual ≤ tol.
+
+examples:
+  pdnn-circuit solve --example paper-circle
+  pdnn-circuit solve qp.npz --lambda 1e-7 --tol 1e-9 --json
+"""
+
+
+def build_parser() -> argparse.ArgumentParser:
+    from .examples import EXAMPLES
+
+    parser = _Parser(prog="pdnn-circuit", description="Emulate the LVI-PDNN analog QP-solver circuit "
+                     "of Li et al. (2016) and close a robot's MPC loop through it.",
+                     epilog=_EPILOG_MAIN, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--version", action="version", version=f"pdnn-circuit {__version__}")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
+
+    p = sub.add_parser("solve", help="solve one QP with the PDNN circuit", epilog=_EPILOG_SOLVE,
+                       formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("qp", nargs="?", metavar="QP.npz", help="problem file")
+    p.add_argument("--example", metavar="NAME", help="built-in problem: " + ", ".join(EXAMPLES))
+    p.add_argument("--lambda", dest="lam", type=float, default=1e-6, metavar="SECONDS",
+                   help="integrator time constant λ = RC (default 1e-6 s)")
+    p.add_argument("--tol", type=float, default=1e-6, help="settling tolerance (default 1e-6)")
+    p.add_argument("--max-wall", type=float, default=60.0, metavar="SECONDS",
+                   help="wall-time budget of the emulation (default 60 s)")
+    p.add_argument("--no-check", action="store_true",
+                   help="skip the digital feasibility pre-check (an infeasible QP then ends not_settled)")
+    p.add_argument("--sparse", action="store_true", help="prune structurally-zero weights (non-ideal circuits)")
+    _circuit_args(p)
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+    p.set_defaults(func=_cmd_solve)
+    return parser
+
+
+def main(argv=None) -> int:
+    """Run the CLI; returns the exit code (``main(["solve", "--example", "paper-circle"])``)."""
+    try:
+        parser = build_parser()
+        args = parser.parse_args(argv)
+        if not getattr(args, "command", None):
+            parser.print_help()
+            return EXIT_INPUT
+        return int(args.func(args))
+    except UsageError as exc:
+        print(str(exc), file=sys.stderr)
+        return EXIT_INPUT
+    except (ValueError, OSError) as exc:
+        msg = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+        print(f"pdnn-circuit: error: {msg}", file=sys.stderr)
+        return EXIT_INPUT
+    except KeyboardInterrupt:
+        print("pdnn-circuit: interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

@@ -1,0 +1,179 @@
+"""The ideal LVI-PDNN, eq. (32), as a continuous-time system, and ``solve``.
+
+    λ ḋ = (I + Mᵀ) { P_Ω(d − (M d + p)) − d },     γ = 1/λ
+
+By Theorem 1 ``d(t)`` converges exponentially to the LVI solution ``d*`` from every
+start. The integration runs in normalised time ``s = t/λ`` (so the dynamics does not
+depend on λ and circuit seconds are ``t = λ s``) and stops when the integrators are
+quiescent: ``‖λ ḋ‖₂ = ‖(I + Mᵀ) e(d)‖₂ ≤ tol``. Since ``xᵀ(I + Mᵀ)x ≥ ‖x‖²`` (``M + Mᵀ``
+is PSD) this implies ``‖e(d)‖∞ ≤ ‖e(d)‖₂ ≤ tol``: the projection residual is below
+``tol`` whenever the run reports ``solved``.
+"""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+
+from .lvi import LVI
+from .ode import integrate
+from .qp import QP
+from .solution import Solution
+
+__all__ = ["solve", "pdnn_rhs", "DEFAULT_LAMBDA", "DEFAULT_TOL"]
+
+DEFAULT_LAMBDA = 1e-6
+"""Default integrator time constant λ = RC, s (1 µs)."""
+
+DEFAULT_TOL = 1e-6
+"""Default settling tolerance (problem units)."""
+
+DEFAULT_T_MAX_LAMBDA = 1e5
+"""Default circuit-time budget, in units of λ."""
+
+_ERR_FACTOR = 0.01
+"""Local error tolerances of the integrator, relative to the settling tolerance.
+
+Where the step size is limited by stability (the fast modes of (I + Mᵀ)M), an
+error-controlled explicit method wanders by about its local tolerance per step; that
+noise must stay well below ``tol`` or quiescence is never observed (measured on the
+paper QP: rtol = atol = tol stalls for 2·10⁴ steps, 0.01·tol settles in ~100)."""
+
+
+def pdnn_rhs(lvi: LVI):
+    """Normalised right-hand side ``s ↦ (I + Mᵀ) e(d)`` of eq. (32) for a batch (B, k)."""
+    M, p, lo, hi = lvi.M, lvi.p, lvi.lo, lvi.hi
+    MT = np.ascontiguousarray(M.T)
+
+    def f(d):
+        e = np.minimum(np.maximum(d - d @ MT - p, lo), hi) - d
+        return e + e @ M
+
+    return f
+
+
+def _check_positive(name, value):
+    try:
+        v = float(value)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name}: must be a number, got {value!r}") from None
+    if not np.isfinite(v) or v <= 0:
+        raise ValueError(f"{name}: must be a finite number > 0, got {value!r}")
+    return v
+
+
+def _empty_solution(qp: QP, status, message, lam, wall0, circuit):
+    nan = np.full
+    return Solution(status=status, u=nan(qp.n, np.nan), y=nan(qp.m, np.nan), nu=nan(qp.meq, np.nan),
+                    d=nan(qp.n + qp.m + qp.meq, np.nan), residual=np.nan, objective=np.nan,
+                    violation=np.nan, settle_time=np.nan, lam=lam,
+                    wall_time=time.perf_counter() - wall0, message=message, circuit=circuit)
+
+
+def finish_solution(qp: QP, d, status, message, settle_time, lam, wall0, *, circuit="ideal",
+                    steps=0, nfev=0, t=None, trajectory=None, extra=None) -> Solution:
+    """Assemble a :class:`Solution` from a final circuit state ``d`` (problem units)."""
+    lvi = qp.to_lvi()
+    n, m = qp.n, qp.m
+    d = np.asarray(d, dtype=float)
+    u = d[:n].copy()
+    finite = bool(np.all(np.isfinite(d)))
+    return Solution(
+        status=status, u=u, y=d[n:n + m].copy(), nu=d[n + m:].copy(), d=d.copy(),
+        residual=lvi.residual(d) if finite else np.nan,
+        objective=qp.objective(u) if finite else np.nan,
+        violation=qp.violation(u) if finite else np.nan,
+        settle_time=settle_time, lam=lam, wall_time=time.perf_counter() - wall0,
+        message=message, circuit=circuit, steps=steps, nfev=nfev, t=t, trajectory=trajectory,
+        extra=extra or {})
+
+
+def solve(qp: QP, *, lam: float = DEFAULT_LAMBDA, tol: float = DEFAULT_TOL, circuit=None,
+          seed=None, d0=None, t_max=None, max_steps: int = 200_000, max_wall: float = 60.0,
+          check: bool = True, record: bool = False, sparse: bool = False) -> Solution:
+    """Solve a QP with the LVI-PDNN circuit.
+
+    Parameters
+    ----------
+    qp : QP
+        The problem.
+    lam : float, default 1e-6
+        Integrator time constant λ = RC, s (γ = 1/λ in eq. (32)).
+    tol : float, default 1e-6
+        Settling tolerance: quiescence ``‖λ ḋ‖₂ ≤ tol`` (problem units).
+    circuit : None, str or CircuitSpec
+        ``None`` or ``"ideal"`` runs eq. (32) exactly; any other specification (a preset
+        name such as ``"typical"``, a TOML path or a ``CircuitSpec``) runs the netlist
+        emulator with that circuit's non-idealities.
+    seed : int, optional
+        Seed for the per-instance component values of a non-ideal circuit.
+    d0 : array_like (k,), optional
+        Initial integrator outputs (default 0: discharged capacitors). Passing the
+        previous solution is the circuit's physical warm start.
+    t_max : float, optional
+        Circuit-time budget, s (default 1e5 λ).
+    max_steps : int
+        Integrator step budget.
+    max_wall : float
+        Wall-time budget, s.
+    check : bool, default True
+        Run the digital feasibility/boundedness pre-check first (two small LPs).
+    record : bool
+        Keep the trajectory ``d(t)`` in the result.
+    sparse : bool
+        For a non-ideal circuit: build the sparse netlist (structural zeros pruned).
+
+    Returns
+    -------
+    Solution
+
+    Notes
+    -----
+    Eq. (32) of Li et al. (2016); convergence is exponential (Theorem 1).
+
+    Examples
+    --------
+    >>> from pdnn_circuit import QP, solve
+    >>> sol = solve(QP([[2.0]], [-2.0], lb=[-0.5], ub=[0.5]))
+    >>> sol.status, round(float(sol.u[0]), 6)
+    ('solved', 0.5)
+    """
+    wall0 = time.perf_counter()
+    if not isinstance(qp, QP):
+        raise TypeError(f"qp: expected a QP, got {type(qp).__name__}")
+    lam = _check_positive("lam", lam)
+    tol = _check_positive("tol", tol)
+    t_max = DEFAULT_T_MAX_LAMBDA * lam if t_max is None else _check_positive("t_max", t_max)
+    is_ideal = circuit is None or (isinstance(circuit, str) and circuit == "ideal")
+    if check:
+        feas = qp.check_feasibility()
+        if feas.status != "feasible":
+            return _empty_solution(qp, feas.status, feas.message, lam, wall0,
+                                   "ideal" if is_ideal else str(getattr(circuit, "name", circuit)))
+    if not is_ideal:
+        from .emulator import solve_circuit
+
+        return solve_circuit(qp, circuit, lam=lam, tol=tol, seed=seed, d0=d0, t_max=t_max,
+                             max_steps=max_steps, max_wall=max_wall, record=record,
+                             sparse=sparse, wall0=wall0)
+    lvi = qp.to_lvi()
+    k = lvi.k
+    if d0 is None:
+        y0 = np.zeros((1, k))
+    else:
+        y0 = np.asarray(d0, dtype=float).reshape(1, -1)
+        if y0.shape[1] != k or not np.all(np.isfinite(y0)):
+            raise ValueError(f"d0: expected {k} finite values, got shape {np.shape(d0)}")
+    run = integrate(pdnn_rhs(lvi), y0, t_end=t_max / lam, settle_tol=tol, rtol=_ERR_FACTOR * tol,
+                    atol=_ERR_FACTOR * tol, max_steps=max_steps, max_wall=max_wall, record=record)
+    status = "solved" if run.status == "settled" else "not_settled"
+    settle = float(run.settle_time[0]) * lam if status == "solved" else np.nan
+    message = run.message.replace("t = ", "s = t/λ = ")
+    if status == "not_settled":
+        message = f"{run.status}: {message}"
+    t = np.asarray(run.ts) * lam if record else None
+    traj = np.asarray(run.ys)[:, 0, :] if record else None
+    return finish_solution(qp, run.y[0], status, message, settle, lam, wall0, steps=run.steps,
+                           nfev=run.nfev, t=t, trajectory=traj,
+                           extra={"t_reached_s": run.t * lam})
