@@ -121,8 +121,8 @@ def build_parser() -> argparse.ArgumentParser:
                        formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("qp", nargs="?", metavar="QP.npz", help="problem file")
     p.add_argument("--example", metavar="NAME", help="built-in problem: " + ", ".join(EXAMPLES))
-    p.add_argument("--lambda", dest="lam", type=float, default=1e-6, metavar="SECONDS",
-                   help="integrator time constant λ = RC (default 1e-6 s)")
+    p.add_argument("--lambda", dest="lam", type=float, default=None, metavar="SECONDS",
+                   help="integrator time constant λ = RC (default: the circuit's, 1e-6 s for the presets)")
     p.add_argument("--tol", type=float, default=1e-6, help="settling tolerance (default 1e-6)")
     p.add_argument("--max-wall", type=float, default=60.0, metavar="SECONDS",
                    help="wall-time budget of the emulation (default 60 s)")

@@ -89,7 +89,7 @@ def finish_solution(qp: QP, d, status, message, settle_time, lam, wall0, *, circ
         extra=extra or {})
 
 
-def solve(qp: QP, *, lam: float = DEFAULT_LAMBDA, tol: float = DEFAULT_TOL, circuit=None,
+def solve(qp: QP, *, lam: float | None = None, tol: float = DEFAULT_TOL, circuit=None,
           seed=None, d0=None, t_max=None, max_steps: int = 200_000, max_wall: float = 60.0,
           check: bool = True, record: bool = False, sparse: bool = False) -> Solution:
     """Solve a QP with the LVI-PDNN circuit.
@@ -98,8 +98,9 @@ def solve(qp: QP, *, lam: float = DEFAULT_LAMBDA, tol: float = DEFAULT_TOL, circ
     ----------
     qp : QP
         The problem.
-    lam : float, default 1e-6
-        Integrator time constant λ = RC, s (γ = 1/λ in eq. (32)).
+    lam : float, optional
+        Integrator time constant λ = RC, s (γ = 1/λ in eq. (32)); default: the circuit
+        specification's λ (1e-6 s for every preset).
     tol : float, default 1e-6
         Settling tolerance: quiescence ``‖λ ḋ‖₂ ≤ tol`` (problem units).
     circuit : None, str or CircuitSpec
@@ -142,10 +143,14 @@ def solve(qp: QP, *, lam: float = DEFAULT_LAMBDA, tol: float = DEFAULT_TOL, circ
     wall0 = time.perf_counter()
     if not isinstance(qp, QP):
         raise TypeError(f"qp: expected a QP, got {type(qp).__name__}")
+    is_ideal = circuit is None or (isinstance(circuit, str) and circuit == "ideal")
+    if lam is None:
+        from .spec import get_spec
+
+        lam = DEFAULT_LAMBDA if is_ideal else get_spec(circuit).lam
     lam = _check_positive("lam", lam)
     tol = _check_positive("tol", tol)
     t_max = DEFAULT_T_MAX_LAMBDA * lam if t_max is None else _check_positive("t_max", t_max)
-    is_ideal = circuit is None or (isinstance(circuit, str) and circuit == "ideal")
     if check:
         feas = qp.check_feasibility()
         if feas.status != "feasible":

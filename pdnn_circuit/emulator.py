@@ -1,0 +1,317 @@
+"""The circuit emulator: a netlist with its component values, as a vectorised ODE.
+
+:class:`CircuitModel` is a :class:`~pdnn_circuit.realization.Realization` (the board)
+programmed with an LVI's ``M, p, lo, hi`` at a signal scale κ (V per unit). Its state is
+the integrator outputs (V) and, when the summers have finite bandwidth, the summer
+outputs. Time runs in units of the nominal λ; with every non-ideality off the
+right-hand side is exactly eq. (32).
+
+Settling: the run stops when the circuit is quiescent, ``‖λ ḋ‖₂ ≤ tol·κ`` over the
+integrator outputs (they no longer move by more than ``tol`` problem units per λ; the
+summer outputs, when they have states, are slaved to them through their poles). For
+an ideal circuit this bounds the projection residual by ``tol`` (see :mod:`pdnn`).
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .lvi import LVI
+from .netlist import Netlist, build_netlist
+from .ode import integrate
+from .qp import QP
+from .realization import Realization, realize
+from .scaling import Headroom, choose_scale
+from .spec import CircuitSpec, get_spec
+
+__all__ = ["CircuitModel", "program", "solve_circuit", "run_model", "ModelRun"]
+
+_ROLES = ("Md", "s", "e", "MTe", "r")
+
+
+def _sat(x, rail):
+    if np.isfinite(rail):
+        return np.clip(x, -rail, rail, out=x)
+    return x
+
+
+def _soft_clip(x, lo, hi, knee):
+    """Limiter: hard clip, or with a soft knee of width ``knee`` (V)."""
+    if knee <= 0:
+        return np.minimum(np.maximum(x, lo), hi)
+    out = x.copy()
+    fl, fh = np.isfinite(lo), np.isfinite(hi)
+    if np.any(fl):
+        z = (x - lo) / knee
+        out = np.where(fl, lo + knee * np.logaddexp(0.0, z), out)
+    if np.any(fh):
+        z = (x - hi) / knee
+        out = out - np.where(fh, knee * np.logaddexp(0.0, z), 0.0)
+    return out
+
+
+@dataclass(eq=False)
+class CircuitModel:
+    """A realised circuit programmed with one LVI (volts, time in units of λ).
+
+    Attributes
+    ----------
+    real : Realization — the board (B instances)
+    lvi : LVI — the programmed problem (problem units)
+    kappa : float — signal scale, V per problem unit
+    p_v, lo_v, hi_v : ndarray (k,) — programmed sources, V (``±inf`` → ``±rail``)
+    """
+
+    real: Realization
+    lvi: LVI
+    kappa: float
+    p_v: np.ndarray = field(init=False)
+    lo_v: np.ndarray = field(init=False)
+    hi_v: np.ndarray = field(init=False)
+
+    def __post_init__(self):
+        s = self.real.spec
+        lvi, kap = self.lvi, self.kappa
+        rail = s.rail
+        self.p_v = kap * lvi.p
+        lo, hi = kap * lvi.lo, kap * lvi.hi
+        if np.isfinite(rail):
+            lo = np.where(np.isfinite(lo), lo, -rail)
+            hi = np.where(np.isfinite(hi), hi, rail)
+        self.lo_v = lo[None, :] + self.real.dlo
+        self.hi_v = hi[None, :] + self.real.dhi
+        R = self.real
+        M = lvi.M
+        self._MA = R.gmA * (M * R.maskA)[None]          # multiplier gains × weights
+        self._GA = R.gsA * self._MA                      # through Σ1's input gains
+        self._cA = np.einsum("bij,bij->bi", R.gsA, R.omA) + R.o1
+        self._MB = R.gmB * (M.T * R.maskB)[None]
+        self._GB = R.gsB * self._MB
+        self._cB = np.einsum("bij,bij->bi", R.gsB, R.omB) + R.o4
+        self._maxMA = np.max(np.abs(self._MA), axis=2)  # (B, k) per-neuron max |gain·weight|
+        self._maxMB = np.max(np.abs(self._MB), axis=2)
+        self._bw = R.has_bandwidth
+        self._A0 = s.int_dc_gain
+        self._sr = s.slew_rate * s.lam  # V per λ
+
+    # ------------------------------------------------------------------ shape
+    @property
+    def k(self) -> int:
+        return self.lvi.k
+
+    @property
+    def B(self) -> int:
+        return self.real.B
+
+    @property
+    def n_states(self) -> int:
+        return self.k * (6 if self._bw else 1)
+
+    def initial_state(self, d0=None) -> np.ndarray:
+        """State (B, n_states) with integrators at ``d0`` (problem units, default 0) and,
+        with bandwidth, summers at their outputs for that state (inputs applied while the
+        integrators are held in reset, then released at t = 0)."""
+        k, B = self.k, self.B
+        v = np.zeros((B, k)) if d0 is None else np.broadcast_to(
+            self.kappa * np.asarray(d0, dtype=float), (B, k)).copy()
+        if not self._bw:
+            return v
+        nets = self.nets_algebraic(v)
+        return np.concatenate([v] + [nets[r] for r in _ROLES], axis=1)
+
+    # ------------------------------------------------------------- evaluation
+    def _multA(self, v):
+        R, rail = self.real, self.real.spec.rail
+        if np.isfinite(rail) and np.any(self._maxMA * np.max(np.abs(v), axis=1, keepdims=True)
+                                        + np.abs(R.omA).max() >= rail):
+            P = _sat(self._MA * v[:, None, :] + R.omA, rail)
+            out = np.einsum("bij,bij->bi", R.gsA, P) + R.o1
+        else:
+            out = np.einsum("bij,bj->bi", self._GA, v) + self._cA
+        return _sat(out, rail) * R.hasMd
+
+    def _multB(self, e):
+        R, rail = self.real, self.real.spec.rail
+        if np.isfinite(rail) and np.any(self._maxMB * np.max(np.abs(e), axis=1, keepdims=True)
+                                        + np.abs(R.omB).max() >= rail):
+            P = _sat(self._MB * e[:, None, :] + R.omB, rail)
+            out = np.einsum("bij,bij->bi", R.gsB, P) + R.o4
+        else:
+            out = np.einsum("bij,bj->bi", self._GB, e) + self._cB
+        return _sat(out, rail) * R.hasMTe
+
+    def _s(self, v, Md):
+        g2 = self.real.g2
+        return _sat(g2[..., 0] * v - g2[..., 1] * Md - g2[..., 2] * self.p_v + self.real.o2,
+                    self.real.spec.rail)
+
+    def _g(self, s):
+        return _soft_clip(s, self.lo_v, self.hi_v, self.real.spec.lim_knee)
+
+    def _e(self, g, v):
+        g3 = self.real.g3
+        return _sat(g3[..., 0] * g - g3[..., 1] * v + self.real.o3, self.real.spec.rail)
+
+    def _r(self, e, MTe):
+        g5 = self.real.g5
+        return _sat(g5[..., 0] * e + g5[..., 1] * MTe + self.real.o5, self.real.spec.rail)
+
+    def nets_algebraic(self, v) -> dict:
+        """All nets (V) when the summers respond instantly, at integrator outputs ``v``."""
+        Md = self._multA(v)
+        s = self._s(v, Md)
+        g = self._g(s)
+        e = self._e(g, v)
+        MTe = self._multB(e)
+        r = self._r(e, MTe)
+        return {"d": v, "Md": Md, "s": s, "g": g, "e": e, "MTe": MTe, "r": r}
+
+    def nets(self, y) -> dict:
+        """All nets (V) at state ``y`` (B, n_states)."""
+        k = self.k
+        v = y[:, :k]
+        if not self._bw:
+            return self.nets_algebraic(v)
+        Md, s, e, MTe, r = (y[:, k * (i + 1):k * (i + 2)] for i in range(5))
+        return {"d": v, "Md": Md, "s": s, "g": self._g(s), "e": e, "MTe": MTe, "r": r}
+
+    def _integrator(self, v, r):
+        R = self.real
+        dv = r + R.oI
+        if np.isfinite(self._A0):
+            dv = dv - v / self._A0
+        dv = dv / R.lam_ratio
+        if np.isfinite(self._sr):
+            dv = np.clip(dv, -self._sr, self._sr)
+        rail = R.spec.rail
+        if np.isfinite(rail):
+            dv = np.where(((v >= rail) & (dv > 0)) | ((v <= -rail) & (dv < 0)), 0.0, dv)
+        return dv
+
+    def rhs(self, y) -> np.ndarray:
+        """``λ ẏ`` at state ``y`` (B, n_states), V per λ."""
+        k = self.k
+        v = y[:, :k]
+        if not self._bw:
+            return self._integrator(v, self.nets_algebraic(v)["r"])
+        Md, s, e, MTe, r = (y[:, k * (i + 1):k * (i + 2)] for i in range(5))
+        tau = self.real.tau
+        targets = [self._multA(v), self._s(v, Md), self._e(self._g(s), v), self._multB(e), self._r(e, MTe)]
+        out = [self._integrator(v, r)]
+        for i, (x, tgt) in enumerate(zip((Md, s, e, MTe, r), targets)):
+            ti = tau[:, i, :]
+            out.append(np.where(ti > 0, (tgt - x) / np.where(ti > 0, ti, 1.0), 0.0))
+        return np.concatenate(out, axis=1)
+
+    def clamp(self, y) -> np.ndarray:
+        """Keep integrator outputs within the rails (applied after each step)."""
+        rail = self.real.spec.rail
+        if np.isfinite(rail):
+            y[:, :self.k] = np.clip(y[:, :self.k], -rail, rail)
+        return y
+
+    def headroom(self, ys) -> Headroom:
+        """Peaks and saturated nets over recorded states ``ys`` (T, B, n_states), instance 0."""
+        rail = self.real.spec.rail
+        peaks, sat = {}, []
+        for y in ys:
+            nets = self.nets(y[:1])
+            for role, val in nets.items():
+                a = np.abs(val[0])
+                peaks[role] = max(peaks.get(role, 0.0), float(a.max()))
+                if np.isfinite(rail):
+                    for i in np.flatnonzero(a >= rail * (1 - 1e-9)):
+                        name = f"{role}[{i + 1}]"
+                        if name not in sat:
+                            sat.append(name)
+        return Headroom(rail=rail, peaks=peaks, saturated=sat)
+
+
+def program(real: Realization, lvi: LVI, kappa: float) -> CircuitModel:
+    """Program a realised board with an LVI at scale κ (V/unit)."""
+    if real.k != lvi.k:
+        raise ValueError(f"lvi: has k = {lvi.k}, the circuit has {real.k} neurons")
+    return CircuitModel(real=real, lvi=lvi, kappa=float(kappa))
+
+
+@dataclass
+class ModelRun:
+    """A circuit transient: problem-unit outputs per instance and what the ODE did."""
+
+    d: np.ndarray            # (B, k) final integrator outputs, problem units
+    settle_time: np.ndarray  # (B,) circuit seconds to quiescence (nan: not settled)
+    status: str
+    message: str
+    t_reached: float         # circuit seconds
+    steps: int
+    nfev: int
+    t: np.ndarray | None = None     # (T,) circuit seconds
+    ys: np.ndarray | None = None    # (T, B, n_states) volts
+
+
+def run_model(model: CircuitModel, *, tol: float, t_max: float, d0=None, max_steps=200_000,
+              max_wall=60.0, record=False, stop_on_settle=True) -> ModelRun:
+    """Run a programmed circuit from ``d0`` until quiescent (or ``t_max`` circuit seconds)."""
+    lam = model.real.spec.lam
+    y0 = model.initial_state(d0)
+    settle_v = tol * model.kappa
+    k = model.k
+
+    def quiet(y, f):  # the integrators' rate; the summer states are slaved to them
+        fk = f[:, :k]
+        return np.sqrt(np.einsum("bi,bi->b", fk, fk))
+
+    run = integrate(model.rhs, y0, t_end=t_max / lam, settle_tol=settle_v, rtol=0.01 * tol,
+                    atol=0.01 * settle_v, quiet=quiet, max_steps=max_steps, max_wall=max_wall, record=record,
+                    stop_on_settle=stop_on_settle, post_step=model.clamp)
+    d = run.y[:, :model.k] / model.kappa
+    return ModelRun(d=d, settle_time=run.settle_time * lam, status=run.status, message=run.message,
+                    t_reached=run.t * lam, steps=run.steps, nfev=run.nfev,
+                    t=np.asarray(run.ts) * lam if record else None,
+                    ys=np.asarray(run.ys) if record else None)
+
+
+def prepare(qp_or_lvi, circuit, *, seed=0, sparse=False, batch=1, lam=None):
+    """Netlist, realisation and scale for a problem: ``(netlist, real, kappa, peaks)``."""
+    spec = get_spec(circuit)
+    if lam is not None and lam != spec.lam:
+        spec = spec.with_(lam=float(lam))
+    lvi = qp_or_lvi.to_lvi() if isinstance(qp_or_lvi, QP) else qp_or_lvi
+    net = build_netlist(lvi, sparse=sparse)
+    real = realize(net, spec, seed=seed, batch=batch)
+    peaks = None
+    if spec.scale == "auto":
+        kappa, peaks = choose_scale(lvi, spec.rail, spec.headroom)
+    else:
+        kappa = float(spec.scale)
+    return net, real, kappa, peaks
+
+
+def solve_circuit(qp: QP, circuit, *, lam=None, tol=1e-6, seed=0, d0=None, t_max=None,
+                  max_steps=200_000, max_wall=60.0, record=False, sparse=False, wall0=None):
+    """Solve a QP on the emulated netlist with a circuit specification (see ``solve``)."""
+    from .pdnn import DEFAULT_T_MAX_LAMBDA, finish_solution
+
+    wall0 = time.perf_counter() if wall0 is None else wall0
+    spec = get_spec(circuit)
+    net, real, kappa, _ = prepare(qp, spec, seed=seed, sparse=sparse, lam=lam)
+    spec = real.spec
+    model = program(real, net.lvi, kappa)
+    t_max = DEFAULT_T_MAX_LAMBDA * spec.lam if t_max is None else t_max
+    run = run_model(model, tol=tol, t_max=t_max, d0=d0, max_steps=max_steps, max_wall=max_wall,
+                    record=True)
+    status = "solved" if run.status == "settled" else "not_settled"
+    head = model.headroom(run.ys)
+    message = run.message.replace("t = ", "t/λ = ")
+    if status != "solved":
+        message = f"{run.status}: {message}"
+    extra = {"kappa_V_per_unit": kappa, "headroom": head.to_dict(), "sparse": sparse,
+             "seed": seed, "components": net.counts(), "t_reached_s": run.t_reached}
+    return finish_solution(qp, run.d[0], status, message,
+                           float(run.settle_time[0]) if status == "solved" else np.nan, spec.lam, wall0,
+                           circuit=spec.name, steps=run.steps, nfev=run.nfev,
+                           t=run.t if record else None,
+                           trajectory=run.ys[:, 0, :model.k] / kappa if record else None, extra=extra)
