@@ -44,6 +44,9 @@ class Realization:
     oI : (B, k) — integrator input offsets, V
     tau : (B, 5, k) — summer output poles (Md, s, e, MTe, r) in units of λ (0: none)
     hasMd, hasMTe : (k,) bool — whether neuron i has the Σ1 / Σ4 summer
+    noise_gain, n_inputs : (5, k) — each summer's noise gain ``1 + n_in`` and input count
+    xi : dict of arrays — the unit draws ξ ∈ [−1, 1] behind every sampled value
+        (value = 1 + tol·ξ for gains and λ, bound·ξ for offsets and threshold errors)
     spec : CircuitSpec; seed : int or None; B : int
     """
 
@@ -74,6 +77,8 @@ class Realization:
     oI: np.ndarray
     tau: np.ndarray
     noise_gain: np.ndarray = field(repr=False)
+    n_inputs: np.ndarray = field(repr=False)
+    xi: dict = field(repr=False)
 
     @property
     def k(self) -> int:
@@ -88,8 +93,10 @@ class Realization:
         kw = {}
         for name in self.__dataclass_fields__:
             v = getattr(self, name)
-            if name in ("maskA", "maskB", "hasMd", "hasMTe", "spec", "seed", "noise_gain"):
+            if name in ("maskA", "maskB", "hasMd", "hasMTe", "spec", "seed", "noise_gain", "n_inputs"):
                 kw[name] = v
+            elif name == "xi":
+                kw[name] = {key: a[b:b + 1] for key, a in v.items()}
             elif name == "B":
                 kw[name] = 1
             else:
@@ -128,43 +135,42 @@ def realize(netlist: Netlist, spec: CircuitSpec, seed=0, batch: int = 1) -> Real
                 hasMTe[comp.index] = True
     noise_gain = 1.0 + n_in  # unit-weight summing amplifiers
     rng = np.random.default_rng(seed)
-
-    def rel(tol, shape):
-        if tol == 0:
-            return np.ones(shape)
-        return 1.0 + rng.uniform(-tol, tol, size=shape)
-
-    def off(bound, shape):
-        if bound == 0:
-            return np.zeros(shape)
-        return rng.uniform(-bound, bound, size=shape)
-
-    s = spec
     kk, kv = (B, k, k), (B, k)
-    gmA = rel(s.mul_gain_tol, kk)
-    omA = off(s.mul_offset, kk) * maskA
-    gsA = rel(s.sum_gain_tol, kk)
-    o1 = off(s.sum_offset, kv) * noise_gain[0] * hasMd
-    g2 = rel(s.sum_gain_tol, (B, k, 3))
-    o2 = off(s.sum_offset, kv) * noise_gain[1]
-    dlo = off(s.lim_threshold_tol, kv)
-    dhi = off(s.lim_threshold_tol, kv)
-    g3 = rel(s.sum_gain_tol, (B, k, 2))
-    o3 = off(s.sum_offset, kv) * noise_gain[2]
-    gmB = rel(s.mul_gain_tol, kk)
-    omB = off(s.mul_offset, kk) * maskB
-    gsB = rel(s.sum_gain_tol, kk)
-    o4 = off(s.sum_offset, kv) * noise_gain[3] * hasMTe
-    g5 = rel(s.sum_gain_tol, (B, k, 2))
-    o5 = off(s.sum_offset, kv) * noise_gain[4]
-    lam_ratio = rel(s.lam_tol, kv)
-    oI = off(s.int_offset, kv)
+    # Unit draws ξ ∈ [−1, 1], always all of them and in this order, so that a seed fixes
+    # the same board whatever tolerances are switched on (common random numbers), and
+    # exporters can ship ξ and apply the tolerances as parameters.
+    xi = {}
+    for name, shape in (("gmA", kk), ("omA", kk), ("gsA", kk), ("o1", kv), ("g2", (B, k, 3)),
+                        ("o2", kv), ("dlo", kv), ("dhi", kv), ("g3", (B, k, 2)), ("o3", kv),
+                        ("gmB", kk), ("omB", kk), ("gsB", kk), ("o4", kv), ("g5", (B, k, 2)),
+                        ("o5", kv), ("lam_ratio", kv), ("oI", kv)):
+        xi[name] = rng.uniform(-1.0, 1.0, size=shape)
+    s = spec
+    ng = noise_gain
+    vals = dict(
+        gmA=1.0 + s.mul_gain_tol * xi["gmA"],
+        omA=s.mul_offset * xi["omA"] * maskA,
+        gsA=1.0 + s.sum_gain_tol * xi["gsA"],
+        o1=s.sum_offset * xi["o1"] * ng[0] * hasMd,
+        g2=1.0 + s.sum_gain_tol * xi["g2"],
+        o2=s.sum_offset * xi["o2"] * ng[1],
+        dlo=s.lim_threshold_tol * xi["dlo"],
+        dhi=s.lim_threshold_tol * xi["dhi"],
+        g3=1.0 + s.sum_gain_tol * xi["g3"],
+        o3=s.sum_offset * xi["o3"] * ng[2],
+        gmB=1.0 + s.mul_gain_tol * xi["gmB"],
+        omB=s.mul_offset * xi["omB"] * maskB,
+        gsB=1.0 + s.sum_gain_tol * xi["gsB"],
+        o4=s.sum_offset * xi["o4"] * ng[3] * hasMTe,
+        g5=1.0 + s.sum_gain_tol * xi["g5"],
+        o5=s.sum_offset * xi["o5"] * ng[4],
+        lam_ratio=1.0 + s.lam_tol * xi["lam_ratio"],
+        oI=s.int_offset * xi["oI"],
+    )
     if np.isfinite(s.gbw):
         tau1 = noise_gain / (2 * np.pi * s.gbw) / s.lam  # units of λ
         tau = np.broadcast_to(tau1 * (n_in > 0), (B, 5, k)).copy()
     else:
         tau = np.zeros((B, 5, k))
     return Realization(spec=spec, seed=seed, B=B, maskA=maskA, maskB=maskB, hasMd=hasMd, hasMTe=hasMTe,
-                       gmA=gmA, omA=omA, gsA=gsA, o1=o1, g2=g2, o2=o2, dlo=dlo, dhi=dhi, g3=g3, o3=o3,
-                       gmB=gmB, omB=omB, gsB=gsB, o4=o4, g5=g5, o5=o5, lam_ratio=lam_ratio, oI=oI,
-                       tau=tau, noise_gain=noise_gain)
+                       tau=tau, noise_gain=noise_gain, n_inputs=n_in, xi=xi, **vals)
