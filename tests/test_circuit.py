@@ -1,0 +1,242 @@
+"""The emulated netlist against eq. (32), closed-form component responses, and the
+perturbed projection equation read off the components (Stage 2 physics)."""
+
+import math
+
+import numpy as np
+import pytest
+
+from pdnn_circuit import solve
+from pdnn_circuit.effective import effective_lvi, solve_projection
+from pdnn_circuit.emulator import prepare, program, run_model
+from pdnn_circuit.examples import example_problem, mpc_example
+from pdnn_circuit.lvi import LVI
+from pdnn_circuit.mpc import MPCConfig
+from pdnn_circuit.netlist import build_netlist
+from pdnn_circuit.ode import integrate
+from pdnn_circuit.pdnn import pdnn_rhs
+from pdnn_circuit.realization import realize
+from pdnn_circuit.spec import PRESETS, CircuitSpec, get_spec
+
+IDEAL = CircuitSpec(name="ideal-netlist")
+INF = math.inf
+
+
+@pytest.fixture(scope="module")
+def paper_qp():
+    return example_problem("paper-circle")
+
+
+@pytest.fixture(scope="module")
+def paper_ref(paper_qp):
+    return solve(paper_qp, tol=1e-11)
+
+
+def _model(lvi, spec, seed=0, sparse=False, kappa=1.0):
+    net = build_netlist(lvi, sparse=sparse)
+    return program(realize(net, spec, seed=seed), lvi, kappa)
+
+
+# ------------------------------------------------------------ ideal == eq. (32)
+@pytest.mark.parametrize("sparse", [False, True], ids=["dense", "sparse"])
+@pytest.mark.parametrize("example", ["paper-circle", "paper-lane-change"])
+def test_ideal_netlist_rhs_is_eq32(example, sparse):
+    lvi = example_problem(example).to_lvi()
+    model = _model(lvi, IDEAL, sparse=sparse)
+    D = np.random.default_rng(1).normal(scale=0.5, size=(20, lvi.k))
+    # same arithmetic up to summation order: a few ulps of the largest term
+    np.testing.assert_allclose(model.rhs(D), pdnn_rhs(lvi)(D), rtol=0, atol=1e-13)
+
+
+def _rk4(f, y, h, steps):
+    out = [y]
+    for _ in range(steps):
+        k1 = f(y)
+        k2 = f(y + 0.5 * h * k1)
+        k3 = f(y + 0.5 * h * k2)
+        k4 = f(y + h * k3)
+        y = y + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+        out.append(y)
+    return np.asarray(out)[:, 0]
+
+
+@pytest.mark.parametrize("sparse", [False, True], ids=["dense", "sparse"])
+def test_ideal_netlist_trajectory_is_eq32(paper_qp, sparse):
+    lvi = paper_qp.to_lvi()
+    model = _model(lvi, IDEAL, sparse=sparse)
+    # A fixed step, so that both systems are sampled at the same instants: an adaptive
+    # method would let rounding differences pick different steps at limiter kinks.
+    # h = 0.05 λ is well inside RK4's stability region for the fastest mode (|μ| ≈ 6/λ).
+    ya = _rk4(model.rhs, np.zeros((1, lvi.k)), 0.05, 800)
+    yb = _rk4(pdnn_rhs(lvi), np.zeros((1, lvi.k)), 0.05, 800)
+    scale = np.max(np.abs(yb))
+    assert np.max(np.abs(ya - yb)) <= 1e-9 * scale  # "same trajectory to 1e-9 relative"
+    assert np.max(np.abs(yb[-1] - solve(paper_qp, tol=1e-10).d)) < 1e-6  # and it is the PDNN's
+
+
+def test_sparse_netlist_is_smaller_and_same_solution(paper_qp, paper_ref):
+    dense = build_netlist(paper_qp.to_lvi())
+    sparse = build_netlist(paper_qp.to_lvi(), sparse=True)
+    assert sparse.counts()["multipliers"] < dense.counts()["multipliers"]
+    sol = solve(paper_qp, circuit=IDEAL, sparse=True, tol=1e-10)
+    assert sol.status == "solved"
+    # tol 1e-10 on quiescence -> error ~1e-9 (rho of Theorem 1 is ~0.2 here)
+    np.testing.assert_allclose(sol.u, paper_ref.u, atol=1e-8)
+
+
+def test_paper_counts():
+    net = build_netlist(example_problem("paper-circle").to_lvi())
+    assert net.counts() == {"integrators": 30, "limiters": 30, "multipliers": 1800, "summers": 150}
+    assert net.summers_by_role() == {"Md": 30, "s": 30, "e": 30, "MTe": 30, "r": 30}
+
+
+# -------------------------------------------------------- closed-form responses
+def _scalar_lvi(c):
+    """k = 1, M = 0: every summer passes a constant, r = −c drives the integrator."""
+    return LVI(M=np.zeros((1, 1)), p=np.array([c]), lo=np.array([-INF]), hi=np.array([INF]), n=1)
+
+
+def test_leaky_integrator_step_response():
+    A0, c = 50.0, 0.2
+    model = _model(_scalar_lvi(c), IDEAL.with_(int_dc_gain=A0))
+    run = integrate(model.rhs, model.initial_state(), t_end=300.0, settle_tol=0, rtol=1e-10,
+                    atol=1e-12, record=True, stop_on_settle=False)
+    t = np.asarray(run.ts)
+    d = np.asarray(run.ys)[:, 0, 0]
+    # λ ḋ = −c − d/A0  ->  d = −c A0 (1 − exp(−t/A0)), t in units of λ
+    np.testing.assert_allclose(d, -c * A0 * (1 - np.exp(-t / A0)), atol=1e-9)
+
+
+def test_summer_bandwidth_first_order_step():
+    gbw = 2e6  # Σ1 of a k = 1 neuron has one input: τ = 2/(2π GBW) = 0.159 µs = 0.159 λ
+    lvi = LVI(M=np.array([[0.5]]), p=np.array([0.0]), lo=np.array([-INF]), hi=np.array([INF]), n=1)
+    # integrators frozen by a negligible slew rate, so Σ1's input d is constant
+    model = _model(lvi, IDEAL.with_(gbw=gbw, slew_rate=1e-20))
+    d0 = 1.0
+    y0 = np.zeros((1, model.n_states))
+    y0[0, 0] = d0  # power-on: summers discharged, integrator at d0
+    tau = model.real.tau[0, 0, 0]
+    assert tau == pytest.approx(2 / (2 * np.pi * gbw) / 1e-6)
+    run = integrate(model.rhs, y0, t_end=5 * tau, settle_tol=0, rtol=1e-10, atol=1e-12,
+                    record=True, stop_on_settle=False)
+    t = np.asarray(run.ts)
+    Md = np.asarray(run.ys)[:, 0, 1]
+    np.testing.assert_allclose(Md, 0.5 * d0 * (1 - np.exp(-t / tau)), atol=1e-9)
+
+
+def test_slew_rate_limited_ramp():
+    sr = 2e5  # V/s; the unlimited rate would be c/λ = 1e6 V/s
+    model = _model(_scalar_lvi(1.0), IDEAL.with_(slew_rate=sr))
+    run = integrate(model.rhs, model.initial_state(), t_end=10.0, settle_tol=0, rtol=1e-10,
+                    atol=1e-12, record=True, stop_on_settle=False)
+    t = np.asarray(run.ts) * 1e-6
+    d = np.asarray(run.ys)[:, 0, 0]
+    np.testing.assert_allclose(d, -sr * t, atol=1e-9)
+
+
+def test_saturating_integrator_holds_at_rail():
+    # p = 0, M = 0: every summer output is 0 and only the integrator's input offset
+    # drives it, so it ramps at V_os per λ and must then hold at the rail.
+    rail = 2e-3
+    model = _model(_scalar_lvi(0.0), IDEAL.with_(rail=rail, scale=1.0, int_offset=1e-4), seed=3)
+    vos = model.real.oI[0, 0]
+    assert abs(vos) > 1e-5
+    run = integrate(model.rhs, model.initial_state(), t_end=3 * rail / abs(vos), settle_tol=0,
+                    rtol=1e-10, atol=1e-12, record=True, stop_on_settle=False, post_step=model.clamp)
+    t = np.asarray(run.ts)
+    d = np.asarray(run.ys)[:, 0, 0]
+    np.testing.assert_allclose(d, np.clip(vos * t, -rail, rail), atol=1e-12)
+    assert abs(d[-1]) == rail
+    assert np.all(model.rhs(run.y) == 0.0)  # held: no drift beyond the rail
+
+
+# ---------------------------------------- gain errors are physics, not noise
+PERTURBED = [
+    CircuitSpec(name="gains", sum_gain_tol=1e-3, mul_gain_tol=1e-3),
+    CircuitSpec(name="gains+offsets", sum_gain_tol=1e-3, mul_gain_tol=1e-3, sum_offset=1e-4,
+                mul_offset=1e-4, int_offset=1e-4, lim_threshold_tol=1e-3, scale=3.0),
+    CircuitSpec(name="all-affine", sum_gain_tol=2e-3, mul_gain_tol=1e-3, sum_offset=1e-4,
+                mul_offset=1e-4, int_offset=1e-4, lim_threshold_tol=1e-3, int_dc_gain=1e4,
+                lam_tol=0.05, scale=3.0),
+]
+
+
+@pytest.mark.parametrize("spec", PERTURBED, ids=lambda s: s.name)
+@pytest.mark.parametrize("seed", [1, 2])
+@pytest.mark.parametrize("example", ["paper-circle", "paper-lane-change"])
+def test_perturbed_circuit_solves_perturbed_projection_equation(example, spec, seed):
+    qp = example_problem(example)
+    ideal = solve(qp, tol=1e-11)
+    net, real, kappa, _ = prepare(qp, spec, seed=seed)
+    model = program(real, net.lvi, kappa)
+    run = run_model(model, tol=1e-11, t_max=1e-3)
+    assert run.status == "settled"
+    eff = effective_lvi(model)
+    z = solve_projection(eff.M, eff.p, eff.lo, eff.hi, eff.D @ (kappa * ideal.d) + eff.delta)
+    d_eff = eff.to_d(z)
+    # the emulator lands on the perturbed equilibrium (quiescence 1e-11 -> ~1e-10 error) ...
+    assert np.max(np.abs(run.d[0] - d_eff)) <= 1e-6
+    # ... which is measurably not the ideal one: the errors are physics, not noise
+    assert np.max(np.abs(d_eff[:qp.n] - ideal.u)) > 1e-5
+
+
+# ---------------------------------------------------- settling time vs λ
+@pytest.mark.parametrize("circuit", [IDEAL, PRESETS["typical"].with_(gbw=INF)], ids=["ideal", "typical-no-gbw"])
+def test_settle_time_linear_in_lambda(paper_qp, circuit):
+    times = [solve(paper_qp, circuit=circuit, lam=lam, seed=4).settle_time for lam in (1e-6, 1e-5)]
+    assert times[1] / times[0] == pytest.approx(10.0, rel=0.05)
+
+
+def test_typical_circuit_solves_paper_qp_near_optimum(paper_qp, paper_ref):
+    sol = solve(paper_qp, circuit="typical", seed=0)
+    assert sol.status == "solved"
+    # the typical preset's offsets (0.1-0.5 mV against signals of ~0.4 V) move the
+    # optimum by ~1e-3 in Δu units (|Δu| ≤ 0.1): see the README's error budget
+    assert np.max(np.abs(sol.u - paper_ref.u)) < 2e-2
+    assert sol.extra["headroom"]["saturated_nets"] == []
+    assert 0 < sol.extra["kappa_V_per_unit"] < INF
+
+
+def test_batch_instances_match_single_instances(paper_qp):
+    spec = PRESETS["typical"].with_(gbw=INF)
+    net, real, kappa, _ = prepare(paper_qp, spec, seed=7, batch=3)
+    run = run_model(program(real, net.lvi, kappa), tol=1e-9, t_max=1e-3)
+    for b in range(3):
+        single = run_model(program(real.instance(b), net.lvi, kappa), tol=1e-9, t_max=1e-3)
+        # both settled to quiescence 1e-9: equal to ~1e-8
+        np.testing.assert_allclose(run.d[b], single.d[0], atol=1e-7)
+
+
+# ------------------------------------------------------------- specifications
+@pytest.mark.parametrize("field,value,key", [
+    ("lam", -1e-6, "integrator.lam"),
+    ("rail", -5.0, "signals.rail"),
+    ("sum_gain_tol", 1.0, "summer.gain_tol"),
+    ("mul_gain_tol", 1.5, "multiplier.gain_tol"),
+    ("lam_tol", -0.1, "integrator.lam_tol"),
+    ("headroom", 0.0, "signals.headroom"),
+    ("scale", "big", "signals.scale"),
+])
+def test_bad_spec_names_key(field, value, key):
+    with pytest.raises(ValueError, match=key.replace(".", r"\.")):
+        CircuitSpec(**{field: value})
+
+
+def test_toml_round_trip_and_unknown_key(tmp_path):
+    path = tmp_path / "board.toml"
+    path.write_text(PRESETS["typical"].to_toml())
+    spec = get_spec(str(path))
+    assert spec.with_(name="typical") == PRESETS["typical"]
+    bad = tmp_path / "bad.toml"
+    bad.write_text('preset = "typical"\n[summer]\ngainn = 0.1\n')
+    with pytest.raises(ValueError, match=r"summer\.gainn"):
+        get_spec(str(bad))
+
+
+def test_same_seed_same_board_whatever_tolerances():
+    lvi = mpc_example("paper-circle", MPCConfig(N=3, Nu=1)).qp.to_lvi()
+    net = build_netlist(lvi)
+    a = realize(net, CircuitSpec(sum_gain_tol=1e-3), seed=5)
+    b = realize(net, CircuitSpec(sum_gain_tol=1e-3, mul_offset=1e-3), seed=5)
+    np.testing.assert_array_equal(a.gsA, b.gsA)
+    assert not np.array_equal(a.gsA, realize(net, CircuitSpec(sum_gain_tol=1e-3), seed=6).gsA)
