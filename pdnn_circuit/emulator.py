@@ -213,20 +213,17 @@ class CircuitModel:
             y[:, :self.k] = np.clip(y[:, :self.k], -rail, rail)
         return y
 
-    def headroom(self, ys) -> Headroom:
-        """Peaks and saturated nets over recorded states ``ys`` (T, B, n_states), instance 0."""
+    def headroom(self, ys, b: int = 0) -> Headroom:
+        """Peaks and saturated nets over recorded states ``ys`` (T, B, n_states) of instance ``b``."""
         rail = self.real.spec.rail
+        one = self if self.B == 1 else program(self.real.instance(b), self.lvi, self.kappa)
+        nets = one.nets(np.asarray(ys)[:, b, :])  # the T states as a batch of one board
         peaks, sat = {}, []
-        for y in ys:
-            nets = self.nets(y[:1])
-            for role, val in nets.items():
-                a = np.abs(val[0])
-                peaks[role] = max(peaks.get(role, 0.0), float(a.max()))
-                if np.isfinite(rail):
-                    for i in np.flatnonzero(a >= rail * (1 - 1e-9)):
-                        name = f"{role}[{i + 1}]"
-                        if name not in sat:
-                            sat.append(name)
+        for role, val in nets.items():
+            a = np.max(np.abs(val), axis=0)
+            peaks[role] = float(a.max())
+            if np.isfinite(rail):
+                sat += [f"{role}[{i + 1}]" for i in np.flatnonzero(a >= rail * (1 - 1e-9))]
         return Headroom(rail=rail, peaks=peaks, saturated=sat)
 
 
@@ -305,9 +302,10 @@ def solve_circuit(qp: QP, circuit, *, lam=None, tol=1e-6, seed=0, d0=None, t_max
                     record=True)
     status = "solved" if run.status == "settled" else "not_settled"
     head = model.headroom(run.ys)
-    message = run.message.replace("t = ", "t/λ = ")
-    if status != "solved":
-        message = f"{run.status}: {message}"
+    if status == "solved":
+        message = f"quiescent (‖λ ḋ‖₂ ≤ {tol:g} units) at t/λ = {run.t_reached / spec.lam:.6g}"
+    else:
+        message = f"{run.status}: {run.message.replace('t = ', 't/λ = ')}"
     extra = {"kappa_V_per_unit": kappa, "headroom": head.to_dict(), "sparse": sparse,
              "seed": seed, "components": net.counts(), "t_reached_s": run.t_reached}
     return finish_solution(qp, run.d[0], status, message,

@@ -174,9 +174,10 @@ def solve(qp: QP, *, lam: float | None = None, tol: float = DEFAULT_TOL, circuit
                     atol=_ERR_FACTOR * tol, max_steps=max_steps, max_wall=max_wall, record=record)
     status = "solved" if run.status == "settled" else "not_settled"
     settle = float(run.settle_time[0]) * lam if status == "solved" else np.nan
-    message = run.message.replace("t = ", "s = t/λ = ")
-    if status == "not_settled":
-        message = f"{run.status}: {message}"
+    if status == "solved":
+        message = f"quiescent (‖λ ḋ‖₂ ≤ {tol:g}) at t/λ = {run.t:.6g}"
+    else:
+        message = f"{run.status}: {run.message.replace('t = ', 't/λ = ')}"
     t = np.asarray(run.ts) * lam if record else None
     traj = np.asarray(run.ys)[:, 0, :] if record else None
     return finish_solution(qp, run.y[0], status, message, settle, lam, wall0, steps=run.steps,
