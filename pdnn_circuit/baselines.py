@@ -58,6 +58,29 @@ def _need(module):
         raise RuntimeError(f"{module}: not installed (pip install 'pdnn-circuit[test]')") from None
 
 
+class _quiet_stdout:
+    """Silence C-level writes to stdout (OSQP 1.x prints polishing notes even when not
+    verbose, which would break the CLI's one-JSON-object contract)."""
+
+    def __enter__(self):
+        import os
+        import sys
+
+        sys.stdout.flush()
+        self._saved = os.dup(1)
+        self._null = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(self._null, 1)
+        return self
+
+    def __exit__(self, *exc):
+        import os
+
+        os.dup2(self._saved, 1)
+        os.close(self._saved)
+        os.close(self._null)
+        return False
+
+
 def _stack(qp: QP):
     """All constraints as ``l ≤ A u ≤ u`` rows: bounds (finite ones), E, Aeq."""
     n = qp.n
@@ -83,11 +106,14 @@ def solve_osqp(qp: QP, *, eps: float = 1e-10, polish: bool = True, max_iter: int
     hi = np.where(np.isfinite(hi), hi, big)
     t0 = time.perf_counter()
     solver = osqp.OSQP()
+    v1 = int(str(getattr(osqp, "__version__", "0")).split(".")[0]) >= 1
+    opts = {"polishing" if v1 else "polish": polish}
     solver.setup(sp.csc_matrix(np.triu(qp.W)), qp.c, sp.csc_matrix(A), lo, hi, eps_abs=eps,
-                 eps_rel=eps, polish=polish, max_iter=max_iter, verbose=False)
+                 eps_rel=eps, max_iter=max_iter, verbose=False, **opts)
     if warm is not None:
         solver.warm_start(x=np.asarray(warm, dtype=float))
-    res = solver.solve()
+    with _quiet_stdout():
+        res = solver.solve(raise_error=False) if v1 else solver.solve()
     wall = time.perf_counter() - t0
     st = str(res.info.status).lower()
     status = "solved" if st.startswith("solved") and "inaccurate" not in st else st

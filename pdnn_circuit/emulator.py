@@ -247,6 +247,26 @@ class ModelRun:
     nfev: int
     t: np.ndarray | None = None     # (T,) circuit seconds
     ys: np.ndarray | None = None    # (T, B, n_states) volts
+    qs: np.ndarray | None = None    # (T, B) quiescence ‖λ ḋ‖₂, problem units
+
+    def convergence_rate(self, b: int = 0, tol: float | None = None) -> float:
+        """Fitted exponential decay rate α (1/s) of the quiescence measure of instance b.
+
+        Least squares of ``log q(t)`` against circuit time over the tail of the recorded
+        run where ``q`` lies between 10 % of its start and the floor ``tol`` (Theorem 1:
+        the decay is exponential after a transient). ``nan`` when too few points.
+        """
+        if self.qs is None:
+            raise ValueError("record: the run was not recorded")
+        q = self.qs[:, b]
+        t = self.t
+        top = 0.1 * np.max(q)
+        floor = 0.0 if tol is None else tol
+        sel = (q < top) & (q > floor) & (t > 0)
+        if np.count_nonzero(sel) < 4:
+            return float("nan")
+        slope = np.polyfit(t[sel], np.log(q[sel]), 1)[0]
+        return float(-slope)
 
 
 def run_model(model: CircuitModel, *, tol: float, t_max: float, d0=None, max_steps=200_000,
@@ -268,7 +288,8 @@ def run_model(model: CircuitModel, *, tol: float, t_max: float, d0=None, max_ste
     return ModelRun(d=d, settle_time=run.settle_time * lam, status=run.status, message=run.message,
                     t_reached=run.t * lam, steps=run.steps, nfev=run.nfev,
                     t=np.asarray(run.ts) * lam if record else None,
-                    ys=np.asarray(run.ys) if record else None)
+                    ys=np.asarray(run.ys) if record else None,
+                    qs=np.asarray(run.qs) / model.kappa if record else None)
 
 
 def prepare(qp_or_lvi, circuit, *, seed=0, sparse=False, batch=1, lam=None):

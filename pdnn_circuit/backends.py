@@ -1,0 +1,162 @@
+"""QP solver backends of the closed loop: one small interface, swappable.
+
+A backend turns one sample's :class:`~pdnn_circuit.mpc.MPCProblem` into a
+:class:`SampleResult`. The circuit backends keep their state between samples — the
+integrators keep their charge (the physical warm start) and the board (its sampled
+component values) stays the same while it is re-programmed with each sample's QP.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .mpc import MPCProblem
+
+__all__ = ["SampleResult", "Backend", "EmulatorBackend", "DigitalBackend", "make_backend", "BACKENDS"]
+
+BACKENDS = ("fmu", "emulator", "slsqp", "osqp")
+
+
+@dataclass
+class SampleResult:
+    """Outcome of one sample's QP.
+
+    Attributes
+    ----------
+    du : ndarray (2 N_u,) — input increments Δu
+    status : str — ``"solved"`` or the failure status
+    settle_time : float — circuit settling time, s (nan for digital solvers)
+    residual : float — projection residual of the nominal LVI at the output
+    rate : float — fitted exponential convergence rate of the circuit, 1/s (nan: digital)
+    wall_time : float — wall-clock seconds spent on this sample
+    t, d : ndarray — the circuit's transient (circuit s, problem units), when recorded
+    """
+
+    du: np.ndarray
+    status: str
+    settle_time: float = np.nan
+    residual: float = np.nan
+    rate: float = np.nan
+    wall_time: float = 0.0
+    t: np.ndarray | None = field(default=None, repr=False)
+    d: np.ndarray | None = field(default=None, repr=False)
+
+
+class Backend:
+    """Contract: ``solve(problem) -> SampleResult``; ``close()`` frees resources."""
+
+    name = "backend"
+    is_circuit = False
+
+    def solve(self, problem: MPCProblem) -> SampleResult:  # pragma: no cover - interface
+        raise NotImplementedError
+
+    def close(self) -> None:
+        pass
+
+
+class EmulatorBackend(Backend):
+    """The netlist emulator (:mod:`pdnn_circuit.emulator`) as the MPC's QP solver.
+
+    Parameters
+    ----------
+    circuit : preset name, TOML path or CircuitSpec
+    seed : int — the board's component values
+    tol : float — settling tolerance (problem units)
+    record : bool — keep every sample's transient (for the convergence figure)
+    warm_start : bool — start each sample from the previous integrator outputs
+    """
+
+    name = "emulator"
+    is_circuit = True
+
+    def __init__(self, circuit="ideal", *, seed=0, tol=1e-6, record=True, warm_start=True,
+                 lam=None, max_wall=30.0):
+        from .spec import get_spec
+
+        self.spec = get_spec(circuit)
+        if lam is not None:
+            self.spec = self.spec.with_(lam=float(lam))
+        self.seed, self.tol, self.record, self.warm = seed, float(tol), record, warm_start
+        self.max_wall = max_wall
+        self._real = None
+        self._kappa = None
+        self._d = None
+        self._rows = None
+
+    def _board(self, lvi):
+        from .emulator import prepare
+
+        if self._real is None or self._real.k != lvi.k:
+            net, real, kappa, _ = prepare(lvi, self.spec, seed=self.seed)
+            self._real = real
+            # the signal scale is a design decision: fixed from the first sample, with
+            # twice the headroom margin left for later samples
+            self._kappa = kappa if self.spec.scale != "auto" or not np.isfinite(self.spec.rail) \
+                else 0.5 * kappa
+            self._d = None
+        return self._real, self._kappa
+
+    def solve(self, problem: MPCProblem) -> SampleResult:
+        from .emulator import program, run_model
+
+        t0 = time.perf_counter()
+        lvi = problem.qp.to_lvi()
+        real, kappa = self._board(lvi)
+        model = program(real, lvi, kappa)
+        rows = tuple(problem.state_rows)
+        d0 = self._d if (self.warm and self._d is not None and rows == self._rows) else None
+        run = run_model(model, tol=self.tol, t_max=1e5 * self.spec.lam, d0=d0, record=True,
+                        max_wall=self.max_wall)
+        d = run.d[0]
+        self._d, self._rows = d.copy(), rows
+        status = "solved" if run.status == "settled" else "not_settled"
+        return SampleResult(du=d[:problem.qp.n].copy(), status=status,
+                            settle_time=float(run.settle_time[0]), residual=lvi.residual(d),
+                            rate=run.convergence_rate(0, self.tol), wall_time=time.perf_counter() - t0,
+                            t=run.t if self.record else None,
+                            d=(run.ys[:, 0, :lvi.k] / kappa) if self.record else None)
+
+
+class DigitalBackend(Backend):
+    """A digital QP solver (``slsqp``, the paper's SQP comparison, or ``osqp``, exact
+    reference), warm-started from the previous sample's solution."""
+
+    is_circuit = False
+
+    def __init__(self, solver="osqp"):
+        from .baselines import BASELINES
+
+        if solver not in BASELINES:
+            raise ValueError(f"solver: unknown digital solver {solver!r}")
+        self.name = solver
+        self._fn = BASELINES[solver]
+        self._prev = None
+
+    def solve(self, problem: MPCProblem) -> SampleResult:
+        t0 = time.perf_counter()
+        kw = {}
+        if self._prev is not None and self._prev.shape == (problem.qp.n,):
+            kw = {"x0": self._prev} if self.name == "slsqp" else ({"warm": self._prev} if self.name == "osqp" else {})
+        res = self._fn(problem.qp, **kw)
+        self._prev = res.u.copy()
+        return SampleResult(du=res.u.copy(), status=res.status, wall_time=time.perf_counter() - t0,
+                            residual=np.nan)
+
+
+def make_backend(name: str, *, circuit="ideal", seed=0, tol=1e-6, record=True, **kw) -> Backend:
+    """Backend by name: ``fmu``, ``emulator``, ``slsqp``, ``osqp``."""
+    if name == "emulator":
+        return EmulatorBackend(circuit, seed=seed, tol=tol, record=record, **kw)
+    if name in ("slsqp", "osqp"):
+        return DigitalBackend(name)
+    if name == "fmu":
+        try:
+            from .fmu.backend import FMUBackend
+        except ImportError as exc:
+            raise ValueError(f"solver: the fmu backend is not available ({exc})") from None
+        return FMUBackend(circuit, seed=seed, tol=tol, record=record, **kw)
+    raise ValueError(f"solver: unknown backend {name!r} (choose from {', '.join(BACKENDS)})")

@@ -1,0 +1,174 @@
+"""Closed-loop co-simulation: plant ⇄ MPC sampler ⇄ QP solver (circuit or digital).
+
+One loop, per sample k (τ apart)::
+
+    pose → reference at t_k → tracking error (3) → MPC QP (26)-(28) → program the
+    circuit → run it → Δu → u_e(k) = u_e(k−1) + Δu(k) → (v, ω) by (5) → hold (v, ω)
+    for τ → integrate the unicycle (1)
+
+An infeasible sample (e.g. an initial error outside the state bounds) is solved with
+the state constraints dropped (``soften_state``), counted, and the run goes on.
+"""
+
+from __future__ import annotations
+
+import math
+import sys
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .backends import Backend, make_backend
+from .mpc import MPCConfig, build_qp
+from .plant import Unicycle, inputs_from_error_inputs, tracking_error
+
+__all__ = ["CosimResult", "run_closed_loop"]
+
+LOG_COLUMNS = ("t", "x", "y", "theta", "x_r", "y_r", "theta_r", "x_e", "y_e", "theta_e",
+               "u1", "u2", "du1", "du2", "v", "omega", "settle_time_s", "residual", "rate_per_s",
+               "status", "softened")
+
+
+@dataclass
+class CosimResult:
+    """A closed-loop run.
+
+    Attributes
+    ----------
+    log : dict of ndarray — per-sample columns (:data:`LOG_COLUMNS`)
+    config : MPCConfig
+    solver : str
+    tau : float — sampling interval, s
+    wall_time : float — s
+    transients : list — (sample index, t, d) of recorded circuit transients
+    """
+
+    log: dict
+    config: MPCConfig
+    solver: str
+    tau: float
+    wall_time: float
+    infeasible_steps: int
+    failed_steps: int
+    max_violation: float
+    transients: list = field(default_factory=list, repr=False)
+
+    @property
+    def steps(self) -> int:
+        return len(self.log["t"])
+
+    def position_error(self) -> np.ndarray:
+        return np.hypot(self.log["x_r"] - self.log["x"], self.log["y_r"] - self.log["y"])
+
+    def summary(self) -> dict:
+        """The JSON summary of ``pdnn-circuit cosim``."""
+        pe = self.position_error()
+        st = self.log["settle_time_s"]
+        rates = self.log["rate_per_s"]
+        max_settle = float(np.nanmax(st)) if np.any(np.isfinite(st)) else float("nan")
+        return {
+            "solver": self.solver,
+            "steps": self.steps,
+            "sample_time_s": self.tau,
+            "rms_position_error_m": float(np.sqrt(np.mean(pe ** 2))),
+            "max_position_error_m": float(np.max(pe)),
+            "final_position_error_m": float(pe[-1]),
+            "max_abs_heading_error_rad": float(np.max(np.abs(self.log["theta_e"]))),
+            "max_constraint_violation": self.max_violation,
+            "infeasible_steps": self.infeasible_steps,
+            "failed_steps": self.failed_steps,
+            "max_settle_time_s": max_settle,
+            "realtime_margin": self.tau / max_settle if max_settle > 0 else float("nan"),
+            "min_convergence_rate_per_s": float(np.nanmin(rates)) if np.any(np.isfinite(rates)) else float("nan"),
+            "wall_time_s": self.wall_time,
+            "wall_per_step_s": self.wall_time / max(self.steps, 1),
+        }
+
+    def to_csv(self, path) -> None:
+        import csv
+
+        with open(path, "w", newline="") as fh:
+            w = csv.writer(fh)
+            w.writerow(LOG_COLUMNS)
+            for i in range(self.steps):
+                w.writerow([self.log[c][i] if c == "status" else f"{self.log[c][i]:.10g}" for c in LOG_COLUMNS])
+
+
+def run_closed_loop(trajectory, *, duration: float, config: MPCConfig = MPCConfig(),
+                    pose0=(0.0, 0.0, 0.0), solver="emulator", circuit="ideal", seed=0, tol=1e-6,
+                    backend: Backend | None = None, progress=None, keep_transients=4) -> CosimResult:
+    """Run the closed loop for ``duration`` seconds.
+
+    Parameters
+    ----------
+    trajectory : Trajectory — the reference (``reference(t)``)
+    duration : float — s; ``round(duration/τ)`` samples
+    config : MPCConfig — horizons, weights, bounds, τ
+    pose0 : (x, y, θ) — initial pose (m, m, rad)
+    solver : str — backend name (``emulator``, ``fmu``, ``slsqp``, ``osqp``), unless ``backend``
+    circuit, seed, tol : the circuit backends' specification, board seed, settling tolerance
+    progress : bool — progress on stderr (default: when the run is long)
+    keep_transients : int — how many circuit transients to keep for the figures
+    """
+    if not (isinstance(duration, (int, float)) and math.isfinite(duration) and duration > 0):
+        raise ValueError(f"duration: must be a finite number > 0, got {duration!r}")
+    tau = config.tau
+    steps = max(1, int(round(duration / tau)))
+    owned = backend is None
+    backend = backend or make_backend(solver, circuit=circuit, seed=seed, tol=tol)
+    plant = Unicycle()
+    pose = np.asarray(pose0, dtype=float).reshape(3)
+    u_prev = np.zeros(2)
+    log = {c: [] for c in LOG_COLUMNS}
+    infeasible = failed = 0
+    max_viol = 0.0
+    transients = []
+    keep_at = set(np.linspace(0, steps - 1, max(keep_transients, 1)).astype(int).tolist())
+    t0 = time.perf_counter()
+    show = progress if progress is not None else False
+    try:
+        for k in range(steps):
+            t = k * tau
+            ref = trajectory.reference(t)
+            x_e = tracking_error(pose, ref)
+            prob = build_qp(x_e, u_prev, ref.v, ref.omega, config)
+            softened = False
+            if prob.qp.check_feasibility().status != "feasible":
+                prob = build_qp(x_e, u_prev, ref.v, ref.omega, config, soften_state=True)
+                softened = True
+                infeasible += 1
+            res = backend.solve(prob)
+            du = np.asarray(res.du, dtype=float)
+            if res.status != "solved" or not np.all(np.isfinite(du)):
+                failed += 1
+                du = np.where(np.isfinite(du), du, 0.0)
+            max_viol = max(max_viol, prob.qp.violation(du))
+            u_e = u_prev + du[:2]
+            v, w = inputs_from_error_inputs(u_e, x_e[2], ref.v, ref.omega)
+            row = dict(t=t, x=pose[0], y=pose[1], theta=pose[2], x_r=ref.x, y_r=ref.y, theta_r=ref.theta,
+                       x_e=x_e[0], y_e=x_e[1], theta_e=x_e[2], u1=u_e[0], u2=u_e[1], du1=du[0],
+                       du2=du[1], v=v, omega=w, settle_time_s=res.settle_time, residual=res.residual,
+                       rate_per_s=res.rate, status=res.status, softened=float(softened))
+            for c in LOG_COLUMNS:
+                log[c].append(row[c])
+            if k in keep_at and res.t is not None:
+                transients.append((k, res.t, res.d))
+            pose = plant.step(pose, v, w, tau)
+            u_prev = u_e
+            if show and (k % 10 == 0 or k == steps - 1):
+                frac = (k + 1) / steps
+                bar = "#" * int(30 * frac)
+                sys.stderr.write(f"\r[{bar:<30}] {k + 1}/{steps} samples ({backend.name})")
+                sys.stderr.flush()
+    finally:
+        if show:
+            sys.stderr.write("\n")
+        if owned:
+            backend.close()
+    wall = time.perf_counter() - t0
+    arr = {c: (np.asarray(v, dtype=object) if c == "status" else np.asarray(v, dtype=float))
+           for c, v in log.items()}
+    return CosimResult(log=arr, config=config, solver=backend.name, tau=tau, wall_time=wall,
+                       infeasible_steps=infeasible, failed_steps=failed, max_violation=max_viol,
+                       transients=transients)
