@@ -1,0 +1,244 @@
+"""CLI commands of the closed loop: ``cosim`` and ``reproduce``."""
+
+from __future__ import annotations
+
+import argparse
+import math
+import os
+import sys
+
+__all__ = ["register", "run_scenario", "write_outputs"]
+
+_EPILOG_COSIM = """\
+Flags override the scenario file; with no arguments the built-in sim/paper_circle.toml
+runs. Outputs go to --out (default results/<scenario>/): log.csv (one row per sample),
+path.png, errors.png, inputs.png, convergence.png (circuit backends), summary.md.
+
+examples:
+  pdnn-circuit cosim
+  pdnn-circuit cosim sim/paper_lane_change.toml --solver emulator --json
+  pdnn-circuit cosim --trajectory figure_eight --N 10 --Nu 3 --duration 45
+  pdnn-circuit cosim --trajectory-csv path.csv --x0 0 --y0 0 --theta0 0 --solver osqp
+
+exit codes: 0 every sample solved; 2 invalid input; 3 some sample's QP did not settle
+"""
+
+_EPILOG_REPRO = """\
+Runs the paper's two experiments (circle, lane change) with the PDNN circuit and with
+SQP (scipy SLSQP), and OSQP as the exact digital reference; writes every figure (the
+paper's Figs. 4-15 equivalents) and summary.md with tracking errors and cost per QP.
+
+example:
+  pdnn-circuit reproduce --out results/reproduce
+"""
+
+
+def _scenario_from_args(args):
+    from dataclasses import replace
+
+    from .mpc import MPCConfig
+    from .scenario import default_scenario_path, load_scenario
+    from .spec import get_spec
+
+    sc = load_scenario(args.scenario or default_scenario_path("paper_circle"))
+    ch = {}
+    if args.trajectory and args.trajectory_csv:
+        from .cli import UsageError
+
+        raise UsageError("give either --trajectory or --trajectory-csv, not both")
+    if args.trajectory:
+        ch.update(trajectory=args.trajectory,
+                  trajectory_params=sc.trajectory_params if args.trajectory == sc.trajectory else {})
+    if args.trajectory_csv:
+        ch.update(trajectory="csv", trajectory_params={"file": args.trajectory_csv})
+    pose = list(sc.pose0)
+    for i, name in enumerate(("x0", "y0", "theta0")):
+        v = getattr(args, name)
+        if v is not None:
+            if not math.isfinite(v):
+                raise ValueError(f"--{name}: must be finite")
+            pose[i] = v
+    ch["pose0"] = tuple(pose)
+    if args.duration is not None:
+        ch["duration"] = args.duration
+    mpc = {}
+    for name in ("N", "Nu", "q", "r"):
+        v = getattr(args, name)
+        if v is not None:
+            mpc[name] = v
+    if mpc:
+        ch["mpc"] = replace(sc.mpc, **mpc) if mpc else sc.mpc
+    if args.solver:
+        ch["solver"] = args.solver
+    if args.circuit:
+        ch["circuit"] = get_spec(args.circuit)
+    if args.seed is not None:
+        ch["seed"] = args.seed
+    if args.tol is not None:
+        ch["tol"] = args.tol
+    if "duration" in ch and not (ch["duration"] > 0 and math.isfinite(ch["duration"])):
+        raise ValueError(f"--duration: must be a finite number > 0, got {ch['duration']}")
+    return replace(sc, **ch) if ch else sc, MPCConfig
+
+
+def run_scenario(sc, *, solver=None, progress=False):
+    """Run a :class:`~pdnn_circuit.scenario.Scenario` with its (or another) backend."""
+    from .cosim import run_closed_loop
+
+    return run_closed_loop(sc.make_trajectory(), duration=sc.duration, config=sc.mpc, pose0=sc.pose0,
+                           solver=solver or sc.solver, circuit=sc.circuit, seed=sc.seed, tol=sc.tol,
+                           progress=progress)
+
+
+def write_outputs(result, sc, out_dir, *, figures=True) -> dict:
+    """log.csv, figures and summary.md of one run; returns the paths."""
+    from .figures import closed_loop_figures
+
+    os.makedirs(out_dir, exist_ok=True)
+    paths = {"log": os.path.join(out_dir, "log.csv")}
+    result.to_csv(paths["log"])
+    if figures:
+        paths.update(closed_loop_figures(result, out_dir))
+    s = result.summary()
+    lines = [f"# {sc.name} — {result.solver}", "", sc.description or "", "",
+             f"trajectory `{sc.trajectory}`, initial pose {tuple(round(v, 4) for v in sc.pose0)}, "
+             f"N = {sc.mpc.N}, N_u = {sc.mpc.Nu}, q = {sc.mpc.q:g}, r = {sc.mpc.r:g}, τ = {sc.mpc.tau:g} s, "
+             f"circuit `{sc.circuit.name}` (seed {sc.seed}), duration {sc.duration:g} s", "",
+             "| quantity | value |", "|---|---|"]
+    for k, v in s.items():
+        lines.append(f"| {k} | {v:.6g} |" if isinstance(v, float) else f"| {k} | {v} |")
+    lines += [""] + [f"![{name}]({os.path.basename(p)})" for name, p in paths.items() if p.endswith(".png")]
+    paths["summary"] = os.path.join(out_dir, "summary.md")
+    with open(paths["summary"], "w") as fh:
+        fh.write("\n".join(lines) + "\n")
+    return paths
+
+
+def _cmd_cosim(args) -> int:
+    from .cli import EXIT_OK, EXIT_TOLERANCE, _emit_json
+
+    sc, _ = _scenario_from_args(args)
+    res = run_scenario(sc, progress=not args.json)
+    out = args.out or os.path.join("results", sc.name)
+    paths = write_outputs(res, sc, out, figures=not args.no_figures)
+    s = res.summary()
+    code = EXIT_OK if res.failed_steps == 0 else EXIT_TOLERANCE
+    if args.json:
+        _emit_json(dict(s, scenario=sc.to_dict(), outputs=paths))
+        return code
+    print(f"scenario     {sc.name} ({sc.trajectory}, {res.steps} samples of {res.tau:g} s, solver {res.solver})")
+    print(f"tracking     rms {s['rms_position_error_m']:.4g} m, max {s['max_position_error_m']:.4g} m, "
+          f"final {s['final_position_error_m']:.4g} m, max |θ_e| {s['max_abs_heading_error_rad']:.4g} rad")
+    print(f"QPs          infeasible (softened) {s['infeasible_steps']}, failed {s['failed_steps']}, "
+          f"max violation {s['max_constraint_violation']:.3g}")
+    if math.isfinite(s["max_settle_time_s"]):
+        print(f"circuit      max settle {s['max_settle_time_s']:.4g} s, real-time margin "
+              f"{s['realtime_margin']:.4g}×, min convergence rate {s['min_convergence_rate_per_s']:.4g} 1/s")
+    print(f"wall time    {s['wall_time_s']:.3g} s ({s['wall_per_step_s'] * 1e3:.3g} ms per sample)")
+    print(f"outputs      {out}/ (summary.md, log.csv, figures)")
+    return code
+
+
+def _cmd_reproduce(args) -> int:
+    import numpy as np
+
+    from .cli import EXIT_OK, EXIT_TOLERANCE, _emit_json
+    from .scenario import default_scenario_path, load_scenario
+
+    out = args.out
+    rows, all_paths, code = [], {}, EXIT_OK
+    runs = [("paper_circle", "circle"), ("paper_lane_change", "lane change")]
+    backends = [args.circuit_backend, "slsqp", "osqp"]
+    total = len(runs) * len(backends)
+    done = 0
+    for scen, label in runs:
+        sc = load_scenario(default_scenario_path(scen))
+        for backend in backends:
+            if not args.json:
+                sys.stderr.write(f"[{done + 1}/{total}] {label} with {backend}\n")
+            res = run_scenario(sc, solver=backend, progress=not args.json)
+            done += 1
+            d = os.path.join(out, f"{scen}_{backend}")
+            all_paths[f"{scen}/{backend}"] = write_outputs(res, sc, d)
+            s = res.summary()
+            if res.failed_steps:
+                code = EXIT_TOLERANCE
+            st = res.log["settle_time_s"]
+            rows.append({
+                "experiment": label, "solver": backend,
+                "rms_position_error_m": s["rms_position_error_m"],
+                "max_position_error_m": s["max_position_error_m"],
+                "final_position_error_m": s["final_position_error_m"],
+                "max_abs_heading_error_rad": s["max_abs_heading_error_rad"],
+                "median_settle_time_s": float(np.nanmedian(st)) if np.any(np.isfinite(st)) else float("nan"),
+                "max_settle_time_s": s["max_settle_time_s"],
+                "realtime_margin": s["realtime_margin"],
+                "wall_per_qp_s": s["wall_per_step_s"],
+                "failed_steps": s["failed_steps"],
+            })
+    md = ["# Reproduction of Li et al. (2016), Figs. 4-15", "",
+          "Cost per QP: the circuit's settling time is physical circuit time (λ = 1 µs); "
+          "wall time is what one closed-loop sample costs on this computer (QP build + solve + plant). "
+          "The paper reports 0.038 s per QP for the PDNN and 0.3 s for SQP on a 2010 PC, "
+          "against a 0.1 s sampling interval.", "",
+          "| experiment | solver | rms pos. err (m) | max pos. err (m) | final pos. err (m) | max abs θ_e (rad) "
+          "| median settle (s) | max settle (s) | real-time margin | wall per sample (s) |",
+          "|---|---|---|---|---|---|---|---|---|---|"]
+
+    def f(v):
+        return "—" if not (isinstance(v, float) and math.isfinite(v)) else f"{v:.4g}"
+
+    for r in rows:
+        md.append(f"| {r['experiment']} | {r['solver']} | {f(r['rms_position_error_m'])} | "
+                  f"{f(r['max_position_error_m'])} | {f(r['final_position_error_m'])} | "
+                  f"{f(r['max_abs_heading_error_rad'])} | {f(r['median_settle_time_s'])} | "
+                  f"{f(r['max_settle_time_s'])} | {f(r['realtime_margin'])} | {f(r['wall_per_qp_s'])} |")
+    md.append("")
+    for key, paths in all_paths.items():
+        md.append(f"## {key}")
+        md += [f"![{n}]({os.path.relpath(p, out)})" for n, p in paths.items() if p.endswith(".png")]
+        md.append("")
+    os.makedirs(out, exist_ok=True)
+    with open(os.path.join(out, "summary.md"), "w") as fh:
+        fh.write("\n".join(md) + "\n")
+    if args.json:
+        _emit_json({"rows": rows, "summary": os.path.join(out, "summary.md")})
+    else:
+        print("\n".join(md[:6 + len(rows)]))
+        print(f"\nfigures and summary in {out}/")
+    return code
+
+
+def register(sub, circuit_args) -> None:
+    from .backends import BACKENDS
+    from .trajectory import TRAJECTORIES
+
+    p = sub.add_parser("cosim", help="closed-loop co-simulation of robot, MPC and circuit",
+                       epilog=_EPILOG_COSIM, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("scenario", nargs="?", metavar="SCENARIO.toml", help="scenario file (default sim/paper_circle.toml)")
+    p.add_argument("--trajectory", choices=sorted(TRAJECTORIES), help="reference trajectory")
+    p.add_argument("--trajectory-csv", metavar="FILE", help="reference from a CSV with header t,x,y")
+    p.add_argument("--x0", type=float, help="initial x, m")
+    p.add_argument("--y0", type=float, help="initial y, m")
+    p.add_argument("--theta0", type=float, help="initial heading, rad")
+    p.add_argument("--duration", type=float, metavar="S", help="simulated time, s")
+    p.add_argument("--solver", choices=BACKENDS, help="QP solver backend")
+    p.add_argument("--N", type=int, help="prediction horizon")
+    p.add_argument("--Nu", type=int, help="control horizon")
+    p.add_argument("--q", type=float, help="state weight (Q = q I)")
+    p.add_argument("--r", type=float, help="increment weight (R = r I)")
+    p.add_argument("--circuit", metavar="ideal|typical|FILE.toml", help="circuit specification")
+    p.add_argument("--seed", type=int, help="board seed")
+    p.add_argument("--tol", type=float, help="circuit settling tolerance")
+    p.add_argument("--out", metavar="DIR", help="output folder (default results/<scenario>/)")
+    p.add_argument("--no-figures", action="store_true", help="skip the PNG figures")
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+    p.set_defaults(func=_cmd_cosim)
+
+    p = sub.add_parser("reproduce", help="reproduce the paper's experiments (Figs. 4-15)",
+                       epilog=_EPILOG_REPRO, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--out", default="results/reproduce", metavar="DIR", help="output folder")
+    p.add_argument("--circuit-backend", choices=("fmu", "emulator"), default="fmu",
+                   help="how to run the circuit (default fmu)")
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+    p.set_defaults(func=_cmd_reproduce)

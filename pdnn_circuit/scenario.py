@@ -1,0 +1,215 @@
+"""Scenario files: one TOML per closed-loop experiment (read with ``tomllib``).
+
+Layout (unknown keys are errors naming the key)::
+
+    name = "paper_circle"
+    duration = 40.0                       # s
+    [trajectory]
+    kind = "circle"                       # circle | lane_change | figure_eight | csv
+    radius = 2.0                          # the kind's own parameters (see trajectory.py)
+    # file = "path.csv"                   # for kind = "csv", relative to the scenario file
+    [initial_pose]
+    x = 2.3                               # m
+    y = -0.2                              # m
+    theta = 1.5                           # rad
+    [mpc]                                 # MPCConfig fields: N, Nu, q, r, tau, u_min ...
+    N = 3
+    Nu = 2
+    [solver]
+    backend = "fmu"                       # fmu | emulator | slsqp | osqp
+    tol = 1e-6                            # circuit settling tolerance
+    [circuit]
+    preset = "ideal"                      # or "typical"; further CircuitSpec tables may
+    seed = 0                              # override it, as in a circuit TOML file
+"""
+
+from __future__ import annotations
+
+import os
+from dataclasses import dataclass, field, replace
+
+from .backends import BACKENDS
+from .mpc import MPCConfig
+from .spec import CircuitSpec, get_spec
+from .trajectory import TRAJECTORIES, CsvTrajectory, make_trajectory
+
+__all__ = ["Scenario", "load_scenario", "default_scenario_path", "SCENARIO_DIR"]
+
+SCENARIO_DIR = os.path.join(os.path.dirname(__file__), "scenarios")
+
+_TOP = {"name", "duration", "trajectory", "initial_pose", "mpc", "solver", "circuit", "description"}
+_MPC_KEYS = set(MPCConfig.__dataclass_fields__)
+
+
+@dataclass(frozen=True)
+class Scenario:
+    """A closed-loop experiment.
+
+    Attributes
+    ----------
+    name : str
+    duration : float — s
+    trajectory : str — kind
+    trajectory_params : dict — the kind's parameters (or ``file`` for csv)
+    pose0 : tuple — (x, y, θ)
+    mpc : MPCConfig
+    solver : str — backend
+    tol : float — circuit settling tolerance
+    circuit : CircuitSpec
+    seed : int
+    description : str
+    """
+
+    name: str = "scenario"
+    duration: float = 40.0
+    trajectory: str = "circle"
+    trajectory_params: dict = field(default_factory=dict)
+    pose0: tuple = (2.3, -0.2, 1.5)
+    mpc: MPCConfig = MPCConfig()
+    solver: str = "fmu"
+    tol: float = 1e-6
+    circuit: CircuitSpec = CircuitSpec(name="ideal")
+    seed: int = 0
+    description: str = ""
+
+    def make_trajectory(self):
+        if self.trajectory == "csv":
+            if "file" not in self.trajectory_params:
+                raise ValueError("trajectory.file: a csv trajectory needs a file")
+            return CsvTrajectory.from_file(self.trajectory_params["file"])
+        return make_trajectory(self.trajectory, **self.trajectory_params)
+
+    def with_(self, **changes) -> "Scenario":
+        return replace(self, **changes)
+
+    def to_dict(self) -> dict:
+        return {"name": self.name, "duration": self.duration, "trajectory": self.trajectory,
+                "trajectory_params": dict(self.trajectory_params), "pose0": list(self.pose0),
+                "mpc": self.mpc.to_dict(), "solver": self.solver, "tol": self.tol,
+                "circuit": self.circuit.name, "seed": self.seed}
+
+
+def _number(key, v, *, positive=False):
+    if isinstance(v, bool) or not isinstance(v, (int, float)):
+        raise ValueError(f"{key}: must be a number, got {v!r}")
+    v = float(v)
+    if v != v or v in (float("inf"), float("-inf")):
+        raise ValueError(f"{key}: must be finite, got {v!r}")
+    if positive and v <= 0:
+        raise ValueError(f"{key}: must be > 0, got {v!r}")
+    return v
+
+
+def scenario_from_mapping(data: dict, *, source: str = "<mapping>", base_dir: str = ".") -> Scenario:
+    """Build a :class:`Scenario` from the TOML layout, validating every key."""
+    unknown = sorted(set(data) - _TOP)
+    if unknown:
+        raise ValueError(f"{unknown[0]}: unknown key in {source} (allowed: {', '.join(sorted(_TOP))})")
+    kw = {}
+    if "name" in data:
+        kw["name"] = str(data["name"])
+    else:
+        kw["name"] = os.path.splitext(os.path.basename(source))[0] if source[0] != "<" else "scenario"
+    if "description" in data:
+        kw["description"] = str(data["description"])
+    if "duration" in data:
+        kw["duration"] = _number("duration", data["duration"], positive=True)
+    tr = data.get("trajectory", {})
+    if not isinstance(tr, dict):
+        raise ValueError(f"trajectory: expected a [trajectory] table in {source}")
+    if tr:
+        kind = tr.get("kind", "circle")
+        if kind not in TRAJECTORIES and kind != "csv":
+            raise ValueError(f"trajectory.kind: unknown trajectory {kind!r} "
+                             f"(choose from {', '.join(list(TRAJECTORIES) + ['csv'])})")
+        params = {k: v for k, v in tr.items() if k != "kind"}
+        if kind == "csv":
+            extra = sorted(set(params) - {"file"})
+            if extra:
+                raise ValueError(f"trajectory.{extra[0]}: unknown key for a csv trajectory (allowed: file)")
+            if "file" in params:
+                params["file"] = os.path.join(base_dir, str(params["file"]))
+        else:
+            allowed = set(TRAJECTORIES[kind].__dataclass_fields__)
+            for k, v in params.items():
+                if k not in allowed:
+                    raise ValueError(f"trajectory.{k}: unknown parameter for {kind} "
+                                     f"(allowed: {', '.join(sorted(allowed))})")
+                params[k] = _number(f"trajectory.{k}", v)
+        kw["trajectory"], kw["trajectory_params"] = kind, params
+    pose = data.get("initial_pose", {})
+    if not isinstance(pose, dict):
+        raise ValueError(f"initial_pose: expected an [initial_pose] table in {source}")
+    extra = sorted(set(pose) - {"x", "y", "theta"})
+    if extra:
+        raise ValueError(f"initial_pose.{extra[0]}: unknown key (allowed: x, y, theta)")
+    if pose:
+        d = Scenario().pose0
+        kw["pose0"] = tuple(_number(f"initial_pose.{k}", pose.get(k, d[i])) for i, k in enumerate(("x", "y", "theta")))
+    mpc = data.get("mpc", {})
+    if not isinstance(mpc, dict):
+        raise ValueError(f"mpc: expected an [mpc] table in {source}")
+    extra = sorted(set(mpc) - _MPC_KEYS)
+    if extra:
+        raise ValueError(f"mpc.{extra[0]}: unknown key (allowed: {', '.join(sorted(_MPC_KEYS))})")
+    try:
+        kw["mpc"] = MPCConfig(**mpc)
+    except ValueError as exc:
+        raise ValueError(f"mpc.{exc}") from None
+    except TypeError as exc:
+        raise ValueError(f"mpc: {exc}") from None
+    sol = data.get("solver", {})
+    if not isinstance(sol, dict):
+        raise ValueError(f"solver: expected a [solver] table in {source}")
+    extra = sorted(set(sol) - {"backend", "tol"})
+    if extra:
+        raise ValueError(f"solver.{extra[0]}: unknown key (allowed: backend, tol)")
+    if "backend" in sol:
+        if sol["backend"] not in BACKENDS:
+            raise ValueError(f"solver.backend: unknown backend {sol['backend']!r} (choose from {', '.join(BACKENDS)})")
+        kw["solver"] = sol["backend"]
+    if "tol" in sol:
+        kw["tol"] = _number("solver.tol", sol["tol"], positive=True)
+    circ = data.get("circuit", {})
+    if isinstance(circ, str):
+        kw["circuit"] = get_spec(circ if circ in ("ideal", "typical") else os.path.join(base_dir, circ))
+    elif isinstance(circ, dict):
+        circ = dict(circ)
+        if "seed" in circ:
+            seed = circ.pop("seed")
+            if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
+                raise ValueError(f"circuit.seed: must be an integer ≥ 0, got {seed!r}")
+            kw["seed"] = seed
+        try:
+            kw["circuit"] = CircuitSpec.from_mapping(circ, source=f"{source} [circuit]")
+        except ValueError as exc:
+            raise ValueError(f"circuit.{exc}") from None
+        if "name" not in circ:
+            kw["circuit"] = kw["circuit"].with_(name=circ.get("preset", "ideal"))
+    else:
+        raise ValueError(f"circuit: expected a preset name or a [circuit] table in {source}")
+    return Scenario(**kw)
+
+
+def load_scenario(path) -> Scenario:
+    """Read a scenario TOML file (see the module docstring)."""
+    import tomllib
+
+    path = os.fspath(path)
+    if not os.path.isfile(path):
+        raise ValueError(f"{path}: no such scenario file")
+    try:
+        with open(path, "rb") as fh:
+            data = tomllib.load(fh)
+    except tomllib.TOMLDecodeError as exc:
+        raise ValueError(f"{path}: not valid TOML ({exc})") from None
+    return scenario_from_mapping(data, source=path, base_dir=os.path.dirname(os.path.abspath(path)))
+
+
+def default_scenario_path(name: str = "paper_circle") -> str:
+    """Path of a built-in scenario (``paper_circle``, ``paper_lane_change``, ...)."""
+    path = os.path.join(SCENARIO_DIR, f"{name}.toml")
+    if not os.path.isfile(path):
+        names = sorted(f[:-5] for f in os.listdir(SCENARIO_DIR) if f.endswith(".toml"))
+        raise ValueError(f"scenario: no built-in scenario {name!r} (choose from {', '.join(names)})")
+    return path
