@@ -132,6 +132,10 @@ def build_parser() -> argparse.ArgumentParser:
     _circuit_args(p)
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(func=_cmd_solve)
+    from . import cli_circuit, cli_loop
+
+    cli_circuit.register(sub, _circuit_args)
+    cli_loop.register(sub, _circuit_args)
     return parser
 
 

@@ -217,13 +217,27 @@ class CircuitModel:
         """Peaks and saturated nets over recorded states ``ys`` (T, B, n_states) of instance ``b``."""
         rail = self.real.spec.rail
         one = self if self.B == 1 else program(self.real.instance(b), self.lvi, self.kappa)
-        nets = one.nets(np.asarray(ys)[:, b, :])  # the T states as a batch of one board
+        Y = np.asarray(ys)[:, b, :]
+        nets = one.nets(Y)  # the T states as a batch of one board
         peaks, sat = {}, []
         for role, val in nets.items():
             a = np.max(np.abs(val), axis=0)
             peaks[role] = float(a.max())
             if np.isfinite(rail):
                 sat += [f"{role}[{i + 1}]" for i in np.flatnonzero(a >= rail * (1 - 1e-9))]
+        # multiplier outputs mA[i,j] = (1+ε) M_ij d_j + o and mB[i,j] = (1+ε) M_ji e_j + o,
+        # in chunks of time points to bound the memory (T × k × k)
+        R = one.real
+        for role, G, off, x in (("mA", one._MA[0], R.omA[0], nets["d"]), ("mB", one._MB[0], R.omB[0], nets["e"])):
+            peak = np.zeros(G.shape)
+            step = max(1, 2_000_000 // max(G.size, 1))
+            for t0 in range(0, x.shape[0], step):
+                P = G[None] * x[t0:t0 + step, None, :] + off[None]
+                peak = np.maximum(peak, np.max(np.abs(P), axis=0))
+            mask = R.maskA if role == "mA" else R.maskB
+            peaks[role] = float(peak[mask].max()) if mask.any() else 0.0
+            if np.isfinite(rail):
+                sat += [f"{role}[{i + 1},{j + 1}]" for i, j in np.argwhere((peak >= rail * (1 - 1e-9)) & mask)]
         return Headroom(rail=rail, peaks=peaks, saturated=sat)
 
 

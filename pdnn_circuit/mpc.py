@@ -30,6 +30,7 @@ __all__ = [
     "prediction",
     "build_qp",
     "MPCProblem",
+    "structural_pattern",
 ]
 
 
@@ -262,3 +263,18 @@ def build_qp(x_e, u_prev, v_r: float, omega_r: float, config: MPCConfig = PAPER_
     qp = QP(W, c, E[keep], b[keep], lb=np.tile(config.du_min, Nu), ub=np.tile(config.du_max, Nu))
     return MPCProblem(qp=qp, prediction=pred, config=config, x_e=x_e, u_prev=u_prev,
                       v_r=float(v_r), omega_r=float(omega_r), state_rows=state_rows)
+
+
+def structural_pattern(config: MPCConfig = PAPER_CIRCLE):
+    """Which entries of the LVI matrix ``M`` can be nonzero at *some* sample.
+
+    ``M = [[W, Eᵀ], [−E, 0]]`` changes with ``x_e``, ``u(k−1)``, ``v_r`` and ``ω_r``; its
+    zero pattern depends only on the horizons and which bound rows exist, except for
+    entries that vanish at special references (``ω_r = 0`` or ``v_r = 0`` zero some
+    entries of ``G``). The pattern is read off the QP at generic (irrational) values,
+    where every structurally possible entry is nonzero. A sparse board built with it
+    serves every sample of the MPC. Returns a (k, k) boolean array.
+    """
+    gen = build_qp([0.1 * np.sqrt(2), -0.1 * np.sqrt(3), 0.1 * np.sqrt(5)], [0.01 * np.pi, -0.01 * np.e],
+                   0.5 * np.sqrt(2), 0.1 * np.sqrt(7), config)
+    return np.asarray(gen.qp.to_lvi().M != 0.0)

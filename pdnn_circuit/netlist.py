@@ -125,7 +125,8 @@ class Netlist:
     def operations(self) -> int:
         """Arithmetic operations per evaluation of the circuit's right-hand side,
         counted from the components: one per multiplier, ``inputs − 1`` additions per
-        summer, one per limiter and integrator (the paper's O(7k + 2k²) for dense)."""
+        summer, one per limiter and integrator — ``4k² + 4k`` for a dense netlist. (The
+        paper's O(7k + 2k²) counts one operation per component, i.e. ``len(netlist)``.)"""
         ops = 0
         for comp in self.components:
             if comp.kind == "summer":
@@ -170,7 +171,7 @@ def _idx(*ij):
     return ",".join(str(a + 1) for a in ij)
 
 
-def build_netlist(lvi: LVI, *, sparse: bool = False) -> Netlist:
+def build_netlist(lvi: LVI, *, sparse: bool = False, pattern=None) -> Netlist:
     """Build the netlist of Fig. 1 for an LVI, neuron by neuron (SPEC §5, steps 1-5).
 
     Parameters
@@ -179,8 +180,13 @@ def build_netlist(lvi: LVI, *, sparse: bool = False) -> Netlist:
         Its size fixes the netlist; its ``M, p, lo, hi`` are the values of the
         programmable inputs.
     sparse : bool
-        Prune multipliers whose weight is structurally zero (``M_ij == 0``) and summers
-        that are left without inputs.
+        Prune multipliers whose weight is structurally zero and summers that are left
+        without inputs.
+    pattern : array_like (k, k) of bool, optional
+        With ``sparse``: which weights can be nonzero for the whole problem family the
+        board must serve (e.g. :func:`pdnn_circuit.mpc.structural_pattern` for every
+        sample of an MPC). Default: this LVI's own nonzeros, ``M != 0``, which may miss
+        weights that are zero only at this sample.
 
     Returns
     -------
@@ -189,7 +195,15 @@ def build_netlist(lvi: LVI, *, sparse: bool = False) -> Netlist:
     if not isinstance(lvi, LVI):
         raise TypeError(f"lvi: expected an LVI, got {type(lvi).__name__}")
     k = lvi.k
-    if sparse:
+    if sparse and pattern is not None:
+        maskA = np.array(pattern, dtype=bool)
+        if maskA.shape != (k, k):
+            raise ValueError(f"pattern: expected shape ({k}, {k}), got {maskA.shape}")
+        missing = np.argwhere((lvi.M != 0.0) & ~maskA)
+        if missing.size:
+            i, j = missing[0]
+            raise ValueError(f"pattern: excludes M[{i + 1},{j + 1}] = {lvi.M[i, j]:g}, a nonzero weight")
+    elif sparse:
         maskA = np.asarray(lvi.M != 0.0)
     else:
         maskA = np.ones((k, k), dtype=bool)

@@ -123,7 +123,8 @@ def solve(qp: QP, *, lam: float | None = None, tol: float = DEFAULT_TOL, circuit
     record : bool
         Keep the trajectory ``d(t)`` in the result.
     sparse : bool
-        For a non-ideal circuit: build the sparse netlist (structural zeros pruned).
+        Run the sparse netlist (structurally-zero weights pruned) in the emulator, also
+        for the ideal circuit.
 
     Returns
     -------
@@ -156,7 +157,7 @@ def solve(qp: QP, *, lam: float | None = None, tol: float = DEFAULT_TOL, circuit
         if feas.status != "feasible":
             return _empty_solution(qp, feas.status, feas.message, lam, wall0,
                                    "ideal" if is_ideal else str(getattr(circuit, "name", circuit)))
-    if not is_ideal:
+    if not is_ideal or sparse:  # a sparse board is a netlist: emulate it
         from .emulator import solve_circuit
 
         return solve_circuit(qp, circuit, lam=lam, tol=tol, seed=seed, d0=d0, t_max=t_max,

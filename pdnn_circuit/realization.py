@@ -104,12 +104,15 @@ class Realization:
         return Realization(**kw)
 
 
-def realize(netlist: Netlist, spec: CircuitSpec, seed=0, batch: int = 1) -> Realization:
+def realize(netlist: Netlist, spec: CircuitSpec, seed=0, batch: int = 1, start: int = 0) -> Realization:
     """Draw the component values of ``batch`` instances of ``netlist`` from ``seed``.
 
     The structure (which multipliers and summers exist, each summer's inputs) is read
-    from the netlist's components; the sampling order is fixed, so the same
-    ``(netlist, spec, seed, batch)`` always gives the same circuit.
+    from the netlist's components. Instance ``b`` is board number ``start + b`` of the
+    seed: its values come from its own generator ``default_rng([seed, start + b])`` in a
+    fixed order, so a board does not depend on the batch it is drawn in — board 0 of a
+    seed is what ``solve(..., seed=seed)`` runs, and Monte Carlo samples do not change
+    with the chunk size.
     """
     if not isinstance(netlist, Netlist):
         raise TypeError(f"netlist: expected a Netlist, got {type(netlist).__name__}")
@@ -134,7 +137,12 @@ def realize(netlist: Netlist, spec: CircuitSpec, seed=0, batch: int = 1) -> Real
             elif role == "MTe":
                 hasMTe[comp.index] = True
     noise_gain = 1.0 + n_in  # unit-weight summing amplifiers
-    rng = np.random.default_rng(seed)
+    if seed is None:
+        seed = int(np.random.SeedSequence().entropy)
+    base = [int(x) for x in np.atleast_1d(seed)]
+    if any(x < 0 for x in base):
+        raise ValueError(f"seed: must be ≥ 0, got {seed!r}")
+    rngs = [np.random.default_rng(base + [int(start) + b]) for b in range(B)]
     kk, kv = (B, k, k), (B, k)
     # Unit draws ξ ∈ [−1, 1], always all of them and in this order, so that a seed fixes
     # the same board whatever tolerances are switched on (common random numbers), and
@@ -144,7 +152,7 @@ def realize(netlist: Netlist, spec: CircuitSpec, seed=0, batch: int = 1) -> Real
                         ("o2", kv), ("dlo", kv), ("dhi", kv), ("g3", (B, k, 2)), ("o3", kv),
                         ("gmB", kk), ("omB", kk), ("gsB", kk), ("o4", kv), ("g5", (B, k, 2)),
                         ("o5", kv), ("lam_ratio", kv), ("oI", kv)):
-        xi[name] = rng.uniform(-1.0, 1.0, size=shape)
+        xi[name] = np.stack([r.uniform(-1.0, 1.0, size=shape[1:]) for r in rngs])
     s = spec
     ng = noise_gain
     vals = dict(

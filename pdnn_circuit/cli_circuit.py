@@ -1,0 +1,248 @@
+"""CLI commands on the circuit: ``report``, ``simulate``, ``montecarlo``.
+
+Registered into ``pdnn-circuit`` by :func:`register` (called from
+:func:`pdnn_circuit.cli.build_parser`). Exit codes follow :mod:`pdnn_circuit.cli`:
+
+* ``report``: 0.
+* ``simulate``: 0 when the circuit is quiescent at the end of the run (settled), 3 when
+  it is not (``--t-end`` too short, budget spent, diverged).
+* ``montecarlo``: 0 when the run completed — the fraction of instances that settled is
+  a *result* (``settled_fraction``), not a failure of the command; 3 only when no
+  instance settled at all.
+
+Invalid input (bad circuit TOML, unknown nets, bad ranges) gives exit 2 with one line
+naming the offending key.
+"""
+
+from __future__ import annotations
+
+import argparse
+
+__all__ = ["register"]
+
+_EPILOG_REPORT = """\
+Counts for the paper's circle MPC QP with horizons (N, Nu): the paper's k integrators,
+k limiters, 2k² multipliers, 5k summers and 7k + 2k² operations (k = 6Nu + 6N), the
+traditional-QP count N⁴ + N + (6Nu+6N)Nu² + (7Nu+6N)³, and the counts of the built
+dense and sparse netlists. Netlist operations count inputs − 1 additions per summer.
+
+examples:
+  pdnn-circuit report --N 3 --Nu 2
+  pdnn-circuit report --N 3 --Nu 2 --json
+  pdnn-circuit report --Nu 2 --sweep 3:30 --plot counts.png
+"""
+
+_EPILOG_SIMULATE = """\
+Runs the netlist's transient from d = 0 to --t-end (default: twice the settling time)
+and records the chosen nets: d (integrators), Md, s, g (limiter outputs), e, MTe, r,
+'all', or names such as d[1],e[3]. The CSV has a time column t_s (circuit seconds)
+and the nets in problem units; its last row is the circuit's equilibrium (the value
+`solve` reports on the same circuit and seed, to the settling tolerance).
+
+examples:
+  pdnn-circuit simulate --example paper-circle --circuit typical --csv d.csv --plot fig6.png
+  pdnn-circuit simulate qp.npz --nets d[1],d[2],e[1] --t-end 5e-5 --json
+  pdnn-circuit simulate --example paper-circle --nets all --csv all.csv
+
+exit codes: 0 settled, 2 invalid input, 3 not quiescent at t_end
+"""
+
+_EPILOG_MC = """\
+Samples --samples circuit instances (component tolerances of --circuit, seeded by
+--seed) and runs each on the QP: distribution of the solution error ‖u − u*‖∞ against
+the ideal optimum, of the settling time, and the fraction that settled within the
+budget. A progress bar is shown on stderr (not with --json).
+
+examples:
+  pdnn-circuit montecarlo --example paper-circle --circuit typical --samples 200 --json
+  pdnn-circuit montecarlo --N 5 --Nu 2 --circuit typical --samples 1000 --plot mc.png
+  pdnn-circuit montecarlo qp.npz --circuit board.toml --samples 500 --seed 7
+
+exit codes: 0 ran (see settled_fraction), 2 invalid input, 3 no instance settled
+"""
+
+
+def _cli():
+    from . import cli
+
+    return cli
+
+
+# ---------------------------------------------------------------------- report
+def _cmd_report(args) -> int:
+    cli = _cli()
+    from .report import complexity_report, complexity_sweep, parse_range
+
+    rep = complexity_report(args.N, args.Nu)
+    sweep = None
+    if args.sweep:
+        a, b = parse_range(args.sweep)
+        sweep = complexity_sweep(a, b, args.Nu)
+    elif args.plot:
+        raise cli.UsageError("report: --plot needs --sweep N_MIN:N_MAX")
+    if sweep is not None and args.plot:
+        sweep.plot(args.plot)
+    if args.json:
+        out = rep.to_dict()
+        if sweep is not None:
+            out.update(sweep.to_dict())
+        if args.plot:
+            out["plot"] = args.plot
+        cli._emit_json(out)
+        return cli.EXIT_OK
+    print(rep.to_text())
+    if sweep is not None:
+        print()
+        print(sweep.to_markdown() if args.markdown else sweep.to_text())
+    if args.plot:
+        print(f"plot         {args.plot}")
+    return cli.EXIT_OK
+
+
+# -------------------------------------------------------------------- simulate
+def _cmd_simulate(args) -> int:
+    cli = _cli()
+    from .transient import simulate
+
+    qp, source = cli._load_problem(args)
+    tr = simulate(qp, circuit=args.circuit, seed=args.seed, t_end=args.t_end, nets=args.nets, tol=args.tol,
+                  sparse=args.sparse)
+    if args.csv:
+        tr.to_csv(args.csv, units="volts" if args.volts else "problem")
+    if args.plot:
+        tr.plot(args.plot, duals=args.duals)
+    code = cli.EXIT_OK if tr.settled else cli.EXIT_TOLERANCE
+    if args.json:
+        out = tr.to_dict()
+        out.update(source=source, csv=args.csv, plot=args.plot)
+        cli._emit_json(out)
+        return code
+    settle = (f"{tr.settle_time:.4g} s = {tr.settle_time / tr.lam:.4g} λ" if tr.settled else "not settled")
+    print(f"problem      {source}: k = {tr.d.size}, n = {tr.n}")
+    print(f"circuit      {tr.circuit} (seed {tr.seed}), λ = {tr.lam:g} s, κ = {tr.kappa:.4g} V/unit, tol = {tr.tol:g}")
+    print(f"status       {tr.status} ({tr.message})")
+    print(f"settle time  {settle} (circuit time); ran to {tr.t_end:.4g} s, {tr.t.size} samples")
+    print(f"u            {cli._fmt_vec(tr.d[:tr.n])}")
+    print(f"residual     {tr.residual:.3g}   (nominal LVI, ‖P_Ω(d − (Md + p)) − d‖∞)")
+    print("peak |V|     " + ", ".join(f"{k} {v:.3g}" for k, v in tr.peak_kind_V.items()))
+    print(f"saturated    {', '.join(tr.saturated) if tr.saturated else 'none'}")
+    if args.csv:
+        print(f"csv          {args.csv} ({len(tr.names)} nets)")
+    if args.plot:
+        print(f"plot         {args.plot}")
+    print(f"wall time    {tr.wall_time:.3g} s (emulation on this computer)")
+    return code
+
+
+# ------------------------------------------------------------------ montecarlo
+def _cmd_montecarlo(args) -> int:
+    cli = _cli()
+    from .montecarlo import monte_carlo
+
+    if args.N is not None or args.Nu is not None:
+        if args.qp or args.example:
+            raise cli.UsageError("montecarlo: give --N/--Nu, or QP.npz, or --example, not several")
+        from .examples import mpc_example
+        from .mpc import PAPER_CIRCLE
+
+        N = args.N if args.N is not None else PAPER_CIRCLE.N
+        Nu = args.Nu if args.Nu is not None else min(PAPER_CIRCLE.Nu, N)
+        from dataclasses import replace
+
+        qp = mpc_example("paper-circle", replace(PAPER_CIRCLE, N=N, Nu=Nu)).qp
+        source = f"paper-circle MPC QP with N = {N}, Nu = {Nu}"
+    elif not args.qp and not args.example:
+        args.example = "paper-circle"
+        qp, source = cli._load_problem(args)
+    else:
+        qp, source = cli._load_problem(args)
+    res = monte_carlo(qp, circuit=args.circuit, samples=args.samples, seed=args.seed, tol=args.tol,
+                      chunk=args.chunk, progress=False if args.json else True, sparse=args.sparse)
+    if args.plot:
+        res.plot(args.plot)
+    code = cli.EXIT_OK if res.settled.any() else cli.EXIT_TOLERANCE
+    if args.json:
+        out = res.to_dict()
+        out.update(source=source, n=qp.n, k=qp.n + qp.m + qp.meq, plot=args.plot)
+        cli._emit_json(out)
+        return code
+    print(f"problem      {source}: n = {qp.n}, k = {qp.n + qp.m + qp.meq}")
+    print(res.to_text())
+    if args.plot:
+        print(f"plot         {args.plot}")
+    return code
+
+
+# -------------------------------------------------------------------- register
+def _pos_int(text):
+    try:
+        v = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected an integer ≥ 1, got {text!r}") from None
+    if v < 1:
+        raise argparse.ArgumentTypeError(f"expected an integer ≥ 1, got {text!r}")
+    return v
+
+
+def _pos_float(text):
+    try:
+        v = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number > 0, got {text!r}") from None
+    if not (v > 0 and v < float("inf")):
+        raise argparse.ArgumentTypeError(f"expected a finite number > 0, got {text!r}")
+    return v
+
+
+def register(sub, circuit_args) -> None:
+    """Add ``report``, ``simulate`` and ``montecarlo`` to the subparsers ``sub``."""
+    from .examples import EXAMPLES
+
+    fmt = argparse.RawDescriptionHelpFormatter
+    p = sub.add_parser("report", help="component and operation counts: paper vs netlist (dense/sparse)",
+                       epilog=_EPILOG_REPORT, formatter_class=fmt)
+    p.add_argument("--N", type=_pos_int, default=3, help="prediction horizon (default 3)")
+    p.add_argument("--Nu", type=_pos_int, default=2, help="control horizon (default 2; clipped to ≤ N in a sweep)")
+    p.add_argument("--sweep", metavar="N_MIN:N_MAX", help="also tabulate N = N_MIN … N_MAX (Nu fixed)")
+    p.add_argument("--plot", metavar="FILE.png", help="log-log plot of the sweep (needs --sweep)")
+    p.add_argument("--markdown", action="store_true", help="print the sweep table as Markdown")
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+    p.set_defaults(func=_cmd_report)
+
+    p = sub.add_parser("simulate", help="the circuit's transient: waveforms (CSV, PNG) and headroom",
+                       epilog=_EPILOG_SIMULATE, formatter_class=fmt)
+    p.add_argument("qp", nargs="?", metavar="QP.npz", help="problem file")
+    p.add_argument("--example", metavar="NAME", help="built-in problem: " + ", ".join(EXAMPLES))
+    circuit_args(p)
+    p.add_argument("--t-end", dest="t_end", type=_pos_float, default=None, metavar="SECONDS",
+                   help="end of the run, circuit seconds (default: 2 × settling time)")
+    p.add_argument("--nets", default="d", metavar="d|e|s|all|NAMES",
+                   help="nets to record: a family (d, Md, s, g, e, MTe, r), 'all', or names d[1],e[3] (default d)")
+    p.add_argument("--csv", metavar="FILE", help="write t_s and the nets (problem units) as CSV")
+    p.add_argument("--volts", action="store_true", help="write the CSV in volts instead of problem units")
+    p.add_argument("--plot", metavar="FILE.png", help="plot d(t) like the paper's Fig. 6")
+    p.add_argument("--duals", action="store_true", help="also plot the dual neurons")
+    p.add_argument("--tol", type=_pos_float, default=1e-6, help="settling tolerance (default 1e-6)")
+    p.add_argument("--sparse", action="store_true", help="prune structurally-zero weights")
+    p.add_argument("--json", action="store_true", help="print one JSON summary object")
+    p.set_defaults(func=_cmd_simulate)
+
+    p = sub.add_parser("montecarlo", help="Monte Carlo over circuit instances: solution error, settling time",
+                       epilog=_EPILOG_MC, formatter_class=fmt)
+    p.add_argument("qp", nargs="?", metavar="QP.npz", help="problem file")
+    p.add_argument("--example", metavar="NAME", help="built-in problem: " + ", ".join(EXAMPLES) +
+                   " (default paper-circle)")
+    p.add_argument("--N", type=_pos_int, default=None, help="paper-circle MPC QP with this prediction horizon")
+    p.add_argument("--Nu", type=_pos_int, default=None, help="… and this control horizon")
+    circuit_args(p)
+    p.set_defaults(circuit="typical")
+    for act in p._actions:
+        if act.dest == "circuit":
+            act.help = "circuit specification: a preset name or a TOML file (default: typical)"
+    p.add_argument("--samples", type=_pos_int, default=1000, help="circuit instances (default 1000)")
+    p.add_argument("--chunk", type=_pos_int, default=100, help="instances per batched run (default 100)")
+    p.add_argument("--tol", type=_pos_float, default=1e-6, help="settling tolerance (default 1e-6)")
+    p.add_argument("--sparse", action="store_true", help="prune structurally-zero weights")
+    p.add_argument("--plot", metavar="FILE.png", help="histograms of error and settling time")
+    p.add_argument("--json", action="store_true", help="print one JSON object (no progress bar)")
+    p.set_defaults(func=_cmd_montecarlo)
