@@ -15,9 +15,25 @@ import numpy as np
 
 from .mpc import MPCProblem
 
-__all__ = ["SampleResult", "Backend", "EmulatorBackend", "DigitalBackend", "make_backend", "BACKENDS"]
+__all__ = ["SampleResult", "Backend", "EmulatorBackend", "DigitalBackend", "make_backend", "BACKENDS",
+           "closed_loop_kappa"]
 
 BACKENDS = ("fmu", "emulator", "slsqp", "osqp")
+
+
+def closed_loop_kappa(spec, lvi) -> float:
+    """The signal scale (V/unit) of a board that serves a whole closed loop.
+
+    The scale is a design decision, fixed for the board: a numeric ``signals.scale`` is
+    used as it is; ``"auto"`` takes the first sample's auto scale with a further factor
+    2 of headroom, since later samples' QPs differ.
+    """
+    from .scaling import choose_scale
+
+    if spec.scale != "auto":
+        return float(spec.scale)
+    kappa, _ = choose_scale(lvi, spec.rail, spec.headroom)
+    return kappa if not np.isfinite(spec.rail) else 0.5 * kappa
 
 
 @dataclass
@@ -91,12 +107,9 @@ class EmulatorBackend(Backend):
         from .emulator import prepare
 
         if self._real is None or self._real.k != lvi.k:
-            net, real, kappa, _ = prepare(lvi, self.spec, seed=self.seed)
+            net, real, _, _ = prepare(lvi, self.spec.with_(scale=1.0), seed=self.seed)
             self._real = real
-            # the signal scale is a design decision: fixed from the first sample, with
-            # twice the headroom margin left for later samples
-            self._kappa = kappa if self.spec.scale != "auto" or not np.isfinite(self.spec.rail) \
-                else 0.5 * kappa
+            self._kappa = closed_loop_kappa(self.spec, lvi)
             self._d = None
         return self._real, self._kappa
 

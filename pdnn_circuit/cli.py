@@ -136,6 +136,8 @@ def build_parser() -> argparse.ArgumentParser:
 
     cli_circuit.register(sub, _circuit_args)
     cli_loop.register(sub, _circuit_args)
+    from .fmu import cli as fmu_cli
+    fmu_cli.register(sub, _circuit_args)
     return parser
 
 

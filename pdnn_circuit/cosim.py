@@ -95,6 +95,19 @@ class CosimResult:
                 w.writerow([self.log[c][i] if c == "status" else f"{self.log[c][i]:.10g}" for c in LOG_COLUMNS])
 
 
+def _feasible(prob, last_du) -> bool:
+    """Is the sample's QP feasible? Cheap certificates first (Δu = 0, the previous
+    increments shifted by one sample), the phase-1 LP only when both fail."""
+    qp = prob.qp
+    cands = [np.zeros(qp.n)]
+    if last_du is not None and last_du.shape == (qp.n,):
+        cands.append(np.concatenate([last_du[2:], np.zeros(2)]))
+    for u in cands:
+        if qp.violation(u) <= 0.0:
+            return True
+    return qp.check_feasibility().status == "feasible"
+
+
 def run_closed_loop(trajectory, *, duration: float, config: MPCConfig = MPCConfig(),
                     pose0=(0.0, 0.0, 0.0), solver="emulator", circuit="ideal", seed=0, tol=1e-6,
                     backend: Backend | None = None, progress=None, keep_transients=4) -> CosimResult:
@@ -124,6 +137,7 @@ def run_closed_loop(trajectory, *, duration: float, config: MPCConfig = MPCConfi
     infeasible = failed = 0
     max_viol = 0.0
     transients = []
+    last_du = None
     keep_at = set(np.linspace(0, steps - 1, max(keep_transients, 1)).astype(int).tolist())
     t0 = time.perf_counter()
     show = progress if progress is not None else False
@@ -134,7 +148,7 @@ def run_closed_loop(trajectory, *, duration: float, config: MPCConfig = MPCConfi
             x_e = tracking_error(pose, ref)
             prob = build_qp(x_e, u_prev, ref.v, ref.omega, config)
             softened = False
-            if prob.qp.check_feasibility().status != "feasible":
+            if not _feasible(prob, last_du):
                 prob = build_qp(x_e, u_prev, ref.v, ref.omega, config, soften_state=True)
                 softened = True
                 infeasible += 1
@@ -144,6 +158,7 @@ def run_closed_loop(trajectory, *, duration: float, config: MPCConfig = MPCConfi
                 failed += 1
                 du = np.where(np.isfinite(du), du, 0.0)
             max_viol = max(max_viol, prob.qp.violation(du))
+            last_du = du
             u_e = u_prev + du[:2]
             v, w = inputs_from_error_inputs(u_e, x_e[2], ref.v, ref.omega)
             row = dict(t=t, x=pose[0], y=pose[1], theta=pose[2], x_r=ref.x, y_r=ref.y, theta_r=ref.theta,

@@ -7,8 +7,8 @@ outputs. Time runs in units of the nominal λ; with every non-ideality off the
 right-hand side is exactly eq. (32).
 
 Settling: the run stops when the circuit is quiescent, ``‖λ ḋ‖₂ ≤ tol·κ`` over the
-integrator outputs (they no longer move by more than ``tol`` problem units per λ; the
-summer outputs, when they have states, are slaved to them through their poles). For
+integrator outputs (they no longer move by more than ``tol`` problem units per λ) —
+with summer poles, the lags ``τ ẋ = target − x`` (V) of the summer outputs count too. For
 an ideal circuit this bounds the projection residual by ``tol`` (see :mod:`pdnn`).
 """
 
@@ -206,6 +206,19 @@ class CircuitModel:
             out.append(np.where(ti > 0, (tgt - x) / np.where(ti > 0, ti, 1.0), 0.0))
         return np.concatenate(out, axis=1)
 
+    def quiescence(self, y, f=None) -> np.ndarray:
+        """How far from rest each instance is (B,), V: ``‖λ ḋ‖₂`` over the integrators
+        and, with summer poles, their lags ``τ ẋ = target − x`` — so that an input change
+        still held back by the poles is not taken for rest. ``f = rhs(y)`` if given."""
+        f = self.rhs(y) if f is None else f
+        k = self.k
+        fk = f[:, :k]
+        q = np.einsum("bi,bi->b", fk, fk)
+        if f.shape[1] > k:
+            lag = self.real.tau.reshape(self.B, -1) * f[:, k:]
+            q = q + np.einsum("bi,bi->b", lag, lag)
+        return np.sqrt(q)
+
     def clamp(self, y) -> np.ndarray:
         """Keep integrator outputs within the rails (applied after each step)."""
         rail = self.real.spec.rail
@@ -289,14 +302,8 @@ def run_model(model: CircuitModel, *, tol: float, t_max: float, d0=None, max_ste
     lam = model.real.spec.lam
     y0 = model.initial_state(d0)
     settle_v = tol * model.kappa
-    k = model.k
-
-    def quiet(y, f):  # the integrators' rate; the summer states are slaved to them
-        fk = f[:, :k]
-        return np.sqrt(np.einsum("bi,bi->b", fk, fk))
-
     run = integrate(model.rhs, y0, t_end=t_max / lam, settle_tol=settle_v, rtol=0.01 * tol,
-                    atol=0.01 * settle_v, quiet=quiet, max_steps=max_steps, max_wall=max_wall, record=record,
+                    atol=0.01 * settle_v, quiet=model.quiescence, max_steps=max_steps, max_wall=max_wall, record=record,
                     stop_on_settle=stop_on_settle, post_step=model.clamp)
     d = run.y[:, :model.k] / model.kappa
     return ModelRun(d=d, settle_time=run.settle_time * lam, status=run.status, message=run.message,

@@ -90,7 +90,7 @@ def finish_solution(qp: QP, d, status, message, settle_time, lam, wall0, *, circ
 
 
 def solve(qp: QP, *, lam: float | None = None, tol: float = DEFAULT_TOL, circuit=None,
-          seed=None, d0=None, t_max=None, max_steps: int = 200_000, max_wall: float = 60.0,
+          seed=0, d0=None, t_max=None, max_steps: int = 200_000, max_wall: float = 60.0,
           check: bool = True, record: bool = False, sparse: bool = False) -> Solution:
     """Solve a QP with the LVI-PDNN circuit.
 
@@ -107,8 +107,9 @@ def solve(qp: QP, *, lam: float | None = None, tol: float = DEFAULT_TOL, circuit
         ``None`` or ``"ideal"`` runs eq. (32) exactly; any other specification (a preset
         name such as ``"typical"``, a TOML path or a ``CircuitSpec``) runs the netlist
         emulator with that circuit's non-idealities.
-    seed : int, optional
-        Seed for the per-instance component values of a non-ideal circuit.
+    seed : int, default 0
+        Which board: the per-instance component values of a non-ideal circuit are drawn
+        from it (board 0 of the seed; ``None`` draws a fresh random board).
     d0 : array_like (k,), optional
         Initial integrator outputs (default 0: discharged capacitors). Passing the
         previous solution is the circuit's physical warm start.

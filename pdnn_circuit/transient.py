@@ -6,9 +6,9 @@ waveforms show the whole approach to equilibrium and some time beyond it (the pa
 Fig. 6 plots the PDNN outputs d(t) the same way).
 
 Settling time
-    The last recorded time after which the integrators stay quiescent,
-    ``‖λ ḋ‖₂ ≤ tol·κ`` (the emulator's quiescence measure, recomputed here from the
-    recorded states with ``CircuitModel.rhs``). The emulator's own ``settle_time`` is
+    The last recorded time after which the circuit stays quiescent,
+    ``CircuitModel.quiescence ≤ tol·κ`` (the emulator's own measure, recomputed here
+    from the recorded states). The emulator's own ``settle_time`` is
     the *first* quiescent time; both agree unless the circuit leaves quiescence again.
 
 Final row vs ``solve``
@@ -289,7 +289,7 @@ def simulate(qp, circuit="ideal", seed=0, t_end=None, nets=("d",), *, tol: float
     steps += run.steps
     t, ys = run.t, run.ys
     thr = tol * kappa
-    q = np.array([np.linalg.norm(model.rhs(y)[0, :k]) for y in ys])
+    q = model.quiescence(ys[:, 0, :]) if model.B == 1 else np.array([model.quiescence(y)[0] for y in ys])
     settle = _settle_from_record(t, q, thr)
     first_settle = float(run.settle_time[0])
     reached = run.t_reached >= t_end * (1 - 1e-9)

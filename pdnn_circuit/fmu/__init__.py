@@ -1,0 +1,12 @@
+"""FMU export of the PDNN circuit (FMI 2.0 co-simulation, generated C).
+
+:func:`export_fmu` renders the netlist and realisation that the Python emulator runs
+into a C header of constant tables, compiles it with the hand-written circuit core
+(``model.c``, a port of :class:`pdnn_circuit.emulator.CircuitModel` and of the
+Dormand–Prince integrator of :mod:`pdnn_circuit.ode`) and the FMI layer, and packs a
+self-contained ``.fmu``. See ``docs/README_fmu.md``.
+"""
+
+from .export import PARAMETERS, FmuExport, export_fmu, variable_names
+
+__all__ = ["export_fmu", "FmuExport", "PARAMETERS", "variable_names"]

@@ -1,0 +1,94 @@
+"""``pdnn-circuit export-fmu``: the CLI subcommand of the FMU exporter.
+
+Registered from :func:`pdnn_circuit.cli.build_parser` through :func:`register`.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+__all__ = ["register"]
+
+_EPILOG = """\
+The FMU runs the very circuit the emulator runs (same netlist, same sampled component
+values for the seed). Inputs M[i,j], p[i], lo[i], hi[i] (problem units; |x| >= 1e30
+means infinite thresholds; FMI 3: the arrays M, p, lo, hi) start at the exported
+problem's values; outputs d[i] (FMI 3: the array d), residual, settled, settle_time.
+Needs gcc.
+
+examples:
+  pdnn-circuit export-fmu -o pdnn.fmu                        paper circle QP, N = 3, Nu = 2, ideal
+  pdnn-circuit export-fmu --N 5 --Nu 3 --circuit typical --seed 2 -o pdnn.fmu
+  pdnn-circuit export-fmu --qp problem.npz --sparse -o pdnn.fmu --json
+  pdnn-circuit export-fmu --fmi 3 --circuit typical -o pdnn3.fmu     FMI 3.0, array variables
+"""
+
+
+def register(sub, circuit_args) -> None:
+    """Add the ``export-fmu`` subcommand to the subparsers ``sub``."""
+    p = sub.add_parser("export-fmu", help="export the circuit as an FMI 2.0 or 3.0 co-simulation FMU",
+                       epilog=_EPILOG, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--N", type=int, default=None, help="MPC prediction horizon (default 3)")
+    p.add_argument("--Nu", type=int, default=None, help="MPC control horizon (default 2)")
+    p.add_argument("--example", metavar="NAME", default=None,
+                   help="built-in MPC problem whose QP sets the start values (default paper-circle)")
+    p.add_argument("--qp", metavar="FILE.npz", default=None, help="export the circuit of this QP instead")
+    p.add_argument("--fmi", type=int, choices=(2, 3), default=2,
+                   help="FMI version: 2 (scalar variables, binaries/linux64) or 3 (arrays, binaries/x86_64-linux, "
+                        "buildDescription.xml); default 2")
+    p.add_argument("--sparse", action="store_true", help="prune structurally-zero multipliers")
+    p.add_argument("--tol", type=float, default=1e-6, help="start value of the settling tolerance (default 1e-6)")
+    p.add_argument("--lambda", dest="lam", type=float, default=None, metavar="SECONDS",
+                   help="integrator time constant (default: the circuit's, 1e-6 s)")
+    p.add_argument("--model-identifier", default="PDNNCircuit", help="C name of the binary (default PDNNCircuit)")
+    circuit_args(p)
+    p.add_argument("-o", "--output", required=True, metavar="FILE.fmu", help="FMU to write")
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+    p.set_defaults(func=_cmd_export_fmu)
+
+
+def _problem(args):
+    from dataclasses import replace
+
+    from ..cli import UsageError
+    from ..examples import EXAMPLES, mpc_example
+    from ..mpc import PAPER_CIRCLE, PAPER_LANE_CHANGE
+
+    if args.qp:
+        if args.example or args.N is not None or args.Nu is not None:
+            raise UsageError("--qp excludes --example, --N and --Nu")
+        from ..qp import load_qp
+
+        return load_qp(args.qp), args.qp
+    name = args.example or "paper-circle"
+    if name not in EXAMPLES:
+        raise UsageError(f"--example: unknown example {name!r} (choose from {', '.join(EXAMPLES)})")
+    base = PAPER_CIRCLE if name == "paper-circle" else PAPER_LANE_CHANGE
+    cfg = replace(base, N=args.N if args.N is not None else base.N,
+                  Nu=args.Nu if args.Nu is not None else base.Nu)
+    return mpc_example(name, cfg).qp, f"example {name} (N = {cfg.N}, Nu = {cfg.Nu})"
+
+
+def _cmd_export_fmu(args) -> int:
+    from ..cli import EXIT_INPUT, EXIT_OK, _emit_json
+    from .export import export_fmu
+
+    qp, source = _problem(args)
+    try:
+        res = export_fmu(qp, args.output, fmi_version=args.fmi, circuit=args.circuit, seed=args.seed,
+                         sparse=args.sparse, tol=args.tol, lam=args.lam,
+                         model_identifier=args.model_identifier)
+    except RuntimeError as exc:
+        print(f"pdnn-circuit: error: {str(exc).splitlines()[0]}", file=sys.stderr)
+        return EXIT_INPUT
+    if args.json:
+        out = res.to_dict()
+        out["source"] = source
+        _emit_json(out)
+        return EXIT_OK
+    token = "guid" if res.fmi_version == 2 else "instantiationToken"
+    print(f"wrote {res.path}: FMI {res.fmi_version} co-simulation, {res.model_identifier}, {token} {res.guid}")
+    print(f"circuit {res.spec.name}, seed {res.seed}, k = {res.k} neurons (n = {res.n}), "
+          f"kappa = {res.kappa:.6g} V/unit, {'sparse' if res.sparse else 'dense'}; from {source}")
+    return EXIT_OK

@@ -1,0 +1,517 @@
+/* PDNN circuit core: see model.h.  Mirrors pdnn_circuit/emulator.py (CircuitModel) and
+ * pdnn_circuit/ode.py (integrate) line by line; keep the two in step. */
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "model.h"
+
+#define K PDNN_K
+#define KK PDNN_KK
+
+static double inf_if_big(double x) { return fabs(x) >= PDNN_INF_THRESHOLD ? (x > 0 ? INFINITY : -INFINITY) : x; }
+static double sat(double x, double rail) { return x > rail ? rail : (x < -rail ? -rail : x); }
+static double softplus(double z) { return (z > 0 ? z : 0.0) + log1p(exp(-fabs(z))); }
+
+void pdnn_defaults(PdnnModel *m)
+{
+    int i;
+    memset(m, 0, sizeof(*m));
+    for (i = 0; i < P_NPAR; i++) m->par[i] = pdnn_par0[i];
+    m->max_steps = PDNN_MAX_STEPS0;
+    memcpy(m->M, pdnn_M0, sizeof(m->M));
+    memcpy(m->p, pdnn_p0, sizeof(m->p));
+    memcpy(m->lo, pdnn_lo0, sizeof(m->lo));
+    memcpy(m->hi, pdnn_hi0, sizeof(m->hi));
+    m->inputs_changed = 1;
+}
+
+int pdnn_check_parameters(const PdnnModel *m, char *msg, int len)
+{
+    static const char *names[P_NPAR] = {"lambda", "lam_tol", "int_dc_gain", "int_offset", "slew_rate",
+        "sum_gain_tol", "sum_offset", "gbw", "mul_gain_tol", "mul_offset", "lim_threshold_tol",
+        "lim_knee", "rail", "kappa", "tol"};
+    int i;
+    for (i = 0; i < P_NPAR; i++) {
+        double v = m->par[i];
+        const char *why = NULL;
+        if (isnan(v)) why = "is NaN";
+        else switch (i) {
+        case P_LAMBDA: case P_KAPPA: case P_TOL:
+            if (!(v > 0 && v < PDNN_INF_THRESHOLD)) why = "must be finite and > 0";
+            break;
+        case P_INT_DC_GAIN: case P_SLEW_RATE: case P_GBW: case P_RAIL:
+            if (!(v > 0)) why = "must be > 0 (>= 1e30 means ideal, infinite)";
+            break;
+        case P_LAM_TOL: case P_SUM_GAIN_TOL: case P_MUL_GAIN_TOL:
+            if (!(v >= 0 && v < 1)) why = "a relative tolerance must be in [0, 1)";
+            break;
+        default:
+            if (!(v >= 0 && v < PDNN_INF_THRESHOLD)) why = "must be finite and >= 0";
+        }
+        if (why) {
+            snprintf(msg, (size_t)len, "parameter %s = %g: %s", names[i], v, why);
+            return PDNN_ERROR;
+        }
+    }
+    if (m->max_steps < 1) {
+        snprintf(msg, (size_t)len, "parameter max_steps = %d: must be >= 1", m->max_steps);
+        return PDNN_ERROR;
+    }
+    return PDNN_OK;
+}
+
+/* "M[i,j]", "p[i]", "lo[i]" or "hi[i]" of a flat input index (1-based, as in the FMUs) */
+static void input_name(unsigned idx, char *buf, size_t len)
+{
+    if (idx < VR_P) snprintf(buf, len, "M[%u,%u]", idx / K + 1, idx % K + 1);
+    else if (idx < VR_LO) snprintf(buf, len, "p[%u]", idx - VR_P + 1);
+    else if (idx < VR_HI) snprintf(buf, len, "lo[%u]", idx - VR_LO + 1);
+    else snprintf(buf, len, "hi[%u]", idx - VR_HI + 1);
+}
+
+int pdnn_check_input(unsigned idx, double v, char *msg, int len)
+{
+    char name[48];
+    const char *why = NULL;
+    if (idx >= PDNN_NIN) {
+        snprintf(msg, (size_t)len, "input index %u out of range", idx);
+        return PDNN_ERROR;
+    }
+    input_name(idx, name, sizeof(name));
+    if (isnan(v)) why = "is NaN";
+    else if (idx < VR_LO) { /* M, p: finite */
+        if (!(fabs(v) < PDNN_INF_THRESHOLD)) why = "must be finite (|x| < 1e30)";
+    } else if (idx < VR_HI) { /* lo: finite or -inf (<= -1e30) */
+        if (isinf(v) || v >= PDNN_INF_THRESHOLD) why = "must be finite or <= -1e30 (= -inf)";
+    } else { /* hi: finite or +inf (>= 1e30) */
+        if (isinf(v) || v <= -PDNN_INF_THRESHOLD) why = "must be finite or >= 1e30 (= +inf)";
+    }
+    if (why) {
+        snprintf(msg, (size_t)len, "input %s = %g: %s", name, v, why);
+        return PDNN_ERROR;
+    }
+    return PDNN_OK;
+}
+
+static double *input_slot(PdnnModel *m, unsigned idx)
+{
+    return idx < VR_P ? &m->M[idx] : idx < VR_LO ? &m->p[idx - VR_P]
+         : idx < VR_HI ? &m->lo[idx - VR_LO] : &m->hi[idx - VR_HI];
+}
+
+int pdnn_set_input(PdnnModel *m, unsigned idx, double v, char *msg, int len)
+{
+    double *slot;
+    if (pdnn_check_input(idx, v, msg, len) != PDNN_OK) return PDNN_ERROR;
+    slot = input_slot(m, idx);
+    if (*slot != v) {
+        *slot = v;
+        m->inputs_changed = 1;
+    }
+    return PDNN_OK;
+}
+
+double pdnn_get_input(const PdnnModel *m, unsigned idx)
+{
+    return input_slot((PdnnModel *)m, idx < PDNN_NIN ? idx : 0u)[0];
+}
+
+int pdnn_set_parameter(PdnnModel *m, int i, double v, char *msg, int len)
+{
+    if (i < 0 || i >= P_NPAR) {
+        snprintf(msg, (size_t)len, "parameter index %d out of range", i);
+        return PDNN_ERROR;
+    }
+    if (isnan(v)) {
+        snprintf(msg, (size_t)len, "parameter value is NaN");
+        return PDNN_ERROR;
+    }
+    m->par[i] = v;
+    return PDNN_OK;
+}
+
+int pdnn_check_step(const PdnnModel *m, double tc, double H, char *msg, int len)
+{
+    double tolt;
+    if (!isfinite(tc) || !isfinite(H)) {
+        snprintf(msg, (size_t)len, "currentCommunicationPoint or communicationStepSize is not finite");
+        return PDNN_ERROR;
+    }
+    if (H < 0) {
+        snprintf(msg, (size_t)len, "negative communicationStepSize %g", H);
+        return PDNN_ERROR;
+    }
+    tolt = 1e-9 * fmax(fabs(m->t), fabs(tc)) + 1e-300;
+    if (fabs(tc - m->t) > tolt) {
+        snprintf(msg, (size_t)len, "currentCommunicationPoint %.17g does not match the FMU time %.17g "
+                 "(steps must be contiguous; use the FMU state functions to go back)", tc, m->t);
+        return PDNN_ERROR;
+    }
+    return PDNN_OK;
+}
+
+/* Component values from the unit draws and the tolerance parameters (realization.realize)
+ * and the programmed inputs (emulator.CircuitModel.__post_init__). */
+static int program(PdnnModel *m, char *msg, int len)
+{
+    const double *P = m->par;
+    double kap = P[P_KAPPA], rail = inf_if_big(P[P_RAIL]), gbw = inf_if_big(P[P_GBW]);
+    int i, j;
+    for (i = 0; i < K; i++) {
+        double lo = inf_if_big(m->lo[i]), hi = inf_if_big(m->hi[i]);
+        if (lo > hi) {
+            snprintf(msg, (size_t)len, "inputs lo[%d] = %g > hi[%d] = %g: the box is empty", i + 1, m->lo[i],
+                     i + 1, m->hi[i]);
+            return PDNN_ERROR;
+        }
+    }
+    m->rail = rail;
+    m->A0 = inf_if_big(P[P_INT_DC_GAIN]);
+    m->sr = inf_if_big(P[P_SLEW_RATE]) * P[P_LAMBDA];
+    m->knee = P[P_LIM_KNEE];
+    m->bw = isfinite(gbw);
+    m->ns = m->bw ? 6 * K : K;
+    m->maxomA = m->maxomB = 0.0;
+    for (i = 0; i < K; i++) {
+        double cA = 0.0, cB = 0.0, mxA = 0.0, mxB = 0.0, lo, hi;
+        for (j = 0; j < K; j++) {
+            int ij = i * K + j, ji = j * K + i;
+            double gmA = 1.0 + P[P_MUL_GAIN_TOL] * pdnn_xi_gmA[ij];
+            double gmB = 1.0 + P[P_MUL_GAIN_TOL] * pdnn_xi_gmB[ij];
+            m->omA[ij] = P[P_MUL_OFFSET] * pdnn_xi_omA[ij] * pdnn_maskA[ij];
+            m->omB[ij] = P[P_MUL_OFFSET] * pdnn_xi_omB[ij] * pdnn_maskB[ij];
+            m->gsA[ij] = 1.0 + P[P_SUM_GAIN_TOL] * pdnn_xi_gsA[ij];
+            m->gsB[ij] = 1.0 + P[P_SUM_GAIN_TOL] * pdnn_xi_gsB[ij];
+            m->MA[ij] = gmA * (pdnn_maskA[ij] ? m->M[ij] : 0.0);
+            m->MB[ij] = gmB * (pdnn_maskB[ij] ? m->M[ji] : 0.0);
+            m->GA[ij] = m->gsA[ij] * m->MA[ij];
+            m->GB[ij] = m->gsB[ij] * m->MB[ij];
+            cA += m->gsA[ij] * m->omA[ij];
+            cB += m->gsB[ij] * m->omB[ij];
+            if (fabs(m->MA[ij]) > mxA) mxA = fabs(m->MA[ij]);
+            if (fabs(m->MB[ij]) > mxB) mxB = fabs(m->MB[ij]);
+            if (fabs(m->omA[ij]) > m->maxomA) m->maxomA = fabs(m->omA[ij]);
+            if (fabs(m->omB[ij]) > m->maxomB) m->maxomB = fabs(m->omB[ij]);
+        }
+        m->o1[i] = P[P_SUM_OFFSET] * pdnn_xi_o1[i] * (1.0 + pdnn_n_inputs[0 * K + i]) * pdnn_hasMd[i];
+        m->o2[i] = P[P_SUM_OFFSET] * pdnn_xi_o2[i] * (1.0 + pdnn_n_inputs[1 * K + i]);
+        m->o3[i] = P[P_SUM_OFFSET] * pdnn_xi_o3[i] * (1.0 + pdnn_n_inputs[2 * K + i]);
+        m->o4[i] = P[P_SUM_OFFSET] * pdnn_xi_o4[i] * (1.0 + pdnn_n_inputs[3 * K + i]) * pdnn_hasMTe[i];
+        m->o5[i] = P[P_SUM_OFFSET] * pdnn_xi_o5[i] * (1.0 + pdnn_n_inputs[4 * K + i]);
+        m->cA[i] = cA + m->o1[i];
+        m->cB[i] = cB + m->o4[i];
+        m->maxMA[i] = mxA;
+        m->maxMB[i] = mxB;
+        for (j = 0; j < 3; j++) m->g2[3 * i + j] = 1.0 + P[P_SUM_GAIN_TOL] * pdnn_xi_g2[3 * i + j];
+        for (j = 0; j < 2; j++) {
+            m->g3[2 * i + j] = 1.0 + P[P_SUM_GAIN_TOL] * pdnn_xi_g3[2 * i + j];
+            m->g5[2 * i + j] = 1.0 + P[P_SUM_GAIN_TOL] * pdnn_xi_g5[2 * i + j];
+        }
+        m->lam_ratio[i] = 1.0 + P[P_LAM_TOL] * pdnn_xi_lam_ratio[i];
+        m->oI[i] = P[P_INT_OFFSET] * pdnn_xi_oI[i];
+        for (j = 0; j < 5; j++) {
+            double ng = 1.0 + pdnn_n_inputs[j * K + i];
+            m->tau[j * K + i] = (m->bw && pdnn_n_inputs[j * K + i] > 0)
+                ? ng / (2.0 * 3.14159265358979323846 * gbw) / P[P_LAMBDA] : 0.0;
+        }
+        /* sources: kappa * value; infinite thresholds -> the rails when they are finite */
+        m->p_v[i] = kap * m->p[i];
+        lo = kap * inf_if_big(m->lo[i]);
+        hi = kap * inf_if_big(m->hi[i]);
+        if (isfinite(rail)) {
+            if (!isfinite(lo)) lo = -rail;
+            if (!isfinite(hi)) hi = rail;
+        }
+        m->lo_v[i] = lo + P[P_LIM_THRESHOLD_TOL] * pdnn_xi_dlo[i];
+        m->hi_v[i] = hi + P[P_LIM_THRESHOLD_TOL] * pdnn_xi_dhi[i];
+    }
+    return PDNN_OK;
+}
+
+/* ---------------------------------------------------------------- the nets */
+static double max_abs(const double *v, int n)
+{
+    double mx = 0.0;
+    int i;
+    for (i = 0; i < n; i++)
+        if (fabs(v[i]) > mx) mx = fabs(v[i]);
+    return mx;
+}
+
+/* Sigma1 (A multipliers) or Sigma4 (B multipliers): out = sat(sum_j gs_ij sat(Mg_ij x_j + om_ij) + o) */
+static void mult(const PdnnModel *m, int which_b, const double *x, double *out)
+{
+    const double *Mg = which_b ? m->MB : m->MA, *G = which_b ? m->GB : m->GA;
+    const double *gs = which_b ? m->gsB : m->gsA, *om = which_b ? m->omB : m->omA;
+    const double *c = which_b ? m->cB : m->cA, *o = which_b ? m->o4 : m->o1;
+    const double *mx = which_b ? m->maxMB : m->maxMA;
+    const unsigned char *has = which_b ? pdnn_hasMTe : pdnn_hasMd;
+    double rail = m->rail, xmax = max_abs(x, K), ommax = which_b ? m->maxomB : m->maxomA;
+    int i, j, slow = 0;
+    if (isfinite(rail))
+        for (i = 0; i < K; i++)
+            if (mx[i] * xmax + ommax >= rail) slow = 1;
+    for (i = 0; i < K; i++) {
+        double s = 0.0;
+        if (slow) {
+            for (j = 0; j < K; j++) s += gs[i * K + j] * sat(Mg[i * K + j] * x[j] + om[i * K + j], rail);
+            s += o[i];
+        } else {
+            for (j = 0; j < K; j++) s += G[i * K + j] * x[j];
+            s += c[i];
+        }
+        if (isfinite(rail)) s = sat(s, rail);
+        out[i] = has[i] ? s : 0.0;
+    }
+}
+
+static double net_s(const PdnnModel *m, int i, double v, double Md)
+{
+    const double *g2 = m->g2 + 3 * i;
+    return sat(g2[0] * v - g2[1] * Md - g2[2] * m->p_v[i] + m->o2[i], m->rail);
+}
+
+static double net_g(const PdnnModel *m, int i, double s)
+{
+    double lo = m->lo_v[i], hi = m->hi_v[i], knee = m->knee, out = s;
+    if (knee <= 0) return fmin(fmax(s, lo), hi);
+    if (isfinite(lo)) out = lo + knee * softplus((s - lo) / knee);
+    if (isfinite(hi)) out -= knee * softplus((s - hi) / knee);
+    return out;
+}
+
+static double net_e(const PdnnModel *m, int i, double g, double v)
+{
+    const double *g3 = m->g3 + 2 * i;
+    return sat(g3[0] * g - g3[1] * v + m->o3[i], m->rail);
+}
+
+static double net_r(const PdnnModel *m, int i, double e, double MTe)
+{
+    const double *g5 = m->g5 + 2 * i;
+    return sat(g5[0] * e + g5[1] * MTe + m->o5[i], m->rail);
+}
+
+static double integrator(const PdnnModel *m, int i, double v, double r)
+{
+    double dv = r + m->oI[i], rail = m->rail;
+    if (isfinite(m->A0)) dv -= v / m->A0;
+    dv /= m->lam_ratio[i];
+    if (isfinite(m->sr)) dv = sat(dv, m->sr);
+    if (isfinite(rail) && ((v >= rail && dv > 0) || (v <= -rail && dv < 0))) dv = 0.0;
+    return dv;
+}
+
+/* all nets with instantaneous summers at integrator outputs v: Md, s, e, MTe, r (k each) */
+static void nets_algebraic(const PdnnModel *m, const double *v, double *nets)
+{
+    double *Md = nets, *s = nets + K, *e = nets + 2 * K, *MTe = nets + 3 * K, *r = nets + 4 * K;
+    int i;
+    mult(m, 0, v, Md);
+    for (i = 0; i < K; i++) {
+        s[i] = net_s(m, i, v[i], Md[i]);
+        e[i] = net_e(m, i, net_g(m, i, s[i]), v[i]);
+    }
+    mult(m, 1, e, MTe);
+    for (i = 0; i < K; i++) r[i] = net_r(m, i, e[i], MTe[i]);
+}
+
+/* lambda * dy/dt at state y (emulator.CircuitModel.rhs) */
+static void rhs(const PdnnModel *m, const double *y, double *f)
+{
+    double nets[5 * K], tg[K];
+    const double *v = y;
+    int i, j;
+    if (!m->bw) {
+        nets_algebraic(m, v, nets);
+        for (i = 0; i < K; i++) f[i] = integrator(m, i, v[i], nets[4 * K + i]);
+        return;
+    }
+    {
+        const double *Md = y + K, *s = y + 2 * K, *e = y + 3 * K, *MTe = y + 4 * K, *r = y + 5 * K;
+        for (i = 0; i < K; i++) f[i] = integrator(m, i, v[i], r[i]);
+        mult(m, 0, v, tg);
+        for (i = 0; i < K; i++) nets[i] = tg[i];
+        for (i = 0; i < K; i++) nets[K + i] = net_s(m, i, v[i], Md[i]);
+        for (i = 0; i < K; i++) nets[2 * K + i] = net_e(m, i, net_g(m, i, s[i]), v[i]);
+        mult(m, 1, e, tg);
+        for (i = 0; i < K; i++) nets[3 * K + i] = tg[i];
+        for (i = 0; i < K; i++) nets[4 * K + i] = net_r(m, i, e[i], MTe[i]);
+        for (j = 0; j < 5; j++)
+            for (i = 0; i < K; i++) {
+                double ti = m->tau[j * K + i];
+                f[(j + 1) * K + i] = ti > 0 ? (nets[j * K + i] - y[(j + 1) * K + i]) / ti : 0.0;
+            }
+    }
+}
+
+/* quiescence (emulator.run_model): ||lambda dd/dt||_2 over the integrators, and with
+ * summer poles also their lags tau*dx/dt = target - x (volts), so that a fresh input
+ * change still held back by the poles is not mistaken for rest */
+static double quiet(const PdnnModel *m, const double *f)
+{
+    double s = 0.0;
+    int i;
+    for (i = 0; i < K; i++) s += f[i] * f[i];
+    if (m->bw)
+        for (i = 0; i < 5 * K; i++) {
+            double lag = m->tau[i] * f[K + i];
+            s += lag * lag;
+        }
+    return sqrt(s);
+}
+
+/* keep integrator outputs within the rails; returns 1 if anything moved */
+static int clamp(const PdnnModel *m, double *y)
+{
+    int i, moved = 0;
+    if (!isfinite(m->rail)) return 0;
+    for (i = 0; i < K; i++) {
+        double c = sat(y[i], m->rail);
+        if (c != y[i]) { y[i] = c; moved = 1; }
+    }
+    return moved;
+}
+
+static void initial_state(PdnnModel *m)
+{
+    memset(m->y, 0, sizeof(m->y));
+    if (m->bw) nets_algebraic(m, m->y, m->y + K);
+}
+
+/* ------------------------------------------------------------ Dormand-Prince */
+static const double DP_A[7][6] = {
+    {0, 0, 0, 0, 0, 0},
+    {1.0 / 5, 0, 0, 0, 0, 0},
+    {3.0 / 40, 9.0 / 40, 0, 0, 0, 0},
+    {44.0 / 45, -56.0 / 15, 32.0 / 9, 0, 0, 0},
+    {19372.0 / 6561, -25360.0 / 2187, 64448.0 / 6561, -212.0 / 729, 0, 0},
+    {9017.0 / 3168, -355.0 / 33, 46732.0 / 5247, 49.0 / 176, -5103.0 / 18656, 0},
+    {35.0 / 384, 0.0, 500.0 / 1113, 125.0 / 192, -2187.0 / 6784, 11.0 / 84},
+};
+static const double DP_E[7] = {
+    35.0 / 384 - 5179.0 / 57600, 0.0, 500.0 / 1113 - 7571.0 / 16695, 125.0 / 192 - 393.0 / 640,
+    -2187.0 / 6784 + 92097.0 / 339200, 11.0 / 84 - 187.0 / 2100, -1.0 / 40,
+};
+
+int pdnn_do_step(PdnnModel *m, double H, char *msg, int len)
+{
+    const double lam = m->par[P_LAMBDA], tol = m->par[P_TOL];
+    const double settle_v = tol * m->par[P_KAPPA], rtol = 0.01 * tol, atol = 0.01 * settle_v;
+    double T, s = 0.0;
+    int n, i, st;
+    long nstep = 0;
+
+    if (!m->started || m->inputs_changed) {
+        if (program(m, msg, len) != PDNN_OK) return PDNN_ERROR;
+        if (!m->started) initial_state(m);
+        m->started = 1;
+        m->inputs_changed = 0;
+        m->settled = 0;
+        m->settle_time = 0.0;
+        m->t_change = m->t;
+        m->h = 0.0;
+        rhs(m, m->y, m->f);
+        if (quiet(m, m->f) <= settle_v) m->settled = 1; /* quiescent at the start */
+    }
+    if (m->settled || H <= 0) { /* fast-forward: the circuit is at rest */
+        m->t += H;
+        return PDNN_OK;
+    }
+    n = m->ns;
+    T = H / lam;
+    if (m->h <= 0) { /* first step of a transient (ode.integrate) */
+        double d0 = 0.0, d1 = 0.0, h0;
+        for (i = 0; i < n; i++) {
+            double sc = atol + rtol * fabs(m->y[i]);
+            d0 += (m->y[i] / sc) * (m->y[i] / sc);
+            d1 += (m->f[i] / sc) * (m->f[i] / sc);
+        }
+        d0 = sqrt(d0 / n);
+        d1 = sqrt(d1 / n);
+        h0 = (d0 > 1e-5 && d1 > 1e-5) ? 0.01 * d0 / d1 : 1e-6;
+        m->h = fmin(h0, 0.1);
+    }
+    while (s < T * (1 - 1e-15)) {
+        double hh = fmin(m->h, T - s), err = 0.0;
+        int truncated = hh < m->h;
+        if (++nstep > m->max_steps) {
+            snprintf(msg, (size_t)len, "not settled: step budget max_steps = %d of one doStep spent at t = %.6g s "
+                     "(use smaller communication steps or a larger max_steps)", m->max_steps, m->t + s * lam);
+            return PDNN_ERROR;
+        }
+        memcpy(m->stage[0], m->f, sizeof(double) * (size_t)n);
+        for (st = 1; st < 7; st++) {
+            int q;
+            for (i = 0; i < n; i++) {
+                double acc = 0.0;
+                for (q = 0; q < st; q++) acc += DP_A[st][q] * m->stage[q][i];
+                m->ytmp[i] = m->y[i] + hh * acc;
+            }
+            rhs(m, m->ytmp, m->stage[st]);
+        }
+        for (i = 0; i < n; i++) {
+            double ev = 0.0, sc;
+            for (st = 0; st < 7; st++) ev += DP_E[st] * m->stage[st][i];
+            ev *= hh;
+            sc = atol + rtol * fmax(fabs(m->y[i]), fabs(m->ytmp[i]));
+            err += (ev / sc) * (ev / sc);
+        }
+        err = sqrt(err / n);
+        if (!isfinite(err)) err = 1e10;
+        m->steps++;
+        if (err <= 1.0) {
+            double fac, hnew;
+            s += hh;
+            if (clamp(m, m->ytmp)) rhs(m, m->ytmp, m->f);
+            else memcpy(m->f, m->stage[6], sizeof(double) * (size_t)n);
+            memcpy(m->y, m->ytmp, sizeof(double) * (size_t)n);
+            for (i = 0; i < n; i++)
+                if (!isfinite(m->y[i]) || fabs(m->y[i]) > 1e12) {
+                    snprintf(msg, (size_t)len, "the circuit state diverged at t = %.6g s", m->t + s * lam);
+                    return PDNN_ERROR;
+                }
+            if (quiet(m, m->f) <= settle_v) {
+                m->settled = 1;
+                m->settle_time = m->t + s * lam - m->t_change;
+                break;
+            }
+            fac = err > 0 ? 0.9 * pow(err, -0.2) : 5.0;
+            hnew = hh * fmin(5.0, fmax(0.2, fac));
+            m->h = truncated ? fmax(m->h, hnew) : hnew;
+        } else {
+            m->h = hh * fmax(0.1, 0.9 * pow(err, -0.2));
+            if (m->h < 1e-14 * fmax(1.0, (m->t - m->t_change) / lam + s)) {
+                snprintf(msg, (size_t)len, "step size underflow at t = %.6g s", m->t + s * lam);
+                return PDNN_ERROR;
+            }
+        }
+    }
+    m->t += H;
+    return PDNN_OK;
+}
+
+double pdnn_output_d(const PdnnModel *m, int i) { return m->y[i] / m->par[P_KAPPA]; }
+
+double pdnn_settle_time(const PdnnModel *m)
+{
+    if (!m->started) return 0.0;
+    return m->settled ? m->settle_time : m->t - m->t_change;
+}
+
+/* projection residual of the nominal LVI at d: || P(d - (M d + p)) - d ||_inf (lvi.LVI.residual) */
+double pdnn_residual(const PdnnModel *m)
+{
+    double d[K], r = 0.0;
+    int i, j;
+    for (i = 0; i < K; i++) d[i] = pdnn_output_d(m, i);
+    for (i = 0; i < K; i++) {
+        double Md = 0.0, x;
+        for (j = 0; j < K; j++) Md += m->M[i * K + j] * d[j];
+        x = d[i] - (Md + m->p[i]);
+        x = fmin(fmax(x, inf_if_big(m->lo[i])), inf_if_big(m->hi[i]));
+        if (fabs(x - d[i]) > r) r = fabs(x - d[i]);
+    }
+    return r;
+}

@@ -1,0 +1,129 @@
+/* PDNN circuit core: the right-hand side of pdnn_circuit.emulator.CircuitModel and an
+ * adaptive Dormand-Prince 5(4) integrator with the emulator's quiescence rule.
+ *
+ * Hand-written and static; every size and table comes from the generated header
+ * model_data.h (k, n, structure masks, unit draws xi, default inputs and parameters),
+ * which pdnn_circuit.fmu.export renders from the same Netlist and Realization objects
+ * the Python emulator runs.  Time inside the integrator is in units of the nominal
+ * lambda; voltages are volts; the FMI inputs and outputs are problem units.
+ */
+#ifndef PDNN_MODEL_H
+#define PDNN_MODEL_H
+
+#include "model_data.h"
+
+#define PDNN_KK (PDNN_K * PDNN_K)
+#define PDNN_NS_MAX (6 * PDNN_K)
+#define PDNN_INF_THRESHOLD 1e30 /* |x| >= 1e30 means infinite (thresholds, ideal gains) */
+
+/* parameters, in the order of pdnn_circuit.fmu.export.PARAMETERS */
+enum {
+    P_LAMBDA = 0, P_LAM_TOL, P_INT_DC_GAIN, P_INT_OFFSET, P_SLEW_RATE, P_SUM_GAIN_TOL,
+    P_SUM_OFFSET, P_GBW, P_MUL_GAIN_TOL, P_MUL_OFFSET, P_LIM_THRESHOLD_TOL, P_LIM_KNEE,
+    P_RAIL, P_KAPPA, P_TOL
+};
+#define P_NPAR 15
+#if PDNN_NPAR != P_NPAR
+#error "model_data.h does not match model.h (number of parameters)"
+#endif
+
+/* FMI 2 value references (the same layout is written into modelDescription.xml).  The
+ * inputs' references VR_M ... VR_D - 1 double as the core's flat input index (M row-major,
+ * then p, lo, hi) that pdnn_set_input and pdnn_get_input take. */
+#define VR_M 0u
+#define VR_P ((unsigned)PDNN_KK)
+#define VR_LO (VR_P + PDNN_K)
+#define VR_HI (VR_LO + PDNN_K)
+#define VR_D (VR_HI + PDNN_K)
+#define VR_RESIDUAL (VR_D + PDNN_K)
+#define VR_SETTLE_TIME (VR_RESIDUAL + 1u)
+#define VR_PAR (VR_SETTLE_TIME + 1u)
+#define VR_SETTLED (VR_PAR + P_NPAR)
+#define VR_MAX_STEPS (VR_SETTLED + 1u)
+#define VR_SEED (VR_MAX_STEPS + 1u)
+#define VR_KCONST (VR_SEED + 1u)
+#define VR_NCONST (VR_KCONST + 1u)
+#define VR_STEPS (VR_NCONST + 1u)
+#define VR_COUNT (VR_STEPS + 1u)
+#define PDNN_NIN VR_D /* number of scalar inputs */
+
+/* FMI 3 value references: one per (array) variable, mirrored by
+ * pdnn_circuit.fmu.export.variable_names(k, fmi_version=3) */
+#define VR3_TIME 0u
+#define VR3_M 1u           /* k x k, row-major */
+#define VR3_P 2u           /* k */
+#define VR3_LO 3u          /* k */
+#define VR3_HI 4u          /* k */
+#define VR3_D 5u           /* k */
+#define VR3_RESIDUAL 6u
+#define VR3_SETTLE_TIME 7u
+#define VR3_PAR 8u         /* P_NPAR Float64 parameters */
+#define VR3_SETTLED (VR3_PAR + P_NPAR)
+#define VR3_MAX_STEPS (VR3_SETTLED + 1u)
+#define VR3_SEED (VR3_MAX_STEPS + 1u)
+#define VR3_KCONST (VR3_SEED + 1u)
+#define VR3_NCONST (VR3_KCONST + 1u)
+#define VR3_STEPS (VR3_NCONST + 1u)
+#define VR3_COUNT (VR3_STEPS + 1u)
+
+typedef struct {
+    /* parameters and inputs (problem units) */
+    double par[P_NPAR];
+    int max_steps;
+    double M[PDNN_KK], p[PDNN_K], lo[PDNN_K], hi[PDNN_K];
+    int inputs_changed;
+
+    /* component values (volts), set by pdnn_program from par, inputs and xi */
+    int bw;               /* summers have poles (finite GBW): 6k states, else k */
+    int ns;               /* number of states */
+    double rail, A0, sr;  /* rail (inf = none), integrator DC gain, slew per lambda */
+    double knee;
+    double MA[PDNN_KK], GA[PDNN_KK], gsA[PDNN_KK], omA[PDNN_KK], cA[PDNN_K], maxMA[PDNN_K];
+    double MB[PDNN_KK], GB[PDNN_KK], gsB[PDNN_KK], omB[PDNN_KK], cB[PDNN_K], maxMB[PDNN_K];
+    double maxomA, maxomB;
+    double o1[PDNN_K], g2[3 * PDNN_K], o2[PDNN_K], g3[2 * PDNN_K], o3[PDNN_K];
+    double o4[PDNN_K], g5[2 * PDNN_K], o5[PDNN_K];
+    double p_v[PDNN_K], lo_v[PDNN_K], hi_v[PDNN_K];
+    double lam_ratio[PDNN_K], oI[PDNN_K], tau[5 * PDNN_K];
+
+    /* state */
+    int started;          /* the state has been initialised (first doStep) */
+    double y[PDNN_NS_MAX];
+    double f[PDNN_NS_MAX];
+    double t;             /* FMU time, s */
+    double h;             /* next ODE step proposal, units of lambda (0: estimate) */
+    double t_change;      /* time the inputs last changed, s */
+    int settled;
+    double settle_time;   /* s; frozen when settled */
+    long steps;           /* accepted + rejected ODE steps since instantiation */
+
+    /* scratch (not part of the meaningful state) */
+    double stage[7][PDNN_NS_MAX];
+    double ytmp[PDNN_NS_MAX];
+} PdnnModel;
+
+/* status codes of the core */
+enum { PDNN_OK = 0, PDNN_ERROR = 1 };
+
+void pdnn_defaults(PdnnModel *m);
+/* Check parameters; returns PDNN_OK or PDNN_ERROR with a message in msg. */
+int pdnn_check_parameters(const PdnnModel *m, char *msg, int len);
+/* Check one input value (flat input index of M, p, lo, hi); returns PDNN_OK or PDNN_ERROR. */
+int pdnn_check_input(unsigned idx, double value, char *msg, int len);
+/* Set one input (flat index < PDNN_NIN) after checking it; a new value takes effect at the
+ * start of the next step.  Returns PDNN_OK or PDNN_ERROR with a message (nothing is set). */
+int pdnn_set_input(PdnnModel *m, unsigned idx, double value, char *msg, int len);
+double pdnn_get_input(const PdnnModel *m, unsigned idx);
+/* Set parameter i (< P_NPAR); NaN is refused at once, the range at pdnn_check_parameters. */
+int pdnn_set_parameter(PdnnModel *m, int i, double value, char *msg, int len);
+/* Check the arguments of a doStep (finite, step >= 0, the communication point matches the
+ * FMU time); returns PDNN_OK or PDNN_ERROR with a message. */
+int pdnn_check_step(const PdnnModel *m, double t_comm, double H, char *msg, int len);
+/* Integrate over H seconds from the current time (inputs applied at its start). */
+int pdnn_do_step(PdnnModel *m, double H, char *msg, int len);
+/* Outputs */
+double pdnn_output_d(const PdnnModel *m, int i);
+double pdnn_residual(const PdnnModel *m);
+double pdnn_settle_time(const PdnnModel *m);
+
+#endif
