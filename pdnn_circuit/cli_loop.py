@@ -25,8 +25,9 @@ exit codes: 0 every sample solved; 2 invalid input; 3 some sample's QP did not s
 
 _EPILOG_REPRO = """\
 Runs the paper's two experiments (circle, lane change) with the PDNN circuit and with
-SQP (scipy SLSQP), and OSQP as the exact digital reference; writes every figure (the
-paper's Figs. 4-15 equivalents) and summary.md with tracking errors and cost per QP.
+SQP (scipy SLSQP), and OSQP as the exact digital reference, plus the circle with the
+typical non-ideal circuit; writes every figure (the paper's Figs. 4-15 equivalents)
+and summary.md with tracking errors and cost per QP.
 
 example:
   pdnn-circuit reproduce --out results/reproduce
@@ -147,11 +148,14 @@ def _cmd_reproduce(args) -> int:
 
     out = args.out
     rows, all_paths, code = [], {}, EXIT_OK
-    runs = [("paper_circle", "circle"), ("paper_lane_change", "lane change")]
-    backends = [args.circuit_backend, "slsqp", "osqp"]
-    total = len(runs) * len(backends)
+    cb = args.circuit_backend
+    runs = [("paper_circle", "circle", [cb, "slsqp", "osqp"]),
+            ("paper_lane_change", "lane change", [cb, "slsqp", "osqp"])]
+    if not args.no_typical:
+        runs.append(("paper_circle_typical", "circle, typical circuit", [cb]))
+    total = sum(len(b) for _, _, b in runs)
     done = 0
-    for scen, label in runs:
+    for scen, label, backends in runs:
         sc = load_scenario(default_scenario_path(scen))
         for backend in backends:
             if not args.json:
@@ -240,5 +244,7 @@ def register(sub, circuit_args) -> None:
     p.add_argument("--out", default="results/reproduce", metavar="DIR", help="output folder")
     p.add_argument("--circuit-backend", choices=("fmu", "emulator"), default="fmu",
                    help="how to run the circuit (default fmu)")
+    p.add_argument("--no-typical", action="store_true",
+                   help="skip the circle with the typical non-ideal circuit (the slowest run)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(func=_cmd_reproduce)

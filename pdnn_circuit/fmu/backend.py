@@ -74,7 +74,7 @@ class FMUBackend(Backend):
         fmu.program(lvi)
         lam, tau = self.spec.lam, problem.config.tau
         h = self.sub_step * lam
-        ts, rs, used = [], [], 0.0
+        ts, rs, ds, used = [0.0], [np.nan], [fmu.d], 0.0
         for _ in range(self.max_sub):
             if used + h >= tau:
                 break
@@ -82,16 +82,20 @@ class FMUBackend(Backend):
             used += h
             ts.append(used)
             rs.append(fmu.real("residual"))
+            if self.record:
+                ds.append(fmu.d)
             if fmu.settled:
                 break
         fmu.step(tau - used)
         d = fmu.d
         settled = fmu.settled
         settle = fmu.real("settle_time") if settled else np.nan
-        rate = _fit_rate(np.asarray(ts), np.asarray(rs), self.tol)
+        rate = _fit_rate(np.asarray(ts[1:]), np.asarray(rs[1:]), self.tol)
         return SampleResult(du=d[:problem.qp.n].copy(), status="solved" if settled else "not_settled",
                             settle_time=settle, residual=lvi.residual(d), rate=rate,
-                            wall_time=time.perf_counter() - t0)
+                            wall_time=time.perf_counter() - t0,
+                            t=np.asarray(ts) if self.record else None,
+                            d=np.asarray(ds) if self.record else None)
 
     def close(self) -> None:
         for inst in self._inst.values():

@@ -1,0 +1,30 @@
+"""The benchmark suite runs (its --quick form; no speed is asserted: machines are shared)."""
+
+import json
+import math
+import shutil
+
+import pytest
+
+from pdnn_circuit.bench import TARGETS, run_bench
+from pdnn_circuit.crosscheck import tools_required
+
+
+@pytest.mark.slow
+def test_quick_benchmark_runs_and_reports_every_target(tmp_path):
+    fmu = shutil.which("gcc") is not None
+    if not fmu and tools_required():
+        pytest.fail("gcc is required (PDNN_REQUIRE_TOOLS=1) for the compiled measurements")
+    res = run_bench(quick=True, progress=False, fmu=fmu)
+    d = json.loads(json.dumps(res.to_dict()))
+    assert d["quick"] is True
+    assert [t["target"] for t in d["targets"]] == [t[0] for t in TARGETS]
+    assert all(t["met"] is None for t in d["targets"])  # a quick run judges nothing
+    for key in ("daqp", "osqp_cold", "osqp_warm", "slsqp", "emulator_ideal", "emulator_typical"):
+        assert math.isfinite(d["paper"][key]) and d["paper"][key] > 0, key
+    if fmu:
+        assert d["paper"]["fmu_ideal"] > 0 and d["loop"]["wall_s"] > 0
+    assert d["mc"]["settled_fraction"] == 1.0
+    res.plot(tmp_path / "scaling.png")
+    assert (tmp_path / "scaling.png").stat().st_size > 0
+    assert "Targets" in res.table()
