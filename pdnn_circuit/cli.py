@@ -132,10 +132,12 @@ def build_parser() -> argparse.ArgumentParser:
     _circuit_args(p)
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(func=_cmd_solve)
-    from . import cli_circuit, cli_loop
+    from . import cli_bench, cli_circuit, cli_crosscheck, cli_loop
 
     cli_circuit.register(sub, _circuit_args)
     cli_loop.register(sub, _circuit_args)
+    cli_crosscheck.register(sub, _circuit_args)
+    cli_bench.register(sub, _circuit_args)
     from .fmu import cli as fmu_cli
     fmu_cli.register(sub, _circuit_args)
     return parser
