@@ -1,9 +1,9 @@
-"""FMU export of the PDNN circuit (FMI 2.0 co-simulation, generated C).
+"""FMU export of the PDNN circuit (FMI 2.0 and 3.0 co-simulation, generated C).
 
 :func:`export_fmu` renders the netlist and realisation that the Python emulator runs
 into a C header of constant tables, compiles it with the hand-written circuit core
 (``model.c``, a port of :class:`pdnn_circuit.emulator.CircuitModel` and of the
-Dormand–Prince integrator of :mod:`pdnn_circuit.ode`) and the FMI layer, and packs a
+Dormand–Prince integrator of :mod:`pdnn_circuit.ode`) and the FMI 2 or FMI 3 layer, and packs a
 self-contained ``.fmu``. See ``docs/README_fmu.md``.
 """
 

@@ -211,8 +211,7 @@ _UNITS_XML = """  <UnitDefinitions>
     <Category name="logAll" description="everything"/>
   </LogCategories>"""
 
-_DESC = {"d": "integrator output ({kind}), problem units",
-         "residual": "projection residual ||P(d - (M d + p)) - d||_inf of the programmed LVI",
+_DESC = {"residual": "projection residual ||P(d - (M d + p)) - d||_inf of the programmed LVI",
          "settle_time": "circuit time since the inputs last changed, frozen once settled",
          "settled": "integrators quiescent since the inputs last changed",
          "max_steps": "ODE step budget of one doStep",
