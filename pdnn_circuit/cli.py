@@ -140,6 +140,8 @@ def build_parser() -> argparse.ArgumentParser:
     cli_bench.register(sub, _circuit_args)
     from .fmu import cli as fmu_cli
     fmu_cli.register(sub, _circuit_args)
+    from . import cli_peer
+    cli_peer.register(sub, _circuit_args)
     return parser
 
 

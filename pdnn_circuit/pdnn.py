@@ -21,7 +21,17 @@ from .ode import integrate
 from .qp import QP
 from .solution import Solution
 
-__all__ = ["solve", "pdnn_rhs", "DEFAULT_LAMBDA", "DEFAULT_TOL"]
+__all__ = ["solve", "pdnn_rhs", "DEFAULT_LAMBDA", "DEFAULT_TOL", "METHODS"]
+
+METHODS = ("dopri5", "pwl", "auto")
+"""Integrators of the ideal circuit (see ``solve``)."""
+
+AUTO_PWL_STIFFNESS = 1e3
+"""``method="auto"`` switches to ``"pwl"`` above this ``‖(I + Mᵀ)M‖∞`` (explicit steps
+are then limited to ≲ 10⁻³ λ)."""
+
+AUTO_PWL_MAX_K = 400
+"""...and only up to this many neurons (``pwl`` costs O(k³) per limiter pattern)."""
 
 DEFAULT_LAMBDA = 1e-6
 """Default integrator time constant λ = RC, s (1 µs)."""
@@ -91,7 +101,8 @@ def finish_solution(qp: QP, d, status, message, settle_time, lam, wall0, *, circ
 
 def solve(qp: QP, *, lam: float | None = None, tol: float = DEFAULT_TOL, circuit=None,
           seed=0, d0=None, t_max=None, max_steps: int = 200_000, max_wall: float = 60.0,
-          check: bool = True, record: bool = False, sparse: bool = False) -> Solution:
+          check: bool = True, record: bool = False, sparse: bool = False,
+          method: str = "dopri5", precondition=False, _weights=None) -> Solution:
     """Solve a QP with the LVI-PDNN circuit.
 
     Parameters
@@ -126,6 +137,20 @@ def solve(qp: QP, *, lam: float | None = None, tol: float = DEFAULT_TOL, circuit
     sparse : bool
         Run the sparse netlist (structurally-zero weights pruned) in the emulator, also
         for the ideal circuit.
+    method : {"dopri5", "pwl", "auto"}, default "dopri5"
+        Integrator of the ideal circuit: adaptive Dormand–Prince 5(4) (explicit, so
+        stability-limited on stiff problems), ``"pwl"`` — exact integration between
+        limiter switchings (:mod:`pdnn_circuit.pwl`; copes with any stiffness), or
+        ``"auto"``: ``"pwl"`` when the stiffness ``‖(I + Mᵀ)M‖∞`` exceeds
+        ``AUTO_PWL_STIFFNESS`` and ``k ≤ AUTO_PWL_MAX_K``, else ``"dopri5"``. Non-ideal
+        circuits always run the netlist emulator (DOPRI5).
+    precondition : bool or "auto", default False
+        Program the circuit with the Ruiz/cost-scaled problem
+        (:func:`pdnn_circuit.precondition.precondition`) and unscale its output;
+        ``"auto"`` does so when the KKT imbalance exceeds
+        :data:`pdnn_circuit.precondition.AUTO_THRESHOLD`. Quiescence is then observed on
+        the unscaled read-out ``‖T ⊙ λḋ̃‖₂ ≤ tol`` (``d = T d̃``), so ``tol`` keeps its
+        meaning in problem units. The report lands in ``extra["precondition"]``.
 
     Returns
     -------
@@ -145,6 +170,14 @@ def solve(qp: QP, *, lam: float | None = None, tol: float = DEFAULT_TOL, circuit
     wall0 = time.perf_counter()
     if not isinstance(qp, QP):
         raise TypeError(f"qp: expected a QP, got {type(qp).__name__}")
+    if method not in METHODS:
+        raise ValueError(f"method: expected one of {', '.join(METHODS)}, got {method!r}")
+    from .precondition import should_precondition
+
+    if should_precondition(qp, precondition):
+        return _solve_preconditioned(qp, wall0, lam=lam, tol=tol, circuit=circuit, seed=seed,
+                                     d0=d0, t_max=t_max, max_steps=max_steps, max_wall=max_wall,
+                                     check=check, record=record, sparse=sparse, method=method)
     is_ideal = circuit is None or (isinstance(circuit, str) and circuit == "ideal")
     if lam is None:
         from .spec import get_spec
@@ -172,8 +205,27 @@ def solve(qp: QP, *, lam: float | None = None, tol: float = DEFAULT_TOL, circuit
         y0 = np.asarray(d0, dtype=float).reshape(1, -1)
         if y0.shape[1] != k or not np.all(np.isfinite(y0)):
             raise ValueError(f"d0: expected {k} finite values, got shape {np.shape(d0)}")
-    run = integrate(pdnn_rhs(lvi), y0, t_end=t_max / lam, settle_tol=tol, rtol=_ERR_FACTOR * tol,
-                    atol=_ERR_FACTOR * tol, max_steps=max_steps, max_wall=max_wall, record=record)
+    if method == "auto":
+        method = _auto_method(lvi)
+    extra = {}
+    if method == "pwl":
+        from .pwl import integrate_pwl
+
+        run = integrate_pwl(lvi, y0[0], t_end=t_max / lam, settle_tol=tol, weights=_weights,
+                            max_steps=max_steps, max_wall=max_wall, record=record)
+        extra.update(switches=run.switches, regions=run.regions, expms=run.expms,
+                     settle_tol=run.settle_tol)
+    else:
+        quiet = None
+        if _weights is not None:
+            w = np.asarray(_weights, dtype=float)
+
+            def quiet(y, f):
+                return np.sqrt(np.sum((w * f) ** 2, axis=-1))
+        run = integrate(pdnn_rhs(lvi), y0, t_end=t_max / lam, settle_tol=tol,
+                        rtol=_ERR_FACTOR * tol, atol=_ERR_FACTOR * tol, max_steps=max_steps,
+                        max_wall=max_wall, record=record, quiet=quiet)
+    extra.update(method=method, t_reached_s=run.t * lam)
     status = "solved" if run.status == "settled" else "not_settled"
     settle = float(run.settle_time[0]) * lam if status == "solved" else np.nan
     if status == "solved":
@@ -183,5 +235,45 @@ def solve(qp: QP, *, lam: float | None = None, tol: float = DEFAULT_TOL, circuit
     t = np.asarray(run.ts) * lam if record else None
     traj = np.asarray(run.ys)[:, 0, :] if record else None
     return finish_solution(qp, run.y[0], status, message, settle, lam, wall0, steps=run.steps,
-                           nfev=run.nfev, t=t, trajectory=traj,
-                           extra={"t_reached_s": run.t * lam})
+                           nfev=run.nfev, t=t, trajectory=traj, extra=extra)
+
+
+def _auto_method(lvi: LVI) -> str:
+    k = lvi.k
+    if k > AUTO_PWL_MAX_K:
+        return "dopri5"
+    stiff = float(np.max(np.sum(np.abs((np.eye(k) + lvi.M.T) @ lvi.M), axis=1)))
+    return "pwl" if stiff > AUTO_PWL_STIFFNESS else "dopri5"
+
+
+def _solve_preconditioned(qp: QP, wall0, *, lam, tol, circuit, seed, d0, t_max, max_steps,
+                          max_wall, check, record, sparse, method) -> Solution:
+    """Program the circuit with the scaled QP, run it, and unscale its output."""
+    from .precondition import precondition as _precondition
+
+    is_ideal = circuit is None or (isinstance(circuit, str) and circuit == "ideal")
+    if check:
+        feas = qp.check_feasibility()
+        if feas.status != "feasible":
+            return _empty_solution(qp, feas.status, feas.message,
+                                   DEFAULT_LAMBDA if lam is None else lam, wall0,
+                                   "ideal" if is_ideal else str(getattr(circuit, "name", circuit)))
+    pre = _precondition(qp)
+    T = pre.T
+    d0s = None if d0 is None else pre.scale(np.asarray(d0, dtype=float).reshape(-1))
+    if is_ideal and not sparse:
+        sub = solve(pre.scaled, lam=lam, tol=tol, d0=d0s, t_max=t_max, max_steps=max_steps,
+                    max_wall=max_wall, check=False, record=record, method=method,
+                    precondition=False, _weights=T)
+    else:
+        # the netlist emulator observes quiescence on its own nets: tighten tol so that
+        # the unscaled read-out moves by at most tol
+        sub = solve(pre.scaled, lam=lam, tol=tol / max(1.0, float(np.max(T))), circuit=circuit,
+                    seed=seed, d0=d0s, t_max=t_max, max_steps=max_steps, max_wall=max_wall,
+                    check=False, record=record, sparse=sparse, precondition=False)
+    extra = dict(sub.extra)
+    extra["precondition"] = pre.to_dict()
+    traj = pre.unscale(sub.trajectory) if sub.trajectory is not None else None
+    return finish_solution(qp, pre.unscale(sub.d), sub.status, sub.message, sub.settle_time,
+                           sub.lam, wall0, circuit=sub.circuit, steps=sub.steps, nfev=sub.nfev,
+                           t=sub.t, trajectory=traj, extra=extra)
