@@ -66,8 +66,10 @@ def _cmd_solve(args) -> int:
     from .pdnn import solve
 
     qp, source = _load_problem(args)
+    pre = {"off": False, "on": True, "auto": "auto"}[args.precondition]
     sol = solve(qp, lam=args.lam, tol=args.tol, circuit=args.circuit, seed=args.seed,
-                check=not args.no_check, max_wall=args.max_wall, sparse=args.sparse)
+                check=not args.no_check, max_wall=args.max_wall, sparse=args.sparse,
+                method=args.method, precondition=pre)
     code = EXIT_OK if sol.status == "solved" else EXIT_TOLERANCE
     if args.json:
         out = sol.to_dict()
@@ -129,6 +131,11 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--no-check", action="store_true",
                    help="skip the digital feasibility pre-check (an infeasible QP then ends not_settled)")
     p.add_argument("--sparse", action="store_true", help="prune structurally-zero weights (non-ideal circuits)")
+    p.add_argument("--method", choices=("auto", "dopri5", "pwl"), default="auto",
+                   help="integrator of the ideal circuit: adaptive Dormand-Prince, exact piecewise-linear, "
+                        "or auto (pwl for stiff problems; default)")
+    p.add_argument("--precondition", choices=("off", "on", "auto"), default="off",
+                   help="program the circuit with the Ruiz-scaled QP and unscale its output (default off)")
     _circuit_args(p)
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(func=_cmd_solve)
@@ -140,8 +147,10 @@ def build_parser() -> argparse.ArgumentParser:
     cli_bench.register(sub, _circuit_args)
     from .fmu import cli as fmu_cli
     fmu_cli.register(sub, _circuit_args)
-    from . import cli_peer
+    from . import cli_peer, cli_spice
+
     cli_peer.register(sub, _circuit_args)
+    cli_spice.register(sub, _circuit_args)
     return parser
 
 

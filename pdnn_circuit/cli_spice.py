@@ -1,0 +1,100 @@
+"""``pdnn-circuit export-spice``: write the circuit as an ngspice deck.
+
+Registered from :func:`pdnn_circuit.cli.build_parser` through :func:`register`
+(``cli_spice.register(sub, _circuit_args)``).
+"""
+
+from __future__ import annotations
+
+import argparse
+
+__all__ = ["register"]
+
+_EPILOG = """\
+The deck renders the very circuit the emulator runs (same netlist, same sampled
+component values for the seed, same signal scale): B sources for the multipliers,
+summers and limiters, 1 F capacitors charged by B current sources for the integrators
+(and for band-limited summers), with rails, offsets, gain errors, knee, leak and slew
+included. Its .control block runs the .tran and writes the integrator outputs
+v(d_1) ... v(d_k) (volts; divide by kappa for problem units) to pdnn_spice.out.
+
+examples:
+  pdnn-circuit export-spice -o deck.cir                       paper circle QP, ideal
+  pdnn-circuit export-spice --circuit typical --seed 2 --sparse -o deck.cir --json
+  pdnn-circuit export-spice --N 5 --Nu 3 -o deck.cir && ngspice -b deck.cir
+"""
+
+
+def register(sub, circuit_args) -> None:
+    """Add the ``export-spice`` subcommand to the subparsers ``sub``."""
+    p = sub.add_parser("export-spice", help="export the circuit as an ngspice deck",
+                       epilog=_EPILOG, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--N", type=int, default=None, help="MPC prediction horizon (default 3)")
+    p.add_argument("--Nu", type=int, default=None, help="MPC control horizon (default 2)")
+    p.add_argument("--example", metavar="NAME", default=None,
+                   help="built-in MPC problem (default paper-circle)")
+    p.add_argument("--qp", metavar="FILE.npz", default=None, help="export the circuit of this QP instead")
+    p.add_argument("--sparse", action="store_true", help="prune structurally-zero multipliers")
+    p.add_argument("--t-end", dest="t_end", type=float, default=None, metavar="S",
+                   help="transient stop time, s (default: 2x the emulator's settling time)")
+    p.add_argument("--max-step", dest="max_step", type=float, default=None, metavar="S",
+                   help="maximum time step, s (default lambda/10)")
+    p.add_argument("--tol", type=float, default=1e-6,
+                   help="settling tolerance behind the default stop time (default 1e-6)")
+    circuit_args(p)
+    p.add_argument("-o", "--output", required=True, metavar="deck.cir", help="deck to write")
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+    p.set_defaults(func=_cmd_export_spice)
+
+
+def _problem(args):
+    from dataclasses import replace
+
+    from .cli import UsageError
+    from .examples import EXAMPLES, mpc_example
+    from .mpc import PAPER_CIRCLE, PAPER_LANE_CHANGE
+
+    if args.qp:
+        if args.example or args.N is not None or args.Nu is not None:
+            raise UsageError("--qp excludes --example, --N and --Nu")
+        from .qp import load_qp
+
+        return load_qp(args.qp), args.qp
+    name = args.example or "paper-circle"
+    if name not in EXAMPLES:
+        raise UsageError(f"--example: unknown example {name!r} (choose from {', '.join(EXAMPLES)})")
+    base = PAPER_CIRCLE if name == "paper-circle" else PAPER_LANE_CHANGE
+    for flag, v in (("--N", args.N), ("--Nu", args.Nu)):
+        if v is not None and v < 1:
+            raise UsageError(f"{flag}: must be ≥ 1, got {v}")
+    cfg = replace(base, N=args.N if args.N is not None else base.N,
+                  Nu=args.Nu if args.Nu is not None else base.Nu)
+    return mpc_example(name, cfg).qp, f"example {name} (N = {cfg.N}, Nu = {cfg.Nu})"
+
+
+def _cmd_export_spice(args) -> int:
+    from .cli import EXIT_OK, UsageError, _emit_json
+    from .spice import export_deck
+
+    for flag, v in (("--t-end", args.t_end), ("--max-step", args.max_step)):
+        if v is not None and not (v > 0 and v < float("inf")):
+            raise UsageError(f"{flag}: must be a finite time > 0 s, got {v:g}")
+    if not (args.tol > 0):
+        raise UsageError(f"--tol: must be > 0, got {args.tol:g}")
+    qp, source = _problem(args)
+    deck = export_deck(qp, circuit=args.circuit, seed=args.seed, sparse=args.sparse, t_end=args.t_end,
+                       tol=args.tol, max_step=args.max_step)
+    with open(args.output, "w") as fh:
+        fh.write(deck.text)
+    if args.json:
+        out = deck.to_dict()
+        out.update(path=args.output, source=source, seed=args.seed, sparse=args.sparse,
+                   output_nodes=deck.nodes)
+        _emit_json(out)
+        return EXIT_OK
+    print(f"wrote {args.output}: ngspice deck, {deck.text.count(chr(10))} lines; from {source}")
+    print(f"circuit {deck.model.real.spec.name}, seed {args.seed}, k = {deck.k} neurons (n = {deck.n}), "
+          f"kappa = {deck.kappa:.6g} V/unit, {'sparse' if args.sparse else 'dense'}; "
+          f".tran to {deck.t_end:.4g} s, max step {deck.max_step:.3g} s")
+    print(f"run: ngspice -b {args.output}   (writes pdnn_spice.out: time, v(d_1) ... v(d_{deck.k}))")
+    return EXIT_OK
