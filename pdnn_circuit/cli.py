@@ -147,10 +147,11 @@ def build_parser() -> argparse.ArgumentParser:
     cli_bench.register(sub, _circuit_args)
     from .fmu import cli as fmu_cli
     fmu_cli.register(sub, _circuit_args)
-    from . import cli_peer, cli_spice
+    from . import cli_modelica, cli_peer, cli_spice
 
     cli_peer.register(sub, _circuit_args)
     cli_spice.register(sub, _circuit_args)
+    cli_modelica.register(sub, _circuit_args)
     return parser
 
 

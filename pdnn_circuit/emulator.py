@@ -302,8 +302,11 @@ def run_model(model: CircuitModel, *, tol: float, t_max: float, d0=None, max_ste
     lam = model.real.spec.lam
     y0 = model.initial_state(d0)
     settle_v = tol * model.kappa
-    run = integrate(model.rhs, y0, t_end=t_max / lam, settle_tol=settle_v, rtol=0.01 * tol,
-                    atol=0.01 * settle_v, quiet=model.quiescence, max_steps=max_steps, max_wall=max_wall, record=record,
+    from .pdnn import local_error_tol
+
+    etol = local_error_tol(tol, model.lvi)  # relative to tol: see pdnn.local_error_tol
+    run = integrate(model.rhs, y0, t_end=t_max / lam, settle_tol=settle_v, rtol=etol,
+                    atol=etol * model.kappa, quiet=model.quiescence, max_steps=max_steps, max_wall=max_wall, record=record,
                     stop_on_settle=stop_on_settle, post_step=model.clamp)
     d = run.y[:, :model.k] / model.kappa
     return ModelRun(d=d, settle_time=run.settle_time * lam, status=run.status, message=run.message,

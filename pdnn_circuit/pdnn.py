@@ -51,6 +51,37 @@ noise must stay well below ``tol`` or quiescence is never observed (measured on 
 paper QP: rtol = atol = tol stalls for 2·10⁴ steps, 0.01·tol settles in ~100)."""
 
 
+def stiffness(lvi: LVI) -> float:
+    """``‖(I + Mᵀ)M‖∞``: the largest rate (per λ) at which eq. (32) can move."""
+    M = lvi.M
+    return float(np.max(np.sum(np.abs(M + M.T @ M), axis=1))) if lvi.k else 0.0
+
+
+def local_error_tol(tol: float, lvi: LVI) -> float:
+    """Local error tolerance of the explicit integrator for a settling tolerance ``tol``.
+
+    Where the step is limited by stability, the state wanders by about the local error
+    tolerance per step, and the fastest modes amplify that into ``λḋ`` by up to the
+    stiffness ``‖(I + Mᵀ)M‖``; so the local tolerance is ``0.01·tol`` divided by the
+    stiffness (when above 1), or quiescence ``‖λḋ‖ ≤ tol`` would never be observed.
+    (Measured: ``QP([[1]], [-2], E=[[30]], b=[30])`` with ``0.01·tol`` stalls at
+    ``‖λḋ‖ ≈ 3.6·tol`` for 2·10⁵ steps; divided by its stiffness 930 it settles.)
+    """
+    return _ERR_FACTOR * tol / max(1.0, stiffness(lvi))
+
+
+def ideal_transient(lvi: LVI, *, tol: float = DEFAULT_TOL, record: bool = False,
+                    max_steps: int = 200_000, max_wall: float = 30.0):
+    """Eq. (32) from ``d = 0`` to quiescence ``tol`` with DOPRI5, in units of λ.
+
+    The one ideal run the other modules build on (signal scaling, cross-check horizons);
+    returns the :class:`~pdnn_circuit.ode.OdeRun`.
+    """
+    etol = local_error_tol(tol, lvi)
+    return integrate(pdnn_rhs(lvi), np.zeros((1, lvi.k)), settle_tol=tol, rtol=etol, atol=etol,
+                     record=record, max_steps=max_steps, max_wall=max_wall)
+
+
 def pdnn_rhs(lvi: LVI):
     """Normalised right-hand side ``s ↦ (I + Mᵀ) e(d)`` of eq. (32) for a batch (B, k)."""
     M, p, lo, hi = lvi.M, lvi.p, lvi.lo, lvi.hi
@@ -102,7 +133,7 @@ def finish_solution(qp: QP, d, status, message, settle_time, lam, wall0, *, circ
 def solve(qp: QP, *, lam: float | None = None, tol: float = DEFAULT_TOL, circuit=None,
           seed=0, d0=None, t_max=None, max_steps: int = 200_000, max_wall: float = 60.0,
           check: bool = True, record: bool = False, sparse: bool = False,
-          method: str = "dopri5", precondition=False, _weights=None) -> Solution:
+          method: str = "auto", precondition=False, _weights=None) -> Solution:
     """Solve a QP with the LVI-PDNN circuit.
 
     Parameters
@@ -137,7 +168,7 @@ def solve(qp: QP, *, lam: float | None = None, tol: float = DEFAULT_TOL, circuit
     sparse : bool
         Run the sparse netlist (structurally-zero weights pruned) in the emulator, also
         for the ideal circuit.
-    method : {"dopri5", "pwl", "auto"}, default "dopri5"
+    method : {"auto", "dopri5", "pwl"}, default "auto"
         Integrator of the ideal circuit: adaptive Dormand–Prince 5(4) (explicit, so
         stability-limited on stiff problems), ``"pwl"`` — exact integration between
         limiter switchings (:mod:`pdnn_circuit.pwl`; copes with any stiffness), or
@@ -222,8 +253,9 @@ def solve(qp: QP, *, lam: float | None = None, tol: float = DEFAULT_TOL, circuit
 
             def quiet(y, f):
                 return np.sqrt(np.sum((w * f) ** 2, axis=-1))
+        etol = local_error_tol(tol, lvi)
         run = integrate(pdnn_rhs(lvi), y0, t_end=t_max / lam, settle_tol=tol,
-                        rtol=_ERR_FACTOR * tol, atol=_ERR_FACTOR * tol, max_steps=max_steps,
+                        rtol=etol, atol=etol, max_steps=max_steps,
                         max_wall=max_wall, record=record, quiet=quiet)
     extra.update(method=method, t_reached_s=run.t * lam)
     status = "solved" if run.status == "settled" else "not_settled"
@@ -239,11 +271,9 @@ def solve(qp: QP, *, lam: float | None = None, tol: float = DEFAULT_TOL, circuit
 
 
 def _auto_method(lvi: LVI) -> str:
-    k = lvi.k
-    if k > AUTO_PWL_MAX_K:
+    if lvi.k > AUTO_PWL_MAX_K:
         return "dopri5"
-    stiff = float(np.max(np.sum(np.abs((np.eye(k) + lvi.M.T) @ lvi.M), axis=1)))
-    return "pwl" if stiff > AUTO_PWL_STIFFNESS else "dopri5"
+    return "pwl" if stiffness(lvi) > AUTO_PWL_STIFFNESS else "dopri5"
 
 
 def _solve_preconditioned(qp: QP, wall0, *, lam, tol, circuit, seed, d0, t_max, max_steps,

@@ -43,7 +43,7 @@ def _vector(name, value, size, *, allow_inf=None):
         v = np.array(value, dtype=float)
     except (TypeError, ValueError):
         raise ValueError(f"{name}: not a numeric array") from None
-    if v.ndim == 0:
+    if v.ndim == 0 and size > 0:
         v = np.full(size, float(v))
     v = v.reshape(-1) if v.ndim == 2 and 1 in v.shape else v
     if v.ndim != 1 or v.shape[0] != size:
@@ -158,8 +158,6 @@ class QP:
         if v is None:
             raise ValueError(f"{mname}: given without {vname}")
         M = _matrix(mname, M, cols=n)
-        if M.shape[0] == 0:
-            return np.zeros((0, n)), np.zeros(0)
         return M, _vector(vname, v, M.shape[0])
 
     # ------------------------------------------------------------------ sizes

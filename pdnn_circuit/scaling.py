@@ -54,11 +54,9 @@ def choose_scale(lvi: LVI, rail: float, headroom: float = 0.5, *, tol: float = 1
     step point, and returns ``κ = headroom·rail / max peak`` (κ = 1 when ``rail`` is
     infinite) together with the per-family peaks.
     """
-    from .ode import integrate
-    from .pdnn import pdnn_rhs
+    from .pdnn import ideal_transient
 
-    run = integrate(pdnn_rhs(lvi), np.zeros((1, lvi.k)), settle_tol=tol, rtol=0.01 * tol,
-                    atol=0.01 * tol, record=True, max_steps=50_000, max_wall=20.0)
+    run = ideal_transient(lvi, tol=tol, record=True, max_steps=50_000, max_wall=20.0)
     D = np.asarray(run.ys)[:, 0, :]
     peaks = net_peaks(ideal_nets(lvi, D))
     # finite thresholds are signals too (sources feeding the limiters)

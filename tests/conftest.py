@@ -25,6 +25,7 @@ from pdnn_circuit import QP
 settings.register_profile(
     "pdnn",
     derandomize=True,          # the same examples on every run: the suite is deterministic
+    database=None,             # ... and no example database carried between runs
     deadline=None,             # circuit solves vary in wall time; timing is not under test
     max_examples=25,
     print_blob=True,
@@ -138,13 +139,14 @@ def random_qp(rng: np.random.Generator, n: int, m: int, *, singular: bool = Fals
             z[fixed] = rng.uniform(-2.0, 2.0, size=int(fixed.sum()))
         c = -(W @ x0) - E.T @ y - z
     else:
-        c = 3.0 * rng.standard_normal(n)
+        c = 1.5 * rng.standard_normal(n)
     qp = QP(W=W, c=c, E=E if m else None, b=b if m else None, lb=lb, ub=ub)
     if not kkt and m:
         # Keep the problem away from degeneracy: a row that is *nearly* active at the
         # optimum (slack ε ≪ 1) makes the circuit slide for a time ∝ 1/ε while its
         # multiplier drains (a property of eq. (32), not of the integrator). Moving such a
         # row outwards by a margin leaves the optimum unchanged (the row is inactive).
+        require("daqp")
         from pdnn_circuit.baselines import solve_daqp
 
         ref = solve_daqp(qp)

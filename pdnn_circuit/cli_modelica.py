@@ -1,0 +1,86 @@
+"""``pdnn-circuit export-modelica``: the CLI subcommand of the Modelica exporter.
+
+Registered from :func:`pdnn_circuit.cli.build_parser` through :func:`register`.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+__all__ = ["register"]
+
+_EPILOG = """\
+Writes DIR/PDNNCircuit/ (the component package: Integrator, Limiter, Multiplier,
+Summer), DIR/<MODEL>.mo (the complete circuit of the QP, its data and the board's
+sampled component values as parameters; volts, physical seconds) and
+DIR/simulate_<MODEL>.mos (an OpenModelica script). The model is rendered from the very
+objects the emulator runs. Simulate it with rumoca:
+  python -c "import rumoca; m = rumoca.Session(roots=['DIR']).load('DIR/MODEL.mo', model='MODEL'); \\
+             r = m.simulate(t=(0, T_END), dt=T_END/1000)"
+
+examples:
+  pdnn-circuit export-modelica -o out                       paper circle QP, N = 3, Nu = 2, ideal
+  pdnn-circuit export-modelica --N 5 --Nu 3 --circuit typical --seed 2 -o out
+  pdnn-circuit export-modelica --qp problem.npz --sparse -o out --json
+"""
+
+
+def register(sub, circuit_args) -> None:
+    """Add the ``export-modelica`` subcommand to the subparsers ``sub``."""
+    p = sub.add_parser("export-modelica", help="export the circuit as a Modelica model (package PDNNCircuit)",
+                       epilog=_EPILOG, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--N", type=int, default=None, help="MPC prediction horizon (default 3)")
+    p.add_argument("--Nu", type=int, default=None, help="MPC control horizon (default 2)")
+    p.add_argument("--example", metavar="NAME", default=None,
+                   help="built-in MPC problem (default paper-circle)")
+    p.add_argument("--qp", metavar="FILE.npz", default=None, help="export the circuit of this QP instead")
+    p.add_argument("--sparse", action="store_true", help="the sparse netlist's board (pruned multipliers)")
+    p.add_argument("--name", default=None, help="Modelica model name (default PDNN_k<k>_<circuit>_seed<seed>)")
+    p.add_argument("--t-end", dest="t_end", type=float, default=None, metavar="SECONDS",
+                   help="stop time of the experiment annotation (default 1.5 x the ideal settling time)")
+    circuit_args(p)
+    p.add_argument("-o", "--output", required=True, metavar="DIR", help="directory to write")
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+    p.set_defaults(func=_cmd_export_modelica)
+
+
+def _problem(args):
+    from dataclasses import replace
+
+    from .cli import UsageError
+    from .examples import EXAMPLES, mpc_example
+    from .mpc import PAPER_CIRCLE, PAPER_LANE_CHANGE
+
+    if args.qp:
+        if args.example or args.N is not None or args.Nu is not None:
+            raise UsageError("--qp excludes --example, --N and --Nu")
+        from .qp import load_qp
+
+        return load_qp(args.qp), args.qp
+    name = args.example or "paper-circle"
+    if name not in EXAMPLES:
+        raise UsageError(f"--example: unknown example {name!r} (choose from {', '.join(EXAMPLES)})")
+    base = PAPER_CIRCLE if name == "paper-circle" else PAPER_LANE_CHANGE
+    cfg = replace(base, N=args.N if args.N is not None else base.N,
+                  Nu=args.Nu if args.Nu is not None else base.Nu)
+    return mpc_example(name, cfg).qp, f"example {name} (N = {cfg.N}, Nu = {cfg.Nu})"
+
+
+def _cmd_export_modelica(args) -> int:
+    from .cli import EXIT_OK, _emit_json
+    from .modelica_export import export_modelica
+
+    qp, source = _problem(args)
+    res = export_modelica(qp, args.output, circuit=args.circuit, seed=args.seed, sparse=args.sparse,
+                          name=args.name, t_end=args.t_end)
+    if args.json:
+        out = res.to_dict()
+        out["source"] = source
+        _emit_json(out)
+        return EXIT_OK
+    print(f"wrote {res.model_path} (model {res.name}) and the package {res.package_dir}")
+    print(f"circuit {res.circuit}, seed {res.seed}, k = {res.k} neurons (n = {res.n}), "
+          f"kappa = {res.kappa:.6g} V/unit, {'sparse' if res.sparse else 'dense'}, "
+          f"stop time {res.t_end:.6g} s; from {source}")
+    return EXIT_OK
