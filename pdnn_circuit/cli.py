@@ -56,6 +56,39 @@ def _load_problem(args):
     return load_qp(args.qp), args.qp
 
 
+def problem_args(p, what="export the circuit of this QP instead") -> None:
+    """Add ``--N``, ``--Nu``, ``--example`` and ``--qp`` (an MPC example or a QP file)."""
+    p.add_argument("--N", type=int, default=None, help="MPC prediction horizon (default 3)")
+    p.add_argument("--Nu", type=int, default=None, help="MPC control horizon (default 2)")
+    p.add_argument("--example", metavar="NAME", default=None,
+                   help="built-in MPC problem (default paper-circle)")
+    p.add_argument("--qp", metavar="FILE.npz", default=None, help=what)
+
+
+def problem_from_args(args):
+    """The QP named by :func:`problem_args` flags, and a description of it."""
+    from dataclasses import replace
+
+    from .examples import EXAMPLES, mpc_example
+    from .mpc import PAPER_CIRCLE, PAPER_LANE_CHANGE
+    from .qp import load_qp
+
+    if args.qp:
+        if args.example or args.N is not None or args.Nu is not None:
+            raise UsageError("--qp excludes --example, --N and --Nu")
+        return load_qp(args.qp), args.qp
+    name = args.example or "paper-circle"
+    if name not in EXAMPLES:
+        raise UsageError(f"--example: unknown example {name!r} (choose from {', '.join(EXAMPLES)})")
+    base = PAPER_CIRCLE if name == "paper-circle" else PAPER_LANE_CHANGE
+    for flag, v in (("--N", args.N), ("--Nu", args.Nu)):
+        if v is not None and v < 1:
+            raise UsageError(f"{flag}: must be ≥ 1, got {v}")
+    cfg = replace(base, N=args.N if args.N is not None else base.N,
+                  Nu=args.Nu if args.Nu is not None else base.Nu)
+    return mpc_example(name, cfg).qp, f"example {name} (N = {cfg.N}, Nu = {cfg.Nu})"
+
+
 def _circuit_args(p):
     p.add_argument("--circuit", default="ideal", metavar="ideal|typical|FILE.toml",
                    help="circuit specification: a preset name or a TOML file (default: ideal)")
@@ -165,8 +198,11 @@ def main(argv=None) -> int:
             return EXIT_INPUT
         return int(args.func(args))
     except UsageError as exc:
-        print(str(exc), file=sys.stderr)
+        msg = str(exc)
+        print(msg if msg.startswith("pdnn-circuit") else f"pdnn-circuit: error: {msg}", file=sys.stderr)
         return EXIT_INPUT
+    except BrokenPipeError:  # e.g. piped into head
+        return EXIT_OK
     except (ValueError, OSError) as exc:
         msg = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
         print(f"pdnn-circuit: error: {msg}", file=sys.stderr)

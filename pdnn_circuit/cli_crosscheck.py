@@ -21,32 +21,14 @@ exit codes: 0 agree; 2 invalid input or tool missing; 3 computed but disagree
 """
 
 
-def _problem(args):
-    from .cli import UsageError
-    from .examples import EXAMPLES, example_problem, mpc_example
-    from .mpc import MPCConfig
-    from .qp import load_qp
-
-    given = [a for a in (args.qp, args.example) if a] + ([args.N] if args.N or args.Nu else [])
-    if len(given) > 1:
-        raise UsageError("give one of --qp, --example or --N/--Nu")
-    if args.qp:
-        return load_qp(args.qp), args.qp
-    if args.N or args.Nu:
-        N, Nu = args.N or 3, args.Nu or 2
-        return mpc_example("paper-circle", MPCConfig(N=N, Nu=Nu)).qp, f"paper-circle N={N} Nu={Nu}"
-    name = args.example or "paper-circle"
-    if name not in EXAMPLES:
-        raise UsageError(f"--example: unknown example {name!r} (choose from {', '.join(EXAMPLES)})")
-    return example_problem(name), f"example {name}"
-
-
 def _cmd_crosscheck(args) -> int:
     from .cli import EXIT_INPUT, EXIT_OK, EXIT_TOLERANCE, _emit_json
     from .crosscheck import ToolMissing
     import sys
 
-    qp, source = _problem(args)
+    from .cli import problem_from_args
+
+    qp, source = problem_from_args(args)
     kw = dict(circuit=args.circuit, seed=args.seed)
     if args.final_tol is not None:
         kw["final_tol"] = args.final_tol
@@ -75,10 +57,9 @@ def register(sub, circuit_args) -> None:
     p = sub.add_parser("crosscheck", help="compare the emulator with rumoca or ngspice", epilog=_EPILOG,
                        formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--tool", required=True, choices=("rumoca", "ngspice"), help="independent simulator")
-    p.add_argument("--qp", metavar="FILE.npz", help="problem file")
-    p.add_argument("--example", metavar="NAME", help="built-in problem (default paper-circle)")
-    p.add_argument("--N", type=int, help="prediction horizon of the paper-circle MPC QP")
-    p.add_argument("--Nu", type=int, help="control horizon of the paper-circle MPC QP")
+    from .cli import problem_args
+
+    problem_args(p, what="cross-check the circuit of this QP")
     p.add_argument("--final-tol", type=float, help="tolerance on the final states (problem units)")
     circuit_args(p)
     p.add_argument("--json", action="store_true", help="print one JSON object")

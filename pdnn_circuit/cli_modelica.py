@@ -8,6 +8,8 @@ from __future__ import annotations
 import argparse
 import sys
 
+from . import cli
+
 __all__ = ["register"]
 
 _EPILOG = """\
@@ -30,11 +32,7 @@ def register(sub, circuit_args) -> None:
     """Add the ``export-modelica`` subcommand to the subparsers ``sub``."""
     p = sub.add_parser("export-modelica", help="export the circuit as a Modelica model (package PDNNCircuit)",
                        epilog=_EPILOG, formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("--N", type=int, default=None, help="MPC prediction horizon (default 3)")
-    p.add_argument("--Nu", type=int, default=None, help="MPC control horizon (default 2)")
-    p.add_argument("--example", metavar="NAME", default=None,
-                   help="built-in MPC problem (default paper-circle)")
-    p.add_argument("--qp", metavar="FILE.npz", default=None, help="export the circuit of this QP instead")
+    cli.problem_args(p)
     p.add_argument("--sparse", action="store_true", help="the sparse netlist's board (pruned multipliers)")
     p.add_argument("--name", default=None, help="Modelica model name (default PDNN_k<k>_<circuit>_seed<seed>)")
     p.add_argument("--t-end", dest="t_end", type=float, default=None, metavar="SECONDS",
@@ -45,33 +43,11 @@ def register(sub, circuit_args) -> None:
     p.set_defaults(func=_cmd_export_modelica)
 
 
-def _problem(args):
-    from dataclasses import replace
-
-    from .cli import UsageError
-    from .examples import EXAMPLES, mpc_example
-    from .mpc import PAPER_CIRCLE, PAPER_LANE_CHANGE
-
-    if args.qp:
-        if args.example or args.N is not None or args.Nu is not None:
-            raise UsageError("--qp excludes --example, --N and --Nu")
-        from .qp import load_qp
-
-        return load_qp(args.qp), args.qp
-    name = args.example or "paper-circle"
-    if name not in EXAMPLES:
-        raise UsageError(f"--example: unknown example {name!r} (choose from {', '.join(EXAMPLES)})")
-    base = PAPER_CIRCLE if name == "paper-circle" else PAPER_LANE_CHANGE
-    cfg = replace(base, N=args.N if args.N is not None else base.N,
-                  Nu=args.Nu if args.Nu is not None else base.Nu)
-    return mpc_example(name, cfg).qp, f"example {name} (N = {cfg.N}, Nu = {cfg.Nu})"
-
-
 def _cmd_export_modelica(args) -> int:
     from .cli import EXIT_OK, _emit_json
     from .modelica_export import export_modelica
 
-    qp, source = _problem(args)
+    qp, source = cli.problem_from_args(args)
     res = export_modelica(qp, args.output, circuit=args.circuit, seed=args.seed, sparse=args.sparse,
                           name=args.name, t_end=args.t_end)
     if args.json:

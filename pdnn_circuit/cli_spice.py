@@ -8,6 +8,8 @@ from __future__ import annotations
 
 import argparse
 
+from . import cli
+
 __all__ = ["register"]
 
 _EPILOG = """\
@@ -29,11 +31,7 @@ def register(sub, circuit_args) -> None:
     """Add the ``export-spice`` subcommand to the subparsers ``sub``."""
     p = sub.add_parser("export-spice", help="export the circuit as an ngspice deck",
                        epilog=_EPILOG, formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("--N", type=int, default=None, help="MPC prediction horizon (default 3)")
-    p.add_argument("--Nu", type=int, default=None, help="MPC control horizon (default 2)")
-    p.add_argument("--example", metavar="NAME", default=None,
-                   help="built-in MPC problem (default paper-circle)")
-    p.add_argument("--qp", metavar="FILE.npz", default=None, help="export the circuit of this QP instead")
+    cli.problem_args(p)
     p.add_argument("--sparse", action="store_true", help="prune structurally-zero multipliers")
     p.add_argument("--t-end", dest="t_end", type=float, default=None, metavar="S",
                    help="transient stop time, s (default: 2x the emulator's settling time)")
@@ -47,31 +45,6 @@ def register(sub, circuit_args) -> None:
     p.set_defaults(func=_cmd_export_spice)
 
 
-def _problem(args):
-    from dataclasses import replace
-
-    from .cli import UsageError
-    from .examples import EXAMPLES, mpc_example
-    from .mpc import PAPER_CIRCLE, PAPER_LANE_CHANGE
-
-    if args.qp:
-        if args.example or args.N is not None or args.Nu is not None:
-            raise UsageError("--qp excludes --example, --N and --Nu")
-        from .qp import load_qp
-
-        return load_qp(args.qp), args.qp
-    name = args.example or "paper-circle"
-    if name not in EXAMPLES:
-        raise UsageError(f"--example: unknown example {name!r} (choose from {', '.join(EXAMPLES)})")
-    base = PAPER_CIRCLE if name == "paper-circle" else PAPER_LANE_CHANGE
-    for flag, v in (("--N", args.N), ("--Nu", args.Nu)):
-        if v is not None and v < 1:
-            raise UsageError(f"{flag}: must be ≥ 1, got {v}")
-    cfg = replace(base, N=args.N if args.N is not None else base.N,
-                  Nu=args.Nu if args.Nu is not None else base.Nu)
-    return mpc_example(name, cfg).qp, f"example {name} (N = {cfg.N}, Nu = {cfg.Nu})"
-
-
 def _cmd_export_spice(args) -> int:
     from .cli import EXIT_OK, UsageError, _emit_json
     from .spice import export_deck
@@ -81,7 +54,7 @@ def _cmd_export_spice(args) -> int:
             raise UsageError(f"{flag}: must be a finite time > 0 s, got {v:g}")
     if not (args.tol > 0):
         raise UsageError(f"--tol: must be > 0, got {args.tol:g}")
-    qp, source = _problem(args)
+    qp, source = cli.problem_from_args(args)
     deck = export_deck(qp, circuit=args.circuit, seed=args.seed, sparse=args.sparse, t_end=args.t_end,
                        tol=args.tol, max_step=args.max_step)
     with open(args.output, "w") as fh:
