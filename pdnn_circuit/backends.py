@@ -62,12 +62,17 @@ class SampleResult:
 
 
 class Backend:
-    """Contract: ``solve(problem) -> SampleResult``; ``close()`` frees resources."""
+    """Contract: ``solve(problem, record=None) -> SampleResult``; ``close()`` frees resources.
+
+    ``record`` asks a circuit backend to return this sample's transient (``t``, ``d``) for
+    the figures; ``None`` means the backend's own ``record`` setting. Digital backends
+    ignore it.
+    """
 
     name = "backend"
     is_circuit = False
 
-    def solve(self, problem: MPCProblem) -> SampleResult:  # pragma: no cover - interface
+    def solve(self, problem: MPCProblem, record=None) -> SampleResult:  # pragma: no cover - interface
         raise NotImplementedError
 
     def close(self) -> None:
@@ -113,7 +118,7 @@ class EmulatorBackend(Backend):
             self._d = None
         return self._real, self._kappa
 
-    def solve(self, problem: MPCProblem) -> SampleResult:
+    def solve(self, problem: MPCProblem, record=None) -> SampleResult:
         from .emulator import program, run_model
 
         t0 = time.perf_counter()
@@ -127,11 +132,12 @@ class EmulatorBackend(Backend):
         d = run.d[0]
         self._d, self._rows = d.copy(), rows
         status = "solved" if run.status == "settled" else "not_settled"
+        rec = self.record if record is None else bool(record)
         return SampleResult(du=d[:problem.qp.n].copy(), status=status,
                             settle_time=float(run.settle_time[0]), residual=lvi.residual(d),
                             rate=run.convergence_rate(0, self.tol), wall_time=time.perf_counter() - t0,
-                            t=run.t if self.record else None,
-                            d=(run.ys[:, 0, :lvi.k] / kappa) if self.record else None)
+                            t=run.t if rec else None,
+                            d=(run.ys[:, 0, :lvi.k] / kappa) if rec else None)
 
 
 class DigitalBackend(Backend):
@@ -149,7 +155,7 @@ class DigitalBackend(Backend):
         self._fn = BASELINES[solver]
         self._prev = None
 
-    def solve(self, problem: MPCProblem) -> SampleResult:
+    def solve(self, problem: MPCProblem, record=None) -> SampleResult:
         t0 = time.perf_counter()
         kw = {}
         if self._prev is not None and self._prev.shape == (problem.qp.n,):

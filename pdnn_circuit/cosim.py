@@ -152,7 +152,7 @@ def run_closed_loop(trajectory, *, duration: float, config: MPCConfig = MPCConfi
                 prob = build_qp(x_e, u_prev, ref.v, ref.omega, config, soften_state=True)
                 softened = True
                 infeasible += 1
-            res = backend.solve(prob)
+            res = backend.solve(prob, record=k in keep_at)  # transients only for the figures
             du = np.asarray(res.du, dtype=float)
             if res.status != "solved" or not np.all(np.isfinite(du)):
                 failed += 1

@@ -178,9 +178,12 @@ class MonteCarloResult:
         plt.close(fig)
 
 
+ENGINES = ("emulator", "kernel")
+
+
 def monte_carlo(qp, circuit="typical", samples: int = 1000, seed: int = 0, tol: float = 1e-6,
                 chunk: int = 100, progress=None, *, lam=None, sparse: bool = False, t_max=None,
-                max_wall: float = 600.0, u_ref=None) -> MonteCarloResult:
+                max_wall: float = 600.0, u_ref=None, engine: str = "emulator", threads=None) -> MonteCarloResult:
     """Distribution of solution error and settling time over sampled circuit instances.
 
     Parameters
@@ -198,6 +201,10 @@ def monte_carlo(qp, circuit="typical", samples: int = 1000, seed: int = 0, tol: 
     t_max : float, optional — circuit-time budget per chunk, s (default 1e5 λ)
     max_wall : float — wall-time budget per chunk, s
     u_ref : array_like, optional — reference optimum (default: ideal PDNN to 1e-10)
+    engine : str — ``"emulator"`` (numpy, a chunk shares one step size) or ``"kernel"``
+        (the compiled circuit core of the FMUs through ctypes, :func:`pdnn_circuit.kernel.run_boards`:
+        the same boards — the same ξ from ``realize`` — each integrated on its own; needs gcc)
+    threads : int, optional — kernel engine: parallel C calls (default: CPU count, ≤ 4)
 
     Returns
     -------
@@ -211,6 +218,8 @@ def monte_carlo(qp, circuit="typical", samples: int = 1000, seed: int = 0, tol: 
 
     if not isinstance(qp, QP):
         raise TypeError(f"qp: expected a QP, got {type(qp).__name__}")
+    if engine not in ENGINES:
+        raise ValueError(f"engine: must be one of {', '.join(ENGINES)}, got {engine!r}")
     for name, v in (("samples", samples), ("chunk", chunk)):
         if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or v < 1:
             raise ValueError(f"{name}: must be an integer ≥ 1, got {v!r}")
@@ -219,6 +228,17 @@ def monte_carlo(qp, circuit="typical", samples: int = 1000, seed: int = 0, tol: 
         raise ValueError(f"tol: must be a finite number > 0, got {tol!r}")
     wall0 = time.perf_counter()
     spec = get_spec(circuit)
+    if u_ref is None and engine == "kernel":  # the same reference, from the compiled core
+        from .kernel import CircuitKernel
+
+        ker = CircuitKernel(qp, "ideal", tol=1e-10, sparse=sparse, lam=lam, max_steps=200_000)
+        try:
+            out = ker.solve(qp.to_lvi(), DEFAULT_T_MAX_LAMBDA * ker.spec.lam, cold=True)
+        finally:
+            ker.close()
+        if not out.settled:
+            raise ValueError("qp: the ideal reference solve did not settle")
+        u_ref = out.d[:qp.n]
     if u_ref is None:
         ref = solve(qp, tol=1e-10, check=False)
         if ref.status != "solved":
@@ -237,13 +257,21 @@ def monte_carlo(qp, circuit="typical", samples: int = 1000, seed: int = 0, tol: 
         while done < samples:
             B = min(chunk, samples - done)
             real = real0 if c == 0 else realize(net, spec, seed=int(seed), batch=B, start=done)
-            model = program(real, net.lvi, kappa)
-            run = run_model(model, tol=tol, t_max=t_max, max_wall=max_wall)
-            u = run.d[:, :n]
+            if engine == "kernel":
+                from .kernel import run_boards
+
+                d, st, _, bad, msg = run_boards(net, real, net.lvi, kappa, tol=tol, t_max=t_max, threads=threads)
+                u = d[:, :n]
+                st = np.where(bad == 0, st, np.nan)
+                status = "settled" if np.all(np.isfinite(st)) else (f"error: {msg}" if np.any(bad) else "t_end")
+            else:
+                model = program(real, net.lvi, kappa)
+                run = run_model(model, tol=tol, t_max=t_max, max_wall=max_wall)
+                u, st, status = run.d[:, :n], np.asarray(run.settle_time, dtype=float), run.status
             errors.append(np.max(np.abs(u - u_ref[None, :]), axis=1) if n else np.zeros(B))
-            settles.append(np.asarray(run.settle_time, dtype=float))
+            settles.append(st)
             us.append(u)
-            statuses.append(run.status)
+            statuses.append(status)
             done += B
             c += 1
             bar.update(done)

@@ -52,9 +52,16 @@ paper QP: rtol = atol = tol stalls for 2·10⁴ steps, 0.01·tol settles in ~100
 
 
 def stiffness(lvi: LVI) -> float:
-    """``‖(I + Mᵀ)M‖∞``: the largest rate (per λ) at which eq. (32) can move."""
-    M = lvi.M
-    return float(np.max(np.sum(np.abs(M + M.T @ M), axis=1))) if lvi.k else 0.0
+    """``‖M‖∞ + ‖M‖₁‖M‖∞ ≥ ‖(I + Mᵀ)M‖∞``: a bound of the fastest rate (per λ) of eq. (32).
+
+    An O(k²) bound rather than the O(k³) product, so that the compiled core (model.c)
+    can evaluate the same number every time it is programmed."""
+    if not lvi.k:
+        return 0.0
+    A = np.abs(lvi.M)
+    ninf = float(np.max(A.sum(axis=1)))
+    n1 = float(np.max(A.sum(axis=0)))
+    return ninf + n1 * ninf
 
 
 def local_error_tol(tol: float, lvi: LVI) -> float:

@@ -466,3 +466,70 @@ def test_valgrind_1000_cycles(fmu_dir):
                           "-q", str(exe)], capture_output=True, text=True, timeout=600)
     assert out.returncode == 0, out.stderr[-3000:]
     assert "bad=0" in out.stdout
+
+
+# ------------------------------------------------------------------ convergence rate
+@pytest.mark.parametrize("circuit", ["ideal", "typical"])
+def test_convergence_rate_output_equals_emulator_fit(paper_fmus, paper_qp, circuit):
+    """The FMU fits the decay rate of ‖λ ḋ‖₂ over its accepted steps as
+    ``emulator.ModelRun.convergence_rate`` does over the same transient: equal to 1e-3
+    relative in one doStep (the same ODE, step points a few % apart); communication
+    points in between truncate steps and move the fitted points, which changes the fit
+    by well under 1 %; NaN before the first step."""
+    from pdnn_circuit.emulator import prepare, program, run_model
+
+    net, real, kappa, _ = prepare(paper_qp, circuit, seed=0)
+    run = run_model(program(real, net.lvi, kappa), tol=1e-6, t_max=1e-3, record=True)
+    ref = run.convergence_rate(0, 1e-6)
+    one = Slave(paper_fmus[circuit].path)
+    s = Slave(paper_fmus[circuit].path)
+    try:
+        assert np.isnan(s.real("convergence_rate"))
+        one.step(0.1)
+        assert one.settled
+        assert np.isfinite(ref) and ref > 1e4
+        assert one.real("convergence_rate") == pytest.approx(ref, rel=1e-3)
+        for _ in range(5):
+            s.step(2e-6)
+        s.step(0.1)
+        assert s.settled
+        rate = s.real("convergence_rate")
+        assert rate == pytest.approx(ref, rel=1e-2)
+        s.step(0.1)  # fast-forward: the fit of the transient stays
+        assert s.real("convergence_rate") == rate
+    finally:
+        s.free()
+        one.free()
+
+
+def test_convergence_rate_layout(paper_fmus):
+    from fmpy import read_model_description
+
+    from pdnn_circuit.fmu import variable_names
+
+    for version in (2, 3):
+        names = variable_names(30, fmi_version=version)
+        assert names["convergence_rate"] == max(names.values())  # appended: earlier references unchanged
+    md = read_model_description(paper_fmus["ideal"].path)
+    var = next(v for v in md.modelVariables if v.name == "convergence_rate")
+    assert var.causality == "output" and var.unit == "1/s"
+    assert var in [o.variable for o in md.outputs]
+
+
+def test_backend_one_dostep_per_sample_unless_recorded(paper_fmus):
+    """The fmu backend advances a sample in one doStep (the FMU reports the rate), and in
+    sub-steps only when that sample's transient is asked for."""
+    from pdnn_circuit.fmu.backend import FMUBackend
+
+    prob = build_qp([0.05, 0.05, 0.07], [0.0, 0.0], 0.5, 0.25, MPCConfig())
+    be = FMUBackend("ideal", record=False)
+    try:
+        res = be.solve(prob)
+        inst = next(iter(be._inst.values()))
+        assert res.status == "solved" and res.t is None and np.isfinite(res.rate) and res.rate > 0
+        assert inst.t == pytest.approx(prob.config.tau)
+        rec = be.solve(build_qp([0.04, 0.05, 0.07], [0.01, 0.0], 0.5, 0.25, MPCConfig()), record=True)
+        assert rec.t is not None and len(rec.t) > 2 and rec.d.shape == (len(rec.t), 30)
+        assert np.max(np.abs(rec.d[-1, :prob.qp.n] - rec.du)) < 1e-5
+    finally:
+        be.close()

@@ -510,3 +510,25 @@ def test_valgrind_fmi3_cycles(fmu3_dir):
                           "-q", str(exe)], capture_output=True, text=True, timeout=600)
     assert out.returncode == 0, out.stderr[-3000:]
     assert "bad=0" in out.stdout
+
+
+def test_convergence_rate_equals_fmi2(fmu3_dir, paper_fmus3, paper_qp):
+    """The new Float64 output ``convergence_rate`` (scalar) agrees with the FMI 2 FMU."""
+    from pdnn_circuit.fmu import export_fmu, variable_names
+
+    two = export_fmu(paper_qp, fmu3_dir / "rate2.fmu", circuit="typical", seed=0)
+    a = Slave3(paper_fmus3["typical"].path, name="a")
+    b = Slave(two.path, name="b")
+    try:
+        assert a.vr["convergence_rate"] == variable_names(30, fmi_version=3)["convergence_rate"]
+        assert np.isnan(a.real("convergence_rate"))
+        a.step(0.1)
+        b.step(0.1)
+        ra = a.real("convergence_rate")
+        assert np.isfinite(ra) and ra > 0
+        assert ra == pytest.approx(b.real("convergence_rate"), rel=1e-12)
+        with pytest.raises(Exception):
+            a.set("convergence_rate", 1.0)  # an output, not settable
+    finally:
+        a.free()
+        b.free()

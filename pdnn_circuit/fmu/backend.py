@@ -2,12 +2,17 @@
 
 One FMU per LVI size is exported (generated C, compiled with gcc) on first use and
 instantiated once; every sample re-programs its inputs and advances it by the sampling
-interval. The circuit keeps its state between samples (the physical warm start), and
-once settled the FMU fast-forwards, so a 0.1 s step costs only the transient.
+interval in **one** ``doStep``. The circuit keeps its state between samples (the
+physical warm start), and once settled the FMU fast-forwards, so a 0.1 s step costs only
+the transient. The FMU itself reports the settling time and the exponential convergence
+rate (its ``convergence_rate`` output: the decay rate of the quiescence fitted over the
+sample's accepted ODE steps, as :meth:`pdnn_circuit.emulator.ModelRun.convergence_rate`
+does).
 
-To check exponential convergence the sample is advanced first in sub-steps of
-``sub_step`` λ, reading the projection residual at each communication point, until the
-FMU reports ``settled``; the rest of the sampling interval follows in one step.
+Only a sample whose transient is asked for (``solve(..., record=True)``; the closed loop
+asks for the few samples of its convergence figure) is advanced in sub-steps of
+``sub_step`` λ, reading ``d`` at each communication point, until the FMU reports
+``settled``; the rest of the sampling interval follows in one step.
 """
 
 from __future__ import annotations
@@ -33,10 +38,9 @@ class FMUBackend(Backend):
     circuit : preset name, TOML path or CircuitSpec
     seed : int — the board (fixed in the FMU)
     tol : float — settling tolerance (FMU parameter ``tol``)
-    record : bool — keep the sub-step residuals (for the convergence fit)
-    tau : float — the sampling interval the FMU is advanced by, s (default: the problem's)
-    sub_step : float — sub-step for the convergence check, in units of λ
-    max_sub_steps : int — sub-steps per sample before one large step finishes it
+    record : bool — default of ``solve``'s ``record``: return every sample's transient
+    sub_step : float — communication sub-step of a recorded transient, in units of λ
+    max_sub_steps : int — sub-steps per recorded sample before one large step finishes it
     """
 
     name = "fmu"
@@ -67,50 +71,38 @@ class FMUBackend(Backend):
                                           name=f"pdnn_k{lvi.k}")
         return self._inst[key]
 
-    def solve(self, problem: MPCProblem) -> SampleResult:
+    def solve(self, problem: MPCProblem, record=None) -> SampleResult:
         t0 = time.perf_counter()
+        rec = self.record if record is None else bool(record)
         lvi = problem.qp.to_lvi()
         fmu = self._instance(lvi)
         fmu.program(lvi)
-        lam, tau = self.spec.lam, problem.config.tau
-        h = self.sub_step * lam
-        ts, rs, ds, used = [0.0], [np.nan], [fmu.d], 0.0
-        for _ in range(self.max_sub):
-            if used + h >= tau:
-                break
-            fmu.step(h)
-            used += h
-            ts.append(used)
-            rs.append(fmu.real("residual"))
-            if self.record:
-                ds.append(fmu.d)
-            if fmu.settled:
-                break
+        tau = problem.config.tau
+        ts = ds = None
+        used = 0.0
+        if rec:  # sub-steps for the figure: d at every communication point until settled
+            h = self.sub_step * self.spec.lam
+            ts, ds = [0.0], [fmu.d]
+            for _ in range(self.max_sub):
+                if used + h >= tau:
+                    break
+                fmu.step(h)
+                used += h
+                d, _, _, _, settled = fmu.outputs()
+                ts.append(used)
+                ds.append(d)
+                if settled:
+                    break
         fmu.step(tau - used)
-        d = fmu.d
-        settled = fmu.settled
-        settle = fmu.real("settle_time") if settled else np.nan
-        rate = _fit_rate(np.asarray(ts[1:]), np.asarray(rs[1:]), self.tol)
+        d, residual, settle, rate, settled = fmu.outputs()
         return SampleResult(du=d[:problem.qp.n].copy(), status="solved" if settled else "not_settled",
-                            settle_time=settle, residual=lvi.residual(d), rate=rate,
+                            settle_time=settle if settled else np.nan, residual=residual, rate=rate,
                             wall_time=time.perf_counter() - t0,
-                            t=np.asarray(ts) if self.record else None,
-                            d=np.asarray(ds) if self.record else None)
+                            t=np.asarray(ts) if rec else None,
+                            d=np.asarray(ds) if rec else None)
 
     def close(self) -> None:
         for inst in self._inst.values():
             inst.close()
         self._inst.clear()
         shutil.rmtree(self._tmp, ignore_errors=True)
-
-
-def _fit_rate(t, r, tol):
-    """Exponential decay rate (1/s) of the residual samples above the floor ``tol``."""
-    if t.size < 3:
-        return float("nan")
-    sel = (r > tol) & (r < 0.5 * np.max(r)) & np.isfinite(r)
-    if np.count_nonzero(sel) < 3:
-        sel = (r > tol) & np.isfinite(r)
-    if np.count_nonzero(sel) < 3:
-        return float("nan")
-    return float(-np.polyfit(t[sel], np.log(r[sel]), 1)[0])

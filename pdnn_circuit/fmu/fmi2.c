@@ -197,6 +197,7 @@ static int get_real(const Instance *c, fmi2ValueReference vr, double *v)
     else if (vr == VR_RESIDUAL) *v = pdnn_residual(m);
     else if (vr == VR_SETTLE_TIME) *v = pdnn_settle_time(m);
     else if (vr < VR_SETTLED) *v = m->par[vr - VR_PAR];
+    else if (vr == VR_RATE) *v = pdnn_convergence_rate(m);
     else return 0;
     return 1;
 }

@@ -207,7 +207,7 @@ static size_t float64_size(fmi3ValueReference vr)
 {
     if (vr == VR3_M) return (size_t)PDNN_KK;
     if (vr >= VR3_P && vr <= VR3_D) return (size_t)PDNN_K;
-    if (vr == VR3_TIME || vr == VR3_RESIDUAL || vr == VR3_SETTLE_TIME) return 1;
+    if (vr == VR3_TIME || vr == VR3_RESIDUAL || vr == VR3_SETTLE_TIME || vr == VR3_RATE) return 1;
     if (vr >= VR3_PAR && vr < VR3_PAR + P_NPAR) return 1;
     return 0;
 }
@@ -257,6 +257,7 @@ fmi3Status fmi3GetFloat64(fmi3Instance instance, const fmi3ValueReference vr[], 
             break;
         case VR3_RESIDUAL: values[pos++] = pdnn_residual(m); break;
         case VR3_SETTLE_TIME: values[pos++] = pdnn_settle_time(m); break;
+        case VR3_RATE: values[pos++] = pdnn_convergence_rate(m); break;
         default: values[pos++] = m->par[r - VR3_PAR];
         }
     }

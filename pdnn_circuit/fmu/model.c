@@ -19,10 +19,18 @@ void pdnn_defaults(PdnnModel *m)
     memset(m, 0, sizeof(*m));
     for (i = 0; i < P_NPAR; i++) m->par[i] = pdnn_par0[i];
     m->max_steps = PDNN_MAX_STEPS0;
+#ifndef PDNN_RUNTIME_BOARD
     memcpy(m->M, pdnn_M0, sizeof(m->M));
     memcpy(m->p, pdnn_p0, sizeof(m->p));
     memcpy(m->lo, pdnn_lo0, sizeof(m->lo));
     memcpy(m->hi, pdnn_hi0, sizeof(m->hi));
+#else /* the inputs come at run time: start from the empty problem, d = 0 on R^k */
+    for (i = 0; i < K; i++) {
+        m->lo[i] = -PDNN_INF_THRESHOLD;
+        m->hi[i] = PDNN_INF_THRESHOLD;
+    }
+#endif
+    m->rate_stride = 1;
     m->inputs_changed = 1;
 }
 
@@ -78,7 +86,6 @@ int pdnn_check_input(unsigned idx, double v, char *msg, int len)
         snprintf(msg, (size_t)len, "input index %u out of range", idx);
         return PDNN_ERROR;
     }
-    input_name(idx, name, sizeof(name));
     if (isnan(v)) why = "is NaN";
     else if (idx < VR_LO) { /* M, p: finite */
         if (!(fabs(v) < PDNN_INF_THRESHOLD)) why = "must be finite (|x| < 1e30)";
@@ -87,7 +94,8 @@ int pdnn_check_input(unsigned idx, double v, char *msg, int len)
     } else { /* hi: finite or +inf (>= 1e30) */
         if (isinf(v) || v <= -PDNN_INF_THRESHOLD) why = "must be finite or >= 1e30 (= +inf)";
     }
-    if (why) {
+    if (why) { /* the name only when needed: this check runs for every input of every sample */
+        input_name(idx, name, sizeof(name));
         snprintf(msg, (size_t)len, "input %s = %g: %s", name, v, why);
         return PDNN_ERROR;
     }
@@ -151,9 +159,31 @@ int pdnn_check_step(const PdnnModel *m, double tc, double H, char *msg, int len)
     return PDNN_OK;
 }
 
+void pdnn_xi_from_flat(PdnnXi *xi, const double *f)
+{
+    xi->gmA = f; f += KK;
+    xi->omA = f; f += KK;
+    xi->gsA = f; f += KK;
+    xi->o1 = f; f += K;
+    xi->g2 = f; f += 3 * K;
+    xi->o2 = f; f += K;
+    xi->dlo = f; f += K;
+    xi->dhi = f; f += K;
+    xi->g3 = f; f += 2 * K;
+    xi->o3 = f; f += K;
+    xi->gmB = f; f += KK;
+    xi->omB = f; f += KK;
+    xi->gsB = f; f += KK;
+    xi->o4 = f; f += K;
+    xi->g5 = f; f += 2 * K;
+    xi->o5 = f; f += K;
+    xi->lam_ratio = f; f += K;
+    xi->oI = f;
+}
+
 /* Component values from the unit draws and the tolerance parameters (realization.realize)
  * and the programmed inputs (emulator.CircuitModel.__post_init__). */
-static int program(PdnnModel *m, char *msg, int len)
+static int program(PdnnModel *m, const PdnnXi *xi, char *msg, int len)
 {
     const double *P = m->par;
     double kap = P[P_KAPPA], rail = inf_if_big(P[P_RAIL]), gbw = inf_if_big(P[P_GBW]);
@@ -166,6 +196,19 @@ static int program(PdnnModel *m, char *msg, int len)
             return PDNN_ERROR;
         }
     }
+    {   /* stiffness bound ||M||_inf + ||M||_1 ||M||_inf >= ||(I + M^T) M||_inf (pdnn.stiffness) */
+        double ninf = 0.0, n1 = 0.0;
+        for (i = 0; i < K; i++) {
+            double r = 0.0, c = 0.0;
+            for (j = 0; j < K; j++) {
+                r += fabs(m->M[i * K + j]);
+                c += fabs(m->M[j * K + i]);
+            }
+            ninf = fmax(ninf, r);
+            n1 = fmax(n1, c);
+        }
+        m->stiff = ninf + n1 * ninf;
+    }
     m->rail = rail;
     m->A0 = inf_if_big(P[P_INT_DC_GAIN]);
     m->sr = inf_if_big(P[P_SLEW_RATE]) * P[P_LAMBDA];
@@ -173,16 +216,17 @@ static int program(PdnnModel *m, char *msg, int len)
     m->bw = isfinite(gbw);
     m->ns = m->bw ? 6 * K : K;
     m->maxomA = m->maxomB = 0.0;
+    m->nzA_ptr[0] = m->nzB_ptr[0] = 0;
     for (i = 0; i < K; i++) {
         double cA = 0.0, cB = 0.0, mxA = 0.0, mxB = 0.0, lo, hi;
         for (j = 0; j < K; j++) {
             int ij = i * K + j, ji = j * K + i;
-            double gmA = 1.0 + P[P_MUL_GAIN_TOL] * pdnn_xi_gmA[ij];
-            double gmB = 1.0 + P[P_MUL_GAIN_TOL] * pdnn_xi_gmB[ij];
-            m->omA[ij] = P[P_MUL_OFFSET] * pdnn_xi_omA[ij] * pdnn_maskA[ij];
-            m->omB[ij] = P[P_MUL_OFFSET] * pdnn_xi_omB[ij] * pdnn_maskB[ij];
-            m->gsA[ij] = 1.0 + P[P_SUM_GAIN_TOL] * pdnn_xi_gsA[ij];
-            m->gsB[ij] = 1.0 + P[P_SUM_GAIN_TOL] * pdnn_xi_gsB[ij];
+            double gmA = 1.0 + P[P_MUL_GAIN_TOL] * xi->gmA[ij];
+            double gmB = 1.0 + P[P_MUL_GAIN_TOL] * xi->gmB[ij];
+            m->omA[ij] = P[P_MUL_OFFSET] * xi->omA[ij] * pdnn_maskA[ij];
+            m->omB[ij] = P[P_MUL_OFFSET] * xi->omB[ij] * pdnn_maskB[ij];
+            m->gsA[ij] = 1.0 + P[P_SUM_GAIN_TOL] * xi->gsA[ij];
+            m->gsB[ij] = 1.0 + P[P_SUM_GAIN_TOL] * xi->gsB[ij];
             m->MA[ij] = gmA * (pdnn_maskA[ij] ? m->M[ij] : 0.0);
             m->MB[ij] = gmB * (pdnn_maskB[ij] ? m->M[ji] : 0.0);
             m->GA[ij] = m->gsA[ij] * m->MA[ij];
@@ -194,22 +238,35 @@ static int program(PdnnModel *m, char *msg, int len)
             if (fabs(m->omA[ij]) > m->maxomA) m->maxomA = fabs(m->omA[ij]);
             if (fabs(m->omB[ij]) > m->maxomB) m->maxomB = fabs(m->omB[ij]);
         }
-        m->o1[i] = P[P_SUM_OFFSET] * pdnn_xi_o1[i] * (1.0 + pdnn_n_inputs[0 * K + i]) * pdnn_hasMd[i];
-        m->o2[i] = P[P_SUM_OFFSET] * pdnn_xi_o2[i] * (1.0 + pdnn_n_inputs[1 * K + i]);
-        m->o3[i] = P[P_SUM_OFFSET] * pdnn_xi_o3[i] * (1.0 + pdnn_n_inputs[2 * K + i]);
-        m->o4[i] = P[P_SUM_OFFSET] * pdnn_xi_o4[i] * (1.0 + pdnn_n_inputs[3 * K + i]) * pdnn_hasMTe[i];
-        m->o5[i] = P[P_SUM_OFFSET] * pdnn_xi_o5[i] * (1.0 + pdnn_n_inputs[4 * K + i]);
+        m->o1[i] = P[P_SUM_OFFSET] * xi->o1[i] * (1.0 + pdnn_n_inputs[0 * K + i]) * pdnn_hasMd[i];
+        m->o2[i] = P[P_SUM_OFFSET] * xi->o2[i] * (1.0 + pdnn_n_inputs[1 * K + i]);
+        m->o3[i] = P[P_SUM_OFFSET] * xi->o3[i] * (1.0 + pdnn_n_inputs[2 * K + i]);
+        m->o4[i] = P[P_SUM_OFFSET] * xi->o4[i] * (1.0 + pdnn_n_inputs[3 * K + i]) * pdnn_hasMTe[i];
+        m->o5[i] = P[P_SUM_OFFSET] * xi->o5[i] * (1.0 + pdnn_n_inputs[4 * K + i]);
         m->cA[i] = cA + m->o1[i];
         m->cB[i] = cB + m->o4[i];
         m->maxMA[i] = mxA;
         m->maxMB[i] = mxB;
-        for (j = 0; j < 3; j++) m->g2[3 * i + j] = 1.0 + P[P_SUM_GAIN_TOL] * pdnn_xi_g2[3 * i + j];
-        for (j = 0; j < 2; j++) {
-            m->g3[2 * i + j] = 1.0 + P[P_SUM_GAIN_TOL] * pdnn_xi_g3[2 * i + j];
-            m->g5[2 * i + j] = 1.0 + P[P_SUM_GAIN_TOL] * pdnn_xi_g5[2 * i + j];
+        m->nzA_ptr[i + 1] = m->nzA_ptr[i];
+        m->nzB_ptr[i + 1] = m->nzB_ptr[i];
+        for (j = 0; j < K; j++) {
+            int ij = i * K + j;
+            if (m->MA[ij] != 0.0) {
+                m->nzA_col[m->nzA_ptr[i + 1]] = j;
+                m->nzA_G[m->nzA_ptr[i + 1]++] = m->GA[ij];
+            }
+            if (m->MB[ij] != 0.0) {
+                m->nzB_col[m->nzB_ptr[i + 1]] = j;
+                m->nzB_G[m->nzB_ptr[i + 1]++] = m->GB[ij];
+            }
         }
-        m->lam_ratio[i] = 1.0 + P[P_LAM_TOL] * pdnn_xi_lam_ratio[i];
-        m->oI[i] = P[P_INT_OFFSET] * pdnn_xi_oI[i];
+        for (j = 0; j < 3; j++) m->g2[3 * i + j] = 1.0 + P[P_SUM_GAIN_TOL] * xi->g2[3 * i + j];
+        for (j = 0; j < 2; j++) {
+            m->g3[2 * i + j] = 1.0 + P[P_SUM_GAIN_TOL] * xi->g3[2 * i + j];
+            m->g5[2 * i + j] = 1.0 + P[P_SUM_GAIN_TOL] * xi->g5[2 * i + j];
+        }
+        m->lam_ratio[i] = 1.0 + P[P_LAM_TOL] * xi->lam_ratio[i];
+        m->oI[i] = P[P_INT_OFFSET] * xi->oI[i];
         for (j = 0; j < 5; j++) {
             double ng = 1.0 + pdnn_n_inputs[j * K + i];
             m->tau[j * K + i] = (m->bw && pdnn_n_inputs[j * K + i] > 0)
@@ -223,8 +280,8 @@ static int program(PdnnModel *m, char *msg, int len)
             if (!isfinite(lo)) lo = -rail;
             if (!isfinite(hi)) hi = rail;
         }
-        m->lo_v[i] = lo + P[P_LIM_THRESHOLD_TOL] * pdnn_xi_dlo[i];
-        m->hi_v[i] = hi + P[P_LIM_THRESHOLD_TOL] * pdnn_xi_dhi[i];
+        m->lo_v[i] = lo + P[P_LIM_THRESHOLD_TOL] * xi->dlo[i];
+        m->hi_v[i] = hi + P[P_LIM_THRESHOLD_TOL] * xi->dhi[i];
     }
     return PDNN_OK;
 }
@@ -242,7 +299,8 @@ static double max_abs(const double *v, int n)
 /* Sigma1 (A multipliers) or Sigma4 (B multipliers): out = sat(sum_j gs_ij sat(Mg_ij x_j + om_ij) + o) */
 static void mult(const PdnnModel *m, int which_b, const double *x, double *out)
 {
-    const double *Mg = which_b ? m->MB : m->MA, *G = which_b ? m->GB : m->GA;
+    const double *Mg = which_b ? m->MB : m->MA, *G = which_b ? m->nzB_G : m->nzA_G;
+    const int *ptr = which_b ? m->nzB_ptr : m->nzA_ptr, *col = which_b ? m->nzB_col : m->nzA_col;
     const double *gs = which_b ? m->gsB : m->gsA, *om = which_b ? m->omB : m->omA;
     const double *c = which_b ? m->cB : m->cA, *o = which_b ? m->o4 : m->o1;
     const double *mx = which_b ? m->maxMB : m->maxMA;
@@ -257,8 +315,9 @@ static void mult(const PdnnModel *m, int which_b, const double *x, double *out)
         if (slow) {
             for (j = 0; j < K; j++) s += gs[i * K + j] * sat(Mg[i * K + j] * x[j] + om[i * K + j], rail);
             s += o[i];
-        } else {
-            for (j = 0; j < K; j++) s += G[i * K + j] * x[j];
+        } else { /* no multiplier can saturate: the nonzero weights in column order (the zero
+                  * ones add exactly 0.0, and their offsets are in c), so this is the dense sum */
+            for (j = ptr[i]; j < ptr[i + 1]; j++) s += G[j] * x[col[j]];
             s += c[i];
         }
         if (isfinite(rail)) s = sat(s, rail);
@@ -272,12 +331,31 @@ static double net_s(const PdnnModel *m, int i, double v, double Md)
     return sat(g2[0] * v - g2[1] * Md - g2[2] * m->p_v[i] + m->o2[i], m->rail);
 }
 
+/* base + sign * knee * softplus(z), the same double as that expression, without the
+ * transcendental calls where they cannot change it:
+ *  - z > 37.5: softplus(z) = z + log1p(e), e = exp(-z) < 2^-54 < ulp(z)/2, so it is z;
+ *  - z < -37.5: softplus(z) = log1p(exp(z)) = exp(z), since log1p(x) returns x for
+ *    |x| < 2^-54 (glibc, fdlibm); and when knee * exp(z) is below a quarter ulp of base
+ *    (bounded above by a power of two of z) the sum rounds back to base. */
+static double add_knee(double base, double sign, double z, double knee)
+{
+    double sp;
+    if (z > 37.5) sp = z;
+    else if (z < -37.5) {
+        if (z < -746.0) return base + sign * (knee * 0.0); /* exp(z) underflows to 0 */
+        if (base != 0.0 && knee * ldexp(1.0, (int)(z * 1.4426950408889634) + 1) < fabs(base) * 0x1p-55)
+            return base;
+        sp = exp(z);
+    } else sp = softplus(z);
+    return base + sign * (knee * sp);
+}
+
 static double net_g(const PdnnModel *m, int i, double s)
 {
     double lo = m->lo_v[i], hi = m->hi_v[i], knee = m->knee, out = s;
     if (knee <= 0) return fmin(fmax(s, lo), hi);
-    if (isfinite(lo)) out = lo + knee * softplus((s - lo) / knee);
-    if (isfinite(hi)) out -= knee * softplus((s - hi) / knee);
+    if (isfinite(lo)) out = add_knee(lo, 1.0, (s - lo) / knee, knee);
+    if (isfinite(hi)) out = add_knee(out, -1.0, (s - hi) / knee, knee);
     return out;
 }
 
@@ -395,16 +473,76 @@ static const double DP_E[7] = {
     -2187.0 / 6784 + 92097.0 / 339200, 11.0 / 84 - 187.0 / 2100, -1.0 / 40,
 };
 
-int pdnn_do_step(PdnnModel *m, double H, char *msg, int len)
+/* record one (t, quiescence) point of the transient for the rate fit; when the buffer is
+ * full keep every other point and record every second one from then on */
+static void rate_record(PdnnModel *m, double t_rel, double q)
+{
+    int i;
+    if (q > m->rate_qmax) m->rate_qmax = q;
+    if (m->rate_count++ % m->rate_stride != 0) return;
+    if (m->rate_n == PDNN_RATE_BUF) {
+        for (i = 0; i < PDNN_RATE_BUF / 2; i++) {
+            m->rate_t[i] = m->rate_t[2 * i];
+            m->rate_q[i] = m->rate_q[2 * i];
+        }
+        m->rate_n = PDNN_RATE_BUF / 2;
+        m->rate_stride *= 2;
+        if ((m->rate_count - 1) % m->rate_stride != 0) return;
+    }
+    m->rate_t[m->rate_n] = t_rel;
+    m->rate_q[m->rate_n++] = q;
+}
+
+/* emulator.ModelRun.convergence_rate: least squares of log q against circuit time over
+ * the points with 0 < t, floor < q < 10 % of the peak, floor = tol (problem units) */
+double pdnn_convergence_rate(const PdnnModel *m)
+{
+    const double top = 0.1 * m->rate_qmax, floor = m->par[P_TOL] * m->par[P_KAPPA];
+    double st = 0.0, sl = 0.0, stt = 0.0, stl = 0.0, mt, ml;
+    int i, n = 0;
+    if (!m->started) return NAN;
+    for (i = 0; i < m->rate_n; i++) {
+        double q = m->rate_q[i], t = m->rate_t[i];
+        if (q < top && q > floor && t > 0) {
+            st += t;
+            sl += log(q);
+            n++;
+        }
+    }
+    if (n < 4) return NAN;
+    mt = st / n;
+    ml = sl / n;
+    for (i = 0; i < m->rate_n; i++) {
+        double q = m->rate_q[i], t = m->rate_t[i];
+        if (q < top && q > floor && t > 0) {
+            stt += (t - mt) * (t - mt);
+            stl += (t - mt) * (log(q) - ml);
+        }
+    }
+    return stt > 0 ? -stl / stt : NAN;
+}
+
+#ifndef PDNN_RUNTIME_BOARD
+static const PdnnXi board = {
+    pdnn_xi_gmA, pdnn_xi_omA, pdnn_xi_gsA, pdnn_xi_o1, pdnn_xi_g2, pdnn_xi_o2, pdnn_xi_dlo, pdnn_xi_dhi,
+    pdnn_xi_g3, pdnn_xi_o3, pdnn_xi_gmB, pdnn_xi_omB, pdnn_xi_gsB, pdnn_xi_o4, pdnn_xi_g5, pdnn_xi_o5,
+    pdnn_xi_lam_ratio, pdnn_xi_oI,
+};
+
+int pdnn_do_step(PdnnModel *m, double H, char *msg, int len) { return pdnn_do_step_board(m, &board, H, msg, len); }
+#endif
+
+int pdnn_do_step_board(PdnnModel *m, const PdnnXi *xi, double H, char *msg, int len)
 {
     const double lam = m->par[P_LAMBDA], tol = m->par[P_TOL];
-    const double settle_v = tol * m->par[P_KAPPA], rtol = 0.01 * tol, atol = 0.01 * settle_v;
-    double T, s = 0.0;
+    const double settle_v = tol * m->par[P_KAPPA];
+    double T, s = 0.0, rtol, atol;
     int n, i, st;
     long nstep = 0;
 
     if (!m->started || m->inputs_changed) {
-        if (program(m, msg, len) != PDNN_OK) return PDNN_ERROR;
+        double q0;
+        if (program(m, xi, msg, len) != PDNN_OK) return PDNN_ERROR;
         if (!m->started) initial_state(m);
         m->started = 1;
         m->inputs_changed = 0;
@@ -413,12 +551,21 @@ int pdnn_do_step(PdnnModel *m, double H, char *msg, int len)
         m->t_change = m->t;
         m->h = 0.0;
         rhs(m, m->y, m->f);
-        if (quiet(m, m->f) <= settle_v) m->settled = 1; /* quiescent at the start */
+        q0 = quiet(m, m->f);
+        m->rate_n = 0;
+        m->rate_count = 0;
+        m->rate_stride = 1;
+        m->rate_qmax = 0.0;
+        rate_record(m, 0.0, q0);
+        if (q0 <= settle_v) m->settled = 1; /* quiescent at the start */
     }
     if (m->settled || H <= 0) { /* fast-forward: the circuit is at rest */
         m->t += H;
         return PDNN_OK;
     }
+    /* local error tolerance 0.01 tol over the stiffness bound (pdnn.local_error_tol) */
+    rtol = 0.01 * tol / fmax(1.0, m->stiff);
+    atol = rtol * m->par[P_KAPPA];
     n = m->ns;
     T = H / lam;
     if (m->h <= 0) { /* first step of a transient (ode.integrate) */
@@ -462,7 +609,7 @@ int pdnn_do_step(PdnnModel *m, double H, char *msg, int len)
         if (!isfinite(err)) err = 1e10;
         m->steps++;
         if (err <= 1.0) {
-            double fac, hnew;
+            double fac, hnew, q;
             s += hh;
             if (clamp(m, m->ytmp)) rhs(m, m->ytmp, m->f);
             else memcpy(m->f, m->stage[6], sizeof(double) * (size_t)n);
@@ -472,7 +619,9 @@ int pdnn_do_step(PdnnModel *m, double H, char *msg, int len)
                     snprintf(msg, (size_t)len, "the circuit state diverged at t = %.6g s", m->t + s * lam);
                     return PDNN_ERROR;
                 }
-            if (quiet(m, m->f) <= settle_v) {
+            q = quiet(m, m->f);
+            rate_record(m, m->t + s * lam - m->t_change, q);
+            if (q <= settle_v) {
                 m->settled = 1;
                 m->settle_time = m->t + s * lam - m->t_change;
                 break;

@@ -15,6 +15,17 @@
 #define PDNN_KK (PDNN_K * PDNN_K)
 #define PDNN_NS_MAX (6 * PDNN_K)
 #define PDNN_INF_THRESHOLD 1e30 /* |x| >= 1e30 means infinite (thresholds, ideal gains) */
+#define PDNN_RATE_BUF 2048       /* recorded (t, quiescence) points of one transient for the rate fit */
+/* number of unit draws xi of one board, flat in the order of PdnnXi */
+#define PDNN_NXI (6 * PDNN_KK + 16 * PDNN_K)
+
+/* The unit draws xi in [-1, 1] of one board (realization.realize, the same order and shapes:
+ * k x k row-major for the multipliers and their summer inputs, k x 3 / k x 2 for g2, g3, g5).
+ * The FMUs use the tables of model_data.h; the ctypes kernel passes other boards' draws. */
+typedef struct {
+    const double *gmA, *omA, *gsA, *o1, *g2, *o2, *dlo, *dhi, *g3, *o3;
+    const double *gmB, *omB, *gsB, *o4, *g5, *o5, *lam_ratio, *oI;
+} PdnnXi;
 
 /* parameters, in the order of pdnn_circuit.fmu.export.PARAMETERS */
 enum {
@@ -44,7 +55,8 @@ enum {
 #define VR_KCONST (VR_SEED + 1u)
 #define VR_NCONST (VR_KCONST + 1u)
 #define VR_STEPS (VR_NCONST + 1u)
-#define VR_COUNT (VR_STEPS + 1u)
+#define VR_RATE (VR_STEPS + 1u) /* convergence_rate, appended so earlier references stay put */
+#define VR_COUNT (VR_RATE + 1u)
 #define PDNN_NIN VR_D /* number of scalar inputs */
 
 /* FMI 3 value references: one per (array) variable, mirrored by
@@ -64,7 +76,8 @@ enum {
 #define VR3_KCONST (VR3_SEED + 1u)
 #define VR3_NCONST (VR3_KCONST + 1u)
 #define VR3_STEPS (VR3_NCONST + 1u)
-#define VR3_COUNT (VR3_STEPS + 1u)
+#define VR3_RATE (VR3_STEPS + 1u) /* convergence_rate (Float64) */
+#define VR3_COUNT (VR3_RATE + 1u)
 
 typedef struct {
     /* parameters and inputs (problem units) */
@@ -78,9 +91,14 @@ typedef struct {
     int ns;               /* number of states */
     double rail, A0, sr;  /* rail (inf = none), integrator DC gain, slew per lambda */
     double knee;
+    double stiff;         /* ||M||_inf + ||M||_1 ||M||_inf, bound of the fastest rate (per lambda) */
     double MA[PDNN_KK], GA[PDNN_KK], gsA[PDNN_KK], omA[PDNN_KK], cA[PDNN_K], maxMA[PDNN_K];
     double MB[PDNN_KK], GB[PDNN_KK], gsB[PDNN_KK], omB[PDNN_KK], cB[PDNN_K], maxMB[PDNN_K];
     double maxomA, maxomB;
+    /* nonzero programmed weights per row (CSR): a multiplier of weight exactly 0 outputs its
+     * offset, which the constants cA, cB already hold, so the products skip it */
+    int nzA_ptr[PDNN_K + 1], nzA_col[PDNN_KK], nzB_ptr[PDNN_K + 1], nzB_col[PDNN_KK];
+    double nzA_G[PDNN_KK], nzB_G[PDNN_KK];
     double o1[PDNN_K], g2[3 * PDNN_K], o2[PDNN_K], g3[2 * PDNN_K], o3[PDNN_K];
     double o4[PDNN_K], g5[2 * PDNN_K], o5[PDNN_K];
     double p_v[PDNN_K], lo_v[PDNN_K], hi_v[PDNN_K];
@@ -96,6 +114,14 @@ typedef struct {
     int settled;
     double settle_time;   /* s; frozen when settled */
     long steps;           /* accepted + rejected ODE steps since instantiation */
+
+    /* convergence record of the present transient: quiescence (V) at accepted step points,
+     * circuit seconds since the inputs changed; every rate_stride-th point once the buffer
+     * has been thinned (emulator.ModelRun.convergence_rate fits the same points) */
+    int rate_n, rate_stride;
+    long rate_count;
+    double rate_qmax;     /* peak quiescence of the transient (all points, thinned or not) */
+    double rate_t[PDNN_RATE_BUF], rate_q[PDNN_RATE_BUF];
 
     /* scratch (not part of the meaningful state) */
     double stage[7][PDNN_NS_MAX];
@@ -119,11 +145,20 @@ int pdnn_set_parameter(PdnnModel *m, int i, double value, char *msg, int len);
 /* Check the arguments of a doStep (finite, step >= 0, the communication point matches the
  * FMU time); returns PDNN_OK or PDNN_ERROR with a message. */
 int pdnn_check_step(const PdnnModel *m, double t_comm, double H, char *msg, int len);
-/* Integrate over H seconds from the current time (inputs applied at its start). */
+/* Integrate over H seconds from the current time (inputs applied at its start), on the
+ * board of model_data.h (not in a PDNN_RUNTIME_BOARD build) or on the board xi. */
+#ifndef PDNN_RUNTIME_BOARD
 int pdnn_do_step(PdnnModel *m, double H, char *msg, int len);
+#endif
+int pdnn_do_step_board(PdnnModel *m, const PdnnXi *xi, double H, char *msg, int len);
+/* the PdnnXi of a flat array of PDNN_NXI draws (the order of PdnnXi) */
+void pdnn_xi_from_flat(PdnnXi *xi, const double *flat);
 /* Outputs */
 double pdnn_output_d(const PdnnModel *m, int i);
 double pdnn_residual(const PdnnModel *m);
 double pdnn_settle_time(const PdnnModel *m);
+/* fitted exponential decay rate (1/s) of the quiescence over the present transient; NaN
+ * with fewer than 4 points between 10 % of its peak and the floor tol */
+double pdnn_convergence_rate(const PdnnModel *m);
 
 #endif

@@ -59,6 +59,20 @@ class FMUInstance:
         k = self.k
         self._vr_M = [self.vr[f"M[{i + 1},{j + 1}]"] for i in range(k) for j in range(k)]
         self._vr = {fam: [self.vr[f"{fam}[{i + 1}]"] for i in range(k)] for fam in ("p", "lo", "hi", "d")}
+        # the per-sample calls go straight to the C functions with ctypes arrays built once
+        # (fmpy's setReal/getReal convert Python lists element by element)
+        from fmpy.fmi2 import fmi2Boolean, fmi2Real, fmi2ValueReference
+
+        vin = self._vr_M + self._vr["p"] + self._vr["lo"] + self._vr["hi"]
+        self._in_vr = (fmi2ValueReference * len(vin))(*vin)
+        self._in = np.empty(len(vin))
+        self._in_ptr = self._in.ctypes.data_as(ctypes.POINTER(fmi2Real))
+        vout = self._vr["d"] + [self.vr[n] for n in ("residual", "settle_time", "convergence_rate")]
+        self._out_vr = (fmi2ValueReference * len(vout))(*vout)
+        self._out = np.empty(len(vout))
+        self._out_ptr = self._out.ctypes.data_as(ctypes.POINTER(fmi2Real))
+        self._settled_vr = (fmi2ValueReference * 1)(self.vr["settled"])
+        self._settled = (fmi2Boolean * 1)()
         self._call(self._slave.setupExperiment, startTime=0.0)
         self._call(self._slave.enterInitializationMode)
         for key, val in (params or {}).items():
@@ -74,12 +88,25 @@ class FMUInstance:
                                + (f" ({detail})" if detail else "")) from None
 
     def program(self, lvi) -> None:
-        """Set the inputs ``M, p, lo, hi`` from an LVI (±inf thresholds as ±1e30)."""
+        """Set the inputs ``M, p, lo, hi`` from an LVI (±inf thresholds as ±1e30), in one call."""
+        k = self.k
+        kk = k * k
+        buf = self._in
+        buf[:kk] = np.asarray(lvi.M, float).reshape(-1)
+        buf[kk:kk + k] = lvi.p
+        np.maximum(lvi.lo, -_BIG, out=buf[kk + k:kk + 2 * k])
+        np.minimum(lvi.hi, _BIG, out=buf[kk + 2 * k:])
         s = self._slave
-        self._call(s.setReal, self._vr_M, list(np.asarray(lvi.M, float).reshape(-1)))
-        self._call(s.setReal, self._vr["p"], list(np.asarray(lvi.p, float)))
-        self._call(s.setReal, self._vr["lo"], list(np.maximum(lvi.lo, -_BIG)))
-        self._call(s.setReal, self._vr["hi"], list(np.minimum(lvi.hi, _BIG)))
+        self._call(s.fmi2SetReal, s.component, self._in_vr, len(buf), self._in_ptr)
+
+    def outputs(self):
+        """``(d, residual, settle_time, convergence_rate, settled)`` in two calls."""
+        s = self._slave
+        self._call(s.fmi2GetReal, s.component, self._out_vr, len(self._out), self._out_ptr)
+        self._call(s.fmi2GetBoolean, s.component, self._settled_vr, 1, self._settled)
+        o = self._out
+        k = self.k
+        return o[:k].copy(), float(o[k]), float(o[k + 1]), float(o[k + 2]), bool(self._settled[0])
 
     def step(self, h: float) -> None:
         """One communication step of ``h`` seconds."""
@@ -88,7 +115,7 @@ class FMUInstance:
 
     @property
     def d(self) -> np.ndarray:
-        return np.array(self._slave.getReal(self._vr["d"]))
+        return self.outputs()[0]
 
     def real(self, name: str) -> float:
         return float(self._slave.getReal([self.vr[name]])[0])

@@ -1,0 +1,120 @@
+/* ctypes API of the PDNN circuit core (pdnn_circuit.kernel): the model.c of the FMUs,
+ * compiled with a model_data.h that holds only the structure (PDNN_RUNTIME_BOARD), so that
+ * the boards' unit draws xi and the inputs come from the caller.  No FMI state machine:
+ * Python checks the call order; every computation is in model.c. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "model.h"
+
+typedef struct {
+    PdnnModel m;
+    PdnnXi xi;
+} Kernel;
+
+int pdnn_k_info(int *k, int *n, int *nxi, int *npar)
+{
+    *k = PDNN_K;
+    *n = PDNN_N;
+    *nxi = PDNN_NXI;
+    *npar = P_NPAR;
+    return (int)sizeof(PdnnModel);
+}
+
+void *pdnn_k_new(void)
+{
+    Kernel *h = (Kernel *)calloc(1, sizeof(Kernel));
+    if (h) pdnn_defaults(&h->m);
+    return h;
+}
+
+void pdnn_k_free(void *h) { free(h); }
+
+/* parameters (P_NPAR, model.h order) and the step budget; checked */
+int pdnn_k_set_parameters(void *hv, const double *par, int max_steps, char *msg, int len)
+{
+    Kernel *h = (Kernel *)hv;
+    int i;
+    for (i = 0; i < P_NPAR; i++)
+        if (pdnn_set_parameter(&h->m, i, par[i], msg, len) != PDNN_OK) return PDNN_ERROR;
+    h->m.max_steps = max_steps;
+    return pdnn_check_parameters(&h->m, msg, len);
+}
+
+/* the board: PDNN_NXI unit draws (PdnnXi order); the caller keeps the array alive */
+void pdnn_k_set_board(void *hv, const double *xi)
+{
+    Kernel *h = (Kernel *)hv;
+    pdnn_xi_from_flat(&h->xi, xi);
+    h->m.inputs_changed = 1; /* reprogram the component values at the next step */
+}
+
+/* all inputs at once: M (k x k row-major), p, lo, hi (|x| >= 1e30: infinite) */
+int pdnn_k_set_inputs(void *hv, const double *in, char *msg, int len)
+{
+    Kernel *h = (Kernel *)hv;
+    unsigned i;
+    for (i = 0; i < PDNN_NIN; i++)
+        if (pdnn_set_input(&h->m, i, in[i], msg, len) != PDNN_OK) return PDNN_ERROR;
+    return PDNN_OK;
+}
+
+/* discharge: the next step starts from d = 0 (as the first doStep of an FMU) */
+void pdnn_k_discharge(void *hv)
+{
+    Kernel *h = (Kernel *)hv;
+    h->m.started = 0;
+    h->m.inputs_changed = 1;
+}
+
+int pdnn_k_step(void *hv, double H, char *msg, int len)
+{
+    Kernel *h = (Kernel *)hv;
+    return pdnn_do_step_board(&h->m, &h->xi, H, msg, len);
+}
+
+/* d (k, problem units) and out = [residual, settle_time, settled, convergence_rate, steps, t] */
+void pdnn_k_outputs(const void *hv, double *d, double *out)
+{
+    const Kernel *h = (const Kernel *)hv;
+    int i;
+    for (i = 0; i < PDNN_K; i++) d[i] = pdnn_output_d(&h->m, i);
+    out[0] = pdnn_residual(&h->m);
+    out[1] = pdnn_settle_time(&h->m);
+    out[2] = (h->m.started && h->m.settled) ? 1.0 : 0.0;
+    out[3] = pdnn_convergence_rate(&h->m);
+    out[4] = (double)h->m.steps;
+    out[5] = h->m.t;
+}
+
+/* B boards (xi: B x PDNN_NXI), each discharged, programmed with the same inputs and run for
+ * H seconds (it stops integrating once quiescent).  Per board: d (B x k), settle time
+ * (NaN: not settled), steps and status (0 ok, 1 error: its message is in msg).  Boards
+ * first .. first + count - 1 only, so that callers can split a batch between threads. */
+int pdnn_k_batch(const double *par, int max_steps, const double *in, const double *xi, int first, int count,
+                 double H, double *d, double *settle, double *steps, int *status, char *msg, int len)
+{
+    Kernel *h = (Kernel *)pdnn_k_new();
+    int b, i, bad = 0;
+    if (!h) return -1;
+    for (b = first; b < first + count; b++) {
+        pdnn_defaults(&h->m);
+        status[b] = 0;
+        if (pdnn_k_set_parameters(h, par, max_steps, msg, len) != PDNN_OK
+            || pdnn_k_set_inputs(h, in, msg, len) != PDNN_OK) {
+            free(h);
+            return -1;
+        }
+        pdnn_xi_from_flat(&h->xi, xi + (size_t)b * PDNN_NXI);
+        if (pdnn_do_step_board(&h->m, &h->xi, H, msg, len) != PDNN_OK) {
+            status[b] = 1;
+            bad++;
+        }
+        for (i = 0; i < PDNN_K; i++) d[(size_t)b * PDNN_K + i] = pdnn_output_d(&h->m, i);
+        settle[b] = (h->m.started && h->m.settled) ? h->m.settle_time : NAN;
+        steps[b] = (double)h->m.steps;
+    }
+    free(h);
+    return bad;
+}

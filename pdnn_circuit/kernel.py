@@ -1,0 +1,326 @@
+"""The compiled circuit core through ctypes: the FMUs' ``model.c``, without FMI.
+
+The FMUs compile the circuit core (``pdnn_circuit/fmu/model.c``) with a ``model_data.h``
+that holds one board's unit draws ξ. Here the same ``model.c`` is compiled with a
+``model_data.h`` of the structure only (``PDNN_RUNTIME_BOARD``) and a small C API
+(``fmu/kernel_api.c``), and the boards' ξ and the inputs are passed at run time. So one
+shared library per netlist structure and circuit spec serves every seed and every QP of
+that structure; it is cached on disk under the content hash of its sources
+(``$XDG_CACHE_HOME/pdnn_circuit/kernels`` or the temporary directory) and built with the
+FMUs' flags (``-O2 -Wall -Wextra -Werror -std=c99``).
+
+* :class:`CircuitKernel` — one board, programmed and stepped like an FMU instance
+  (``program``, ``step``, ``outputs``), without the FMI calls' overhead.
+* :func:`run_boards` — ``B`` boards (e.g. a Monte Carlo batch from
+  :func:`~pdnn_circuit.realization.realize`) with one problem, in one C call per thread.
+  Each board is integrated on its own (its own step sizes), from ``d = 0``, until quiescent.
+
+Example
+-------
+>>> from pdnn_circuit.examples import example_problem
+>>> from pdnn_circuit.kernel import CircuitKernel
+>>> ker = CircuitKernel(example_problem("paper-circle"), circuit="typical", seed=0)
+>>> out = ker.solve(example_problem("paper-circle").to_lvi())
+>>> out.settled, out.d[:2]                                       # doctest: +SKIP
+"""
+
+from __future__ import annotations
+
+import ctypes
+import hashlib
+import os
+import tempfile
+import threading
+from concurrent.futures import ThreadPoolExecutor
+from dataclasses import dataclass
+
+import numpy as np
+
+__all__ = ["CircuitKernel", "KernelOutputs", "KernelLibrary", "load_kernel", "board_draws", "run_boards",
+           "kernel_cache_dir"]
+
+_BIG = 1e30
+_SOURCES = ("model.h", "model.c", "kernel_api.c")
+_LOCK = threading.Lock()
+_LIBS: dict = {}
+_DP = ctypes.POINTER(ctypes.c_double)
+
+
+def kernel_cache_dir() -> str:
+    """Where compiled kernels are kept: ``$XDG_CACHE_HOME/pdnn_circuit/kernels``, else a
+    per-user folder in the temporary directory."""
+    base = os.environ.get("XDG_CACHE_HOME")
+    if base:
+        return os.path.join(base, "pdnn_circuit", "kernels")
+    uid = os.getuid() if hasattr(os, "getuid") else "user"
+    return os.path.join(tempfile.gettempdir(), f"pdnn_circuit_kernels_{uid}")
+
+
+def _ptr(a: np.ndarray):
+    return a.ctypes.data_as(_DP)
+
+
+class KernelLibrary:
+    """The compiled core for one netlist structure and circuit spec (see :func:`load_kernel`)."""
+
+    def __init__(self, path: str, k: int, n: int):
+        lib = ctypes.CDLL(path)
+        vp, ci, cd, cc = ctypes.c_void_p, ctypes.c_int, ctypes.c_double, ctypes.c_char_p
+        ip = ctypes.POINTER(ctypes.c_int)
+        lib.pdnn_k_info.argtypes = [ip, ip, ip, ip]
+        lib.pdnn_k_info.restype = ci
+        lib.pdnn_k_new.restype = vp
+        lib.pdnn_k_new.argtypes = []
+        lib.pdnn_k_free.argtypes = [vp]
+        lib.pdnn_k_free.restype = None
+        lib.pdnn_k_set_parameters.argtypes = [vp, _DP, ci, cc, ci]
+        lib.pdnn_k_set_parameters.restype = ci
+        lib.pdnn_k_set_board.argtypes = [vp, _DP]
+        lib.pdnn_k_set_board.restype = None
+        lib.pdnn_k_set_inputs.argtypes = [vp, _DP, cc, ci]
+        lib.pdnn_k_set_inputs.restype = ci
+        lib.pdnn_k_discharge.argtypes = [vp]
+        lib.pdnn_k_discharge.restype = None
+        lib.pdnn_k_step.argtypes = [vp, cd, cc, ci]
+        lib.pdnn_k_step.restype = ci
+        lib.pdnn_k_outputs.argtypes = [vp, _DP, _DP]
+        lib.pdnn_k_outputs.restype = None
+        lib.pdnn_k_batch.argtypes = [_DP, ci, _DP, _DP, ci, ci, cd, _DP, _DP, _DP, ip, cc, ci]
+        lib.pdnn_k_batch.restype = ci
+        kk, nn, nxi, npar = ci(), ci(), ci(), ci()
+        lib.pdnn_k_info(ctypes.byref(kk), ctypes.byref(nn), ctypes.byref(nxi), ctypes.byref(npar))
+        if (kk.value, nn.value) != (k, n):
+            raise RuntimeError(f"{path}: built for k = {kk.value}, n = {nn.value}, expected {k}, {n}")
+        self.lib, self.path, self.k, self.n, self.nxi, self.npar = lib, path, k, n, nxi.value, npar.value
+
+
+def load_kernel(net, real, cc=None) -> KernelLibrary:
+    """The compiled kernel of a netlist structure and spec (``real.spec``; the structure
+    tables come from the realisation ``real``, any of its boards), built on first use and
+    cached on disk (content hash of ``model_data.h``, the C sources and the flags) and in
+    memory."""
+    import shutil
+    import subprocess
+
+    from .fmu.export import CFLAGS, _model_data, _src
+
+    data_h = _model_data(net, real, net.lvi, real.spec, 1.0, 1e-6, -1, runtime_board=True)
+    sources = {name: _src(name) for name in _SOURCES}
+    sources["model_data.h"] = data_h
+    digest = hashlib.sha256(" ".join(CFLAGS).encode())
+    for name in sorted(sources):
+        digest.update(name.encode() + b"\0" + sources[name].encode() + b"\0")
+    key = digest.hexdigest()[:24]
+    with _LOCK:
+        if key in _LIBS:
+            return _LIBS[key]
+        d = kernel_cache_dir()
+        so = os.path.join(d, f"pdnn_kernel_{key}.so")
+        if not os.path.isfile(so):
+            cc = cc or os.environ.get("CC", "gcc")
+            exe = shutil.which(cc)
+            if exe is None:
+                raise RuntimeError(f"{cc}: C compiler not found (install gcc to use the compiled kernel)")
+            os.makedirs(d, exist_ok=True)
+            with tempfile.TemporaryDirectory(prefix="pdnn_kernel_", dir=d) as tmp:
+                for name, text in sources.items():
+                    with open(os.path.join(tmp, name), "w") as fh:
+                        fh.write(text)
+                out = os.path.join(tmp, "kernel.so")
+                cmd = [exe, *CFLAGS, "-I", tmp, "-o", out, os.path.join(tmp, "model.c"),
+                       os.path.join(tmp, "kernel_api.c"), "-lm"]
+                res = subprocess.run(cmd, capture_output=True, text=True)
+                if res.returncode != 0:
+                    raise RuntimeError(f"compiling the kernel failed:\n{' '.join(cmd)}\n{res.stderr}")
+                os.replace(out, so)  # atomic: concurrent builders leave one complete file
+        lib = KernelLibrary(so, net.k, net.n)
+        _LIBS[key] = lib
+        return lib
+
+
+def board_draws(real) -> np.ndarray:
+    """The unit draws ξ of every board of a realisation, ``(B, 6k² + 16k)``, in the order of
+    the C struct ``PdnnXi`` (that of :func:`~pdnn_circuit.realization.realize`)."""
+    from .fmu.export import _XI_ORDER
+
+    B = real.B
+    return np.ascontiguousarray(np.concatenate([real.xi[name].reshape(B, -1) for name in _XI_ORDER], axis=1))
+
+
+def _inputs(lvi) -> np.ndarray:
+    return np.ascontiguousarray(np.concatenate([np.asarray(lvi.M, float).reshape(-1), lvi.p,
+                                                np.maximum(lvi.lo, -_BIG), np.minimum(lvi.hi, _BIG)]))
+
+
+def _parameters(spec, kappa, tol) -> np.ndarray:
+    from .fmu.export import _param_values
+
+    return np.ascontiguousarray(_param_values(spec, kappa, tol), dtype=float)
+
+
+@dataclass
+class KernelOutputs:
+    """What the kernel reports after a step (the FMU's outputs).
+
+    d : ndarray (k,) — integrator outputs, problem units; residual : float — projection
+    residual of the programmed LVI; settle_time : float — s (time since the inputs changed
+    while not settled); settled : bool; convergence_rate : float — 1/s (nan: too few
+    points); steps : int — ODE steps since creation; t : float — kernel time, s
+    """
+
+    d: np.ndarray
+    residual: float
+    settle_time: float
+    settled: bool
+    convergence_rate: float
+    steps: int
+    t: float
+
+
+class CircuitKernel:
+    """One board of a circuit in the compiled core, programmed and stepped like an FMU.
+
+    Parameters
+    ----------
+    qp_or_lvi : QP or LVI — fixes the structure (k, sparse mask) and the default scale
+    circuit : preset name, TOML path or CircuitSpec
+    seed : int — the board (board ``board`` of ``realize(net, spec, seed)``)
+    tol : float — settling tolerance, problem units
+    kappa : float, optional — signal scale, V/unit (default: the one ``emulator.prepare`` picks)
+    sparse : bool — the sparse netlist
+    lam : float, optional — λ override, s
+    max_steps : int — ODE step budget of one ``step``
+    board : int — which board of the seed
+    """
+
+    def __init__(self, qp_or_lvi, circuit="ideal", *, seed=0, tol=1e-6, kappa=None, sparse=False, lam=None,
+                 max_steps=1_000_000, board=0):
+        from .emulator import prepare
+        from .realization import realize
+
+        net, real, kappa0, _ = prepare(qp_or_lvi, circuit, seed=seed, sparse=sparse, lam=lam)
+        if board:
+            real = realize(net, real.spec, seed=seed, batch=1, start=int(board))
+        self.net, self.spec = net, real.spec
+        self.kappa = float(kappa0 if kappa is None else kappa)
+        self.tol = float(tol)
+        self._lib = load_kernel(net, real)
+        L = self._lib.lib
+        self._h = L.pdnn_k_new()
+        if not self._h:
+            raise MemoryError("pdnn_k_new: out of memory")
+        self._msg = ctypes.create_string_buffer(512)
+        self._xi = board_draws(real)[0].copy()
+        self._call(L.pdnn_k_set_parameters, _ptr(_parameters(self.spec, self.kappa, self.tol)), int(max_steps))
+        L.pdnn_k_set_board(self._h, _ptr(self._xi))
+        k = net.k
+        self._d = np.empty(k)
+        self._out = np.empty(6)
+        self._in = np.empty(k * k + 3 * k)
+        self.t = 0.0
+        self.program(net.lvi)
+
+    @property
+    def k(self) -> int:
+        return self.net.k
+
+    def _call(self, fn, *args):
+        if fn(self._h, *args, self._msg, len(self._msg)) != 0:
+            raise RuntimeError(f"{fn.__name__}: {self._msg.value.decode(errors='replace')}")
+
+    def program(self, lvi) -> None:
+        """Set the inputs ``M, p, lo, hi`` (they take effect at the next step)."""
+        k = self.k
+        if lvi.k != k:
+            raise ValueError(f"lvi: has k = {lvi.k}, the kernel has {k}")
+        kk = k * k
+        buf = self._in
+        buf[:kk] = np.asarray(lvi.M, float).reshape(-1)
+        buf[kk:kk + k] = lvi.p
+        np.maximum(lvi.lo, -_BIG, out=buf[kk + k:kk + 2 * k])
+        np.minimum(lvi.hi, _BIG, out=buf[kk + 2 * k:])
+        self._call(self._lib.lib.pdnn_k_set_inputs, _ptr(buf))
+
+    def discharge(self) -> None:
+        """Start the next step from ``d = 0`` (as a fresh FMU), not from the present charge."""
+        self._lib.lib.pdnn_k_discharge(self._h)
+
+    def step(self, h: float) -> None:
+        """Advance ``h`` seconds of circuit time (stops integrating once quiescent)."""
+        self._call(self._lib.lib.pdnn_k_step, float(h))
+        self.t += h
+
+    def outputs(self) -> KernelOutputs:
+        self._lib.lib.pdnn_k_outputs(self._h, _ptr(self._d), _ptr(self._out))
+        o = self._out
+        return KernelOutputs(d=self._d.copy(), residual=float(o[0]), settle_time=float(o[1]), settled=bool(o[2]),
+                             convergence_rate=float(o[3]), steps=int(o[4]), t=float(o[5]))
+
+    def solve(self, lvi, h: float = 0.1, cold: bool = False) -> KernelOutputs:
+        """Program ``lvi``, advance ``h`` seconds (from ``d = 0`` if ``cold``), return the outputs."""
+        self.program(lvi)
+        if cold:
+            self.discharge()
+        self.step(h)
+        return self.outputs()
+
+    def close(self) -> None:
+        if getattr(self, "_h", None):
+            self._lib.lib.pdnn_k_free(self._h)
+            self._h = None
+
+    def __del__(self):
+        self.close()
+
+
+def run_boards(net, real, lvi, kappa, *, tol=1e-6, t_max=None, max_steps=200_000, threads=None):
+    """Run every board of ``real`` with one LVI from ``d = 0`` until quiescent (or ``t_max``).
+
+    Parameters
+    ----------
+    net : Netlist — the structure; real : Realization — ``B`` boards of it
+    lvi : LVI — the programmed problem; kappa : float — signal scale, V/unit
+    tol : float — settling tolerance, problem units
+    t_max : float — circuit-time budget per board, s (default 1e5 λ, as ``solve``)
+    max_steps : int — ODE step budget per board
+    threads : int — C calls run in parallel (ctypes releases the GIL); default: the CPU count, ≤ 4
+
+    Returns
+    -------
+    d : (B, k) problem units; settle_time : (B,) s (nan: not settled); steps : (B,);
+    status : (B,) int (0: ran, 1: error, e.g. a spent step budget); message : str (last error)
+    """
+    from .pdnn import DEFAULT_T_MAX_LAMBDA
+
+    spec = real.spec
+    lib = load_kernel(net, real)
+    B, k = real.B, net.k
+    t_max = DEFAULT_T_MAX_LAMBDA * spec.lam if t_max is None else float(t_max)
+    xi = board_draws(real)
+    par = _parameters(spec, float(kappa), float(tol))
+    inp = _inputs(lvi)
+    d = np.empty((B, k))
+    settle = np.empty(B)
+    steps = np.empty(B)
+    status = np.zeros(B, dtype=np.intc)
+    threads = min(4, os.cpu_count() or 1) if threads is None else max(1, int(threads))
+    threads = min(threads, B)
+    bounds = np.linspace(0, B, threads + 1).astype(int)
+    msgs = [ctypes.create_string_buffer(512) for _ in range(threads)]
+    ip = status.ctypes.data_as(ctypes.POINTER(ctypes.c_int))
+
+    def work(i):
+        lo, hi = int(bounds[i]), int(bounds[i + 1])
+        r = lib.lib.pdnn_k_batch(_ptr(par), int(max_steps), _ptr(inp), _ptr(xi), lo, hi - lo, t_max * 1.0,
+                                 _ptr(d), _ptr(settle), _ptr(steps), ip, msgs[i], 512)
+        if r < 0:
+            raise RuntimeError(f"pdnn_k_batch: {msgs[i].value.decode(errors='replace')}")
+        return r
+
+    if threads == 1:
+        work(0)
+    else:
+        with ThreadPoolExecutor(threads) as ex:
+            list(ex.map(work, range(threads)))
+    message = next((m.value.decode(errors="replace") for m in msgs if m.value), "")
+    return d, settle, steps, status, message

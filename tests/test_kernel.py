@@ -1,0 +1,135 @@
+"""The compiled circuit core through ctypes (pdnn_circuit.kernel) against the Python
+emulator and the FMU; the Monte Carlo kernel engine.
+
+Tolerances: a single board from ``d = 0`` takes the same ODE steps in C and in numpy,
+so outputs agree to ~1e-12 and we ask 1e-6 (the settling tolerance). A Monte Carlo chunk
+of the emulator shares one step size between its boards, while the kernel integrates
+each board on its own; both stop at quiescence ‖λ ḋ‖₂ ≤ tol, which leaves each within
+about tol/(λ α) ≈ 3e-6 of its equilibrium (α ≈ 3e5 /s, the convergence rate), so those
+are compared within 1e-5.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+import pytest
+
+from test_fmu import Slave, require_tool
+from pdnn_circuit.examples import example_problem
+from pdnn_circuit.lvi import LVI
+
+TOL = 1e-6
+
+
+@pytest.fixture(scope="module")
+def gcc():
+    return require_tool("gcc")
+
+
+@pytest.fixture(scope="module")
+def paper_qp():
+    return example_problem("paper-circle")
+
+
+@pytest.mark.parametrize("circuit", ["ideal", "typical"])
+def test_kernel_equals_emulator_on_paper_qp(gcc, paper_qp, circuit):
+    from pdnn_circuit.emulator import prepare, program, run_model
+    from pdnn_circuit.kernel import CircuitKernel
+
+    net, real, kappa, _ = prepare(paper_qp, circuit, seed=0)
+    run = run_model(program(real, net.lvi, kappa), tol=TOL, t_max=1e-3, record=True)
+    assert run.status == "settled"
+    ker = CircuitKernel(paper_qp, circuit, seed=0, tol=TOL)
+    try:
+        assert ker.kappa == kappa
+        out = ker.solve(net.lvi, 1e-3, cold=True)
+        assert out.settled
+        assert np.max(np.abs(out.d - run.d[0])) <= 1e-6
+        assert out.settle_time == pytest.approx(float(run.settle_time[0]), rel=1e-2)
+        assert out.convergence_rate == pytest.approx(run.convergence_rate(0, TOL), rel=1e-2)
+        if circuit == "ideal":  # the nominal LVI's residual; a typical board solves a perturbed one
+            assert out.residual <= 1e-5
+        again = ker.solve(net.lvi, 1e-3, cold=True)  # discharged again: the same transient
+        assert np.array_equal(again.d, out.d)
+    finally:
+        ker.close()
+
+
+@pytest.mark.parametrize("circuit", ["ideal", "typical"])
+def test_kernel_equals_fmu_bit_for_bit(gcc, tmp_path, paper_qp, circuit):
+    """One C core: the FMU (ξ compiled in) and the kernel (ξ passed in) give the same d."""
+    from pdnn_circuit.fmu import export_fmu
+    from pdnn_circuit.kernel import CircuitKernel
+
+    fmu = export_fmu(paper_qp, tmp_path / f"k_{circuit}.fmu", circuit=circuit, seed=3)
+    s = Slave(fmu.path)
+    ker = CircuitKernel(paper_qp, circuit, seed=3)
+    try:
+        for h in (3e-6, 5e-6, 1e-3):
+            s.step(h)
+            ker.step(h)
+            assert np.max(np.abs(s.d - ker.outputs().d)) <= 1e-12
+        out = ker.outputs()
+        assert out.settle_time == s.real("settle_time")
+        assert out.convergence_rate == s.real("convergence_rate")
+    finally:
+        s.free()
+        ker.close()
+
+
+def test_kernel_boards_equal_emulator_boards(gcc, paper_qp):
+    """A few Monte Carlo boards (the same ξ from ``realize``), each against the emulator
+    running that board alone."""
+    from pdnn_circuit.emulator import prepare, program, run_model
+    from pdnn_circuit.kernel import run_boards
+    from pdnn_circuit.realization import realize
+
+    net, real, kappa, _ = prepare(paper_qp, "typical", seed=5)
+    boards = realize(net, real.spec, seed=5, batch=4)
+    d, st, steps, status, _ = run_boards(net, boards, net.lvi, kappa, tol=TOL, threads=2)
+    assert np.all(status == 0) and np.all(np.isfinite(st))
+    for b in range(4):
+        one = realize(net, real.spec, seed=5, batch=1, start=b)
+        run = run_model(program(one, net.lvi, kappa), tol=TOL, t_max=1e-3)
+        assert np.max(np.abs(d[b] - run.d[0])) <= 1e-6
+        assert st[b] == pytest.approx(float(run.settle_time[0]), rel=1e-2)
+    assert np.ptp(d[:, 0]) > 1e-5  # the boards do differ
+
+
+def test_monte_carlo_kernel_engine_matches_emulator(gcc, paper_qp):
+    from pdnn_circuit.montecarlo import monte_carlo
+
+    a = monte_carlo(paper_qp, "typical", samples=6, chunk=3, seed=1, progress=False, engine="kernel")
+    b = monte_carlo(paper_qp, "typical", samples=6, chunk=3, seed=1, progress=False)
+    assert np.all(a.settled) and np.all(b.settled)
+    assert np.max(np.abs(a.u - b.u)) <= 1e-5
+    assert np.max(np.abs(a.u_ref - b.u_ref)) <= 1e-7
+    np.testing.assert_allclose(a.settle_times, b.settle_times, rtol=0.05)
+    with pytest.raises(ValueError, match="engine"):
+        monte_carlo(paper_qp, "typical", samples=2, engine="gpu")
+
+
+def test_kernel_cache_and_errors(gcc, tmp_path, monkeypatch, paper_qp):
+    from pdnn_circuit import kernel
+    from pdnn_circuit.emulator import prepare
+
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path))
+    monkeypatch.setattr(kernel, "_LIBS", {})
+    net, real, _, _ = prepare(paper_qp, "ideal")
+    lib = kernel.load_kernel(net, real)
+    assert lib.path.startswith(str(tmp_path / "pdnn_circuit" / "kernels"))
+    assert kernel.load_kernel(net, real) is lib
+    monkeypatch.setattr(kernel, "_LIBS", {})
+    assert kernel.load_kernel(net, real).path == lib.path  # from the disk cache, not rebuilt
+    ker = kernel.CircuitKernel(paper_qp, "ideal")
+    try:
+        lvi = paper_qp.to_lvi()
+        bad = dataclasses.replace(lvi, p=np.where(np.arange(lvi.k) == 2, np.nan, lvi.p))
+        with pytest.raises(RuntimeError, match=r"p\[3\].*NaN"):
+            ker.program(bad)
+        with pytest.raises(ValueError, match="lvi"):
+            ker.program(LVI(M=np.eye(2), p=np.zeros(2), lo=-np.ones(2), hi=np.ones(2), n=2))
+    finally:
+        ker.close()
