@@ -157,7 +157,8 @@ def _cmd_montecarlo(args) -> int:
     else:
         qp, source = cli._load_problem(args)
     res = monte_carlo(qp, circuit=args.circuit, samples=args.samples, seed=args.seed, tol=args.tol,
-                      chunk=args.chunk, progress=False if args.json else True, sparse=args.sparse)
+                      chunk=args.chunk, progress=False if args.json else True, sparse=args.sparse,
+                      engine=args.engine)
     if args.plot:
         res.plot(args.plot)
     code = cli.EXIT_OK if res.settled.any() else cli.EXIT_TOLERANCE
@@ -241,6 +242,9 @@ def register(sub, circuit_args) -> None:
             act.help = "circuit specification: a preset name or a TOML file (default: typical)"
     p.add_argument("--samples", type=_pos_int, default=1000, help="circuit instances (default 1000)")
     p.add_argument("--chunk", type=_pos_int, default=100, help="instances per batched run (default 100)")
+    p.add_argument("--engine", choices=("emulator", "kernel"), default="emulator",
+                   help="emulator (numpy, the reference) or kernel (the FMU's compiled C core through "
+                        "ctypes; needs gcc; ~10x faster)")
     p.add_argument("--tol", type=_pos_float, default=1e-6, help="settling tolerance (default 1e-6)")
     p.add_argument("--sparse", action="store_true", help="prune structurally-zero weights")
     p.add_argument("--plot", metavar="FILE.png", help="histograms of error and settling time")
