@@ -4,7 +4,7 @@
 into a C header of constant tables, compiles it with the hand-written circuit core
 (``model.c``, a port of :class:`pdnn_circuit.emulator.CircuitModel` and of the
 Dormand–Prince integrator of :mod:`pdnn_circuit.ode`) and the FMI 2 or FMI 3 layer, and packs a
-self-contained ``.fmu``. See ``docs/README_fmu.md``.
+self-contained ``.fmu``. See the README, section "FMU export".
 """
 
 from .export import PARAMETERS, FmuExport, export_fmu, variable_names
