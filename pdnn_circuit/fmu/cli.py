@@ -8,6 +8,8 @@ from __future__ import annotations
 import argparse
 import sys
 
+from ..cli import problem_args, problem_from_args
+
 __all__ = ["register"]
 
 _EPILOG = """\
@@ -29,11 +31,7 @@ def register(sub, circuit_args) -> None:
     """Add the ``export-fmu`` subcommand to the subparsers ``sub``."""
     p = sub.add_parser("export-fmu", help="export the circuit as an FMI 2.0 or 3.0 co-simulation FMU",
                        epilog=_EPILOG, formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("--N", type=int, default=None, help="MPC prediction horizon (default 3)")
-    p.add_argument("--Nu", type=int, default=None, help="MPC control horizon (default 2)")
-    p.add_argument("--example", metavar="NAME", default=None,
-                   help="built-in MPC problem whose QP sets the start values (default paper-circle)")
-    p.add_argument("--qp", metavar="FILE.npz", default=None, help="export the circuit of this QP instead")
+    problem_args(p)
     p.add_argument("--fmi", type=int, choices=(2, 3), default=2,
                    help="FMI version: 2 (scalar variables, binaries/linux64) or 3 (arrays, binaries/x86_64-linux, "
                         "buildDescription.xml); default 2")
@@ -48,33 +46,11 @@ def register(sub, circuit_args) -> None:
     p.set_defaults(func=_cmd_export_fmu)
 
 
-def _problem(args):
-    from dataclasses import replace
-
-    from ..cli import UsageError
-    from ..examples import EXAMPLES, mpc_example
-    from ..mpc import PAPER_CIRCLE, PAPER_LANE_CHANGE
-
-    if args.qp:
-        if args.example or args.N is not None or args.Nu is not None:
-            raise UsageError("--qp excludes --example, --N and --Nu")
-        from ..qp import load_qp
-
-        return load_qp(args.qp), args.qp
-    name = args.example or "paper-circle"
-    if name not in EXAMPLES:
-        raise UsageError(f"--example: unknown example {name!r} (choose from {', '.join(EXAMPLES)})")
-    base = PAPER_CIRCLE if name == "paper-circle" else PAPER_LANE_CHANGE
-    cfg = replace(base, N=args.N if args.N is not None else base.N,
-                  Nu=args.Nu if args.Nu is not None else base.Nu)
-    return mpc_example(name, cfg).qp, f"example {name} (N = {cfg.N}, Nu = {cfg.Nu})"
-
-
 def _cmd_export_fmu(args) -> int:
     from ..cli import EXIT_INPUT, EXIT_OK, _emit_json
     from .export import export_fmu
 
-    qp, source = _problem(args)
+    qp, source = problem_from_args(args)
     try:
         res = export_fmu(qp, args.output, fmi_version=args.fmi, circuit=args.circuit, seed=args.seed,
                          sparse=args.sparse, tol=args.tol, lam=args.lam,
