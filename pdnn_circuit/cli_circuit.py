@@ -91,12 +91,39 @@ def _cmd_report(args) -> int:
         cli._emit_json(out)
         return cli.EXIT_OK
     print(rep.to_text())
+    if args.list:
+        print()
+        print(_netlist_listing(args.N, args.Nu, args.list, args.sparse))
     if sweep is not None:
         print()
         print(sweep.to_markdown() if args.markdown else sweep.to_text())
     if args.plot:
         print(f"plot         {args.plot}")
     return cli.EXIT_OK
+
+
+def _netlist_listing(N, Nu, which, sparse):
+    """The built netlist of the paper-circle MPC QP, listed per kind and per neuron."""
+    from dataclasses import replace
+
+    from .examples import mpc_example
+    from .mpc import PAPER_CIRCLE, structural_pattern
+    from .netlist import build_netlist
+
+    cfg = replace(PAPER_CIRCLE, N=N, Nu=Nu)
+    lvi = mpc_example("paper-circle", cfg).qp.to_lvi()
+    net = build_netlist(lvi, sparse=sparse, pattern=structural_pattern(cfg) if sparse else None)
+    if which == "all":
+        neurons = list(range(1, net.k + 1))
+    else:
+        try:
+            neurons = [int(x) for x in which.split(",") if x.strip()]
+        except ValueError:
+            raise _cli().UsageError(f"--list: expected neuron numbers like 1,5 or 'all', got {which!r}") from None
+        bad = [i for i in neurons if not 1 <= i <= net.k]
+        if bad:
+            raise _cli().UsageError(f"--list: neuron {bad[0]} is not in 1..{net.k}")
+    return net.describe(neurons, max_lines=10 ** 6)
 
 
 # -------------------------------------------------------------------- simulate
@@ -207,6 +234,9 @@ def register(sub, circuit_args) -> None:
     p.add_argument("--sweep", metavar="N_MIN:N_MAX", help="also tabulate N = N_MIN … N_MAX (Nu fixed)")
     p.add_argument("--plot", metavar="FILE.png", help="log-log plot of the sweep (needs --sweep)")
     p.add_argument("--markdown", action="store_true", help="print the sweep table as Markdown")
+    p.add_argument("--list", metavar="NEURONS", help="also list the netlist's components of these neurons "
+                   "(e.g. 1,5 or all), per kind with their nets")
+    p.add_argument("--sparse", action="store_true", help="list the sparse netlist (with --list)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(func=_cmd_report)
 

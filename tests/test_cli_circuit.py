@@ -123,3 +123,15 @@ def test_help_has_examples(solve_cli):
     for cmd in ("report", "simulate", "montecarlo"):
         r = solve_cli([cmd, "--help"])
         assert r.code == 0 and "examples:" in r.out
+
+
+def test_report_lists_the_netlist_per_neuron(capsys):
+    from pdnn_circuit.cli import main
+
+    assert main(["report", "--list", "1,30"]) == 0
+    out = capsys.readouterr().out
+    assert "neuron 1: " in out and "neuron 30: " in out
+    assert "integrator int[30]" in out and "limiter    lim[1]" in out
+    # dense neuron: k A multipliers + k B multipliers + 5 summers + limiter + integrator
+    assert "neuron 1: 67 components" in out
+    assert main(["report", "--list", "31"]) == 2
