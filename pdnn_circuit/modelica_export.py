@@ -562,7 +562,7 @@ def crosscheck_rumoca(qp, *, circuit="ideal", seed=0, sparse=False, tol=1e-9, va
              "emulator_tol": tol,
              "max_abs_diff_at_emulator_steps": float(np.max(np.abs(Y_at - D_emu))),
              "max_abs_diff_after_5_lambda": float(np.max(np.abs(Y_at - D_emu)[t_emu >= 5 * lam], initial=0.0)),
-             "rumoca_optimum_error": float(np.max(np.abs(Y_tool[-1] - d_star))),
+             "optimum_error": float(np.max(np.abs(Y_tool[-1] - d_star))),
              "emulator_optimum_error": float(np.max(np.abs(D_emu[-1] - d_star))),
              "reference_status": ref.status}
     if keep_dir is not None:

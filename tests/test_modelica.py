@@ -149,7 +149,7 @@ def test_paper_qp_ideal(rumoca, paper):
     assert cc.agrees, cc.to_dict()
     assert cc.final_max_abs_diff <= 1e-6
     assert cc.tube_violations == 0
-    assert cc.extra["rumoca_optimum_error"] <= 1e-6       # the ideal optimum, eq. (32) to 1e-11
+    assert cc.extra["optimum_error"] <= 1e-6       # the ideal optimum, eq. (32) to 1e-11
     assert cc.extra["emulator_optimum_error"] <= 1e-6
     assert cc.extra["max_abs_diff_after_5_lambda"] <= 1e-6  # linear interpolation of a 0.02 λ grid
     d = cc.to_dict()
@@ -164,7 +164,7 @@ def test_paper_qp_typical_inside_tube(rumoca, paper):
     assert cc.tube_violations == 0, cc.to_dict()
     assert cc.final_max_abs_diff <= 1e-6
     # the non-ideal board settles off the ideal optimum, the same amount in both tools
-    assert abs(cc.extra["rumoca_optimum_error"] - cc.extra["emulator_optimum_error"]) <= 1e-6
+    assert abs(cc.extra["optimum_error"] - cc.extra["emulator_optimum_error"]) <= 1e-6
 
 
 def _random_case(seed):
@@ -200,15 +200,15 @@ def test_random_qps_agree(rumoca, seed):
     cc = crosscheck_rumoca(qp, circuit=circuit, seed=seed)
     assert cc.agrees, cc.to_dict()
     if circuit == "ideal":
-        assert cc.extra["rumoca_optimum_error"] <= 1e-6
+        assert cc.extra["optimum_error"] <= 1e-6
     else:
-        assert abs(cc.extra["rumoca_optimum_error"] - cc.extra["emulator_optimum_error"]) <= 1e-6
+        assert abs(cc.extra["optimum_error"] - cc.extra["emulator_optimum_error"]) <= 1e-6
 
 
 def test_sparse_ideal_small(rumoca):
     cc = crosscheck_rumoca(_small_qp(), sparse=True)
     assert cc.agrees, cc.to_dict()
-    assert cc.extra["rumoca_optimum_error"] <= 1e-6
+    assert cc.extra["optimum_error"] <= 1e-6
 
 
 def test_run_rumoca_on_directory(rumoca, tmp_path):
