@@ -13,7 +13,8 @@ import numpy as np
 
 from .qp import QP
 
-__all__ = ["DigitalResult", "solve_osqp", "solve_daqp", "solve_slsqp", "BASELINES", "solve_digital"]
+__all__ = ["DigitalResult", "solve_osqp", "solve_daqp", "solve_slsqp", "BASELINES", "solve_digital",
+           "MissingDependency", "available"]
 
 
 @dataclass
@@ -49,13 +50,24 @@ class DigitalResult:
                               iterations=self.iterations))
 
 
+class MissingDependency(RuntimeError):
+    """An optional Python package (osqp, daqp) is not installed."""
+
+
+def available(solver: str) -> bool:
+    """Whether a digital solver can run here (SLSQP always; OSQP, DAQP if installed)."""
+    import importlib.util
+
+    return solver == "slsqp" or importlib.util.find_spec(solver) is not None
+
+
 def _need(module):
     import importlib
 
     try:
         return importlib.import_module(module)
     except ImportError:
-        raise RuntimeError(f"{module}: not installed (pip install 'pdnn-circuit[test]')") from None
+        raise MissingDependency(f"{module}: not installed (pip install 'pdnn-circuit[test]')") from None
 
 
 class _quiet_stdout:

@@ -203,6 +203,14 @@ def main(argv=None) -> int:
         return EXIT_INPUT
     except BrokenPipeError:  # e.g. piped into head
         return EXIT_OK
+    except RuntimeError as exc:
+        from .baselines import MissingDependency
+        from .crosscheck import ToolMissing
+
+        if not isinstance(exc, (MissingDependency, ToolMissing)):
+            raise
+        print(f"pdnn-circuit: error: {exc}", file=sys.stderr)
+        return EXIT_INPUT
     except (ValueError, OSError) as exc:
         msg = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
         print(f"pdnn-circuit: error: {msg}", file=sys.stderr)

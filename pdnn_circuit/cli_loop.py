@@ -148,9 +148,13 @@ def _cmd_reproduce(args) -> int:
 
     out = args.out
     rows, all_paths, code = [], {}, EXIT_OK
+    from .baselines import available
+
     cb = args.circuit_backend
-    runs = [("paper_circle", "circle", [cb, "slsqp", "osqp"]),
-            ("paper_lane_change", "lane change", [cb, "slsqp", "osqp"])]
+    digital = ["slsqp"] + (["osqp"] if available("osqp") else [])
+    skipped = [] if available("osqp") else ["osqp (not installed: pip install 'pdnn-circuit[test]')"]
+    runs = [("paper_circle", "circle", [cb] + digital),
+            ("paper_lane_change", "lane change", [cb] + digital)]
     if not args.no_typical:
         runs.append(("paper_circle_typical", "circle, typical circuit", [cb]))
     total = sum(len(b) for _, _, b in runs)
@@ -198,6 +202,8 @@ def _cmd_reproduce(args) -> int:
                   f"{f(r['max_abs_heading_error_rad'])} | {f(r['median_settle_time_s'])} | "
                   f"{f(r['max_settle_time_s'])} | {f(r['realtime_margin'])} | {f(r['wall_per_qp_s'])} |")
     md.append("")
+    if skipped:
+        md += [f"Not run: {', '.join(skipped)}.", ""]
     for key, paths in all_paths.items():
         md.append(f"## {key}")
         md += [f"![{n}]({os.path.relpath(p, out)})" for n, p in paths.items() if p.endswith(".png")]
