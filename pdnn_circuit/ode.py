@@ -31,6 +31,7 @@ _A = [
     [9017 / 3168, -355 / 33, 46732 / 5247, 49 / 176, -5103 / 18656],
     [35 / 384, 0.0, 500 / 1113, 125 / 192, -2187 / 6784, 11 / 84],
 ]
+_A_ROWS = [np.array(a, dtype=float) for a in _A]
 _B = np.array([35 / 384, 0.0, 500 / 1113, 125 / 192, -2187 / 6784, 11 / 84, 0.0])
 _E = _B - np.array([5179 / 57600, 0.0, 7571 / 16695, 393 / 640, -92097 / 339200, 187 / 2100, 1 / 40])
 
@@ -120,6 +121,8 @@ def integrate(fun, y0, *, t_end=np.inf, settle_tol=1e-6, rtol=1e-6, atol=1e-9,
     steps = rejected = 0
     wall0 = time.perf_counter()
     K = np.empty((7,) + y.shape)
+    Kf = K.reshape(7, -1)  # a view: stage combinations as one small matrix product
+    shape = y.shape
     status, message = "t_end", f"reached t_end = {t_end:g}"
     while True:
         if t >= t_end * (1 - 1e-15):
@@ -133,11 +136,11 @@ def integrate(fun, y0, *, t_end=np.inf, settle_tol=1e-6, rtol=1e-6, atol=1e-9,
         h = min(h, t_end - t, h_max)
         K[0] = f
         for s in range(1, 7):
-            ys = y + h * np.tensordot(_A[s], K[:s], axes=1)
+            ys = y + h * (_A_ROWS[s] @ Kf[:s]).reshape(shape)
             K[s] = fun(ys)
         nfev += 6
         y_new = ys  # stage 7 is evaluated at the 5th-order solution (FSAL)
-        err_vec = h * np.tensordot(_E, K, axes=1)
+        err_vec = h * (_E @ Kf).reshape(shape)
         scale = atol + rtol * np.maximum(np.abs(y), np.abs(y_new))
         err = float(np.sqrt(np.max(np.mean((err_vec / scale) ** 2, axis=-1))))
         if not np.isfinite(err):
