@@ -51,17 +51,33 @@ noise must stay well below ``tol`` or quiescence is never observed (measured on 
 paper QP: rtol = atol = tol stalls for 2·10⁴ steps, 0.01·tol settles in ~100)."""
 
 
-def stiffness(lvi: LVI) -> float:
-    """``‖M‖∞ + ‖M‖₁‖M‖∞ ≥ ‖(I + Mᵀ)M‖∞``: a bound of the fastest rate (per λ) of eq. (32).
+STIFFNESS_ITERATIONS = 20
+"""Power iterations behind :func:`stiffness` (the compiled core uses the same number)."""
 
-    An O(k²) bound rather than the O(k³) product, so that the compiled core (model.c)
-    can evaluate the same number every time it is programmed."""
-    if not lvi.k:
+
+def stiffness(lvi: LVI) -> float:
+    """``σ(1 + σ)`` with ``σ ≈ ‖M‖₂``: an estimate of the fastest rate (per λ) of eq. (32).
+
+    ``‖(I + Mᵀ)M‖₂ ≤ (1 + ‖M‖₂)‖M‖₂``, and this tracks the spectral radius of the
+    circuit's Jacobian closely (paper QP: 9.8 against 6.3; ``E = [[30]]``: 961 against
+    902), where norm bounds such as ``‖M‖∞(1 + ‖M‖₁)`` overshoot 4×. σ comes from
+    :data:`STIFFNESS_ITERATIONS` power iterations on ``MᵀM`` from the all-ones vector,
+    times 1.05 (power iteration approaches σ from below) — the same arithmetic as the
+    compiled core's ``program()``, O(k²) per iteration."""
+    M = lvi.M
+    k = lvi.k
+    if not k or not np.any(M):
         return 0.0
-    A = np.abs(lvi.M)
-    ninf = float(np.max(A.sum(axis=1)))
-    n1 = float(np.max(A.sum(axis=0)))
-    return ninf + n1 * ninf
+    x = np.full(k, 1.0 / np.sqrt(k))
+    sig2 = 0.0
+    for _ in range(STIFFNESS_ITERATIONS):
+        y = M.T @ (M @ x)
+        sig2 = float(np.sqrt(y @ y))
+        if sig2 == 0.0:
+            break
+        x = y / sig2
+    sigma = 1.05 * np.sqrt(sig2)
+    return float(sigma * (1.0 + sigma))
 
 
 def local_error_tol(tol: float, lvi: LVI) -> float:

@@ -196,18 +196,30 @@ static int program(PdnnModel *m, const PdnnXi *xi, char *msg, int len)
             return PDNN_ERROR;
         }
     }
-    {   /* stiffness bound ||M||_inf + ||M||_1 ||M||_inf >= ||(I + M^T) M||_inf (pdnn.stiffness) */
-        double ninf = 0.0, n1 = 0.0;
-        for (i = 0; i < K; i++) {
-            double r = 0.0, c = 0.0;
-            for (j = 0; j < K; j++) {
-                r += fabs(m->M[i * K + j]);
-                c += fabs(m->M[j * K + i]);
+    {   /* stiffness sigma (1 + sigma), sigma ~ ||M||_2 by 20 power iterations on M^T M from
+         * the all-ones vector, times 1.05 (pdnn.stiffness, the same arithmetic) */
+        double x[K], w[K], y[K], sig2 = 0.0, nrm;
+        int it;
+        for (i = 0; i < K; i++) x[i] = 1.0 / sqrt((double)K);
+        for (it = 0; it < 20; it++) {
+            for (i = 0; i < K; i++) {
+                double a = 0.0;
+                for (j = 0; j < K; j++) a += m->M[i * K + j] * x[j];
+                w[i] = a;
             }
-            ninf = fmax(ninf, r);
-            n1 = fmax(n1, c);
+            for (j = 0; j < K; j++) {
+                double a = 0.0;
+                for (i = 0; i < K; i++) a += m->M[i * K + j] * w[i];
+                y[j] = a;
+            }
+            nrm = 0.0;
+            for (i = 0; i < K; i++) nrm += y[i] * y[i];
+            sig2 = sqrt(nrm);
+            if (sig2 == 0.0) break;
+            for (i = 0; i < K; i++) x[i] = y[i] / sig2;
         }
-        m->stiff = ninf + n1 * ninf;
+        nrm = 1.05 * sqrt(sig2);
+        m->stiff = nrm * (1.0 + nrm);
     }
     m->rail = rail;
     m->A0 = inf_if_big(P[P_INT_DC_GAIN]);

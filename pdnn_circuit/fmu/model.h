@@ -91,7 +91,7 @@ typedef struct {
     int ns;               /* number of states */
     double rail, A0, sr;  /* rail (inf = none), integrator DC gain, slew per lambda */
     double knee;
-    double stiff;         /* ||M||_inf + ||M||_1 ||M||_inf, bound of the fastest rate (per lambda) */
+    double stiff;         /* sigma (1 + sigma), sigma ~ ||M||_2: the fastest rate (per lambda), pdnn.stiffness */
     double MA[PDNN_KK], GA[PDNN_KK], gsA[PDNN_KK], omA[PDNN_KK], cA[PDNN_K], maxMA[PDNN_K];
     double MB[PDNN_KK], GB[PDNN_KK], gsB[PDNN_KK], omB[PDNN_KK], cB[PDNN_K], maxMB[PDNN_K];
     double maxomA, maxomB;
