@@ -1,19 +1,34 @@
 """pdnn-circuit: the LVI-PDNN analog QP-solver circuit of Li et al. (2016), emulated.
 
-Public API
-----------
-QP, load_qp : the convex QP and its ``.npz`` reader (SPEC §4)
-LVI : the linear variational inequality of a QP (eqs. (29)-(31))
-solve, Solution : run the PDNN circuit on a QP (eq. (32))
-MPCConfig, build_qp : the paper's MPC QP (eqs. (12)-(28))
+Public API (each name is documented in its module)
+--------------------------------------------------
+QP, load_qp, LVI : the convex QP, its ``.npz`` reader, its LVI (SPEC §4, eqs. (29)-(31))
+solve, Solution : run the PDNN circuit on a QP (eq. (32)); ideal or a non-ideal board
+MPCConfig, build_qp, PAPER_CIRCLE, PAPER_LANE_CHANGE : the paper's MPC QP (eqs. (12)-(28))
+CircuitSpec, get_spec, PRESETS : circuit specifications (``ideal``, ``typical``, TOML)
+build_netlist, Netlist : Fig. 1 as data
+simulate, monte_carlo, complexity_report : transients, tolerance studies, counts
+run_closed_loop, load_scenario : the closed-loop co-simulation
+export_fmu (in ``pdnn_circuit.fmu``), spice_deck, modelica_model : the exporters
+precondition : Ruiz preconditioning of a QP before it is programmed
 """
 
 from ._version import __version__
+from .cosim import run_closed_loop
 from .lvi import LVI
+from .modelica_export import modelica_model
+from .montecarlo import monte_carlo
 from .mpc import PAPER_CIRCLE, PAPER_LANE_CHANGE, MPCConfig, build_qp
+from .netlist import Netlist, build_netlist
 from .pdnn import solve
+from .precondition import precondition
 from .qp import QP, load_qp
+from .report import complexity_report
+from .scenario import load_scenario
 from .solution import Solution
+from .spec import PRESETS, CircuitSpec, get_spec
+from .spice import spice_deck
+from .transient import simulate
 
 __all__ = [
     "__version__",
@@ -26,4 +41,17 @@ __all__ = [
     "build_qp",
     "PAPER_CIRCLE",
     "PAPER_LANE_CHANGE",
+    "CircuitSpec",
+    "get_spec",
+    "PRESETS",
+    "Netlist",
+    "build_netlist",
+    "simulate",
+    "monte_carlo",
+    "complexity_report",
+    "run_closed_loop",
+    "load_scenario",
+    "spice_deck",
+    "modelica_model",
+    "precondition",
 ]
