@@ -68,6 +68,16 @@ class OdeRun:
     qs: list = field(default_factory=list)
 
 
+def _combine(coef, K):
+    """``Σ_j coef[j]·K[j]`` elementwise (no BLAS: every batch row gets the same floating-
+    point operations, so identical circuit instances stay bit-identical in a batch)."""
+    acc = None
+    for c, k in zip(coef, K):
+        if c != 0.0:
+            acc = c * k if acc is None else acc + c * k
+    return acc
+
+
 def _l2(y, f):
     return np.sqrt(np.einsum("...i,...i->...", f, f))
 
@@ -121,8 +131,6 @@ def integrate(fun, y0, *, t_end=np.inf, settle_tol=1e-6, rtol=1e-6, atol=1e-9,
     steps = rejected = 0
     wall0 = time.perf_counter()
     K = np.empty((7,) + y.shape)
-    Kf = K.reshape(7, -1)  # a view: stage combinations as one small matrix product
-    shape = y.shape
     status, message = "t_end", f"reached t_end = {t_end:g}"
     while True:
         if t >= t_end * (1 - 1e-15):
@@ -136,11 +144,11 @@ def integrate(fun, y0, *, t_end=np.inf, settle_tol=1e-6, rtol=1e-6, atol=1e-9,
         h = min(h, t_end - t, h_max)
         K[0] = f
         for s in range(1, 7):
-            ys = y + h * (_A_ROWS[s] @ Kf[:s]).reshape(shape)
+            ys = y + h * _combine(_A_ROWS[s], K)
             K[s] = fun(ys)
         nfev += 6
         y_new = ys  # stage 7 is evaluated at the 5th-order solution (FSAL)
-        err_vec = h * (_E @ Kf).reshape(shape)
+        err_vec = h * _combine(_E, K)
         scale = atol + rtol * np.maximum(np.abs(y), np.abs(y_new))
         err = float(np.sqrt(np.max(np.mean((err_vec / scale) ** 2, axis=-1))))
         if not np.isfinite(err):
