@@ -36,10 +36,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .fmu.runner import pack_inputs
+
 __all__ = ["CircuitKernel", "KernelOutputs", "KernelLibrary", "load_kernel", "board_draws", "run_boards",
            "kernel_cache_dir"]
 
-_BIG = 1e30
 _SOURCES = ("model.h", "model.c", "kernel_api.c")
 _LOCK = threading.Lock()
 _LIBS: dict = {}
@@ -148,8 +149,7 @@ def board_draws(real) -> np.ndarray:
 
 
 def _inputs(lvi) -> np.ndarray:
-    return np.ascontiguousarray(np.concatenate([np.asarray(lvi.M, float).reshape(-1), lvi.p,
-                                                np.maximum(lvi.lo, -_BIG), np.minimum(lvi.hi, _BIG)]))
+    return pack_inputs(lvi)
 
 
 def _parameters(spec, kappa, tol) -> np.ndarray:
@@ -233,12 +233,7 @@ class CircuitKernel:
         k = self.k
         if lvi.k != k:
             raise ValueError(f"lvi: has k = {lvi.k}, the kernel has {k}")
-        kk = k * k
-        buf = self._in
-        buf[:kk] = np.asarray(lvi.M, float).reshape(-1)
-        buf[kk:kk + k] = lvi.p
-        np.maximum(lvi.lo, -_BIG, out=buf[kk + k:kk + 2 * k])
-        np.minimum(lvi.hi, _BIG, out=buf[kk + 2 * k:])
+        buf = pack_inputs(lvi, self._in)
         self._call(self._lib.lib.pdnn_k_set_inputs, _ptr(buf))
 
     def discharge(self) -> None:

@@ -18,6 +18,20 @@ __all__ = ["FMUInstance"]
 _BIG = 1e30
 
 
+def pack_inputs(lvi, buf=None) -> np.ndarray:
+    """The C core's input vector ``[M (row-major), p, lo, hi]`` of an LVI, ±inf
+    thresholds as ±1e30 (the FMU's convention); written into ``buf`` if given."""
+    k = lvi.k
+    kk = k * k
+    if buf is None:
+        buf = np.empty(kk + 3 * k)
+    buf[:kk] = np.asarray(lvi.M, float).reshape(-1)
+    buf[kk:kk + k] = lvi.p
+    np.maximum(lvi.lo, -_BIG, out=buf[kk + k:kk + 2 * k])
+    np.minimum(lvi.hi, _BIG, out=buf[kk + 2 * k:])
+    return buf
+
+
 class FMUInstance:
     """An instantiated, initialised PDNN FMU.
 
@@ -89,13 +103,7 @@ class FMUInstance:
 
     def program(self, lvi) -> None:
         """Set the inputs ``M, p, lo, hi`` from an LVI (±inf thresholds as ±1e30), in one call."""
-        k = self.k
-        kk = k * k
-        buf = self._in
-        buf[:kk] = np.asarray(lvi.M, float).reshape(-1)
-        buf[kk:kk + k] = lvi.p
-        np.maximum(lvi.lo, -_BIG, out=buf[kk + k:kk + 2 * k])
-        np.minimum(lvi.hi, _BIG, out=buf[kk + 2 * k:])
+        buf = pack_inputs(lvi, self._in)
         s = self._slave
         self._call(s.fmi2SetReal, s.component, self._in_vr, len(buf), self._in_ptr)
 
