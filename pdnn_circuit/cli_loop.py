@@ -53,6 +53,14 @@ def _scenario_from_args(args):
     if args.trajectory_csv:
         ch.update(trajectory="csv", trajectory_params={"file": args.trajectory_csv})
     pose = list(sc.pose0)
+    if ch.get("trajectory", sc.trajectory) != sc.trajectory or args.trajectory_csv:
+        # another reference than the scenario's: its initial pose belongs to that
+        # scenario, so start on the new reference (at t = 0) unless --x0/--y0/--theta0
+        # say otherwise, and name the run after the trajectory (its own results folder)
+        ref = replace(sc, **ch).make_trajectory().reference(0.0)
+        pose = [ref.x, ref.y, ref.theta]
+        ch["name"] = f"cosim_{ch['trajectory']}"
+        ch["description"] = f"{ch['trajectory']} reference, started on the reference at t = 0"
     for i, name in enumerate(("x0", "y0", "theta0")):
         v = getattr(args, name)
         if v is not None:

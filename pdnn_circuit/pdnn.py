@@ -326,6 +326,9 @@ def _solve_preconditioned(qp: QP, wall0, *, lam, tol, circuit, seed, d0, t_max, 
                     check=False, record=record, sparse=sparse, precondition=False)
     extra = dict(sub.extra)
     extra["precondition"] = pre.to_dict()
+    if not (is_ideal and not sparse):
+        sub.message += (f" on the scaled board's integrators, chosen so that the unscaled read-out "
+                        f"moves by at most tol = {tol:g}")
     traj = pre.unscale(sub.trajectory) if sub.trajectory is not None else None
     return finish_solution(qp, pre.unscale(sub.d), sub.status, sub.message, sub.settle_time,
                            sub.lam, wall0, circuit=sub.circuit, steps=sub.steps, nfev=sub.nfev,

@@ -102,3 +102,17 @@ def test_tracking_converges_from_offset_start(name, shrink):
     pe = r.position_error()
     assert pe[-1] < shrink * pe[0]
     assert np.all(np.diff(pe[len(pe) // 4:]) < 1e-3)  # no growth after the first quarter
+
+
+def test_trajectory_flag_starts_on_the_new_reference(capsys, tmp_path):
+    # the default scenario's pose belongs to the circle; another reference starts on itself
+    code, out, err = _run(capsys, ["cosim", "--trajectory", "lane_change", "--duration", "1", "--solver",
+                                   "osqp", "--out", str(tmp_path), "--no-figures", "--json"])
+    assert code == 0, err
+    s = json.loads(out)
+    assert s["scenario"]["name"] == "cosim_lane_change"
+    assert s["infeasible_steps"] == 0 and s["max_position_error_m"] < 0.05
+    code, out, _ = _run(capsys, ["cosim", "--trajectory", "lane_change", "--x0", "0", "--y0", "-0.3",
+                                 "--theta0", "0", "--duration", "1", "--solver", "osqp", "--out",
+                                 str(tmp_path), "--no-figures", "--json"])
+    assert json.loads(out)["scenario"]["pose0"] == [0.0, -0.3, 0.0]
