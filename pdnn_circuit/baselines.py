@@ -71,25 +71,35 @@ def _need(module):
 
 
 class _quiet_stdout:
-    """Silence C-level writes to stdout (OSQP 1.x prints polishing notes even when not
-    verbose, which would break the CLI's one-JSON-object contract)."""
+    """Silence a solver's writes to stdout, both through Python's ``sys.stdout`` and at
+    the C level (OSQP 1.x prints polishing notes even when not verbose — through
+    ``sys.stdout`` — which would break the CLI's one-JSON-object contract)."""
 
     def __enter__(self):
+        import io
         import os
         import sys
 
         sys.stdout.flush()
-        self._saved = os.dup(1)
-        self._null = os.open(os.devnull, os.O_WRONLY)
-        os.dup2(self._null, 1)
+        self._py = sys.stdout
+        sys.stdout = io.StringIO()
+        try:
+            self._saved = os.dup(1)
+            self._null = os.open(os.devnull, os.O_WRONLY)
+            os.dup2(self._null, 1)
+        except OSError:  # no file descriptor 1 (embedded interpreters)
+            self._saved = None
         return self
 
     def __exit__(self, *exc):
         import os
+        import sys
 
-        os.dup2(self._saved, 1)
-        os.close(self._saved)
-        os.close(self._null)
+        sys.stdout = self._py
+        if self._saved is not None:
+            os.dup2(self._saved, 1)
+            os.close(self._saved)
+            os.close(self._null)
         return False
 
 
