@@ -171,6 +171,23 @@ def _idx(*ij):
     return ",".join(str(a + 1) for a in ij)
 
 
+def _weighted_sum(comps, i, mask_row, bank, src, weight_of, role) -> bool:
+    """Append neuron i's multiplier bank ``bank`` (inputs ``src[j]``, weights
+    ``weight_of(j)``) and the summer ``role`` that adds their outputs; False when the
+    bank is empty (then there is no summer either)."""
+    nets = []
+    for j in np.flatnonzero(mask_row):
+        j = int(j)
+        net = f"m{bank}[{_idx(i, j)}]"
+        comps.append(Component("multiplier", f"mul{bank}[{_idx(i, j)}]", (f"{src}[{_idx(j)}]",), net, i + 1,
+                               (("weight", weight_of(j)),), (i, j)))
+        nets.append(net)
+    if nets:
+        comps.append(Component("summer", f"sum{role}[{_idx(i)}]", tuple(nets), f"{role}[{_idx(i)}]", i + 1,
+                               (("role", role), ("signs", (1,) * len(nets))), (i,)))
+    return bool(nets)
+
+
 def build_netlist(lvi: LVI, *, sparse: bool = False, pattern=None) -> Netlist:
     """Build the netlist of Fig. 1 for an LVI, neuron by neuron (SPEC §5, steps 1-5).
 
@@ -213,17 +230,8 @@ def build_netlist(lvi: LVI, *, sparse: bool = False, pattern=None) -> Netlist:
         I = _idx(i)
         nb = i + 1
         # 1. Σ1: (M d)_i from the A multipliers
-        a_nets = []
-        for j in range(k):
-            if maskA[i, j]:
-                net = f"mA[{_idx(i, j)}]"
-                comps.append(Component("multiplier", f"mulA[{_idx(i, j)}]", (f"d[{_idx(j)}]",), net, nb,
-                                       (("weight", f"M[{_idx(i, j)}]"),), (i, j)))
-                a_nets.append(net)
         s_inputs, s_signs = [f"d[{I}]"], [1]
-        if a_nets:
-            comps.append(Component("summer", f"sumMd[{I}]", tuple(a_nets), f"Md[{I}]", nb,
-                                   (("role", "Md"), ("signs", (1,) * len(a_nets))), (i,)))
+        if _weighted_sum(comps, i, maskA[i], "A", "d", lambda j: f"M[{_idx(i, j)}]", "Md"):
             s_inputs.append(f"Md[{I}]")
             s_signs.append(-1)
         s_inputs.append(f"p[{I}]")
@@ -238,17 +246,8 @@ def build_netlist(lvi: LVI, *, sparse: bool = False, pattern=None) -> Netlist:
         comps.append(Component("summer", f"sume[{I}]", (f"g[{I}]", f"d[{I}]"), f"e[{I}]", nb,
                                (("role", "e"), ("signs", (1, -1))), (i,)))
         # 5. Σ4: (Mᵀ e)_i from the B multipliers, Σ5: r_i = e_i + (Mᵀe)_i
-        b_nets = []
-        for j in range(k):
-            if maskB[i, j]:
-                net = f"mB[{_idx(i, j)}]"
-                comps.append(Component("multiplier", f"mulB[{_idx(i, j)}]", (f"e[{_idx(j)}]",), net, nb,
-                                       (("weight", f"M[{_idx(j, i)}]"),), (i, j)))
-                b_nets.append(net)
         r_inputs, r_signs = [f"e[{I}]"], [1]
-        if b_nets:
-            comps.append(Component("summer", f"sumMTe[{I}]", tuple(b_nets), f"MTe[{I}]", nb,
-                                   (("role", "MTe"), ("signs", (1,) * len(b_nets))), (i,)))
+        if _weighted_sum(comps, i, maskB[i], "B", "e", lambda j: f"M[{_idx(j, i)}]", "MTe"):
             r_inputs.append(f"MTe[{I}]")
             r_signs.append(1)
         comps.append(Component("summer", f"sumr[{I}]", tuple(r_inputs), f"r[{I}]", nb,

@@ -193,17 +193,11 @@ def scenario_from_mapping(data: dict, *, source: str = "<mapping>", base_dir: st
 
 def load_scenario(path) -> Scenario:
     """Read a scenario TOML file (see the module docstring)."""
-    import tomllib
+    from .spec import read_toml
 
     path = os.fspath(path)
-    if not os.path.isfile(path):
-        raise ValueError(f"{path}: no such scenario file")
-    try:
-        with open(path, "rb") as fh:
-            data = tomllib.load(fh)
-    except tomllib.TOMLDecodeError as exc:
-        raise ValueError(f"{path}: not valid TOML ({exc})") from None
-    return scenario_from_mapping(data, source=path, base_dir=os.path.dirname(os.path.abspath(path)))
+    return scenario_from_mapping(read_toml(path, "scenario file"), source=path,
+                                 base_dir=os.path.dirname(os.path.abspath(path)))
 
 
 def default_scenario_path(name: str = "paper_circle") -> str:

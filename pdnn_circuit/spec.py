@@ -211,17 +211,22 @@ def load_spec(path) -> CircuitSpec:
 
     A ``preset = "typical"`` key starts from that preset; other keys override it.
     """
+    path = os.fspath(path)
+    return CircuitSpec.from_mapping(read_toml(path, "circuit file"), source=path)
+
+
+def read_toml(path, what: str) -> dict:
+    """The table of a TOML file; ``ValueError`` naming the file if it is missing or invalid."""
     import tomllib
 
     path = os.fspath(path)
     if not os.path.isfile(path):
-        raise ValueError(f"{path}: no such circuit file")
+        raise ValueError(f"{path}: no such {what}")
     try:
         with open(path, "rb") as fh:
-            data = tomllib.load(fh)
+            return tomllib.load(fh)
     except tomllib.TOMLDecodeError as exc:
         raise ValueError(f"{path}: not valid TOML ({exc})") from None
-    return CircuitSpec.from_mapping(data, source=path)
 
 
 def get_spec(circuit) -> CircuitSpec:
