@@ -206,6 +206,51 @@ class CircuitModel:
             out.append(np.where(ti > 0, (tgt - x) / np.where(ti > 0, ti, 1.0), 0.0))
         return np.concatenate(out, axis=1)
 
+    # ----------------------------------------------- IMEX split (ode.SplitODE)
+    def split(self, y):
+        """``(f_E, f_I)`` with ``f_E + f_I = rhs(y)``: the integrators (explicit part) and
+        the summer poles' lags (stiff part), each zero on the other's states."""
+        k = self.k
+        f = self.rhs(y)
+        fE = np.zeros_like(f)
+        fE[:, :k] = f[:, :k]
+        f[:, :k] = 0.0
+        return fE, f
+
+    def solve_stage(self, Z, ha):
+        """Solve the implicit stage ``Y = Z + ha·f_I(Y)`` exactly (ode.SplitODE).
+
+        At fixed integrator outputs ``v = Z_v`` the lags form a feed-forward chain
+        Md → s → e → MTe → r; in that order each ``τ ẋ = target − x`` with its target
+        already known is a scalar linear equation: ``x = target + (z − target)·w``,
+        ``w = 1/(1 + ha/τ)``
+        (``x = z`` where τ = 0). Returns ``(Y, f_E(Y), f_I(Y))``.
+        """
+        k = self.k
+        v = Z[:, :k]
+        tau = self.real.tau
+        pos = tau > 0
+        w = np.where(pos, 1.0 / (1.0 + ha / np.where(pos, tau, 1.0)), 0.0)  # (B, 5, k)
+        Y = np.empty_like(Z)
+        Y[:, :k] = v
+
+        def lag(i, tgt):
+            z = Z[:, k * (i + 1):k * (i + 2)]
+            x = np.where(pos[:, i, :], tgt + (z - tgt) * w[:, i, :], z)
+            Y[:, k * (i + 1):k * (i + 2)] = x
+            return x
+
+        Md = lag(0, self._multA(v))
+        s = lag(1, self._s(v, Md))
+        e = lag(2, self._e(self._g(s), v))
+        MTe = lag(3, self._multB(e))
+        r = lag(4, self._r(e, MTe))
+        fE = np.zeros_like(Z)
+        fE[:, :k] = self._integrator(v, r)
+        fI = np.zeros_like(Z)
+        fI[:, k:] = (Y[:, k:] - Z[:, k:]) * (1.0 / ha)
+        return Y, fE, fI
+
     def quiescence(self, y, f=None) -> np.ndarray:
         """How far from rest each instance is (B,), V: ``‖λ ḋ‖₂`` over the integrators
         and, with summer poles, their lags ``τ ẋ = target − x`` — so that an input change
@@ -296,18 +341,48 @@ class ModelRun:
         return float(-slope)
 
 
+INTEGRATORS = ("auto", "dopri5", "ark")
+POLE_ATOL_FRACTION = 0.01
+POLE_ATOL_MOTION = 1e-5
+"""With the IMEX pair, the absolute local error allowed on a summer output per step:
+``POLE_ATOL_FRACTION·tol·κ + POLE_ATOL_MOTION·q`` (V), ``q`` the quiescence measure at the
+start of the step — tight where settling is decided, looser while the circuit moves fast.
+Measured on four paper QPs (typical board) against a 0.002 λ-step DOPRI5 reference
+(``tests/test_ark.py``): settle times within 0.7 %, integrator outputs within 2.5 µV,
+with 120–230 steps; uncontrolled summer outputs put settle times 2.5 % off, and the
+fraction alone (no motion term) takes 280–410 steps."""
+
+
 def run_model(model: CircuitModel, *, tol: float, t_max: float, d0=None, max_steps=200_000,
-              max_wall=60.0, record=False, stop_on_settle=True) -> ModelRun:
-    """Run a programmed circuit from ``d0`` until quiescent (or ``t_max`` circuit seconds)."""
+              max_wall=60.0, record=False, stop_on_settle=True, integrator="auto") -> ModelRun:
+    """Run a programmed circuit from ``d0`` until quiescent (or ``t_max`` circuit seconds).
+
+    ``integrator``: ``"dopri5"`` (explicit), ``"ark"`` (IMEX: summer poles implicit, see
+    :mod:`pdnn_circuit.ode`) or ``"auto"`` — ``"ark"`` when the board has summer poles.
+    """
+    if integrator not in INTEGRATORS:
+        raise ValueError(f"integrator: expected one of {', '.join(INTEGRATORS)}, got {integrator!r}")
+    use_ark = model._bw and integrator in ("auto", "ark")
     lam = model.real.spec.lam
     y0 = model.initial_state(d0)
     settle_v = tol * model.kappa
     from .pdnn import local_error_tol
 
     etol = local_error_tol(tol, model.lvi)  # relative to tol: see pdnn.local_error_tol
-    run = integrate(model.rhs, y0, t_end=t_max / lam, settle_tol=settle_v, rtol=etol,
-                    atol=etol * model.kappa, quiet=model.quiescence, max_steps=max_steps, max_wall=max_wall, record=record,
-                    stop_on_settle=stop_on_settle, post_step=model.clamp)
+    rtol, atol = etol, etol * model.kappa
+    if use_ark:
+        # the summer outputs (stiff, damped by the L-stable stages) enter λḋ and the lags of
+        # the quiescence measure directly: hold each, per step, to POLE_ATOL_FRACTION of the
+        # quiescence threshold plus POLE_ATOL_MOTION of the present quiescence (V)
+        k, n = model.k, model.n_states
+        pole = np.arange(n) >= k
+        rtol = np.where(pole, 0.0, etol)
+        atol = np.where(pole, POLE_ATOL_FRACTION * settle_v, etol * model.kappa)
+        atol_q = np.where(pole, POLE_ATOL_MOTION, 0.0)
+    run = integrate(model.rhs, y0, t_end=t_max / lam, settle_tol=settle_v, rtol=rtol,
+                    atol=atol, quiet=model.quiescence, max_steps=max_steps, max_wall=max_wall, record=record,
+                    stop_on_settle=stop_on_settle, post_step=model.clamp, split=model if use_ark else None,
+                    atol_q=atol_q if use_ark else None)
     d = run.y[:, :model.k] / model.kappa
     return ModelRun(d=d, settle_time=run.settle_time * lam, status=run.status, message=run.message,
                     t_reached=run.t * lam, steps=run.steps, nfev=run.nfev,

@@ -7,7 +7,7 @@ that holds one board's unit draws ξ. Here the same ``model.c`` is compiled with
 shared library per netlist structure and circuit spec serves every seed and every QP of
 that structure; it is cached on disk under the content hash of its sources
 (``$XDG_CACHE_HOME/pdnn_circuit/kernels`` or the temporary directory) and built with the
-FMUs' flags (``-O2 -Wall -Wextra -Werror -std=c99``).
+FMUs' flags (``-O3 -Wall -Wextra -Werror -std=c99``).
 
 * :class:`CircuitKernel` — one board, programmed and stepped like an FMU instance
   (``program``, ``step``, ``outputs``), without the FMI calls' overhead.

@@ -1,4 +1,16 @@
-"""Adaptive Dormand-Prince 5(4) integration of autonomous circuit ODEs, batched.
+"""Adaptive Runge-Kutta integration of autonomous circuit ODEs, batched.
+
+Two schemes share one step-size controller:
+
+* Dormand-Prince 5(4) (explicit) — the default;
+* ARK5(4)8L[2]SA (Kennedy & Carpenter 2003, *Appl. Numer. Math.* 44, 139–181), an
+  additive (IMEX) Runge-Kutta pair for ``ẏ = f_E(y) + f_I(y)``: the explicit table on
+  ``f_E``, the L-stable, stiffly accurate ESDIRK table on the stiff ``f_I``. A circuit
+  with summer poles splits this way (integrators explicit, the poles' lags
+  ``τ ẋ = target − x`` implicit), and because the lags form a feed-forward chain at
+  fixed integrator outputs, each implicit stage is solved *exactly* in chain order —
+  no Newton iteration, no matrix. The explicit step would otherwise be held to
+  ``h ≲ 3τ`` by the fastest pole (τ ≈ 0.005 λ on the ``typical`` board).
 
 The circuit's inputs are held constant while it settles, so its ODE is autonomous,
 ``ẏ = f(y)``. States carry a leading batch axis (one row per circuit instance); all
@@ -18,7 +30,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-__all__ = ["OdeRun", "integrate"]
+__all__ = ["OdeRun", "integrate", "SplitODE"]
 
 # Dormand-Prince 5(4) tableau (Hairer, Nørsett & Wanner, Table 5.2).
 _C = np.array([0.0, 1 / 5, 3 / 10, 4 / 5, 8 / 9, 1.0, 1.0])
@@ -34,6 +46,87 @@ _A = [
 _A_ROWS = [np.array(a, dtype=float) for a in _A]
 _B = np.array([35 / 384, 0.0, 500 / 1113, 125 / 192, -2187 / 6784, 11 / 84, 0.0])
 _E = _B - np.array([5179 / 57600, 0.0, 7571 / 16695, 393 / 640, -92097 / 339200, 187 / 2100, 1 / 40])
+
+# ARK5(4)8L[2]SA (Kennedy & Carpenter 2003, Tables 6–7; the same rationals as SUNDIALS
+# ARKODE's ARK548L2SA_ERK_8_4_5 / ARK548L2SA_DIRK_8_4_5). Explicit table AE, implicit
+# ESDIRK table AI (diagonal γ = 41/200, L-stable, stiffly accurate), shared weights b
+# and embedding b̂ (4th order).
+ARK_GAMMA = 41 / 200
+_AE = [
+    [],
+    [41 / 100],
+    [367902744464 / 2072280473677, 677623207551 / 8224143866563],
+    [1268023523408 / 10340822734521, 0.0, 1029933939417 / 13636558850479],
+    [14463281900351 / 6315353703477, 0.0, 66114435211212 / 5879490589093, -54053170152839 / 4284798021562],
+    [14090043504691 / 34967701212078, 0.0, 15191511035443 / 11219624916014, -18461159152457 / 12425892160975,
+     -281667163811 / 9011619295870],
+    [19230459214898 / 13134317526959, 0.0, 21275331358303 / 2942455364971, -38145345988419 / 4862620318723,
+     -1 / 8, -1 / 8],
+    [-19977161125411 / 11928030595625, 0.0, -40795976796054 / 6384907823539, 177454434618887 / 12078138498510,
+     782672205425 / 8267701900261, -69563011059811 / 9646580694205, 7356628210526 / 4942186776405],
+]
+_AI = [
+    [],
+    [41 / 200],
+    [41 / 400, -567603406766 / 11931857230679],
+    [683785636431 / 9252920307686, 0.0, -110385047103 / 1367015193373],
+    [3016520224154 / 10081342136671, 0.0, 30586259806659 / 12414158314087, -22760509404356 / 11113319521817],
+    [218866479029 / 1489978393911, 0.0, 638256894668 / 5436446318841, -1179710474555 / 5321154724896,
+     -60928119172 / 8023461067671],
+    [1020004230633 / 5715676835656, 0.0, 25762820946817 / 25263940353407, -2161375909145 / 9755907335909,
+     -211217309593 / 5846859502534, -4269925059573 / 7827059040749],
+    [-872700587467 / 9133579230613, 0.0, 0.0, 22348218063261 / 9555858737531, -1143369518992 / 8141816002931,
+     -39379526789629 / 19018526304540, 32727382324388 / 42900044865799],
+]
+_ARK_B = np.array([-872700587467 / 9133579230613, 0.0, 0.0, 22348218063261 / 9555858737531,
+                   -1143369518992 / 8141816002931, -39379526789629 / 19018526304540,
+                   32727382324388 / 42900044865799, 41 / 200])
+_ARK_E = _ARK_B - np.array([-975461918565 / 9796059967033, 0.0, 0.0, 78070527104295 / 32432590147079,
+                            -548382580838 / 3424219808633, -33438840321285 / 15594753105479,
+                            3629800801594 / 4656183773603, 4035322873751 / 18575991585200])
+ARK_C = np.array([0.0, 41 / 100, 2935347310677 / 11292855782101, 1426016391358 / 7196633302097,
+                  92 / 100, 24 / 100, 3 / 5, 1.0])
+_AE_ROWS = [np.array(a, dtype=float) for a in _AE]
+_AI_ROWS = [np.array(a, dtype=float) for a in _AI]
+
+
+class SplitODE:
+    """Interface of an ODE split for :func:`integrate`'s ARK scheme (duck-typed).
+
+    ``split(y) -> (f_E, f_I)``: both parts at ``y`` (shape of ``y``).
+    ``solve_stage(Z, ha) -> (Y, f_E(Y), f_I(Y))``: the solution of the implicit stage
+    equation ``Y = Z + ha·f_I(Y)`` (``ha = h·γ``).
+    """
+
+    def split(self, y):  # pragma: no cover - interface
+        raise NotImplementedError
+
+    def solve_stage(self, Z, ha):  # pragma: no cover - interface
+        raise NotImplementedError
+
+
+def _dopri5_step(fun, y, f, h):
+    """One DOPRI5 step: ``(y_new, f(y_new), error vector, evaluations)``."""
+    K = [f]
+    ys = y
+    for s in range(1, 7):
+        ys = y + h * _combine(_A_ROWS[s], K)
+        K.append(fun(ys))
+    return ys, K[6], h * _combine(_E, K), 6  # stage 7 is the 5th-order solution (FSAL)
+
+
+def _ark_step(split, y, parts, h):
+    """One ARK5(4)8L[2]SA step from ``y`` with ``parts = split(y)``:
+    ``(y_new, None, error vector, evaluations)``."""
+    KE, KI = [parts[0]], [parts[1]]
+    ha = h * ARK_GAMMA
+    for s in range(1, 8):
+        Z = y + h * (_combine(_AE_ROWS[s], KE) + _combine(_AI_ROWS[s], KI))
+        _, fe, fi = split.solve_stage(Z, ha)
+        KE.append(fe)
+        KI.append(fi)
+    K = [a + b for a, b in zip(KE, KI)]
+    return y + h * _combine(_ARK_B, K), None, h * _combine(_ARK_E, K), 7
 
 
 @dataclass
@@ -78,14 +171,26 @@ def _combine(coef, K):
     return acc
 
 
+def _log_fraction(qa, qb, tol):
+    """Where ``q`` crosses ``tol`` between ``qa > tol`` and ``qb ≤ tol``, as a fraction of
+    the interval, with ``log q`` linear in between (1 where that is undefined)."""
+    qa, qb = np.asarray(qa, dtype=float), np.asarray(qb, dtype=float)
+    ok = (qa > tol) & (qb > 0) & (qb < qa)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        frac = np.where(ok, np.log(qa / tol) / np.log(qa / np.where(ok, qb, 1.0)), 1.0)
+    return np.clip(frac, 0.0, 1.0)
+
+
 def _l2(y, f):
     return np.sqrt(np.einsum("...i,...i->...", f, f))
 
 
 def integrate(fun, y0, *, t_end=np.inf, settle_tol=1e-6, rtol=1e-6, atol=1e-9,
               quiet=None, h0=None, h_max=np.inf, max_steps=200_000, max_wall=np.inf,
-              stop_on_settle=True, record=False, diverge_at=1e12, post_step=None) -> OdeRun:
-    """Integrate ``ẏ = fun(y)`` from ``y0`` (shape (B, n)) with adaptive DOPRI5.
+              stop_on_settle=True, record=False, diverge_at=1e12, post_step=None,
+              split=None, atol_q=None) -> OdeRun:
+    """Integrate ``ẏ = fun(y)`` from ``y0`` (shape (B, n)) with adaptive DOPRI5, or with
+    ARK5(4)8L[2]SA when ``split`` is given.
 
     Parameters
     ----------
@@ -93,7 +198,7 @@ def integrate(fun, y0, *, t_end=np.inf, settle_tol=1e-6, rtol=1e-6, atol=1e-9,
     y0 : ndarray (B, n)
     t_end : float — stop time (may be ``inf`` when ``stop_on_settle``)
     settle_tol : float — quiescence threshold for ``quiet(y, f)``
-    rtol, atol : float — local error tolerances
+    rtol, atol : float or ndarray (n,) — local error tolerances (per state if arrays)
     quiet : callable ``(y, f) -> (B,)``; default ``‖f‖₂`` per instance
     h0, h_max : float — first and largest step
     max_steps : int — step budget (accepted + rejected)
@@ -103,13 +208,26 @@ def integrate(fun, y0, *, t_end=np.inf, settle_tol=1e-6, rtol=1e-6, atol=1e-9,
     diverge_at : float — a state entry beyond this magnitude ends the run as diverged
     post_step : callable ``y -> y`` applied after each accepted step (e.g. clamping
         a state at a rail); it must not move a state that ``fun`` holds still.
+    split : SplitODE, optional — the same ODE as ``fun`` split into an explicit and a
+        stiff implicit part (``fun(y) = f_E(y) + f_I(y)``): integrate with the IMEX pair.
+    atol_q : ndarray (n,), optional — more absolute tolerance per state, in proportion
+        to the instance's quiescence measure at the start of the step (``atol + atol_q·q``).
+    Notes
+    -----
+    ``settle_time`` is the first quiescent step point moved back by log-linear
+    interpolation of ``q`` between it and the step point before (the decay is
+    exponential, Theorem 1): without it the estimate would be up to one step late.
     """
     qfun = quiet or _l2
     y = np.array(y0, dtype=float, copy=True)
     if y.ndim != 2:
         raise ValueError(f"y0: expected shape (B, n), got {y.shape}")
     t = 0.0
-    f = fun(y)
+    if split is None:
+        f = fun(y)
+    else:
+        parts = split.split(y)
+        f = parts[0] + parts[1]
     nfev = 1
     q = qfun(y, f)
     settle = np.where(q <= settle_tol, 0.0, np.nan)
@@ -130,7 +248,7 @@ def integrate(fun, y0, *, t_end=np.inf, settle_tol=1e-6, rtol=1e-6, atol=1e-9,
     h = min(h0, h_max, t_end)
     steps = rejected = 0
     wall0 = time.perf_counter()
-    K = np.empty((7,) + y.shape)
+    expo = -0.2  # -1 / (order of the embedded solution + 1): 4 in both pairs
     status, message = "t_end", f"reached t_end = {t_end:g}"
     while True:
         if t >= t_end * (1 - 1e-15):
@@ -142,14 +260,14 @@ def integrate(fun, y0, *, t_end=np.inf, settle_tol=1e-6, rtol=1e-6, atol=1e-9,
             status, message = "wall_time", f"wall-time budget of {max_wall:g} s spent at t = {t:.6g}"
             break
         h = min(h, t_end - t, h_max)
-        K[0] = f
-        for s in range(1, 7):
-            ys = y + h * _combine(_A_ROWS[s], K)
-            K[s] = fun(ys)
-        nfev += 6
-        y_new = ys  # stage 7 is evaluated at the 5th-order solution (FSAL)
-        err_vec = h * _combine(_E, K)
+        if split is None:
+            y_new, f_new, err_vec, ne = _dopri5_step(fun, y, f, h)
+        else:
+            y_new, f_new, err_vec, ne = _ark_step(split, y, parts, h)
+        nfev += ne
         scale = atol + rtol * np.maximum(np.abs(y), np.abs(y_new))
+        if atol_q is not None:
+            scale = scale + atol_q * q[:, None]
         err = float(np.sqrt(np.max(np.mean((err_vec / scale) ** 2, axis=-1))))
         if not np.isfinite(err):
             err = 1e10
@@ -158,14 +276,20 @@ def integrate(fun, y0, *, t_end=np.inf, settle_tol=1e-6, rtol=1e-6, atol=1e-9,
             steps += 1
             if post_step is not None:
                 y_new = post_step(y_new)
-                f = fun(y_new)
+                f_new = None
+            if f_new is None:
+                if split is None:
+                    f_new = fun(y_new)
+                else:
+                    parts = split.split(y_new)
+                    f_new = parts[0] + parts[1]
                 nfev += 1
-            else:
-                f = K[6].copy()
+            f = f_new
             y = y_new
-            q = qfun(y, f)
+            q_prev, q = q, qfun(y, f)
             newly = np.isnan(settle) & (q <= settle_tol)
-            settle[newly] = t
+            if np.any(newly):
+                settle[newly] = t - h * (1.0 - _log_fraction(q_prev[newly], q[newly], settle_tol))
             if record:
                 run.ts.append(t)
                 run.ys.append(y.copy())
@@ -176,11 +300,11 @@ def integrate(fun, y0, *, t_end=np.inf, settle_tol=1e-6, rtol=1e-6, atol=1e-9,
             if stop_on_settle and np.all(~np.isnan(settle)):
                 status, message = "settled", f"quiescent (≤ {settle_tol:g}) at t = {t:.6g}"
                 break
-            fac = 0.9 * err ** -0.2 if err > 0 else 5.0
+            fac = 0.9 * err ** expo if err > 0 else 5.0
             h *= min(5.0, max(0.2, fac))
         else:
             rejected += 1
-            h *= max(0.1, 0.9 * err ** -0.2)
+            h *= max(0.1, 0.9 * err ** expo)
             if h < 1e-14 * max(1.0, t):
                 status, message = "max_steps", f"step size underflow at t = {t:.6g}"
                 break

@@ -326,4 +326,4 @@ def test_solution_to_dict_is_json():
     assert back["lambda_s"] == sol.lam
     assert back["settle_time_lambda"] == pytest.approx(sol.settle_time / sol.lam, rel=1e-12)
     assert sol.t is not None and sol.trajectory.shape == (len(sol.t), qp.to_lvi().k)
-    assert math.isclose(sol.t[-1], sol.settle_time, rel_tol=1e-12)
+    assert sol.t[-2] <= sol.settle_time <= sol.t[-1]  # interpolated within the last step

@@ -67,7 +67,7 @@ _FMI_HEADERS = {2: ("fmi2Functions.h", "fmi2FunctionTypes.h", "fmi2TypesPlatform
 BINARY_DIRS = {2: "linux64", 3: "x86_64-linux"}
 """``binaries/<dir>`` of the compiled shared library, by FMI version."""
 DEFAULT_MAX_STEPS = 1_000_000
-CFLAGS = ("-shared", "-fPIC", "-O2", "-Wall", "-Wextra", "-Werror", "-std=c99")
+CFLAGS = ("-shared", "-fPIC", "-O3", "-Wall", "-Wextra", "-Werror", "-std=c99")
 
 
 @dataclass

@@ -1,5 +1,7 @@
 /* PDNN circuit core: see model.h.  Mirrors pdnn_circuit/emulator.py (CircuitModel) and
- * pdnn_circuit/ode.py (integrate) line by line; keep the two in step. */
+ * pdnn_circuit/ode.py (integrate) line by line; keep the two in step.  Boards without summer
+ * poles run Dormand-Prince 5(4); with poles, the IMEX pair ARK5(4)8L[2]SA (poles implicit,
+ * each implicit stage solved exactly along the feed-forward chain of lags). */
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -485,6 +487,103 @@ static const double DP_E[7] = {
     -2187.0 / 6784 + 92097.0 / 339200, 11.0 / 84 - 187.0 / 2100, -1.0 / 40,
 };
 
+/* ARK5(4)8L[2]SA (Kennedy & Carpenter 2003; ode.py has the same rationals) */
+#define ARK_GAMMA (41.0 / 200)
+#define PDNN_POLE_ATOL_FRACTION 0.01 /* emulator.POLE_ATOL_FRACTION */
+#define PDNN_POLE_ATOL_MOTION 1e-5   /* emulator.POLE_ATOL_MOTION */
+static const double ARK_AE[8][7] = {
+    {0},
+    {41.0 / 100},
+    {367902744464.0 / 2072280473677, 677623207551.0 / 8224143866563},
+    {1268023523408.0 / 10340822734521, 0.0, 1029933939417.0 / 13636558850479},
+    {14463281900351.0 / 6315353703477, 0.0, 66114435211212.0 / 5879490589093, -54053170152839.0 / 4284798021562},
+    {14090043504691.0 / 34967701212078, 0.0, 15191511035443.0 / 11219624916014,
+     -18461159152457.0 / 12425892160975, -281667163811.0 / 9011619295870},
+    {19230459214898.0 / 13134317526959, 0.0, 21275331358303.0 / 2942455364971,
+     -38145345988419.0 / 4862620318723, -1.0 / 8, -1.0 / 8},
+    {-19977161125411.0 / 11928030595625, 0.0, -40795976796054.0 / 6384907823539,
+     177454434618887.0 / 12078138498510, 782672205425.0 / 8267701900261, -69563011059811.0 / 9646580694205,
+     7356628210526.0 / 4942186776405},
+};
+static const double ARK_AI[8][7] = {
+    {0},
+    {41.0 / 200},
+    {41.0 / 400, -567603406766.0 / 11931857230679},
+    {683785636431.0 / 9252920307686, 0.0, -110385047103.0 / 1367015193373},
+    {3016520224154.0 / 10081342136671, 0.0, 30586259806659.0 / 12414158314087, -22760509404356.0 / 11113319521817},
+    {218866479029.0 / 1489978393911, 0.0, 638256894668.0 / 5436446318841, -1179710474555.0 / 5321154724896,
+     -60928119172.0 / 8023461067671},
+    {1020004230633.0 / 5715676835656, 0.0, 25762820946817.0 / 25263940353407, -2161375909145.0 / 9755907335909,
+     -211217309593.0 / 5846859502534, -4269925059573.0 / 7827059040749},
+    {-872700587467.0 / 9133579230613, 0.0, 0.0, 22348218063261.0 / 9555858737531,
+     -1143369518992.0 / 8141816002931, -39379526789629.0 / 19018526304540, 32727382324388.0 / 42900044865799},
+};
+static const double ARK_B[8] = {
+    -872700587467.0 / 9133579230613, 0.0, 0.0, 22348218063261.0 / 9555858737531,
+    -1143369518992.0 / 8141816002931, -39379526789629.0 / 19018526304540, 32727382324388.0 / 42900044865799,
+    41.0 / 200,
+};
+static const double ARK_BHAT[8] = {
+    -975461918565.0 / 9796059967033, 0.0, 0.0, 78070527104295.0 / 32432590147079,
+    -548382580838.0 / 3424219808633, -33438840321285.0 / 15594753105479, 3629800801594.0 / 4656183773603,
+    4035322873751.0 / 18575991585200,
+};
+
+/* one lag of the chain at an implicit stage: x = target + (z - target) w, w = 1/(1 + ha/tau)
+ * (x = z where tau = 0: w < 0 flags it); K gets f_I = (x - z)/ha (emulator.CircuitModel.solve_stage) */
+static double lag_stage(int role, int i, const double *Z, const double *w, double inv_ha, double tgt,
+                        double *Y, double *Kst)
+{
+    int idx = (role + 1) * K + i;
+    double wi = w[role * K + i], x;
+    if (wi >= 0) {
+        x = tgt + (Z[idx] - tgt) * wi;
+        Kst[idx] = (x - Z[idx]) * inv_ha;
+    } else {
+        x = Z[idx];
+        Kst[idx] = 0.0;
+    }
+    Y[idx] = x;
+    return x;
+}
+
+/* the implicit stage Y = Z + ha f_I(Y), solved exactly in chain order Md, s, e, MTe, r at
+ * fixed integrator outputs v = Z_v; Kst = f_E(Y) on the integrators, f_I(Y) on the poles;
+ * w, inv_ha: the step's lag weights (ark_weights) */
+static void ark_stage(const PdnnModel *m, const double *Z, const double *w, double inv_ha, double *Y, double *Kst)
+{
+    double tg[K];
+    const double *v = Z;
+    double *Md = Y + K, *s = Y + 2 * K, *e = Y + 3 * K, *MTe = Y + 4 * K, *r = Y + 5 * K;
+    int i;
+    memcpy(Y, Z, sizeof(double) * K);
+    mult(m, 0, v, tg);
+    for (i = 0; i < K; i++) lag_stage(0, i, Z, w, inv_ha, tg[i], Y, Kst);
+    for (i = 0; i < K; i++) lag_stage(1, i, Z, w, inv_ha, net_s(m, i, v[i], Md[i]), Y, Kst);
+    for (i = 0; i < K; i++) lag_stage(2, i, Z, w, inv_ha, net_e(m, i, net_g(m, i, s[i]), v[i]), Y, Kst);
+    mult(m, 1, e, tg);
+    for (i = 0; i < K; i++) lag_stage(3, i, Z, w, inv_ha, tg[i], Y, Kst);
+    for (i = 0; i < K; i++) lag_stage(4, i, Z, w, inv_ha, net_r(m, i, e[i], MTe[i]), Y, Kst);
+    for (i = 0; i < K; i++) Kst[i] = integrator(m, i, v[i], r[i]);
+}
+
+/* the lag weights of one step: w = 1/(1 + ha/tau), -1 where tau = 0 */
+static void ark_weights(const PdnnModel *m, double ha, double *w)
+{
+    int i;
+    for (i = 0; i < 5 * K; i++) w[i] = m->tau[i] > 0 ? 1.0 / (1.0 + ha / m->tau[i]) : -1.0;
+}
+
+/* where q crosses tol between qa > tol and qb <= tol, as a fraction of the step, log q
+ * linear in between (ode._log_fraction) */
+static double log_fraction(double qa, double qb, double tol)
+{
+    double fr;
+    if (!(qa > tol && qb > 0 && qb < qa)) return 1.0;
+    fr = log(qa / tol) / log(qa / qb);
+    return fr < 0 ? 0.0 : (fr > 1 ? 1.0 : fr);
+}
+
 /* record one (t, quiescence) point of the transient for the rate fit; when the buffer is
  * full keep every other point and record every second one from then on */
 static void rate_record(PdnnModel *m, double t_rel, double q)
@@ -569,6 +668,7 @@ int pdnn_do_step_board(PdnnModel *m, const PdnnXi *xi, double H, char *msg, int 
         m->rate_stride = 1;
         m->rate_qmax = 0.0;
         rate_record(m, 0.0, q0);
+        m->q_last = q0;
         if (q0 <= settle_v) m->settled = 1; /* quiescent at the start */
     }
     if (m->settled || H <= 0) { /* fast-forward: the circuit is at rest */
@@ -582,8 +682,8 @@ int pdnn_do_step_board(PdnnModel *m, const PdnnXi *xi, double H, char *msg, int 
     T = H / lam;
     if (m->h <= 0) { /* first step of a transient (ode.integrate) */
         double d0 = 0.0, d1 = 0.0, h0;
-        for (i = 0; i < n; i++) {
-            double sc = atol + rtol * fabs(m->y[i]);
+        for (i = 0; i < n; i++) { /* with summer poles (ARK) their states' tolerance is absolute */
+            double sc = (m->bw && i >= K) ? PDNN_POLE_ATOL_FRACTION * settle_v : atol + rtol * fabs(m->y[i]);
             d0 += (m->y[i] / sc) * (m->y[i] / sc);
             d1 += (m->f[i] / sc) * (m->f[i] / sc);
         }
@@ -601,29 +701,68 @@ int pdnn_do_step_board(PdnnModel *m, const PdnnXi *xi, double H, char *msg, int 
             return PDNN_ERROR;
         }
         memcpy(m->stage[0], m->f, sizeof(double) * (size_t)n);
-        for (st = 1; st < 7; st++) {
-            int q;
-            for (i = 0; i < n; i++) {
-                double acc = 0.0;
-                for (q = 0; q < st; q++) acc += DP_A[st][q] * m->stage[q][i];
-                m->ytmp[i] = m->y[i] + hh * acc;
+        if (!m->bw) { /* Dormand-Prince 5(4) */
+            for (st = 1; st < 7; st++) {
+                int q;
+                for (i = 0; i < n; i++) {
+                    double acc = 0.0;
+                    for (q = 0; q < st; q++) acc += DP_A[st][q] * m->stage[q][i];
+                    m->ytmp[i] = m->y[i] + hh * acc;
+                }
+                rhs(m, m->ytmp, m->stage[st]);
             }
-            rhs(m, m->ytmp, m->stage[st]);
+            for (i = 0; i < n; i++) {
+                double ev = 0.0, sc;
+                for (st = 0; st < 7; st++) ev += DP_E[st] * m->stage[st][i];
+                ev *= hh;
+                sc = atol + rtol * fmax(fabs(m->y[i]), fabs(m->ytmp[i]));
+                err += (ev / sc) * (ev / sc);
+            }
+            err = sqrt(err / n);
+        } else { /* ARK5(4)8L[2]SA: explicit table on the integrators, ESDIRK on the poles;
+                  * summer outputs held to PDNN_POLE_ATOL_FRACTION of the quiescence threshold
+                  * plus PDNN_POLE_ATOL_MOTION of the present quiescence (emulator.run_model) */
+            double *Z = m->ytmp, Y[PDNN_NS_MAX], w[5 * K], ha = hh * ARK_GAMMA;
+            ark_weights(m, ha, w);
+            double ev[PDNN_NS_MAX], psc = PDNN_POLE_ATOL_FRACTION * settle_v + PDNN_POLE_ATOL_MOTION * m->q_last;
+            /* stage sums column by column (q outer: contiguous, vectorisable); the same
+             * additions in the same order as a per-state loop from 0.0 */
+            for (st = 1; st < 8; st++) {
+                int q;
+                for (i = 0; i < K; i++) Z[i] = ARK_AE[st][0] * m->stage[0][i];
+                for (i = K; i < n; i++) Z[i] = ARK_AI[st][0] * m->stage[0][i];
+                for (q = 1; q < st; q++) {
+                    const double aE = ARK_AE[st][q], aI = ARK_AI[st][q], *kq = m->stage[q];
+                    for (i = 0; i < K; i++) Z[i] += aE * kq[i];
+                    for (i = K; i < n; i++) Z[i] += aI * kq[i];
+                }
+                for (i = 0; i < n; i++) Z[i] = m->y[i] + hh * Z[i];
+                ark_stage(m, Z, w, 1.0 / ha, Y, m->stage[st]);
+            }
+            for (i = 0; i < n; i++) {
+                m->ytmp[i] = ARK_B[0] * m->stage[0][i];
+                ev[i] = (ARK_B[0] - ARK_BHAT[0]) * m->stage[0][i];
+            }
+            for (st = 1; st < 8; st++) {
+                const double b = ARK_B[st], e = ARK_B[st] - ARK_BHAT[st], *ks = m->stage[st];
+                for (i = 0; i < n; i++) {
+                    m->ytmp[i] += b * ks[i];
+                    ev[i] += e * ks[i];
+                }
+            }
+            for (i = 0; i < n; i++) m->ytmp[i] = m->y[i] + hh * m->ytmp[i];
+            for (i = 0; i < n; i++) {
+                double sc = i < K ? atol + rtol * fmax(fabs(m->y[i]), fabs(m->ytmp[i])) : psc, r_ = hh * ev[i] / sc;
+                err += r_ * r_;
+            }
+            err = sqrt(err / n);
         }
-        for (i = 0; i < n; i++) {
-            double ev = 0.0, sc;
-            for (st = 0; st < 7; st++) ev += DP_E[st] * m->stage[st][i];
-            ev *= hh;
-            sc = atol + rtol * fmax(fabs(m->y[i]), fabs(m->ytmp[i]));
-            err += (ev / sc) * (ev / sc);
-        }
-        err = sqrt(err / n);
         if (!isfinite(err)) err = 1e10;
         m->steps++;
         if (err <= 1.0) {
             double fac, hnew, q;
             s += hh;
-            if (clamp(m, m->ytmp)) rhs(m, m->ytmp, m->f);
+            if (clamp(m, m->ytmp) || m->bw) rhs(m, m->ytmp, m->f);
             else memcpy(m->f, m->stage[6], sizeof(double) * (size_t)n);
             memcpy(m->y, m->ytmp, sizeof(double) * (size_t)n);
             for (i = 0; i < n; i++)
@@ -635,9 +774,11 @@ int pdnn_do_step_board(PdnnModel *m, const PdnnXi *xi, double H, char *msg, int 
             rate_record(m, m->t + s * lam - m->t_change, q);
             if (q <= settle_v) {
                 m->settled = 1;
-                m->settle_time = m->t + s * lam - m->t_change;
+                m->settle_time = m->t + (s - hh * (1.0 - log_fraction(m->q_last, q, settle_v))) * lam - m->t_change;
+                m->q_last = q;
                 break;
             }
+            m->q_last = q;
             fac = err > 0 ? 0.9 * pow(err, -0.2) : 5.0;
             hnew = hh * fmin(5.0, fmax(0.2, fac));
             m->h = truncated ? fmax(m->h, hnew) : hnew;

@@ -113,6 +113,7 @@ typedef struct {
     double t_change;      /* time the inputs last changed, s */
     int settled;
     double settle_time;   /* s; frozen when settled */
+    double q_last;        /* quiescence (V) at the last accepted step point (settle-time interpolation) */
     long steps;           /* accepted + rejected ODE steps since instantiation */
 
     /* convergence record of the present transient: quiescence (V) at accepted step points,
@@ -124,7 +125,7 @@ typedef struct {
     double rate_t[PDNN_RATE_BUF], rate_q[PDNN_RATE_BUF];
 
     /* scratch (not part of the meaningful state) */
-    double stage[7][PDNN_NS_MAX];
+    double stage[8][PDNN_NS_MAX]; /* DOPRI5: 7 stages; ARK5(4)8L: 8 (f_E on the integrators, f_I on the poles) */
     double ytmp[PDNN_NS_MAX];
 } PdnnModel;
 
