@@ -7,7 +7,11 @@ that holds one board's unit draws ξ. Here the same ``model.c`` is compiled with
 shared library per netlist structure and circuit spec serves every seed and every QP of
 that structure; it is cached on disk under the content hash of its sources
 (``$XDG_CACHE_HOME/pdnn_circuit/kernels`` or the temporary directory) and built with the
-FMUs' flags (``-O3 -Wall -Wextra -Werror -std=c99``).
+FMUs' flags (``-O3 -Wall -Wextra -Werror -std=c99``) plus ``-march=native
+-ffp-contract=off``: this library never leaves the machine (the CPU's identity is part of
+its hash), so it may use the CPU's vector units, and with contraction off it computes
+the same doubles as the portable FMU binary (``tests/test_kernel.py`` checks bit for bit).
+Set ``PDNN_KERNEL_PORTABLE=1`` for the FMUs' flags alone.
 
 * :class:`CircuitKernel` — one board, programmed and stepped like an FMU instance
   (``program``, ``step``, ``outputs``), without the FMI calls' overhead.
@@ -42,6 +46,32 @@ __all__ = ["CircuitKernel", "KernelOutputs", "KernelLibrary", "load_kernel", "bo
            "kernel_cache_dir"]
 
 _SOURCES = ("model.h", "model.c", "kernel_api.c")
+_NATIVE_FLAGS = ("-march=native", "-ffp-contract=off")
+
+
+def _cpu_identity() -> str:
+    """What ``-march=native`` depends on: the CPU's model and feature flags."""
+    import platform
+
+    ident = platform.machine() + " " + platform.processor()
+    try:
+        with open("/proc/cpuinfo") as fh:
+            for line in fh:
+                if line.startswith(("model name", "flags", "Features")):
+                    ident += "\n" + line.strip()
+                    if line.startswith(("flags", "Features")):
+                        break
+    except OSError:
+        pass
+    return ident
+
+
+def _kernel_flags() -> tuple:
+    from .fmu.export import CFLAGS
+
+    if os.environ.get("PDNN_KERNEL_PORTABLE"):
+        return tuple(CFLAGS)
+    return tuple(CFLAGS) + _NATIVE_FLAGS
 _LOCK = threading.Lock()
 _LIBS: dict = {}
 _DP = ctypes.POINTER(ctypes.c_double)
@@ -103,12 +133,15 @@ def load_kernel(net, real, cc=None) -> KernelLibrary:
     import shutil
     import subprocess
 
-    from .fmu.export import CFLAGS, _model_data, _src
+    from .fmu.export import _model_data, _src
 
     data_h = _model_data(net, real, net.lvi, real.spec, 1.0, 1e-6, -1, runtime_board=True)
     sources = {name: _src(name) for name in _SOURCES}
     sources["model_data.h"] = data_h
-    digest = hashlib.sha256(" ".join(CFLAGS).encode())
+    flags = _kernel_flags()
+    digest = hashlib.sha256(" ".join(flags).encode())
+    if _NATIVE_FLAGS[0] in flags:
+        digest.update(_cpu_identity().encode())
     for name in sorted(sources):
         digest.update(name.encode() + b"\0" + sources[name].encode() + b"\0")
     key = digest.hexdigest()[:24]
@@ -128,9 +161,12 @@ def load_kernel(net, real, cc=None) -> KernelLibrary:
                     with open(os.path.join(tmp, name), "w") as fh:
                         fh.write(text)
                 out = os.path.join(tmp, "kernel.so")
-                cmd = [exe, *CFLAGS, "-I", tmp, "-o", out, os.path.join(tmp, "model.c"),
+                cmd = [exe, *flags, "-I", tmp, "-o", out, os.path.join(tmp, "model.c"),
                        os.path.join(tmp, "kernel_api.c"), "-lm"]
                 res = subprocess.run(cmd, capture_output=True, text=True)
+                if res.returncode != 0 and _NATIVE_FLAGS[0] in flags:  # a compiler without -march=native
+                    cmd = [c for c in cmd if c not in _NATIVE_FLAGS]
+                    res = subprocess.run(cmd, capture_output=True, text=True)
                 if res.returncode != 0:
                     raise RuntimeError(f"compiling the kernel failed:\n{' '.join(cmd)}\n{res.stderr}")
                 os.replace(out, so)  # atomic: concurrent builders leave one complete file
@@ -142,10 +178,7 @@ def load_kernel(net, real, cc=None) -> KernelLibrary:
 def board_draws(real) -> np.ndarray:
     """The unit draws ξ of every board of a realisation, ``(B, 6k² + 16k)``, in the order of
     the C struct ``PdnnXi`` (that of :func:`~pdnn_circuit.realization.realize`)."""
-    from .fmu.export import _XI_ORDER
-
-    B = real.B
-    return np.ascontiguousarray(np.concatenate([real.xi[name].reshape(B, -1) for name in _XI_ORDER], axis=1))
+    return real.draws()
 
 
 def _inputs(lvi) -> np.ndarray:

@@ -79,6 +79,14 @@ class Realization:
     noise_gain: np.ndarray = field(repr=False)
     n_inputs: np.ndarray = field(repr=False)
     xi: dict = field(repr=False)
+    xi_flat: np.ndarray | None = field(default=None, repr=False)  # (B, Σ sizes): ξ in XI_ORDER
+
+    def draws(self) -> np.ndarray:
+        """The unit draws of every board as one ``(B, 6k² + 16k)`` array in :data:`XI_ORDER`
+        (the order of the C struct ``PdnnXi``)."""
+        if self.xi_flat is not None:
+            return self.xi_flat
+        return np.ascontiguousarray(np.concatenate([self.xi[n].reshape(self.B, -1) for n in XI_ORDER], axis=1))
 
     @property
     def k(self) -> int:
@@ -97,11 +105,18 @@ class Realization:
                 kw[name] = v
             elif name == "xi":
                 kw[name] = {key: a[b:b + 1] for key, a in v.items()}
+            elif name == "xi_flat":
+                kw[name] = None if v is None else v[b:b + 1]
             elif name == "B":
                 kw[name] = 1
             else:
                 kw[name] = v[b:b + 1]
         return Realization(**kw)
+
+
+XI_ORDER = ("gmA", "omA", "gsA", "o1", "g2", "o2", "dlo", "dhi", "g3", "o3",
+            "gmB", "omB", "gsB", "o4", "g5", "o5", "lam_ratio", "oI")
+"""The unit draws ξ of a board, in the order they are drawn (and of the C ``PdnnXi``)."""
 
 
 def realize(netlist: Netlist, spec: CircuitSpec, seed=0, batch: int = 1, start: int = 0) -> Realization:
@@ -147,12 +162,17 @@ def realize(netlist: Netlist, spec: CircuitSpec, seed=0, batch: int = 1, start: 
     # Unit draws ξ ∈ [−1, 1], always all of them and in this order, so that a seed fixes
     # the same board whatever tolerances are switched on (common random numbers), and
     # exporters can ship ξ and apply the tolerances as parameters.
-    xi = {}
-    for name, shape in (("gmA", kk), ("omA", kk), ("gsA", kk), ("o1", kv), ("g2", (B, k, 3)),
-                        ("o2", kv), ("dlo", kv), ("dhi", kv), ("g3", (B, k, 2)), ("o3", kv),
-                        ("gmB", kk), ("omB", kk), ("gsB", kk), ("o4", kv), ("g5", (B, k, 2)),
-                        ("o5", kv), ("lam_ratio", kv), ("oI", kv)):
-        xi[name] = np.stack([r.uniform(-1.0, 1.0, size=shape[1:]) for r in rngs])
+    # One call per board: consecutive draws of a Generator concatenate, so this is the
+    # same stream as drawing the pieces one by one in this order (and 18× fewer calls).
+    shape_of = {"gmA": kk, "omA": kk, "gsA": kk, "g2": (B, k, 3), "g3": (B, k, 2), "gmB": kk, "omB": kk,
+                "gsB": kk, "g5": (B, k, 2)}
+    shapes = [(name, shape_of.get(name, kv)) for name in XI_ORDER]
+    sizes = [int(np.prod(shape[1:])) for _, shape in shapes]
+    flat = np.stack([r.uniform(-1.0, 1.0, size=sum(sizes)) for r in rngs])
+    xi, at = {}, 0
+    for (name, shape), size in zip(shapes, sizes):
+        xi[name] = flat[:, at:at + size].reshape(shape)
+        at += size
     s = spec
     ng = noise_gain
     vals = dict(
@@ -181,4 +201,4 @@ def realize(netlist: Netlist, spec: CircuitSpec, seed=0, batch: int = 1, start: 
     else:
         tau = np.zeros((B, 5, k))
     return Realization(spec=spec, seed=seed, B=B, maskA=maskA, maskB=maskB, hasMd=hasMd, hasMTe=hasMTe,
-                       tau=tau, noise_gain=noise_gain, n_inputs=n_in, xi=xi, **vals)
+                       tau=tau, noise_gain=noise_gain, n_inputs=n_in, xi=xi, xi_flat=flat, **vals)

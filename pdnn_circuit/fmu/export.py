@@ -33,6 +33,7 @@ from xml.sax.saxutils import escape
 import numpy as np
 
 from .._version import __version__
+from ..realization import XI_ORDER
 
 __all__ = ["export_fmu", "FmuExport", "PARAMETERS", "variable_names", "BIG"]
 
@@ -57,8 +58,7 @@ PARAMETERS = (
     ("kappa", None, "V/unit", "signal scale, volts per problem unit"),
     ("tol", None, None, "settling tolerance: quiescent when ||lambda dd/dt||_2 <= tol*kappa (problem units)"),
 )
-_XI_ORDER = ("gmA", "omA", "gsA", "o1", "g2", "o2", "dlo", "dhi", "g3", "o3",
-             "gmB", "omB", "gsB", "o4", "g5", "o5", "lam_ratio", "oI")
+_XI_ORDER = XI_ORDER  # realization.XI_ORDER: the draw order is the C struct's
 FMI_VERSIONS = (2, 3)
 _C_FILES = {2: ("model.c", "fmi2.c"), 3: ("model.c", "fmi3.c")}
 _STATIC_SOURCES = {v: ("model.h",) + files for v, files in _C_FILES.items()}
