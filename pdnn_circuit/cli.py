@@ -166,7 +166,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--sparse", action="store_true", help="prune structurally-zero weights (non-ideal circuits)")
     p.add_argument("--method", choices=("auto", "dopri5", "pwl"), default="auto",
                    help="integrator of the ideal circuit: adaptive Dormand-Prince, exact piecewise-linear, "
-                        "or auto (pwl for stiff problems; default)")
+                        "or auto (pwl up to k = 400; default)")
     p.add_argument("--precondition", choices=("off", "on", "auto"), default="off",
                    help="program the circuit with the Ruiz-scaled QP and unscale its output (default off)")
     _circuit_args(p)

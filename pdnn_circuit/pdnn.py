@@ -26,12 +26,12 @@ __all__ = ["solve", "pdnn_rhs", "DEFAULT_LAMBDA", "DEFAULT_TOL", "METHODS"]
 METHODS = ("dopri5", "pwl", "auto")
 """Integrators of the ideal circuit (see ``solve``)."""
 
-AUTO_PWL_STIFFNESS = 1e3
-"""``method="auto"`` switches to ``"pwl"`` above this ``‖(I + Mᵀ)M‖∞`` (explicit steps
-are then limited to ≲ 10⁻³ λ)."""
-
 AUTO_PWL_MAX_K = 400
-"""...and only up to this many neurons (``pwl`` costs O(k³) per limiter pattern)."""
+"""``method="auto"`` runs ``"pwl"`` up to this many neurons (it costs O(k³) per limiter
+pattern), ``"dopri5"`` beyond. Measured (``solve``, this machine): ``pwl`` is 4–16× faster
+than DOPRI5 on the paper QPs (k = 30: ~6 vs ~30 ms), random QPs (k = 16) and MPC QPs
+up to k = 72, and settles the stiff MPC QPs that DOPRI5 cannot within its budgets
+(k = 138: 0.34 s vs 19 s; k = 180: 1.7 s vs not settled in 30 s)."""
 
 DEFAULT_LAMBDA = 1e-6
 """Default integrator time constant λ = RC, s (1 µs)."""
@@ -195,9 +195,9 @@ def solve(qp: QP, *, lam: float | None = None, tol: float = DEFAULT_TOL, circuit
         Integrator of the ideal circuit: adaptive Dormand–Prince 5(4) (explicit, so
         stability-limited on stiff problems), ``"pwl"`` — exact integration between
         limiter switchings (:mod:`pdnn_circuit.pwl`; copes with any stiffness), or
-        ``"auto"``: ``"pwl"`` when the stiffness ``‖(I + Mᵀ)M‖∞`` exceeds
-        ``AUTO_PWL_STIFFNESS`` and ``k ≤ AUTO_PWL_MAX_K``, else ``"dopri5"``. Non-ideal
-        circuits always run the netlist emulator (DOPRI5).
+        ``"auto"``: ``"pwl"`` when ``k ≤ AUTO_PWL_MAX_K``, else ``"dopri5"``. Non-ideal
+        circuits always run the netlist emulator (DOPRI5, or the IMEX pair
+        ARK5(4)8L[2]SA on boards with summer poles: :mod:`pdnn_circuit.ode`).
     precondition : bool or "auto", default False
         Program the circuit with the Ruiz/cost-scaled problem
         (:func:`pdnn_circuit.precondition.precondition`) and unscale its output;
@@ -294,9 +294,7 @@ def solve(qp: QP, *, lam: float | None = None, tol: float = DEFAULT_TOL, circuit
 
 
 def _auto_method(lvi: LVI) -> str:
-    if lvi.k > AUTO_PWL_MAX_K:
-        return "dopri5"
-    return "pwl" if stiffness(lvi) > AUTO_PWL_STIFFNESS else "dopri5"
+    return "pwl" if lvi.k <= AUTO_PWL_MAX_K else "dopri5"
 
 
 def _solve_preconditioned(qp: QP, wall0, *, lam, tol, circuit, seed, d0, t_max, max_steps,

@@ -173,7 +173,8 @@ def convergence_fit(qp, lam):
     between 1e-2·‖d(0) − d*‖ and 1e-8; returns (α, max |residual|, number of points)."""
     star = solve(qp, tol=1e-12, max_steps=100_000)
     assert star.status == "solved"
-    run = solve(qp, lam=lam, tol=1e-10, record=True, max_steps=BUDGET)
+    # DOPRI5's step points sample the tail densely (pwl's checkpoints double in spacing)
+    run = solve(qp, lam=lam, tol=1e-10, record=True, max_steps=BUDGET, method="dopri5")
     assert run.status == "solved"
     err = np.linalg.norm(run.trajectory - star.d, axis=1)
     start = int(np.argmax(err <= 1e-2 * err[0]))

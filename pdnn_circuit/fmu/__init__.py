@@ -3,7 +3,8 @@
 :func:`export_fmu` renders the netlist and realisation that the Python emulator runs
 into a C header of constant tables, compiles it with the hand-written circuit core
 (``model.c``, a port of :class:`pdnn_circuit.emulator.CircuitModel` and of the
-Dormand–Prince integrator of :mod:`pdnn_circuit.ode`) and the FMI 2 or FMI 3 layer, and packs a
+integrators of :mod:`pdnn_circuit.ode`: Dormand–Prince, ARK5(4)8L[2]SA with summer poles) and
+the FMI 2 or FMI 3 layer, and packs a
 self-contained ``.fmu``. See the README, section "FMU export".
 """
 
