@@ -343,14 +343,15 @@ class ModelRun:
 
 INTEGRATORS = ("auto", "dopri5", "ark")
 POLE_ATOL_FRACTION = 0.01
-POLE_ATOL_MOTION = 1e-5
+POLE_ATOL_MOTION = 1e-4
 """With the IMEX pair, the absolute local error allowed on a summer output per step:
 ``POLE_ATOL_FRACTION·tol·κ + POLE_ATOL_MOTION·q`` (V), ``q`` the quiescence measure at the
 start of the step — tight where settling is decided, looser while the circuit moves fast.
 Measured on four paper QPs (typical board) against a 0.002 λ-step DOPRI5 reference
 (``tests/test_ark.py``): settle times within 0.7 %, integrator outputs within 2.5 µV,
-with 120–230 steps; uncontrolled summer outputs put settle times 2.5 % off, and the
-fraction alone (no motion term) takes 280–410 steps."""
+summer outputs within 70 µV after the first 0.2 λ, with 126–202 steps (motion term 1e-5:
+158–230 steps, the same accuracy; no motion term: 280–410; summer outputs left
+uncontrolled: settle times up to 2.5 % off)."""
 
 
 def run_model(model: CircuitModel, *, tol: float, t_max: float, d0=None, max_steps=200_000,

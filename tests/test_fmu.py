@@ -243,7 +243,10 @@ def test_typical_trajectory_agrees_with_emulator(paper_fmus, paper_qp):
         s.step(1e-3)
         assert s.settled
         assert np.max(np.abs(s.d - run.d[0])) <= 1e-6
-        assert s.real("settle_time") == pytest.approx(float(run.settle_time[0]), rel=1e-3)
+        # the FMU was stopped at the emulator's step points, so its own steps differ: the
+        # settle times agree to the IMEX scheme's settle-time accuracy (≤ 1 % against a
+        # fine reference, tests/test_ark.py), not to the bit
+        assert s.real("settle_time") == pytest.approx(float(run.settle_time[0]), rel=1e-2)
     finally:
         s.free()
 

@@ -490,7 +490,7 @@ static const double DP_E[7] = {
 /* ARK5(4)8L[2]SA (Kennedy & Carpenter 2003; ode.py has the same rationals) */
 #define ARK_GAMMA (41.0 / 200)
 #define PDNN_POLE_ATOL_FRACTION 0.01 /* emulator.POLE_ATOL_FRACTION */
-#define PDNN_POLE_ATOL_MOTION 1e-5   /* emulator.POLE_ATOL_MOTION */
+#define PDNN_POLE_ATOL_MOTION 1e-4   /* emulator.POLE_ATOL_MOTION */
 static const double ARK_AE[8][7] = {
     {0},
     {41.0 / 100},
@@ -722,7 +722,8 @@ int pdnn_do_step_board(PdnnModel *m, const PdnnXi *xi, double H, char *msg, int 
         } else { /* ARK5(4)8L[2]SA: explicit table on the integrators, ESDIRK on the poles;
                   * summer outputs held to PDNN_POLE_ATOL_FRACTION of the quiescence threshold
                   * plus PDNN_POLE_ATOL_MOTION of the present quiescence (emulator.run_model) */
-            double *Z = m->ytmp, Y[PDNN_NS_MAX], w[5 * K], ha = hh * ARK_GAMMA;
+            double *restrict Z = m->ytmp, Y[PDNN_NS_MAX], w[5 * K], ha = hh * ARK_GAMMA;
+            const double *restrict y0 = m->y;
             ark_weights(m, ha, w);
             double ev[PDNN_NS_MAX], psc = PDNN_POLE_ATOL_FRACTION * settle_v + PDNN_POLE_ATOL_MOTION * m->q_last;
             /* stage sums column by column (q outer: contiguous, vectorisable); the same
@@ -732,25 +733,28 @@ int pdnn_do_step_board(PdnnModel *m, const PdnnXi *xi, double H, char *msg, int 
                 for (i = 0; i < K; i++) Z[i] = ARK_AE[st][0] * m->stage[0][i];
                 for (i = K; i < n; i++) Z[i] = ARK_AI[st][0] * m->stage[0][i];
                 for (q = 1; q < st; q++) {
-                    const double aE = ARK_AE[st][q], aI = ARK_AI[st][q], *kq = m->stage[q];
-                    for (i = 0; i < K; i++) Z[i] += aE * kq[i];
-                    for (i = K; i < n; i++) Z[i] += aI * kq[i];
+                    const double aE = ARK_AE[st][q], aI = ARK_AI[st][q], *restrict kq = m->stage[q];
+                    if (aE != 0.0)
+                        for (i = 0; i < K; i++) Z[i] += aE * kq[i];
+                    if (aI != 0.0)
+                        for (i = K; i < n; i++) Z[i] += aI * kq[i];
                 }
-                for (i = 0; i < n; i++) Z[i] = m->y[i] + hh * Z[i];
+                for (i = 0; i < n; i++) Z[i] = y0[i] + hh * Z[i];
                 ark_stage(m, Z, w, 1.0 / ha, Y, m->stage[st]);
             }
             for (i = 0; i < n; i++) {
-                m->ytmp[i] = ARK_B[0] * m->stage[0][i];
+                Z[i] = ARK_B[0] * m->stage[0][i]; /* now the new state */
                 ev[i] = (ARK_B[0] - ARK_BHAT[0]) * m->stage[0][i];
             }
             for (st = 1; st < 8; st++) {
-                const double b = ARK_B[st], e = ARK_B[st] - ARK_BHAT[st], *ks = m->stage[st];
+                const double b = ARK_B[st], e = ARK_B[st] - ARK_BHAT[st], *restrict ks = m->stage[st];
+                if (b == 0.0 && e == 0.0) continue;
                 for (i = 0; i < n; i++) {
-                    m->ytmp[i] += b * ks[i];
+                    Z[i] += b * ks[i];
                     ev[i] += e * ks[i];
                 }
             }
-            for (i = 0; i < n; i++) m->ytmp[i] = m->y[i] + hh * m->ytmp[i];
+            for (i = 0; i < n; i++) Z[i] = y0[i] + hh * Z[i];
             for (i = 0; i < n; i++) {
                 double sc = i < K ? atol + rtol * fmax(fabs(m->y[i]), fabs(m->ytmp[i])) : psc, r_ = hh * ev[i] / sc;
                 err += r_ * r_;
