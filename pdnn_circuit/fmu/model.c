@@ -531,8 +531,8 @@ static const double ARK_BHAT[8] = {
 
 /* one lag of the chain at an implicit stage: x = target + (z - target) w, w = 1/(1 + ha/tau)
  * (x = z where tau = 0: w < 0 flags it); K gets f_I = (x - z)/ha (emulator.CircuitModel.solve_stage) */
-static double lag_stage(int role, int i, const double *Z, const double *w, double inv_ha, double tgt,
-                        double *Y, double *Kst)
+static double lag_stage(int role, int i, const double *restrict Z, const double *restrict w, double inv_ha,
+                        double tgt, double *restrict Y, double *restrict Kst)
 {
     int idx = (role + 1) * K + i;
     double wi = w[role * K + i], x;
@@ -550,7 +550,8 @@ static double lag_stage(int role, int i, const double *Z, const double *w, doubl
 /* the implicit stage Y = Z + ha f_I(Y), solved exactly in chain order Md, s, e, MTe, r at
  * fixed integrator outputs v = Z_v; Kst = f_E(Y) on the integrators, f_I(Y) on the poles;
  * w, inv_ha: the step's lag weights (ark_weights) */
-static void ark_stage(const PdnnModel *m, const double *Z, const double *w, double inv_ha, double *Y, double *Kst)
+static void ark_stage(const PdnnModel *m, const double *restrict Z, const double *restrict w, double inv_ha,
+                      double *restrict Y, double *restrict Kst)
 {
     double tg[K];
     const double *v = Z;
