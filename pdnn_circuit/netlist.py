@@ -28,6 +28,7 @@ of ``W`` and ``E``) and summers left without inputs.
 
 from __future__ import annotations
 
+import functools
 from collections import Counter
 from dataclasses import dataclass, field
 
@@ -225,6 +226,27 @@ def build_netlist(lvi: LVI, *, sparse: bool = False, pattern=None) -> Netlist:
     else:
         maskA = np.ones((k, k), dtype=bool)
     maskB = maskA.T.copy()
+    maskA.setflags(write=False)
+    maskB.setflags(write=False)
+    if k <= _CACHE_MAX_K:
+        comps = _cached_components(k, maskA.tobytes())
+    else:
+        comps = _components(k, maskA, maskB)
+    return Netlist(k=k, n=lvi.n, components=comps, sparse=sparse, lvi=lvi, maskA=maskA, maskB=maskB)
+
+
+_CACHE_MAX_K = 128  # 2k² multiplier records: ~33 000 at k = 128 are worth keeping, 260 000 at k = 360 not
+
+
+@functools.lru_cache(maxsize=8)
+def _cached_components(k, mask_bytes):
+    """The component records depend only on k and the multiplier mask (the weights are
+    input *names*): the MPC's samples, Monte Carlo chunks and repeated solves share them."""
+    maskA = np.frombuffer(mask_bytes, dtype=bool).reshape(k, k)
+    return _components(k, maskA, maskA.T)
+
+
+def _components(k, maskA, maskB) -> tuple:
     comps = []
     for i in range(k):
         I = _idx(i)
@@ -254,6 +276,4 @@ def build_netlist(lvi: LVI, *, sparse: bool = False, pattern=None) -> Netlist:
                                (("role", "r"), ("signs", tuple(r_signs))), (i,)))
         # 6. integrator λ ḋ_i = r_i
         comps.append(Component("integrator", f"int[{I}]", (f"r[{I}]",), f"d[{I}]", nb, (), (i,)))
-    maskA.setflags(write=False)
-    maskB.setflags(write=False)
-    return Netlist(k=k, n=lvi.n, components=tuple(comps), sparse=sparse, lvi=lvi, maskA=maskA, maskB=maskB)
+    return tuple(comps)

@@ -164,11 +164,17 @@ def realize(netlist: Netlist, spec: CircuitSpec, seed=0, batch: int = 1, start: 
     # exporters can ship ξ and apply the tolerances as parameters.
     # One call per board: consecutive draws of a Generator concatenate, so this is the
     # same stream as drawing the pieces one by one in this order (and 18× fewer calls).
+    # Generator.uniform(-1, 1) is -1 + 2·u with u = random(): 2·u is exact, so filling
+    # the rows in place and mapping them gives the same doubles without temporaries.
     shape_of = {"gmA": kk, "omA": kk, "gsA": kk, "g2": (B, k, 3), "g3": (B, k, 2), "gmB": kk, "omB": kk,
                 "gsB": kk, "g5": (B, k, 2)}
     shapes = [(name, shape_of.get(name, kv)) for name in XI_ORDER]
     sizes = [int(np.prod(shape[1:])) for _, shape in shapes]
-    flat = np.stack([r.uniform(-1.0, 1.0, size=sum(sizes)) for r in rngs])
+    flat = np.empty((B, sum(sizes)))
+    for b, r in enumerate(rngs):
+        r.random(out=flat[b])
+    flat *= 2.0
+    flat -= 1.0
     xi, at = {}, 0
     for (name, shape), size in zip(shapes, sizes):
         xi[name] = flat[:, at:at + size].reshape(shape)
