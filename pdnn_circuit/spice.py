@@ -493,7 +493,7 @@ def crosscheck_ngspice(qp, *, circuit="ideal", seed=0, sparse=False, tol=1e-9, v
     rounding on these piecewise-linear elements): measured 1e-11 … 1e-8, hence
     ``final_tol = 1e-6`` (the issue's bound) with a wide margin. During the transient the
     two differ by their truncation errors (ngspice: trapezoidal rule, reltol 1e-6, steps
-    ≤ λ/10; the emulator: DOPRI5 at rtol 0.01·tol) and, at limiter and rail corners, by
+    ≤ λ/10; the emulator: DOPRI5 or, with summer poles, ARK5(4)8L at rtol 0.01·tol) and, at limiter and rail corners, by
     when each finds the switch. The tube therefore is ``time_tol = λ/2`` (a corner found
     up to half a time constant apart) and ``value_tol = 0.1 %`` of the peak integrator
     output (measured differences are ≤ 1e-5 of it): wide enough for both effects. The
