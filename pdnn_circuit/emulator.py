@@ -320,6 +320,7 @@ class ModelRun:
     t: np.ndarray | None = None     # (T,) circuit seconds
     ys: np.ndarray | None = None    # (T, B, n_states) volts
     qs: np.ndarray | None = None    # (T, B) quiescence ‖λ ḋ‖₂, problem units
+    rejected: int = 0               # rejected ODE steps (``steps`` counts the accepted ones)
 
     def convergence_rate(self, b: int = 0, tol: float | None = None) -> float:
         """Fitted exponential decay rate α (1/s) of the quiescence measure of instance b.
@@ -347,9 +348,11 @@ POLE_ATOL_MOTION = 1e-4
 """With the IMEX pair, the absolute local error allowed on a summer output per step:
 ``POLE_ATOL_FRACTION·tol·κ + POLE_ATOL_MOTION·q`` (V), ``q`` the quiescence measure at the
 start of the step — tight where settling is decided, looser while the circuit moves fast.
-Measured on four paper QPs (typical board) against a 0.002 λ-step DOPRI5 reference
-(``tests/test_ark.py``): settle times within 0.7 %, integrator outputs within 2.5 µV,
-summer outputs within 70 µV after the first 0.2 λ, with 126–202 steps (motion term 1e-5:
+Measured (once, during development) on four paper-circle QPs — the built-in example and
+three of the benchmark's robot states — on the typical board (seed 0) against a 0.002 λ-step
+DOPRI5 reference (the comparison ``tests/test_ark.py`` makes on the built-in example):
+settle times within 0.7 %, integrator outputs within 2.5 µV, summer outputs within 70 µV
+after the first 0.2 λ, with 126–202 accepted steps (motion term 1e-5:
 158–230 steps, the same accuracy; no motion term: 280–410; summer outputs left
 uncontrolled: settle times up to 2.5 % off)."""
 
@@ -363,6 +366,9 @@ def run_model(model: CircuitModel, *, tol: float, t_max: float, d0=None, max_ste
     """
     if integrator not in INTEGRATORS:
         raise ValueError(f"integrator: expected one of {', '.join(INTEGRATORS)}, got {integrator!r}")
+    if integrator == "ark" and not model._bw:
+        raise ValueError("integrator: 'ark' needs summer poles (a finite summer.gbw); this board has none, "
+                         "use 'auto' or 'dopri5'")
     use_ark = model._bw and integrator in ("auto", "ark")
     lam = model.real.spec.lam
     y0 = model.initial_state(d0)
@@ -386,7 +392,7 @@ def run_model(model: CircuitModel, *, tol: float, t_max: float, d0=None, max_ste
                     atol_q=atol_q if use_ark else None)
     d = run.y[:, :model.k] / model.kappa
     return ModelRun(d=d, settle_time=run.settle_time * lam, status=run.status, message=run.message,
-                    t_reached=run.t * lam, steps=run.steps, nfev=run.nfev,
+                    t_reached=run.t * lam, steps=run.steps, nfev=run.nfev, rejected=run.rejected,
                     t=np.asarray(run.ts) * lam if record else None,
                     ys=np.asarray(run.ys) if record else None,
                     qs=np.asarray(run.qs) / model.kappa if record else None)

@@ -228,7 +228,21 @@ def monte_carlo(qp, circuit="typical", samples: int = 1000, seed: int = 0, tol: 
         raise ValueError(f"tol: must be a finite number > 0, got {tol!r}")
     wall0 = time.perf_counter()
     spec = get_spec(circuit)
-    if u_ref is None:  # both engines: the ideal circuit, exactly integrated (pwl), to 1e-10
+    from .pdnn import AUTO_PWL_MAX_K
+
+    if u_ref is None and engine == "kernel" and qp.to_lvi().k > AUTO_PWL_MAX_K:
+        # beyond pwl's range numpy would run DOPRI5: take the compiled core's instead
+        from .kernel import CircuitKernel
+
+        ker = CircuitKernel(qp, "ideal", tol=1e-10, sparse=sparse, lam=lam, max_steps=200_000)
+        try:
+            out = ker.solve(qp.to_lvi(), DEFAULT_T_MAX_LAMBDA * ker.spec.lam, cold=True)
+        finally:
+            ker.close()
+        if not out.settled:
+            raise ValueError("qp: the ideal reference solve did not settle")
+        u_ref = out.d[:qp.n]
+    if u_ref is None:  # the ideal circuit, exactly integrated (pwl up to k = 400), to 1e-10
         ref = solve(qp, tol=1e-10, check=False)
         if ref.status != "solved":
             raise ValueError(f"qp: the ideal reference solve did not settle ({ref.message})")

@@ -83,7 +83,8 @@ class Realization:
 
     def draws(self) -> np.ndarray:
         """The unit draws of every board as one ``(B, 6k² + 16k)`` array in :data:`XI_ORDER`
-        (the order of the C struct ``PdnnXi``)."""
+        (the order of the C struct ``PdnnXi``). It is the board's own storage (``xi``'s
+        arrays are views of it): read it, do not write it."""
         if self.xi_flat is not None:
             return self.xi_flat
         return np.ascontiguousarray(np.concatenate([self.xi[n].reshape(self.B, -1) for n in XI_ORDER], axis=1))

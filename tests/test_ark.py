@@ -189,3 +189,10 @@ def test_typical_transient_matches_fine_dopri5(typical_model):
 def test_integrator_name_is_checked(typical_model):
     with pytest.raises(ValueError, match="integrator"):
         run_model(typical_model, tol=1e-6, t_max=1e-5, integrator="rk4")
+
+
+def test_ark_on_a_board_without_poles_is_refused():
+    qp = example_problem("paper-circle")
+    net, real, kappa, _ = prepare(qp, "ideal", seed=0)
+    with pytest.raises(ValueError, match="needs summer poles"):
+        run_model(program(real, net.lvi, kappa), tol=1e-6, t_max=1e-5, integrator="ark")

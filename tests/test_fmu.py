@@ -461,7 +461,7 @@ def test_valgrind_1000_cycles(fmu_dir):
         zf.extractall(src)
     (src / "driver.c").write_text(_DRIVER)
     exe = src / "driver"
-    flags = [f for f in CFLAGS if f not in ("-shared", "-fPIC", "-O2")]
+    flags = [f for f in CFLAGS if f not in ("-shared", "-fPIC") and not f.startswith("-O")]
     subprocess.run(["gcc", *flags, "-g", "-O1", "-I", str(src / "sources"), "-o", str(exe), str(src / "driver.c"),
                     str(src / "sources" / "model.c"), str(src / "sources" / "fmi2.c"), "-lm"],
                    check=True, capture_output=True, text=True)

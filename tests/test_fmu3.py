@@ -502,7 +502,7 @@ def test_valgrind_fmi3_cycles(fmu3_dir):
         zf.extractall(src)
     (src / "driver.c").write_text(_DRIVER3)
     exe = src / "driver"
-    flags = [f for f in CFLAGS if f not in ("-shared", "-fPIC", "-O2")]
+    flags = [f for f in CFLAGS if f not in ("-shared", "-fPIC") and not f.startswith("-O")]
     subprocess.run(["gcc", *flags, "-g", "-O1", "-DCYCLES=200", "-I", str(src / "sources"), "-o", str(exe),
                     str(src / "driver.c"), str(src / "sources" / "model.c"), str(src / "sources" / "fmi3.c"), "-lm"],
                    check=True, capture_output=True, text=True)

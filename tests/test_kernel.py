@@ -1,8 +1,11 @@
 """The compiled circuit core through ctypes (pdnn_circuit.kernel) against the Python
 emulator and the FMU; the Monte Carlo kernel engine.
 
-Tolerances: a single board from ``d = 0`` takes the same ODE steps in C and in numpy,
-so outputs agree to ~1e-12 and we ask 1e-6 (the settling tolerance). A Monte Carlo chunk
+Tolerances: a single board from ``d = 0`` takes the same ODE steps in C and in numpy
+(the error norms are summed in another order — numpy pairwise, C in sequence — so the
+step sizes differ in the last bits and, after a rejected step, by up to ~1 %); ideal
+outputs agree to ~1e-12, boards with summer poles to ~1e-8 in d and ~1e-3 in settle
+time, and we ask 1e-6 (the settling tolerance). A Monte Carlo chunk
 of the emulator shares one step size between its boards, while the kernel integrates
 each board on its own; both stop at quiescence ‖λ ḋ‖₂ ≤ tol, which leaves each within
 about tol/(λ α) ≈ 3e-6 of its equilibrium (α ≈ 3e5 /s, the convergence rate), so those
@@ -31,6 +34,28 @@ def gcc():
 @pytest.fixture(scope="module")
 def paper_qp():
     return example_problem("paper-circle")
+
+
+@pytest.mark.parametrize("seed", [0, 1])
+def test_kernel_ark_mirrors_emulator_ark(gcc, paper_qp, seed):
+    """The C port of the IMEX step (summer poles) takes the numpy one's steps: the same
+    number of step attempts (± 2: the error norms are summed in another order, which can
+    flip a rejection near err = 1), settle times within 2e-3, d within 1e-7."""
+    from pdnn_circuit.emulator import prepare, program, run_model
+    from pdnn_circuit.kernel import CircuitKernel
+
+    net, real, kappa, _ = prepare(paper_qp, "typical", seed=seed)
+    run = run_model(program(real, net.lvi, kappa), tol=TOL, t_max=1e-3)
+    assert run.status == "settled" and run.rejected > 0  # rejections are part of what is compared
+    ker = CircuitKernel(paper_qp, "typical", seed=seed, tol=TOL)
+    try:
+        out = ker.solve(net.lvi, 1e-3, cold=True)
+    finally:
+        ker.close()
+    assert out.settled
+    assert abs(out.steps - (run.steps + run.rejected)) <= 2
+    assert out.settle_time == pytest.approx(float(run.settle_time[0]), rel=2e-3)
+    assert np.max(np.abs(out.d - run.d[0])) <= 1e-7
 
 
 @pytest.mark.parametrize("circuit", ["ideal", "typical"])

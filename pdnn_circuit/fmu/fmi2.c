@@ -27,7 +27,7 @@ typedef struct {
     PdnnModel m;
 } SavedState;
 
-#define STATE_MAGIC 0x50444e4eu /* "PDNN" */
+#define STATE_MAGIC 0x50444e32u /* "PDN2": the model struct gained q_last and an 8th stage row */
 #define MSG_LEN 512
 
 static void logmsg(Instance *c, fmi2Status st, const char *cat, const char *fmt, ...)

@@ -30,7 +30,7 @@ typedef struct {
     PdnnModel m;
 } SavedState;
 
-#define STATE_MAGIC 0x504e4e33u /* "PNN3" */
+#define STATE_MAGIC 0x504e4e34u /* "PNN4": the model struct gained q_last and an 8th stage row */
 #define MSG_LEN 512
 
 static void logmsg(const Instance *c, fmi3Status st, const char *cat, const char *fmt, ...)

@@ -757,7 +757,7 @@ int pdnn_do_step_board(PdnnModel *m, const PdnnXi *xi, double H, char *msg, int 
             }
             for (i = 0; i < n; i++) Z[i] = y0[i] + hh * Z[i];
             for (i = 0; i < n; i++) {
-                double sc = i < K ? atol + rtol * fmax(fabs(m->y[i]), fabs(m->ytmp[i])) : psc, r_ = hh * ev[i] / sc;
+                double sc = i < K ? atol + rtol * fmax(fabs(y0[i]), fabs(Z[i])) : psc, r_ = hh * ev[i] / sc;
                 err += r_ * r_;
             }
             err = sqrt(err / n);
