@@ -433,6 +433,10 @@ def solve_circuit(qp: QP, circuit, *, lam=None, tol=1e-6, seed=0, d0=None, t_max
         message = f"quiescent (‖λ ḋ‖₂ ≤ {tol:g} units) at t/λ = {run.t_reached / spec.lam:.6g}"
     else:
         message = f"{run.status}: {run.message.replace('t = ', 't/λ = ')}"
+        if model._bw and not sparse:
+            message += ("; this board's summers have finite GBW, whose poles can make the loop oscillate "
+                        "(README: 'Finite bandwidth can make the circuit oscillate') — the sparse netlist "
+                        "(faster poles) or a higher summer.gbw may settle")
     extra = {"kappa_V_per_unit": kappa, "headroom": head.to_dict(), "sparse": sparse,
              "seed": seed, "components": net.counts(), "t_reached_s": run.t_reached}
     return finish_solution(qp, run.d[0], status, message,

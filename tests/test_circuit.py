@@ -17,6 +17,7 @@ from pdnn_circuit.ode import integrate
 from pdnn_circuit.pdnn import pdnn_rhs
 from pdnn_circuit.realization import realize
 from pdnn_circuit.spec import PRESETS, CircuitSpec, get_spec
+from test_fmu import require_tool
 
 IDEAL = CircuitSpec(name="ideal-netlist")
 INF = math.inf
@@ -240,3 +241,27 @@ def test_same_seed_same_board_whatever_tolerances():
     b = realize(net, CircuitSpec(sum_gain_tol=1e-3, mul_offset=1e-3), seed=5)
     np.testing.assert_array_equal(a.gsA, b.gsA)
     assert not np.array_equal(a.gsA, realize(net, CircuitSpec(sum_gain_tol=1e-3), seed=6).gsA)
+
+
+def test_finite_gbw_oscillation_on_the_lane_change_qp():
+    """README, 'Finite bandwidth can make the circuit oscillate': the dense typical board
+    does not settle on the lane-change QP (its Σ1/Σ4 poles, noise gain 31, are too slow for
+    this loop gain), while the sparse board and the dense one at 200 MHz GBW do; and the
+    emulator says where to look."""
+    from pdnn_circuit.kernel import CircuitKernel
+
+    require_tool("gcc")
+    qp = example_problem("paper-lane-change")
+    lvi = qp.to_lvi()
+    for circuit, sparse, settles in (("typical", False, False), ("typical", True, True),
+                                     (get_spec("typical").with_(gbw=200e6), False, True)):
+        ker = CircuitKernel(qp, circuit, tol=1e-6, sparse=sparse, max_steps=1_000_000)
+        try:
+            out = ker.solve(lvi, 5e-4, cold=True)  # 500 λ; a settling board needs ~10 λ
+        finally:
+            ker.close()
+        assert out.settled == settles, (circuit, sparse)
+        if not settles:
+            assert out.residual > 1e-2  # not merely slow: far from any equilibrium
+    sol = solve(qp, circuit="typical", check=False, t_max=3e-5)
+    assert sol.status == "not_settled" and "Finite bandwidth" in sol.message
