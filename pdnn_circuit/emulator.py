@@ -23,11 +23,12 @@ from .lvi import LVI
 from .netlist import Netlist, build_netlist
 from .ode import integrate
 from .qp import QP
-from .realization import Realization, realize
+from .realization import Realization, realize, realize_like
 from .scaling import Headroom, choose_scale
 from .spec import CircuitSpec, get_spec
 
-__all__ = ["CircuitModel", "program", "solve_circuit", "run_model", "ModelRun"]
+__all__ = ["CircuitModel", "program", "solve_circuit", "run_model", "ModelRun", "pole_stability",
+           "PoleStability"]
 
 _ROLES = ("Md", "s", "e", "MTe", "r")
 
@@ -414,6 +415,59 @@ def prepare(qp_or_lvi, circuit, *, seed=0, sparse=False, batch=1, lam=None):
     return net, real, kappa, peaks
 
 
+@dataclass
+class PoleStability:
+    """Small-signal stability of a board with summer poles at its own equilibrium.
+
+    ``rate`` is the largest real part of the eigenvalues of the circuit's Jacobian (1/λ;
+    > 0: the equilibrium is unstable and the circuit oscillates or drifts away), ``freq``
+    the frequency of that mode (Hz, 0 for a real one), ``d_eq`` the equilibrium (problem
+    units) — the same board without summer poles, solved to 1e-9 (poles do not move an
+    equilibrium: at rest every summer output equals its target).
+    """
+
+    rate: float
+    freq: float
+    d_eq: np.ndarray
+
+    @property
+    def stable(self) -> bool:
+        return self.rate < 0
+
+    def to_dict(self) -> dict:
+        return {"max_real_part_per_lambda": self.rate, "frequency_Hz": self.freq, "stable": self.stable}
+
+
+def pole_stability(model: CircuitModel, t_max: float = 1e5, eps: float = 1e-7) -> PoleStability:
+    """Linearise a one-board circuit with summer poles at its equilibrium (see
+    :class:`PoleStability`): forward differences of ``rhs`` (relative step ``eps``) over the
+    states that move (integrators and summers with τ > 0), then their eigenvalues.
+
+    ``t_max``: budget of the pole-free run that finds the equilibrium, units of λ.
+    """
+    if model.B != 1 or not model._bw:
+        raise ValueError("model: expected one board with summer poles (finite summer.gbw)")
+    real = model.real
+    still = program(realize_like(real, gbw=np.inf), model.lvi, model.kappa)
+    run = run_model(still, tol=1e-9, t_max=t_max * real.spec.lam)
+    if run.status != "settled":
+        raise ValueError(f"model: the board without summer poles does not settle either ({run.message})")
+    y0 = model.initial_state(run.d[0])
+    f0 = model.rhs(y0)[0]
+    moving = np.concatenate([np.ones(model.k, dtype=bool), real.tau[0].reshape(-1) > 0])
+    idx = np.flatnonzero(moving)
+    J = np.empty((idx.size, idx.size))
+    for c, j in enumerate(idx):
+        y = y0.copy()
+        h = eps * max(1.0, abs(y0[0, j]))
+        y[0, j] += h
+        J[:, c] = (model.rhs(y)[0, idx] - f0[idx]) / h
+    ev = np.linalg.eigvals(J)
+    top = ev[np.argmax(ev.real)]
+    return PoleStability(rate=float(top.real), freq=float(abs(top.imag)) / (2 * np.pi * real.spec.lam),
+                         d_eq=run.d[0])
+
+
 def solve_circuit(qp: QP, circuit, *, lam=None, tol=1e-6, seed=0, d0=None, t_max=None,
                   max_steps=200_000, max_wall=60.0, record=False, sparse=False, wall0=None):
     """Solve a QP on the emulated netlist with a circuit specification (see ``solve``)."""
@@ -433,12 +487,19 @@ def solve_circuit(qp: QP, circuit, *, lam=None, tol=1e-6, seed=0, d0=None, t_max
         message = f"quiescent (‖λ ḋ‖₂ ≤ {tol:g} units) at t/λ = {run.t_reached / spec.lam:.6g}"
     else:
         message = f"{run.status}: {run.message.replace('t = ', 't/λ = ')}"
-        if model._bw and not sparse:
-            message += ("; this board's summers have finite GBW, whose poles can make the loop oscillate "
-                        "(README: 'Finite bandwidth can make the circuit oscillate') — the sparse netlist "
-                        "(faster poles) or a higher summer.gbw may settle")
     extra = {"kappa_V_per_unit": kappa, "headroom": head.to_dict(), "sparse": sparse,
              "seed": seed, "components": net.counts(), "t_reached_s": run.t_reached}
+    if status != "solved" and model._bw:  # did the summer poles destabilise the loop?
+        try:
+            stab = pole_stability(model)
+        except ValueError:
+            stab = None
+        if stab is not None:
+            extra["pole_stability"] = stab.to_dict()
+            if not stab.stable:
+                message += (f"; the board's equilibrium is unstable with its summer poles (a mode grows at "
+                            f"{stab.rate:.3g}/λ, {stab.freq / 1e6:.3g} MHz: README 'Finite bandwidth can make the "
+                            "circuit oscillate') — the sparse netlist (faster poles) or a higher summer.gbw may settle")
     return finish_solution(qp, run.d[0], status, message,
                            float(run.settle_time[0]) if status == "solved" else np.nan, spec.lam, wall0,
                            circuit=spec.name, steps=run.steps, nfev=run.nfev,

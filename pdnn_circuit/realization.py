@@ -24,7 +24,7 @@ import numpy as np
 from .netlist import Netlist
 from .spec import CircuitSpec
 
-__all__ = ["Realization", "realize"]
+__all__ = ["Realization", "realize", "realize_like", "summer_poles", "XI_ORDER"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -115,6 +115,29 @@ class Realization:
         return Realization(**kw)
 
 
+def summer_poles(spec: CircuitSpec, noise_gain, n_inputs, B: int) -> np.ndarray:
+    """Summer output poles ``τ = (1 + n_in)/(2π·GBW)/λ`` (units of λ) of ``B`` boards,
+    ``(B, 5, k)``; 0 for summers without inputs and for an infinite GBW."""
+    shape = (int(B),) + np.shape(noise_gain)
+    if not np.isfinite(spec.gbw):
+        return np.zeros(shape)
+    tau1 = np.asarray(noise_gain) / (2 * np.pi * spec.gbw) / spec.lam
+    return np.broadcast_to(tau1 * (np.asarray(n_inputs) > 0), shape).copy()
+
+
+def realize_like(real: "Realization", **changes) -> "Realization":
+    """The same boards (the same unit draws ξ) with another summer GBW, e.g. ``gbw=inf``
+    for the board without summer poles. Other keys scale the drawn values (tolerances,
+    offsets) and need ``realize`` again."""
+    from dataclasses import replace
+
+    allowed = {"gbw", "name"}
+    if set(changes) - allowed:
+        raise ValueError(f"changes: only {sorted(allowed)} keep the drawn values valid, got {sorted(changes)}")
+    spec = real.spec.with_(**changes)
+    return replace(real, spec=spec, tau=summer_poles(spec, real.noise_gain, real.n_inputs, real.B))
+
+
 XI_ORDER = ("gmA", "omA", "gsA", "o1", "g2", "o2", "dlo", "dhi", "g3", "o3",
             "gmB", "omB", "gsB", "o4", "g5", "o5", "lam_ratio", "oI")
 """The unit draws ξ of a board, in the order they are drawn (and of the C ``PdnnXi``)."""
@@ -202,10 +225,6 @@ def realize(netlist: Netlist, spec: CircuitSpec, seed=0, batch: int = 1, start: 
         lam_ratio=1.0 + s.lam_tol * xi["lam_ratio"],
         oI=s.int_offset * xi["oI"],
     )
-    if np.isfinite(s.gbw):
-        tau1 = noise_gain / (2 * np.pi * s.gbw) / s.lam  # units of λ
-        tau = np.broadcast_to(tau1 * (n_in > 0), (B, 5, k)).copy()
-    else:
-        tau = np.zeros((B, 5, k))
+    tau = summer_poles(spec, noise_gain, n_in, B)
     return Realization(spec=spec, seed=seed, B=B, maskA=maskA, maskB=maskB, hasMd=hasMd, hasMTe=hasMTe,
                        tau=tau, noise_gain=noise_gain, n_inputs=n_in, xi=xi, xi_flat=flat, **vals)

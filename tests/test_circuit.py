@@ -264,4 +264,30 @@ def test_finite_gbw_oscillation_on_the_lane_change_qp():
         if not settles:
             assert out.residual > 1e-2  # not merely slow: far from any equilibrium
     sol = solve(qp, circuit="typical", check=False, t_max=3e-5)
-    assert sol.status == "not_settled" and "Finite bandwidth" in sol.message
+    assert sol.status == "not_settled" and "Finite bandwidth" in sol.message  # see also test_pole_stability
+
+
+def test_pole_stability_explains_the_oscillation():
+    """Linearised at its own equilibrium, the dense typical board on the lane-change QP has
+    a growing complex pair (the oscillation above); on the circle QP, and sparse, all modes
+    decay. The equilibrium is the pole-free board's, and the poles do not move it."""
+    from pdnn_circuit.emulator import pole_stability
+    from pdnn_circuit.realization import realize_like, summer_poles
+
+    for name, sparse, stable in (("paper-lane-change", False, False), ("paper-lane-change", True, True),
+                                 ("paper-circle", False, True)):
+        qp = example_problem(name)
+        net, real, kappa, _ = prepare(qp, "typical", seed=0, sparse=sparse)
+        model = program(real, net.lvi, kappa)
+        st = pole_stability(model)
+        assert st.stable == stable, (name, sparse, st)
+        assert np.max(np.abs(model.rhs(model.initial_state(st.d_eq)))) < 1e-7 * kappa  # an equilibrium
+        if not stable:
+            assert st.rate > 0.05 and 0.1e6 < st.freq < 50e6  # an oscillation, not a drift
+    np.testing.assert_array_equal(realize_like(real, gbw=real.spec.gbw).tau, real.tau)
+    assert not np.any(summer_poles(real.spec.with_(gbw=math.inf), real.noise_gain, real.n_inputs, 1))
+    with pytest.raises(ValueError, match="changes"):
+        realize_like(real, mul_offset=0.0)
+    sol = solve(example_problem("paper-lane-change"), circuit="typical", check=False, t_max=3e-5)
+    assert sol.status == "not_settled" and sol.extra["pole_stability"]["stable"] is False
+    assert "unstable with its summer poles" in sol.message
