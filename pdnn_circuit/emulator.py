@@ -231,7 +231,11 @@ class CircuitModel:
         v = Z[:, :k]
         tau = self.real.tau
         pos = tau > 0
-        w = np.where(pos, 1.0 / (1.0 + ha / np.where(pos, tau, 1.0)), 0.0)  # (B, 5, k)
+        cached = getattr(self, "_lag_weights", None)
+        if cached is None or cached[0] != ha:  # one h·γ per step: the step's 7 stages share w
+            w = np.where(pos, 1.0 / (1.0 + ha / np.where(pos, tau, 1.0)), 0.0)  # (B, 5, k)
+            self._lag_weights = cached = (ha, w)
+        w = cached[1]
         Y = np.empty_like(Z)
         Y[:, :k] = v
 
