@@ -16,7 +16,7 @@ import numpy as np
 from .mpc import MPCProblem
 
 __all__ = ["SampleResult", "Backend", "EmulatorBackend", "DigitalBackend", "make_backend", "BACKENDS",
-           "closed_loop_kappa"]
+           "closed_loop_kappa", "rest_status"]
 
 BACKENDS = ("fmu", "emulator", "slsqp", "osqp")
 
@@ -43,7 +43,8 @@ class SampleResult:
     Attributes
     ----------
     du : ndarray (2 N_u,) — input increments Δu
-    status : str — ``"solved"`` or the failure status
+    status : str — ``"solved"`` or the failure status (``"saturated"``: the circuit settled
+        with nets held at the rails, so its output is not the QP's solution)
     settle_time : float — circuit settling time, s (nan for digital solvers)
     residual : float — projection residual of the nominal LVI at the output
     rate : float — fitted exponential convergence rate of the circuit, 1/s (nan: digital)
@@ -59,6 +60,18 @@ class SampleResult:
     wall_time: float = 0.0
     t: np.ndarray | None = field(default=None, repr=False)
     d: np.ndarray | None = field(default=None, repr=False)
+    clipped: list = field(default_factory=list, repr=False)
+
+
+def rest_status(model, d, settled: bool):
+    """``(status, clipped)`` of a circuit sample whose integrators ended at ``d`` (problem
+    units): ``"saturated"`` when it settled with nets held at the rails
+    (:meth:`~pdnn_circuit.emulator.CircuitModel.clipped_at_rest`), else ``"solved"`` /
+    ``"not_settled"``. ``model`` is the programmed board (one instance)."""
+    if not settled:
+        return "not_settled", []
+    clipped = model.clipped_at_rest(model.initial_state(d))
+    return ("saturated" if clipped else "solved"), clipped
 
 
 class Backend:
@@ -131,9 +144,10 @@ class EmulatorBackend(Backend):
                         max_wall=self.max_wall)
         d = run.d[0]
         self._d, self._rows = d.copy(), rows
-        status = "solved" if run.status == "settled" else "not_settled"
+        clipped = model.clipped_at_rest(run.ys[-1]) if run.status == "settled" else []
+        status = ("saturated" if clipped else "solved") if run.status == "settled" else "not_settled"
         rec = self.record if record is None else bool(record)
-        return SampleResult(du=d[:problem.qp.n].copy(), status=status,
+        return SampleResult(du=d[:problem.qp.n].copy(), status=status, clipped=clipped,
                             settle_time=float(run.settle_time[0]), residual=lvi.residual(d),
                             rate=run.convergence_rate(0, self.tol), wall_time=time.perf_counter() - t0,
                             t=run.t if rec else None,

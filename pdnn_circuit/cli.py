@@ -29,10 +29,61 @@ class _Parser(argparse.ArgumentParser):
         raise UsageError(f"{self.prog}: {message} (see --help)")
 
 
+class _JsonStdout:
+    """While a ``--json`` command runs, whatever else is written to standard output — by
+    Python code, or at the C level by a library (LAPACK's ``DLASCL`` lines, a solver's
+    banner) — goes to standard error; the one JSON object is held back and written to the
+    real standard output when the command ends. So ``--json`` prints exactly one object."""
+
+    active = None
+
+    def __init__(self):
+        self.pending = None
+
+    def __enter__(self):
+        import os
+
+        sys.stdout.flush()
+        self._py = sys.stdout
+        sys.stdout = sys.stderr
+        try:
+            self._saved = os.dup(1)
+            os.dup2(2, 1)
+        except OSError:  # no file descriptors (embedded interpreters)
+            self._saved = None
+        _JsonStdout.active = self
+        return self
+
+    def __exit__(self, *exc):
+        import os
+
+        _JsonStdout.active = None
+        try:
+            sys.stdout.flush()
+        except (OSError, ValueError):
+            pass
+        sys.stdout = self._py
+        if self._saved is not None:
+            os.dup2(self._saved, 1)
+            os.close(self._saved)
+        if self.pending is not None and exc[0] is None:
+            sys.stdout.write(self.pending)
+            sys.stdout.flush()
+        return False
+
+
 def _emit_json(obj) -> None:
+    """Print ``obj`` as the command's one JSON object (NaN/inf as null)."""
     from .solution import _jsonable
 
-    sys.stdout.write(json.dumps(_jsonable(obj), allow_nan=False) + "\n")
+    text = json.dumps(_jsonable(obj), allow_nan=False) + "\n"
+    guard = _JsonStdout.active
+    if guard is None:
+        sys.stdout.write(text)
+    elif guard.pending is not None:
+        raise RuntimeError("a --json command emitted a second JSON object")
+    else:
+        guard.pending = text
 
 
 def _fmt_vec(v, prec=6):
@@ -112,7 +163,7 @@ def _cmd_solve(args) -> int:
     print(f"problem      {source}: n = {qp.n}, m = {qp.m}, meq = {qp.meq}, k = {qp.n + qp.m + qp.meq}")
     print(f"circuit      {sol.circuit}, λ = {sol.lam:g} s, tol = {args.tol:g}")
     print(f"status       {sol.status} ({sol.message})")
-    if sol.status in ("solved", "not_settled"):
+    if sol.status in ("solved", "not_settled", "saturated"):
         print(f"u            {_fmt_vec(sol.u)}")
         print(f"objective    {sol.objective:.10g}")
         print(f"residual     {sol.residual:.3g}   (‖P_Ω(d − (Md + p)) − d‖∞)")
@@ -133,9 +184,21 @@ exit codes: 0 success, 2 invalid input or usage, 3 computed but not within toler
 """
 
 _EPILOG_SOLVE = """\
-The .npz holds W, c and optionally E with b, lb, ub (missing bounds are ±inf) and
-Aeq with beq. The circuit starts discharged (d = 0) and runs until its integrators are
-quiescent, ‖λ ḋ‖₂ ≤ tol, which implies a projection residual ≤ tol.
+The .npz holds W, c and optionally E with b, lb, ub (missing bounds are ±inf), Aeq
+with beq, and constant (added to the objective). The circuit starts discharged (d = 0)
+and runs until its integrators are quiescent:
+
+    ‖λ ḋ‖₂ ≤ tol·ς,   ς = min(1, max(max|M_ij|, max|p_i|))
+
+(absolute for data of order one or more, relative for problems whose data are all
+small), which implies a projection residual ≤ tol·ς on the ideal circuit. A tol below
+16·k·ε·max(1, data) cannot be certified in double precision and is refused.
+
+status: solved (exit 0); not_settled, saturated (settled with nets held at the rails:
+not the QP's solution), infeasible, unbounded (exit 3). The digital pre-check (two
+LPs on equilibrated rows) reports infeasible/unbounded only when sure; when it cannot
+tell, the circuit runs and decides. --no-check skips it. wall_time_s is the emulation's
+time (not the pre-check's, reported as pre_check_time_s).
 
 examples:
   pdnn-circuit solve --example paper-circle
@@ -158,11 +221,12 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--example", metavar="NAME", help="built-in problem: " + ", ".join(EXAMPLES))
     p.add_argument("--lambda", dest="lam", type=float, default=None, metavar="SECONDS",
                    help="integrator time constant λ = RC (default: the circuit's, 1e-6 s for the presets)")
-    p.add_argument("--tol", type=float, default=1e-6, help="settling tolerance (default 1e-6)")
+    p.add_argument("--tol", type=float, default=1e-6,
+                   help="settling tolerance: quiescent when ‖λḋ‖₂ ≤ tol·ς (see below; default 1e-6)")
     p.add_argument("--max-wall", type=float, default=60.0, metavar="SECONDS",
                    help="wall-time budget of the emulation (default 60 s)")
     p.add_argument("--no-check", action="store_true",
-                   help="skip the digital feasibility pre-check (an infeasible QP then ends not_settled)")
+                   help="skip the digital feasibility pre-check (an infeasible QP then ends not_settled or saturated)")
     p.add_argument("--sparse", action="store_true", help="prune structurally-zero weights (non-ideal circuits)")
     p.add_argument("--method", choices=("auto", "dopri5", "pwl"), default="auto",
                    help="integrator of the ideal circuit: adaptive Dormand-Prince, exact piecewise-linear, "
@@ -196,6 +260,9 @@ def main(argv=None) -> int:
         if not getattr(args, "command", None):
             parser.print_help()
             return EXIT_INPUT
+        if getattr(args, "json", False):
+            with _JsonStdout():
+                return int(args.func(args))
         return int(args.func(args))
     except UsageError as exc:
         msg = str(exc)

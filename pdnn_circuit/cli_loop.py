@@ -138,8 +138,8 @@ def _cmd_cosim(args) -> int:
     print(f"scenario     {sc.name} ({sc.trajectory}, {res.steps} samples of {res.tau:g} s, solver {res.solver})")
     print(f"tracking     rms {s['rms_position_error_m']:.4g} m, max {s['max_position_error_m']:.4g} m, "
           f"final {s['final_position_error_m']:.4g} m, max |θ_e| {s['max_abs_heading_error_rad']:.4g} rad")
-    print(f"QPs          infeasible (softened) {s['infeasible_steps']}, failed {s['failed_steps']}, "
-          f"max violation {s['max_constraint_violation']:.3g}")
+    print(f"QPs          infeasible (softened) {s['infeasible_steps']}, failed {s['failed_steps']} "
+          f"(of which saturated {s['saturated_steps']}), max violation {s['max_constraint_violation']:.3g}")
     if math.isfinite(s["max_settle_time_s"]):
         print(f"circuit      max settle {s['max_settle_time_s']:.4g} s, real-time margin "
               f"{s['realtime_margin']:.4g}×, min convergence rate {s['min_convergence_rate_per_s']:.4g} 1/s")

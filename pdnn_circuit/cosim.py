@@ -52,6 +52,7 @@ class CosimResult:
     infeasible_steps: int
     failed_steps: int
     max_violation: float
+    saturated_steps: int = 0
     transients: list = field(default_factory=list, repr=False)
 
     @property
@@ -78,6 +79,7 @@ class CosimResult:
             "max_constraint_violation": self.max_violation,
             "infeasible_steps": self.infeasible_steps,
             "failed_steps": self.failed_steps,
+            "saturated_steps": self.saturated_steps,
             "max_settle_time_s": max_settle,
             "realtime_margin": self.tau / max_settle if max_settle > 0 else float("nan"),
             "min_convergence_rate_per_s": float(np.nanmin(rates)) if np.any(np.isfinite(rates)) else float("nan"),
@@ -105,7 +107,7 @@ def _feasible(prob, last_du) -> bool:
     for u in cands:
         if qp.violation(u) <= 0.0:
             return True
-    return qp.check_feasibility().status == "feasible"
+    return qp.check_feasibility().status != "infeasible"  # "undecided": the circuit decides
 
 
 def run_closed_loop(trajectory, *, duration: float, config: MPCConfig = MPCConfig(),
@@ -134,7 +136,7 @@ def run_closed_loop(trajectory, *, duration: float, config: MPCConfig = MPCConfi
     pose = np.asarray(pose0, dtype=float).reshape(3)
     u_prev = np.zeros(2)
     log = {c: [] for c in LOG_COLUMNS}
-    infeasible = failed = 0
+    infeasible = failed = saturated = 0
     max_viol = 0.0
     transients = []
     last_du = None
@@ -155,7 +157,8 @@ def run_closed_loop(trajectory, *, duration: float, config: MPCConfig = MPCConfi
             res = backend.solve(prob, record=k in keep_at)  # transients only for the figures
             du = np.asarray(res.du, dtype=float)
             if res.status != "solved" or not np.all(np.isfinite(du)):
-                failed += 1
+                failed += 1  # a saturated sample is a failed one: its Δu is not the QP's solution
+                saturated += res.status == "saturated"
                 du = np.where(np.isfinite(du), du, 0.0)
             max_viol = max(max_viol, prob.qp.violation(du))
             last_du = du
@@ -186,4 +189,5 @@ def run_closed_loop(trajectory, *, duration: float, config: MPCConfig = MPCConfi
            for c, v in log.items()}
     return CosimResult(log=arr, config=config, solver=backend.name, tau=tau, wall_time=wall,
                        infeasible_steps=infeasible, failed_steps=failed, max_violation=max_viol,
+                       saturated_steps=saturated,
                        transients=transients)

@@ -28,7 +28,7 @@ from .scaling import Headroom, choose_scale
 from .spec import CircuitSpec, get_spec
 
 __all__ = ["CircuitModel", "program", "solve_circuit", "run_model", "ModelRun", "pole_stability",
-           "PoleStability"]
+           "PoleStability", "saturation_message"]
 
 _ROLES = ("Md", "s", "e", "MTe", "r")
 
@@ -269,6 +269,39 @@ class CircuitModel:
             q = q + np.einsum("bi,bi->b", lag, lag)
         return np.sqrt(q)
 
+    def clipped_at_rest(self, y, b: int = 0) -> list:
+        """Nets of board ``b`` held at the rails in state ``y`` (B, n_states): names, 1-based.
+
+        A settled circuit with such a net is at rest only because a component clips: its
+        output is an equilibrium of the clipped circuit, not the LVI's solution. Checked:
+        integrator outputs ``d``, the summer outputs ``Md, s, e, MTe, r`` and the
+        multiplier products ``mA, mB``. Not counted: limiter outputs ``g`` (clipping is
+        their job) and a limiter input ``s`` clipped beyond a threshold that lies inside
+        the rails (the limiter's output is that threshold either way).
+        """
+        rail = self.real.spec.rail
+        if not np.isfinite(rail):
+            return []
+        top = rail * (1.0 - 1e-9)
+        y = np.asarray(y, dtype=float)[b:b + 1]
+        nets = self.nets(y)
+        knee = 10.0 * self.real.spec.lim_knee
+        out = []
+        for role in ("d", "Md", "s", "e", "MTe", "r"):
+            x = nets[role][0]
+            hit = np.abs(x) >= top
+            if role == "s":
+                inside_hi = self.hi_v[min(b, self.hi_v.shape[0] - 1)] < top - knee
+                inside_lo = self.lo_v[min(b, self.lo_v.shape[0] - 1)] > -top + knee
+                hit &= ~(((x > 0) & inside_hi) | ((x < 0) & inside_lo))
+            out += [f"{role}[{i + 1}]" for i in np.flatnonzero(hit)]
+        R = self.real
+        for role, G, off, mask, x in (("mA", self._MA[b], R.omA[b], R.maskA, nets["d"][0]),
+                                      ("mB", self._MB[b], R.omB[b], R.maskB, nets["e"][0])):
+            P = G * x[None, :] + off
+            out += [f"{role}[{i + 1},{j + 1}]" for i, j in np.argwhere((np.abs(P) >= top) & mask)]
+        return out
+
     def clamp(self, y) -> np.ndarray:
         """Keep integrator outputs within the rails (applied after each step)."""
         rail = self.real.spec.rail
@@ -366,6 +399,9 @@ def run_model(model: CircuitModel, *, tol: float, t_max: float, d0=None, max_ste
               max_wall=60.0, record=False, stop_on_settle=True, integrator="auto") -> ModelRun:
     """Run a programmed circuit from ``d0`` until quiescent (or ``t_max`` circuit seconds).
 
+    Quiescent: ``‖λḋ‖₂ ≤ tol·ς·κ`` (V) over the integrators and the summer poles' lags,
+    ``ς`` the problem's :attr:`~pdnn_circuit.lvi.LVI.settle_scale`.
+
     ``integrator``: ``"dopri5"`` (explicit), ``"ark"`` (IMEX: summer poles implicit, see
     :mod:`pdnn_circuit.ode`) or ``"auto"`` — ``"ark"`` when the board has summer poles.
     """
@@ -377,6 +413,7 @@ def run_model(model: CircuitModel, *, tol: float, t_max: float, d0=None, max_ste
     use_ark = model._bw and integrator in ("auto", "ark")
     lam = model.real.spec.lam
     y0 = model.initial_state(d0)
+    tol = tol * model.lvi.settle_scale  # the settling threshold (pdnn: ‖λḋ‖₂ ≤ tol·ς)
     settle_v = tol * model.kappa
     from .pdnn import local_error_tol
 
@@ -472,6 +509,24 @@ def pole_stability(model: CircuitModel, t_max: float = 1e5, eps: float = 1e-7) -
                          d_eq=run.d[0])
 
 
+def saturation_message(clipped, spec, lvi: LVI, kappa: float) -> str:
+    """What a ``saturated`` verdict says: the clipped nets and the scale that would fit."""
+    names = ", ".join(clipped[:8]) + (f" and {len(clipped) - 8} more" if len(clipped) > 8 else "")
+    msg = (f"settled with {len(clipped)} net(s) held at the ±{spec.rail:g} V rails ({names}): the output is "
+           "the clipped circuit's rest point, not the QP's solution")
+    try:
+        fit, _ = choose_scale(lvi, spec.rail, spec.headroom)
+    except Exception:  # the advice is optional; the verdict stands without it
+        return msg
+    if kappa > fit * (1 + 1e-9):
+        msg += (f"; a signal scale ≤ {fit:.3g} V/unit (signals.scale, or \"auto\") keeps the ideal circuit's "
+                f"nets within {spec.headroom:g}·rail (now {kappa:.3g} V/unit)")
+    else:
+        msg += (f"; the scale {kappa:.3g} V/unit already fits the ideal circuit's nets, so the board's "
+                "non-idealities (offsets, finite gain) drive them to the rails")
+    return msg
+
+
 def solve_circuit(qp: QP, circuit, *, lam=None, tol=1e-6, seed=0, d0=None, t_max=None,
                   max_steps=200_000, max_wall=60.0, record=False, sparse=False, wall0=None):
     """Solve a QP on the emulated netlist with a circuit specification (see ``solve``)."""
@@ -487,12 +542,17 @@ def solve_circuit(qp: QP, circuit, *, lam=None, tol=1e-6, seed=0, d0=None, t_max
                     record=True)
     status = "solved" if run.status == "settled" else "not_settled"
     head = model.headroom(run.ys)
-    if status == "solved":
-        message = f"quiescent (‖λ ḋ‖₂ ≤ {tol:g} units) at t/λ = {run.t_reached / spec.lam:.6g}"
+    clipped = model.clipped_at_rest(run.ys[-1]) if status == "solved" else []
+    if clipped:
+        status = "saturated"
+        message = saturation_message(clipped, spec, net.lvi, kappa)
+    elif status == "solved":
+        message = f"quiescent (‖λ ḋ‖₂ ≤ {tol:g}·ς units) at t/λ = {run.t_reached / spec.lam:.6g}"
     else:
         message = f"{run.status}: {run.message.replace('t = ', 't/λ = ')}"
     extra = {"kappa_V_per_unit": kappa, "headroom": head.to_dict(), "sparse": sparse,
-             "seed": seed, "components": net.counts(), "t_reached_s": run.t_reached}
+             "seed": seed, "components": net.counts(), "t_reached_s": run.t_reached,
+             "clipped_at_rest": clipped, "settle_threshold": tol * net.lvi.settle_scale}
     if status != "solved" and model._bw:  # did the summer poles destabilise the loop?
         try:
             stab = pole_stability(model)
@@ -505,7 +565,8 @@ def solve_circuit(qp: QP, circuit, *, lam=None, tol=1e-6, seed=0, d0=None, t_max
                             f"{stab.rate:.3g}/λ, {stab.freq / 1e6:.3g} MHz: README 'Finite bandwidth can make the "
                             "circuit oscillate') — the sparse netlist (faster poles) or a higher summer.gbw may settle")
     return finish_solution(qp, run.d[0], status, message,
-                           float(run.settle_time[0]) if status == "solved" else np.nan, spec.lam, wall0,
+                           float(run.settle_time[0]) if status in ("solved", "saturated") else np.nan,
+                           spec.lam, wall0,
                            circuit=spec.name, steps=run.steps, nfev=run.nfev,
                            t=run.t if record else None,
                            trajectory=run.ys[:, 0, :model.k] / kappa if record else None, extra=extra)

@@ -69,6 +69,27 @@ class LVI:
         """Number of inequality rows (dual variables)."""
         return self.k - self.n
 
+    @property
+    def data_scale(self) -> float:
+        """``max(max |M_ij|, max |p_i|)``: the magnitude of the problem's data (its units)."""
+        a = float(np.max(np.abs(self.M))) if self.M.size else 0.0
+        b = float(np.max(np.abs(self.p))) if self.p.size else 0.0
+        return max(a, b)
+
+    @property
+    def settle_scale(self) -> float:
+        """``ς = min(1, data_scale)`` (1 for all-zero data): the settling test is
+        ``‖λḋ‖₂ ≤ tol·ς``.
+
+        The absolute test ``‖λḋ‖₂ ≤ tol`` is kept for problems whose data are of order
+        one or larger; on a problem whose data are all small (``W = 10⁻⁷ I``) it would hold
+        at once, far from the solution, since ``λḋ`` is of the data's size. Scaling the
+        threshold by the data's magnitude makes ``tol`` relative there, as a solver's
+        relative tolerance (OSQP's ``eps_rel``) does; it never loosens the absolute test.
+        """
+        d = self.data_scale
+        return 1.0 if d == 0.0 else min(1.0, d)
+
     def F(self, d: np.ndarray) -> np.ndarray:
         """The limiter input ``d − (Md + p)`` (the paper's ``F(d) − p``), shape (..., k)."""
         return d - (d @ self.M.T + self.p)

@@ -5,9 +5,15 @@
 By Theorem 1 ``d(t)`` converges exponentially to the LVI solution ``d*`` from every
 start. The integration runs in normalised time ``s = t/λ`` (so the dynamics does not
 depend on λ and circuit seconds are ``t = λ s``) and stops when the integrators are
-quiescent: ``‖λ ḋ‖₂ = ‖(I + Mᵀ) e(d)‖₂ ≤ tol``. Since ``xᵀ(I + Mᵀ)x ≥ ‖x‖²`` (``M + Mᵀ``
-is PSD) this implies ``‖e(d)‖∞ ≤ ‖e(d)‖₂ ≤ tol``: the projection residual is below
-``tol`` whenever the run reports ``solved``.
+quiescent:
+
+    ‖λ ḋ‖₂ = ‖(I + Mᵀ) e(d)‖₂ ≤ tol·ς,    ς = min(1, max(max|M_ij|, max|p_i|))
+
+(``ς``: :attr:`LVI.settle_scale` — absolute for data of order one or more, relative for
+problems whose data are all small). Since ``xᵀ(I + Mᵀ)x ≥ ‖x‖²`` (``M + Mᵀ`` is PSD) this
+implies ``‖e(d)‖∞ ≤ ‖e(d)‖₂ ≤ tol·ς ≤ tol``: the projection residual is below ``tol``
+whenever the ideal circuit reports ``solved`` (checked on the result). A ``tol`` below
+what double precision can certify for the problem (:func:`min_tol`) is refused.
 """
 
 from __future__ import annotations
@@ -21,7 +27,7 @@ from .ode import integrate
 from .qp import QP
 from .solution import Solution
 
-__all__ = ["solve", "pdnn_rhs", "DEFAULT_LAMBDA", "DEFAULT_TOL", "METHODS"]
+__all__ = ["solve", "pdnn_rhs", "min_tol", "DEFAULT_LAMBDA", "DEFAULT_TOL", "METHODS"]
 
 METHODS = ("dopri5", "pwl", "auto")
 """Integrators of the ideal circuit (see ``solve``)."""
@@ -92,6 +98,47 @@ def local_error_tol(tol: float, lvi: LVI) -> float:
     ``‖λḋ‖ ≈ 3.6·tol`` for 2·10⁵ steps; divided by its stiffness 930 it settles.)
     """
     return _ERR_FACTOR * tol / max(1.0, stiffness(lvi))
+
+
+TOL_ULPS = 16
+"""Rounding margin of :func:`min_tol` and :func:`rounding_bound`, in units of ``k·ε``."""
+
+
+def rounding_bound(lvi: LVI, d) -> float:
+    """How much rounding alone can move ``‖λḋ‖`` at the state ``d`` (problem units).
+
+    Evaluating ``λḋ = (I + Mᵀ)e(d)`` sums ``k`` products per entry, each rounded by about
+    ``ε = 2.2·10⁻¹⁶`` of its magnitude: ``16·k·ε·(‖d‖∞ + ‖|M||d|‖∞ + ‖p‖∞)``.
+    """
+    d = np.abs(np.asarray(d, dtype=float))
+    md = float(np.max(np.abs(lvi.M) @ d)) if lvi.k else 0.0
+    scale = float(np.max(d)) + md + (float(np.max(np.abs(lvi.p))) if lvi.k else 0.0)
+    return TOL_ULPS * max(lvi.k, 1) * float(np.finfo(float).eps) * scale
+
+
+def min_tol(lvi: LVI) -> float:
+    """The smallest settling tolerance double precision can certify for this problem
+    before it runs: :func:`rounding_bound` at ``d = 0`` with a unit floor,
+    ``16·k·ε·max(1, ‖p‖∞)`` (k = 30, unit data: 1.1e-13). After settling, the verdict is
+    checked once more against the rounding bound at the settled state."""
+    p = float(np.max(np.abs(lvi.p))) if lvi.k else 0.0
+    return TOL_ULPS * max(lvi.k, 1) * float(np.finfo(float).eps) * max(1.0, p) / lvi.settle_scale
+
+
+def check_tol(tol, lvi: LVI, name: str = "tol") -> float:
+    """``tol`` as a float, or ``ValueError`` if it is not a number > 0, is below
+    :func:`min_tol` for the problem, or the problem's data are too large for its dynamics
+    to be evaluated in double precision."""
+    tol = _check_positive(name, tol)
+    floor = min_tol(lvi)
+    if tol < floor:
+        raise ValueError(f"{name}: {tol:g} is below what double precision can certify for this problem "
+                         f"(k = {lvi.k}, data up to {lvi.data_scale:.3g}: {name} ≥ {floor:.3g}); raise it, "
+                         "or rescale the problem (precondition)")
+    if not np.isfinite(stiffness(lvi)):
+        raise ValueError(f"qp: its data (up to {lvi.data_scale:.3g}) are too large for the circuit's dynamics "
+                         "in double precision (‖M‖² overflows); rescale the problem (precondition)")
+    return tol
 
 
 def ideal_transient(lvi: LVI, *, tol: float = DEFAULT_TOL, record: bool = False,
@@ -222,7 +269,6 @@ def solve(qp: QP, *, lam: float | None = None, tol: float = DEFAULT_TOL, circuit
     >>> sol.status, round(float(sol.u[0]), 6)
     ('solved', 0.5)
     """
-    wall0 = time.perf_counter()
     if not isinstance(qp, QP):
         raise TypeError(f"qp: expected a QP, got {type(qp).__name__}")
     if method not in METHODS:
@@ -230,29 +276,31 @@ def solve(qp: QP, *, lam: float | None = None, tol: float = DEFAULT_TOL, circuit
     from .precondition import should_precondition
 
     if should_precondition(qp, precondition):
-        return _solve_preconditioned(qp, wall0, lam=lam, tol=tol, circuit=circuit, seed=seed,
+        return _solve_preconditioned(qp, lam=lam, tol=tol, circuit=circuit, seed=seed,
                                      d0=d0, t_max=t_max, max_steps=max_steps, max_wall=max_wall,
                                      check=check, record=record, sparse=sparse, method=method)
-    is_ideal = circuit is None or (isinstance(circuit, str) and circuit == "ideal")
+    is_ideal = _is_ideal(circuit)
     if lam is None:
         from .spec import get_spec
 
         lam = DEFAULT_LAMBDA if is_ideal else get_spec(circuit).lam
     lam = _check_positive("lam", lam)
-    tol = _check_positive("tol", tol)
+    lvi = qp.to_lvi()
+    tol = check_tol(tol, lvi)
     t_max = DEFAULT_T_MAX_LAMBDA * lam if t_max is None else _check_positive("t_max", t_max)
-    if check:
-        feas = qp.check_feasibility()
-        if feas.status != "feasible":
-            return _empty_solution(qp, feas.status, feas.message, lam, wall0,
-                                   "ideal" if is_ideal else str(getattr(circuit, "name", circuit)))
+    max_wall = _check_positive("max_wall", max_wall)
+    pre_check = _pre_check(qp, check, lam, circuit, is_ideal)
+    if isinstance(pre_check, Solution):
+        return pre_check
+    wall0 = time.perf_counter()  # wall_time: the emulation only (not the digital pre-check)
     if not is_ideal or sparse:  # a sparse board is a netlist: emulate it
         from .emulator import solve_circuit
 
-        return solve_circuit(qp, circuit, lam=lam, tol=tol, seed=seed, d0=d0, t_max=t_max,
-                             max_steps=max_steps, max_wall=max_wall, record=record,
-                             sparse=sparse, wall0=wall0)
-    lvi = qp.to_lvi()
+        sol = solve_circuit(qp, circuit, lam=lam, tol=tol, seed=seed, d0=d0, t_max=t_max,
+                            max_steps=max_steps, max_wall=max_wall, record=record,
+                            sparse=sparse, wall0=wall0)
+        sol.extra.update(pre_check)
+        return sol
     k = lvi.k
     if d0 is None:
         y0 = np.zeros((1, k))
@@ -262,11 +310,12 @@ def solve(qp: QP, *, lam: float | None = None, tol: float = DEFAULT_TOL, circuit
             raise ValueError(f"d0: expected {k} finite values, got shape {np.shape(d0)}")
     if method == "auto":
         method = _auto_method(lvi)
-    extra = {}
+    extra = dict(pre_check)
+    settle_tol = tol * lvi.settle_scale
     if method == "pwl":
         from .pwl import integrate_pwl
 
-        run = integrate_pwl(lvi, y0[0], t_end=t_max / lam, settle_tol=tol, weights=_weights,
+        run = integrate_pwl(lvi, y0[0], t_end=t_max / lam, settle_tol=settle_tol, weights=_weights,
                             max_steps=max_steps, max_wall=max_wall, record=record)
         extra.update(switches=run.switches, regions=run.regions, expms=run.expms,
                      settle_tol=run.settle_tol)
@@ -277,39 +326,81 @@ def solve(qp: QP, *, lam: float | None = None, tol: float = DEFAULT_TOL, circuit
 
             def quiet(y, f):
                 return np.sqrt(np.sum((w * f) ** 2, axis=-1))
-        etol = local_error_tol(tol, lvi)
-        run = integrate(pdnn_rhs(lvi), y0, t_end=t_max / lam, settle_tol=tol,
+        etol = local_error_tol(settle_tol, lvi)
+        run = integrate(pdnn_rhs(lvi), y0, t_end=t_max / lam, settle_tol=settle_tol,
                         rtol=etol, atol=etol, max_steps=max_steps,
                         max_wall=max_wall, record=record, quiet=quiet)
-    extra.update(method=method, t_reached_s=run.t * lam)
+    extra.update(method=method, t_reached_s=run.t * lam, settle_threshold=settle_tol)
     status = "solved" if run.status == "settled" else "not_settled"
     settle = float(run.settle_time[0]) * lam if status == "solved" else np.nan
     if status == "solved":
-        message = f"quiescent (‖λ ḋ‖₂ ≤ {tol:g}) at t/λ = {run.t:.6g}"
+        message = f"quiescent (‖λ ḋ‖₂ ≤ {_threshold_text(tol, lvi)}) at t/λ = {run.t:.6g}"
     else:
         message = f"{run.status}: {run.message.replace('t = ', 't/λ = ')}"
     t = np.asarray(run.ts) * lam if record else None
     traj = np.asarray(run.ys)[:, 0, :] if record else None
-    return finish_solution(qp, run.y[0], status, message, settle, lam, wall0, steps=run.steps,
-                           nfev=run.nfev, t=t, trajectory=traj, extra=extra)
+    sol = finish_solution(qp, run.y[0], status, message, settle, lam, wall0, steps=run.steps,
+                          nfev=run.nfev, t=t, trajectory=traj, extra=extra)
+    if sol.status == "solved" and _weights is None:
+        # the guarantee "solved ⇒ residual ≤ tol" is checked, not assumed
+        noise = rounding_bound(lvi, sol.d)
+        why = None
+        if not sol.residual <= tol:
+            why = f"the projection residual {sol.residual:.3g} exceeds tol = {tol:g}"
+        elif noise > settle_tol:
+            why = (f"rounding at the settled state (up to {noise:.3g}) exceeds the threshold "
+                   f"{settle_tol:.3g}")
+        if why:
+            sol.status = "not_settled"
+            sol.settle_time = np.nan
+            sol.message = f"quiescent, but {why}: not certified in double precision; raise tol"
+    return sol
+
+
+def _is_ideal(circuit) -> bool:
+    return circuit is None or (isinstance(circuit, str) and circuit == "ideal")
+
+
+def _threshold_text(tol: float, lvi: LVI) -> str:
+    sc = lvi.settle_scale
+    return f"{tol:g}" if sc == 1.0 else f"tol·ς = {tol:g}·{sc:.3g} (data scale ς)"
+
+
+def _pre_check(qp: QP, check: bool, lam, circuit, is_ideal):
+    """The digital pre-check: a :class:`Solution` when the circuit must not run
+    (infeasible, unbounded), else the ``extra`` entries it adds (its verdict, its time)."""
+    if not check:
+        return {"pre_check": "skipped"}
+    t0 = time.perf_counter()
+    feas = qp.check_feasibility()
+    dt = time.perf_counter() - t0
+    if feas.status in ("infeasible", "unbounded"):
+        sol = _empty_solution(qp, feas.status, feas.message, lam, t0,
+                              "ideal" if is_ideal else str(getattr(circuit, "name", circuit)))
+        sol.wall_time = 0.0
+        sol.extra.update(pre_check=feas.status, pre_check_time_s=dt)
+        return sol
+    out = {"pre_check": feas.status, "pre_check_time_s": dt}
+    if feas.status == "undecided":
+        out["pre_check_message"] = feas.message
+    return out
 
 
 def _auto_method(lvi: LVI) -> str:
     return "pwl" if lvi.k <= AUTO_PWL_MAX_K else "dopri5"
 
 
-def _solve_preconditioned(qp: QP, wall0, *, lam, tol, circuit, seed, d0, t_max, max_steps,
+def _solve_preconditioned(qp: QP, *, lam, tol, circuit, seed, d0, t_max, max_steps,
                           max_wall, check, record, sparse, method) -> Solution:
     """Program the circuit with the scaled QP, run it, and unscale its output."""
     from .precondition import precondition as _precondition
 
-    is_ideal = circuit is None or (isinstance(circuit, str) and circuit == "ideal")
-    if check:
-        feas = qp.check_feasibility()
-        if feas.status != "feasible":
-            return _empty_solution(qp, feas.status, feas.message,
-                                   DEFAULT_LAMBDA if lam is None else lam, wall0,
-                                   "ideal" if is_ideal else str(getattr(circuit, "name", circuit)))
+    is_ideal = _is_ideal(circuit)
+    tol = _check_positive("tol", tol)
+    pre_check = _pre_check(qp, check, DEFAULT_LAMBDA if lam is None else lam, circuit, is_ideal)
+    if isinstance(pre_check, Solution):
+        return pre_check
+    wall0 = time.perf_counter()
     pre = _precondition(qp)
     T = pre.T
     d0s = None if d0 is None else pre.scale(np.asarray(d0, dtype=float).reshape(-1))
@@ -324,6 +415,7 @@ def _solve_preconditioned(qp: QP, wall0, *, lam, tol, circuit, seed, d0, t_max, 
                     seed=seed, d0=d0s, t_max=t_max, max_steps=max_steps, max_wall=max_wall,
                     check=False, record=record, sparse=sparse, precondition=False)
     extra = dict(sub.extra)
+    extra.update(pre_check)
     extra["precondition"] = pre.to_dict()
     if not (is_ideal and not sparse):
         sub.message += (f" on the scaled board's integrators, chosen so that the unscaled read-out "

@@ -54,7 +54,8 @@ class PeerProblem:
     constant: float
 
     def objective(self, u) -> float:
-        return self.qp.objective(u) + self.constant
+        """The objective including the file's constant term (``QP.objective`` adds it)."""
+        return self.qp.objective(u)
 
 
 def load_peer(path) -> PeerProblem:
@@ -66,8 +67,7 @@ def load_peer(path) -> PeerProblem:
     with np.load(path, allow_pickle=False) as z:
         x_ref = np.asarray(z["x_ref"], float) if "x_ref" in z.files else None
         f_ref = float(z["objective_ref"]) if "objective_ref" in z.files else None
-        const = float(z["constant"]) if "constant" in z.files else 0.0
-    return PeerProblem(path.stem, qp, x_ref, f_ref, const)
+    return PeerProblem(path.stem, qp, x_ref, f_ref, qp.constant)
 
 
 def split_equalities(qp: QP, rtol: float = 1e-12) -> QP:
@@ -90,7 +90,8 @@ def split_equalities(qp: QP, rtol: float = 1e-12) -> QP:
     Aeq = np.vstack([qp.Aeq] + ([np.array(eq_rows)] if eq_rows else []))
     beq = np.concatenate([qp.beq, np.array(eq_rhs)])
     return QP(W=qp.W, c=qp.c, E=E[keep] if keep.any() else None, b=b[keep] if keep.any() else None,
-              lb=qp.lb, ub=qp.ub, Aeq=Aeq if Aeq.shape[0] else None, beq=beq if beq.size else None)
+              lb=qp.lb, ub=qp.ub, Aeq=Aeq if Aeq.shape[0] else None, beq=beq if beq.size else None,
+              constant=qp.constant)
 
 
 @dataclass
@@ -171,7 +172,7 @@ def run_problem(prob: PeerProblem | str | os.PathLike, *, precondition: bool = T
     plain_lvi, scaled_lvi = qp.to_lvi(), pre.scaled.to_lvi()
     wmax_plain = float(np.max(np.abs(plain_lvi.M)))
     wmax = float(np.max(np.abs(scaled_lvi.M))) if precondition else wmax_plain
-    if feas.status != "feasible":
+    if feas.status not in ("feasible", "undecided"):
         return PeerRow(prob.name, qp.n, qp.m, qp.meq, feas.status, False, None, None, None, None, None,
                        None, None, feas.status, None, None, wmax_plain, wmax,
                        time.perf_counter() - wall0, 0.0, feas.message), None

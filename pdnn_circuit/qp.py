@@ -19,12 +19,42 @@ __all__ = ["QP", "load_qp", "Feasibility"]
 _SYM_RTOL = 1e-9
 _PSD_RTOL = 1e-9
 
+FEAS_TOL = 1e-7
+"""Infeasibility gap of the elastic phase-1 LP (equilibrated rows), relative to
+``1 + ‖b̃‖∞``: well above HiGHS's primal feasibility tolerance (1e-7 absolute on the
+equilibrated rows is the solver's own resolution), so a violation it reports above
+this is not rounding."""
 
-def _matrix(name, value, rows=None, cols=None):
+
+def _equilibrate_rows(A: np.ndarray, rhs: np.ndarray):
+    """Rows of ``A u ≤ rhs`` (or ``= rhs``) divided by their largest |coefficient|
+    (rows of zeros keep scale 1); the same feasible set, rows of unit ∞-norm."""
+    if A.shape[0] == 0:
+        return A, rhs
+    s = np.max(np.abs(A), axis=1)
+    s = np.where(s > 0, s, 1.0)
+    return A / s[:, None], rhs / s
+
+
+def _real_array(name, value) -> np.ndarray:
+    """``value`` as a float array; complex, boolean-object or non-numeric input is refused
+    (``np.array(z, dtype=float)`` would silently drop imaginary parts)."""
     try:
-        a = np.array(value, dtype=float)
+        raw = np.asarray(value)
     except (TypeError, ValueError):
         raise ValueError(f"{name}: not a numeric array") from None
+    if np.iscomplexobj(raw):
+        raise ValueError(f"{name}: complex entries are not allowed (the QP is real)")
+    if raw.dtype == object and any(isinstance(x, complex) for x in raw.reshape(-1)):
+        raise ValueError(f"{name}: complex entries are not allowed (the QP is real)")
+    try:
+        return np.array(raw, dtype=float)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name}: not a numeric array") from None
+
+
+def _matrix(name, value, rows=None, cols=None):
+    a = _real_array(name, value)
     if a.ndim == 1 and cols is not None and rows is None and a.size == cols:
         a = a.reshape(1, cols)  # a single constraint row
     if a.ndim != 2:
@@ -39,10 +69,7 @@ def _matrix(name, value, rows=None, cols=None):
 
 
 def _vector(name, value, size, *, allow_inf=None):
-    try:
-        v = np.array(value, dtype=float)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name}: not a numeric array") from None
+    v = _real_array(name, value)
     if v.ndim == 0 and size > 0:
         v = np.full(size, float(v))
     v = v.reshape(-1) if v.ndim == 2 and 1 in v.shape else v
@@ -66,8 +93,9 @@ class Feasibility:
     Attributes
     ----------
     status : str
-        ``"feasible"``, ``"infeasible"`` (no point satisfies the constraints) or
-        ``"unbounded"`` (feasible, but the objective is unbounded below).
+        ``"feasible"``, ``"infeasible"`` (no point satisfies the constraints),
+        ``"unbounded"`` (feasible, but the objective is unbounded below) or
+        ``"undecided"`` (the LPs could not tell; the circuit is run and decides).
     message : str
         Human-readable explanation.
     """
@@ -96,6 +124,9 @@ class QP:
         Equality matrix; requires ``beq``. Its multipliers are free (unbounded) in the LVI.
     beq : array_like, shape (p,), optional
         Equality right-hand side.
+    constant : float, default 0
+        Constant term of the objective (as the Maros–Mészáros files carry it): added by
+        :meth:`objective`, irrelevant to the minimiser and to the circuit.
 
     Raises
     ------
@@ -118,6 +149,7 @@ class QP:
     ub: np.ndarray | None = None
     Aeq: np.ndarray | None = None
     beq: np.ndarray | None = None
+    constant: float = 0.0
     _lvi: list = field(default_factory=list, repr=False, compare=False)
 
     def __post_init__(self):
@@ -144,6 +176,10 @@ class QP:
         if bad.size:
             i = int(bad[0])
             raise ValueError(f"lb: lb[{i}] = {lb[i]:g} exceeds ub[{i}] = {ub[i]:g}")
+        const = _real_array("constant", self.constant)
+        if const.size != 1 or not np.isfinite(const).all():
+            raise ValueError(f"constant: expected one finite number, got {self.constant!r}")
+        object.__setattr__(self, "constant", float(const.reshape(-1)[0]))
         for name, val in (("W", W), ("c", c), ("E", E), ("b", b), ("lb", lb), ("ub", ub),
                           ("Aeq", Aeq), ("beq", beq)):
             val.setflags(write=False)
@@ -178,9 +214,9 @@ class QP:
 
     # ---------------------------------------------------------------- methods
     def objective(self, u) -> float:
-        """``½uᵀWu + cᵀu``."""
+        """``½uᵀWu + cᵀu + constant``."""
         u = np.asarray(u, dtype=float)
-        return float(0.5 * u @ self.W @ u + self.c @ u)
+        return float(0.5 * u @ self.W @ u + self.c @ u + self.constant)
 
     def violation(self, u) -> float:
         """Largest constraint violation of ``u`` (0 when feasible), in problem units."""
@@ -222,24 +258,50 @@ class QP:
     def check_feasibility(self) -> Feasibility:
         """Digital pre-check: is there a feasible point, and is the objective bounded?
 
-        Two small LPs with scipy's HiGHS: a phase-1 feasibility LP, and a recession LP
-        ``min cᵀr`` over directions ``r`` with ``Wr = 0`` in the recession cone of the
-        feasible set (a feasible convex QP is unbounded below iff such an ``r`` has
-        ``cᵀr < 0``). The circuit itself cannot settle on such problems (its LVI has no
-        solution); the check turns a hopeless transient into a clear status.
+        Two small LPs with scipy's HiGHS, on the problem with every constraint row
+        equilibrated (divided by its largest coefficient, so that rows of any magnitude,
+        1e-300 to 1e300, are judged alike):
+
+        * an **elastic phase-1 LP** ``min t`` s.t. ``Ẽu − b̃ ≤ t``, ``|Ãeq u − b̃eq| ≤ t``,
+          ``lb ≤ u ≤ ub``, ``t ≥ 0``, which always has a solution; the problem is called
+          infeasible only when ``t* > FEAS_TOL·(1 + ‖b̃‖∞)`` (a clear gap, in the
+          equilibrated rows' units). A smaller positive ``t*``, or an LP that HiGHS cannot
+          solve, is **undecided** (status ``"undecided"``): the circuit is run and decides.
+        * a **recession LP** ``min cᵀr`` over directions ``r`` with ``Wr = 0`` in the
+          recession cone of the feasible set (a feasible convex QP is unbounded below iff
+          such an ``r`` has ``cᵀr < 0``).
+
+        The circuit itself cannot settle on infeasible or unbounded problems (its LVI has
+        no solution); the check turns a hopeless transient into a clear status.
         """
         from scipy.optimize import linprog
 
         n = self.n
         bounds = [(None if not np.isfinite(lo) else lo, None if not np.isfinite(hi) else hi)
                   for lo, hi in zip(self.lb, self.ub)]
-        res = linprog(np.zeros(n), A_ub=self.E if self.m else None, b_ub=self.b if self.m else None,
-                      A_eq=self.Aeq if self.meq else None, b_eq=self.beq if self.meq else None,
-                      bounds=bounds, method="highs")
-        if res.status == 2:
-            return Feasibility("infeasible", "no point satisfies the constraints (phase-1 LP infeasible)")
-        if res.status not in (0, 3):
-            return Feasibility("feasible", f"phase-1 LP inconclusive: {res.message}")
+        E, b = _equilibrate_rows(self.E, self.b)
+        Aeq, beq = _equilibrate_rows(self.Aeq, self.beq)
+        if self.m or self.meq:
+            # variables [u; t]: minimise t
+            rows = [np.hstack([E, -np.ones((self.m, 1))]),
+                    np.hstack([Aeq, -np.ones((self.meq, 1))]),
+                    np.hstack([-Aeq, -np.ones((self.meq, 1))])]
+            rhs = [b, beq, -beq]
+            cost = np.zeros(n + 1)
+            cost[-1] = 1.0
+            res = linprog(cost, A_ub=np.vstack(rows), b_ub=np.concatenate(rhs),
+                          bounds=bounds + [(0.0, None)], method="highs")
+            if res.status != 0 or not np.isfinite(res.fun):
+                return Feasibility("undecided", f"phase-1 LP inconclusive ({res.message.strip()}); "
+                                                "the circuit decides")
+            gap = FEAS_TOL * (1.0 + max(float(np.max(np.abs(np.concatenate([b, beq])))), 0.0))
+            if res.fun > gap:
+                return Feasibility("infeasible", f"no point satisfies the constraints (phase-1 LP: the "
+                                                 f"least violation of the equilibrated rows is {res.fun:.3g})")
+            if res.fun > 0.0:
+                return Feasibility("undecided", f"phase-1 LP: the least violation {res.fun:.3g} of the "
+                                                "equilibrated rows is too small to call the problem "
+                                                "infeasible; the circuit decides")
         # Recession directions r = Z z with W r = 0.
         w, V = np.linalg.eigh(self.W)
         tol = 1e-9 * max(1.0, float(np.max(np.abs(w))))
@@ -248,7 +310,7 @@ class QP:
             return Feasibility("feasible", "feasible; W positive definite, so bounded")
         rows, rhs = [], []
         if self.m:
-            rows.append(self.E @ Z)
+            rows.append(E @ Z)
         fin_lo, fin_hi = np.isfinite(self.lb), np.isfinite(self.ub)
         if fin_lo.any():
             rows.append(-Z[fin_lo])
@@ -256,12 +318,18 @@ class QP:
             rows.append(Z[fin_hi])
         A_ub = np.vstack(rows) if rows else None
         b_ub = np.zeros(A_ub.shape[0]) if rows else None
-        A_eq = self.Aeq @ Z if self.meq else None
+        A_eq = Aeq @ Z if self.meq else None
         b_eq = np.zeros(self.meq) if self.meq else None
-        rec = linprog(Z.T @ self.c, A_ub=A_ub, b_ub=b_ub, A_eq=A_eq, b_eq=b_eq,
+        cz = Z.T @ self.c
+        cn = float(np.max(np.abs(cz))) if cz.size else 0.0
+        if cn == 0.0:
+            return Feasibility("feasible", "feasible and bounded (no descent along zero curvature)")
+        rec = linprog(cz / cn, A_ub=A_ub, b_ub=b_ub, A_eq=A_eq, b_eq=b_eq,
                       bounds=[(-1, 1)] * Z.shape[1], method="highs")
-        cscale = max(1.0, float(np.max(np.abs(self.c))))
-        if rec.status == 0 and rec.fun < -1e-9 * cscale:
+        if rec.status != 0:
+            return Feasibility("undecided", f"recession LP inconclusive ({rec.message.strip()}); "
+                                            "the circuit decides")
+        if rec.fun < -1e-9:
             return Feasibility("unbounded", "feasible, but the objective decreases without bound "
                                             "along a direction of zero curvature")
         return Feasibility("feasible", "feasible and bounded")
@@ -273,15 +341,18 @@ class QP:
             arrays.update(E=self.E, b=self.b)
         if self.meq:
             arrays.update(Aeq=self.Aeq, beq=self.beq)
+        if self.constant:
+            arrays.update(constant=np.float64(self.constant))
         np.savez(path, **arrays)
 
 
-_NPZ_KEYS = ("W", "c", "E", "b", "lb", "ub", "Aeq", "beq")
+_NPZ_KEYS = ("W", "c", "E", "b", "lb", "ub", "Aeq", "beq", "constant")
 
 
 def load_qp(path) -> QP:
     """Read a :class:`QP` from an ``.npz`` with keys ``W, c`` and optionally
-    ``E, b, lb, ub, Aeq, beq`` (missing bounds are ±inf; other keys are ignored).
+    ``E, b, lb, ub, Aeq, beq`` (missing bounds are ±inf) and ``constant`` (the objective's
+    constant term); other keys are ignored.
 
     Raises
     ------

@@ -8,7 +8,7 @@ import numpy as np
 
 __all__ = ["Solution", "STATUSES"]
 
-STATUSES = ("solved", "not_settled", "infeasible", "unbounded")
+STATUSES = ("solved", "not_settled", "saturated", "infeasible", "unbounded")
 """Possible values of :attr:`Solution.status`."""
 
 
@@ -36,8 +36,11 @@ class Solution:
     Attributes
     ----------
     status : str
-        ``"solved"`` (the circuit settled: its integrators are quiescent to ``tol``),
-        ``"not_settled"`` (budget spent or diverged; see ``message``), ``"infeasible"``
+        ``"solved"`` (the circuit settled: its integrators are quiescent to ``tol·ς``,
+        see :mod:`pdnn_circuit.pdnn`, and no net is held at the rails),
+        ``"not_settled"`` (budget spent or diverged; see ``message``), ``"saturated"``
+        (it settled, but with nets held at the rails: the rest point of a clipped circuit,
+        not the QP's solution; ``extra["clipped_at_rest"]`` names them), ``"infeasible"``
         or ``"unbounded"`` (found by the digital pre-check; the circuit is not run).
     u : ndarray (n,) — primal solution (first n entries of d), problem units
     y : ndarray (m,) — multipliers of ``Eu ≤ b``
@@ -48,7 +51,8 @@ class Solution:
     violation : float — largest constraint violation of ``u``
     settle_time : float — circuit time to quiescence, s (physical seconds, not wall time)
     lam : float — nominal integrator time constant λ, s
-    wall_time : float — wall-clock seconds the emulation took on this computer
+    wall_time : float — wall-clock seconds the emulation took on this computer (the
+        digital pre-check's time is ``extra["pre_check_time_s"]``)
     message : str
     circuit : str — name of the circuit specification used
     steps, nfev : int — integrator work counters

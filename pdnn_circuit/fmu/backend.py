@@ -24,7 +24,7 @@ import time
 
 import numpy as np
 
-from ..backends import Backend, SampleResult, closed_loop_kappa
+from ..backends import Backend, SampleResult, closed_loop_kappa, rest_status
 from ..mpc import MPCProblem
 
 __all__ = ["FMUBackend"]
@@ -57,6 +57,7 @@ class FMUBackend(Backend):
         self.sub_step, self.max_sub = float(sub_step), int(max_sub_steps)
         self._tmp = tempfile.mkdtemp(prefix="pdnn_fmu_backend_")
         self._inst = {}
+        self._boards = {}
 
     def _instance(self, lvi):
         from .export import export_fmu
@@ -70,6 +71,18 @@ class FMUBackend(Backend):
             self._inst[key] = FMUInstance(path, params={"tol": self.tol, "kappa": kappa},
                                           name=f"pdnn_k{lvi.k}")
         return self._inst[key]
+
+    def _model(self, lvi):
+        """The FMU's board as the numpy model (the same realisation: same netlist, spec and
+        seed), programmed with this sample's LVI: used to check for nets at the rails."""
+        from ..emulator import prepare, program
+
+        key = (lvi.k, lvi.n)
+        if key not in self._boards:
+            _, real, _, _ = prepare(lvi, self.spec.with_(scale=1.0), seed=self.seed)
+            self._boards[key] = (real, closed_loop_kappa(self.spec, lvi))
+        real, kappa = self._boards[key]
+        return program(real, lvi, kappa)
 
     def solve(self, problem: MPCProblem, record=None) -> SampleResult:
         t0 = time.perf_counter()
@@ -95,7 +108,8 @@ class FMUBackend(Backend):
                     break
         fmu.step(tau - used)
         d, residual, settle, rate, settled = fmu.outputs()
-        return SampleResult(du=d[:problem.qp.n].copy(), status="solved" if settled else "not_settled",
+        status, clipped = rest_status(self._model(lvi), d, bool(settled))
+        return SampleResult(du=d[:problem.qp.n].copy(), status=status, clipped=clipped,
                             settle_time=settle if settled else np.nan, residual=residual, rate=rate,
                             wall_time=time.perf_counter() - t0,
                             t=np.asarray(ts) if rec else None,
