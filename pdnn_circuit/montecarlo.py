@@ -79,7 +79,9 @@ class MonteCarloResult:
     ----------
     errors : ndarray (samples,) — ``‖u − u*‖∞``, problem units
     settle_times : ndarray (samples,) — circuit seconds (nan: did not settle)
-    settled : ndarray (samples,) of bool
+    settled : ndarray (samples,) of bool — came to rest with no net held at the rails
+    saturated : ndarray (samples,) of bool — came to rest with nets held at the rails
+        (:meth:`~pdnn_circuit.emulator.CircuitModel.clipped_at_rest`): not a solution
     u : ndarray (samples, n) — primal outputs
     u_ref : ndarray (n,) — ideal optimum u*
     lam : float — nominal λ, s; tol : float; circuit : str; seed : int; chunk : int
@@ -102,6 +104,11 @@ class MonteCarloResult:
     t_max: float = np.nan
     wall_time: float = 0.0
     statuses: list = field(default_factory=list, repr=False)
+    saturated: np.ndarray | None = field(default=None, repr=False)
+
+    def __post_init__(self):
+        if self.saturated is None:
+            self.saturated = np.zeros(self.errors.shape, dtype=bool)
 
     @property
     def samples(self) -> int:
@@ -119,6 +126,7 @@ class MonteCarloResult:
             "tol": self.tol, "lambda_s": self.lam, "kappa_V_per_unit": self.kappa, "t_max_s": self.t_max,
             "settled_fraction": self.settled_fraction,
             "settled_count": int(np.sum(self.settled)),
+            "saturated_count": int(np.sum(self.saturated)),
             "error": summary_stats(self.errors),
             "settle_time_s": summary_stats(self.settle_times),
             "settle_time_lambda": summary_stats(self.settle_times / self.lam),
@@ -136,7 +144,9 @@ class MonteCarloResult:
         return "\n".join([
             f"circuit      {self.circuit}, {self.samples} instances (seed {self.seed}, chunks of {self.chunk}), "
             f"λ = {self.lam:g} s, tol = {self.tol:g}",
-            f"settled      {np.sum(self.settled)}/{self.samples} ({100 * self.settled_fraction:.1f} %)",
+            f"settled      {np.sum(self.settled)}/{self.samples} ({100 * self.settled_fraction:.1f} %)"
+            + (f"; {np.sum(self.saturated)} came to rest with nets at the rails (saturated, not solved)"
+               if np.any(self.saturated) else ""),
             f"error        ‖u − u*‖∞: mean {g(e['mean'])}, std {g(e['std'])}, p50 {g(e['p50'])}, "
             f"p95 {g(e['p95'])}, max {g(e['max'])}",
             f"settle time  mean {g(s['mean'])} λ, p50 {g(s['p50'])} λ, p95 {g(s['p95'])} λ, max {g(s['max'])} λ "
@@ -252,7 +262,7 @@ def monte_carlo(qp, circuit="typical", samples: int = 1000, seed: int = 0, tol: 
     net, real0, kappa, _ = prepare(qp, spec, seed=int(seed), sparse=sparse, lam=lam, batch=min(chunk, samples))
     spec = real0.spec
     t_max = DEFAULT_T_MAX_LAMBDA * spec.lam if t_max is None else float(t_max)
-    errors, settles, us, statuses = [], [], [], []
+    errors, settles, us, statuses, sats = [], [], [], [], []
     bar = _Bar(samples, progress)
     done, c = 0, 0
     bar.update(0)
@@ -263,14 +273,20 @@ def monte_carlo(qp, circuit="typical", samples: int = 1000, seed: int = 0, tol: 
             if engine == "kernel":
                 from .kernel import run_boards
 
-                d, st, _, bad, msg = run_boards(net, real, net.lvi, kappa, tol=tol, t_max=t_max, threads=threads)
+                # the settling threshold tol·ς, as run_model applies it (pdnn.solve's criterion)
+                d, st, _, bad, msg = run_boards(net, real, net.lvi, kappa, tol=tol * net.lvi.settle_scale,
+                                                t_max=t_max, threads=threads)
                 u = d[:, :n]
+                model = program(real, net.lvi, kappa)
                 st = np.where(bad == 0, st, np.nan)
                 status = "settled" if np.all(np.isfinite(st)) else (f"error: {msg}" if np.any(bad) else "t_end")
             else:
                 model = program(real, net.lvi, kappa)
                 run = run_model(model, tol=tol, t_max=t_max, max_wall=max_wall)
                 u, st, status = run.d[:, :n], np.asarray(run.settle_time, dtype=float), run.status
+                d = run.d
+            rest = model.initial_state(np.where(np.isfinite(d), d, 0.0))
+            sats.append(np.array([bool(np.isfinite(st[b]) and model.clipped_at_rest(rest, b)) for b in range(B)]))
             errors.append(np.max(np.abs(u - u_ref[None, :]), axis=1) if n else np.zeros(B))
             settles.append(st)
             us.append(u)
@@ -281,7 +297,9 @@ def monte_carlo(qp, circuit="typical", samples: int = 1000, seed: int = 0, tol: 
     finally:
         bar.close()
     st = np.concatenate(settles)
-    return MonteCarloResult(errors=np.concatenate(errors), settle_times=st, settled=np.isfinite(st),
+    sat = np.concatenate(sats)
+    return MonteCarloResult(errors=np.concatenate(errors), settle_times=st, settled=np.isfinite(st) & ~sat,
+                            saturated=sat,
                             u=np.concatenate(us), u_ref=u_ref, lam=spec.lam, tol=tol, circuit=spec.name,
                             seed=int(seed), chunk=int(chunk), kappa=kappa, t_max=t_max,
                             wall_time=time.perf_counter() - wall0, statuses=statuses)

@@ -236,3 +236,19 @@ def test_wall_time_excludes_the_pre_check(monkeypatch):
     assert sol.status == "solved"
     assert sol.extra["pre_check_time_s"] >= 0.5
     assert sol.wall_time < 0.4
+
+
+@pytest.mark.parametrize("engine", ["emulator", "kernel"])
+def test_monte_carlo_counts_saturated_boards_apart(engine):
+    from pdnn_circuit import monte_carlo
+
+    if engine == "kernel":
+        from test_fmu import require_tool
+
+        require_tool("gcc")
+    over = CircuitSpec(name="overscaled", rail=1.0, scale=10.0, mul_gain_tol=0.01)
+    r = monte_carlo(QP01, circuit=over, samples=3, engine=engine, progress=False)
+    assert r.saturated.all() and not r.settled.any()
+    assert r.to_dict()["saturated_count"] == 3
+    ok = monte_carlo(QP01, circuit="typical", samples=3, engine=engine, progress=False)
+    assert ok.settled.all() and not ok.saturated.any()
