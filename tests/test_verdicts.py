@@ -252,3 +252,16 @@ def test_monte_carlo_counts_saturated_boards_apart(engine):
     assert r.to_dict()["saturated_count"] == 3
     ok = monte_carlo(QP01, circuit="typical", samples=3, engine=engine, progress=False)
     assert ok.settled.all() and not ok.saturated.any()
+
+
+def test_fmu_closed_loop_reports_saturated_samples():
+    from test_fmu import require_tool
+
+    from pdnn_circuit.cosim import run_closed_loop
+    from pdnn_circuit.trajectory import Circle
+
+    require_tool("gcc")
+    res = run_closed_loop(Circle(), duration=0.2, pose0=(2.05, -0.02, 1.5), solver="fmu",
+                          circuit=CircuitSpec(name="overscaled", rail=1.0, scale=100.0))
+    s = res.summary()
+    assert s["saturated_steps"] > 0 and s["failed_steps"] >= s["saturated_steps"]
