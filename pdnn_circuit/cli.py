@@ -192,7 +192,7 @@ and runs until its integrators are quiescent:
 
 (absolute for data of order one or more, relative for problems whose data are all
 small), which implies a projection residual ≤ tol·ς on the ideal circuit. A tol below
-16·k·ε·max(1, data) cannot be certified in double precision and is refused.
+4·√k·ε·max(1, max|p_i|)/ς cannot be certified in double precision and is refused.
 
 status: solved (exit 0); not_settled, saturated (settled with nets held at the rails:
 not the QP's solution), infeasible, unbounded (exit 3). The digital pre-check (two

@@ -100,29 +100,33 @@ def local_error_tol(tol: float, lvi: LVI) -> float:
     return _ERR_FACTOR * tol / max(1.0, stiffness(lvi))
 
 
-TOL_ULPS = 16
-"""Rounding margin of :func:`min_tol` and :func:`rounding_bound`, in units of ``k·ε``."""
+TOL_ULPS = 4
+"""Rounding margin of :func:`min_tol` and :func:`rounding_bound`, in units of ``√k·ε``."""
 
 
 def rounding_bound(lvi: LVI, d) -> float:
-    """How much rounding alone can move ``‖λḋ‖`` at the state ``d`` (problem units).
+    """How much rounding can move ``‖λḋ‖`` at the state ``d`` (problem units).
 
     Evaluating ``λḋ = (I + Mᵀ)e(d)`` sums ``k`` products per entry, each rounded by about
-    ``ε = 2.2·10⁻¹⁶`` of its magnitude: ``16·k·ε·(‖d‖∞ + ‖|M||d|‖∞ + ‖p‖∞)``.
+    ``ε = 2.2·10⁻¹⁶`` of its magnitude; rounding errors of such sums grow like ``√k``
+    (the statistical bound; the worst case ``k`` is rarely approached):
+    ``4·√k·ε·(‖d‖∞ + ‖|M||d|‖∞ + ‖p‖∞)``.
     """
     d = np.abs(np.asarray(d, dtype=float))
     md = float(np.max(np.abs(lvi.M) @ d)) if lvi.k else 0.0
     scale = float(np.max(d)) + md + (float(np.max(np.abs(lvi.p))) if lvi.k else 0.0)
-    return TOL_ULPS * max(lvi.k, 1) * float(np.finfo(float).eps) * scale
+    return TOL_ULPS * np.sqrt(max(lvi.k, 1)) * float(np.finfo(float).eps) * scale
 
 
 def min_tol(lvi: LVI) -> float:
     """The smallest settling tolerance double precision can certify for this problem
-    before it runs: :func:`rounding_bound` at ``d = 0`` with a unit floor,
-    ``16·k·ε·max(1, ‖p‖∞)`` (k = 30, unit data: 1.1e-13). After settling, the verdict is
-    checked once more against the rounding bound at the settled state."""
+    before it runs: the threshold ``tol·ς`` must exceed :func:`rounding_bound` at
+    ``d = 0`` with a unit floor, so ``tol ≥ 4·√k·ε·max(1, ‖p‖∞)/ς`` (k = 30, unit data:
+    4.9e-15). After settling, the verdict is checked against the rounding bound at the
+    settled state."""
     p = float(np.max(np.abs(lvi.p))) if lvi.k else 0.0
-    return TOL_ULPS * max(lvi.k, 1) * float(np.finfo(float).eps) * max(1.0, p) / lvi.settle_scale
+    return (TOL_ULPS * np.sqrt(max(lvi.k, 1)) * float(np.finfo(float).eps) * max(1.0, p)
+            / lvi.settle_scale)
 
 
 def check_tol(tol, lvi: LVI, name: str = "tol") -> float:
@@ -288,7 +292,8 @@ def solve(qp: QP, *, lam: float | None = None, tol: float = DEFAULT_TOL, circuit
     lvi = qp.to_lvi()
     tol = check_tol(tol, lvi)
     t_max = DEFAULT_T_MAX_LAMBDA * lam if t_max is None else _check_positive("t_max", t_max)
-    max_wall = _check_positive("max_wall", max_wall)
+    if not (isinstance(max_wall, (int, float)) and max_wall >= 0):  # NaN fails this too
+        raise ValueError(f"max_wall: must be a number ≥ 0 (s), got {max_wall!r}")
     pre_check = _pre_check(qp, check, lam, circuit, is_ideal)
     if isinstance(pre_check, Solution):
         return pre_check

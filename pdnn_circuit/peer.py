@@ -119,6 +119,7 @@ class PeerRow:
     wall_s: float
     wall_plain_s: float
     message: str
+    tol_plain: float | None = None     # the plain run's tol: raised to what double precision certifies
 
     def to_dict(self) -> dict:
         from .solution import _jsonable
@@ -176,13 +177,21 @@ def run_problem(prob: PeerProblem | str | os.PathLike, *, precondition: bool = T
         return PeerRow(prob.name, qp.n, qp.m, qp.meq, feas.status, False, None, None, None, None, None,
                        None, None, feas.status, None, None, wmax_plain, wmax,
                        time.perf_counter() - wall0, 0.0, feas.message), None
-    sol = solve(qp, precondition=precondition, max_wall=max_wall, **kw)
+    from .pdnn import min_tol
+
+    # the plain circuit at the finest tolerance double precision certifies for it
+    tol_plain = max(tol, min_tol(plain_lvi))
+
+    def run(pre, wall_budget):
+        return solve(qp, precondition=pre, max_wall=wall_budget, **dict(kw, tol=tol if pre else tol_plain))
+
+    sol = run(precondition, max_wall)
     wall = time.perf_counter() - wall0
     other = None
     wall_other = 0.0
     if compare:
         t1 = time.perf_counter()
-        other = solve(qp, precondition=not precondition, max_wall=max_wall_plain, **kw)
+        other = run(not precondition, max_wall_plain)
         wall_other = time.perf_counter() - t1
     plain, prec = (other, sol) if precondition else (sol, other)
     peak_plain = _peak(plain_lvi, plain.trajectory) if plain is not None else None
@@ -204,7 +213,8 @@ def run_problem(prob: PeerProblem | str | os.PathLike, *, precondition: bool = T
         status_plain=plain.status if plain is not None else "",
         peak_net_plain=peak_plain, peak_net=peak_prec, max_weight_plain=wmax_plain,
         max_weight=float(np.max(np.abs(scaled_lvi.M))), wall_s=wall,
-        wall_plain_s=(wall_other if precondition else wall), message=sol.message)
+        wall_plain_s=(wall_other if precondition else wall), message=sol.message,
+        tol_plain=tol_plain)
     for s in (sol, other):  # the recorded transients are large; the row has what is needed
         if s is not None:
             s.trajectory = None
