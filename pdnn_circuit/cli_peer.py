@@ -15,7 +15,8 @@ integrator, preconditioned (Ruiz equilibration of the KKT matrix) unless
 columns: status; objective error |f - f_ref| / max(1, |f_ref|); max constraint
 violation; settling time in λ with and without preconditioning (">T" = not settled by
 circuit time T); peak |net| of the ideal transient (the range the rails must hold) with
-and without; wall time.
+and without; wall time. In the --plot chart a hollow hatched bar with ▲ is such a
+lower bound (not settled), a filled bar a measurement.
 
 examples:
   pdnn-circuit peer ../shared/peer/maros_meszaros
@@ -36,35 +37,83 @@ def _settle(s, t):
     return f">{t:.3g}" if t is not None else "—"
 
 
-def _plot(rows, path):
+_SERIES = (("plain", "_plain", -0.2, "C0"), ("preconditioned", "", 0.2, "C1"))
+
+
+def _bar_value(row, panel, suffix):
+    """``(value, is_lower_bound)`` of one bar; ``(nan, False)`` where there is nothing.
+
+    A run that did not settle has only a lower bound: its settling time is at least the
+    circuit time it reached, and its peak |net| at least the peak of the transient so far.
+    """
+    settle = getattr(row, f"settle_lambda{suffix}")
+    reached = getattr(row, f"t_reached_lambda{suffix}")
+    v = settle if panel == "settle" else getattr(row, f"peak_net{suffix}")
+    bound = settle is None
+    if panel == "settle" and bound:
+        v = reached
+    if v is None or not v > 0:
+        return float("nan"), False
+    return float(v), bound
+
+
+def peer_figure(rows):
+    """Bar chart of settling time / λ and peak |net| per problem, plain and preconditioned.
+
+    Measurements are filled bars; a run that did not settle gives only a lower bound
+    (:func:`_bar_value`), drawn as a hollow hatched bar with an arrow up and its own legend
+    entry. Returns ``(figure, drawn)`` with ``drawn[panel][kind][series]`` the problem
+    names drawn as ``kind`` (``"measured"`` or ``"lower_bound"``) in ``panel``
+    (``"settle"``, ``"peak"``).
+    """
     import matplotlib
 
-    matplotlib.use("Agg")
+    matplotlib.use("Agg", force=False)
     import matplotlib.pyplot as plt
     import numpy as np
 
     names = [r.name for r in rows]
     x = np.arange(len(rows))
-    fig, axes = plt.subplots(2, 1, figsize=(10, 6.5), sharex=True)
-    for ax, (a, b, label) in zip(axes, [("settle_lambda_plain", "settle_lambda", "settling time / λ"),
-                                        ("peak_net_plain", "peak_net", "peak |net| (units)")]):
-        def val(r, key, tkey=None):
-            v = getattr(r, key)
-            if v is None and tkey:
-                v = getattr(r, tkey)
-            return np.nan if v is None or v <= 0 else v
-        ta = "t_reached_lambda_plain" if a.startswith("settle") else None
-        tb = "t_reached_lambda" if b.startswith("settle") else None
-        ax.bar(x - 0.2, [val(r, a, ta) for r in rows], 0.4, label="plain")
-        ax.bar(x + 0.2, [val(r, b, tb) for r in rows], 0.4, label="preconditioned")
+    fig, axes = plt.subplots(2, 1, figsize=(max(6.0, 0.5 * len(rows) + 2.5), 6.5), sharex=True)
+    drawn = {}
+    for ax, (panel, label) in zip(axes, [("settle", "settling time / λ"), ("peak", "peak |net| (units)")]):
+        drawn[panel] = {"measured": {}, "lower_bound": {}}
+        for series, suffix, dx, color in _SERIES:
+            vals = [_bar_value(r, panel, suffix) for r in rows]
+            meas = np.array([v if not b else np.nan for v, b in vals])
+            low = np.array([v if b else np.nan for v, b in vals])
+            ax.bar(x + dx, meas, 0.4, color=color, label=series)
+            if np.any(np.isfinite(low)):
+                ax.bar(x + dx, low, 0.4, facecolor="none", edgecolor=color, hatch="///", lw=1.0,
+                       label=f"{series}: not settled (lower bound)")
+                ax.plot(x[np.isfinite(low)] + dx, low[np.isfinite(low)], "^", color=color, ms=6,
+                        label="_nolegend_")
+            drawn[panel]["measured"][series] = [n for n, v in zip(names, meas) if np.isfinite(v)]
+            drawn[panel]["lower_bound"][series] = [n for n, v in zip(names, low) if np.isfinite(v)]
         ax.set_yscale("log")
         ax.set_ylabel(label)
-        ax.legend(fontsize=8)
+        ax.grid(axis="y", alpha=0.3)
     axes[-1].set_xticks(x, names, rotation=60, ha="right", fontsize=8)
-    axes[0].set_title("Maros–Mészáros peer set on the ideal PDNN circuit")
-    fig.tight_layout()
+    handles = {}
+    for ax in axes:  # one legend for both panels: every series that appears in either
+        for h, lab in zip(*ax.get_legend_handles_labels()):
+            handles.setdefault(lab, h)
+    order = [lab for s, _, _, _ in _SERIES for lab in (s, f"{s}: not settled (lower bound)") if lab in handles]
+    fig.legend([handles[lab] for lab in order], order, loc="upper center", ncol=2, fontsize=8.5,
+               frameon=False, title="peer QPs on the ideal PDNN circuit (hollow ▲: the true value is higher)",
+               title_fontsize=9)
+    fig.tight_layout(rect=(0, 0, 1, 1 - 0.75 / fig.get_figheight()))
+    return fig, drawn
+
+
+def _plot(rows, path):
+    """Write :func:`peer_figure` to ``path`` (PNG); returns what it drew."""
+    import matplotlib.pyplot as plt
+
+    fig, drawn = peer_figure(rows)
     fig.savefig(path, dpi=120)
     plt.close(fig)
+    return drawn
 
 
 def _cmd_peer(args) -> int:
@@ -105,7 +154,8 @@ def register(sub, circuit_args) -> None:
                        epilog=_EPILOG, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("dir", metavar="DIR", help="folder of .npz problems")
     p.add_argument("--json", action="store_true", help="print one JSON object {rows, summary}")
-    p.add_argument("--plot", metavar="FILE.png", help="bar chart of settling time and peak net")
+    p.add_argument("--plot", metavar="FILE.png",
+                   help="bar chart of settling time and peak net (hollow bars: not settled, a lower bound)")
     p.add_argument("--no-precondition", action="store_true",
                    help="report the plain (unscaled) circuit; preconditioning is on by default")
     p.add_argument("--no-compare", action="store_true", help="skip the before/after comparison run")
