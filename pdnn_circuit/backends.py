@@ -15,7 +15,7 @@ import numpy as np
 
 from .mpc import MPCProblem
 
-__all__ = ["SampleResult", "Backend", "EmulatorBackend", "DigitalBackend", "make_backend", "BACKENDS",
+__all__ = ["SampleResult", "Programmed", "Backend", "EmulatorBackend", "DigitalBackend", "make_backend", "BACKENDS",
            "closed_loop_kappa"]
 
 BACKENDS = ("fmu", "emulator", "slsqp", "osqp")
@@ -36,6 +36,27 @@ def closed_loop_kappa(spec, lvi) -> float:
     return kappa if not np.isfinite(spec.rail) else 0.5 * kappa
 
 
+@dataclass(frozen=True, eq=False)
+class Programmed:
+    """What a circuit backend ran for one recorded sample, enough to run it again on the
+    emulator (:func:`pdnn_circuit.convergence.sample_convergence`, for the convergence figure).
+
+    Attributes
+    ----------
+    real : Realization — the board (its sampled component values)
+    lvi : LVI — the sample's programmed problem (problem units)
+    kappa : float — signal scale, V per problem unit
+    d0 : ndarray (k,) — integrator outputs at the start of the sample, problem units
+    tol : float — the backend's settling tolerance (problem units)
+    """
+
+    real: object
+    lvi: object
+    kappa: float
+    d0: np.ndarray
+    tol: float
+
+
 @dataclass
 class SampleResult:
     """Outcome of one sample's QP.
@@ -49,6 +70,7 @@ class SampleResult:
     rate : float — fitted exponential convergence rate of the circuit, 1/s (nan: digital)
     wall_time : float — wall-clock seconds spent on this sample
     t, d : ndarray — the circuit's transient (circuit s, problem units), when recorded
+    programmed : Programmed — board, problem, scale and start of a recorded sample
     """
 
     du: np.ndarray
@@ -59,6 +81,7 @@ class SampleResult:
     wall_time: float = 0.0
     t: np.ndarray | None = field(default=None, repr=False)
     d: np.ndarray | None = field(default=None, repr=False)
+    programmed: Programmed | None = field(default=None, repr=False)
 
 
 class Backend:
@@ -133,11 +156,13 @@ class EmulatorBackend(Backend):
         self._d, self._rows = d.copy(), rows
         status = "solved" if run.status == "settled" else "not_settled"
         rec = self.record if record is None else bool(record)
+        start = np.zeros(lvi.k) if d0 is None else np.array(d0, dtype=float)
         return SampleResult(du=d[:problem.qp.n].copy(), status=status,
                             settle_time=float(run.settle_time[0]), residual=lvi.residual(d),
                             rate=run.convergence_rate(0, self.tol), wall_time=time.perf_counter() - t0,
                             t=run.t if rec else None,
-                            d=(run.ys[:, 0, :lvi.k] / kappa) if rec else None)
+                            d=(run.ys[:, 0, :lvi.k] / kappa) if rec else None,
+                            programmed=Programmed(real, lvi, kappa, start, self.tol) if rec else None)
 
 
 class DigitalBackend(Backend):

@@ -23,11 +23,36 @@ from .backends import Backend, make_backend
 from .mpc import MPCConfig, build_qp
 from .plant import Unicycle, inputs_from_error_inputs, tracking_error
 
-__all__ = ["CosimResult", "run_closed_loop"]
+__all__ = ["CosimResult", "RecordedSample", "run_closed_loop"]
 
 LOG_COLUMNS = ("t", "x", "y", "theta", "x_r", "y_r", "theta_r", "x_e", "y_e", "theta_e",
                "u1", "u2", "du1", "du2", "v", "omega", "settle_time_s", "residual", "rate_per_s",
                "status", "softened")
+
+
+@dataclass(eq=False)
+class RecordedSample:
+    """A sample whose circuit transient was kept for the convergence figure.
+
+    Attributes
+    ----------
+    k : int — sample index
+    t, d : ndarray (T,), (T, k) — the points the backend recorded (circuit s, problem units)
+    status : str — the backend's status of the sample
+    settle_time : float — the backend's settling time, s (nan: not settled)
+    rate : float — the backend's fitted convergence rate, 1/s
+    programmed : Programmed or None — what the circuit ran (to run the sample again)
+    qp : QP — the sample's QP
+    """
+
+    k: int
+    t: np.ndarray
+    d: np.ndarray
+    status: str
+    settle_time: float
+    rate: float
+    programmed: object
+    qp: object
 
 
 @dataclass
@@ -41,7 +66,7 @@ class CosimResult:
     solver : str
     tau : float — sampling interval, s
     wall_time : float — s
-    transients : list — (sample index, t, d) of recorded circuit transients
+    transients : list of RecordedSample — the circuit transients kept for the figures
     """
 
     log: dict
@@ -168,7 +193,8 @@ def run_closed_loop(trajectory, *, duration: float, config: MPCConfig = MPCConfi
             for c in LOG_COLUMNS:
                 log[c].append(row[c])
             if k in keep_at and res.t is not None:
-                transients.append((k, res.t, res.d))
+                transients.append(RecordedSample(k, res.t, res.d, res.status, res.settle_time, res.rate,
+                                                 res.programmed, prob.qp))
             pose = plant.step(pose, v, w, tau)
             u_prev = u_e
             if show and (k % 10 == 0 or k == steps - 1):

@@ -6,7 +6,7 @@ import os
 
 import numpy as np
 
-__all__ = ["closed_loop_figures"]
+__all__ = ["closed_loop_figures", "convergence_figure"]
 
 
 def _plt():
@@ -21,7 +21,7 @@ def _plt():
 def closed_loop_figures(result, out_dir, prefix="", title="") -> dict:
     """Write path, errors, inputs and (for circuit backends) PDNN-convergence PNGs.
 
-    Returns ``{figure name: path}``.
+    Returns ``{figure name: path}``. The convergence figure is :func:`convergence_figure`.
     """
     plt = _plt()
     os.makedirs(out_dir, exist_ok=True)
@@ -30,9 +30,10 @@ def closed_loop_figures(result, out_dir, prefix="", title="") -> dict:
     paths = {}
     label = title or result.solver
 
-    def save(fig, name):
+    def save(fig, name, layout=True):
         path = os.path.join(out_dir, f"{prefix}{name}.png")
-        fig.tight_layout()
+        if layout:
+            fig.tight_layout()
         fig.savefig(path, dpi=110)
         plt.close(fig)
         paths[name] = path
@@ -78,17 +79,114 @@ def closed_loop_figures(result, out_dir, prefix="", title="") -> dict:
 
     # convergence of the PDNN during samples (Figs. 6, 9)
     if result.transients:
-        n = len(result.transients)
-        fig, axs = plt.subplots(1, n, figsize=(3.2 * n, 3.2), squeeze=False)
-        for ax, (k, tc, dc) in zip(axs[0], result.transients):
-            nu = 2 * result.config.Nu
-            ax.plot(tc * 1e6, dc[:, :nu])
-            st = L["settle_time_s"][k]
-            if np.isfinite(st):
-                ax.axvline(st * 1e6, color="k", ls=":", lw=1)
-            ax.set_xlabel("circuit time (µs)")
-            ax.set_title(f"sample {k} (t = {L['t'][k]:.1f} s)", fontsize=9)
-            ax.grid(alpha=0.3)
-        axs[0][0].set_ylabel(r"PDNN outputs $\Delta u$")
-        save(fig, "convergence")
+        fig, _ = convergence_figure(result)
+        save(fig, "convergence", layout=False)  # laid out around its legend and caption
     return paths
+
+
+def _du_labels(n):
+    """``Δu_1(k), Δu_2(k), Δu_1(k+1), …`` for the ``n`` increments of the QP."""
+    out = []
+    for i in range(n):
+        j, step = i % 2 + 1, i // 2
+        out.append(rf"$\Delta u_{j}(k{'+' + str(step) if step else ''})$")
+    return out
+
+
+def convergence_figure(result, *, points: int = 1000):
+    """The PDNN's convergence during the recorded samples (paper Figs. 6, 9; Theorem 1).
+
+    One column per recorded sample. Top: the input increments Δu(t) from the circuit's
+    dense output (the sample run again on the emulator — same board, programmed QP,
+    scale and start as the backend ran — interpolated between the ODE's steps on a grid of
+    ``points``), the settling time the backend reported (dotted) and, when the backend is
+    not the emulator, the points it recorded itself. Bottom, log scale: ‖d(t) − d*‖₂ with
+    d* the same board settled 10⁴ times tighter, and the fitted tail ``c·e^{−αt}``.
+
+    Returns
+    -------
+    (matplotlib.figure.Figure, list of SampleConvergence or None) — the figure (not saved)
+    and, per column, what its panels show (``None`` for a sample the backend gave no
+    :class:`~pdnn_circuit.backends.Programmed` for: only its recorded points are drawn).
+    """
+    from matplotlib.lines import Line2D
+
+    from .convergence import sample_convergence
+
+    plt = _plt()
+    recs = list(result.transients)
+    n = len(recs)
+    if n == 0:
+        raise ValueError("result: no recorded transients (a digital backend, or keep_transients=0)")
+    fig, axs = plt.subplots(2, n, figsize=(max(3.3 * n + 0.4, 9.0), 6.6), squeeze=False, sharex="col")
+    L = result.log
+    nu = 2 * result.config.Nu
+    labels = _du_labels(nu)
+    colors = [f"C{i % 10}" for i in range(nu)]
+    own = result.solver != "emulator"
+    data = []
+    lam = tol = None
+    for j, rs in enumerate(recs):
+        top, bot = axs[0][j], axs[1][j]
+        conv = sample_convergence(rs.programmed, qp=rs.qp, settle_hint=rs.settle_time,
+                                                                 points=points) if rs.programmed is not None else None
+        data.append(conv)
+        if conv is not None:
+            lam, tol = conv.lam, conv.tol
+        scale = conv.lam if conv is not None else (lam or 1e-6)
+        if conv is not None:
+            x = conv.t / scale
+            for i in range(nu):
+                top.plot(x, conv.d[:, i], color=colors[i], lw=1.4, label=labels[i])
+            bot.semilogy(x, conv.err, color="k", lw=1.4, label=r"$\|d(t) - d^*\|_2$")
+            if np.isfinite(conv.rate):
+                t0, t1 = conv.fit_window
+                tf = np.linspace(0.0, min(conv.t[-1], t1 + 0.25 * (t1 - t0)), 50)
+                bot.semilogy(tf / scale, conv.fitted(tf), "--", color="C3", lw=1.2,
+                             label=rf"fit $c\,e^{{-\alpha t}}$, $\alpha$ = {conv.rate * scale:.3g}/$\lambda$")
+                lo = max(np.min(conv.err[conv.err > 0]), conv.err.max() * 1e-12)
+                bot.set_ylim(lo / 3, conv.err.max() * 3)
+            else:
+                bot.plot([], [], " ", label="too few tail points to fit")
+            if np.isfinite(conv.digital_gap):
+                bot.plot([], [], " ", label=rf"$\|u^* - u_{{\mathrm{{{conv.digital_solver}}}}}\|_\infty$ = "
+                                            f"{conv.digital_gap:.1e}")
+            bot.legend(loc="upper right", fontsize=7.5)
+        else:
+            bot.text(0.5, 0.5, "no dense output\n(backend did not\nreport its board)", transform=bot.transAxes,
+                     ha="center", va="center", fontsize=8)
+        if (own or conv is None) and rs.t is not None:
+            for i in range(nu):
+                top.plot(np.asarray(rs.t) / scale, np.asarray(rs.d)[:, i], "o", ms=2.2, color=colors[i],
+                         alpha=0.7, label="_nolegend_")
+        st = rs.settle_time
+        if np.isfinite(st):
+            for ax in (top, bot):
+                ax.axvline(st / scale, color="k", ls=":", lw=1)
+        verdict = "" if np.isfinite(st) else " — not settled"
+        top.set_title(f"sample {rs.k} (t = {L['t'][rs.k]:.1f} s){verdict}", fontsize=9)
+        top.grid(alpha=0.3)
+        bot.grid(alpha=0.3)
+        bot.set_xlabel(r"circuit time $t/\lambda$")
+    axs[0][0].set_ylabel(r"PDNN outputs $\Delta u$")
+    axs[1][0].set_ylabel(r"$\|d(t) - d^*\|_2$ (problem units)")
+    handles = [Line2D([], [], color=colors[i], lw=1.4, label=labels[i]) for i in range(nu)]
+    handles.append(Line2D([], [], color="k", ls=":", lw=1,
+                          label=f"settling time the {result.solver} backend reported"
+                          + (rf" ($\|\lambda\dot d\|_2 \leq$ {tol:g})" if tol is not None else "")))
+    if own:
+        handles.append(Line2D([], [], color="0.3", marker="o", ls="", ms=3,
+                              label=f"points the {result.solver} backend recorded"))
+    fig.legend(handles=handles, loc="upper center", ncol=len(handles), fontsize=8.5, frameon=False,
+               bbox_to_anchor=(0.5, 1.0))
+    lam_txt = f"λ = {lam * 1e6:.3g} µs" if lam is not None else ""
+    fig.text(0.5, 0.01,
+             f"Solid: dense output of each sample run again on the emulator (same board, QP and start; {lam_txt}).  "
+             "Bottom: distance to d*, the same board settled to 1e-4 × tol;\n"
+             "dashed: least-squares fit of the tail, Theorem 1's ‖d(t) − d*‖ ≤ c·exp(−αt); "
+             "last legend line: gap between the circuit's u* and a digital QP solution.",
+             ha="center", va="bottom", fontsize=8)
+    w, h = fig.get_size_inches()  # fixed margins in inches (tight_layout is slow on log axes)
+    fig.subplots_adjust(left=0.85 / w, right=1 - 0.15 / w, bottom=0.85 / h, top=1 - 0.65 / h,
+                        wspace=0.32, hspace=0.12)
+    return fig, data

@@ -12,7 +12,10 @@ does).
 Only a sample whose transient is asked for (``solve(..., record=True)``; the closed loop
 asks for the few samples of its convergence figure) is advanced in sub-steps of
 ``sub_step`` λ, reading ``d`` at each communication point, until the FMU reports
-``settled``; the rest of the sampling interval follows in one step.
+``settled``; the rest of the sampling interval follows in one step. Such a sample also
+returns what was programmed (:class:`~pdnn_circuit.backends.Programmed`: the FMU's board,
+the LVI, κ and the integrator outputs at the start), so that the figure can run it again
+on the emulator and draw its dense output.
 """
 
 from __future__ import annotations
@@ -24,7 +27,7 @@ import time
 
 import numpy as np
 
-from ..backends import Backend, SampleResult, closed_loop_kappa
+from ..backends import Backend, Programmed, SampleResult, closed_loop_kappa
 from ..mpc import MPCProblem
 
 __all__ = ["FMUBackend"]
@@ -57,6 +60,7 @@ class FMUBackend(Backend):
         self.sub_step, self.max_sub = float(sub_step), int(max_sub_steps)
         self._tmp = tempfile.mkdtemp(prefix="pdnn_fmu_backend_")
         self._inst = {}
+        self._boards = {}  # (k, n) -> [LVI exported, kappa, Realization or None], for recorded samples
 
     def _instance(self, lvi):
         from .export import export_fmu
@@ -67,6 +71,7 @@ class FMUBackend(Backend):
             path = os.path.join(self._tmp, f"pdnn_k{lvi.k}.fmu")
             export_fmu(lvi, path, circuit=self.spec, seed=self.seed, tol=self.tol)
             kappa = closed_loop_kappa(self.spec, lvi)
+            self._boards[key] = [lvi, kappa, None]
             self._inst[key] = FMUInstance(path, params={"tol": self.tol, "kappa": kappa},
                                           name=f"pdnn_k{lvi.k}")
         return self._inst[key]
@@ -78,11 +83,12 @@ class FMUBackend(Backend):
         fmu = self._instance(lvi)
         fmu.program(lvi)
         tau = problem.config.tau
-        ts = ds = None
+        ts = ds = programmed = None
         used = 0.0
         if rec:  # sub-steps for the figure: d at every communication point until settled
             h = self.sub_step * self.spec.lam
             ts, ds = [0.0], [fmu.d]
+            programmed = self._programmed(lvi, ds[0])
             for _ in range(self.max_sub):
                 if used + h >= tau:
                     break
@@ -99,7 +105,17 @@ class FMUBackend(Backend):
                             settle_time=settle if settled else np.nan, residual=residual, rate=rate,
                             wall_time=time.perf_counter() - t0,
                             t=np.asarray(ts) if rec else None,
-                            d=np.asarray(ds) if rec else None)
+                            d=np.asarray(ds) if rec else None, programmed=programmed)
+
+    def _programmed(self, lvi, d0) -> Programmed:
+        """The FMU's board (the realisation its export drew: same LVI size, spec and seed),
+        this sample's LVI, κ and start ``d0`` (problem units)."""
+        from ..emulator import prepare
+
+        board = self._boards[(lvi.k, lvi.n)]
+        if board[2] is None:  # as export_fmu draws it
+            board[2] = prepare(board[0], self.spec, seed=self.seed)[1]
+        return Programmed(board[2], lvi, board[1], np.array(d0, dtype=float), self.tol)
 
     def close(self) -> None:
         for inst in self._inst.values():
