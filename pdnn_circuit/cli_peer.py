@@ -84,7 +84,7 @@ def peer_figure(rows):
             low = np.array([v if b else np.nan for v, b in vals])
             ax.bar(x + dx, meas, 0.4, color=color, label=series)
             if np.any(np.isfinite(low)):
-                ax.bar(x + dx, low, 0.4, facecolor="none", edgecolor=color, hatch="///", lw=1.0,
+                ax.bar(x + dx, low, 0.4, fill=False, edgecolor=color, hatch="///", lw=1.0,
                        label=f"{series}: not settled (lower bound)")
                 ax.plot(x[np.isfinite(low)] + dx, low[np.isfinite(low)], "^", color=color, ms=6,
                         label="_nolegend_")
