@@ -29,12 +29,17 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["SampleConvergence", "sample_convergence", "hermite_dense", "STAR_FACTOR"]
+__all__ = ["SampleConvergence", "sample_convergence", "hermite_dense", "STAR_FACTOR", "RESOLUTION", "FIT_FLOOR"]
 
 STAR_FACTOR = 1e-4
 """``d*`` is settled to ``STAR_FACTOR·tol`` (not below ``STAR_FLOOR``)."""
 STAR_FLOOR = 1e-12
 """Lowest quiescence tolerance asked of the ``d*`` run, problem units (double precision)."""
+RESOLUTION = 0.05
+"""The re-run resolves ``‖d − d*‖`` down to a few hundredths of ``tol`` (its local error
+tolerances are ``0.01·tol`` or tighter, :func:`pdnn_circuit.pdnn.local_error_tol`, and a
+board with summer poles wanders by about that much per step around its equilibrium:
+measured ≈ 0.03·tol on the typical board): the figure draws it down to ``RESOLUTION·tol``."""
 FIT_FLOOR = 0.1
 """The fitted tail ends where ``‖d − d*‖`` falls below ``FIT_FLOOR·tol`` (and at least 1000×
 the ``d*`` tolerance) or the grid ends; it starts half-way (in log scale) from the peak of
@@ -176,7 +181,7 @@ def sample_convergence(programmed, *, qp=None, settle_hint=None, points: int = 1
     k = p.lvi.k
 
     def transient(t_end):
-        t_end = max(t_end, 10 * lam)  # a start that is already quiescent still gets a picture
+        t_end = t_end if t_end > 0 else 5 * lam  # a start that is already quiescent still gets a picture
         return run_model(model, tol=p.tol, t_max=t_end, d0=p.d0, record=True, stop_on_settle=False,
                          max_wall=max_wall)
 

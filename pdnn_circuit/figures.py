@@ -111,7 +111,7 @@ def convergence_figure(result, *, points: int = 1000):
     """
     from matplotlib.lines import Line2D
 
-    from .convergence import sample_convergence
+    from .convergence import RESOLUTION, sample_convergence
 
     plt = _plt()
     recs = list(result.transients)
@@ -138,14 +138,13 @@ def convergence_figure(result, *, points: int = 1000):
             x = conv.t / scale
             for i in range(nu):
                 top.plot(x, conv.d[:, i], color=colors[i], lw=1.4, label=labels[i])
-            bot.semilogy(x, conv.err, color="k", lw=1.4, label=r"$\|d(t) - d^*\|_2$")
+            shown = np.where(conv.err >= RESOLUTION * conv.tol, conv.err, np.nan)  # the re-run's accuracy
+            bot.semilogy(x, shown, color="k", lw=1.4, label=r"$\|d(t) - d^*\|_2$")
             if np.isfinite(conv.rate):
                 t0, t1 = conv.fit_window
                 tf = np.linspace(0.0, min(conv.t[-1], t1 + 0.25 * (t1 - t0)), 50)
                 bot.semilogy(tf / scale, conv.fitted(tf), "--", color="C3", lw=1.2,
                              label=rf"fit $c\,e^{{-\alpha t}}$, $\alpha$ = {conv.rate * scale:.3g}/$\lambda$")
-                lo = max(np.min(conv.err[conv.err > 0]), conv.err.max() * 1e-12)
-                bot.set_ylim(lo / 3, conv.err.max() * 3)
             else:
                 bot.plot([], [], " ", label="too few tail points to fit")
             if np.isfinite(conv.digital_gap):
@@ -182,7 +181,7 @@ def convergence_figure(result, *, points: int = 1000):
     lam_txt = f"λ = {lam * 1e6:.3g} µs" if lam is not None else ""
     fig.text(0.5, 0.01,
              f"Solid: dense output of each sample run again on the emulator (same board, QP and start; {lam_txt}).  "
-             "Bottom: distance to d*, the same board settled to 1e-4 × tol;\n"
+             f"Bottom: distance to d*, the same board settled to 1e-4 × tol (drawn down to {RESOLUTION:g} × tol);\n"
              "dashed: least-squares fit of the tail, Theorem 1's ‖d(t) − d*‖ ≤ c·exp(−αt); "
              "last legend line: gap between the circuit's u* and a digital QP solution.",
              ha="center", va="bottom", fontsize=8)
