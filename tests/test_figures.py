@@ -73,7 +73,7 @@ def test_convergence_figure_draws_dense_output_log_panel_and_legend(loop, saved,
         ys = [np.asarray(ln.get_ydata(), float) for ln in ax.get_lines() if len(ln.get_xdata()) > 2]
         assert len(ys) >= 2  # ‖d − d*‖ and the fitted exponential
         assert all(np.all(y[np.isfinite(y)] > 0) for y in ys)
-        assert ys[0].max() / ys[0].min() > 1e3  # the decay spans decades
+        assert np.nanmax(ys[0]) / np.nanmin(ys[0]) > 1e3  # the decay spans decades
     texts = _legend_texts(fig)
     assert any("settling time" in t for t in texts), texts
     assert sum("fit" in t and r"\alpha" in t for t in texts) == len(recs), texts
