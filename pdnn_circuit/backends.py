@@ -48,6 +48,9 @@ class Programmed:
     kappa : float — signal scale, V per problem unit
     d0 : ndarray (k,) — integrator outputs at the start of the sample, problem units
     tol : float — the backend's settling tolerance (problem units)
+    y0 : ndarray (n_states,) or None — the whole circuit state at the start, V, where it is
+        not ``CircuitModel.initial_state(d0)`` (summer outputs carried over from the previous
+        sample's programming, as the FMU does)
     """
 
     real: object
@@ -55,6 +58,7 @@ class Programmed:
     kappa: float
     d0: np.ndarray
     tol: float
+    y0: np.ndarray | None = None
 
 
 @dataclass

@@ -16,15 +16,25 @@ backend ran (:class:`~pdnn_circuit.backends.Programmed`) — and returns
 
 Why ``d*`` is the settled circuit and not the digital QP solution: Theorem 1 is about the
 circuit's own equilibrium. On a board with offsets and gain errors that equilibrium is the
-QP optimum shifted by the non-idealities (by about 1e-3 on the ``typical`` board), so
+QP optimum shifted by the non-idealities (by about 4e-3 in ``u`` on the ``typical`` board
+on the paper's circle), so
 ``‖d(t) − d_QP‖`` stops falling at that bias and shows no exponential tail to fit; and a
 digital solver returns only the primal ``u`` (the multipliers, half of ``d``, may not even
 be unique). The gap ``‖u* − u_digital‖∞`` to a digital solution is reported alongside, as a
-check (on the ideal board it is at the level of the settling tolerance).
+check (on the ideal board about 3e-10 there, well below the settling tolerance 1e-6).
+
+The re-run starts where the backend's run started: the integrator outputs ``d0`` and, on a
+board with summer poles, the summer outputs the backend had there — at rest for the new
+programming at ``d0`` for the emulator backend
+(:meth:`~pdnn_circuit.emulator.CircuitModel.initial_state`), carried over from the previous
+sample's programming for the FMU (``Programmed.y0``). Measured on the paper's circle: the
+dense output passes through the FMU's own communication points to 4e-7 (ideal and typical
+boards, ``tests/test_figures.py``).
 """
 
 from __future__ import annotations
 
+import copy
 from dataclasses import dataclass
 
 import numpy as np
@@ -61,7 +71,9 @@ class SampleConvergence:
     err : ndarray (G,) — ``‖d(t) − d*‖₂``, problem units
     settle_time : float — settling time of the re-run, s (nan: not settled)
     status : str — status of the re-run to quiescence
-    knots : int — accepted ODE steps of the re-run (the dense output's knots)
+    knots_t, knots_d, knots_ddot : ndarray (T,), (T, k), (T, k) — the re-run's accepted
+        ODE steps (circuit s), ``d`` there (problem units) and ``ḋ`` (problem units/s): the
+        dense output's knots (:meth:`at`)
     rate : float — fitted α of ``‖d − d*‖ ≈ c·e^{−αt}``, 1/s (nan: too few points)
     log_c : float — fitted ``log c``
     fit_window : (float, float) — circuit s of the fitted tail (nan, nan: no fit)
@@ -80,7 +92,9 @@ class SampleConvergence:
     err: np.ndarray
     settle_time: float
     status: str
-    knots: int
+    knots_t: np.ndarray
+    knots_d: np.ndarray
+    knots_ddot: np.ndarray
     rate: float
     log_c: float
     fit_window: tuple
@@ -89,6 +103,15 @@ class SampleConvergence:
     tol: float
     digital_gap: float = float("nan")
     digital_solver: str = ""
+
+    @property
+    def knots(self) -> int:
+        """Number of accepted ODE steps of the re-run."""
+        return int(self.knots_t.size)
+
+    def at(self, t) -> np.ndarray:
+        """The dense output at circuit times ``t`` (s, within the grid): (len(t), k)."""
+        return hermite_dense(self.knots_t, self.knots_d, self.knots_ddot, np.atleast_1d(t))
 
     def fitted(self, t) -> np.ndarray:
         """The fitted bound ``c·e^{−αt}`` at circuit times ``t`` (s)."""
@@ -177,12 +200,17 @@ def sample_convergence(programmed, *, qp=None, settle_hint=None, points: int = 1
         raise ValueError(f"extend: must be a finite number ≥ 1, got {extend!r}")
     p = programmed
     model = program(p.real, p.lvi, p.kappa)
+    started = model
+    if p.y0 is not None:  # the backend's start is not initial_state(d0): run_model asks for it there
+        started = copy.copy(model)
+        y0 = np.array(p.y0, dtype=float).reshape(1, model.n_states)
+        started.initial_state = lambda d0=None: y0.copy()
     lam = p.real.spec.lam
     k = p.lvi.k
 
     def transient(t_end):
         t_end = t_end if t_end > 0 else 5 * lam  # a start that is already quiescent still gets a picture
-        return run_model(model, tol=p.tol, t_max=t_end, d0=p.d0, record=True, stop_on_settle=False,
+        return run_model(started, tol=p.tol, t_max=t_end, d0=p.d0, record=True, stop_on_settle=False,
                          max_wall=max_wall)
 
     run = None
@@ -191,14 +219,15 @@ def sample_convergence(programmed, *, qp=None, settle_hint=None, points: int = 1
         if not np.isfinite(run.settle_time[0]):
             run = None
     if run is None:
-        first = run_model(model, tol=p.tol, t_max=t_max_lambda * lam, d0=p.d0, max_wall=max_wall)
+        first = run_model(started, tol=p.tol, t_max=t_max_lambda * lam, d0=p.d0, max_wall=max_wall)
         settle = float(first.settle_time[0])
         run = transient(extend * settle if np.isfinite(settle) else first.t_reached)
     settle = float(run.settle_time[0])
     Y = run.ys[:, 0, :]
     F = model.rhs(Y) / lam  # the model's rhs is λ·ẏ
     grid = np.linspace(0.0, float(run.t[-1]), points)
-    d = hermite_dense(run.t, Y[:, :k], F[:, :k], grid) / p.kappa
+    knots_d, knots_ddot = Y[:, :k] / p.kappa, F[:, :k] / p.kappa
+    d = hermite_dense(run.t, knots_d, knots_ddot, grid)
     tol_star = max(STAR_FACTOR * p.tol, STAR_FLOOR)
     star = run_model(model, tol=tol_star, t_max=t_max_lambda * lam, d0=run.d[0], max_wall=max_wall)
     d_star = star.d[0]
@@ -210,6 +239,7 @@ def sample_convergence(programmed, *, qp=None, settle_hint=None, points: int = 1
     return SampleConvergence(t=grid, d=d, d_star=d_star, d_star_settled=star.status == "settled",
                              d_star_tol=tol_star, err=err, settle_time=settle,
                              status="settled" if np.isfinite(settle) else run.status,
-                             knots=int(run.t.size), rate=rate, log_c=log_c, fit_window=window,
+                             knots_t=np.asarray(run.t), knots_d=knots_d, knots_ddot=knots_ddot,
+                             rate=rate, log_c=log_c, fit_window=window,
                              quiescence_rate=run.convergence_rate(0, p.tol), lam=lam, tol=p.tol,
                              digital_gap=gap, digital_solver=solver)

@@ -128,8 +128,9 @@ def convergence_figure(result, *, points: int = 1000):
     lam = tol = None
     for j, rs in enumerate(recs):
         top, bot = axs[0][j], axs[1][j]
-        conv = sample_convergence(rs.programmed, qp=rs.qp, settle_hint=rs.settle_time,
-                                                                 points=points) if rs.programmed is not None else None
+        conv = None
+        if rs.programmed is not None:
+            conv = sample_convergence(rs.programmed, qp=rs.qp, settle_hint=rs.settle_time, points=points)
         data.append(conv)
         if conv is not None:
             lam, tol = conv.lam, conv.tol
@@ -147,6 +148,8 @@ def convergence_figure(result, *, points: int = 1000):
                              label=rf"fit $c\,e^{{-\alpha t}}$, $\alpha$ = {conv.rate * scale:.3g}/$\lambda$")
             else:
                 bot.plot([], [], " ", label="too few tail points to fit")
+            if not conv.d_star_settled:
+                bot.plot([], [], " ", label=f"d* not settled to {conv.d_star_tol:g}: approximate")
             if np.isfinite(conv.digital_gap):
                 bot.plot([], [], " ", label=rf"$\|u^* - u_{{\mathrm{{{conv.digital_solver}}}}}\|_\infty$ = "
                                             f"{conv.digital_gap:.1e}")

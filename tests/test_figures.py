@@ -137,8 +137,11 @@ def test_typical_board_d_star_is_the_circuit_equilibrium():
 
 
 @pytest.mark.slow
-def test_fmu_convergence_figure_matches_its_communication_points(saved, tmp_path):
-    """With the FMU backend the dense curves pass through the FMU's own 2-λ points."""
+@pytest.mark.parametrize("circuit", ["ideal", "typical"])
+def test_fmu_convergence_figure_matches_its_communication_points(circuit):
+    """With the FMU backend the dense curves pass through the FMU's own 2-λ points (on the
+    typical board only when the re-run starts from the summer outputs the FMU carried
+    over from the previous sample)."""
     if shutil.which("gcc") is None:
         from pdnn_circuit.crosscheck import tools_required
 
@@ -147,15 +150,16 @@ def test_fmu_convergence_figure_matches_its_communication_points(saved, tmp_path
         pytest.skip("gcc not found: FMUs cannot be built")
     from pdnn_circuit.figures import convergence_figure
 
-    res = run_closed_loop(Circle(), duration=0.2, pose0=POSE0, solver="fmu", tol=TOL, keep_transients=2)
+    res = run_closed_loop(Circle(), duration=0.3, pose0=POSE0, solver="fmu", circuit=circuit, tol=TOL,
+                          keep_transients=3)
     fig, data = convergence_figure(res)
     try:
+        assert len(data) == 3
         for rs, conv in zip(res.transients, data):
-            assert len(conv.t) >= 20 * len(rs.t)
-            for i in range(rs.d.shape[1]):
-                dense = np.interp(rs.t, conv.t, conv.d[:, i])
-                assert np.max(np.abs(dense - rs.d[:, i])) <= 1e-4 * np.max(np.abs(rs.d)), i
-            assert conv.settle_time == pytest.approx(rs.settle_time, rel=0.02)
+            assert len(conv.t) >= 20 * len(rs.t)  # the old figure drew only these chords
+            dev = np.max(np.abs(conv.at(rs.t) - rs.d))
+            assert dev <= 1e-5 * np.max(np.abs(rs.d)), (rs.k, dev)
+            assert conv.settle_time == pytest.approx(rs.settle_time, rel=0.03)
         texts = _legend_texts(fig)
         assert any("points the fmu backend recorded" in t for t in texts)
     finally:

@@ -60,7 +60,7 @@ class FMUBackend(Backend):
         self.sub_step, self.max_sub = float(sub_step), int(max_sub_steps)
         self._tmp = tempfile.mkdtemp(prefix="pdnn_fmu_backend_")
         self._inst = {}
-        self._boards = {}  # (k, n) -> [LVI exported, kappa, Realization or None], for recorded samples
+        self._boards = {}  # (k, n) -> [LVI exported, kappa, Realization or None, LVI programmed last]
 
     def _instance(self, lvi):
         from .export import export_fmu
@@ -71,7 +71,7 @@ class FMUBackend(Backend):
             path = os.path.join(self._tmp, f"pdnn_k{lvi.k}.fmu")
             export_fmu(lvi, path, circuit=self.spec, seed=self.seed, tol=self.tol)
             kappa = closed_loop_kappa(self.spec, lvi)
-            self._boards[key] = [lvi, kappa, None]
+            self._boards[key] = [lvi, kappa, None, None]
             self._inst[key] = FMUInstance(path, params={"tol": self.tol, "kappa": kappa},
                                           name=f"pdnn_k{lvi.k}")
         return self._inst[key]
@@ -100,6 +100,7 @@ class FMUBackend(Backend):
                 if settled:
                     break
         fmu.step(tau - used)
+        self._boards[(lvi.k, lvi.n)][3] = lvi
         d, residual, settle, rate, settled = fmu.outputs()
         return SampleResult(du=d[:problem.qp.n].copy(), status="solved" if settled else "not_settled",
                             settle_time=settle if settled else np.nan, residual=residual, rate=rate,
@@ -109,13 +110,19 @@ class FMUBackend(Backend):
 
     def _programmed(self, lvi, d0) -> Programmed:
         """The FMU's board (the realisation its export drew: same LVI size, spec and seed),
-        this sample's LVI, κ and start ``d0`` (problem units)."""
-        from ..emulator import prepare
+        this sample's LVI, κ and start ``d0`` (problem units) — and, with summer poles, the
+        summer outputs the FMU carries over: at rest for the previous programming at ``d0``."""
+        from ..emulator import prepare, program
 
         board = self._boards[(lvi.k, lvi.n)]
         if board[2] is None:  # as export_fmu draws it
             board[2] = prepare(board[0], self.spec, seed=self.seed)[1]
-        return Programmed(board[2], lvi, board[1], np.array(d0, dtype=float), self.tol)
+        real, kappa, prev = board[2], board[1], board[3]
+        d0 = np.array(d0, dtype=float)
+        y0 = None
+        if real.has_bandwidth and prev is not None:
+            y0 = program(real, prev, kappa).initial_state(d0)[0]
+        return Programmed(real, lvi, kappa, d0, self.tol, y0)
 
     def close(self) -> None:
         for inst in self._inst.values():
