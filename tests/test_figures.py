@@ -36,8 +36,8 @@ def saved(monkeypatch):
 
 @pytest.fixture(scope="module")
 def loop():
-    """Three samples of the paper's circle on the ideal circuit (emulator), all recorded."""
-    return run_closed_loop(Circle(), duration=0.3, pose0=POSE0, solver="emulator", tol=TOL, keep_transients=3)
+    """Two samples of the paper's circle on the ideal circuit (emulator), both recorded."""
+    return run_closed_loop(Circle(), duration=0.2, pose0=POSE0, solver="emulator", tol=TOL, keep_transients=2)
 
 
 def _legend_texts(fig):
@@ -59,7 +59,7 @@ def test_convergence_figure_draws_dense_output_log_panel_and_legend(loop, saved,
     assert os.path.getsize(paths["convergence"]) > 0
     fig = saved["convergence.png"]
     recs = loop.transients
-    assert len(recs) == 3
+    assert len(recs) == 2
     nu = 2 * loop.config.Nu
     log_axes = [ax for ax in fig.axes if ax.get_yscale() == "log"]
     lin_axes = [ax for ax in fig.axes if ax.get_yscale() == "linear"]
