@@ -28,8 +28,8 @@ board with summer poles, the summer outputs the backend had there — at rest fo
 programming at ``d0`` for the emulator backend
 (:meth:`~pdnn_circuit.emulator.CircuitModel.initial_state`), carried over from the previous
 sample's programming for the FMU (``Programmed.y0``). Measured on the paper's circle: the
-dense output passes through the FMU's own communication points to 4e-7 (ideal and typical
-boards, ``tests/test_figures.py``).
+dense output passes through the FMU's own communication points to 7e-7 with |Δu| up to 0.1
+(ideal and typical boards, ``tests/test_figures.py``).
 """
 
 from __future__ import annotations
