@@ -15,7 +15,7 @@ import numpy as np
 
 from .mpc import MPCProblem
 
-__all__ = ["SampleResult", "Backend", "EmulatorBackend", "DigitalBackend", "make_backend", "BACKENDS",
+__all__ = ["SampleResult", "Programmed", "Backend", "EmulatorBackend", "DigitalBackend", "make_backend", "BACKENDS",
            "closed_loop_kappa", "rest_status"]
 
 BACKENDS = ("fmu", "emulator", "slsqp", "osqp")
@@ -36,6 +36,31 @@ def closed_loop_kappa(spec, lvi) -> float:
     return kappa if not np.isfinite(spec.rail) else 0.5 * kappa
 
 
+@dataclass(frozen=True, eq=False)
+class Programmed:
+    """What a circuit backend ran for one recorded sample, enough to run it again on the
+    emulator (:func:`pdnn_circuit.convergence.sample_convergence`, for the convergence figure).
+
+    Attributes
+    ----------
+    real : Realization — the board (its sampled component values)
+    lvi : LVI — the sample's programmed problem (problem units)
+    kappa : float — signal scale, V per problem unit
+    d0 : ndarray (k,) — integrator outputs at the start of the sample, problem units
+    tol : float — the backend's settling tolerance (problem units)
+    y0 : ndarray (n_states,) or None — the whole circuit state at the start, V, where it is
+        not ``CircuitModel.initial_state(d0)`` (summer outputs carried over from the previous
+        sample's programming, as the FMU does)
+    """
+
+    real: object
+    lvi: object
+    kappa: float
+    d0: np.ndarray
+    tol: float
+    y0: np.ndarray | None = None
+
+
 @dataclass
 class SampleResult:
     """Outcome of one sample's QP.
@@ -50,6 +75,8 @@ class SampleResult:
     rate : float — fitted exponential convergence rate of the circuit, 1/s (nan: digital)
     wall_time : float — wall-clock seconds spent on this sample
     t, d : ndarray — the circuit's transient (circuit s, problem units), when recorded
+    programmed : Programmed — board, problem, scale and start of a recorded sample
+    clipped : list of str — nets held at the rails when the sample came to rest
     """
 
     du: np.ndarray
@@ -60,6 +87,7 @@ class SampleResult:
     wall_time: float = 0.0
     t: np.ndarray | None = field(default=None, repr=False)
     d: np.ndarray | None = field(default=None, repr=False)
+    programmed: Programmed | None = field(default=None, repr=False)
     clipped: list = field(default_factory=list, repr=False)
 
 
@@ -147,11 +175,13 @@ class EmulatorBackend(Backend):
         clipped = model.clipped_at_rest(run.ys[-1]) if run.status == "settled" else []
         status = ("saturated" if clipped else "solved") if run.status == "settled" else "not_settled"
         rec = self.record if record is None else bool(record)
+        start = np.zeros(lvi.k) if d0 is None else np.array(d0, dtype=float)
         return SampleResult(du=d[:problem.qp.n].copy(), status=status, clipped=clipped,
                             settle_time=float(run.settle_time[0]), residual=lvi.residual(d),
                             rate=run.convergence_rate(0, self.tol), wall_time=time.perf_counter() - t0,
                             t=run.t if rec else None,
-                            d=(run.ys[:, 0, :lvi.k] / kappa) if rec else None)
+                            d=(run.ys[:, 0, :lvi.k] / kappa) if rec else None,
+                            programmed=Programmed(real, lvi, kappa, start, self.tol) if rec else None)
 
 
 class DigitalBackend(Backend):

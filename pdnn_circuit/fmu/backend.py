@@ -12,7 +12,10 @@ does).
 Only a sample whose transient is asked for (``solve(..., record=True)``; the closed loop
 asks for the few samples of its convergence figure) is advanced in sub-steps of
 ``sub_step`` λ, reading ``d`` at each communication point, until the FMU reports
-``settled``; the rest of the sampling interval follows in one step.
+``settled``; the rest of the sampling interval follows in one step. Such a sample also
+returns what was programmed (:class:`~pdnn_circuit.backends.Programmed`: the FMU's board,
+the LVI, κ and the integrator outputs at the start), so that the figure can run it again
+on the emulator and draw its dense output.
 """
 
 from __future__ import annotations
@@ -24,7 +27,7 @@ import time
 
 import numpy as np
 
-from ..backends import Backend, SampleResult, closed_loop_kappa, rest_status
+from ..backends import Backend, Programmed, SampleResult, closed_loop_kappa, rest_status
 from ..mpc import MPCProblem
 
 __all__ = ["FMUBackend"]
@@ -57,7 +60,7 @@ class FMUBackend(Backend):
         self.sub_step, self.max_sub = float(sub_step), int(max_sub_steps)
         self._tmp = tempfile.mkdtemp(prefix="pdnn_fmu_backend_")
         self._inst = {}
-        self._boards = {}
+        self._boards = {}  # (k, n) -> [LVI exported, kappa, Realization or None, LVI programmed last]
 
     def _instance(self, lvi):
         from .export import export_fmu
@@ -68,21 +71,26 @@ class FMUBackend(Backend):
             path = os.path.join(self._tmp, f"pdnn_k{lvi.k}.fmu")
             export_fmu(lvi, path, circuit=self.spec, seed=self.seed, tol=self.tol)
             kappa = closed_loop_kappa(self.spec, lvi)
+            self._boards[key] = [lvi, kappa, None, None]
             self._inst[key] = FMUInstance(path, params={"tol": self.tol, "kappa": kappa},
                                           name=f"pdnn_k{lvi.k}")
         return self._inst[key]
 
-    def _model(self, lvi):
-        """The FMU's board as the numpy model (the same realisation: same netlist, spec and
-        seed), programmed with this sample's LVI: used to check for nets at the rails."""
-        from ..emulator import prepare, program
+    def _real(self, lvi):
+        """The FMU's board as the numpy model draws it (the realisation its export drew:
+        same LVI size, spec and seed)."""
+        from ..emulator import prepare
 
-        key = (lvi.k, lvi.n)
-        if key not in self._boards:
-            _, real, _, _ = prepare(lvi, self.spec.with_(scale=1.0), seed=self.seed)
-            self._boards[key] = (real, closed_loop_kappa(self.spec, lvi))
-        real, kappa = self._boards[key]
-        return program(real, lvi, kappa)
+        board = self._boards[(lvi.k, lvi.n)]
+        if board[2] is None:
+            board[2] = prepare(board[0], self.spec.with_(scale=1.0), seed=self.seed)[1]
+        return board[2]
+
+    def _model(self, lvi):
+        """The FMU's board programmed with this sample's LVI: used to check for nets at the rails."""
+        from ..emulator import program
+
+        return program(self._real(lvi), lvi, self._boards[(lvi.k, lvi.n)][1])
 
     def solve(self, problem: MPCProblem, record=None) -> SampleResult:
         t0 = time.perf_counter()
@@ -91,11 +99,12 @@ class FMUBackend(Backend):
         fmu = self._instance(lvi)
         fmu.program(lvi)
         tau = problem.config.tau
-        ts = ds = None
+        ts = ds = programmed = None
         used = 0.0
         if rec:  # sub-steps for the figure: d at every communication point until settled
             h = self.sub_step * self.spec.lam
             ts, ds = [0.0], [fmu.d]
+            programmed = self._programmed(lvi, ds[0])
             for _ in range(self.max_sub):
                 if used + h >= tau:
                     break
@@ -107,13 +116,28 @@ class FMUBackend(Backend):
                 if settled:
                     break
         fmu.step(tau - used)
+        self._boards[(lvi.k, lvi.n)][3] = lvi
         d, residual, settle, rate, settled = fmu.outputs()
         status, clipped = rest_status(self._model(lvi), d, bool(settled))
         return SampleResult(du=d[:problem.qp.n].copy(), status=status, clipped=clipped,
                             settle_time=settle if settled else np.nan, residual=residual, rate=rate,
                             wall_time=time.perf_counter() - t0,
                             t=np.asarray(ts) if rec else None,
-                            d=np.asarray(ds) if rec else None)
+                            d=np.asarray(ds) if rec else None, programmed=programmed)
+
+    def _programmed(self, lvi, d0) -> Programmed:
+        """The FMU's board (the realisation its export drew: same LVI size, spec and seed),
+        this sample's LVI, κ and start ``d0`` (problem units) — and, with summer poles, the
+        summer outputs the FMU carries over: at rest for the previous programming at ``d0``."""
+        from ..emulator import program
+
+        board = self._boards[(lvi.k, lvi.n)]
+        real, kappa, prev = self._real(lvi), board[1], board[3]
+        d0 = np.array(d0, dtype=float)
+        y0 = None
+        if real.has_bandwidth and prev is not None:
+            y0 = program(real, prev, kappa).initial_state(d0)[0]
+        return Programmed(real, lvi, kappa, d0, self.tol, y0)
 
     def close(self) -> None:
         for inst in self._inst.values():
