@@ -119,10 +119,13 @@ def _num(x) -> str:
 
 def _c_array(ctype, name, values) -> str:
     vals = np.asarray(values).reshape(-1)
-    if ctype == "double":
-        items = [_num(v) for v in vals]
+    if ctype == "double":  # _num of every element, on Python floats (k x k tables at large k)
+        vals = vals.astype(float)
+        if np.isnan(vals).any():
+            raise ValueError("cannot export NaN")
+        items = ["1e+30" if x >= BIG else "-1e+30" if x <= -BIG else repr(x) for x in vals.tolist()]
     else:
-        items = [str(int(v)) for v in vals]
+        items = [str(int(v)) for v in vals.tolist()]
     lines = []
     for i in range(0, len(items), 8):
         lines.append("    " + ", ".join(items[i:i + 8]) + ",")
@@ -155,6 +158,9 @@ def _model_data(net, real, lvi, spec, kappa, tol, seed, runtime_board=False) -> 
            f"#define PDNN_NPAR {len(PARAMETERS)}", f"#define PDNN_MAX_STEPS0 {DEFAULT_MAX_STEPS}", ""]
     if runtime_board:
         out += ["#define PDNN_RUNTIME_BOARD 1", ""]
+    # the tables only in model.c (which defines PDNN_MODEL_TABLES): the API layers need the
+    # sizes alone, and parsing megabytes of tables twice doubles the compile time at large k
+    out += ["#ifdef PDNN_MODEL_TABLES"]
     out.append(_c_array("unsigned char", "pdnn_maskA", real.maskA.astype(int)))
     out.append(_c_array("unsigned char", "pdnn_maskB", real.maskB.astype(int)))
     out.append(_c_array("unsigned char", "pdnn_hasMd", real.hasMd.astype(int)))
@@ -171,6 +177,7 @@ def _model_data(net, real, lvi, spec, kappa, tol, seed, runtime_board=False) -> 
         out.append(_c_array("double", "pdnn_lo0", lvi.lo))
         out.append(_c_array("double", "pdnn_hi0", lvi.hi))
     out.append(_c_array("double", "pdnn_par0", _param_values(spec, kappa, tol)))
+    out.append("#endif /* PDNN_MODEL_TABLES */")
     out.append("#endif")
     return "\n".join(out) + "\n"
 

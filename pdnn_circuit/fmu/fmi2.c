@@ -21,24 +21,17 @@ typedef struct {
     double start_time;
 } Instance;
 
-typedef struct {
-    unsigned magic;
-    InstState state;
-    PdnnModel m;
-} SavedState;
+typedef PdnnState SavedState; /* model.h: header (token, sizes), model; serialized with a checksum */
 
-#define STATE_MAGIC 0x50444e32u /* "PDN2": the model struct gained q_last and an 8th stage row */
+#define N_STATES ((int)S_ERROR + 1)
 #define MSG_LEN 512
 
-static void logmsg(Instance *c, fmi2Status st, const char *cat, const char *fmt, ...)
+static void vlog_to(const fmi2CallbackFunctions *cb, const char *name, fmi2Status st, const char *cat,
+                    const char *fmt, va_list ap)
 {
     char buf[MSG_LEN];
-    va_list ap;
-    if (!c || !c->cb.logger) return;
-    if (st == fmi2OK && !c->log_all) return;
-    va_start(ap, fmt);
+    if (!cb || !cb->logger) return;
     vsnprintf(buf, sizeof(buf), fmt, ap);
-    va_end(ap);
     { /* the message is passed as the format (no varargs): loggers that do not format
          (ctypes, fmpy) print it as is, and those that do see '%%' for every '%' */
         char esc[2 * MSG_LEN];
@@ -48,8 +41,27 @@ static void logmsg(Instance *c, fmi2Status st, const char *cat, const char *fmt,
             esc[j++] = buf[i];
         }
         esc[j] = '\0';
-        c->cb.logger(c->cb.componentEnvironment, c->name, st, cat, esc);
+        cb->logger(cb->componentEnvironment, name, st, cat, esc);
     }
+}
+
+/* a message of fmi2Instantiate, before there is an instance */
+static void log_to(const fmi2CallbackFunctions *cb, const char *name, fmi2Status st, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    vlog_to(cb, name, st, "logStatusError", fmt, ap);
+    va_end(ap);
+}
+
+static void logmsg(Instance *c, fmi2Status st, const char *cat, const char *fmt, ...)
+{
+    va_list ap;
+    if (!c) return;
+    if (st == fmi2OK && !c->log_all) return;
+    va_start(ap, fmt);
+    vlog_to(&c->cb, c->name, st, cat, fmt, ap);
+    va_end(ap);
 }
 
 static fmi2Status fail(Instance *c, const char *fn, const char *msg)
@@ -75,6 +87,17 @@ static void *mem_alloc(Instance *c, size_t n)
 {
     if (c && c->cb.allocateMemory) return c->cb.allocateMemory(1, n);
     return calloc(1, n);
+}
+
+/* this FMU's state (a pointer handed out by fmi2GetFMUstate / fmi2DeSerializeFMUstate);
+ * PDNN_OK or PDNN_ERROR with a message */
+static int own_state(const SavedState *s, char *msg)
+{
+    if (!s) {
+        snprintf(msg, MSG_LEN, "NULL FMU state");
+        return PDNN_ERROR;
+    }
+    return pdnn_state_check_header(s, PDNN_GUID, 2, N_STATES, msg, MSG_LEN);
 }
 
 static void mem_free(Instance *c, void *p)
@@ -103,28 +126,29 @@ fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2Str
                               fmi2String fmuResourceLocation, const fmi2CallbackFunctions *functions,
                               fmi2Boolean visible, fmi2Boolean loggingOn)
 {
-    Instance tmp, *c;
+    Instance *c; /* on the heap only: it holds the k x k arrays (megabytes at large k) */
+    const char *name = instanceName ? instanceName : "pdnn";
     (void)fmuResourceLocation;
     (void)visible;
-    memset(&tmp, 0, sizeof(tmp));
-    if (functions) tmp.cb = *functions;
-    snprintf(tmp.name, sizeof(tmp.name), "%s", instanceName ? instanceName : "pdnn");
-    tmp.log_all = 1;
     if (fmuType != fmi2CoSimulation) {
-        logmsg(&tmp, fmi2Error, "logStatusError", "fmi2Instantiate: only co-simulation is supported");
+        log_to(functions, name, fmi2Error, "fmi2Instantiate: only co-simulation is supported");
         return NULL;
     }
     if (!fmuGUID || strcmp(fmuGUID, PDNN_GUID) != 0) {
-        logmsg(&tmp, fmi2Error, "logStatusError", "fmi2Instantiate: GUID %s does not match this binary (%s)",
+        log_to(functions, name, fmi2Error, "fmi2Instantiate: GUID %s does not match this binary (%s)",
                fmuGUID ? fmuGUID : "(null)", PDNN_GUID);
         return NULL;
     }
-    c = (Instance *)mem_alloc(&tmp, sizeof(Instance));
+    c = (Instance *)((functions && functions->allocateMemory) ? functions->allocateMemory(1, sizeof(Instance))
+                                                              : calloc(1, sizeof(Instance)));
     if (!c) {
-        logmsg(&tmp, fmi2Error, "logStatusError", "fmi2Instantiate: out of memory");
+        log_to(functions, name, fmi2Error, "fmi2Instantiate: out of memory (%lu bytes)",
+               (unsigned long)sizeof(Instance));
         return NULL;
     }
-    memcpy(c, &tmp, sizeof(tmp));
+    memset(c, 0, sizeof(Instance));
+    if (functions) c->cb = *functions;
+    snprintf(c->name, sizeof(c->name), "%s", name);
     c->log_all = loggingOn ? 1 : 0;
     pdnn_defaults(&c->m);
     c->state = S_INSTANTIATED;
@@ -309,16 +333,17 @@ fmi2Status fmi2SetString(fmi2Component comp, const fmi2ValueReference vr[], size
 fmi2Status fmi2GetFMUstate(fmi2Component comp, fmi2FMUstate *FMUstate)
 {
     SavedState *s;
+    char msg[MSG_LEN];
     CHECK_INST("fmi2GetFMUstate");
     if (!FMUstate) return refuse(c, "fmi2GetFMUstate", "NULL argument");
     s = (SavedState *)*FMUstate;
     if (!s) {
         s = (SavedState *)mem_alloc(c, sizeof(SavedState));
         if (!s) return refuse(c, "fmi2GetFMUstate", "out of memory");
+    } else if (own_state(s, msg) != PDNN_OK) { /* overwritten only if it is one of ours */
+        return refuse(c, "fmi2GetFMUstate", msg);
     }
-    s->magic = STATE_MAGIC;
-    s->state = c->state;
-    memcpy(&s->m, &c->m, sizeof(PdnnModel));
+    pdnn_state_save(s, &c->m, PDNN_GUID, 2, (int)c->state);
     *FMUstate = s;
     return fmi2OK;
 }
@@ -326,10 +351,11 @@ fmi2Status fmi2GetFMUstate(fmi2Component comp, fmi2FMUstate *FMUstate)
 fmi2Status fmi2SetFMUstate(fmi2Component comp, fmi2FMUstate FMUstate)
 {
     const SavedState *s = (const SavedState *)FMUstate;
+    char msg[MSG_LEN];
     CHECK_INST("fmi2SetFMUstate");
-    if (!s || s->magic != STATE_MAGIC) return refuse(c, "fmi2SetFMUstate", "not an FMU state of this model");
+    if (own_state(s, msg) != PDNN_OK) return refuse(c, "fmi2SetFMUstate", msg);
     memcpy(&c->m, &s->m, sizeof(PdnnModel));
-    c->state = s->state;
+    c->state = (InstState)s->h.fmi_state;
     return fmi2OK;
 }
 
@@ -347,29 +373,47 @@ fmi2Status fmi2SerializedFMUstateSize(fmi2Component comp, fmi2FMUstate FMUstate,
     CHECK_INST("fmi2SerializedFMUstateSize");
     (void)FMUstate;
     if (!size) return refuse(c, "fmi2SerializedFMUstateSize", "NULL argument");
-    *size = sizeof(SavedState);
+    *size = PDNN_STATE_BYTES;
     return fmi2OK;
 }
 
 fmi2Status fmi2SerializeFMUstate(fmi2Component comp, fmi2FMUstate FMUstate, fmi2Byte bytes[], size_t size)
 {
+    char msg[MSG_LEN];
     CHECK_INST("fmi2SerializeFMUstate");
-    if (!FMUstate || !bytes || size < sizeof(SavedState)) return refuse(c, "fmi2SerializeFMUstate", "bad argument");
-    memcpy(bytes, FMUstate, sizeof(SavedState));
+    if (!bytes || size < PDNN_STATE_BYTES) return refuse(c, "fmi2SerializeFMUstate", "bad argument");
+    if (own_state((const SavedState *)FMUstate, msg) != PDNN_OK) return refuse(c, "fmi2SerializeFMUstate", msg);
+    pdnn_state_serialize((const SavedState *)FMUstate, (unsigned char *)bytes);
     return fmi2OK;
 }
 
+/* Every byte is checked (size, checksum, token, sizes, the model's indices) before the
+ * state is accepted; a refused state leaves *FMUstate as it was. */
 fmi2Status fmi2DeSerializeFMUstate(fmi2Component comp, const fmi2Byte bytes[], size_t size, fmi2FMUstate *FMUstate)
 {
-    SavedState *s;
+    SavedState *s, *into;
+    char msg[MSG_LEN];
     CHECK_INST("fmi2DeSerializeFMUstate");
-    if (!bytes || !FMUstate || size != sizeof(SavedState)) return refuse(c, "fmi2DeSerializeFMUstate", "bad size");
-    if (((const SavedState *)(const void *)bytes)->magic != STATE_MAGIC)
-        return refuse(c, "fmi2DeSerializeFMUstate", "not a serialized state of this model");
-    s = (SavedState *)*FMUstate; /* reuse a previous state, as fmi2GetFMUstate does */
-    if (!s) s = (SavedState *)mem_alloc(c, sizeof(SavedState));
+    if (!bytes || !FMUstate) return refuse(c, "fmi2DeSerializeFMUstate", "NULL argument");
+    into = (SavedState *)*FMUstate; /* reuse a previous state, as fmi2GetFMUstate does */
+    if (into && own_state(into, msg) != PDNN_OK) return refuse(c, "fmi2DeSerializeFMUstate", msg);
+    if (size != PDNN_STATE_BYTES) { /* before allocating: the size may be anything */
+        snprintf(msg, MSG_LEN, "size %lu bytes is not that of a state of this FMU (%lu)", (unsigned long)size,
+                 (unsigned long)PDNN_STATE_BYTES);
+        return refuse(c, "fmi2DeSerializeFMUstate", msg);
+    }
+    s = (SavedState *)mem_alloc(c, sizeof(SavedState));
     if (!s) return refuse(c, "fmi2DeSerializeFMUstate", "out of memory");
-    memcpy(s, bytes, sizeof(SavedState));
+    if (pdnn_state_deserialize((const unsigned char *)bytes, size, s, PDNN_GUID, 2, N_STATES, msg, MSG_LEN)
+        != PDNN_OK) {
+        mem_free(c, s);
+        return refuse(c, "fmi2DeSerializeFMUstate", msg);
+    }
+    if (into) {
+        memcpy(into, s, sizeof(SavedState));
+        mem_free(c, s);
+        s = into;
+    }
     *FMUstate = s;
     return fmi2OK;
 }

@@ -24,13 +24,9 @@ typedef struct {
     int log_all;
 } Instance;
 
-typedef struct {
-    unsigned magic;
-    InstState state;
-    PdnnModel m;
-} SavedState;
+typedef PdnnState SavedState; /* model.h: header (token, sizes), model; serialized with a checksum */
 
-#define STATE_MAGIC 0x504e4e34u /* "PNN4": the model struct gained q_last and an 8th stage row */
+#define N_STATES ((int)S_ERROR + 1)
 #define MSG_LEN 512
 
 static void logmsg(const Instance *c, fmi3Status st, const char *cat, const char *fmt, ...)
@@ -64,6 +60,17 @@ static fmi3Status refuse(const Instance *c, const char *fn, const char *msg)
     Instance *c = (Instance *)instance;                 \
     if (!c) return fmi3Error;                           \
     (void)fn
+
+/* this FMU's state (a pointer handed out by fmi3GetFMUState / fmi3DeserializeFMUState);
+ * PDNN_OK or PDNN_ERROR with a message */
+static int own_state(const SavedState *s, char *msg)
+{
+    if (!s) {
+        snprintf(msg, MSG_LEN, "NULL FMU state");
+        return PDNN_ERROR;
+    }
+    return pdnn_state_check_header(s, PDNN_GUID, 3, N_STATES, msg, MSG_LEN);
+}
 
 /* ------------------------------------------------------------------ common */
 const char *fmi3GetVersion(void) { return fmi3Version; }
@@ -102,35 +109,37 @@ fmi3Instance fmi3InstantiateCoSimulation(fmi3String instanceName, fmi3String ins
                                          fmi3LogMessageCallback logMessage,
                                          fmi3IntermediateUpdateCallback intermediateUpdate)
 {
-    Instance tmp, *c;
+    Instance *c = (Instance *)calloc(1, sizeof(Instance)); /* on the heap only: megabytes at large k */
     (void)instanceName; (void)resourcePath; (void)visible; (void)earlyReturnAllowed;
     (void)requiredIntermediateVariables; (void)intermediateUpdate;
-    memset(&tmp, 0, sizeof(tmp));
-    tmp.env = instanceEnvironment;
-    tmp.logger = logMessage;
-    tmp.log_all = 1;
+    if (!c) {
+        if (logMessage)
+            logMessage(instanceEnvironment, fmi3Error, "logStatusError",
+                       "fmi3InstantiateCoSimulation: out of memory");
+        return NULL;
+    }
+    c->env = instanceEnvironment;
+    c->logger = logMessage;
+    c->log_all = 1;
     if (!instantiationToken || strcmp(instantiationToken, PDNN_GUID) != 0) {
-        logmsg(&tmp, fmi3Error, "logStatusError",
+        logmsg(c, fmi3Error, "logStatusError",
                "fmi3InstantiateCoSimulation: instantiationToken %s does not match this binary (%s)",
                instantiationToken ? instantiationToken : "(null)", PDNN_GUID);
+        free(c);
         return NULL;
     }
     if (eventModeUsed) {
-        logmsg(&tmp, fmi3Error, "logStatusError",
+        logmsg(c, fmi3Error, "logStatusError",
                "fmi3InstantiateCoSimulation: event mode is not supported (hasEventMode=false)");
+        free(c);
         return NULL;
     }
     if (nRequiredIntermediateVariables) {
-        logmsg(&tmp, fmi3Error, "logStatusError",
+        logmsg(c, fmi3Error, "logStatusError",
                "fmi3InstantiateCoSimulation: intermediate update is not supported (providesIntermediateUpdate=false)");
+        free(c);
         return NULL;
     }
-    c = (Instance *)calloc(1, sizeof(Instance));
-    if (!c) {
-        logmsg(&tmp, fmi3Error, "logStatusError", "fmi3InstantiateCoSimulation: out of memory");
-        return NULL;
-    }
-    memcpy(c, &tmp, sizeof(tmp));
     c->log_all = loggingOn ? 1 : 0;
     pdnn_defaults(&c->m);
     c->state = S_INSTANTIATED;
@@ -459,18 +468,17 @@ fmi3Status fmi3GetVariableDependencies(fmi3Instance instance, fmi3ValueReference
 fmi3Status fmi3GetFMUState(fmi3Instance instance, fmi3FMUState *FMUState)
 {
     SavedState *s;
+    char msg[MSG_LEN];
     CHECK_INST("fmi3GetFMUState");
     if (!FMUState) return refuse(c, "fmi3GetFMUState", "NULL argument");
     s = (SavedState *)*FMUState;
     if (!s) {
         s = (SavedState *)calloc(1, sizeof(SavedState));
         if (!s) return refuse(c, "fmi3GetFMUState", "out of memory");
-    } else if (s->magic != STATE_MAGIC) {
-        return refuse(c, "fmi3GetFMUState", "not an FMU state of this model");
+    } else if (own_state(s, msg) != PDNN_OK) { /* overwritten only if it is one of ours */
+        return refuse(c, "fmi3GetFMUState", msg);
     }
-    s->magic = STATE_MAGIC;
-    s->state = c->state;
-    memcpy(&s->m, &c->m, sizeof(PdnnModel));
+    pdnn_state_save(s, &c->m, PDNN_GUID, 3, (int)c->state);
     *FMUState = s;
     return fmi3OK;
 }
@@ -478,10 +486,11 @@ fmi3Status fmi3GetFMUState(fmi3Instance instance, fmi3FMUState *FMUState)
 fmi3Status fmi3SetFMUState(fmi3Instance instance, fmi3FMUState FMUState)
 {
     const SavedState *s = (const SavedState *)FMUState;
+    char msg[MSG_LEN];
     CHECK_INST("fmi3SetFMUState");
-    if (!s || s->magic != STATE_MAGIC) return refuse(c, "fmi3SetFMUState", "not an FMU state of this model");
+    if (own_state(s, msg) != PDNN_OK) return refuse(c, "fmi3SetFMUState", msg);
     memcpy(&c->m, &s->m, sizeof(PdnnModel));
-    c->state = s->state;
+    c->state = (InstState)s->h.fmi_state;
     return fmi3OK;
 }
 
@@ -499,33 +508,49 @@ fmi3Status fmi3SerializedFMUStateSize(fmi3Instance instance, fmi3FMUState FMUSta
     CHECK_INST("fmi3SerializedFMUStateSize");
     (void)FMUState;
     if (!size) return refuse(c, "fmi3SerializedFMUStateSize", "NULL argument");
-    *size = sizeof(SavedState);
+    *size = PDNN_STATE_BYTES;
     return fmi3OK;
 }
 
 fmi3Status fmi3SerializeFMUState(fmi3Instance instance, fmi3FMUState FMUState, fmi3Byte serializedState[],
                                  size_t size)
 {
+    char msg[MSG_LEN];
     CHECK_INST("fmi3SerializeFMUState");
-    if (!FMUState || !serializedState || size < sizeof(SavedState))
-        return refuse(c, "fmi3SerializeFMUState", "bad argument");
-    memcpy(serializedState, FMUState, sizeof(SavedState));
+    if (!serializedState || size < PDNN_STATE_BYTES) return refuse(c, "fmi3SerializeFMUState", "bad argument");
+    if (own_state((const SavedState *)FMUState, msg) != PDNN_OK) return refuse(c, "fmi3SerializeFMUState", msg);
+    pdnn_state_serialize((const SavedState *)FMUState, (unsigned char *)serializedState);
     return fmi3OK;
 }
 
+/* Every byte is checked (size, checksum, token, sizes, the model's indices) before the
+ * state is accepted; a refused state leaves *FMUState as it was. */
 fmi3Status fmi3DeserializeFMUState(fmi3Instance instance, const fmi3Byte serializedState[], size_t size,
                                    fmi3FMUState *FMUState)
 {
-    SavedState *s;
+    SavedState *s, *into;
+    char msg[MSG_LEN];
     CHECK_INST("fmi3DeserializeFMUState");
-    if (!serializedState || !FMUState || size != sizeof(SavedState))
-        return refuse(c, "fmi3DeserializeFMUState", "bad size");
-    if (((const SavedState *)(const void *)serializedState)->magic != STATE_MAGIC)
-        return refuse(c, "fmi3DeserializeFMUState", "not a serialized state of this model");
-    s = (SavedState *)*FMUState; /* reuse a previous state, as fmi3GetFMUState does */
-    if (!s) s = (SavedState *)calloc(1, sizeof(SavedState));
+    if (!serializedState || !FMUState) return refuse(c, "fmi3DeserializeFMUState", "NULL argument");
+    into = (SavedState *)*FMUState; /* reuse a previous state, as fmi3GetFMUState does */
+    if (into && own_state(into, msg) != PDNN_OK) return refuse(c, "fmi3DeserializeFMUState", msg);
+    if (size != PDNN_STATE_BYTES) { /* before allocating: the size may be anything */
+        snprintf(msg, MSG_LEN, "size %lu bytes is not that of a state of this FMU (%lu)", (unsigned long)size,
+                 (unsigned long)PDNN_STATE_BYTES);
+        return refuse(c, "fmi3DeserializeFMUState", msg);
+    }
+    s = (SavedState *)calloc(1, sizeof(SavedState));
     if (!s) return refuse(c, "fmi3DeserializeFMUState", "out of memory");
-    memcpy(s, serializedState, sizeof(SavedState));
+    if (pdnn_state_deserialize((const unsigned char *)serializedState, size, s, PDNN_GUID, 3, N_STATES, msg,
+                               MSG_LEN) != PDNN_OK) {
+        free(s);
+        return refuse(c, "fmi3DeserializeFMUState", msg);
+    }
+    if (into) {
+        memcpy(into, s, sizeof(SavedState));
+        free(s);
+        s = into;
+    }
     *FMUState = s;
     return fmi3OK;
 }

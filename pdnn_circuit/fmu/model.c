@@ -6,6 +6,7 @@
 #include <stdio.h>
 #include <string.h>
 
+#define PDNN_MODEL_TABLES /* model_data.h: the tables (structure, draws, start values) too */
 #include "model.h"
 
 #define K PDNN_K
@@ -200,7 +201,7 @@ static int program(PdnnModel *m, const PdnnXi *xi, char *msg, int len)
     }
     {   /* stiffness sigma (1 + sigma), sigma ~ ||M||_2 by 20 power iterations on M^T M from
          * the all-ones vector, times 1.05 (pdnn.stiffness, the same arithmetic) */
-        double x[K], w[K], y[K], sig2 = 0.0, nrm;
+        double *x = m->w_pow, *w = m->w_pow + K, *y = m->w_pow + 2 * K, sig2 = 0.0, nrm;
         int it;
         for (i = 0; i < K; i++) x[i] = 1.0 / sqrt((double)K);
         for (it = 0; it < 20; it++) {
@@ -410,9 +411,9 @@ static void nets_algebraic(const PdnnModel *m, const double *v, double *nets)
 }
 
 /* lambda * dy/dt at state y (emulator.CircuitModel.rhs) */
-static void rhs(const PdnnModel *m, const double *y, double *f)
+static void rhs(PdnnModel *m, const double *y, double *f)
 {
-    double nets[5 * K], tg[K];
+    double *nets = m->w_nets, *tg = m->w_tg;
     const double *v = y;
     int i, j;
     if (!m->bw) {
@@ -549,11 +550,10 @@ static double lag_stage(int role, int i, const double *restrict Z, const double 
 
 /* the implicit stage Y = Z + ha f_I(Y), solved exactly in chain order Md, s, e, MTe, r at
  * fixed integrator outputs v = Z_v; Kst = f_E(Y) on the integrators, f_I(Y) on the poles;
- * w, inv_ha: the step's lag weights (ark_weights) */
+ * w, inv_ha: the step's lag weights (ark_weights); tg: k doubles of scratch */
 static void ark_stage(const PdnnModel *m, const double *restrict Z, const double *restrict w, double inv_ha,
-                      double *restrict Y, double *restrict Kst)
+                      double *restrict Y, double *restrict Kst, double *restrict tg)
 {
-    double tg[K];
     const double *v = Z;
     double *Md = Y + K, *s = Y + 2 * K, *e = Y + 3 * K, *MTe = Y + 4 * K, *r = Y + 5 * K;
     int i;
@@ -723,10 +723,10 @@ int pdnn_do_step_board(PdnnModel *m, const PdnnXi *xi, double H, char *msg, int 
         } else { /* ARK5(4)8L[2]SA: explicit table on the integrators, ESDIRK on the poles;
                   * summer outputs held to PDNN_POLE_ATOL_FRACTION of the quiescence threshold
                   * plus PDNN_POLE_ATOL_MOTION of the present quiescence (emulator.run_model) */
-            double *restrict Z = m->ytmp, Y[PDNN_NS_MAX], w[5 * K], ha = hh * ARK_GAMMA;
+            double *restrict Z = m->ytmp, *restrict Y = m->w_Y, *restrict w = m->w_lag, ha = hh * ARK_GAMMA;
             const double *restrict y0 = m->y;
             ark_weights(m, ha, w);
-            double ev[PDNN_NS_MAX], psc = PDNN_POLE_ATOL_FRACTION * settle_v + PDNN_POLE_ATOL_MOTION * m->q_last;
+            double *restrict ev = m->w_ev, psc = PDNN_POLE_ATOL_FRACTION * settle_v + PDNN_POLE_ATOL_MOTION * m->q_last;
             /* stage sums column by column (q outer: contiguous, vectorisable); the same
              * additions in the same order as a per-state loop from 0.0 */
             for (st = 1; st < 8; st++) {
@@ -741,7 +741,7 @@ int pdnn_do_step_board(PdnnModel *m, const PdnnXi *xi, double H, char *msg, int 
                         for (i = K; i < n; i++) Z[i] += aI * kq[i];
                 }
                 for (i = 0; i < n; i++) Z[i] = y0[i] + hh * Z[i];
-                ark_stage(m, Z, w, 1.0 / ha, Y, m->stage[st]);
+                ark_stage(m, Z, w, 1.0 / ha, Y, m->stage[st], m->w_tg);
             }
             for (i = 0; i < n; i++) {
                 Z[i] = ARK_B[0] * m->stage[0][i]; /* now the new state */
@@ -810,15 +810,154 @@ double pdnn_settle_time(const PdnnModel *m)
 /* projection residual of the nominal LVI at d: || P(d - (M d + p)) - d ||_inf (lvi.LVI.residual) */
 double pdnn_residual(const PdnnModel *m)
 {
-    double d[K], r = 0.0;
+    double r = 0.0;
     int i, j;
-    for (i = 0; i < K; i++) d[i] = pdnn_output_d(m, i);
     for (i = 0; i < K; i++) {
-        double Md = 0.0, x;
-        for (j = 0; j < K; j++) Md += m->M[i * K + j] * d[j];
-        x = d[i] - (Md + m->p[i]);
+        double Md = 0.0, x, di = pdnn_output_d(m, i);
+        for (j = 0; j < K; j++) Md += m->M[i * K + j] * pdnn_output_d(m, j);
+        x = di - (Md + m->p[i]);
         x = fmin(fmax(x, inf_if_big(m->lo[i])), inf_if_big(m->hi[i]));
-        if (fabs(x - d[i]) > r) r = fabs(x - d[i]);
+        if (fabs(x - di) > r) r = fabs(x - di);
     }
     return r;
+}
+
+/* ---------------------------------------------------------------- FMU state */
+uint64_t pdnn_fnv1a64(const void *p, size_t n)
+{
+    const unsigned char *b = (const unsigned char *)p;
+    uint64_t h = 14695981039346656037ull;
+    size_t i;
+    for (i = 0; i < n; i++) {
+        h ^= b[i];
+        h *= 1099511628211ull;
+    }
+    return h;
+}
+
+static void state_header(PdnnStateHeader *h, const char *token, int fmi_version, int fmi_state)
+{
+    memset(h, 0, sizeof(*h));
+    h->magic = PDNN_STATE_MAGIC;
+    h->version = PDNN_STATE_VERSION;
+    h->fmi_version = (uint32_t)fmi_version;
+    h->fmi_state = (int32_t)fmi_state;
+    strncpy(h->token, token, PDNN_TOKEN_MAX - 1);
+    h->k = PDNN_K;
+    h->n = PDNN_N;
+    h->nin = PDNN_NIN;
+    h->npar = P_NPAR;
+    h->model_size = sizeof(PdnnModel);
+    h->state_size = sizeof(PdnnState);
+}
+
+void pdnn_state_save(PdnnState *s, const PdnnModel *m, const char *token, int fmi_version, int fmi_state)
+{
+    state_header(&s->h, token, fmi_version, fmi_state);
+    memcpy(&s->m, m, sizeof(PdnnModel));
+}
+
+int pdnn_state_check_header(const PdnnState *s, const char *token, int fmi_version, int n_fmi_states, char *msg,
+                            int len)
+{
+    PdnnStateHeader want;
+    const PdnnStateHeader *h = &s->h;
+    if (h->magic != PDNN_STATE_MAGIC || h->version != PDNN_STATE_VERSION) {
+        snprintf(msg, (size_t)len, "not an FMU state of this model (magic %#x, version %u; expected %#x, %u)",
+                 (unsigned)h->magic, (unsigned)h->version, PDNN_STATE_MAGIC, PDNN_STATE_VERSION);
+        return PDNN_ERROR;
+    }
+    state_header(&want, token, fmi_version, 0);
+    if (memcmp(h->token, want.token, PDNN_TOKEN_MAX) != 0) {
+        snprintf(msg, (size_t)len, "the state is of another FMU (token %.*s; this FMU: %s)", PDNN_TOKEN_MAX,
+                 h->token, want.token);
+        return PDNN_ERROR;
+    }
+    if (h->fmi_version != want.fmi_version) {
+        snprintf(msg, (size_t)len, "the state was saved through FMI %u, not FMI %d", (unsigned)h->fmi_version,
+                 fmi_version);
+        return PDNN_ERROR;
+    }
+    if (h->k != want.k || h->n != want.n || h->nin != want.nin || h->npar != want.npar
+        || h->model_size != want.model_size || h->state_size != want.state_size) {
+        snprintf(msg, (size_t)len, "the state's sizes (k = %llu, n = %llu, %llu inputs, %llu parameters, "
+                 "%llu + %llu bytes) are not this FMU's (k = %d, n = %d, %u, %d, %llu + %llu)",
+                 (unsigned long long)h->k, (unsigned long long)h->n, (unsigned long long)h->nin,
+                 (unsigned long long)h->npar, (unsigned long long)h->model_size, (unsigned long long)h->state_size,
+                 PDNN_K, PDNN_N, (unsigned)PDNN_NIN, P_NPAR, (unsigned long long)want.model_size,
+                 (unsigned long long)want.state_size);
+        return PDNN_ERROR;
+    }
+    if (h->fmi_state < 0 || h->fmi_state >= n_fmi_states) {
+        snprintf(msg, (size_t)len, "the state's instance state %d is out of range", (int)h->fmi_state);
+        return PDNN_ERROR;
+    }
+    return PDNN_OK;
+}
+
+void pdnn_state_serialize(const PdnnState *s, unsigned char *bytes)
+{
+    uint64_t h;
+    memcpy(bytes, s, sizeof(PdnnState));
+    h = pdnn_fnv1a64(bytes, sizeof(PdnnState));
+    memcpy(bytes + sizeof(PdnnState), &h, sizeof(h));
+}
+
+int pdnn_state_deserialize(const unsigned char *bytes, size_t size, PdnnState *s, const char *token,
+                           int fmi_version, int n_fmi_states, char *msg, int len)
+{
+    uint64_t h;
+    if (size != PDNN_STATE_BYTES) {
+        snprintf(msg, (size_t)len, "size %lu bytes is not that of a state of this FMU (%lu)", (unsigned long)size,
+                 (unsigned long)PDNN_STATE_BYTES);
+        return PDNN_ERROR;
+    }
+    memcpy(&h, bytes + sizeof(PdnnState), sizeof(h));
+    if (pdnn_fnv1a64(bytes, sizeof(PdnnState)) != h) {
+        snprintf(msg, (size_t)len, "the state is corrupted (its FNV-1a checksum does not match)");
+        return PDNN_ERROR;
+    }
+    memcpy(s, bytes, sizeof(PdnnState));
+    if (pdnn_state_check_header(s, token, fmi_version, n_fmi_states, msg, len) != PDNN_OK) return PDNN_ERROR;
+    return pdnn_check_model_state(&s->m, msg, len);
+}
+
+static int is_flag(int v) { return v == 0 || v == 1; }
+
+int pdnn_check_model_state(const PdnnModel *m, char *msg, int len)
+{
+    int i, j, which;
+    const char *why = NULL;
+    if (!is_flag(m->inputs_changed) || !is_flag(m->bw) || !is_flag(m->started) || !is_flag(m->settled))
+        why = "a flag is neither 0 nor 1";
+    else if ((m->started || m->ns != 0) ? m->ns != (m->bw ? 6 * K : K) : m->bw != 0) /* ns = 0: never programmed */
+        why = "the number of states does not match the summer poles";
+    else if (m->rate_n < 0 || m->rate_n > PDNN_RATE_BUF || m->rate_stride < 1 || m->rate_stride > (1 << 30)
+             || (m->rate_stride & (m->rate_stride - 1)) != 0 || m->rate_count < 0)
+        why = "the convergence record is inconsistent";
+    else if (m->steps < 0)
+        why = "negative step count";
+    for (which = 0; !why && which < 2; which++) {
+        const int *ptr = which ? m->nzB_ptr : m->nzA_ptr, *col = which ? m->nzB_col : m->nzA_col;
+        if (ptr[0] != 0) why = "the nonzero-weight lists are inconsistent";
+        for (i = 0; !why && i < K; i++) {
+            if (ptr[i + 1] < ptr[i] || ptr[i + 1] - ptr[i] > K) why = "the nonzero-weight lists are inconsistent";
+            for (j = ptr[i]; !why && j < ptr[i + 1]; j++)
+                if (col[j] < 0 || col[j] >= K) why = "a nonzero-weight column is out of range";
+        }
+    }
+    for (i = 0; !why && i < P_NPAR; i++)
+        if (isnan(m->par[i])) why = "a parameter is NaN";
+    for (i = 0; !why && i < (int)PDNN_NIN; i++) {
+        char in_msg[160];
+        if (pdnn_check_input((unsigned)i, pdnn_get_input(m, (unsigned)i), in_msg, (int)sizeof(in_msg)) != PDNN_OK) {
+            snprintf(msg, (size_t)len, "the state is invalid: %s", in_msg);
+            return PDNN_ERROR;
+        }
+    }
+    if (why) {
+        snprintf(msg, (size_t)len, "the state is invalid: %s", why);
+        return PDNN_ERROR;
+    }
+    return PDNN_OK;
 }

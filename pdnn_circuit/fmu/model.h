@@ -10,7 +10,15 @@
 #ifndef PDNN_MODEL_H
 #define PDNN_MODEL_H
 
+#include <stddef.h>
+#include <stdint.h>
+
 #include "model_data.h"
+
+/* the core indexes the k x k arrays with int */
+#if PDNN_K > 46340
+#error "k > 46340: k*k does not fit an int"
+#endif
 
 #define PDNN_KK (PDNN_K * PDNN_K)
 #define PDNN_NS_MAX (6 * PDNN_K)
@@ -124,13 +132,59 @@ typedef struct {
     double rate_qmax;     /* peak quiescence of the transient (all points, thinned or not) */
     double rate_t[PDNN_RATE_BUF], rate_q[PDNN_RATE_BUF];
 
-    /* scratch (not part of the meaningful state) */
+    /* scratch (not part of the meaningful state): every work array of the core lives here,
+     * on the heap with the instance, so that no model-sized data is on the stack */
     double stage[8][PDNN_NS_MAX]; /* DOPRI5: 7 stages; ARK5(4)8L: 8 (f_E on the integrators, f_I on the poles) */
     double ytmp[PDNN_NS_MAX];
+    double w_Y[PDNN_NS_MAX];      /* an ARK implicit stage */
+    double w_ev[PDNN_NS_MAX];     /* the ARK error estimate */
+    double w_lag[5 * PDNN_K];     /* the ARK lag weights of a step */
+    double w_nets[5 * PDNN_K];    /* rhs: the nets Md, s, e, MTe, r */
+    double w_tg[PDNN_K];          /* rhs, ARK stage: a multiplier bank's outputs */
+    double w_pow[3 * PDNN_K];     /* program: the power iteration's vectors */
 } PdnnModel;
 
 /* status codes of the core */
 enum { PDNN_OK = 0, PDNN_ERROR = 1 };
+
+/* FMU state (fmi2.c, fmi3.c): a header naming the FMU and its sizes, then the model.  Its
+ * serialized form is these bytes followed by the 64-bit FNV-1a hash of them (8 bytes, host
+ * byte order); a state is restored only if every byte checks (pdnn_state_deserialize). */
+#define PDNN_STATE_MAGIC 0x534e4450u /* "PDNS" */
+#define PDNN_STATE_VERSION 3u        /* 3: instantiation token, sizes and checksum (2: magic only) */
+#define PDNN_TOKEN_MAX 64            /* GUID / instantiationToken, NUL-padded */
+typedef struct {
+    uint32_t magic, version;
+    uint32_t fmi_version;            /* 2 or 3: the API layer that saved it */
+    int32_t fmi_state;               /* the API layer's instance state */
+    char token[PDNN_TOKEN_MAX];
+    uint64_t k, n, nin, npar;        /* PDNN_K, PDNN_N, PDNN_NIN, P_NPAR */
+    uint64_t model_size, state_size; /* sizeof(PdnnModel), sizeof(PdnnState) */
+} PdnnStateHeader;
+typedef struct {
+    PdnnStateHeader h;
+    PdnnModel m;
+} PdnnState;
+#define PDNN_STATE_BYTES (sizeof(PdnnState) + sizeof(uint64_t)) /* serialized size */
+
+/* 64-bit FNV-1a of n bytes */
+uint64_t pdnn_fnv1a64(const void *p, size_t n);
+/* Fill s from the model and the API layer's state. */
+void pdnn_state_save(PdnnState *s, const PdnnModel *m, const char *token, int fmi_version, int fmi_state);
+/* Check a state in memory: its header is this FMU's (magic, version, token, API version,
+ * sizes, 0 <= fmi_state < n_fmi_states).  PDNN_OK, or PDNN_ERROR with a message. */
+int pdnn_state_check_header(const PdnnState *s, const char *token, int fmi_version, int n_fmi_states, char *msg,
+                            int len);
+/* Write the PDNN_STATE_BYTES bytes of a state. */
+void pdnn_state_serialize(const PdnnState *s, unsigned char *bytes);
+/* Read size bytes into s: refused (PDNN_ERROR with a message, s unspecified) unless the size
+ * is PDNN_STATE_BYTES, the checksum matches, the header is this FMU's and the model's
+ * sizes, indices and flags are consistent (pdnn_check_model_state). */
+int pdnn_state_deserialize(const unsigned char *bytes, size_t size, PdnnState *s, const char *token,
+                           int fmi_version, int n_fmi_states, char *msg, int len);
+/* The invariants of a model that memory safety rests on (state sizes, the nonzero-weight
+ * index lists, the rate buffer) and its parameters and inputs are not NaN / in range. */
+int pdnn_check_model_state(const PdnnModel *m, char *msg, int len);
 
 void pdnn_defaults(PdnnModel *m);
 /* Check parameters; returns PDNN_OK or PDNN_ERROR with a message in msg. */
