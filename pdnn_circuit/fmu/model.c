@@ -312,7 +312,7 @@ static double max_abs(const double *v, int n)
 }
 
 /* Sigma1 (A multipliers) or Sigma4 (B multipliers): out = sat(sum_j gs_ij sat(Mg_ij x_j + om_ij) + o) */
-static void mult(const PdnnModel *m, int which_b, const double *x, double *out)
+static void mult(const PdnnModel *m, int which_b, const double *restrict x, double *restrict out)
 {
     const double *Mg = which_b ? m->MB : m->MA, *G = which_b ? m->nzB_G : m->nzA_G;
     const int *ptr = which_b ? m->nzB_ptr : m->nzA_ptr, *col = which_b ? m->nzB_col : m->nzA_col;
@@ -397,7 +397,7 @@ static double integrator(const PdnnModel *m, int i, double v, double r)
 }
 
 /* all nets with instantaneous summers at integrator outputs v: Md, s, e, MTe, r (k each) */
-static void nets_algebraic(const PdnnModel *m, const double *v, double *nets)
+static void nets_algebraic(const PdnnModel *m, const double *restrict v, double *restrict nets)
 {
     double *Md = nets, *s = nets + K, *e = nets + 2 * K, *MTe = nets + 3 * K, *r = nets + 4 * K;
     int i;
@@ -413,7 +413,7 @@ static void nets_algebraic(const PdnnModel *m, const double *v, double *nets)
 /* lambda * dy/dt at state y (emulator.CircuitModel.rhs) */
 static void rhs(PdnnModel *m, const double *y, double *f)
 {
-    double *nets = m->w_nets, *tg = m->w_tg;
+    double *restrict nets = m->w_nets, *restrict tg = m->w_tg;
     const double *v = y;
     int i, j;
     if (!m->bw) {
