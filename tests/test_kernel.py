@@ -144,7 +144,7 @@ def test_kernel_cache_and_errors(gcc, tmp_path, monkeypatch, paper_qp):
     monkeypatch.setattr(kernel, "_LIBS", {})
     net, real, _, _ = prepare(paper_qp, "ideal")
     lib = kernel.load_kernel(net, real)
-    assert lib.path.startswith(str(tmp_path / "pdnn_circuit" / "kernels"))
+    assert lib.path.startswith(str(tmp_path / "pdnn-circuit" / "kernels"))
     assert kernel.load_kernel(net, real) is lib
     monkeypatch.setattr(kernel, "_LIBS", {})
     assert kernel.load_kernel(net, real).path == lib.path  # from the disk cache, not rebuilt
