@@ -276,7 +276,9 @@ class BenchResult:
         ax.legend(fontsize=8)
         ax.set_title("Time per QP against problem size")
         fig.tight_layout()
-        fig.savefig(path, dpi=110)
+        from .atomic import atomic_savefig
+
+        atomic_savefig(fig, path, dpi=110)  # a complete PNG or none
         plt.close(fig)
 
 

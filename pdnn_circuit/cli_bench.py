@@ -24,11 +24,18 @@ def _cmd_bench(args) -> int:
     from .bench import run_bench
     from .cli import EXIT_OK, _emit_json
 
+    from .atomic import out_file
+
+    for flag, path in (("--plot", args.plot), ("--json-out", args.json_out)):
+        if path:
+            out_file(path, flag)
     res = run_bench(quick=args.quick, progress=not args.json, fmu=not args.no_fmu)
     if args.plot:
         res.plot(args.plot)
     if args.json_out:
-        with open(args.json_out, "w") as fh:
+        from .atomic import atomic_write
+
+        with atomic_write(args.json_out) as fh:
             json.dump(res.to_dict(), fh, indent=1)
     if args.json:
         _emit_json(res.to_dict())

@@ -68,11 +68,21 @@ def _cli():
     return cli
 
 
+def _check_outputs(args, *names) -> None:
+    """Refuse an output file (``--csv``, ``--plot``) whose folder does not exist, before the run."""
+    from .atomic import out_file
+
+    for name in names:
+        if getattr(args, name, None):
+            out_file(getattr(args, name), f"--{name}")
+
+
 # ---------------------------------------------------------------------- report
 def _cmd_report(args) -> int:
     cli = _cli()
     from .report import complexity_report, complexity_sweep, parse_range
 
+    _check_outputs(args, "plot")
     rep = complexity_report(args.N, args.Nu)
     sweep = None
     if args.sweep:
@@ -131,6 +141,7 @@ def _cmd_simulate(args) -> int:
     cli = _cli()
     from .transient import simulate
 
+    _check_outputs(args, "csv", "plot")
     qp, source = cli._load_problem(args)
     tr = simulate(qp, circuit=args.circuit, seed=args.seed, t_end=args.t_end, nets=args.nets, tol=args.tol,
                   sparse=args.sparse)
@@ -166,6 +177,7 @@ def _cmd_montecarlo(args) -> int:
     cli = _cli()
     from .montecarlo import monte_carlo
 
+    _check_outputs(args, "plot")
     if args.N is not None or args.Nu is not None:
         if args.qp or args.example:
             raise cli.UsageError("montecarlo: give --N/--Nu, or QP.npz, or --example, not several")

@@ -13,6 +13,8 @@ _EPILOG_COSIM = """\
 Flags override the scenario file; with no arguments the built-in sim/paper_circle.toml
 runs. Outputs go to --out (default results/<scenario>/): log.csv (one row per sample),
 path.png, errors.png, inputs.png, convergence.png (circuit backends), summary.md.
+Each file is replaced atomically and summary.md is written last (an old one is removed
+first), so a folder with a summary.md holds one complete run.
 
 examples:
   pdnn-circuit cosim
@@ -100,10 +102,17 @@ def run_scenario(sc, *, solver=None, progress=False):
 
 
 def write_outputs(result, sc, out_dir, *, figures=True) -> dict:
-    """log.csv, figures and summary.md of one run; returns the paths."""
+    """log.csv, figures and summary.md of one run; returns the paths.
+
+    Each file is written atomically, and ``summary.md`` last: the folder's old
+    ``summary.md`` is removed before the first new file is written, so a folder with a
+    ``summary.md`` holds one complete run (an interrupted run leaves no summary).
+    """
+    from .atomic import atomic_write, discard
     from .figures import closed_loop_figures
 
     os.makedirs(out_dir, exist_ok=True)
+    discard(os.path.join(out_dir, "summary.md"))
     paths = {"log": os.path.join(out_dir, "log.csv")}
     result.to_csv(paths["log"])
     if figures:
@@ -118,17 +127,28 @@ def write_outputs(result, sc, out_dir, *, figures=True) -> dict:
         lines.append(f"| {k} | {v:.6g} |" if isinstance(v, float) else f"| {k} | {v} |")
     lines += [""] + [f"![{name}]({os.path.basename(p)})" for name, p in paths.items() if p.endswith(".png")]
     paths["summary"] = os.path.join(out_dir, "summary.md")
-    with open(paths["summary"], "w") as fh:
+    with atomic_write(paths["summary"]) as fh:
         fh.write("\n".join(lines) + "\n")
     return paths
+
+
+def _out_folder(given, default) -> str:
+    """The ``--out`` folder: a given one must have an existing parent (only its last level
+    is created); the default one is created with its parents."""
+    from .atomic import out_dir
+
+    if given is not None:
+        return out_dir(given, "--out")
+    os.makedirs(default, exist_ok=True)
+    return default
 
 
 def _cmd_cosim(args) -> int:
     from .cli import EXIT_OK, EXIT_TOLERANCE, _emit_json
 
     sc, _ = _scenario_from_args(args)
+    out = _out_folder(args.out, os.path.join("results", sc.name))
     res = run_scenario(sc, progress=not args.json)
-    out = args.out or os.path.join("results", sc.name)
     paths = write_outputs(res, sc, out, figures=not args.no_figures)
     s = res.summary()
     code = EXIT_OK if res.failed_steps == 0 else EXIT_TOLERANCE
@@ -154,7 +174,9 @@ def _cmd_reproduce(args) -> int:
     from .cli import EXIT_OK, EXIT_TOLERANCE, _emit_json
     from .scenario import default_scenario_path, load_scenario
 
-    out = args.out
+    from .atomic import atomic_write, discard
+
+    out = _out_folder(args.out, os.path.join("results", "reproduce"))
     rows, all_paths, code = [], {}, EXIT_OK
     from .baselines import available
 
@@ -175,6 +197,7 @@ def _cmd_reproduce(args) -> int:
             res = run_scenario(sc, solver=backend, progress=not args.json)
             done += 1
             d = os.path.join(out, f"{scen}_{backend}")
+            discard(os.path.join(out, "summary.md"))  # it would describe the runs now being replaced
             all_paths[f"{scen}/{backend}"] = write_outputs(res, sc, d)
             s = res.summary()
             if res.failed_steps:
@@ -216,8 +239,7 @@ def _cmd_reproduce(args) -> int:
         md.append(f"## {key}")
         md += [f"![{n}]({os.path.relpath(p, out)})" for n, p in paths.items() if p.endswith(".png")]
         md.append("")
-    os.makedirs(out, exist_ok=True)
-    with open(os.path.join(out, "summary.md"), "w") as fh:
+    with atomic_write(os.path.join(out, "summary.md")) as fh:  # last: the folder is complete
         fh.write("\n".join(md) + "\n")
     if args.json:
         _emit_json({"rows": rows, "summary": os.path.join(out, "summary.md")})
@@ -248,14 +270,16 @@ def register(sub, circuit_args) -> None:
     p.add_argument("--circuit", metavar="ideal|typical|FILE.toml", help="circuit specification")
     p.add_argument("--seed", type=int, help="board seed")
     p.add_argument("--tol", type=float, help="circuit settling tolerance")
-    p.add_argument("--out", metavar="DIR", help="output folder (default results/<scenario>/)")
+    p.add_argument("--out", metavar="DIR", help="output folder (default results/<scenario>/; created if missing, "
+                   "its parent must exist)")
     p.add_argument("--no-figures", action="store_true", help="skip the PNG figures")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(func=_cmd_cosim)
 
     p = sub.add_parser("reproduce", help="reproduce the paper's experiments (Figs. 4-15)",
                        epilog=_EPILOG_REPRO, formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("--out", default="results/reproduce", metavar="DIR", help="output folder")
+    p.add_argument("--out", metavar="DIR", help="output folder (default results/reproduce/; created if missing, "
+                   "its parent must exist)")
     p.add_argument("--circuit-backend", choices=("fmu", "emulator"), default="fmu",
                    help="how to run the circuit (default fmu)")
     p.add_argument("--no-typical", action="store_true",

@@ -38,7 +38,9 @@ def register(sub, circuit_args) -> None:
     p.add_argument("--t-end", dest="t_end", type=float, default=None, metavar="SECONDS",
                    help="stop time of the experiment annotation (default 1.5 x the ideal settling time)")
     circuit_args(p)
-    p.add_argument("-o", "--output", required=True, metavar="DIR", help="directory to write")
+    p.add_argument("-o", "--output", required=True, metavar="DIR",
+                   help="directory to write (created if missing, its parent must exist; each file replaced "
+                        "atomically)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(func=_cmd_export_modelica)
 
@@ -47,6 +49,9 @@ def _cmd_export_modelica(args) -> int:
     from .cli import EXIT_OK, _emit_json
     from .modelica_export import export_modelica
 
+    from .atomic import out_dir
+
+    out_dir(args.output, "-o/--output")
     qp, source = cli.problem_from_args(args)
     res = export_modelica(qp, args.output, circuit=args.circuit, seed=args.seed, sparse=args.sparse,
                           name=args.name, t_end=args.t_end)

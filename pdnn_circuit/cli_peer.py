@@ -63,7 +63,9 @@ def _plot(rows, path):
     axes[-1].set_xticks(x, names, rotation=60, ha="right", fontsize=8)
     axes[0].set_title("Maros–Mészáros peer set on the ideal PDNN circuit")
     fig.tight_layout()
-    fig.savefig(path, dpi=120)
+    from .atomic import atomic_savefig
+
+    atomic_savefig(fig, path, dpi=120)  # a complete PNG or none
     plt.close(fig)
 
 
@@ -71,6 +73,10 @@ def _cmd_peer(args) -> int:
     from .cli import EXIT_OK, EXIT_TOLERANCE, _emit_json
     from .peer import run_folder, summary
 
+    if args.plot:
+        from .atomic import out_file
+
+        out_file(args.plot, "--plot")
     rows = run_folder(args.dir, precondition=not args.no_precondition, tol=args.tol,
                       t_max_lambda=args.t_max, max_wall=args.max_wall,
                       max_wall_plain=args.max_wall_plain, compare=not args.no_compare,

@@ -40,7 +40,8 @@ def register(sub, circuit_args) -> None:
     p.add_argument("--tol", type=float, default=1e-6,
                    help="settling tolerance behind the default stop time (default 1e-6)")
     circuit_args(p)
-    p.add_argument("-o", "--output", required=True, metavar="deck.cir", help="deck to write")
+    p.add_argument("-o", "--output", required=True, metavar="deck.cir",
+                   help="deck to write (replaced atomically; its folder must exist)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(func=_cmd_export_spice)
 
@@ -54,10 +55,13 @@ def _cmd_export_spice(args) -> int:
             raise UsageError(f"{flag}: must be a finite time > 0 s, got {v:g}")
     if not (args.tol > 0):
         raise UsageError(f"--tol: must be > 0, got {args.tol:g}")
+    from .atomic import atomic_write, out_file
+
+    out_file(args.output, "-o/--output")
     qp, source = cli.problem_from_args(args)
     deck = export_deck(qp, circuit=args.circuit, seed=args.seed, sparse=args.sparse, t_end=args.t_end,
                        tol=args.tol, max_step=args.max_step)
-    with open(args.output, "w") as fh:
+    with atomic_write(args.output) as fh:
         fh.write(deck.text)
     if args.json:
         out = deck.to_dict()

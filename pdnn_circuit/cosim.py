@@ -88,7 +88,9 @@ class CosimResult:
     def to_csv(self, path) -> None:
         import csv
 
-        with open(path, "w", newline="") as fh:
+        from .atomic import atomic_write
+
+        with atomic_write(path, newline="") as fh:
             w = csv.writer(fh)
             w.writerow(LOG_COLUMNS)
             for i in range(self.steps):

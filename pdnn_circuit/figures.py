@@ -33,7 +33,9 @@ def closed_loop_figures(result, out_dir, prefix="", title="") -> dict:
     def save(fig, name):
         path = os.path.join(out_dir, f"{prefix}{name}.png")
         fig.tight_layout()
-        fig.savefig(path, dpi=110)
+        from .atomic import atomic_savefig
+
+        atomic_savefig(fig, path, dpi=110)  # a complete PNG or none
         plt.close(fig)
         paths[name] = path
 

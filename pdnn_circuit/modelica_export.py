@@ -50,6 +50,7 @@ from pathlib import Path
 
 import numpy as np
 
+from .atomic import atomic_write
 from .crosscheck import Crosscheck, ToolMissing, tube_violations
 from .qp import QP
 
@@ -324,7 +325,8 @@ def _copy_package(out_dir: Path) -> list:
     files = []
     for src in sorted(package_dir().iterdir()):
         if src.is_file() and (src.suffix == ".mo" or src.name == "package.order"):
-            shutil.copyfile(src, dst / src.name)
+            with atomic_write(dst / src.name, "wb") as fh:
+                fh.write(src.read_bytes())
             files.append(str(dst / src.name))
     return files
 
@@ -349,16 +351,19 @@ def export_modelica(qp_or_lvi, out_dir, *, circuit="ideal", seed=0, sparse=False
     out.mkdir(parents=True, exist_ok=True)
     files = _copy_package(out)
     path = out / f"{name}.mo"
-    path.write_text(_render(net, model, name, t_end), encoding="utf-8")
+    text = _render(net, model, name, t_end)
+    with atomic_write(path) as fh:
+        fh.write(text)
     files.append(str(path))
     mos = out / f"simulate_{name}.mos"
-    mos.write_text(
-        "// OpenModelica: omc simulate_%s.mos  (writes %s_res.csv)\n"
-        "loadFile(\"%s/package.mo\"); getErrorString();\n"
-        "loadFile(\"%s.mo\"); getErrorString();\n"
-        "simulate(%s, startTime = 0, stopTime = %s, numberOfIntervals = 1000, tolerance = 1e-10, "
-        "method = \"dassl\", outputFormat = \"csv\"); getErrorString();\n"
-        % (name, name, _PKG, name, name, _num(t_end)), encoding="utf-8")
+    with atomic_write(mos) as fh:
+        fh.write(
+            "// OpenModelica: omc simulate_%s.mos  (writes %s_res.csv)\n"
+            "loadFile(\"%s/package.mo\"); getErrorString();\n"
+            "loadFile(\"%s.mo\"); getErrorString();\n"
+            "simulate(%s, startTime = 0, stopTime = %s, numberOfIntervals = 1000, tolerance = 1e-10, "
+            "method = \"dassl\", outputFormat = \"csv\"); getErrorString();\n"
+            % (name, name, _PKG, name, name, _num(t_end)))
     files.append(str(mos))
     return ModelicaExport(out_dir=str(out), package_dir=str(out / _PKG), model_path=str(path), name=name,
                           k=model.k, n=net.lvi.n, kappa=model.kappa, circuit=spec.name, seed=seed,

@@ -174,7 +174,9 @@ class MonteCarloResult:
         fig.suptitle(f"Monte Carlo: {self.circuit}, {self.samples} instances, seed {self.seed}, tol {self.tol:g}",
                      fontsize=10)
         fig.tight_layout()
-        fig.savefig(path, dpi=120)
+        from .atomic import atomic_savefig
+
+        atomic_savefig(fig, path, dpi=120)  # a complete PNG or none
         plt.close(fig)
 
 

@@ -267,13 +267,20 @@ class QP:
         return Feasibility("feasible", "feasible and bounded")
 
     def to_npz(self, path) -> None:
-        """Write ``W, c, E, b, lb, ub`` (and ``Aeq, beq`` when present) to an ``.npz``."""
+        """Write ``W, c, E, b, lb, ub`` (and ``Aeq, beq`` when present) to an ``.npz``
+        (atomically; ``.npz`` is appended to a name without it, as :func:`numpy.savez` does)."""
+        from .atomic import atomic_write
+
+        path = os.fspath(path)
+        if not path.endswith(".npz"):
+            path += ".npz"
         arrays = {"W": self.W, "c": self.c, "lb": self.lb, "ub": self.ub}
         if self.m:
             arrays.update(E=self.E, b=self.b)
         if self.meq:
             arrays.update(Aeq=self.Aeq, beq=self.beq)
-        np.savez(path, **arrays)
+        with atomic_write(path, "wb") as fh:
+            np.savez(fh, **arrays)
 
 
 _NPZ_KEYS = ("W", "c", "E", "b", "lb", "ub", "Aeq", "beq")

@@ -232,7 +232,9 @@ class ComplexitySweep:
         fig.suptitle(f"PDNN circuit size, N = {rows[0]['N']}…{rows[-1]['N']}, Nu = "
                      f"{', '.join(map(str, Nu))} (clipped to ≤ N)")
         fig.tight_layout()
-        fig.savefig(path, dpi=120)
+        from .atomic import atomic_savefig
+
+        atomic_savefig(fig, path, dpi=120)  # a complete PNG or none
         plt.close(fig)
 
 

@@ -2,7 +2,7 @@
 
 Layout (unknown keys are errors naming the key)::
 
-    name = "paper_circle"
+    name = "paper_circle"                 # a plain file name: results go to results/<name>/
     duration = 40.0                       # s
     [trajectory]
     kind = "circle"                       # circle | lane_change | figure_eight | csv
@@ -72,6 +72,9 @@ class Scenario:
     seed: int = 0
     description: str = ""
 
+    def __post_init__(self):
+        check_name(self.name, "name")
+
     def make_trajectory(self):
         if self.trajectory == "csv":
             if "file" not in self.trajectory_params:
@@ -87,6 +90,23 @@ class Scenario:
                 "trajectory_params": dict(self.trajectory_params), "pose0": list(self.pose0),
                 "mpc": self.mpc.to_dict(), "solver": self.solver, "tol": self.tol,
                 "circuit": self.circuit.name, "seed": self.seed}
+
+
+def check_name(name, key: str = "name") -> str:
+    """A scenario name is a plain file name (it names the results folder ``results/<name>/``).
+
+    Raises
+    ------
+    ValueError — naming ``key``: not a string, empty, ``.`` or ``..``, or containing a
+    path separator (``/`` or ``\\``), NUL or another control character
+    """
+    if not isinstance(name, str):
+        raise ValueError(f"{key}: must be a string, got {name!r}")
+    bad = [c for c in name if c in "/\\" or ord(c) < 32 or ord(c) == 127]
+    if not name or name in (".", "..") or bad:
+        raise ValueError(f"{key}: must be a plain file name (no path separators, not '.' or '..', "
+                         f"no control characters), got {name!r}")
+    return name
 
 
 def _number(key, v, *, positive=False):
@@ -107,7 +127,7 @@ def scenario_from_mapping(data: dict, *, source: str = "<mapping>", base_dir: st
         raise ValueError(f"{unknown[0]}: unknown key in {source} (allowed: {', '.join(sorted(_TOP))})")
     kw = {}
     if "name" in data:
-        kw["name"] = str(data["name"])
+        kw["name"] = check_name(data["name"], f"name (in {source})")
     else:
         kw["name"] = os.path.splitext(os.path.basename(source))[0] if source[0] != "<" else "scenario"
     if "description" in data:

@@ -46,6 +46,7 @@ import numpy as np
 
 from . import crosscheck as _cc
 from . import emulator
+from .atomic import atomic_write
 from .lvi import LVI
 from .qp import QP
 from .spec import get_spec
@@ -431,7 +432,7 @@ def run_ngspice(deck, workdir=None, *, timeout: float = 600.0):
     out = os.path.join(workdir, OUTPUT_FILE)
     if os.path.exists(out):
         os.remove(out)
-    with open(cir, "w") as fh:
+    with atomic_write(cir) as fh:
         fh.write(text)
     try:
         proc = subprocess.run([exe, "-b", "deck.cir"], cwd=workdir, capture_output=True, text=True,
@@ -439,7 +440,7 @@ def run_ngspice(deck, workdir=None, *, timeout: float = 600.0):
     except subprocess.TimeoutExpired:
         raise RuntimeError(f"ngspice: timed out after {timeout:g} s on {cir}") from None
     log = proc.stdout + proc.stderr
-    with open(os.path.join(workdir, "ngspice.log"), "w") as fh:
+    with atomic_write(os.path.join(workdir, "ngspice.log")) as fh:
         fh.write(log)
     if proc.returncode != 0 or not os.path.exists(out):
         lines = [ln.strip() for ln in log.splitlines() if _ERR.search(ln)]
@@ -522,7 +523,7 @@ def crosscheck_ngspice(qp, *, circuit="ideal", seed=0, sparse=False, tol=1e-9, v
     deck_path = None
     if keep_deck is not None:
         deck_path = os.fspath(keep_deck)
-        with open(deck_path, "w") as fh:
+        with atomic_write(deck_path) as fh:
             fh.write(deck.text)
     t0 = time.perf_counter()
     t_sp, V_sp = run_ngspice(deck, workdir)

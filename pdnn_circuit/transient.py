@@ -150,7 +150,9 @@ class Transient:
         if units not in ("problem", "volts"):
             raise ValueError(f"units: must be 'problem' or 'volts', got {units!r}")
         vals = self.values if units == "problem" else self.volts
-        with open(path, "w", newline="") as fh:
+        from .atomic import atomic_write
+
+        with atomic_write(path, newline="") as fh:
             w = csv.writer(fh)
             w.writerow(["t_s"] + list(self.names))
             for ti, row in zip(self.t, vals):
@@ -195,7 +197,9 @@ class Transient:
         fig.suptitle(f"PDNN circuit transient ({self.circuit}, seed {self.seed}, λ = {self.lam:g} s, "
                      f"tol = {self.tol:g})", fontsize=10)
         fig.tight_layout()
-        fig.savefig(path, dpi=120)
+        from .atomic import atomic_savefig
+
+        atomic_savefig(fig, path, dpi=120)  # a complete PNG or none
         plt.close(fig)
 
     def to_dict(self) -> dict:

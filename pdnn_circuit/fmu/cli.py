@@ -41,7 +41,8 @@ def register(sub, circuit_args) -> None:
                    help="integrator time constant (default: the circuit's, 1e-6 s)")
     p.add_argument("--model-identifier", default="PDNNCircuit", help="C name of the binary (default PDNNCircuit)")
     circuit_args(p)
-    p.add_argument("-o", "--output", required=True, metavar="FILE.fmu", help="FMU to write")
+    p.add_argument("-o", "--output", required=True, metavar="FILE.fmu",
+                   help="FMU to write (replaced atomically; its folder must exist)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(func=_cmd_export_fmu)
 
@@ -50,6 +51,9 @@ def _cmd_export_fmu(args) -> int:
     from ..cli import EXIT_INPUT, EXIT_OK, _emit_json
     from .export import export_fmu
 
+    from ..atomic import out_file
+
+    out_file(args.output, "-o/--output")
     qp, source = problem_from_args(args)
     try:
         res = export_fmu(qp, args.output, fmi_version=args.fmi, circuit=args.circuit, seed=args.seed,

@@ -533,8 +533,10 @@ def export_fmu(lvi_or_qp, path, *, fmi_version: int = 2, circuit="ideal", seed: 
                              c_files=_C_FILES[fmi_version], cc=cc)
         parent = os.path.dirname(os.path.abspath(path))
         os.makedirs(parent, exist_ok=True)
-        with zipfile.ZipFile(path, "w", zipfile.ZIP_DEFLATED) as zf:
-            zf.writestr("modelDescription.xml", xml)
+        from ..atomic import atomic_write
+
+        with atomic_write(path, "wb") as fh, zipfile.ZipFile(fh, "w", zipfile.ZIP_DEFLATED) as zf:
+            zf.writestr("modelDescription.xml", xml)  # a complete FMU replaces the old one, or nothing does
             zf.write(so, f"binaries/{BINARY_DIRS[fmi_version]}/{model_identifier}.so")
             for name in sorted(sources):
                 zf.write(os.path.join(src_dir, name), f"sources/{name}")
