@@ -72,8 +72,9 @@ def atomic_write(path, mode: str = "w", *, encoding: str | None = "utf-8", newli
     The content is flushed and ``fsync``-ed before the rename, so the target is always
     either its previous content or the complete new one. If the body raises anything,
     ``KeyboardInterrupt`` included, the temporary file is removed and the target is left
-    as it was. The new file gets the permissions a plain :func:`open` would give it
-    (``0o666`` less the umask), or 0600 with ``private``.
+    as it was. A replaced file keeps its permissions; a new one gets those a plain
+    :func:`open` would give it (``0o666`` less the umask), or 0600 with ``private``. A
+    symbolic link at ``path`` is replaced by the file, not written through.
     """
     if mode not in _MODES:
         raise ValueError(f"mode: must be one of {', '.join(_MODES)}, got {mode!r}")
@@ -82,7 +83,11 @@ def atomic_write(path, mode: str = "w", *, encoding: str | None = "utf-8", newli
     fd, tmp = tempfile.mkstemp(prefix=f".{name}.", suffix=".part", dir=folder)
     try:
         if not private and hasattr(os, "fchmod"):
-            os.fchmod(fd, 0o666 & ~_umask())
+            try:  # a replaced file keeps its permissions; a new one gets those of open()
+                perms = os.stat(path).st_mode & 0o7777
+            except OSError:
+                perms = 0o666 & ~_umask()
+            os.fchmod(fd, perms)
         if "b" in mode:
             fh = os.fdopen(fd, "wb")
         else:

@@ -130,6 +130,8 @@ examples:
   pdnn-circuit solve --example paper-circle --circuit typical --seed 3
 
 exit codes: 0 success, 2 invalid input or usage, 3 computed but not within tolerance
+outputs: every file is replaced atomically (never left half-written); an output file's
+folder must exist, an output folder (--out DIR) is created one level deep
 """
 
 _EPILOG_SOLVE = """\

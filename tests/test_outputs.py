@@ -67,6 +67,10 @@ def test_atomic_write_gives_the_permissions_of_open(tmp_path):
     with atomic_write(tmp_path / "atomic") as fh:
         fh.write("x")
     assert os.stat(tmp_path / "atomic").st_mode == os.stat(tmp_path / "plain").st_mode
+    os.chmod(tmp_path / "atomic", 0o640)
+    with atomic_write(tmp_path / "atomic") as fh:  # a replaced file keeps its permissions
+        fh.write("y")
+    assert os.stat(tmp_path / "atomic").st_mode & 0o777 == 0o640
     with atomic_write(tmp_path / "private", private=True) as fh:
         fh.write("x")
     assert os.stat(tmp_path / "private").st_mode & 0o777 == 0o600
