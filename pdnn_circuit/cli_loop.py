@@ -171,10 +171,9 @@ def _cmd_cosim(args) -> int:
 def _cmd_reproduce(args) -> int:
     import numpy as np
 
+    from .atomic import atomic_write, discard
     from .cli import EXIT_OK, EXIT_TOLERANCE, _emit_json
     from .scenario import default_scenario_path, load_scenario
-
-    from .atomic import atomic_write, discard
 
     out = _out_folder(args.out, os.path.join("results", "reproduce"))
     rows, all_paths, code = [], {}, EXIT_OK
