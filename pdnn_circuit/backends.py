@@ -160,7 +160,14 @@ class DigitalBackend(Backend):
         kw = {}
         if self._prev is not None and self._prev.shape == (problem.qp.n,):
             kw = {"x0": self._prev} if self.name == "slsqp" else ({"warm": self._prev} if self.name == "osqp" else {})
-        res = self._fn(problem.qp, **kw)
+        try:
+            res = self._fn(problem.qp, **kw)
+        except MemoryError:
+            raise
+        except Exception as exc:  # the solver gave up on this sample (e.g. OSQP's setup on huge data)
+            self._prev = None
+            return SampleResult(du=np.full(problem.qp.n, np.nan), status=f"failed ({type(exc).__name__})",
+                                wall_time=time.perf_counter() - t0, residual=np.nan)
         self._prev = res.u.copy()
         return SampleResult(du=res.u.copy(), status=res.status, wall_time=time.perf_counter() - t0,
                             residual=np.nan)

@@ -9,11 +9,16 @@ from __future__ import annotations
 
 import argparse
 import json
+import logging
+import math
 import sys
 
 from ._version import __version__
 
-__all__ = ["main", "EXIT_OK", "EXIT_INPUT", "EXIT_TOLERANCE"]
+__all__ = ["main", "EXIT_OK", "EXIT_INPUT", "EXIT_TOLERANCE", "output_args", "want_progress",
+           "pos_float", "finite_float", "pos_int", "nonneg_int"]
+
+log = logging.getLogger("pdnn_circuit")
 
 EXIT_OK = 0
 EXIT_INPUT = 2
@@ -27,6 +32,139 @@ class UsageError(Exception):
 class _Parser(argparse.ArgumentParser):
     def error(self, message):  # one clear line, exit 2
         raise UsageError(f"{self.prog}: {message} (see --help)")
+
+
+# ---------------------------------------------------------- argument types
+def _number(text):
+    try:
+        return float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
+
+
+def pos_float(text):
+    """argparse type: a finite number > 0 (NaN, ±inf, 0 and negatives are refused)."""
+    v = _number(text)
+    if not (v > 0 and math.isfinite(v)):
+        raise argparse.ArgumentTypeError(f"expected a finite number > 0, got {text!r}")
+    return v
+
+
+def finite_float(text):
+    """argparse type: a finite number (NaN and ±inf are refused)."""
+    v = _number(text)
+    if not math.isfinite(v):
+        raise argparse.ArgumentTypeError(f"expected a finite number, got {text!r}")
+    return v
+
+
+def _int(text, lo):
+    try:
+        v = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected an integer ≥ {lo}, got {text!r}") from None
+    if v < lo:
+        raise argparse.ArgumentTypeError(f"expected an integer ≥ {lo}, got {text!r}")
+    return v
+
+
+def pos_int(text):
+    """argparse type: an integer ≥ 1."""
+    return _int(text, 1)
+
+
+def nonneg_int(text):
+    """argparse type: an integer ≥ 0 (seeds)."""
+    v = _int(text, 0)
+    if v >= 2 ** 63:
+        raise argparse.ArgumentTypeError(f"expected an integer below 2**63, got {text!r}")
+    return v
+
+
+# ------------------------------------------------- progress, quiet, verbose
+def output_args(p, *, progress: bool = True) -> None:
+    """Add ``-q/--quiet``, ``-v/--verbose`` and (long commands) ``--progress/--no-progress``."""
+    if progress:
+        p.add_argument("--progress", action=argparse.BooleanOptionalAction, default=None,
+                       help="progress on stderr (default: only when stderr is a terminal, not with --json or -q)")
+    p.add_argument("-q", "--quiet", action="store_true", default=argparse.SUPPRESS,
+                   help="no progress and no warnings on stderr; errors only")
+    p.add_argument("-v", "--verbose", action="count", default=argparse.SUPPRESS,
+                   help="diagnostics on stderr through logging (-vv: debug, with tracebacks)")
+
+
+def want_progress(args) -> bool:
+    """Show progress? ``--progress``/``--no-progress`` if given, else only on a terminal
+    (never with ``--json`` or ``-q``)."""
+    p = getattr(args, "progress", None)
+    if p is not None:
+        return bool(p)
+    if getattr(args, "quiet", False) or getattr(args, "json", False):
+        return False
+    try:
+        return sys.stderr.isatty()
+    except (AttributeError, ValueError):
+        return False
+
+
+class _StderrHandler(logging.StreamHandler):
+    """Writes to the *current* ``sys.stderr`` (which tests and callers may replace)."""
+
+    def __init__(self):
+        super().__init__(sys.stderr)
+
+    @property
+    def stream(self):
+        return sys.stderr
+
+    @stream.setter
+    def stream(self, value):
+        pass
+
+
+def _setup_logging(args):
+    """Route the package's log records and Python warnings to stderr; returns an undo."""
+    verbose = getattr(args, "verbose", 0) or 0
+    level = logging.ERROR if getattr(args, "quiet", False) else (
+        logging.WARNING if verbose == 0 else logging.INFO if verbose == 1 else logging.DEBUG)
+    handler = _StderrHandler()
+    handler.setFormatter(logging.Formatter("pdnn-circuit: %(levelname)s: %(message)s"))
+    loggers = [logging.getLogger("pdnn_circuit"), logging.getLogger("py.warnings")]
+    saved = [(lg, lg.level, lg.propagate) for lg in loggers]
+    for lg in loggers:
+        lg.addHandler(handler)
+        lg.setLevel(level)
+        lg.propagate = False
+    logging.captureWarnings(True)
+
+    def undo():
+        logging.captureWarnings(False)
+        for lg, lvl, prop in saved:
+            lg.removeHandler(handler)
+            lg.setLevel(lvl)
+            lg.propagate = prop
+    return undo
+
+
+def _flag_for(parser, args, argv, msg):
+    """Rewrite a library message ``"lam: ..."`` as ``"--lambda: ..."`` when the user typed
+    the flag whose value the library parameter received."""
+    head, sep, rest = msg.partition(":")
+    if not sep or " " in head.strip():
+        return msg
+    sub = None
+    for act in parser._actions:
+        if isinstance(act, argparse._SubParsersAction):
+            sub = act.choices.get(getattr(args, "command", None))
+    if sub is None:
+        return msg
+    typed = [a.split("=", 1)[0] for a in (argv if argv is not None else sys.argv[1:])]
+    for act in sub._actions:
+        if act.dest == head.strip() and act.option_strings:
+            used = [o for o in act.option_strings if o in typed]
+            if used:
+                return used[0] + ":" + rest
+    return msg
 
 
 def _emit_json(obj) -> None:
@@ -43,7 +181,6 @@ def _fmt_vec(v, prec=6):
 def _load_problem(args):
     """QP from a file argument or ``--example`` (exactly one of them)."""
     from .examples import EXAMPLES, example_problem
-    from .qp import load_qp
 
     if args.qp and args.example:
         raise UsageError("give either QP.npz or --example, not both")
@@ -53,13 +190,24 @@ def _load_problem(args):
         return example_problem(args.example), f"example {args.example}"
     if not args.qp:
         raise UsageError("give a QP.npz file or --example NAME")
-    return load_qp(args.qp), args.qp
+    return load_problem_file(args.qp), args.qp
+
+
+def load_problem_file(path):
+    """:func:`~pdnn_circuit.qp.load_qp`, with the file named in every error it raises."""
+    from .qp import load_qp
+
+    try:
+        return load_qp(path)
+    except (ValueError, TypeError, KeyError, IndexError, EOFError) as exc:
+        text = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
+        raise ValueError(text if str(path) in text else f"{path}: {text}") from None
 
 
 def problem_args(p, what="export the circuit of this QP instead") -> None:
     """Add ``--N``, ``--Nu``, ``--example`` and ``--qp`` (an MPC example or a QP file)."""
-    p.add_argument("--N", type=int, default=None, help="MPC prediction horizon (default 3)")
-    p.add_argument("--Nu", type=int, default=None, help="MPC control horizon (default 2)")
+    p.add_argument("--N", type=pos_int, default=None, help="MPC prediction horizon (default 3)")
+    p.add_argument("--Nu", type=pos_int, default=None, help="MPC control horizon (default 2)")
     p.add_argument("--example", metavar="NAME", default=None,
                    help="built-in MPC problem (default paper-circle)")
     p.add_argument("--qp", metavar="FILE.npz", default=None, help=what)
@@ -71,12 +219,11 @@ def problem_from_args(args):
 
     from .examples import EXAMPLES, mpc_example
     from .mpc import PAPER_CIRCLE, PAPER_LANE_CHANGE
-    from .qp import load_qp
 
     if args.qp:
         if args.example or args.N is not None or args.Nu is not None:
             raise UsageError("--qp excludes --example, --N and --Nu")
-        return load_qp(args.qp), args.qp
+        return load_problem_file(args.qp), args.qp
     name = args.example or "paper-circle"
     if name not in EXAMPLES:
         raise UsageError(f"--example: unknown example {name!r} (choose from {', '.join(EXAMPLES)})")
@@ -84,15 +231,25 @@ def problem_from_args(args):
     for flag, v in (("--N", args.N), ("--Nu", args.Nu)):
         if v is not None and v < 1:
             raise UsageError(f"{flag}: must be ≥ 1, got {v}")
+    N = args.N if args.N is not None else base.N
+    Nu = args.Nu if args.Nu is not None else base.Nu
+    check_mpc_size(N, Nu, "--N {N} --Nu {Nu}".format(N=N, Nu=Nu))
     cfg = replace(base, N=args.N if args.N is not None else base.N,
                   Nu=args.Nu if args.Nu is not None else base.Nu)
     return mpc_example(name, cfg).qp, f"example {name} (N = {cfg.N}, Nu = {cfg.Nu})"
 
 
+def check_mpc_size(N, Nu, what, limit="MAX_K"):
+    """Refuse MPC horizons whose QP would exceed the work limit ``limit`` (k ≤ 6N + 6N_u)."""
+    from . import limits
+
+    limits.check(limit, limits.mpc_k(N, Nu), f"{what}: the MPC QP has k = {limits.mpc_k(N, Nu)} neurons, which")
+
+
 def _circuit_args(p):
     p.add_argument("--circuit", default="ideal", metavar="ideal|typical|FILE.toml",
                    help="circuit specification: a preset name or a TOML file (default: ideal)")
-    p.add_argument("--seed", type=int, default=0, help="seed of the sampled component values (default 0)")
+    p.add_argument("--seed", type=nonneg_int, default=0, help="seed of the sampled component values (default 0)")
 
 
 def _cmd_solve(args) -> int:
@@ -130,6 +287,13 @@ examples:
   pdnn-circuit solve --example paper-circle --circuit typical --seed 3
 
 exit codes: 0 success, 2 invalid input or usage, 3 computed but not within tolerance
+
+output: long commands show progress on stderr only when it is a terminal (--progress /
+--no-progress to choose, -q for errors only); -v logs diagnostics, -vv debug details.
+
+work limits (inputs above them exit 2; raise one with the environment variable
+PDNN_LIMIT_<NAME>=<value>, e.g. PDNN_LIMIT_MAX_K=5000):
+{limits}
 """
 
 _EPILOG_SOLVE = """\
@@ -144,22 +308,26 @@ examples:
 
 
 def build_parser() -> argparse.ArgumentParser:
+    from . import limits
     from .examples import EXAMPLES
 
     parser = _Parser(prog="pdnn-circuit", description="Emulate the LVI-PDNN analog QP-solver circuit "
                      "of Li et al. (2016) and close a robot's MPC loop through it.",
-                     epilog=_EPILOG_MAIN, formatter_class=argparse.RawDescriptionHelpFormatter)
+                     epilog=_EPILOG_MAIN.format(limits=limits.help_text()), formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--version", action="version", version=f"pdnn-circuit {__version__}")
+    parser.add_argument("-q", "--quiet", action="store_true", help="errors only on stderr (every command)")
+    parser.add_argument("-v", "--verbose", action="count", default=0,
+                        help="diagnostics on stderr through logging (-vv: debug; every command)")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
 
     p = sub.add_parser("solve", help="solve one QP with the PDNN circuit", epilog=_EPILOG_SOLVE,
                        formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("qp", nargs="?", metavar="QP.npz", help="problem file")
     p.add_argument("--example", metavar="NAME", help="built-in problem: " + ", ".join(EXAMPLES))
-    p.add_argument("--lambda", dest="lam", type=float, default=None, metavar="SECONDS",
+    p.add_argument("--lambda", dest="lam", type=pos_float, default=None, metavar="SECONDS",
                    help="integrator time constant λ = RC (default: the circuit's, 1e-6 s for the presets)")
-    p.add_argument("--tol", type=float, default=1e-6, help="settling tolerance (default 1e-6)")
-    p.add_argument("--max-wall", type=float, default=60.0, metavar="SECONDS",
+    p.add_argument("--tol", type=pos_float, default=1e-6, help="settling tolerance (default 1e-6)")
+    p.add_argument("--max-wall", type=pos_float, default=60.0, metavar="SECONDS",
                    help="wall-time budget of the emulation (default 60 s)")
     p.add_argument("--no-check", action="store_true",
                    help="skip the digital feasibility pre-check (an infeasible QP then ends not_settled)")
@@ -171,6 +339,7 @@ def build_parser() -> argparse.ArgumentParser:
                    help="program the circuit with the Ruiz-scaled QP and unscale its output (default off)")
     _circuit_args(p)
     p.add_argument("--json", action="store_true", help="print one JSON object")
+    output_args(p, progress=False)
     p.set_defaults(func=_cmd_solve)
     from . import cli_bench, cli_circuit, cli_crosscheck, cli_loop
 
@@ -190,9 +359,12 @@ def build_parser() -> argparse.ArgumentParser:
 
 def main(argv=None) -> int:
     """Run the CLI; returns the exit code (``main(["solve", "--example", "paper-circle"])``)."""
+    parser = args = None
+    undo = None
     try:
         parser = build_parser()
         args = parser.parse_args(argv)
+        undo = _setup_logging(args)
         if not getattr(args, "command", None):
             parser.print_help()
             return EXIT_INPUT
@@ -203,21 +375,35 @@ def main(argv=None) -> int:
         return EXIT_INPUT
     except BrokenPipeError:  # e.g. piped into head
         return EXIT_OK
-    except RuntimeError as exc:
-        from .baselines import MissingDependency
-        from .crosscheck import ToolMissing
-
-        if not isinstance(exc, (MissingDependency, ToolMissing)):
-            raise
-        print(f"pdnn-circuit: error: {exc}", file=sys.stderr)
-        return EXIT_INPUT
-    except (ValueError, OSError) as exc:
-        msg = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
-        print(f"pdnn-circuit: error: {msg}", file=sys.stderr)
-        return EXIT_INPUT
     except KeyboardInterrupt:
         print("pdnn-circuit: interrupted", file=sys.stderr)
         return 130
+    except MemoryError:
+        log.debug("out of memory", exc_info=True)
+        print("pdnn-circuit: error: out of memory for this input (the work limits PDNN_LIMIT_* bound "
+              "the sizes; see pdnn-circuit --help)", file=sys.stderr)
+        return EXIT_INPUT
+    except Exception as exc:  # every error ends in one line, never a traceback
+        from .baselines import MissingDependency
+        from .crosscheck import ToolMissing
+
+        known = isinstance(exc, (ValueError, OSError, UnicodeError, MissingDependency, ToolMissing))
+        text = str(exc).strip()
+        msg = text.splitlines()[0] if text else type(exc).__name__
+        if isinstance(exc, OSError) and getattr(exc, "filename", None) is not None and exc.strerror:
+            msg = f"{exc.filename}: {exc.strerror}"
+        if parser is not None and args is not None:
+            msg = _flag_for(parser, args, argv, msg)
+        log.debug("error", exc_info=True)
+        if known:
+            print(f"pdnn-circuit: error: {msg}", file=sys.stderr)
+            return EXIT_INPUT
+        print(f"pdnn-circuit: internal error: {type(exc).__name__}: {msg} (run with -vv for the traceback)",
+              file=sys.stderr)
+        return 1
+    finally:
+        if undo is not None:
+            undo()
 
 
 if __name__ == "__main__":  # pragma: no cover
