@@ -22,9 +22,9 @@ def _cmd_bench(args) -> int:
     import json
 
     from .bench import run_bench
-    from .cli import EXIT_OK, _emit_json
+    from .cli import EXIT_OK, _emit_json, want_progress
 
-    res = run_bench(quick=args.quick, progress=not args.json, fmu=not args.no_fmu)
+    res = run_bench(quick=args.quick, progress=want_progress(args), fmu=not args.no_fmu)
     if args.plot:
         res.plot(args.plot)
     if args.json_out:
@@ -45,4 +45,7 @@ def register(sub, circuit_args) -> None:
     p.add_argument("--plot", metavar="FILE.png", help="scaling plot (time per QP vs k, log-log)")
     p.add_argument("--json-out", metavar="FILE.json", help="also write the JSON result to a file")
     p.add_argument("--json", action="store_true", help="print one JSON object")
+    from .cli import output_args
+
+    output_args(p)
     p.set_defaults(func=_cmd_bench)

@@ -17,6 +17,7 @@ naming the offending key.
 from __future__ import annotations
 
 import argparse
+import sys
 
 __all__ = ["register"]
 
@@ -71,32 +72,56 @@ def _cli():
 # ---------------------------------------------------------------------- report
 def _cmd_report(args) -> int:
     cli = _cli()
+    from . import limits
     from .report import complexity_report, complexity_sweep, parse_range
 
-    rep = complexity_report(args.N, args.Nu)
-    sweep = None
+    if args.Nu > args.N:
+        raise cli.UsageError(f"--Nu: control horizon {args.Nu} exceeds the prediction horizon --N {args.N}")
+    cli.check_mpc_size(args.N, args.Nu, f"report --N {args.N} --Nu {args.Nu}", limit="MAX_REPORT_K")
+    sweep_range = None
     if args.sweep:
         a, b = parse_range(args.sweep)
-        sweep = complexity_sweep(a, b, args.Nu)
+        limits.check("MAX_SWEEP", b - a + 1, f"--sweep {args.sweep}: {b - a + 1} horizons, which")
+        cli.check_mpc_size(b, min(args.Nu, b), f"--sweep {args.sweep} (N = {b})", limit="MAX_REPORT_K")
+        sweep_range = (a, b)
     elif args.plot:
         raise cli.UsageError("report: --plot needs --sweep N_MIN:N_MAX")
+    listing = None
+    if args.list:  # validated (and built) before any output, with or without --json
+        listing = _netlist_listing(args.N, args.Nu, args.list, args.sparse)
+    elif args.sparse:
+        raise cli.UsageError("report: --sparse needs --list NEURONS")
+    rep = complexity_report(args.N, args.Nu)
+    sweep = complexity_sweep(*sweep_range, args.Nu) if sweep_range else None
     if sweep is not None and args.plot:
         sweep.plot(args.plot)
     if args.json:
         out = rep.to_dict()
         if sweep is not None:
             out.update(sweep.to_dict())
+        if listing is not None:
+            out["listing"] = listing
         if args.plot:
             out["plot"] = args.plot
         cli._emit_json(out)
         return cli.EXIT_OK
+    if args.markdown:  # Markdown only: tables, the listing as a code block, the plot as an image
+        parts = [rep.to_markdown()]
+        if listing is not None:
+            parts.append("```\n" + listing + "\n```")
+        if sweep is not None:
+            parts.append(sweep.to_markdown())
+        if args.plot:
+            parts.append(f"![component and operation counts]({args.plot})")
+        print("\n\n".join(parts))
+        return cli.EXIT_OK
     print(rep.to_text())
-    if args.list:
+    if listing is not None:
         print()
-        print(_netlist_listing(args.N, args.Nu, args.list, args.sparse))
+        print(listing)
     if sweep is not None:
         print()
-        print(sweep.to_markdown() if args.markdown else sweep.to_text())
+        print(sweep.to_text())
     if args.plot:
         print(f"plot         {args.plot}")
     return cli.EXIT_OK
@@ -131,9 +156,19 @@ def _cmd_simulate(args) -> int:
     cli = _cli()
     from .transient import simulate
 
+    from . import limits
+    from .spec import get_spec
+
     qp, source = cli._load_problem(args)
+    if args.t_end is not None:
+        lam = get_spec(args.circuit).lam
+        limits.check("MAX_T_LAMBDA", args.t_end / lam,
+                     f"--t-end {args.t_end:g} s = {args.t_end / lam:.3g} λ (λ = {lam:g} s)", unit=" λ")
+    if cli.want_progress(args):
+        sys.stderr.write(f"simulate: running the circuit of {source} ...\n")
     tr = simulate(qp, circuit=args.circuit, seed=args.seed, t_end=args.t_end, nets=args.nets, tol=args.tol,
                   sparse=args.sparse)
+    cli.log.info("simulate: %d steps to t_end = %.4g s in %.3g s", tr.steps, tr.t_end, tr.wall_time)
     if args.csv:
         tr.to_csv(args.csv, units="volts" if args.volts else "problem")
     if args.plot:
@@ -164,7 +199,11 @@ def _cmd_simulate(args) -> int:
 # ------------------------------------------------------------------ montecarlo
 def _cmd_montecarlo(args) -> int:
     cli = _cli()
+    from . import limits
     from .montecarlo import monte_carlo
+
+    limits.check("MAX_SAMPLES", args.samples, f"--samples {args.samples}")
+    limits.check("MAX_CHUNK", args.chunk, f"--chunk {args.chunk}")
 
     if args.N is not None or args.Nu is not None:
         if args.qp or args.example:
@@ -176,6 +215,9 @@ def _cmd_montecarlo(args) -> int:
         Nu = args.Nu if args.Nu is not None else min(PAPER_CIRCLE.Nu, N)
         from dataclasses import replace
 
+        if Nu > N:
+            raise cli.UsageError(f"--Nu: control horizon {Nu} exceeds the prediction horizon --N {N}")
+        cli.check_mpc_size(N, Nu, f"--N {N} --Nu {Nu}")
         qp = mpc_example("paper-circle", replace(PAPER_CIRCLE, N=N, Nu=Nu)).qp
         source = f"paper-circle MPC QP with N = {N}, Nu = {Nu}"
     elif not args.qp and not args.example:
@@ -184,7 +226,7 @@ def _cmd_montecarlo(args) -> int:
     else:
         qp, source = cli._load_problem(args)
     res = monte_carlo(qp, circuit=args.circuit, samples=args.samples, seed=args.seed, tol=args.tol,
-                      chunk=args.chunk, progress=False if args.json else True, sparse=args.sparse,
+                      chunk=args.chunk, progress=cli.want_progress(args), sparse=args.sparse,
                       engine=args.engine)
     if args.plot:
         res.plot(args.plot)
@@ -233,11 +275,12 @@ def register(sub, circuit_args) -> None:
     p.add_argument("--Nu", type=_pos_int, default=2, help="control horizon (default 2; clipped to ≤ N in a sweep)")
     p.add_argument("--sweep", metavar="N_MIN:N_MAX", help="also tabulate N = N_MIN … N_MAX (Nu fixed)")
     p.add_argument("--plot", metavar="FILE.png", help="log-log plot of the sweep (needs --sweep)")
-    p.add_argument("--markdown", action="store_true", help="print the sweep table as Markdown")
+    p.add_argument("--markdown", action="store_true", help="print only Markdown: the counts table (and the sweep's)")
     p.add_argument("--list", metavar="NEURONS", help="also list the netlist's components of these neurons "
                    "(e.g. 1,5 or all), per kind with their nets")
     p.add_argument("--sparse", action="store_true", help="list the sparse netlist (with --list)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
+    _cli().output_args(p, progress=False)
     p.set_defaults(func=_cmd_report)
 
     p = sub.add_parser("simulate", help="the circuit's transient: waveforms (CSV, PNG) and headroom",
@@ -250,12 +293,14 @@ def register(sub, circuit_args) -> None:
     p.add_argument("--nets", default="d", metavar="d|e|s|all|NAMES",
                    help="nets to record: a family (d, Md, s, g, e, MTe, r), 'all', or names d[1],e[3] (default d)")
     p.add_argument("--csv", metavar="FILE", help="write t_s and the nets (problem units) as CSV")
-    p.add_argument("--volts", action="store_true", help="write the CSV in volts instead of problem units")
+    p.add_argument("--volts", action="store_true",
+                   help="write the CSV in volts instead of problem units (columns named d[1]_V, ...)")
     p.add_argument("--plot", metavar="FILE.png", help="plot d(t) like the paper's Fig. 6")
     p.add_argument("--duals", action="store_true", help="also plot the dual neurons")
     p.add_argument("--tol", type=_pos_float, default=1e-6, help="settling tolerance (default 1e-6)")
     p.add_argument("--sparse", action="store_true", help="prune structurally-zero weights")
     p.add_argument("--json", action="store_true", help="print one JSON summary object")
+    _cli().output_args(p)
     p.set_defaults(func=_cmd_simulate)
 
     p = sub.add_parser("montecarlo", help="Monte Carlo over circuit instances: solution error, settling time",
@@ -279,4 +324,5 @@ def register(sub, circuit_args) -> None:
     p.add_argument("--sparse", action="store_true", help="prune structurally-zero weights")
     p.add_argument("--plot", metavar="FILE.png", help="histograms of error and settling time")
     p.add_argument("--json", action="store_true", help="print one JSON object (no progress bar)")
+    _cli().output_args(p)
     p.set_defaults(func=_cmd_montecarlo)

@@ -28,7 +28,11 @@ def _cmd_crosscheck(args) -> int:
 
     from .cli import problem_from_args
 
+    from .cli import want_progress
+
     qp, source = problem_from_args(args)
+    if want_progress(args):
+        sys.stderr.write(f"crosscheck: exporting the circuit of {source}, running {args.tool} and the emulator ...\n")
     kw = dict(circuit=args.circuit, seed=args.seed)
     if args.final_tol is not None:
         kw["final_tol"] = args.final_tol
@@ -60,7 +64,10 @@ def register(sub, circuit_args) -> None:
     from .cli import problem_args
 
     problem_args(p, what="cross-check the circuit of this QP")
-    p.add_argument("--final-tol", type=float, help="tolerance on the final states (problem units)")
+    from .cli import output_args, pos_float
+
+    p.add_argument("--final-tol", type=pos_float, help="tolerance on the final states (problem units)")
     circuit_args(p)
     p.add_argument("--json", action="store_true", help="print one JSON object")
+    output_args(p)
     p.set_defaults(func=_cmd_crosscheck)

@@ -35,11 +35,12 @@ def register(sub, circuit_args) -> None:
     cli.problem_args(p)
     p.add_argument("--sparse", action="store_true", help="the sparse netlist's board (pruned multipliers)")
     p.add_argument("--name", default=None, help="Modelica model name (default PDNN_k<k>_<circuit>_seed<seed>)")
-    p.add_argument("--t-end", dest="t_end", type=float, default=None, metavar="SECONDS",
+    p.add_argument("--t-end", dest="t_end", type=cli.pos_float, default=None, metavar="SECONDS",
                    help="stop time of the experiment annotation (default 1.5 x the ideal settling time)")
     circuit_args(p)
     p.add_argument("-o", "--output", required=True, metavar="DIR", help="directory to write")
     p.add_argument("--json", action="store_true", help="print one JSON object")
+    cli.output_args(p, progress=False)
     p.set_defaults(func=_cmd_export_modelica)
 
 
@@ -47,7 +48,19 @@ def _cmd_export_modelica(args) -> int:
     from .cli import EXIT_OK, _emit_json
     from .modelica_export import export_modelica
 
+    import re
+
+    if args.name is not None and not re.fullmatch(r"[A-Za-z_][A-Za-z0-9_]*", args.name):
+        raise cli.UsageError(f"--name: a Modelica model name is a letter or _ followed by letters, digits "
+                             f"or _, got {args.name!r}")
     qp, source = cli.problem_from_args(args)
+    if args.t_end is not None:
+        from . import limits
+        from .spec import get_spec
+
+        lam = get_spec(args.circuit).lam
+        limits.check("MAX_T_LAMBDA", args.t_end / lam,
+                     f"--t-end {args.t_end:g} s = {args.t_end / lam:.3g} λ (λ = {lam:g} s)", unit=" λ")
     res = export_modelica(qp, args.output, circuit=args.circuit, seed=args.seed, sparse=args.sparse,
                           name=args.name, t_end=args.t_end)
     if args.json:

@@ -68,13 +68,38 @@ def _plot(rows, path):
 
 
 def _cmd_peer(args) -> int:
-    from .cli import EXIT_OK, EXIT_TOLERANCE, _emit_json
-    from .peer import run_folder, summary
+    import sys
+    from pathlib import Path
 
-    rows = run_folder(args.dir, precondition=not args.no_precondition, tol=args.tol,
-                      t_max_lambda=args.t_max, max_wall=args.max_wall,
-                      max_wall_plain=args.max_wall_plain, compare=not args.no_compare,
-                      native_equalities=args.native_equalities)
+    from . import limits
+    from .cli import EXIT_OK, EXIT_TOLERANCE, _emit_json, log, want_progress
+    from .peer import load_peer, run_problem, summary
+
+    limits.check("MAX_T_LAMBDA", args.t_max, f"--t-max {args.t_max:g} λ", unit=" λ")
+    folder = Path(args.dir)
+    if not folder.is_dir():
+        raise ValueError(f"{folder}: not a folder")
+    files = sorted(folder.glob("*.npz"))
+    if not files:
+        raise ValueError(f"{folder}: no .npz problems")
+    problems = []
+    for f in files:  # every problem is read (and refused, naming its file) before any runs
+        try:
+            problems.append(load_peer(f))
+        except (ValueError, TypeError, KeyError, IndexError, OSError, EOFError) as exc:
+            text = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
+            raise ValueError(text if str(f) in text else f"{f}: {text}") from None
+    show = want_progress(args)
+    rows = []
+    for i, prob in enumerate(problems):
+        if show:
+            sys.stderr.write(f"[{i + 1}/{len(problems)}] {prob.name}\n")
+        row = run_problem(prob, precondition=not args.no_precondition, tol=args.tol,
+                          t_max_lambda=args.t_max, max_wall=args.max_wall,
+                          max_wall_plain=args.max_wall_plain, compare=not args.no_compare,
+                          native_equalities=args.native_equalities)[0]
+        log.info("peer: %s %s in %.3g s", prob.name, row.status, row.wall_s)
+        rows.append(row)
     summ = summary(rows)
     summ.update(tol=args.tol, t_max_lambda=args.t_max, precondition=not args.no_precondition,
                 wall_s=sum(r.wall_s + (r.wall_plain_s if r.wall_plain_s != r.wall_s else 0.0) for r in rows))
@@ -111,11 +136,14 @@ def register(sub, circuit_args) -> None:
     p.add_argument("--no-compare", action="store_true", help="skip the before/after comparison run")
     p.add_argument("--native-equalities", action="store_true",
                    help="turn pairs of opposite rows into native equalities (free multipliers)")
-    p.add_argument("--tol", type=float, default=1e-9, help="settling tolerance (default 1e-9)")
-    p.add_argument("--t-max", type=float, default=1e6, metavar="LAMBDAS",
-                   help="circuit-time budget per problem, in λ (default 1e6)")
-    p.add_argument("--max-wall", type=float, default=60.0, metavar="S",
+    from .cli import output_args, pos_float
+
+    p.add_argument("--tol", type=pos_float, default=1e-9, help="settling tolerance (default 1e-9)")
+    p.add_argument("--t-max", type=pos_float, default=1e6, metavar="LAMBDAS",
+                   help="circuit-time budget per problem, in λ (default 1e6; at most MAX_T_LAMBDA)")
+    p.add_argument("--max-wall", type=pos_float, default=60.0, metavar="S",
                    help="wall-time budget of the reported run per problem (default 60 s)")
-    p.add_argument("--max-wall-plain", type=float, default=10.0, metavar="S",
+    p.add_argument("--max-wall-plain", type=pos_float, default=10.0, metavar="S",
                    help="wall-time budget of the comparison run per problem (default 10 s)")
+    output_args(p)
     p.set_defaults(func=_cmd_peer)

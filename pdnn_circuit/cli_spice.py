@@ -33,16 +33,32 @@ def register(sub, circuit_args) -> None:
                        epilog=_EPILOG, formatter_class=argparse.RawDescriptionHelpFormatter)
     cli.problem_args(p)
     p.add_argument("--sparse", action="store_true", help="prune structurally-zero multipliers")
-    p.add_argument("--t-end", dest="t_end", type=float, default=None, metavar="S",
-                   help="transient stop time, s (default: 2x the emulator's settling time)")
-    p.add_argument("--max-step", dest="max_step", type=float, default=None, metavar="S",
+    p.add_argument("--t-end", dest="t_end", type=cli.pos_float, default=None, metavar="S",
+                   help="transient stop time, s (default: 2x the emulator's settling time; "
+                        "at most MAX_T_LAMBDA lambda)")
+    p.add_argument("--max-step", dest="max_step", type=cli.pos_float, default=None, metavar="S",
                    help="maximum time step, s (default lambda/10)")
-    p.add_argument("--tol", type=float, default=1e-6,
+    p.add_argument("--tol", type=cli.pos_float, default=1e-6,
                    help="settling tolerance behind the default stop time (default 1e-6)")
     circuit_args(p)
     p.add_argument("-o", "--output", required=True, metavar="deck.cir", help="deck to write")
     p.add_argument("--json", action="store_true", help="print one JSON object")
+    cli.output_args(p, progress=False)
     p.set_defaults(func=_cmd_export_spice)
+
+
+def _check_t_end(args):
+    """``--t-end`` and ``--max-step`` within the work limit ``MAX_T_LAMBDA`` (in λ of the circuit)."""
+    from . import limits
+    from .spec import get_spec
+
+    lam = get_spec(args.circuit).lam
+    if args.t_end is not None:
+        limits.check("MAX_T_LAMBDA", args.t_end / lam,
+                     f"--t-end {args.t_end:g} s = {args.t_end / lam:.3g} λ (λ = {lam:g} s)", unit=" λ")
+        if args.max_step is not None:
+            limits.check("MAX_T_LAMBDA", args.t_end / args.max_step,
+                         f"--t-end / --max-step = {args.t_end / args.max_step:.3g} steps, which")
 
 
 def _cmd_export_spice(args) -> int:
@@ -55,6 +71,7 @@ def _cmd_export_spice(args) -> int:
     if not (args.tol > 0):
         raise UsageError(f"--tol: must be > 0, got {args.tol:g}")
     qp, source = cli.problem_from_args(args)
+    _check_t_end(args)
     deck = export_deck(qp, circuit=args.circuit, seed=args.seed, sparse=args.sparse, t_end=args.t_end,
                        tol=args.tol, max_step=args.max_step)
     with open(args.output, "w") as fh:

@@ -94,6 +94,21 @@ class ComplexityReport:
                 "paper": dict(self.paper), "netlist": dict(self.netlist), "sparse": dict(self.sparse),
                 "dense_matches_paper": self.dense_matches_paper, "example": self.example}
 
+    def to_markdown(self) -> str:
+        """The counts as a Markdown table (the same numbers as :meth:`to_text`)."""
+        kn = "" if self.k_netlist == self.k else f" (built LVI: k = {self.k_netlist})"
+        lines = [f"PDNN circuit for the MPC QP of {self.example}, N = {self.N}, Nu = {self.Nu}: "
+                 f"k = 6Nu + 6N = {self.k}{kn}", "",
+                 "| | paper | dense | sparse |", "|---|---:|---:|---:|"]
+        for key in COUNT_KEYS:
+            lines.append(f"| {key} | {self.paper[key]} | {self.netlist[key]} | {self.sparse[key]} |")
+        lines.append(f"| operations (1 per component) | {self.paper['operations']} | "
+                     f"{self.netlist['component_operations']} | {self.sparse['component_operations']} |")
+        lines += ["", f"Traditional QP operations (SPEC §5): {self.traditional_qp_operations}.", "",
+                  "Netlist operations: 1 per multiplier, limiter and integrator, inputs − 1 per summer; "
+                  "'1 per component' is the paper's convention."]
+        return "\n".join(lines)
+
     def to_text(self) -> str:
         lines = [f"PDNN circuit for the MPC QP of {self.example}, N = {self.N}, Nu = {self.Nu}: "
                  f"k = 6Nu + 6N = {self.k}" + ("" if self.k_netlist == self.k else

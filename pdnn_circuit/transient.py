@@ -146,13 +146,17 @@ class Transient:
         return float(self.t[-1])
 
     def to_csv(self, path, *, units: str = "problem") -> None:
-        """Write ``t_s,<names…>`` and one row per step; ``units`` ``"problem"`` or ``"volts"``."""
+        """Write ``t_s,<names…>`` and one row per step; ``units`` ``"problem"`` or ``"volts"``.
+
+        The header carries the units: ``t_s`` (circuit seconds), then the net names as
+        they are (``d[1]``: problem units) or with ``_V`` (``d[1]_V``: volts)."""
         if units not in ("problem", "volts"):
             raise ValueError(f"units: must be 'problem' or 'volts', got {units!r}")
         vals = self.values if units == "problem" else self.volts
+        suffix = "" if units == "problem" else "_V"
         with open(path, "w", newline="") as fh:
             w = csv.writer(fh)
-            w.writerow(["t_s"] + list(self.names))
+            w.writerow(["t_s"] + [nm + suffix for nm in self.names])
             for ti, row in zip(self.t, vals):
                 w.writerow([repr(float(ti))] + [repr(float(x)) for x in row])
 

@@ -8,7 +8,7 @@ from __future__ import annotations
 import argparse
 import sys
 
-from ..cli import problem_args, problem_from_args
+from ..cli import output_args, pos_float, problem_args, problem_from_args
 
 __all__ = ["register"]
 
@@ -36,13 +36,14 @@ def register(sub, circuit_args) -> None:
                    help="FMI version: 2 (scalar variables, binaries/linux64) or 3 (arrays, binaries/x86_64-linux, "
                         "buildDescription.xml); default 2")
     p.add_argument("--sparse", action="store_true", help="prune structurally-zero multipliers")
-    p.add_argument("--tol", type=float, default=1e-6, help="start value of the settling tolerance (default 1e-6)")
-    p.add_argument("--lambda", dest="lam", type=float, default=None, metavar="SECONDS",
+    p.add_argument("--tol", type=pos_float, default=1e-6, help="start value of the settling tolerance (default 1e-6)")
+    p.add_argument("--lambda", dest="lam", type=pos_float, default=None, metavar="SECONDS",
                    help="integrator time constant (default: the circuit's, 1e-6 s)")
     p.add_argument("--model-identifier", default="PDNNCircuit", help="C name of the binary (default PDNNCircuit)")
     circuit_args(p)
     p.add_argument("-o", "--output", required=True, metavar="FILE.fmu", help="FMU to write")
     p.add_argument("--json", action="store_true", help="print one JSON object")
+    output_args(p, progress=False)
     p.set_defaults(func=_cmd_export_fmu)
 
 
