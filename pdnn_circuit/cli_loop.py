@@ -12,7 +12,13 @@ __all__ = ["register", "run_scenario", "write_outputs"]
 _EPILOG_COSIM = """\
 Flags override the scenario file; with no arguments the built-in sim/paper_circle.toml
 runs. Outputs go to --out (default results/<scenario>/): log.csv (one row per sample),
-path.png, errors.png, inputs.png, convergence.png (circuit backends), summary.md.
+path.png, errors.png, inputs.png, convergence.png (circuit backends; none with
+--no-figures), summary.md (names the QP solver that produced the run).
+
+A CSV reference (--trajectory-csv, or kind = "csv" in the scenario) is never
+extrapolated: the duration defaults to the data's span (its last t), a longer
+--duration is an error unless --hold-last (scenario key trajectory.hold_last = true)
+holds the last point (the reference stands still there). The data must start at t <= 0.
 
 examples:
   pdnn-circuit cosim
@@ -37,46 +43,61 @@ example:
 def _scenario_from_args(args):
     from dataclasses import replace
 
+    from . import limits
+    from .cli import UsageError, check_mpc_size, log
     from .mpc import MPCConfig
     from .scenario import default_scenario_path, load_scenario
     from .spec import get_spec
 
     sc = load_scenario(args.scenario or default_scenario_path("paper_circle"))
+    log.info("scenario %s from %s", sc.name, args.scenario or "the built-in paper_circle")
     ch = {}
     if args.trajectory and args.trajectory_csv:
-        from .cli import UsageError
-
         raise UsageError("give either --trajectory or --trajectory-csv, not both")
     if args.trajectory:
         ch.update(trajectory=args.trajectory,
                   trajectory_params=sc.trajectory_params if args.trajectory == sc.trajectory else {})
     if args.trajectory_csv:
         ch.update(trajectory="csv", trajectory_params={"file": args.trajectory_csv})
+    if args.hold_last:
+        if ch.get("trajectory", sc.trajectory) != "csv":
+            raise UsageError("--hold-last: only for a CSV reference (--trajectory-csv FILE or kind = \"csv\")")
+        ch["trajectory_params"] = dict(ch.get("trajectory_params", sc.trajectory_params), hold_last=True)
     pose = list(sc.pose0)
+    traj = replace(sc, **ch).make_trajectory() if ch else None
     if ch.get("trajectory", sc.trajectory) != sc.trajectory or args.trajectory_csv:
         # another reference than the scenario's: its initial pose belongs to that
         # scenario, so start on the new reference (at t = 0) unless --x0/--y0/--theta0
         # say otherwise, and name the run after the trajectory (its own results folder)
-        ref = replace(sc, **ch).make_trajectory().reference(0.0)
-        pose = [ref.x, ref.y, ref.theta]
+        ref = traj.reference(0.0) if getattr(traj, "covers", lambda a, b: "")(0.0, 0.0) == "" else None
+        if ref is not None:
+            pose = [ref.x, ref.y, ref.theta]
         ch["name"] = f"cosim_{ch['trajectory']}"
         ch["description"] = f"{ch['trajectory']} reference, started on the reference at t = 0"
     for i, name in enumerate(("x0", "y0", "theta0")):
         v = getattr(args, name)
         if v is not None:
-            if not math.isfinite(v):
-                raise ValueError(f"--{name}: must be finite")
             pose[i] = v
     ch["pose0"] = tuple(pose)
     if args.duration is not None:
         ch["duration"] = args.duration
+    elif args.trajectory_csv:  # the CSV's own span, not the replaced scenario's duration
+        if not traj.span > 0:
+            raise UsageError(f"--trajectory-csv: the data of {traj.source} end at t = {traj.span:g} s; "
+                             f"give --duration")
+        ch["duration"] = traj.span
     mpc = {}
     for name in ("N", "Nu", "q", "r"):
         v = getattr(args, name)
         if v is not None:
             mpc[name] = v
     if mpc:
-        ch["mpc"] = replace(sc.mpc, **mpc) if mpc else sc.mpc
+        N, Nu = mpc.get("N", sc.mpc.N), mpc.get("Nu", sc.mpc.Nu)
+        if Nu > N:
+            flag = "--Nu" if "Nu" in mpc else "--N"
+            raise UsageError(f"{flag}: control horizon Nu = {Nu} exceeds the prediction horizon N = {N}")
+        check_mpc_size(N, Nu, f"--N {N} --Nu {Nu}")
+        ch["mpc"] = replace(sc.mpc, **mpc)
     if args.solver:
         ch["solver"] = args.solver
     if args.circuit:
@@ -85,9 +106,19 @@ def _scenario_from_args(args):
         ch["seed"] = args.seed
     if args.tol is not None:
         ch["tol"] = args.tol
-    if "duration" in ch and not (ch["duration"] > 0 and math.isfinite(ch["duration"])):
-        raise ValueError(f"--duration: must be a finite number > 0, got {ch['duration']}")
-    return replace(sc, **ch) if ch else sc, MPCConfig
+    sc = replace(sc, **ch) if ch else sc
+    dflag = "--duration" if args.duration is not None else "the scenario's duration"
+    limits.check("MAX_COSIM_SAMPLES", sc.duration / sc.mpc.tau,
+                 f"{dflag} {sc.duration:g} s at τ = {sc.mpc.tau:g} s: {sc.duration / sc.mpc.tau:.3g} samples, which")
+    traj = traj or sc.make_trajectory()
+    covers = getattr(traj, "covers", None)
+    if covers is not None:
+        steps = max(1, int(round(sc.duration / sc.mpc.tau)))
+        why = covers(0.0, (steps - 1) * sc.mpc.tau)
+        if why:
+            raise UsageError(f"{dflag} {sc.duration:g} s: {why}; shorten --duration, or hold the last point "
+                             f"with --hold-last (scenario key trajectory.hold_last = true)")
+    return sc, MPCConfig
 
 
 def run_scenario(sc, *, solver=None, progress=False):
@@ -97,6 +128,17 @@ def run_scenario(sc, *, solver=None, progress=False):
     return run_closed_loop(sc.make_trajectory(), duration=sc.duration, config=sc.mpc, pose0=sc.pose0,
                            solver=solver or sc.solver, circuit=sc.circuit, seed=sc.seed, tol=sc.tol,
                            progress=progress)
+
+
+SOLVER_TEXT = {
+    "fmu": "the PDNN circuit, compiled as an FMU (generated C, run through fmpy)",
+    "emulator": "the PDNN circuit, in the Python netlist emulator",
+    "slsqp": "SQP (scipy SLSQP), a digital solver: no circuit",
+    "osqp": "OSQP, a digital solver (the exact reference): no circuit",
+}
+"""What produced a run, per backend name (named in summary.md and the printed summary)."""
+
+CIRCUIT_BACKENDS = ("fmu", "emulator")
 
 
 def write_outputs(result, sc, out_dir, *, figures=True) -> dict:
@@ -109,14 +151,19 @@ def write_outputs(result, sc, out_dir, *, figures=True) -> dict:
     if figures:
         paths.update(closed_loop_figures(result, out_dir))
     s = result.summary()
+    circuit = (f"circuit `{sc.circuit.name}` (seed {sc.seed}, settling tolerance {sc.tol:g})"
+               if result.solver in CIRCUIT_BACKENDS else "no circuit")
     lines = [f"# {sc.name} — {result.solver}", "", sc.description or "", "",
+             f"QP solver: `{result.solver}`, {SOLVER_TEXT.get(result.solver, result.solver)}.", "",
              f"trajectory `{sc.trajectory}`, initial pose {tuple(round(v, 4) for v in sc.pose0)}, "
              f"N = {sc.mpc.N}, N_u = {sc.mpc.Nu}, q = {sc.mpc.q:g}, r = {sc.mpc.r:g}, τ = {sc.mpc.tau:g} s, "
-             f"circuit `{sc.circuit.name}` (seed {sc.seed}), duration {sc.duration:g} s", "",
+             f"{circuit}, duration {sc.duration:g} s", "",
              "| quantity | value |", "|---|---|"]
     for k, v in s.items():
         lines.append(f"| {k} | {v:.6g} |" if isinstance(v, float) else f"| {k} | {v} |")
-    lines += [""] + [f"![{name}]({os.path.basename(p)})" for name, p in paths.items() if p.endswith(".png")]
+    figs = [f"![{name}]({os.path.basename(p)})" for name, p in paths.items() if p.endswith(".png")]
+    if figs:
+        lines += [""] + figs
     paths["summary"] = os.path.join(out_dir, "summary.md")
     with open(paths["summary"], "w") as fh:
         fh.write("\n".join(lines) + "\n")
@@ -126,16 +173,22 @@ def write_outputs(result, sc, out_dir, *, figures=True) -> dict:
 def _cmd_cosim(args) -> int:
     from .cli import EXIT_OK, EXIT_TOLERANCE, _emit_json
 
+    from .cli import log, want_progress
+
     sc, _ = _scenario_from_args(args)
-    res = run_scenario(sc, progress=not args.json)
+    log.info("cosim: %s reference, %g s, solver %s, circuit %s (seed %d)", sc.trajectory, sc.duration,
+             sc.solver, sc.circuit.name, sc.seed)
+    res = run_scenario(sc, progress=want_progress(args))
     out = args.out or os.path.join("results", sc.name)
     paths = write_outputs(res, sc, out, figures=not args.no_figures)
+    log.info("cosim: wrote %s", ", ".join(paths.values()))
     s = res.summary()
     code = EXIT_OK if res.failed_steps == 0 else EXIT_TOLERANCE
     if args.json:
         _emit_json(dict(s, scenario=sc.to_dict(), outputs=paths))
         return code
-    print(f"scenario     {sc.name} ({sc.trajectory}, {res.steps} samples of {res.tau:g} s, solver {res.solver})")
+    print(f"scenario     {sc.name} ({sc.trajectory}, {res.steps} samples of {res.tau:g} s)")
+    print(f"solver       {res.solver}: {SOLVER_TEXT.get(res.solver, res.solver)}")
     print(f"tracking     rms {s['rms_position_error_m']:.4g} m, max {s['max_position_error_m']:.4g} m, "
           f"final {s['final_position_error_m']:.4g} m, max |θ_e| {s['max_abs_heading_error_rad']:.4g} rad")
     print(f"QPs          infeasible (softened) {s['infeasible_steps']}, failed {s['failed_steps']}, "
@@ -144,16 +197,17 @@ def _cmd_cosim(args) -> int:
         print(f"circuit      max settle {s['max_settle_time_s']:.4g} s, real-time margin "
               f"{s['realtime_margin']:.4g}×, min convergence rate {s['min_convergence_rate_per_s']:.4g} 1/s")
     print(f"wall time    {s['wall_time_s']:.3g} s ({s['wall_per_step_s'] * 1e3:.3g} ms per sample)")
-    print(f"outputs      {out}/ (summary.md, log.csv, figures)")
+    print(f"outputs      {out}/ ({', '.join(os.path.basename(p) for p in paths.values())})")
     return code
 
 
 def _cmd_reproduce(args) -> int:
     import numpy as np
 
-    from .cli import EXIT_OK, EXIT_TOLERANCE, _emit_json
+    from .cli import EXIT_OK, EXIT_TOLERANCE, _emit_json, log, want_progress
     from .scenario import default_scenario_path, load_scenario
 
+    show = want_progress(args)
     out = args.out
     rows, all_paths, code = [], {}, EXIT_OK
     from .baselines import available
@@ -170,9 +224,10 @@ def _cmd_reproduce(args) -> int:
     for scen, label, backends in runs:
         sc = load_scenario(default_scenario_path(scen))
         for backend in backends:
-            if not args.json:
+            if show:
                 sys.stderr.write(f"[{done + 1}/{total}] {label} with {backend}\n")
-            res = run_scenario(sc, solver=backend, progress=not args.json)
+            log.info("reproduce: %s with %s", label, backend)
+            res = run_scenario(sc, solver=backend, progress=show)
             done += 1
             d = os.path.join(out, f"{scen}_{backend}")
             all_paths[f"{scen}/{backend}"] = write_outputs(res, sc, d)
@@ -229,6 +284,7 @@ def _cmd_reproduce(args) -> int:
 
 def register(sub, circuit_args) -> None:
     from .backends import BACKENDS
+    from .cli import finite_float, nonneg_int, output_args, pos_float, pos_int
     from .trajectory import TRAJECTORIES
 
     p = sub.add_parser("cosim", help="closed-loop co-simulation of robot, MPC and circuit",
@@ -236,21 +292,25 @@ def register(sub, circuit_args) -> None:
     p.add_argument("scenario", nargs="?", metavar="SCENARIO.toml", help="scenario file (default sim/paper_circle.toml)")
     p.add_argument("--trajectory", choices=sorted(TRAJECTORIES), help="reference trajectory")
     p.add_argument("--trajectory-csv", metavar="FILE", help="reference from a CSV with header t,x,y")
-    p.add_argument("--x0", type=float, help="initial x, m")
-    p.add_argument("--y0", type=float, help="initial y, m")
-    p.add_argument("--theta0", type=float, help="initial heading, rad")
-    p.add_argument("--duration", type=float, metavar="S", help="simulated time, s")
+    p.add_argument("--hold-last", action="store_true",
+                   help="with a CSV reference: hold its last point after the data (else running past it is an error)")
+    p.add_argument("--x0", type=finite_float, help="initial x, m")
+    p.add_argument("--y0", type=finite_float, help="initial y, m")
+    p.add_argument("--theta0", type=finite_float, help="initial heading, rad")
+    p.add_argument("--duration", type=pos_float, metavar="S",
+                   help="simulated time, s (default: the scenario's; with --trajectory-csv the CSV's span)")
     p.add_argument("--solver", choices=BACKENDS, help="QP solver backend")
-    p.add_argument("--N", type=int, help="prediction horizon")
-    p.add_argument("--Nu", type=int, help="control horizon")
-    p.add_argument("--q", type=float, help="state weight (Q = q I)")
-    p.add_argument("--r", type=float, help="increment weight (R = r I)")
+    p.add_argument("--N", type=pos_int, help="prediction horizon")
+    p.add_argument("--Nu", type=pos_int, help="control horizon")
+    p.add_argument("--q", type=pos_float, help="state weight (Q = q I)")
+    p.add_argument("--r", type=pos_float, help="increment weight (R = r I)")
     p.add_argument("--circuit", metavar="ideal|typical|FILE.toml", help="circuit specification")
-    p.add_argument("--seed", type=int, help="board seed")
-    p.add_argument("--tol", type=float, help="circuit settling tolerance")
+    p.add_argument("--seed", type=nonneg_int, help="board seed")
+    p.add_argument("--tol", type=pos_float, help="circuit settling tolerance (every backend checks it)")
     p.add_argument("--out", metavar="DIR", help="output folder (default results/<scenario>/)")
     p.add_argument("--no-figures", action="store_true", help="skip the PNG figures")
     p.add_argument("--json", action="store_true", help="print one JSON object")
+    output_args(p)
     p.set_defaults(func=_cmd_cosim)
 
     p = sub.add_parser("reproduce", help="reproduce the paper's experiments (Figs. 4-15)",
@@ -261,4 +321,5 @@ def register(sub, circuit_args) -> None:
     p.add_argument("--no-typical", action="store_true",
                    help="skip the circle with the typical non-ideal circuit (the slowest run)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
+    output_args(p)
     p.set_defaults(func=_cmd_reproduce)

@@ -121,13 +121,26 @@ def run_closed_loop(trajectory, *, duration: float, config: MPCConfig = MPCConfi
     pose0 : (x, y, θ) — initial pose (m, m, rad)
     solver : str — backend name (``emulator``, ``fmu``, ``slsqp``, ``osqp``), unless ``backend``
     circuit, seed, tol : the circuit backends' specification, board seed, settling tolerance
-    progress : bool — progress on stderr (default: when the run is long)
+    progress : bool — a progress bar on stderr (default False)
     keep_transients : int — how many circuit transients to keep for the figures
     """
-    if not (isinstance(duration, (int, float)) and math.isfinite(duration) and duration > 0):
+    from . import limits
+
+    if isinstance(duration, bool) or not (isinstance(duration, (int, float)) and math.isfinite(duration)
+                                          and duration > 0):
         raise ValueError(f"duration: must be a finite number > 0, got {duration!r}")
+    if isinstance(tol, bool) or not (isinstance(tol, (int, float)) and math.isfinite(tol) and tol > 0):
+        raise ValueError(f"tol: must be a finite number > 0, got {tol!r}")
     tau = config.tau
+    limits.check("MAX_COSIM_SAMPLES", duration / tau,
+                 f"duration: {duration:g} s at τ = {tau:g} s is {duration / tau:.3g} samples, which")
     steps = max(1, int(round(duration / tau)))
+    covers = getattr(trajectory, "covers", None)
+    if covers is not None:
+        why = covers(0.0, (steps - 1) * tau)
+        if why:
+            raise ValueError(f"duration: {duration:g} s, but {why} (no extrapolation: shorten the run "
+                             f"or hold the last point)")
     owned = backend is None
     backend = backend or make_backend(solver, circuit=circuit, seed=seed, tol=tol)
     plant = Unicycle()

@@ -8,6 +8,7 @@ Layout (unknown keys are errors naming the key)::
     kind = "circle"                       # circle | lane_change | figure_eight | csv
     radius = 2.0                          # the kind's own parameters (see trajectory.py)
     # file = "path.csv"                   # for kind = "csv", relative to the scenario file
+    # hold_last = true                    # csv: hold the last point after the data
     [initial_pose]
     x = 2.3                               # m
     y = -0.2                              # m
@@ -21,6 +22,12 @@ Layout (unknown keys are errors naming the key)::
     [circuit]
     preset = "ideal"                      # or "typical"; further CircuitSpec tables may
     seed = 0                              # override it, as in a circuit TOML file
+
+For ``kind = "csv"`` the duration defaults to the end of the CSV's data; a longer
+duration is an error unless ``hold_last = true`` (the reference then stands still at
+the last point). The run starts at t = 0, so the data must start at t ≤ 0. The work
+limits of :mod:`pdnn_circuit.limits` bound ``duration / mpc.tau`` (``MAX_COSIM_SAMPLES``)
+and the MPC QP's size ``6 N + 6 Nu`` (``MAX_K``).
 """
 
 from __future__ import annotations
@@ -28,6 +35,7 @@ from __future__ import annotations
 import os
 from dataclasses import dataclass, field, replace
 
+from . import limits
 from .backends import BACKENDS
 from .mpc import MPCConfig
 from .spec import CircuitSpec, get_spec
@@ -76,7 +84,8 @@ class Scenario:
         if self.trajectory == "csv":
             if "file" not in self.trajectory_params:
                 raise ValueError("trajectory.file: a csv trajectory needs a file")
-            return CsvTrajectory.from_file(self.trajectory_params["file"])
+            return CsvTrajectory.from_file(self.trajectory_params["file"],
+                                           hold_last=bool(self.trajectory_params.get("hold_last", False)))
         return make_trajectory(self.trajectory, **self.trajectory_params)
 
     def with_(self, **changes) -> "Scenario":
@@ -97,6 +106,15 @@ def _number(key, v, *, positive=False):
         raise ValueError(f"{key}: must be finite, got {v!r}")
     if positive and v <= 0:
         raise ValueError(f"{key}: must be > 0, got {v!r}")
+    return v
+
+
+def _mpc_value(key, v):
+    """A TOML value of an [mpc] key: a number or a list of numbers (no strings, no booleans)."""
+    items = v if isinstance(v, list) else [v]
+    for x in items:
+        if isinstance(x, bool) or not isinstance(x, (int, float)):
+            raise ValueError(f"mpc.{key}: must be a number or a list of numbers, got {v!r}")
     return v
 
 
@@ -124,11 +142,16 @@ def scenario_from_mapping(data: dict, *, source: str = "<mapping>", base_dir: st
                              f"(choose from {', '.join(list(TRAJECTORIES) + ['csv'])})")
         params = {k: v for k, v in tr.items() if k != "kind"}
         if kind == "csv":
-            extra = sorted(set(params) - {"file"})
+            extra = sorted(set(params) - {"file", "hold_last"})
             if extra:
-                raise ValueError(f"trajectory.{extra[0]}: unknown key for a csv trajectory (allowed: file)")
+                raise ValueError(f"trajectory.{extra[0]}: unknown key for a csv trajectory "
+                                 f"(allowed: file, hold_last)")
+            if "hold_last" in params and not isinstance(params["hold_last"], bool):
+                raise ValueError(f"trajectory.hold_last: must be true or false, got {params['hold_last']!r}")
             if "file" in params:
-                params["file"] = os.path.join(base_dir, str(params["file"]))
+                if not isinstance(params["file"], str):
+                    raise ValueError(f"trajectory.file: must be a path string, got {params['file']!r}")
+                params["file"] = os.path.join(base_dir, params["file"])
         else:
             allowed = set(TRAJECTORIES[kind].__dataclass_fields__)
             for k, v in params.items():
@@ -152,12 +175,17 @@ def scenario_from_mapping(data: dict, *, source: str = "<mapping>", base_dir: st
     extra = sorted(set(mpc) - _MPC_KEYS)
     if extra:
         raise ValueError(f"mpc.{extra[0]}: unknown key (allowed: {', '.join(sorted(_MPC_KEYS))})")
+    for k, v in mpc.items():
+        _mpc_value(k, v)
     try:
         kw["mpc"] = MPCConfig(**mpc)
     except ValueError as exc:
         raise ValueError(f"mpc.{exc}") from None
     except TypeError as exc:
         raise ValueError(f"mpc: {exc}") from None
+    limits.check("MAX_K", limits.mpc_k(kw["mpc"].N, kw["mpc"].Nu),
+                 f"mpc.N = {kw['mpc'].N}, mpc.Nu = {kw['mpc'].Nu} in {source}: the MPC QP has "
+                 f"k = {limits.mpc_k(kw['mpc'].N, kw['mpc'].Nu)} neurons, which")
     sol = data.get("solver", {})
     if not isinstance(sol, dict):
         raise ValueError(f"solver: expected a [solver] table in {source}")
@@ -188,6 +216,18 @@ def scenario_from_mapping(data: dict, *, source: str = "<mapping>", base_dir: st
             kw["circuit"] = kw["circuit"].with_(name=circ.get("preset", "ideal"))
     else:
         raise ValueError(f"circuit: expected a preset name or a [circuit] table in {source}")
+    if kw.get("trajectory") == "csv" and "file" in kw["trajectory_params"]:
+        traj = CsvTrajectory.from_file(kw["trajectory_params"]["file"],
+                                       hold_last=kw["trajectory_params"].get("hold_last", False))
+        if "duration" not in kw:  # default: the data's span
+            if not traj.span > 0:
+                raise ValueError(f"duration: the data of {traj.source} end at t = {traj.span:g} s; "
+                                 f"give a duration")
+            kw["duration"] = traj.span
+    duration = kw.get("duration", Scenario.duration)
+    tau = kw["mpc"].tau
+    limits.check("MAX_COSIM_SAMPLES", duration / tau,
+                 f"duration = {duration:g} s with mpc.tau = {tau:g} s in {source}: {duration / tau:.3g} samples, which")
     return Scenario(**kw)
 
 
@@ -196,8 +236,14 @@ def load_scenario(path) -> Scenario:
     from .spec import read_toml
 
     path = os.fspath(path)
-    return scenario_from_mapping(read_toml(path, "scenario file"), source=path,
-                                 base_dir=os.path.dirname(os.path.abspath(path)))
+    data = read_toml(path, "scenario file")
+    try:
+        return scenario_from_mapping(data, source=path, base_dir=os.path.dirname(os.path.abspath(path)))
+    except ValueError as exc:  # name the file in every message (the key is already in it)
+        if path in str(exc):
+            raise
+        cls = limits.LimitError if isinstance(exc, limits.LimitError) else ValueError
+        raise cls(f"{path}: {exc}") from None
 
 
 def default_scenario_path(name: str = "paper_circle") -> str:

@@ -153,17 +153,21 @@ class CsvTrajectory(Trajectory):
 
     Derivatives come from a cubic smoothing-free interpolating spline (scipy's
     ``CubicSpline`` with not-a-knot ends), which is exact for cubic data and second-order
-    accurate in the sample spacing otherwise. Outside the sampled interval the spline
-    is extrapolated.
+    accurate in the sample spacing otherwise. The spline is never extrapolated: a time
+    before the first sample or after the last raises ``ValueError``, unless
+    ``hold_last`` holds the last point after the data (the reference then stands still
+    at the last position, with the last heading, ``v_r = ω_r = 0``).
 
     Parameters
     ----------
     t, x, y : array_like — samples (s, m, m), at least 4, strictly increasing ``t``.
+    source : str — where the samples came from (named in messages)
+    hold_last : bool — hold the last point after the data instead of refusing
     """
 
     name = "csv"
 
-    def __init__(self, t, x, y, source: str = "<array>"):
+    def __init__(self, t, x, y, source: str = "<array>", *, hold_last: bool = False):
         from scipy.interpolate import CubicSpline
 
         t, x, y = (np.asarray(a, dtype=float).ravel() for a in (t, x, y))
@@ -176,39 +180,72 @@ class CsvTrajectory(Trajectory):
         if np.any(np.diff(t) <= 0):
             raise ValueError(f"{source}: column t must be strictly increasing")
         self.source = source
+        self.hold_last = bool(hold_last)
         self._sx = CubicSpline(t, x)
         self._sy = CubicSpline(t, y)
         self.t_range = (float(t[0]), float(t[-1]))
 
+    @property
+    def span(self) -> float:
+        """End of the data, s: the longest run from t = 0 that needs no held point."""
+        return self.t_range[1]
+
+    def covers(self, t_from: float, t_to: float) -> str:
+        """``""`` when references at ``t_from … t_to`` (s) come from the data (or a held
+        last point), else a sentence saying why not."""
+        t0, t1 = self.t_range
+        if t_from < t0 - 1e-9 * max(1.0, abs(t0)):
+            return f"the reference data of {self.source} start at t = {t0:g} s, after t = {t_from:g} s"
+        if not self.hold_last and t_to > t1 + 1e-9 * max(1.0, abs(t1)):
+            return f"the reference data of {self.source} end at t = {t1:g} s, before t = {t_to:g} s"
+        return ""
+
+    def reference(self, t: float) -> Reference:
+        why = self.covers(t, t)
+        if why:
+            raise ValueError(f"trajectory: {why} (no extrapolation; hold the last point with hold_last)")
+        if t > self.t_range[1]:  # held: stand still at the last point with the last heading
+            last = Trajectory.reference(self, self.t_range[1])
+            return Reference(t=float(t), x=last.x, y=last.y, theta=last.theta, v=0.0, omega=0.0)
+        return Trajectory.reference(self, t)
+
     @classmethod
-    def from_file(cls, path) -> "CsvTrajectory":
-        """Read a CSV with a header line naming at least the columns ``t,x,y``."""
+    def from_file(cls, path, *, hold_last: bool = False) -> "CsvTrajectory":
+        """Read a CSV with a header line naming at least the columns ``t,x,y``.
+
+        Errors (missing file, not text, bad header or rows) raise ``ValueError`` naming
+        the file."""
         import csv
         import os
 
         path = os.fspath(path)
         if not os.path.isfile(path):
             raise ValueError(f"{path}: no such file")
-        with open(path, newline="") as fh:
-            reader = csv.reader(fh)
-            try:
-                header = [h.strip() for h in next(reader)]
-            except StopIteration:
-                raise ValueError(f"{path}: empty file") from None
-            missing = [c for c in ("t", "x", "y") if c not in header]
-            if missing:
-                raise ValueError(f"{path}: header lacks column(s) {', '.join(missing)} (need t,x,y)")
-            idx = [header.index(c) for c in ("t", "x", "y")]
-            rows = []
-            for lineno, row in enumerate(reader, start=2):
-                if not row or all(not c.strip() for c in row):
-                    continue
+        try:
+            with open(path, newline="", encoding="utf-8") as fh:
+                reader = csv.reader(fh)
                 try:
-                    rows.append([float(row[i]) for i in idx])
-                except (ValueError, IndexError):
-                    raise ValueError(f"{path}: line {lineno} is not numeric t,x,y") from None
+                    header = [h.strip() for h in next(reader)]
+                except StopIteration:
+                    raise ValueError(f"{path}: empty file") from None
+                missing = [c for c in ("t", "x", "y") if c not in header]
+                if missing:
+                    raise ValueError(f"{path}: header lacks column(s) {', '.join(missing)} (need t,x,y)")
+                idx = [header.index(c) for c in ("t", "x", "y")]
+                rows = []
+                for lineno, row in enumerate(reader, start=2):
+                    if not row or all(not c.strip() for c in row):
+                        continue
+                    try:
+                        rows.append([float(row[i]) for i in idx])
+                    except (ValueError, IndexError):
+                        raise ValueError(f"{path}: line {lineno} is not numeric t,x,y") from None
+        except UnicodeDecodeError:
+            raise ValueError(f"{path}: not a UTF-8 text CSV file") from None
+        except csv.Error as exc:
+            raise ValueError(f"{path}: not a CSV file ({exc})") from None
         data = np.array(rows, dtype=float).reshape(-1, 3)
-        return cls(data[:, 0], data[:, 1], data[:, 2], source=path)
+        return cls(data[:, 0], data[:, 1], data[:, 2], source=path, hold_last=hold_last)
 
     def derivatives(self, t):
         sx, sy = self._sx, self._sy
