@@ -127,18 +127,26 @@ def _setup_logging(args):
     verbose = getattr(args, "verbose", 0) or 0
     level = logging.ERROR if getattr(args, "quiet", False) else (
         logging.WARNING if verbose == 0 else logging.INFO if verbose == 1 else logging.DEBUG)
+    import warnings
+
     handler = _StderrHandler()
     handler.setFormatter(logging.Formatter("pdnn-circuit: %(levelname)s: %(message)s"))
-    loggers = [logging.getLogger("pdnn_circuit"), logging.getLogger("py.warnings")]
+    loggers = [logging.getLogger("pdnn_circuit")]
     saved = [(lg, lg.level, lg.propagate) for lg in loggers]
     for lg in loggers:
         lg.addHandler(handler)
         lg.setLevel(level)
         lg.propagate = False
-    logging.captureWarnings(True)
+    shown = warnings.showwarning
+
+    def showwarning(message, category, filename, lineno, file=None, line=None):  # one line per warning
+        log.warning("%s: %s", category.__name__, str(message).strip().replace("\n", " "))
+        log.debug("(warning raised at %s:%s)", filename, lineno)
+
+    warnings.showwarning = showwarning
 
     def undo():
-        logging.captureWarnings(False)
+        warnings.showwarning = shown
         for lg, lvl, prop in saved:
             lg.removeHandler(handler)
             lg.setLevel(lvl)

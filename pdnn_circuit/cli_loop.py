@@ -107,16 +107,21 @@ def _scenario_from_args(args):
     if args.tol is not None:
         ch["tol"] = args.tol
     sc = replace(sc, **ch) if ch else sc
-    dflag = "--duration" if args.duration is not None else "the scenario's duration"
+    dflag = (f"--duration {sc.duration:g} s" if args.duration is not None else
+             f"the duration {sc.duration:g} s (the data's span)" if args.trajectory_csv else
+             f"the scenario's duration {sc.duration:g} s")
     limits.check("MAX_COSIM_SAMPLES", sc.duration / sc.mpc.tau,
-                 f"{dflag} {sc.duration:g} s at τ = {sc.mpc.tau:g} s: {sc.duration / sc.mpc.tau:.3g} samples, which")
+                 f"{dflag} at τ = {sc.mpc.tau:g} s: {sc.duration / sc.mpc.tau:.3g} samples, which")
     traj = traj or sc.make_trajectory()
     covers = getattr(traj, "covers", None)
     if covers is not None:
+        if covers(0.0, 0.0):
+            raise UsageError(f"{covers(0.0, 0.0)}: the run starts at t = 0, so the data must start at t ≤ 0 "
+                             f"(no extrapolation)")
         steps = max(1, int(round(sc.duration / sc.mpc.tau)))
         why = covers(0.0, (steps - 1) * sc.mpc.tau)
         if why:
-            raise UsageError(f"{dflag} {sc.duration:g} s: {why}; shorten --duration, or hold the last point "
+            raise UsageError(f"{dflag}: {why}; shorten --duration, or hold the last point "
                              f"with --hold-last (scenario key trajectory.hold_last = true)")
     return sc, MPCConfig
 

@@ -48,7 +48,7 @@ def register(sub, circuit_args) -> None:
 
 
 def _check_t_end(args):
-    """``--t-end`` and ``--max-step`` within the work limit ``MAX_T_LAMBDA`` (in λ of the circuit)."""
+    """``--t-end`` within the work limit ``MAX_T_LAMBDA`` (in λ of the circuit)."""
     from . import limits
     from .spec import get_spec
 
@@ -56,9 +56,6 @@ def _check_t_end(args):
     if args.t_end is not None:
         limits.check("MAX_T_LAMBDA", args.t_end / lam,
                      f"--t-end {args.t_end:g} s = {args.t_end / lam:.3g} λ (λ = {lam:g} s)", unit=" λ")
-        if args.max_step is not None:
-            limits.check("MAX_T_LAMBDA", args.t_end / args.max_step,
-                         f"--t-end / --max-step = {args.t_end / args.max_step:.3g} steps, which")
 
 
 def _cmd_export_spice(args) -> int:
