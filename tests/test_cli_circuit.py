@@ -92,7 +92,7 @@ def test_montecarlo_json(solve_cli, fast_toml):
 def test_montecarlo_horizons_and_progress(solve_cli, fast_toml, tmp_path):
     png = tmp_path / "mc.png"
     r = solve_cli(["montecarlo", "--N", "3", "--Nu", "1", "--circuit", fast_toml, "--samples", "4",
-                   "--chunk", "2", "--plot", png])
+                   "--chunk", "2", "--plot", png, "--progress"])  # stderr is not a terminal here
     assert r.code == 0, r.err
     assert "4/4" in r.err and "settled" in r.out
     assert png.stat().st_size > 1000

@@ -91,7 +91,7 @@ def test_volts_csv(qp, tmp_path):
     tr = simulate(qp, circuit=TYPICAL_FAST, nets=["d[1]", "s[2]"], t_end=5e-6)
     tr.to_csv(tmp_path / "v.csv", units="volts")
     header, data = _read_csv(tmp_path / "v.csv")
-    assert header == ["t_s", "d[1]", "s[2]"]
+    assert header == ["t_s", "d[1]_V", "s[2]_V"]  # volts: the unit is in the column name
     np.testing.assert_allclose(data[:, 1:], tr.volts)
 
 
