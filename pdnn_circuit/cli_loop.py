@@ -123,7 +123,28 @@ def _scenario_from_args(args):
         if why:
             raise UsageError(f"{dflag}: {why}; shorten --duration, or hold the last point "
                              f"with --hold-last (scenario key trajectory.hold_last = true)")
+    _check_first_qp(sc, traj, args)
     return sc, MPCConfig
+
+
+def _check_first_qp(sc, traj, args):
+    """Build the first sample's MPC QP before any backend starts, so that weights or a pose
+    whose QP is not finite are refused naming the flags that set them."""
+    import numpy as np
+
+    from .cli import UsageError
+    from .mpc import build_qp
+    from .plant import tracking_error
+
+    with np.errstate(all="ignore"):
+        try:
+            ref = traj.reference(0.0)
+            build_qp(tracking_error(np.asarray(sc.pose0, dtype=float), ref), np.zeros(2), ref.v, ref.omega, sc.mpc)
+        except ValueError as exc:
+            given = [flag for flag, name in (("--q", "q"), ("--r", "r"), ("--x0", "x0"), ("--y0", "y0"),
+                                             ("--theta0", "theta0")) if getattr(args, name) is not None]
+            hint = f" (check {', '.join(given)})" if given else ""
+            raise UsageError(f"the MPC QP of the first sample is not valid: {exc}{hint}") from None
 
 
 def run_scenario(sc, *, solver=None, progress=False):

@@ -95,6 +95,10 @@ class CosimResult:
                 w.writerow([self.log[c][i] if c == "status" else f"{self.log[c][i]:.10g}" for c in LOG_COLUMNS])
 
 
+def _fmt3(v) -> str:
+    return "(" + ", ".join(f"{float(x):.3g}" for x in v) + ")"
+
+
 def _feasible(prob, last_du) -> bool:
     """Is the sample's QP feasible? Cheap certificates first (Δu = 0, the previous
     increments shifted by one sample), the phase-1 LP only when both fail."""
@@ -159,12 +163,17 @@ def run_closed_loop(trajectory, *, duration: float, config: MPCConfig = MPCConfi
             t = k * tau
             ref = trajectory.reference(t)
             x_e = tracking_error(pose, ref)
-            prob = build_qp(x_e, u_prev, ref.v, ref.omega, config)
-            softened = False
-            if not _feasible(prob, last_du):
-                prob = build_qp(x_e, u_prev, ref.v, ref.omega, config, soften_state=True)
-                softened = True
-                infeasible += 1
+            try:
+                with np.errstate(over="ignore", invalid="ignore"):  # an overflow is reported below
+                    prob = build_qp(x_e, u_prev, ref.v, ref.omega, config)
+                softened = False
+                if not _feasible(prob, last_du):
+                    prob = build_qp(x_e, u_prev, ref.v, ref.omega, config, soften_state=True)
+                    softened = True
+                    infeasible += 1
+            except ValueError as exc:  # e.g. weights so large that the QP overflows double precision
+                raise ValueError(f"the MPC QP of sample {k} (t = {t:g} s) is not valid: {exc} (q = {config.q:g}, "
+                                 f"r = {config.r:g}, tracking error {_fmt3(x_e)})") from None
             res = backend.solve(prob, record=k in keep_at)  # transients only for the figures
             du = np.asarray(res.du, dtype=float)
             if res.status != "solved" or not np.all(np.isfinite(du)):

@@ -189,6 +189,13 @@ def test_digital_solver_failure_is_a_failed_sample_not_a_crash(solve_cli, tmp_pa
     assert "Traceback" not in res.err
 
 
+def test_overflowing_weights_say_which_sample_and_weights(solve_cli, tmp_path):
+    res = solve_cli(COSIM + ["--out", tmp_path, "--q", "1e300"])  # warnings may precede the error line
+    assert res.code == 2 and "Traceback" not in res.err, res.err
+    last = res.err.strip().splitlines()[-1]
+    assert last.startswith("pdnn-circuit: error:") and "not valid" in last and "q = 1e+300" in last, last
+
+
 def test_unexpected_errors_end_in_one_line(solve_cli, monkeypatch):
     import pdnn_circuit.report as report
 
