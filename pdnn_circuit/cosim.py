@@ -124,6 +124,10 @@ class CosimResult:
                 w.writerow([self.log[c][i] if c == "status" else f"{self.log[c][i]:.10g}" for c in LOG_COLUMNS])
 
 
+def _fmt3(v) -> str:
+    return "(" + ", ".join(f"{float(x):.3g}" for x in v) + ")"
+
+
 def _feasible(prob, last_du) -> bool:
     """Is the sample's QP feasible? Cheap certificates first (Δu = 0, the previous
     increments shifted by one sample), the phase-1 LP only when both fail."""
@@ -150,13 +154,26 @@ def run_closed_loop(trajectory, *, duration: float, config: MPCConfig = MPCConfi
     pose0 : (x, y, θ) — initial pose (m, m, rad)
     solver : str — backend name (``emulator``, ``fmu``, ``slsqp``, ``osqp``), unless ``backend``
     circuit, seed, tol : the circuit backends' specification, board seed, settling tolerance
-    progress : bool — progress on stderr (default: when the run is long)
+    progress : bool — a progress bar on stderr (default False)
     keep_transients : int — how many circuit transients to keep for the figures
     """
-    if not (isinstance(duration, (int, float)) and math.isfinite(duration) and duration > 0):
+    from . import limits
+
+    if isinstance(duration, bool) or not (isinstance(duration, (int, float)) and math.isfinite(duration)
+                                          and duration > 0):
         raise ValueError(f"duration: must be a finite number > 0, got {duration!r}")
+    if isinstance(tol, bool) or not (isinstance(tol, (int, float)) and math.isfinite(tol) and tol > 0):
+        raise ValueError(f"tol: must be a finite number > 0, got {tol!r}")
     tau = config.tau
+    limits.check("MAX_COSIM_SAMPLES", duration / tau,
+                 f"duration: {duration:g} s at τ = {tau:g} s is {duration / tau:.3g} samples, which")
     steps = max(1, int(round(duration / tau)))
+    covers = getattr(trajectory, "covers", None)
+    if covers is not None:
+        why = covers(0.0, (steps - 1) * tau)
+        if why:
+            raise ValueError(f"duration: {duration:g} s, but {why} (no extrapolation: shorten the run "
+                             f"or hold the last point)")
     owned = backend is None
     backend = backend or make_backend(solver, circuit=circuit, seed=seed, tol=tol)
     plant = Unicycle()
@@ -175,12 +192,17 @@ def run_closed_loop(trajectory, *, duration: float, config: MPCConfig = MPCConfi
             t = k * tau
             ref = trajectory.reference(t)
             x_e = tracking_error(pose, ref)
-            prob = build_qp(x_e, u_prev, ref.v, ref.omega, config)
-            softened = False
-            if not _feasible(prob, last_du):
-                prob = build_qp(x_e, u_prev, ref.v, ref.omega, config, soften_state=True)
-                softened = True
-                infeasible += 1
+            try:
+                with np.errstate(over="ignore", invalid="ignore"):  # an overflow is reported below
+                    prob = build_qp(x_e, u_prev, ref.v, ref.omega, config)
+                softened = False
+                if not _feasible(prob, last_du):
+                    prob = build_qp(x_e, u_prev, ref.v, ref.omega, config, soften_state=True)
+                    softened = True
+                    infeasible += 1
+            except ValueError as exc:  # e.g. weights so large that the QP overflows double precision
+                raise ValueError(f"the MPC QP of sample {k} (t = {t:g} s) is not valid: {exc} (q = {config.q:g}, "
+                                 f"r = {config.r:g}, tracking error {_fmt3(x_e)})") from None
             res = backend.solve(prob, record=k in keep_at)  # transients only for the figures
             du = np.asarray(res.du, dtype=float)
             if res.status != "solved" or not np.all(np.isfinite(du)):
