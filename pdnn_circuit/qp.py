@@ -170,6 +170,10 @@ class QP:
             raise ValueError(f"W: not positive semidefinite (smallest eigenvalue {lam_min:.3g})")
         E, b = self._pair("E", self.E, "b", self.b, n)
         Aeq, beq = self._pair("Aeq", self.Aeq, "beq", self.beq, n)
+        from . import limits
+
+        k = n + E.shape[0] + Aeq.shape[0]
+        limits.check("MAX_K", k, f"QP with n = {n}, m = {E.shape[0]}, meq = {Aeq.shape[0]}: k = {k} neurons")
         lb = np.full(n, -np.inf) if self.lb is None else _vector("lb", self.lb, n, allow_inf="-")
         ub = np.full(n, np.inf) if self.ub is None else _vector("ub", self.ub, n, allow_inf="+")
         bad = np.flatnonzero(lb > ub)
@@ -356,6 +360,44 @@ class QP:
 _NPZ_KEYS = ("W", "c", "E", "b", "lb", "ub", "Aeq", "beq", "constant")
 
 
+def _check_npz_sizes(path: str) -> None:
+    """Refuse an ``.npz`` whose arrays would exceed the work limit ``MAX_K`` — read from
+    the arrays' headers, before any is loaded (a small compressed file can hold a huge
+    matrix)."""
+    import zipfile
+
+    from . import limits
+
+    try:
+        zf = zipfile.ZipFile(path)
+    except (zipfile.BadZipFile, OSError):
+        return  # not a zip: np.load says what it is
+    shapes = {}
+    with zf:
+        for key in _NPZ_KEYS:
+            name = key + ".npy"
+            if name not in zf.namelist():
+                continue
+            try:
+                with zf.open(name) as fh:
+                    version = np.lib.format.read_magic(fh)
+                    read = (np.lib.format.read_array_header_1_0 if version == (1, 0)
+                            else np.lib.format.read_array_header_2_0)
+                    shape, _, _ = read(fh, max_header_size=100_000)
+            except (ValueError, OSError, EOFError, zipfile.BadZipFile):
+                continue  # unreadable header: np.load reports it
+            shapes[key] = tuple(int(x) for x in shape)
+    kmax = limits.get("MAX_K")
+    for key, shape in shapes.items():
+        size = int(np.prod(shape, dtype=object)) if shape else 1
+        if size > kmax * kmax:
+            limits.check("MAX_K", max(shape) if shape else 1, f"{path}: {key} of shape {shape}")
+    n = shapes.get("W", (0,))[0] if shapes.get("W") else 0
+    m = shapes.get("E", (0,))[0] if shapes.get("E") else 0
+    p = shapes.get("Aeq", (0,))[0] if shapes.get("Aeq") else 0
+    limits.check("MAX_K", n + m + p, f"{path}: n = {n}, m = {m}, meq = {p}: k = {n + m + p} neurons")
+
+
 def load_qp(path) -> QP:
     """Read a :class:`QP` from an ``.npz`` with keys ``W, c`` and optionally
     ``E, b, lb, ub, Aeq, beq`` (missing bounds are ±inf) and ``constant`` (the objective's
@@ -370,6 +412,7 @@ def load_qp(path) -> QP:
     path = os.fspath(path)
     if not os.path.isfile(path):
         raise ValueError(f"{path}: no such file")
+    _check_npz_sizes(path)
     try:
         with np.load(path, allow_pickle=False) as z:
             if not hasattr(z, "files"):

@@ -265,3 +265,23 @@ def test_fmu_closed_loop_reports_saturated_samples():
                           circuit=CircuitSpec(name="overscaled", rail=1.0, scale=100.0))
     s = res.summary()
     assert s["saturated_steps"] > 0 and s["failed_steps"] >= s["saturated_steps"]
+
+
+def test_huge_npz_is_refused_from_its_headers(tmp_path, capsys):
+    # a small file whose W header claims 12000 × 12000 (1.15 GB): refused before loading
+    import io
+    import zipfile
+
+    path = tmp_path / "huge.npz"
+    with zipfile.ZipFile(path, "w") as zf:
+        for key, shape in (("W", (12000, 12000)), ("c", (12000,))):
+            buf = io.BytesIO()
+            np.lib.format.write_array_header_1_0(
+                buf, {"descr": "<f8", "fortran_order": False, "shape": shape})
+            zf.writestr(key + ".npy", buf.getvalue())
+    t0 = time.perf_counter()
+    code, out, err = run_cli(["solve", path], capsys)
+    assert code == 2 and "MAX_K" in err and "PDNN_LIMIT_MAX_K" in err
+    assert time.perf_counter() - t0 < 5.0
+    with pytest.raises(ValueError, match="MAX_K"):
+        QP(W=np.eye(2001), c=np.zeros(2001))
