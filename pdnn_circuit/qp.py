@@ -160,6 +160,12 @@ class QP:
         if n == 0:
             raise ValueError("W: the problem has no variables")
         c = _vector("c", self.c, n)
+        E, b = self._pair("E", self.E, "b", self.b, n)
+        Aeq, beq = self._pair("Aeq", self.Aeq, "beq", self.beq, n)
+        from . import limits
+
+        k = n + E.shape[0] + Aeq.shape[0]
+        limits.check("MAX_K", k, f"QP with n = {n}, m = {E.shape[0]}, meq = {Aeq.shape[0]}: k = {k} neurons")
         scale = max(1.0, float(np.max(np.abs(W))))
         asym = float(np.max(np.abs(W - W.T)))
         if asym > _SYM_RTOL * scale:
@@ -168,12 +174,6 @@ class QP:
         lam_min = float(np.linalg.eigvalsh(W)[0])
         if lam_min < -_PSD_RTOL * scale:
             raise ValueError(f"W: not positive semidefinite (smallest eigenvalue {lam_min:.3g})")
-        E, b = self._pair("E", self.E, "b", self.b, n)
-        Aeq, beq = self._pair("Aeq", self.Aeq, "beq", self.beq, n)
-        from . import limits
-
-        k = n + E.shape[0] + Aeq.shape[0]
-        limits.check("MAX_K", k, f"QP with n = {n}, m = {E.shape[0]}, meq = {Aeq.shape[0]}: k = {k} neurons")
         lb = np.full(n, -np.inf) if self.lb is None else _vector("lb", self.lb, n, allow_inf="-")
         ub = np.full(n, np.inf) if self.ub is None else _vector("ub", self.ub, n, allow_inf="+")
         bad = np.flatnonzero(lb > ub)
