@@ -32,8 +32,10 @@ def closed_loop_kappa(spec, lvi) -> float:
 
     if spec.scale != "auto":
         return float(spec.scale)
+    if not np.isfinite(spec.rail):
+        return 1.0  # what choose_scale gives without rails, without its ideal run
     kappa, _ = choose_scale(lvi, spec.rail, spec.headroom)
-    return kappa if not np.isfinite(spec.rail) else 0.5 * kappa
+    return 0.5 * kappa
 
 
 @dataclass(frozen=True, eq=False)

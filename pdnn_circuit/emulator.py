@@ -449,7 +449,9 @@ def prepare(qp_or_lvi, circuit, *, seed=0, sparse=False, batch=1, lam=None):
     net = build_netlist(lvi, sparse=sparse)
     real = realize(net, spec, seed=seed, batch=batch)
     peaks = None
-    if spec.scale == "auto":
+    if spec.scale == "auto" and not np.isfinite(spec.rail):
+        kappa = 1.0  # what choose_scale gives without rails, without its ideal run
+    elif spec.scale == "auto":
         kappa, peaks = choose_scale(lvi, spec.rail, spec.headroom)
     else:
         kappa = float(spec.scale)
