@@ -462,7 +462,9 @@ def compile_sources(src_dir, out_so, c_files=_C_FILES[2], cc=None):
            *[os.path.join(src_dir, f) for f in c_files], "-lm"]
     res = subprocess.run(cmd, capture_output=True, text=True)
     if res.returncode != 0:
-        raise RuntimeError(f"compiling the FMU failed:\n{' '.join(cmd)}\n{res.stderr}")
+        errors = [ln for ln in res.stderr.splitlines() if "error" in ln.lower()]
+        first = errors[0].strip() if errors else (res.stderr.strip().splitlines() or ["no message"])[0]
+        raise RuntimeError(f"compiling the FMU failed: {first}\n{' '.join(cmd)}\n{res.stderr}")
     return out_so
 
 
