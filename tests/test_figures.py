@@ -22,15 +22,25 @@ TOL = 1e-6
 
 @pytest.fixture
 def saved(monkeypatch):
-    """Every figure saved while the test runs, by file name (spies on ``Figure.savefig``)."""
+    """Every figure saved while the test runs, by file name (spies on the one writer of
+    figures, :func:`pdnn_circuit.atomic.atomic_savefig`, and on ``Figure.savefig``)."""
+    import pdnn_circuit.atomic as atomic
+
     figs = {}
     real = Figure.savefig
+    real_atomic = atomic.atomic_savefig
 
     def spy(self, fname, *args, **kw):
-        figs[os.path.basename(str(fname))] = self
+        if isinstance(fname, (str, os.PathLike)):
+            figs[os.path.basename(str(fname))] = self
         return real(self, fname, *args, **kw)
 
+    def spy_atomic(fig, path, **kw):
+        figs[os.path.basename(str(path))] = fig
+        return real_atomic(fig, path, **kw)
+
     monkeypatch.setattr(Figure, "savefig", spy)
+    monkeypatch.setattr(atomic, "atomic_savefig", spy_atomic)
     return figs
 
 
