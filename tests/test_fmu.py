@@ -6,7 +6,6 @@ Every test needs gcc; it skips without it, or fails when ``PDNN_REQUIRE_TOOLS`` 
 
 from __future__ import annotations
 
-import ctypes
 import os
 import shutil
 import subprocess
@@ -55,8 +54,9 @@ class Slave:
 
     def __init__(self, path, name="inst", tol=None, params=None, init=True):
         from fmpy import extract, read_model_description
-        from fmpy.fmi2 import (FMU2Slave, fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE,
-                               fmi2CallbackFunctions, fmi2CallbackLoggerTYPE)
+        from fmpy.fmi2 import FMU2Slave
+
+        from pdnn_circuit.fmu.runner import fmi2_callbacks
 
         self.md = read_model_description(str(path))
         self.vr = {v.name: v.valueReference for v in self.md.modelVariables}
@@ -67,16 +67,7 @@ class Slave:
         def logger(env, inst, status, cat, msg):
             self.messages.append((status, msg.decode()))
 
-        cb = fmi2CallbackFunctions()
-        self._logger = fmi2CallbackLoggerTYPE(logger)
-        cb.logger = self._logger
-        libc = ctypes.CDLL(None)
-        libc.calloc.restype = ctypes.c_void_p
-        libc.calloc.argtypes = [ctypes.c_size_t, ctypes.c_size_t]
-        libc.free.argtypes = [ctypes.c_void_p]
-        cb.allocateMemory = fmi2CallbackAllocateMemoryTYPE(libc.calloc)
-        cb.freeMemory = fmi2CallbackFreeMemoryTYPE(libc.free)
-        self._cb = cb
+        self._cb = cb = fmi2_callbacks(logger)
         self.s = FMU2Slave(guid=self.md.guid, unzipDirectory=self.dir,
                            modelIdentifier=self.md.coSimulation.modelIdentifier, instanceName=name)
         self.s.instantiate(callbacks=cb)

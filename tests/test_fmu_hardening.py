@@ -218,19 +218,9 @@ class Inst:
             self.s.instantiate(logMessage=lambda env, st, cat, msg: self.msgs.append(msg.decode()))
             self.s.enterInitializationMode(startTime=0.0)
         else:
-            from fmpy.fmi2 import FMU2Slave, fmi2CallbackFunctions, fmi2CallbackLoggerTYPE
-            from fmpy.fmi2 import fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE
-            import ctypes
-            cb = fmi2CallbackFunctions()
-            self._log = fmi2CallbackLoggerTYPE(lambda env, inst, st, cat, msg: self.msgs.append(msg.decode()))
-            cb.logger = self._log
-            libc = ctypes.CDLL(None)
-            libc.calloc.restype = ctypes.c_void_p
-            libc.calloc.argtypes = [ctypes.c_size_t, ctypes.c_size_t]
-            libc.free.argtypes = [ctypes.c_void_p]
-            cb.allocateMemory = fmi2CallbackAllocateMemoryTYPE(libc.calloc)
-            cb.freeMemory = fmi2CallbackFreeMemoryTYPE(libc.free)
-            self._cb = cb
+            from fmpy.fmi2 import FMU2Slave
+            from pdnn_circuit.fmu.runner import fmi2_callbacks
+            self._cb = cb = fmi2_callbacks(lambda env, inst, st, cat, msg: self.msgs.append(msg.decode()))
             self.s = FMU2Slave(**kw)
             self.s.instantiate(callbacks=cb)
             self.s.setupExperiment(startTime=0.0)

@@ -13,9 +13,28 @@ import shutil
 
 import numpy as np
 
-__all__ = ["FMUInstance"]
+__all__ = ["FMUInstance", "fmi2_callbacks", "pack_inputs"]
 
 _BIG = 1e30
+
+
+def fmi2_callbacks(logger):
+    """FMI 2 callback functions: ``logger(env, instance, status, category, message)`` and
+    libc's ``calloc``/``free`` for memory. Keep the returned object alive as long as the
+    instance (it holds the ctypes function pointers)."""
+    from fmpy.fmi2 import (fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE,
+                           fmi2CallbackFunctions, fmi2CallbackLoggerTYPE)
+
+    cb = fmi2CallbackFunctions()
+    cb._keep = fmi2CallbackLoggerTYPE(logger)
+    cb.logger = cb._keep
+    libc = ctypes.CDLL(None)
+    libc.calloc.restype = ctypes.c_void_p
+    libc.calloc.argtypes = [ctypes.c_size_t, ctypes.c_size_t]
+    libc.free.argtypes = [ctypes.c_void_p]
+    cb.allocateMemory = fmi2CallbackAllocateMemoryTYPE(libc.calloc)
+    cb.freeMemory = fmi2CallbackFreeMemoryTYPE(libc.free)
+    return cb
 
 
 def pack_inputs(lvi, buf=None) -> np.ndarray:
@@ -44,8 +63,7 @@ class FMUInstance:
 
     def __init__(self, path, params=None, name="pdnn"):
         from fmpy import extract, read_model_description
-        from fmpy.fmi2 import (FMU2Slave, fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE,
-                               fmi2CallbackFunctions, fmi2CallbackLoggerTYPE)
+        from fmpy.fmi2 import FMU2Slave
 
         self.md = read_model_description(str(path))
         self.vr = {v.name: v.valueReference for v in self.md.modelVariables}
@@ -56,16 +74,7 @@ class FMUInstance:
         def logger(env, inst, status, cat, msg):
             self.messages.append(msg.decode(errors="replace"))
 
-        cb = fmi2CallbackFunctions()
-        self._logger = fmi2CallbackLoggerTYPE(logger)
-        cb.logger = self._logger
-        libc = ctypes.CDLL(None)
-        libc.calloc.restype = ctypes.c_void_p
-        libc.calloc.argtypes = [ctypes.c_size_t, ctypes.c_size_t]
-        libc.free.argtypes = [ctypes.c_void_p]
-        cb.allocateMemory = fmi2CallbackAllocateMemoryTYPE(libc.calloc)
-        cb.freeMemory = fmi2CallbackFreeMemoryTYPE(libc.free)
-        self._cb = cb
+        self._cb = cb = fmi2_callbacks(logger)
         self._slave = FMU2Slave(guid=self.md.guid, unzipDirectory=self._dir,
                                 modelIdentifier=self.md.coSimulation.modelIdentifier, instanceName=name)
         self._slave.instantiate(callbacks=cb)
