@@ -481,18 +481,20 @@ class PoleStability:
         return {"max_real_part_per_lambda": self.rate, "frequency_Hz": self.freq, "stable": self.stable}
 
 
-def pole_stability(model: CircuitModel, t_max: float = 1e5, eps: float = 1e-7) -> PoleStability:
+def pole_stability(model: CircuitModel, t_max: float = 1e5, eps: float = 1e-7,
+                   max_wall: float = 60.0) -> PoleStability:
     """Linearise a one-board circuit with summer poles at its equilibrium (see
     :class:`PoleStability`): forward differences of ``rhs`` (relative step ``eps``) over the
     states that move (integrators and summers with τ > 0), then their eigenvalues.
 
-    ``t_max``: budget of the pole-free run that finds the equilibrium, units of λ.
+    ``t_max``: budget of the pole-free run that finds the equilibrium, units of λ;
+    ``max_wall``: its wall-time budget, s.
     """
     if model.B != 1 or not model._bw:
         raise ValueError("model: expected one board with summer poles (finite summer.gbw)")
     real = model.real
     still = program(realize_like(real, gbw=np.inf), model.lvi, model.kappa)
-    run = run_model(still, tol=1e-9, t_max=t_max * real.spec.lam)
+    run = run_model(still, tol=1e-9, t_max=t_max * real.spec.lam, max_wall=max_wall)
     if run.status != "settled":
         raise ValueError(f"model: the board without summer poles does not settle either ({run.message})")
     y0 = model.initial_state(run.d[0])
@@ -557,7 +559,8 @@ def solve_circuit(qp: QP, circuit, *, lam=None, tol=1e-6, seed=0, d0=None, t_max
              "clipped_at_rest": clipped, "settle_threshold": tol * net.lvi.settle_scale}
     if status != "solved" and model._bw:  # did the summer poles destabilise the loop?
         try:
-            stab = pole_stability(model)
+            # within what is left of the solve's wall-time budget
+            stab = pole_stability(model, max_wall=max(0.0, max_wall - (time.perf_counter() - wall0)))
         except ValueError:
             stab = None
         if stab is not None:

@@ -285,3 +285,13 @@ def test_huge_npz_is_refused_from_its_headers(tmp_path, capsys):
     assert time.perf_counter() - t0 < 5.0
     with pytest.raises(ValueError, match="MAX_K"):
         QP(W=np.eye(2001), c=np.zeros(2001))
+
+
+def test_max_wall_bounds_the_whole_solve_including_the_stability_diagnosis():
+    # an infeasible QP on a board with summer poles: the run ends on the wall budget, and
+    # the pole-stability diagnosis that follows a non-settling run shares that budget
+    qp = QP(W=[[1.0]], c=[0.0], E=[[1.0], [-1.0]], b=[-1.0, -1.0])
+    t0 = time.perf_counter()
+    sol = solve(qp, circuit="typical", check=False, max_wall=2.0)
+    assert sol.status == "not_settled"
+    assert time.perf_counter() - t0 < 10.0
