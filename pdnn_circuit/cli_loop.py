@@ -240,8 +240,10 @@ def _cmd_cosim(args) -> int:
     print(f"QPs          infeasible (softened) {s['infeasible_steps']}, failed {s['failed_steps']} "
           f"(of which saturated {s['saturated_steps']}), max violation {s['max_constraint_violation']:.3g}")
     if math.isfinite(s["max_settle_time_s"]):
-        print(f"circuit      max settle {s['max_settle_time_s']:.4g} s, real-time margin "
-              f"{s['realtime_margin']:.4g}×, min convergence rate {s['min_convergence_rate_per_s']:.4g} 1/s")
+        margin = (f"{s['realtime_margin']:.4g}×" if math.isfinite(s["realtime_margin"])
+                  else f"not established ({s['failed_steps']} samples did not settle cleanly)")
+        print(f"circuit      max settle {s['max_settle_time_s']:.4g} s (settled samples), real-time margin "
+              f"{margin}, min convergence rate {s['min_convergence_rate_per_s']:.4g} 1/s")
     print(f"wall time    {s['wall_time_s']:.3g} s ({s['wall_per_step_s'] * 1e3:.3g} ms per sample)")
     print(f"outputs      {out}/ ({', '.join(os.path.basename(p) for p in paths.values())})")
     return code

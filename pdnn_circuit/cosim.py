@@ -106,7 +106,10 @@ class CosimResult:
             "failed_steps": self.failed_steps,
             "saturated_steps": self.saturated_steps,
             "max_settle_time_s": max_settle,
-            "realtime_margin": self.tau / max_settle if max_settle > 0 else float("nan"),
+            # τ / worst settling time — only when every sample settled: a sample that did not
+            # (or came to rest saturated) leaves the worst case unknown
+            "realtime_margin": (self.tau / max_settle if max_settle > 0 and self.failed_steps == 0
+                                else float("nan")),
             "min_convergence_rate_per_s": float(np.nanmin(rates)) if np.any(np.isfinite(rates)) else float("nan"),
             "wall_time_s": self.wall_time,
             "wall_per_step_s": self.wall_time / max(self.steps, 1),

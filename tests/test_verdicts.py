@@ -295,3 +295,16 @@ def test_max_wall_bounds_the_whole_solve_including_the_stability_diagnosis():
     sol = solve(qp, circuit="typical", check=False, max_wall=2.0)
     assert sol.status == "not_settled"
     assert time.perf_counter() - t0 < 10.0
+
+
+def test_realtime_margin_is_not_claimed_when_a_sample_failed():
+    from pdnn_circuit.cosim import run_closed_loop
+    from pdnn_circuit.trajectory import Circle
+
+    res = run_closed_loop(Circle(), duration=0.2, pose0=(2.05, -0.02, 1.5), solver="emulator",
+                          circuit=CircuitSpec(name="overscaled", rail=1.0, scale=100.0))
+    s = res.summary()
+    assert s["failed_steps"] > 0
+    assert np.isnan(s["realtime_margin"])
+    ok = run_closed_loop(Circle(), duration=0.2, pose0=(2.05, -0.02, 1.5), solver="emulator").summary()
+    assert ok["failed_steps"] == 0 and ok["realtime_margin"] > 1
