@@ -1,4 +1,4 @@
-"""Run a folder of peer QPs (Maros–Mészáros format) through the ideal circuit (Stage 7).
+"""Run a folder of peer QPs (Maros–Mészáros format) through the ideal circuit.
 
 A problem file is an ``.npz`` with ``W, c, E, b, lb, ub`` (±inf where a bound is
 absent), optionally ``Aeq, beq``, and optionally a reference ``x_ref``,

@@ -1,4 +1,4 @@
-"""Preconditioning: scale a QP before it is programmed onto the circuit (Stage 7).
+"""Preconditioning: scale a QP before it is programmed onto the circuit.
 
 The PDNN's settling time in units of λ and the signal range its nets need both grow
 with the conditioning of ``M = [[W, Aᵀ], [−A, 0]]`` (``A = [E; Aeq]``). Programming the

@@ -1,6 +1,6 @@
 """Convex quadratic programs, validated on construction, and their LVI (SPEC §4).
 
-The problem form is the paper's (26)-(28), with optional equalities (Stage 7):
+The problem form is the paper's (26)-(28), with optional equalities:
 
     min ½ uᵀ W u + cᵀ u   s.t.  E u ≤ b,  Aeq u = beq,  lb ≤ u ≤ ub.
 """
