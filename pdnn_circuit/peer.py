@@ -12,7 +12,7 @@ Each problem runs twice on the ideal circuit with the exact piecewise-linear int
 problem, for the comparison of settling time and signal range only. The peak |net| is
 the largest value of any net of Fig. 1 over the ideal transient from ``d = 0``
 (:func:`pdnn_circuit.scaling.ideal_nets`) in the units programmed onto the circuit: what
-Stage 2's scaling must fit into the rails (κ = headroom·rail / peak).
+the signal scaling must fit into the rails (κ = headroom·rail / peak).
 """
 
 from __future__ import annotations

@@ -1,4 +1,4 @@
-"""Exact piecewise-linear integration of the ideal PDNN, eq. (32) (Stage 7).
+"""Exact piecewise-linear integration of the ideal PDNN, eq. (32).
 
 Between two limiter switchings the ideal circuit is *linear*. With ``S = diag(σ)``,
 ``σ_i = 1`` where limiter ``i`` passes its input and 0 where it clips to the threshold
