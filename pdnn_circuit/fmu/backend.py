@@ -118,7 +118,10 @@ class FMUBackend(Backend):
         fmu.step(tau - used)
         self._boards[(lvi.k, lvi.n)][3] = lvi
         d, residual, settle, rate, settled = fmu.outputs()
-        status, clipped = rest_status(self._model(lvi), d, bool(settled))
+        if np.isfinite(self.spec.rail):  # nets can sit at the rails only where there are rails
+            status, clipped = rest_status(self._model(lvi), d, bool(settled))
+        else:
+            status, clipped = ("solved" if settled else "not_settled"), []
         return SampleResult(du=d[:problem.qp.n].copy(), status=status, clipped=clipped,
                             settle_time=settle if settled else np.nan, residual=residual, rate=rate,
                             wall_time=time.perf_counter() - t0,
