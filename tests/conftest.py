@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import importlib
 import os
+import shutil
 from dataclasses import dataclass
 
 import numpy as np
@@ -43,6 +44,16 @@ def require(module: str):
         if os.environ.get("PDNN_REQUIRE_TOOLS"):
             pytest.fail(f"{module} is required (PDNN_REQUIRE_TOOLS is set) but not installed")
         pytest.skip(f"{module} not installed")
+
+
+def require_tool(name: str) -> str:
+    """Path of an executable; skip without it, fail under ``PDNN_REQUIRE_TOOLS``."""
+    path = shutil.which(name)
+    if path is None:
+        if os.environ.get("PDNN_REQUIRE_TOOLS"):
+            pytest.fail(f"{name} is required (PDNN_REQUIRE_TOOLS is set) but not on PATH")
+        pytest.skip(f"{name} not on PATH")
+    return path
 
 
 # ----------------------------------------------------------------------- random QPs

@@ -20,15 +20,7 @@ from pdnn_circuit.baselines import solve_osqp
 from pdnn_circuit.examples import example_problem, mpc_example
 from pdnn_circuit.mpc import MPCConfig, build_qp
 
-
-def require_tool(name: str) -> str:
-    """Path of an executable; skip without it, fail under ``PDNN_REQUIRE_TOOLS``."""
-    path = shutil.which(name)
-    if path is None:
-        if os.environ.get("PDNN_REQUIRE_TOOLS"):
-            pytest.fail(f"{name} is required (PDNN_REQUIRE_TOOLS is set) but not on PATH")
-        pytest.skip(f"{name} not on PATH")
-    return path
+from conftest import require_tool
 
 
 @pytest.fixture(scope="module")

@@ -1,0 +1,2 @@
+within PDNNCircuit;
+connector RealOutput = output Real "Output signal, V";

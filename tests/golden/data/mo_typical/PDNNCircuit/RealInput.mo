@@ -1,0 +1,2 @@
+within PDNNCircuit;
+connector RealInput = input Real "Input signal, V";
