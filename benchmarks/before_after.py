@@ -29,9 +29,9 @@ import sys
 
 _MEASURE = r"""
 import json, statistics, tempfile, time
-from pdnn_circuit.bench import _fmu_runner, _kernel_runner, _paper_states, _sequence_time
-from pdnn_circuit.montecarlo import monte_carlo
-from pdnn_circuit.pdnn import solve
+from pdnn_circuit.bench.suite import _fmu_runner, _kernel_runner, _paper_states, _sequence_time
+from pdnn_circuit.studies.montecarlo import monte_carlo
+from pdnn_circuit.circuit.solve import solve
 
 qps = [p.qp for p in _paper_states(6)]
 out = {}

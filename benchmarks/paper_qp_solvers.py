@@ -5,8 +5,8 @@ Usage: ``python benchmarks/paper_qp_solvers.py`` (medians of 15 calls; needs the
 
 import time, statistics, numpy as np
 from pdnn_circuit import solve
-from pdnn_circuit.examples import example_problem
-from pdnn_circuit.baselines import solve_osqp, solve_daqp, solve_slsqp
+from pdnn_circuit.loop.examples import example_problem
+from pdnn_circuit.core.baselines import solve_osqp, solve_daqp, solve_slsqp
 qp = example_problem("paper-circle")
 def med(f, r=15):
     ts=[]

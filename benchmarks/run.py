@@ -7,7 +7,7 @@ same run (see pdnn_circuit/bench.py).
 
 import sys
 
-from pdnn_circuit.cli import main
+from pdnn_circuit.cli.main import main
 
 if __name__ == "__main__":
     sys.exit(main(["bench", *sys.argv[1:]]))

@@ -9,26 +9,26 @@ CircuitSpec, get_spec, PRESETS : circuit specifications (``ideal``, ``typical``,
 build_netlist, Netlist : Fig. 1 as data
 simulate, monte_carlo, complexity_report : transients, tolerance studies, counts
 run_closed_loop, load_scenario : the closed-loop co-simulation
-export_fmu (in ``pdnn_circuit.fmu``), spice_deck, modelica_model : the exporters
+export_fmu (in ``pdnn_circuit.export.fmu``), spice_deck, modelica_model : the exporters
 precondition : Ruiz preconditioning of a QP before it is programmed
 """
 
-from ._version import __version__
-from .cosim import run_closed_loop
-from .lvi import LVI
-from .modelica_export import modelica_model
-from .montecarlo import monte_carlo
-from .mpc import PAPER_CIRCLE, PAPER_LANE_CHANGE, MPCConfig, build_qp
-from .netlist import Netlist, build_netlist
-from .pdnn import solve
-from .precondition import precondition
-from .qp import QP, load_qp
-from .report import complexity_report
-from .scenario import load_scenario
-from .solution import Solution
-from .spec import PRESETS, CircuitSpec, get_spec
-from .spice import spice_deck
-from .transient import simulate
+from pdnn_circuit._version import __version__
+from pdnn_circuit.loop.cosim import run_closed_loop
+from pdnn_circuit.core.lvi import LVI
+from pdnn_circuit.export.modelica import modelica_model
+from pdnn_circuit.studies.montecarlo import monte_carlo
+from pdnn_circuit.loop.mpc import PAPER_CIRCLE, PAPER_LANE_CHANGE, MPCConfig, build_qp
+from pdnn_circuit.circuit.netlist import Netlist, build_netlist
+from pdnn_circuit.circuit.solve import solve
+from pdnn_circuit.core.precondition import precondition
+from pdnn_circuit.core.qp import QP, load_qp
+from pdnn_circuit.studies.report import complexity_report
+from pdnn_circuit.loop.scenario import load_scenario
+from pdnn_circuit.core.solution import Solution
+from pdnn_circuit.circuit.spec import PRESETS, CircuitSpec, get_spec
+from pdnn_circuit.export.spice import spice_deck
+from pdnn_circuit.studies.transient import simulate
 
 __all__ = [
     "__version__",

@@ -5,7 +5,7 @@
   and inactive constraints (feasible by construction; singular-W problems are bounded
   because every variable then has a finite box);
 * :func:`kkt_duals`, solver-independent multipliers of ``E u ≤ b`` at a given optimum;
-* :func:`scaled_error` and the ``solve_cli`` fixture (runs ``pdnn_circuit.cli.main``
+* :func:`scaled_error` and the ``solve_cli`` fixture (runs ``pdnn_circuit.cli.main.main``
   and captures its exit code, stdout and stderr).
 """
 
@@ -158,7 +158,7 @@ def random_qp(rng: np.random.Generator, n: int, m: int, *, singular: bool = Fals
         # multiplier drains (a property of eq. (32), not of the integrator). Moving such a
         # row outwards by a margin leaves the optimum unchanged (the row is inactive).
         require("daqp")
-        from pdnn_circuit.baselines import solve_daqp
+        from pdnn_circuit.core.baselines import solve_daqp
 
         ref = solve_daqp(qp)
         if ref.solved:
@@ -211,11 +211,11 @@ class CliResult:
 
 @pytest.fixture
 def solve_cli(capsys):
-    """Run ``pdnn_circuit.cli.main(argv)``; returns ``CliResult(code, out, err)``.
+    """Run ``pdnn_circuit.cli.main.main(argv)``; returns ``CliResult(code, out, err)``.
 
     argparse's ``--help``/``--version`` end with ``SystemExit``; its code is returned.
     """
-    from pdnn_circuit.cli import main
+    from pdnn_circuit.cli.main import main
 
     def run(argv) -> CliResult:
         capsys.readouterr()  # discard anything printed before

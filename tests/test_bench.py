@@ -6,8 +6,8 @@ import shutil
 
 import pytest
 
-from pdnn_circuit.bench import TARGETS, run_bench
-from pdnn_circuit.crosscheck import tools_required
+from pdnn_circuit.bench.suite import TARGETS, run_bench
+from pdnn_circuit.crosscheck.common import tools_required
 
 
 @pytest.mark.slow

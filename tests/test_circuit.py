@@ -7,16 +7,16 @@ import numpy as np
 import pytest
 
 from pdnn_circuit import solve
-from pdnn_circuit.effective import effective_lvi, solve_projection
-from pdnn_circuit.emulator import prepare, program, run_model
-from pdnn_circuit.examples import example_problem, mpc_example
-from pdnn_circuit.lvi import LVI
-from pdnn_circuit.mpc import MPCConfig
-from pdnn_circuit.netlist import build_netlist
-from pdnn_circuit.ode import integrate
-from pdnn_circuit.pdnn import pdnn_rhs
-from pdnn_circuit.realization import realize
-from pdnn_circuit.spec import PRESETS, CircuitSpec, get_spec
+from pdnn_circuit.circuit.effective import effective_lvi, solve_projection
+from pdnn_circuit.circuit.emulator import prepare, program, run_model
+from pdnn_circuit.loop.examples import example_problem, mpc_example
+from pdnn_circuit.core.lvi import LVI
+from pdnn_circuit.loop.mpc import MPCConfig
+from pdnn_circuit.circuit.netlist import build_netlist
+from pdnn_circuit.core.ode import integrate
+from pdnn_circuit.circuit.solve import pdnn_rhs
+from pdnn_circuit.circuit.realization import realize
+from pdnn_circuit.circuit.spec import PRESETS, CircuitSpec, get_spec
 from test_fmu import require_tool
 
 IDEAL = CircuitSpec(name="ideal-netlist")
@@ -248,7 +248,7 @@ def test_finite_gbw_oscillation_on_the_lane_change_qp():
     does not settle on the lane-change QP (its Σ1/Σ4 poles, noise gain 31, are too slow for
     this loop gain), while the sparse board and the dense one at 200 MHz GBW do; and the
     emulator says where to look."""
-    from pdnn_circuit.kernel import CircuitKernel
+    from pdnn_circuit.native.kernel import CircuitKernel
 
     require_tool("gcc")
     qp = example_problem("paper-lane-change")
@@ -271,8 +271,8 @@ def test_pole_stability_explains_the_oscillation():
     """Linearised at its own equilibrium, the dense typical board on the lane-change QP has
     a growing complex pair (the oscillation above); on the circle QP, and sparse, all modes
     decay. The equilibrium is the pole-free board's, and the poles do not move it."""
-    from pdnn_circuit.emulator import pole_stability
-    from pdnn_circuit.realization import realize_like, summer_poles
+    from pdnn_circuit.circuit.emulator import pole_stability
+    from pdnn_circuit.circuit.realization import realize_like, summer_poles
 
     for name, sparse, stable in (("paper-lane-change", False, False), ("paper-lane-change", True, True),
                                  ("paper-circle", False, True)):

@@ -11,7 +11,7 @@ import pytest
 from conftest import random_qp
 
 from pdnn_circuit import QP, __version__, solve
-from pdnn_circuit.examples import example_problem
+from pdnn_circuit.loop.examples import example_problem
 
 JSON_KEYS = {"status", "u", "y", "residual", "settle_time_s", "lambda_s", "objective",
              "wall_time_s", "settle_time_lambda", "violation"}

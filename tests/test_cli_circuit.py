@@ -5,7 +5,7 @@ import json
 import numpy as np
 import pytest
 
-from pdnn_circuit.spec import PRESETS
+from pdnn_circuit.circuit.spec import PRESETS
 
 FAST = PRESETS["typical"].with_(gbw=float("inf"), name="typical-no-gbw")
 
@@ -126,7 +126,7 @@ def test_help_has_examples(solve_cli):
 
 
 def test_report_lists_the_netlist_per_neuron(capsys):
-    from pdnn_circuit.cli import main
+    from pdnn_circuit.cli.main import main
 
     assert main(["report", "--list", "1,30"]) == 0
     out = capsys.readouterr().out

@@ -9,7 +9,7 @@ import os
 import numpy as np
 import pytest
 
-from pdnn_circuit.trajectory import CsvTrajectory
+from pdnn_circuit.loop.trajectory import CsvTrajectory
 
 LIMIT_NAMES = ("MAX_K", "MAX_REPORT_K", "MAX_SWEEP", "MAX_SAMPLES", "MAX_CHUNK", "MAX_COSIM_SAMPLES", "MAX_T_LAMBDA")
 
@@ -46,7 +46,7 @@ def _log(path):
 
 # ------------------------------------------------------------------ work limits
 def test_limits_are_named_constants_with_env_override(monkeypatch):
-    from pdnn_circuit import limits
+    from pdnn_circuit.core import limits
 
     assert set(limits.LIMITS) == set(LIMIT_NAMES)
     assert limits.get("MAX_K") == limits.MAX_K
@@ -197,7 +197,7 @@ def test_overflowing_weights_say_which_sample_and_weights(solve_cli, tmp_path):
 
 
 def test_unexpected_errors_end_in_one_line(solve_cli, monkeypatch):
-    import pdnn_circuit.report as report
+    import pdnn_circuit.studies.report as report
 
     def boom(*a, **k):
         raise ZeroDivisionError("division by zero")
@@ -274,7 +274,7 @@ def test_csv_starting_after_zero_is_an_error(solve_cli, tmp_path):
 
 
 def test_csv_scenario_keys(solve_cli, tmp_path, path20):
-    from pdnn_circuit.scenario import load_scenario
+    from pdnn_circuit.loop.scenario import load_scenario
 
     def scenario(head="", traj=""):
         sc = tmp_path / "s.toml"
@@ -302,7 +302,7 @@ def test_csv_trajectory_refuses_extrapolation():
         CsvTrajectory(t + 1, t, 0 * t).reference(0.0)
     held = CsvTrajectory(t, t, 0 * t, hold_last=True).reference(9.0)
     assert (held.x, held.y, held.v, held.omega) == (4.0, 0.0, 0.0, 0.0)
-    from pdnn_circuit.cosim import run_closed_loop
+    from pdnn_circuit.loop.cosim import run_closed_loop
 
     with pytest.raises(ValueError, match="duration"):
         run_closed_loop(tr, duration=10.0, solver="osqp")

@@ -6,10 +6,10 @@ import math
 import numpy as np
 import pytest
 
-from pdnn_circuit.cli import main
-from pdnn_circuit.cosim import run_closed_loop
-from pdnn_circuit.scenario import default_scenario_path, load_scenario
-from pdnn_circuit.trajectory import Circle, CsvTrajectory
+from pdnn_circuit.cli.main import main
+from pdnn_circuit.loop.cosim import run_closed_loop
+from pdnn_circuit.loop.scenario import default_scenario_path, load_scenario
+from pdnn_circuit.loop.trajectory import Circle, CsvTrajectory
 
 
 def _run(capsys, argv):

@@ -5,9 +5,9 @@ import math
 import numpy as np
 import pytest
 
-from pdnn_circuit.cosim import run_closed_loop
-from pdnn_circuit.plant import Unicycle
-from pdnn_circuit.trajectory import Circle
+from pdnn_circuit.loop.cosim import run_closed_loop
+from pdnn_circuit.loop.plant import Unicycle
+from pdnn_circuit.loop.trajectory import Circle
 
 POSE0 = (2.3, -0.2, 1.5)
 

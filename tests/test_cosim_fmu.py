@@ -5,9 +5,9 @@ import shutil
 import numpy as np
 import pytest
 
-from pdnn_circuit.crosscheck import tools_required
-from pdnn_circuit.cosim import run_closed_loop
-from pdnn_circuit.trajectory import Circle
+from pdnn_circuit.crosscheck.common import tools_required
+from pdnn_circuit.loop.cosim import run_closed_loop
+from pdnn_circuit.loop.trajectory import Circle
 
 if shutil.which("gcc") is None:
     if tools_required():

@@ -10,8 +10,8 @@ import numpy as np
 import pytest
 
 from pdnn_circuit import QP, solve
-from pdnn_circuit.baselines import solve_daqp
-from pdnn_circuit.crosscheck import ToolMissing, tools_required
+from pdnn_circuit.core.baselines import solve_daqp
+from pdnn_circuit.crosscheck.common import ToolMissing, tools_required
 
 # min ½‖u‖² + cᵀu  s.t.  u1 + u2 + u3 = 1,  u1 − u3 ≤ 0.2,  −1 ≤ u ≤ 1
 EQ_QP = QP(W=np.diag([2.0, 1.0, 3.0]), c=[-1.0, 0.5, -0.2], E=[[1.0, 0.0, -1.0]], b=[0.2],
@@ -41,8 +41,8 @@ def test_native_equality_solve_equals_daqp(reference):
 def test_equality_through_the_fmu(tmp_path, reference):
     if shutil.which("gcc") is None:
         _tool_or_skip("gcc not found")
-    from pdnn_circuit.fmu.export import export_fmu
-    from pdnn_circuit.fmu.runner import FMUInstance
+    from pdnn_circuit.export.fmu.writer import export_fmu
+    from pdnn_circuit.export.fmu.runner import FMUInstance
 
     path = tmp_path / "eq.fmu"
     export_fmu(EQ_QP, path, tol=1e-10)
@@ -60,9 +60,9 @@ def test_equality_through_the_fmu(tmp_path, reference):
 def test_equality_through_spice_and_modelica(tool, reference):
     try:
         if tool == "ngspice":
-            from pdnn_circuit.spice import crosscheck_ngspice as check
+            from pdnn_circuit.export.spice import crosscheck_ngspice as check
         else:
-            from pdnn_circuit.modelica_export import crosscheck_rumoca as check
+            from pdnn_circuit.export.modelica import crosscheck_rumoca as check
         res = check(EQ_QP)
     except ToolMissing as exc:
         _tool_or_skip(exc)

@@ -13,8 +13,8 @@ import numpy as np  # noqa: E402
 import pytest  # noqa: E402
 from matplotlib.figure import Figure  # noqa: E402
 
-from pdnn_circuit.cosim import run_closed_loop  # noqa: E402
-from pdnn_circuit.trajectory import Circle  # noqa: E402
+from pdnn_circuit.loop.cosim import run_closed_loop  # noqa: E402
+from pdnn_circuit.loop.trajectory import Circle  # noqa: E402
 
 POSE0 = (2.3, -0.2, 1.5)
 TOL = 1e-6
@@ -23,8 +23,8 @@ TOL = 1e-6
 @pytest.fixture
 def saved(monkeypatch):
     """Every figure saved while the test runs, by file name (spies on the one writer of
-    figures, :func:`pdnn_circuit.atomic.atomic_savefig`, and on ``Figure.savefig``)."""
-    import pdnn_circuit.atomic as atomic
+    figures, :func:`pdnn_circuit.core.atomic.atomic_savefig`, and on ``Figure.savefig``)."""
+    import pdnn_circuit.core.atomic as atomic
 
     figs = {}
     real = Figure.savefig
@@ -63,7 +63,7 @@ def test_convergence_figure_draws_dense_output_log_panel_and_legend(loop, saved,
     """Per shown sample: Δu(t) on a fine grid (many more points than the backend's own
     record), a log-scale panel of ‖d(t) − d*‖ with a fitted line, a legend that explains
     the settle marker."""
-    from pdnn_circuit.figures import closed_loop_figures
+    from pdnn_circuit.loop.figures import closed_loop_figures
 
     paths = closed_loop_figures(loop, tmp_path)
     assert os.path.getsize(paths["convergence"]) > 0
@@ -95,7 +95,7 @@ def test_convergence_rate_is_fitted_and_consistent(loop):
     rate, to rounding), the fitted rate is positive, follows the tail, and agrees with the
     emulator's ModelRun.convergence_rate (that one fits ‖λḋ‖, which weights the faster
     modes more, so it reads somewhat higher on short transients); d* matches OSQP."""
-    from pdnn_circuit.figures import convergence_figure
+    from pdnn_circuit.loop.figures import convergence_figure
 
     fig, data = convergence_figure(loop)
     try:
@@ -119,8 +119,8 @@ def test_convergence_rate_is_fitted_and_consistent(loop):
 
 def test_dense_output_is_the_circuit_trajectory(loop):
     """Between the ODE's steps the dense output matches runs that stop exactly there."""
-    from pdnn_circuit.convergence import sample_convergence
-    from pdnn_circuit.emulator import program, run_model
+    from pdnn_circuit.circuit.convergence import sample_convergence
+    from pdnn_circuit.circuit.emulator import program, run_model
 
     rs = loop.transients[0]
     p = rs.programmed
@@ -136,7 +136,7 @@ def test_dense_output_is_the_circuit_trajectory(loop):
 def test_typical_board_d_star_is_the_circuit_equilibrium():
     """On the non-ideal board d* is the circuit's own equilibrium, off the QP optimum by the
     offsets, and ‖d(t) − d*‖ still decays exponentially to it."""
-    from pdnn_circuit.convergence import sample_convergence
+    from pdnn_circuit.circuit.convergence import sample_convergence
 
     res = run_closed_loop(Circle(), duration=0.1, pose0=POSE0, solver="emulator", circuit="typical", tol=TOL,
                           keep_transients=1)
@@ -153,12 +153,12 @@ def test_fmu_convergence_figure_matches_its_communication_points(circuit):
     typical board only when the re-run starts from the summer outputs the FMU carried
     over from the previous sample)."""
     if shutil.which("gcc") is None:
-        from pdnn_circuit.crosscheck import tools_required
+        from pdnn_circuit.crosscheck.common import tools_required
 
         if tools_required():
             pytest.fail("gcc is required (PDNN_REQUIRE_TOOLS=1) but not found")
         pytest.skip("gcc not found: FMUs cannot be built")
-    from pdnn_circuit.figures import convergence_figure
+    from pdnn_circuit.loop.figures import convergence_figure
 
     res = run_closed_loop(Circle(), duration=0.3, pose0=POSE0, solver="fmu", circuit=circuit, tol=TOL,
                           keep_transients=3)

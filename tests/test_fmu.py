@@ -16,9 +16,9 @@ import pytest
 
 from conftest import random_qp, scaled_error
 from pdnn_circuit import QP
-from pdnn_circuit.baselines import solve_osqp
-from pdnn_circuit.examples import example_problem, mpc_example
-from pdnn_circuit.mpc import MPCConfig, build_qp
+from pdnn_circuit.core.baselines import solve_osqp
+from pdnn_circuit.loop.examples import example_problem, mpc_example
+from pdnn_circuit.loop.mpc import MPCConfig, build_qp
 
 from conftest import require_tool
 
@@ -36,7 +36,7 @@ def paper_qp():
 
 @pytest.fixture(scope="module")
 def paper_fmus(fmu_dir, paper_qp):
-    from pdnn_circuit.fmu import export_fmu
+    from pdnn_circuit.export.fmu import export_fmu
 
     return {c: export_fmu(paper_qp, fmu_dir / f"paper_{c}.fmu", circuit=c, seed=0) for c in ("ideal", "typical")}
 
@@ -48,7 +48,7 @@ class Slave:
         from fmpy import extract, read_model_description
         from fmpy.fmi2 import FMU2Slave
 
-        from pdnn_circuit.fmu.runner import fmi2_callbacks
+        from pdnn_circuit.export.fmu.runner import fmi2_callbacks
 
         self.md = read_model_description(str(path))
         self.vr = {v.name: v.valueReference for v in self.md.modelVariables}
@@ -130,7 +130,7 @@ def test_validate_fmu_reports_no_problems(paper_fmus, circuit):
 
 
 def test_guid_is_derived_from_content(fmu_dir, paper_qp, paper_fmus):
-    from pdnn_circuit.fmu import export_fmu
+    from pdnn_circuit.export.fmu import export_fmu
 
     again = export_fmu(paper_qp, fmu_dir / "again.fmu", circuit="ideal", seed=0)
     other = export_fmu(paper_qp, fmu_dir / "other.fmu", circuit="typical", seed=1)
@@ -139,7 +139,7 @@ def test_guid_is_derived_from_content(fmu_dir, paper_qp, paper_fmus):
 
 
 def test_missing_compiler_is_a_clear_error(fmu_dir, paper_qp):
-    from pdnn_circuit.fmu import export_fmu
+    from pdnn_circuit.export.fmu import export_fmu
 
     with pytest.raises(RuntimeError, match="C compiler not found"):
         export_fmu(paper_qp, fmu_dir / "x.fmu", cc="no-such-compiler-pdnn")
@@ -173,7 +173,7 @@ def test_paper_qp_one_mpc_sample_equals_osqp(paper_fmus, paper_qp):
 
 def test_random_qps_through_one_fmu_equal_osqp(fmu_dir):
     """One exported circuit (n = 3, m = 2) re-programmed through its inputs with several QPs."""
-    from pdnn_circuit.fmu import export_fmu
+    from pdnn_circuit.export.fmu import export_fmu
 
     rng = np.random.default_rng(7)
     qps = [random_qp(rng, 3, 2, inf_bounds=False).qp for _ in range(4)]
@@ -191,7 +191,7 @@ def test_random_qps_through_one_fmu_equal_osqp(fmu_dir):
 
 @pytest.mark.parametrize("seed", [1, 2, 3])
 def test_random_qp_exported_with_infinite_bounds(fmu_dir, seed):
-    from pdnn_circuit.fmu import export_fmu
+    from pdnn_circuit.export.fmu import export_fmu
 
     qp = random_qp(np.random.default_rng(seed), 4, 3, inf_bounds=True).qp
     res = export_fmu(qp, fmu_dir / f"rq{seed}.fmu")
@@ -207,7 +207,7 @@ def test_random_qp_exported_with_infinite_bounds(fmu_dir, seed):
 def test_typical_trajectory_agrees_with_emulator(paper_fmus, paper_qp):
     """Same netlist, same seed, same tolerance: the FMU's d(t) at the emulator's step
     points lies in a tube of 1e-6 (relative to max(1, |d|)), and the end points agree."""
-    from pdnn_circuit.emulator import prepare, program, run_model
+    from pdnn_circuit.circuit.emulator import prepare, program, run_model
 
     net, real, kappa, _ = prepare(paper_qp, "typical", seed=0)
     model = program(real, net.lvi, kappa)
@@ -434,8 +434,8 @@ int main(void)
 def test_valgrind_1000_cycles(fmu_dir):
     require_tool("gcc")
     vg = require_tool("valgrind")
-    from pdnn_circuit.fmu import export_fmu
-    from pdnn_circuit.fmu.export import CFLAGS
+    from pdnn_circuit.export.fmu import export_fmu
+    from pdnn_circuit.export.fmu.writer import CFLAGS
 
     qp = QP(W=[[2.0, 0.5], [0.5, 1.0]], c=[-1.0, 0.5], E=[[1.0, 1.0]], b=[0.5], lb=[-1.0, -1.0], ub=[1.0, 1.0])
     res = export_fmu(qp, fmu_dir / "vg.fmu", circuit="typical")
@@ -462,7 +462,7 @@ def test_convergence_rate_output_equals_emulator_fit(paper_fmus, paper_qp, circu
     relative in one doStep (the same ODE, step points a few % apart); communication
     points in between truncate steps and move the fitted points, which changes the fit
     by well under 1 %; NaN before the first step."""
-    from pdnn_circuit.emulator import prepare, program, run_model
+    from pdnn_circuit.circuit.emulator import prepare, program, run_model
 
     net, real, kappa, _ = prepare(paper_qp, circuit, seed=0)
     run = run_model(program(real, net.lvi, kappa), tol=1e-6, t_max=1e-3, record=True)
@@ -491,7 +491,7 @@ def test_convergence_rate_output_equals_emulator_fit(paper_fmus, paper_qp, circu
 def test_convergence_rate_layout(paper_fmus):
     from fmpy import read_model_description
 
-    from pdnn_circuit.fmu import variable_names
+    from pdnn_circuit.export.fmu import variable_names
 
     for version in (2, 3):
         names = variable_names(30, fmi_version=version)
@@ -505,7 +505,7 @@ def test_convergence_rate_layout(paper_fmus):
 def test_backend_one_dostep_per_sample_unless_recorded(paper_fmus):
     """The fmu backend advances a sample in one doStep (the FMU reports the rate), and in
     sub-steps only when that sample's transient is asked for."""
-    from pdnn_circuit.fmu.backend import FMUBackend
+    from pdnn_circuit.loop.backends.fmu import FMUBackend
 
     prob = build_qp([0.05, 0.05, 0.07], [0.0, 0.0], 0.5, 0.25, MPCConfig())
     be = FMUBackend("ideal", record=False)

@@ -22,9 +22,9 @@ import pytest
 
 from conftest import scaled_error
 from test_fmu import Slave, _expect_error, require_tool
-from pdnn_circuit.baselines import solve_osqp
-from pdnn_circuit.examples import example_problem
-from pdnn_circuit.mpc import MPCConfig, build_qp
+from pdnn_circuit.core.baselines import solve_osqp
+from pdnn_circuit.loop.examples import example_problem
+from pdnn_circuit.loop.mpc import MPCConfig, build_qp
 
 BIG = 1e30
 
@@ -42,7 +42,7 @@ def paper_qp():
 
 @pytest.fixture(scope="module")
 def paper_fmus3(fmu3_dir, paper_qp):
-    from pdnn_circuit.fmu import export_fmu
+    from pdnn_circuit.export.fmu import export_fmu
 
     return {c: export_fmu(paper_qp, fmu3_dir / f"paper3_{c}.fmu", fmi_version=3, circuit=c, seed=0)
             for c in ("ideal", "typical")}
@@ -140,7 +140,7 @@ def test_validate_fmu3_reports_no_problems(paper_fmus3, circuit):
 
 def test_model_data_is_shared_and_token_is_derived_from_content(fmu3_dir, paper_qp, paper_fmus3):
     """One renderer of model_data.h for both versions; the token is a content hash."""
-    from pdnn_circuit.fmu import export_fmu
+    from pdnn_circuit.export.fmu import export_fmu
 
     again = export_fmu(paper_qp, fmu3_dir / "again3.fmu", fmi_version=3, circuit="ideal", seed=0)
     v2 = export_fmu(paper_qp, fmu3_dir / "v2.fmu", fmi_version=2, circuit="ideal", seed=0)
@@ -157,7 +157,7 @@ def test_sources_rebuild_from_build_description(fmu3_dir, paper_fmus3, paper_qp)
     """Build the binary the way an importer would, from sources/buildDescription.xml only,
     swap it into the FMU and run it: generate → build → simulate."""
     from fmpy.model_description import read_build_description
-    from pdnn_circuit.fmu.export import CFLAGS
+    from pdnn_circuit.export.fmu.writer import CFLAGS
 
     res = paper_fmus3["ideal"]
     (cfg,) = read_build_description(res.path)
@@ -202,7 +202,7 @@ def test_cli_export_fmu3(fmu3_dir, solve_cli):
 
 
 def test_invalid_fmi_version_is_rejected(fmu3_dir, paper_qp):
-    from pdnn_circuit.fmu import export_fmu
+    from pdnn_circuit.export.fmu import export_fmu
 
     with pytest.raises(ValueError, match="fmi_version"):
         export_fmu(paper_qp, fmu3_dir / "x.fmu", fmi_version=1)
@@ -227,7 +227,7 @@ def test_paper_qp_one_mpc_sample_equals_osqp(paper_fmus3, paper_qp):
 def test_fmi3_and_fmi2_give_the_same_trajectory(fmu3_dir, paper_fmus3, paper_qp):
     """Same circuit (typical, seed 0), same doSteps: the two API layers drive the same core,
     so d, residual, settle_time and the ODE step count agree to 1e-12 after every step."""
-    from pdnn_circuit.fmu import export_fmu
+    from pdnn_circuit.export.fmu import export_fmu
 
     v2 = export_fmu(paper_qp, fmu3_dir / "typical2.fmu", fmi_version=2, circuit="typical", seed=0)
     a = Slave(v2.path, name="fmi2")
@@ -492,8 +492,8 @@ def test_valgrind_fmi3_cycles(fmu3_dir):
     1000-cycle run of the shared core is in test_fmu.py; this one covers the FMI 3 layer."""
     vg = require_tool("valgrind")
     from pdnn_circuit import QP
-    from pdnn_circuit.fmu import export_fmu
-    from pdnn_circuit.fmu.export import CFLAGS
+    from pdnn_circuit.export.fmu import export_fmu
+    from pdnn_circuit.export.fmu.writer import CFLAGS
 
     qp = QP(W=[[2.0, 0.5], [0.5, 1.0]], c=[-1.0, 0.5], E=[[1.0, 1.0]], b=[0.5], lb=[-1.0, -1.0], ub=[1.0, 1.0])
     res = export_fmu(qp, fmu3_dir / "vg3.fmu", fmi_version=3, circuit="typical")
@@ -514,7 +514,7 @@ def test_valgrind_fmi3_cycles(fmu3_dir):
 
 def test_convergence_rate_equals_fmi2(fmu3_dir, paper_fmus3, paper_qp):
     """The new Float64 output ``convergence_rate`` (scalar) agrees with the FMI 2 FMU."""
-    from pdnn_circuit.fmu import export_fmu, variable_names
+    from pdnn_circuit.export.fmu import export_fmu, variable_names
 
     two = export_fmu(paper_qp, fmu3_dir / "rate2.fmu", circuit="typical", seed=0)
     a = Slave3(paper_fmus3["typical"].path, name="a")

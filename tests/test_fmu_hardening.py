@@ -28,7 +28,7 @@ import numpy as np
 import pytest
 
 from pdnn_circuit import QP
-from pdnn_circuit.examples import example_problem
+from pdnn_circuit.loop.examples import example_problem
 from test_fmu import require_tool
 
 STACK = 8 * 1024 * 1024
@@ -113,8 +113,8 @@ print(json.dumps(out))
 def test_fmu_at_k_300_instantiates_and_steps_with_the_default_stack(tmp_path):
     """k = 300 (``export-fmu --N 25 --Nu 25`` has this k): the Instance is 8.6 MB."""
     require_tool("gcc")
-    from pdnn_circuit.fmu import export_fmu
-    from pdnn_circuit.spec import get_spec
+    from pdnn_circuit.export.fmu import export_fmu
+    from pdnn_circuit.circuit.spec import get_spec
 
     n, m = 100, 200  # k = n + m = 300
     rng = np.random.default_rng(7)
@@ -219,7 +219,7 @@ class Inst:
             self.s.enterInitializationMode(startTime=0.0)
         else:
             from fmpy.fmi2 import FMU2Slave
-            from pdnn_circuit.fmu.runner import fmi2_callbacks
+            from pdnn_circuit.export.fmu.runner import fmi2_callbacks
             self._cb = cb = fmi2_callbacks(lambda env, inst, st, cat, msg: self.msgs.append(msg.decode()))
             self.s = FMU2Slave(**kw)
             self.s.instantiate(callbacks=cb)
@@ -389,7 +389,7 @@ def state_fmus(tmp_path_factory):
     and FMUs of the same k that are not them: FMI 2 of another board, FMI 3 of another
     problem (built two at a time: gcc is most of the cost)."""
     require_tool("gcc")
-    from pdnn_circuit.fmu import export_fmu
+    from pdnn_circuit.export.fmu import export_fmu
 
     d = tmp_path_factory.mktemp("fmu_state")
     qp = example_problem("paper-circle")

@@ -1,4 +1,4 @@
-"""The compiled circuit core through ctypes (pdnn_circuit.kernel) against the Python
+"""The compiled circuit core through ctypes (pdnn_circuit.native.kernel) against the Python
 emulator and the FMU; the Monte Carlo kernel engine.
 
 Tolerances: a single board from ``d = 0`` takes the same ODE steps in C and in numpy
@@ -20,8 +20,8 @@ import numpy as np
 import pytest
 
 from test_fmu import Slave, require_tool
-from pdnn_circuit.examples import example_problem
-from pdnn_circuit.lvi import LVI
+from pdnn_circuit.loop.examples import example_problem
+from pdnn_circuit.core.lvi import LVI
 
 TOL = 1e-6
 
@@ -41,8 +41,8 @@ def test_kernel_ark_mirrors_emulator_ark(gcc, paper_qp, seed):
     """The C port of the IMEX step (summer poles) takes the numpy one's steps: the same
     number of step attempts (± 2: the error norms are summed in another order, which can
     flip a rejection near err = 1), settle times within 2e-3, d within 1e-7."""
-    from pdnn_circuit.emulator import prepare, program, run_model
-    from pdnn_circuit.kernel import CircuitKernel
+    from pdnn_circuit.circuit.emulator import prepare, program, run_model
+    from pdnn_circuit.native.kernel import CircuitKernel
 
     net, real, kappa, _ = prepare(paper_qp, "typical", seed=seed)
     run = run_model(program(real, net.lvi, kappa), tol=TOL, t_max=1e-3)
@@ -60,8 +60,8 @@ def test_kernel_ark_mirrors_emulator_ark(gcc, paper_qp, seed):
 
 @pytest.mark.parametrize("circuit", ["ideal", "typical"])
 def test_kernel_equals_emulator_on_paper_qp(gcc, paper_qp, circuit):
-    from pdnn_circuit.emulator import prepare, program, run_model
-    from pdnn_circuit.kernel import CircuitKernel
+    from pdnn_circuit.circuit.emulator import prepare, program, run_model
+    from pdnn_circuit.native.kernel import CircuitKernel
 
     net, real, kappa, _ = prepare(paper_qp, circuit, seed=0)
     run = run_model(program(real, net.lvi, kappa), tol=TOL, t_max=1e-3, record=True)
@@ -85,8 +85,8 @@ def test_kernel_equals_emulator_on_paper_qp(gcc, paper_qp, circuit):
 @pytest.mark.parametrize("circuit", ["ideal", "typical"])
 def test_kernel_equals_fmu_bit_for_bit(gcc, tmp_path, paper_qp, circuit):
     """One C core: the FMU (ξ compiled in) and the kernel (ξ passed in) give the same d."""
-    from pdnn_circuit.fmu import export_fmu
-    from pdnn_circuit.kernel import CircuitKernel
+    from pdnn_circuit.export.fmu import export_fmu
+    from pdnn_circuit.native.kernel import CircuitKernel
 
     fmu = export_fmu(paper_qp, tmp_path / f"k_{circuit}.fmu", circuit=circuit, seed=3)
     s = Slave(fmu.path)
@@ -107,9 +107,9 @@ def test_kernel_equals_fmu_bit_for_bit(gcc, tmp_path, paper_qp, circuit):
 def test_kernel_boards_equal_emulator_boards(gcc, paper_qp):
     """A few Monte Carlo boards (the same ξ from ``realize``), each against the emulator
     running that board alone."""
-    from pdnn_circuit.emulator import prepare, program, run_model
-    from pdnn_circuit.kernel import run_boards
-    from pdnn_circuit.realization import realize
+    from pdnn_circuit.circuit.emulator import prepare, program, run_model
+    from pdnn_circuit.native.kernel import run_boards
+    from pdnn_circuit.circuit.realization import realize
 
     net, real, kappa, _ = prepare(paper_qp, "typical", seed=5)
     boards = realize(net, real.spec, seed=5, batch=4)
@@ -124,7 +124,7 @@ def test_kernel_boards_equal_emulator_boards(gcc, paper_qp):
 
 
 def test_monte_carlo_kernel_engine_matches_emulator(gcc, paper_qp):
-    from pdnn_circuit.montecarlo import monte_carlo
+    from pdnn_circuit.studies.montecarlo import monte_carlo
 
     a = monte_carlo(paper_qp, "typical", samples=6, chunk=3, seed=1, progress=False, engine="kernel")
     b = monte_carlo(paper_qp, "typical", samples=6, chunk=3, seed=1, progress=False)
@@ -137,8 +137,8 @@ def test_monte_carlo_kernel_engine_matches_emulator(gcc, paper_qp):
 
 
 def test_kernel_cache_and_errors(gcc, tmp_path, monkeypatch, paper_qp):
-    from pdnn_circuit import kernel
-    from pdnn_circuit.emulator import prepare
+    from pdnn_circuit.native import kernel
+    from pdnn_circuit.circuit.emulator import prepare
 
     monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path))
     monkeypatch.setattr(kernel, "_LIBS", {})

@@ -1,5 +1,5 @@
 """The compiled-kernel cache: a per-user private folder, and no library loaded that this
-process did not build (pdnn_circuit.kernel).
+process did not build (pdnn_circuit.native.kernel).
 
 A planted library is a harmless C file whose constructor writes a marker file: if it is
 ever mapped into a process, the marker exists. The loads that must refuse it run in a
@@ -20,8 +20,9 @@ import numpy as np
 import pytest
 
 from test_fmu import require_tool
-from pdnn_circuit import QP, kernel
-from pdnn_circuit.emulator import prepare
+from pdnn_circuit import QP
+from pdnn_circuit.native import kernel
+from pdnn_circuit.circuit.emulator import prepare
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(kernel.__file__)))
 
@@ -36,8 +37,9 @@ __attribute__((constructor)) static void planted(void) {
 
 _CHILD = """
 import numpy as np
-from pdnn_circuit import QP, kernel
-from pdnn_circuit.emulator import prepare
+from pdnn_circuit import QP
+from pdnn_circuit.native import kernel
+from pdnn_circuit.circuit.emulator import prepare
 net, real, _, _ = prepare(QP(W=np.eye(1), c=-np.ones(1)), "ideal")
 lib = kernel.load_kernel(net, real)
 print(lib.path, lib.k)

@@ -3,7 +3,7 @@
 rumoca (PyPI) compiles and simulates the generated model; it is compared with the
 emulator running the very same CircuitModel, and with the ideal optimum. Without rumoca
 these tests skip, unless ``PDNN_REQUIRE_TOOLS=1`` (CI), where they fail.
-Tolerances are those of :func:`pdnn_circuit.modelica_export.crosscheck_rumoca`
+Tolerances are those of :func:`pdnn_circuit.export.modelica.crosscheck_rumoca`
 (reasons in its docstring and the README (section on the Modelica package)).
 """
 
@@ -18,10 +18,10 @@ import numpy as np
 import pytest
 
 from pdnn_circuit import QP
-from pdnn_circuit.crosscheck import ToolMissing, tools_required
-from pdnn_circuit.examples import example_problem
-from pdnn_circuit.spec import PRESETS
-from pdnn_circuit.modelica_export import (crosscheck_rumoca, export_modelica, modelica_model, package_dir,
+from pdnn_circuit.crosscheck.common import ToolMissing, tools_required
+from pdnn_circuit.loop.examples import example_problem
+from pdnn_circuit.circuit.spec import PRESETS
+from pdnn_circuit.export.modelica import (crosscheck_rumoca, export_modelica, modelica_model, package_dir,
                                           run_rumoca, saturable)
 
 from conftest import random_qp
@@ -67,7 +67,7 @@ def test_export_is_deterministic(tmp_path, paper):
 
 def test_model_holds_the_emulator_values(paper):
     """Numbers are repr-exact: the rendered board parses back to the emulator's arrays."""
-    from pdnn_circuit.emulator import prepare, program
+    from pdnn_circuit.circuit.emulator import prepare, program
 
     text = modelica_model(paper, circuit="typical", seed=1)
     net, real, kappa, _ = prepare(paper, "typical", seed=1)
@@ -179,7 +179,7 @@ def _random_seeds(count=20, max_settle_lambda=300.0):
 
     Nearly degenerate draws (e.g. seed 18: 7600 λ) agree as well but cost a minute of
     emulation and tube evaluation each; they are left to the cross-check CLI."""
-    from pdnn_circuit.pdnn import solve
+    from pdnn_circuit.circuit.solve import solve
 
     out, seed = [], 0
     while len(out) < count:
@@ -237,8 +237,8 @@ def test_tool_missing(monkeypatch):
 
 # ------------------------------------------------------------------ CLI
 def _cli(argv, capsys):
-    from pdnn_circuit.cli import UsageError, _circuit_args
-    from pdnn_circuit.cli_modelica import register
+    from pdnn_circuit.cli.main import UsageError, _circuit_args
+    from pdnn_circuit.cli.modelica import register
 
     parser = argparse.ArgumentParser(prog="pdnn-circuit")
     sub = parser.add_subparsers(dest="command")

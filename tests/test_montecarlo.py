@@ -5,9 +5,9 @@ import math
 import numpy as np
 import pytest
 
-from pdnn_circuit.examples import example_problem
-from pdnn_circuit.montecarlo import monte_carlo, summary_stats
-from pdnn_circuit.spec import PRESETS
+from pdnn_circuit.loop.examples import example_problem
+from pdnn_circuit.studies.montecarlo import monte_carlo, summary_stats
+from pdnn_circuit.circuit.spec import PRESETS
 
 BASE = PRESETS["typical"].with_(gbw=math.inf)  # no summer poles: fast, tolerances unchanged
 

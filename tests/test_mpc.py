@@ -9,9 +9,9 @@ import numpy as np
 import pytest
 
 from pdnn_circuit import MPCConfig, build_qp
-from pdnn_circuit.mpc import error_model, prediction
-from pdnn_circuit.plant import tracking_error, wrap_angle
-from pdnn_circuit.trajectory import Circle, FigureEight, LaneChange
+from pdnn_circuit.loop.mpc import error_model, prediction
+from pdnn_circuit.loop.plant import tracking_error, wrap_angle
+from pdnn_circuit.loop.trajectory import Circle, FigureEight, LaneChange
 
 HORIZONS = [(1, 1), (3, 1), (3, 2), (3, 3), (5, 3), (6, 6), (10, 4), (12, 1)]
 

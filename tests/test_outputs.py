@@ -1,4 +1,4 @@
-"""Outputs: atomic files (pdnn_circuit.atomic and every writer of the CLI), interrupted
+"""Outputs: atomic files (pdnn_circuit.core.atomic and every writer of the CLI), interrupted
 runs, the ``-o``/``--out`` folder rule and scenario names that cannot leave the results
 folder.
 
@@ -18,8 +18,8 @@ import numpy as np
 import pytest
 
 from pdnn_circuit import QP
-from pdnn_circuit.atomic import atomic_savefig, atomic_write
-from pdnn_circuit.cli import main
+from pdnn_circuit.core.atomic import atomic_savefig, atomic_write
+from pdnn_circuit.cli.main import main
 
 OLD = b"previous complete output\n"
 
@@ -145,7 +145,7 @@ def test_interrupted_simulate_csv_keeps_previous_csv(tmp_path, monkeypatch, caps
 
 
 def test_interrupted_export_spice_keeps_previous_deck(tmp_path, monkeypatch, capsys):
-    from pdnn_circuit import spice
+    from pdnn_circuit.export import spice
 
     real = spice.export_deck
 
@@ -193,7 +193,7 @@ def gcc():
 
 @pytest.mark.parametrize("point", ["compile", "zip"])
 def test_interrupted_export_fmu_keeps_previous_fmu(point, gcc, tmp_path, monkeypatch, capsys):
-    from pdnn_circuit.fmu import export
+    from pdnn_circuit.export.fmu import writer as export
 
     p = tmp_path / "pdnn.fmu"
     p.write_bytes(OLD)
@@ -215,7 +215,7 @@ def test_interrupted_export_fmu_keeps_previous_fmu(point, gcc, tmp_path, monkeyp
 
 
 def test_interrupted_export_modelica_keeps_previous_files(tmp_path, monkeypatch, capsys):
-    from pdnn_circuit import modelica_export
+    from pdnn_circuit.export import modelica as modelica_export
 
     d = tmp_path / "out"
     code, out, _ = _run(["export-modelica", "-o", d, "--name", "M"], capsys)
@@ -236,9 +236,9 @@ def test_interrupted_export_modelica_keeps_previous_files(tmp_path, monkeypatch,
 @pytest.fixture(scope="module")
 def short_run():
     """A short closed-loop run (OSQP, 4 samples) and its scenario."""
-    from pdnn_circuit.baselines import available
-    from pdnn_circuit.cli_loop import run_scenario
-    from pdnn_circuit.scenario import default_scenario_path, load_scenario
+    from pdnn_circuit.core.baselines import available
+    from pdnn_circuit.cli.loop import run_scenario
+    from pdnn_circuit.loop.scenario import default_scenario_path, load_scenario
 
     solver = "osqp" if available("osqp") else "slsqp"
     sc = load_scenario(default_scenario_path("paper_circle")).with_(duration=0.4, solver=solver)
@@ -247,7 +247,7 @@ def short_run():
 
 @pytest.mark.parametrize("point", ["log_row", "figure", "summary"])
 def test_interrupted_run_leaves_no_summary_beside_new_files(point, short_run, tmp_path, monkeypatch):
-    import pdnn_circuit.cli_loop as cl
+    import pdnn_circuit.cli.main.loop as cl
 
     res, sc = short_run
     d = tmp_path / "run"
@@ -259,7 +259,7 @@ def test_interrupted_run_leaves_no_summary_beside_new_files(point, short_run, tm
     elif point == "figure":
         _interrupting_savefig(monkeypatch)
     else:  # the interrupt comes as summary.md is opened (through the helper, or plain open)
-        import pdnn_circuit.atomic as at
+        import pdnn_circuit.core.atomic as at
 
         real = at.atomic_write
 
@@ -292,7 +292,7 @@ def _open_refusing_summary(real_open):
 
 
 def test_interrupted_reproduce_removes_its_old_summary(short_run, tmp_path, monkeypatch, capsys):
-    import pdnn_circuit.cli_loop as cl
+    import pdnn_circuit.cli.main.loop as cl
 
     res, _ = short_run
     d = tmp_path / "repro"
@@ -335,7 +335,7 @@ def test_output_into_missing_folder_is_refused(argv, flag, tmp_path, capsys):
 
 
 def test_reproduce_out_into_missing_folder_is_refused(short_run, tmp_path, monkeypatch, capsys):
-    import pdnn_circuit.cli_loop as cl
+    import pdnn_circuit.cli.main.loop as cl
 
     monkeypatch.setattr(cl, "run_scenario", lambda sc, **k: short_run[0])
     code, _, err = _run(["reproduce", "--out", tmp_path / "no" / "such", "--no-typical", "--json"], capsys)
@@ -357,7 +357,7 @@ def test_output_file_that_is_a_folder_is_refused(tmp_path, capsys):
 # --------------------------------------------------------------- scenario names
 @pytest.mark.parametrize("name", ["../../x", "..", ".", "", "a/b", "a\\b", "x\0y", "line\nbreak"])
 def test_scenario_name_must_be_a_plain_file_name(name):
-    from pdnn_circuit.scenario import Scenario, scenario_from_mapping
+    from pdnn_circuit.loop.scenario import Scenario, scenario_from_mapping
 
     with pytest.raises(ValueError, match=r"^name \(in s\.toml\): must be a plain file name"):
         scenario_from_mapping({"name": name}, source="s.toml")

@@ -22,8 +22,8 @@ from hypothesis import Phase, given, settings
 from hypothesis import strategies as st
 
 from pdnn_circuit import QP, MPCConfig, build_qp, solve
-from pdnn_circuit.baselines import solve_daqp, solve_osqp
-from pdnn_circuit.examples import example_problem
+from pdnn_circuit.core.baselines import solve_daqp, solve_osqp
+from pdnn_circuit.loop.examples import example_problem
 
 TOL = 1e-8
 ACCEPT = 1e-6  # acceptance bound on the scaled error

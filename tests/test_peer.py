@@ -15,9 +15,9 @@ import numpy as np
 import pytest
 
 from pdnn_circuit import QP, solve
-from pdnn_circuit.examples import example_problem
-from pdnn_circuit.peer import (OBJ_TOL, VIOL_TOL, load_peer, run_problem, split_equalities)
-from pdnn_circuit.precondition import precondition
+from pdnn_circuit.loop.examples import example_problem
+from pdnn_circuit.studies.peer import (OBJ_TOL, VIOL_TOL, load_peer, run_problem, split_equalities)
+from pdnn_circuit.core.precondition import precondition
 
 
 def _peer_dir() -> Path:

@@ -7,7 +7,7 @@ import pytest
 from conftest import kkt_duals, random_qp, require
 
 from pdnn_circuit import QP, load_qp
-from pdnn_circuit.baselines import solve_daqp, solve_osqp
+from pdnn_circuit.core.baselines import solve_daqp, solve_osqp
 
 W2 = np.array([[2.0, 0.5], [0.5, 1.0]])
 C2 = np.array([1.0, -1.0])

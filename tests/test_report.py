@@ -2,7 +2,7 @@
 
 import pytest
 
-from pdnn_circuit.report import (complexity_report, complexity_sweep, paper_counts, parse_range,
+from pdnn_circuit.studies.report import (complexity_report, complexity_sweep, paper_counts, parse_range,
                                  traditional_qp_operations)
 
 KEYS = ("integrators", "limiters", "multipliers", "summers", "operations")

@@ -14,12 +14,13 @@ import numpy as np
 import pytest
 
 from conftest import random_qp
-from pdnn_circuit import emulator, spice
-from pdnn_circuit.crosscheck import ToolMissing, require_tool, tools_required
-from pdnn_circuit.examples import example_problem, mpc_example
-from pdnn_circuit.mpc import MPCConfig
-from pdnn_circuit.pdnn import solve
-from pdnn_circuit.spec import PRESETS
+from pdnn_circuit.circuit import emulator
+from pdnn_circuit.export import spice
+from pdnn_circuit.crosscheck.common import ToolMissing, require_tool, tools_required
+from pdnn_circuit.loop.examples import example_problem, mpc_example
+from pdnn_circuit.loop.mpc import MPCConfig
+from pdnn_circuit.circuit.solve import solve
+from pdnn_circuit.circuit.spec import PRESETS
 
 LAM = 1e-6
 
@@ -187,7 +188,8 @@ def test_crosscheck_to_dict(ngspice, tmp_path):
 # --------------------------------------------------------------------------- CLI
 def _main_with_spice(argv):
     """``cli.main`` with ``export-spice`` registered (the lead adds the hook to cli.py)."""
-    from pdnn_circuit import cli, cli_spice
+    from pdnn_circuit.cli import main as cli
+    from pdnn_circuit.cli import spice as cli_spice
 
     orig = cli.build_parser
 

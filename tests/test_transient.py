@@ -7,9 +7,9 @@ import numpy as np
 import pytest
 
 from pdnn_circuit import solve
-from pdnn_circuit.examples import example_problem
-from pdnn_circuit.spec import PRESETS
-from pdnn_circuit.transient import parse_nets, simulate
+from pdnn_circuit.loop.examples import example_problem
+from pdnn_circuit.circuit.spec import PRESETS
+from pdnn_circuit.studies.transient import parse_nets, simulate
 
 TOL = 1e-6
 # ``solve`` stops at the first quiescent step (‖λḋ‖₂ ≤ tol); simulate continues on the

@@ -17,8 +17,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from pdnn_circuit import QP, CircuitSpec, load_qp, solve
-from pdnn_circuit.cli import main
-from pdnn_circuit.pdnn import min_tol
+from pdnn_circuit.cli.main import main
+from pdnn_circuit.circuit.solve import min_tol
 
 # optimum u* = [0, 1]; at scale 10 V/unit the limiter input of u₂ needs 10 V > rail 1 V
 QP01 = QP(W=np.eye(2), c=[0.0, -1.0])
@@ -82,8 +82,8 @@ def test_cli_saturated_exit_code(tmp_path, capsys):
 
 
 def test_closed_loop_counts_saturated_samples_as_failed():
-    from pdnn_circuit.cosim import run_closed_loop
-    from pdnn_circuit.trajectory import Circle
+    from pdnn_circuit.loop.cosim import run_closed_loop
+    from pdnn_circuit.loop.trajectory import Circle
 
     res = run_closed_loop(Circle(), duration=0.3, pose0=(2.05, -0.02, 1.5), solver="emulator",
                           circuit=CircuitSpec(name="overscaled", rail=1.0, scale=100.0))
@@ -95,8 +95,8 @@ def test_closed_loop_counts_saturated_samples_as_failed():
 
 
 def test_rest_status_of_a_clean_board_is_solved():
-    from pdnn_circuit.backends import rest_status
-    from pdnn_circuit.emulator import prepare, program
+    from pdnn_circuit.loop.backends.base import rest_status
+    from pdnn_circuit.circuit.emulator import prepare, program
 
     lvi = QP01.to_lvi()
     _, real, kappa, _ = prepare(lvi, CircuitSpec(name="auto", rail=1.0))
@@ -206,14 +206,14 @@ def test_json_stdout_holds_only_the_object_when_a_library_prints():
     # a library printing at the C level (as LAPACK's DLASCL does) and through print()
     code = textwrap.dedent("""
         import os, sys
-        import pdnn_circuit.pdnn as pdnn
+        import pdnn_circuit.circuit.solve as pdnn
         real = pdnn.solve
         def noisy(*a, **k):
             os.write(1, b" ** On entry to DLASCL parameter number  4 had an illegal value\\n")
             print("a banner")
             return real(*a, **k)
         pdnn.solve = noisy
-        from pdnn_circuit.cli import main
+        from pdnn_circuit.cli.main import main
         sys.exit(main(["solve", "--example", "paper-circle", "--json"]))
     """)
     proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120,
@@ -257,8 +257,8 @@ def test_monte_carlo_counts_saturated_boards_apart(engine):
 def test_fmu_closed_loop_reports_saturated_samples():
     from test_fmu import require_tool
 
-    from pdnn_circuit.cosim import run_closed_loop
-    from pdnn_circuit.trajectory import Circle
+    from pdnn_circuit.loop.cosim import run_closed_loop
+    from pdnn_circuit.loop.trajectory import Circle
 
     require_tool("gcc")
     res = run_closed_loop(Circle(), duration=0.2, pose0=(2.05, -0.02, 1.5), solver="fmu",
@@ -298,8 +298,8 @@ def test_max_wall_bounds_the_whole_solve_including_the_stability_diagnosis():
 
 
 def test_realtime_margin_is_not_claimed_when_a_sample_failed():
-    from pdnn_circuit.cosim import run_closed_loop
-    from pdnn_circuit.trajectory import Circle
+    from pdnn_circuit.loop.cosim import run_closed_loop
+    from pdnn_circuit.loop.trajectory import Circle
 
     res = run_closed_loop(Circle(), duration=0.2, pose0=(2.05, -0.02, 1.5), solver="emulator",
                           circuit=CircuitSpec(name="overscaled", rail=1.0, scale=100.0))

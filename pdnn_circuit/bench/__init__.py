@@ -1,0 +1,1 @@
+"""Benchmarks of the circuit's emulation against digital QP solvers."""

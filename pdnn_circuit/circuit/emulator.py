@@ -1,0 +1,577 @@
+"""The circuit emulator: a netlist with its component values, as a vectorised ODE.
+
+:class:`CircuitModel` is a :class:`~pdnn_circuit.circuit.realization.Realization` (the board)
+programmed with an LVI's ``M, p, lo, hi`` at a signal scale κ (V per unit). Its state is
+the integrator outputs (V) and, when the summers have finite bandwidth, the summer
+outputs. Time runs in units of the nominal λ; with every non-ideality off the
+right-hand side is exactly eq. (32).
+
+Settling: the run stops when the circuit is quiescent, ``‖λ ḋ‖₂ ≤ tol·κ`` over the
+integrator outputs (they no longer move by more than ``tol`` problem units per λ) —
+with summer poles, the lags ``τ ẋ = target − x`` (V) of the summer outputs count too. For
+an ideal circuit this bounds the projection residual by ``tol`` (see :mod:`pdnn`).
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from pdnn_circuit.core.lvi import LVI
+from pdnn_circuit.circuit.netlist import Netlist, build_netlist
+from pdnn_circuit.core.ode import integrate
+from pdnn_circuit.core.qp import QP
+from pdnn_circuit.circuit.realization import Realization, realize, realize_like
+from pdnn_circuit.circuit.scaling import Headroom, choose_scale
+from pdnn_circuit.circuit.spec import CircuitSpec, get_spec
+
+__all__ = ["CircuitModel", "program", "solve_circuit", "run_model", "ModelRun", "pole_stability",
+           "PoleStability", "saturation_message"]
+
+_ROLES = ("Md", "s", "e", "MTe", "r")
+
+
+def _sat(x, rail):
+    if np.isfinite(rail):
+        return np.clip(x, -rail, rail, out=x)
+    return x
+
+
+def _soft_clip(x, lo, hi, knee):
+    """Limiter: hard clip, or with a soft knee of width ``knee`` (V)."""
+    if knee <= 0:
+        return np.minimum(np.maximum(x, lo), hi)
+    out = x.copy()
+    fl, fh = np.isfinite(lo), np.isfinite(hi)
+    if np.any(fl):
+        z = (x - lo) / knee
+        out = np.where(fl, lo + knee * np.logaddexp(0.0, z), out)
+    if np.any(fh):
+        z = (x - hi) / knee
+        out = out - np.where(fh, knee * np.logaddexp(0.0, z), 0.0)
+    return out
+
+
+@dataclass(eq=False)
+class CircuitModel:
+    """A realised circuit programmed with one LVI (volts, time in units of λ).
+
+    Attributes
+    ----------
+    real : Realization — the board (B instances)
+    lvi : LVI — the programmed problem (problem units)
+    kappa : float — signal scale, V per problem unit
+    p_v, lo_v, hi_v : ndarray (k,) — programmed sources, V (``±inf`` → ``±rail``)
+    """
+
+    real: Realization
+    lvi: LVI
+    kappa: float
+    p_v: np.ndarray = field(init=False)
+    lo_v: np.ndarray = field(init=False)
+    hi_v: np.ndarray = field(init=False)
+
+    def __post_init__(self):
+        s = self.real.spec
+        lvi, kap = self.lvi, self.kappa
+        rail = s.rail
+        self.p_v = kap * lvi.p
+        lo, hi = kap * lvi.lo, kap * lvi.hi
+        if np.isfinite(rail):
+            lo = np.where(np.isfinite(lo), lo, -rail)
+            hi = np.where(np.isfinite(hi), hi, rail)
+        self.lo_v = lo[None, :] + self.real.dlo
+        self.hi_v = hi[None, :] + self.real.dhi
+        R = self.real
+        M = lvi.M
+        self._MA = R.gmA * (M * R.maskA)[None]          # multiplier gains × weights
+        self._GA = R.gsA * self._MA                      # through Σ1's input gains
+        self._cA = np.einsum("bij,bij->bi", R.gsA, R.omA) + R.o1
+        self._MB = R.gmB * (M.T * R.maskB)[None]
+        self._GB = R.gsB * self._MB
+        self._cB = np.einsum("bij,bij->bi", R.gsB, R.omB) + R.o4
+        self._maxMA = np.max(np.abs(self._MA), axis=2)  # (B, k) per-neuron max |gain·weight|
+        self._maxMB = np.max(np.abs(self._MB), axis=2)
+        self._bw = R.has_bandwidth
+        self._A0 = s.int_dc_gain
+        self._sr = s.slew_rate * s.lam  # V per λ
+
+    # ------------------------------------------------------------------ shape
+    @property
+    def k(self) -> int:
+        return self.lvi.k
+
+    @property
+    def B(self) -> int:
+        return self.real.B
+
+    @property
+    def n_states(self) -> int:
+        return self.k * (6 if self._bw else 1)
+
+    def initial_state(self, d0=None) -> np.ndarray:
+        """State (B, n_states) with integrators at ``d0`` (problem units, default 0) and,
+        with bandwidth, summers at their outputs for that state (inputs applied while the
+        integrators are held in reset, then released at t = 0)."""
+        k, B = self.k, self.B
+        v = np.zeros((B, k)) if d0 is None else np.broadcast_to(
+            self.kappa * np.asarray(d0, dtype=float), (B, k)).copy()
+        if not self._bw:
+            return v
+        nets = self.nets_algebraic(v)
+        return np.concatenate([v] + [nets[r] for r in _ROLES], axis=1)
+
+    # ------------------------------------------------------------- evaluation
+    def _multA(self, v):
+        R, rail = self.real, self.real.spec.rail
+        if np.isfinite(rail) and np.any(self._maxMA * np.max(np.abs(v), axis=1, keepdims=True)
+                                        + np.abs(R.omA).max() >= rail):
+            P = _sat(self._MA * v[:, None, :] + R.omA, rail)
+            out = np.einsum("bij,bij->bi", R.gsA, P) + R.o1
+        else:
+            out = np.einsum("bij,bj->bi", self._GA, v) + self._cA
+        return _sat(out, rail) * R.hasMd
+
+    def _multB(self, e):
+        R, rail = self.real, self.real.spec.rail
+        if np.isfinite(rail) and np.any(self._maxMB * np.max(np.abs(e), axis=1, keepdims=True)
+                                        + np.abs(R.omB).max() >= rail):
+            P = _sat(self._MB * e[:, None, :] + R.omB, rail)
+            out = np.einsum("bij,bij->bi", R.gsB, P) + R.o4
+        else:
+            out = np.einsum("bij,bj->bi", self._GB, e) + self._cB
+        return _sat(out, rail) * R.hasMTe
+
+    def _s(self, v, Md):
+        g2 = self.real.g2
+        return _sat(g2[..., 0] * v - g2[..., 1] * Md - g2[..., 2] * self.p_v + self.real.o2,
+                    self.real.spec.rail)
+
+    def _g(self, s):
+        return _soft_clip(s, self.lo_v, self.hi_v, self.real.spec.lim_knee)
+
+    def _e(self, g, v):
+        g3 = self.real.g3
+        return _sat(g3[..., 0] * g - g3[..., 1] * v + self.real.o3, self.real.spec.rail)
+
+    def _r(self, e, MTe):
+        g5 = self.real.g5
+        return _sat(g5[..., 0] * e + g5[..., 1] * MTe + self.real.o5, self.real.spec.rail)
+
+    def nets_algebraic(self, v) -> dict:
+        """All nets (V) when the summers respond instantly, at integrator outputs ``v``."""
+        Md = self._multA(v)
+        s = self._s(v, Md)
+        g = self._g(s)
+        e = self._e(g, v)
+        MTe = self._multB(e)
+        r = self._r(e, MTe)
+        return {"d": v, "Md": Md, "s": s, "g": g, "e": e, "MTe": MTe, "r": r}
+
+    def nets(self, y) -> dict:
+        """All nets (V) at state ``y`` (B, n_states)."""
+        k = self.k
+        v = y[:, :k]
+        if not self._bw:
+            return self.nets_algebraic(v)
+        Md, s, e, MTe, r = (y[:, k * (i + 1):k * (i + 2)] for i in range(5))
+        return {"d": v, "Md": Md, "s": s, "g": self._g(s), "e": e, "MTe": MTe, "r": r}
+
+    def _integrator(self, v, r):
+        R = self.real
+        dv = r + R.oI
+        if np.isfinite(self._A0):
+            dv = dv - v / self._A0
+        dv = dv / R.lam_ratio
+        if np.isfinite(self._sr):
+            dv = np.clip(dv, -self._sr, self._sr)
+        rail = R.spec.rail
+        if np.isfinite(rail):
+            dv = np.where(((v >= rail) & (dv > 0)) | ((v <= -rail) & (dv < 0)), 0.0, dv)
+        return dv
+
+    def rhs(self, y) -> np.ndarray:
+        """``λ ẏ`` at state ``y`` (B, n_states), V per λ."""
+        k = self.k
+        v = y[:, :k]
+        if not self._bw:
+            return self._integrator(v, self.nets_algebraic(v)["r"])
+        Md, s, e, MTe, r = (y[:, k * (i + 1):k * (i + 2)] for i in range(5))
+        tau = self.real.tau
+        targets = [self._multA(v), self._s(v, Md), self._e(self._g(s), v), self._multB(e), self._r(e, MTe)]
+        out = [self._integrator(v, r)]
+        for i, (x, tgt) in enumerate(zip((Md, s, e, MTe, r), targets)):
+            ti = tau[:, i, :]
+            out.append(np.where(ti > 0, (tgt - x) / np.where(ti > 0, ti, 1.0), 0.0))
+        return np.concatenate(out, axis=1)
+
+    # ----------------------------------------------- IMEX split (ode.SplitODE)
+    def split(self, y):
+        """``(f_E, f_I)`` with ``f_E + f_I = rhs(y)``: the integrators (explicit part) and
+        the summer poles' lags (stiff part), each zero on the other's states."""
+        k = self.k
+        f = self.rhs(y)
+        fE = np.zeros_like(f)
+        fE[:, :k] = f[:, :k]
+        f[:, :k] = 0.0
+        return fE, f
+
+    def solve_stage(self, Z, ha):
+        """Solve the implicit stage ``Y = Z + ha·f_I(Y)`` exactly (ode.SplitODE).
+
+        At fixed integrator outputs ``v = Z_v`` the lags form a feed-forward chain
+        Md → s → e → MTe → r; in that order each ``τ ẋ = target − x`` with its target
+        already known is a scalar linear equation: ``x = target + (z − target)·w``,
+        ``w = 1/(1 + ha/τ)``
+        (``x = z`` where τ = 0). Returns ``(Y, f_E(Y), f_I(Y))``.
+        """
+        k = self.k
+        v = Z[:, :k]
+        tau = self.real.tau
+        pos = tau > 0
+        cached = getattr(self, "_lag_weights", None)
+        if cached is None or cached[0] != ha:  # one h·γ per step: the step's 7 stages share w
+            w = np.where(pos, 1.0 / (1.0 + ha / np.where(pos, tau, 1.0)), 0.0)  # (B, 5, k)
+            self._lag_weights = cached = (ha, w)
+        w = cached[1]
+        Y = np.empty_like(Z)
+        Y[:, :k] = v
+
+        def lag(i, tgt):
+            z = Z[:, k * (i + 1):k * (i + 2)]
+            x = np.where(pos[:, i, :], tgt + (z - tgt) * w[:, i, :], z)
+            Y[:, k * (i + 1):k * (i + 2)] = x
+            return x
+
+        Md = lag(0, self._multA(v))
+        s = lag(1, self._s(v, Md))
+        e = lag(2, self._e(self._g(s), v))
+        MTe = lag(3, self._multB(e))
+        r = lag(4, self._r(e, MTe))
+        fE = np.zeros_like(Z)
+        fE[:, :k] = self._integrator(v, r)
+        fI = np.zeros_like(Z)
+        fI[:, k:] = (Y[:, k:] - Z[:, k:]) * (1.0 / ha)
+        return Y, fE, fI
+
+    def quiescence(self, y, f=None) -> np.ndarray:
+        """How far from rest each instance is (B,), V: ``‖λ ḋ‖₂`` over the integrators
+        and, with summer poles, their lags ``τ ẋ = target − x`` — so that an input change
+        still held back by the poles is not taken for rest. ``f = rhs(y)`` if given."""
+        f = self.rhs(y) if f is None else f
+        k = self.k
+        fk = f[:, :k]
+        q = np.einsum("bi,bi->b", fk, fk)
+        if f.shape[1] > k:
+            lag = self.real.tau.reshape(self.B, -1) * f[:, k:]
+            q = q + np.einsum("bi,bi->b", lag, lag)
+        return np.sqrt(q)
+
+    def clipped_at_rest(self, y, b: int = 0) -> list:
+        """Nets of board ``b`` held at the rails in state ``y`` (B, n_states): names, 1-based.
+
+        A settled circuit with such a net is at rest only because a component clips: its
+        output is an equilibrium of the clipped circuit, not the LVI's solution. Checked:
+        integrator outputs ``d``, the summer outputs ``Md, s, e, MTe, r`` and the
+        multiplier products ``mA, mB``. Not counted: limiter outputs ``g`` (clipping is
+        their job) and a limiter input ``s`` clipped beyond a threshold that lies inside
+        the rails (the limiter's output is that threshold either way).
+        """
+        rail = self.real.spec.rail
+        if not np.isfinite(rail):
+            return []
+        top = rail * (1.0 - 1e-9)
+        y = np.asarray(y, dtype=float)[b:b + 1]
+        nets = self.nets(y)
+        knee = 10.0 * self.real.spec.lim_knee
+        out = []
+        for role in ("d", "Md", "s", "e", "MTe", "r"):
+            x = nets[role][0]
+            hit = np.abs(x) >= top
+            if role == "s":
+                inside_hi = self.hi_v[min(b, self.hi_v.shape[0] - 1)] < top - knee
+                inside_lo = self.lo_v[min(b, self.lo_v.shape[0] - 1)] > -top + knee
+                hit &= ~(((x > 0) & inside_hi) | ((x < 0) & inside_lo))
+            out += [f"{role}[{i + 1}]" for i in np.flatnonzero(hit)]
+        R = self.real
+        for role, G, off, mask, x in (("mA", self._MA[b], R.omA[b], R.maskA, nets["d"][0]),
+                                      ("mB", self._MB[b], R.omB[b], R.maskB, nets["e"][0])):
+            P = G * x[None, :] + off
+            out += [f"{role}[{i + 1},{j + 1}]" for i, j in np.argwhere((np.abs(P) >= top) & mask)]
+        return out
+
+    def clamp(self, y) -> np.ndarray:
+        """Keep integrator outputs within the rails (applied after each step)."""
+        rail = self.real.spec.rail
+        if np.isfinite(rail):
+            y[:, :self.k] = np.clip(y[:, :self.k], -rail, rail)
+        return y
+
+    def headroom(self, ys, b: int = 0) -> Headroom:
+        """Peaks and saturated nets over recorded states ``ys`` (T, B, n_states) of instance ``b``."""
+        rail = self.real.spec.rail
+        one = self if self.B == 1 else program(self.real.instance(b), self.lvi, self.kappa)
+        Y = np.asarray(ys)[:, b, :]
+        nets = one.nets(Y)  # the T states as a batch of one board
+        peaks, sat = {}, []
+        for role, val in nets.items():
+            a = np.max(np.abs(val), axis=0)
+            peaks[role] = float(a.max())
+            if np.isfinite(rail):
+                sat += [f"{role}[{i + 1}]" for i in np.flatnonzero(a >= rail * (1 - 1e-9))]
+        # multiplier outputs mA[i,j] = (1+ε) M_ij d_j + o and mB[i,j] = (1+ε) M_ji e_j + o,
+        # in chunks of time points to bound the memory (T × k × k)
+        R = one.real
+        for role, G, off, x in (("mA", one._MA[0], R.omA[0], nets["d"]), ("mB", one._MB[0], R.omB[0], nets["e"])):
+            peak = np.zeros(G.shape)
+            step = max(1, 2_000_000 // max(G.size, 1))
+            for t0 in range(0, x.shape[0], step):
+                P = G[None] * x[t0:t0 + step, None, :] + off[None]
+                peak = np.maximum(peak, np.max(np.abs(P), axis=0))
+            mask = R.maskA if role == "mA" else R.maskB
+            peaks[role] = float(peak[mask].max()) if mask.any() else 0.0
+            if np.isfinite(rail):
+                sat += [f"{role}[{i + 1},{j + 1}]" for i, j in np.argwhere((peak >= rail * (1 - 1e-9)) & mask)]
+        return Headroom(rail=rail, peaks=peaks, saturated=sat)
+
+
+def program(real: Realization, lvi: LVI, kappa: float) -> CircuitModel:
+    """Program a realised board with an LVI at scale κ (V/unit)."""
+    if real.k != lvi.k:
+        raise ValueError(f"lvi: has k = {lvi.k}, the circuit has {real.k} neurons")
+    return CircuitModel(real=real, lvi=lvi, kappa=float(kappa))
+
+
+@dataclass
+class ModelRun:
+    """A circuit transient: problem-unit outputs per instance and what the ODE did."""
+
+    d: np.ndarray            # (B, k) final integrator outputs, problem units
+    settle_time: np.ndarray  # (B,) circuit seconds to quiescence (nan: not settled)
+    status: str
+    message: str
+    t_reached: float         # circuit seconds
+    steps: int
+    nfev: int
+    t: np.ndarray | None = None     # (T,) circuit seconds
+    ys: np.ndarray | None = None    # (T, B, n_states) volts
+    qs: np.ndarray | None = None    # (T, B) quiescence ‖λ ḋ‖₂, problem units
+    rejected: int = 0               # rejected ODE steps (``steps`` counts the accepted ones)
+
+    def convergence_rate(self, b: int = 0, tol: float | None = None) -> float:
+        """Fitted exponential decay rate α (1/s) of the quiescence measure of instance b.
+
+        Least squares of ``log q(t)`` against circuit time over the tail of the recorded
+        run where ``q`` lies between 10 % of its start and the floor ``tol`` (Theorem 1:
+        the decay is exponential after a transient). ``nan`` when too few points.
+        """
+        if self.qs is None:
+            raise ValueError("record: the run was not recorded")
+        q = self.qs[:, b]
+        t = self.t
+        top = 0.1 * np.max(q)
+        floor = 0.0 if tol is None else tol
+        sel = (q < top) & (q > floor) & (t > 0)
+        if np.count_nonzero(sel) < 4:
+            return float("nan")
+        slope = np.polyfit(t[sel], np.log(q[sel]), 1)[0]
+        return float(-slope)
+
+
+INTEGRATORS = ("auto", "dopri5", "ark")
+POLE_ATOL_FRACTION = 0.01
+POLE_ATOL_MOTION = 1e-4
+"""With the IMEX pair, the absolute local error allowed on a summer output per step:
+``POLE_ATOL_FRACTION·tol·κ + POLE_ATOL_MOTION·q`` (V), ``q`` the quiescence measure at the
+start of the step — tight where settling is decided, looser while the circuit moves fast.
+Measured (once, during development) on four paper-circle QPs — the built-in example and
+three of the benchmark's robot states — on the typical board (seed 0) against a 0.002 λ-step
+DOPRI5 reference (the comparison ``tests/test_ark.py`` makes on the built-in example):
+settle times within 0.7 %, integrator outputs within 2.5 µV, summer outputs within 70 µV
+after the first 0.2 λ, with 126–202 accepted steps (motion term 1e-5:
+158–230 steps, the same accuracy; no motion term: 280–410; summer outputs left
+uncontrolled: settle times up to 2.5 % off)."""
+
+
+def run_model(model: CircuitModel, *, tol: float, t_max: float, d0=None, max_steps=200_000,
+              max_wall=60.0, record=False, stop_on_settle=True, integrator="auto") -> ModelRun:
+    """Run a programmed circuit from ``d0`` until quiescent (or ``t_max`` circuit seconds).
+
+    Quiescent: ``‖λḋ‖₂ ≤ tol·ς·κ`` (V) over the integrators and the summer poles' lags,
+    ``ς`` the problem's :attr:`~pdnn_circuit.core.lvi.LVI.settle_scale`.
+
+    ``integrator``: ``"dopri5"`` (explicit), ``"ark"`` (IMEX: summer poles implicit, see
+    :mod:`pdnn_circuit.core.ode`) or ``"auto"`` — ``"ark"`` when the board has summer poles.
+    """
+    if integrator not in INTEGRATORS:
+        raise ValueError(f"integrator: expected one of {', '.join(INTEGRATORS)}, got {integrator!r}")
+    if integrator == "ark" and not model._bw:
+        raise ValueError("integrator: 'ark' needs summer poles (a finite summer.gbw); this board has none, "
+                         "use 'auto' or 'dopri5'")
+    use_ark = model._bw and integrator in ("auto", "ark")
+    lam = model.real.spec.lam
+    y0 = model.initial_state(d0)
+    tol = tol * model.lvi.settle_scale  # the settling threshold (pdnn: ‖λḋ‖₂ ≤ tol·ς)
+    settle_v = tol * model.kappa
+    from pdnn_circuit.circuit.solve import local_error_tol
+
+    etol = local_error_tol(tol, model.lvi)  # relative to tol: see pdnn.local_error_tol
+    rtol, atol = etol, etol * model.kappa
+    if use_ark:
+        # the summer outputs (stiff, damped by the L-stable stages) enter λḋ and the lags of
+        # the quiescence measure directly: hold each, per step, to POLE_ATOL_FRACTION of the
+        # quiescence threshold plus POLE_ATOL_MOTION of the present quiescence (V)
+        k, n = model.k, model.n_states
+        pole = np.arange(n) >= k
+        rtol = np.where(pole, 0.0, etol)
+        atol = np.where(pole, POLE_ATOL_FRACTION * settle_v, etol * model.kappa)
+        atol_q = np.where(pole, POLE_ATOL_MOTION, 0.0)
+    run = integrate(model.rhs, y0, t_end=t_max / lam, settle_tol=settle_v, rtol=rtol,
+                    atol=atol, quiet=model.quiescence, max_steps=max_steps, max_wall=max_wall, record=record,
+                    stop_on_settle=stop_on_settle, post_step=model.clamp, split=model if use_ark else None,
+                    atol_q=atol_q if use_ark else None)
+    d = run.y[:, :model.k] / model.kappa
+    return ModelRun(d=d, settle_time=run.settle_time * lam, status=run.status, message=run.message,
+                    t_reached=run.t * lam, steps=run.steps, nfev=run.nfev, rejected=run.rejected,
+                    t=np.asarray(run.ts) * lam if record else None,
+                    ys=np.asarray(run.ys) if record else None,
+                    qs=np.asarray(run.qs) / model.kappa if record else None)
+
+
+def prepare(qp_or_lvi, circuit, *, seed=0, sparse=False, batch=1, lam=None):
+    """Netlist, realisation and scale for a problem: ``(netlist, real, kappa, peaks)``."""
+    spec = get_spec(circuit)
+    if lam is not None and lam != spec.lam:
+        spec = spec.with_(lam=float(lam))
+    lvi = qp_or_lvi.to_lvi() if isinstance(qp_or_lvi, QP) else qp_or_lvi
+    net = build_netlist(lvi, sparse=sparse)
+    real = realize(net, spec, seed=seed, batch=batch)
+    peaks = None
+    if spec.scale == "auto" and not np.isfinite(spec.rail):
+        kappa = 1.0  # what choose_scale gives without rails, without its ideal run
+    elif spec.scale == "auto":
+        kappa, peaks = choose_scale(lvi, spec.rail, spec.headroom)
+    else:
+        kappa = float(spec.scale)
+    return net, real, kappa, peaks
+
+
+@dataclass
+class PoleStability:
+    """Small-signal stability of a board with summer poles at its own equilibrium.
+
+    ``rate`` is the largest real part of the eigenvalues of the circuit's Jacobian (1/λ;
+    > 0: the equilibrium is unstable and the circuit oscillates or drifts away), ``freq``
+    the frequency of that mode (Hz, 0 for a real one), ``d_eq`` the equilibrium (problem
+    units) — the same board without summer poles, solved to 1e-9 (poles do not move an
+    equilibrium: at rest every summer output equals its target).
+    """
+
+    rate: float
+    freq: float
+    d_eq: np.ndarray
+
+    @property
+    def stable(self) -> bool:
+        return self.rate < 0
+
+    def to_dict(self) -> dict:
+        return {"max_real_part_per_lambda": self.rate, "frequency_Hz": self.freq, "stable": self.stable}
+
+
+def pole_stability(model: CircuitModel, t_max: float = 1e5, eps: float = 1e-7,
+                   max_wall: float = 60.0) -> PoleStability:
+    """Linearise a one-board circuit with summer poles at its equilibrium (see
+    :class:`PoleStability`): forward differences of ``rhs`` (relative step ``eps``) over the
+    states that move (integrators and summers with τ > 0), then their eigenvalues.
+
+    ``t_max``: budget of the pole-free run that finds the equilibrium, units of λ;
+    ``max_wall``: its wall-time budget, s.
+    """
+    if model.B != 1 or not model._bw:
+        raise ValueError("model: expected one board with summer poles (finite summer.gbw)")
+    real = model.real
+    still = program(realize_like(real, gbw=np.inf), model.lvi, model.kappa)
+    run = run_model(still, tol=1e-9, t_max=t_max * real.spec.lam, max_wall=max_wall)
+    if run.status != "settled":
+        raise ValueError(f"model: the board without summer poles does not settle either ({run.message})")
+    y0 = model.initial_state(run.d[0])
+    f0 = model.rhs(y0)[0]
+    moving = np.concatenate([np.ones(model.k, dtype=bool), real.tau[0].reshape(-1) > 0])
+    idx = np.flatnonzero(moving)
+    J = np.empty((idx.size, idx.size))
+    for c, j in enumerate(idx):
+        y = y0.copy()
+        h = eps * max(1.0, abs(y0[0, j]))
+        y[0, j] += h
+        J[:, c] = (model.rhs(y)[0, idx] - f0[idx]) / h
+    ev = np.linalg.eigvals(J)
+    top = ev[np.argmax(ev.real)]
+    return PoleStability(rate=float(top.real), freq=float(abs(top.imag)) / (2 * np.pi * real.spec.lam),
+                         d_eq=run.d[0])
+
+
+def saturation_message(clipped, spec, lvi: LVI, kappa: float) -> str:
+    """What a ``saturated`` verdict says: the clipped nets and the scale that would fit."""
+    names = ", ".join(clipped[:8]) + (f" and {len(clipped) - 8} more" if len(clipped) > 8 else "")
+    msg = (f"settled with {len(clipped)} net(s) held at the ±{spec.rail:g} V rails ({names}): the output is "
+           "the clipped circuit's rest point, not the QP's solution")
+    try:
+        fit, _ = choose_scale(lvi, spec.rail, spec.headroom)
+    except Exception:  # the advice is optional; the verdict stands without it
+        return msg
+    if kappa > fit * (1 + 1e-9):
+        msg += (f"; a signal scale ≤ {fit:.3g} V/unit (signals.scale, or \"auto\") keeps the ideal circuit's "
+                f"nets within {spec.headroom:g}·rail (now {kappa:.3g} V/unit)")
+    else:
+        msg += (f"; the scale {kappa:.3g} V/unit already fits the ideal circuit's nets, so the board's "
+                "non-idealities (offsets, finite gain) drive them to the rails")
+    return msg
+
+
+def solve_circuit(qp: QP, circuit, *, lam=None, tol=1e-6, seed=0, d0=None, t_max=None,
+                  max_steps=200_000, max_wall=60.0, record=False, sparse=False, wall0=None):
+    """Solve a QP on the emulated netlist with a circuit specification (see ``solve``)."""
+    from pdnn_circuit.circuit.solve import DEFAULT_T_MAX_LAMBDA, finish_solution
+
+    wall0 = time.perf_counter() if wall0 is None else wall0
+    spec = get_spec(circuit)
+    net, real, kappa, _ = prepare(qp, spec, seed=seed, sparse=sparse, lam=lam)
+    spec = real.spec
+    model = program(real, net.lvi, kappa)
+    t_max = DEFAULT_T_MAX_LAMBDA * spec.lam if t_max is None else t_max
+    run = run_model(model, tol=tol, t_max=t_max, d0=d0, max_steps=max_steps, max_wall=max_wall,
+                    record=True)
+    status = "solved" if run.status == "settled" else "not_settled"
+    head = model.headroom(run.ys)
+    clipped = model.clipped_at_rest(run.ys[-1]) if status == "solved" else []
+    if clipped:
+        status = "saturated"
+        message = saturation_message(clipped, spec, net.lvi, kappa)
+    elif status == "solved":
+        message = f"quiescent (‖λ ḋ‖₂ ≤ {tol:g}·ς units) at t/λ = {run.t_reached / spec.lam:.6g}"
+    else:
+        message = f"{run.status}: {run.message.replace('t = ', 't/λ = ')}"
+    extra = {"kappa_V_per_unit": kappa, "headroom": head.to_dict(), "sparse": sparse,
+             "seed": seed, "components": net.counts(), "t_reached_s": run.t_reached,
+             "clipped_at_rest": clipped, "settle_threshold": tol * net.lvi.settle_scale}
+    if status != "solved" and model._bw:  # did the summer poles destabilise the loop?
+        try:
+            # within what is left of the solve's wall-time budget
+            stab = pole_stability(model, max_wall=max(0.0, max_wall - (time.perf_counter() - wall0)))
+        except ValueError:
+            stab = None
+        if stab is not None:
+            extra["pole_stability"] = stab.to_dict()
+            if not stab.stable:
+                message += (f"; the board's equilibrium is unstable with its summer poles (a mode grows at "
+                            f"{stab.rate:.3g}/λ, {stab.freq / 1e6:.3g} MHz: README 'Finite bandwidth can make the "
+                            "circuit oscillate') — the sparse netlist (faster poles) or a higher summer.gbw may settle")
+    return finish_solution(qp, run.d[0], status, message,
+                           float(run.settle_time[0]) if status in ("solved", "saturated") else np.nan,
+                           spec.lam, wall0,
+                           circuit=spec.name, steps=run.steps, nfev=run.nfev,
+                           t=run.t if record else None,
+                           trajectory=run.ys[:, 0, :model.k] / kappa if record else None, extra=extra)

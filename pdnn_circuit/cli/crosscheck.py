@@ -1,0 +1,73 @@
+"""CLI command ``crosscheck``: the emulator against rumoca or ngspice."""
+
+from __future__ import annotations
+
+import argparse
+
+__all__ = ["register"]
+
+_EPILOG = """\
+Exports the circuit (the same netlist and board the emulator runs), runs the tool,
+runs the emulator, and compares the integrator outputs: the final states within
+--final-tol, and the whole trajectory inside the emulator's tube (values widened by
+the tube's value band, times by its time band).
+
+examples:
+  pdnn-circuit crosscheck --tool ngspice
+  pdnn-circuit crosscheck --tool rumoca --circuit typical --json
+  pdnn-circuit crosscheck --tool ngspice --qp problem.npz --seed 3
+
+exit codes: 0 agree; 2 invalid input or tool missing; 3 computed but disagree
+"""
+
+
+def _cmd_crosscheck(args) -> int:
+    from pdnn_circuit.cli.main import EXIT_INPUT, EXIT_OK, EXIT_TOLERANCE, _emit_json
+    from pdnn_circuit.crosscheck.common import ToolMissing
+    import sys
+
+    from pdnn_circuit.cli.main import problem_from_args
+
+    from pdnn_circuit.cli.main import want_progress
+
+    qp, source = problem_from_args(args)
+    if want_progress(args):
+        sys.stderr.write(f"crosscheck: exporting the circuit of {source}, running {args.tool} and the emulator ...\n")
+    kw = dict(circuit=args.circuit, seed=args.seed)
+    if args.final_tol is not None:
+        kw["final_tol"] = args.final_tol
+    try:
+        if args.tool == "ngspice":
+            from pdnn_circuit.export.spice import crosscheck_ngspice as check
+        else:
+            from pdnn_circuit.export.modelica import crosscheck_rumoca as check
+        res = check(qp, **kw)
+    except ToolMissing as exc:
+        print(f"pdnn-circuit: error: {exc}", file=sys.stderr)
+        return EXIT_INPUT
+    code = EXIT_OK if res.agrees else EXIT_TOLERANCE
+    if args.json:
+        _emit_json(dict(res.to_dict(), source=source))
+        return code
+    print(f"problem      {source}, k = {res.k}, circuit {args.circuit} (seed {args.seed})")
+    print(f"tool         {res.tool}: {res.tool_wall_time_s:.3g} s wall; emulator {res.emulator_wall_time_s:.3g} s")
+    print(f"final        max |d_tool − d_emulator| = {res.final_max_abs_diff:.3g} (tolerance {res.final_tol:g})")
+    print(f"tube         {res.tube_violations} violations (value band {res.value_tol:g}, time band {res.time_tol:g} s)")
+    print(f"verdict      {'agree' if res.agrees else 'DISAGREE'}")
+    return code
+
+
+def register(sub, circuit_args) -> None:
+    p = sub.add_parser("crosscheck", help="compare the emulator with rumoca or ngspice", epilog=_EPILOG,
+                       formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--tool", required=True, choices=("rumoca", "ngspice"), help="independent simulator")
+    from pdnn_circuit.cli.main import problem_args
+
+    problem_args(p, what="cross-check the circuit of this QP")
+    from pdnn_circuit.cli.main import output_args, pos_float
+
+    p.add_argument("--final-tol", type=pos_float, help="tolerance on the final states (problem units)")
+    circuit_args(p)
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+    output_args(p)
+    p.set_defaults(func=_cmd_crosscheck)

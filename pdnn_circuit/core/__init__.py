@@ -1,0 +1,1 @@
+"""Lowest layer: the QP, its LVI, the ideal dynamics and the numerical methods (no circuit)."""

@@ -1,0 +1,1 @@
+"""Independent simulators (ngspice, rumoca) run on the exported circuit and compared in a tube."""

@@ -1,0 +1,108 @@
+"""Agreement between the emulator and an independent simulator (rumoca, ngspice).
+
+Each tool module (:mod:`pdnn_circuit.export.modelica` for rumoca,
+:mod:`pdnn_circuit.export.spice` for ngspice) exports the *same* netlist and realisation the
+emulator runs, runs the tool, reads its waveforms and returns a :class:`Crosscheck`.
+The agreement test is a tube: the tool's trajectory of the integrator outputs must stay
+within ``value_tol`` of the emulator's, where the emulator's band is widened by
+``time_tol`` seconds either side (limiter switchings may be a little early or late in
+another solver), and the final states must agree within ``final_tol``.
+"""
+
+from __future__ import annotations
+
+import os
+import shutil
+from dataclasses import dataclass, field
+
+import numpy as np
+
+__all__ = ["Crosscheck", "tube_violations", "require_tool", "ToolMissing"]
+
+
+class ToolMissing(RuntimeError):
+    """An external tool (ngspice, rumoca, gcc) is not installed."""
+
+
+def require_tool(name: str, hint: str) -> str:
+    """Path of an executable, or :class:`ToolMissing` with an install hint."""
+    path = shutil.which(name)
+    if path is None:
+        raise ToolMissing(f"{name}: not found on PATH ({hint})")
+    return path
+
+
+def tube_violations(t_ref, y_ref, t, y, *, value_tol: float, time_tol: float) -> int:
+    """Count samples of ``(t, y)`` outside the tube around ``(t_ref, y_ref)``.
+
+    The tube at time ``t`` is ``[min, max]`` of the reference over
+    ``[t − time_tol, t + time_tol]`` (linear interpolation at the ends), widened by
+    ``value_tol``. ``y_ref`` (T_ref, k) and ``y`` (T, k); returns how many (sample,
+    component) pairs fall outside.
+    """
+    t_ref = np.asarray(t_ref, float)
+    y_ref = np.asarray(y_ref, float)
+    t = np.asarray(t, float)
+    y = np.asarray(y, float)
+    bad = 0
+    for i, ti in enumerate(t):
+        lo_t, hi_t = ti - time_tol, ti + time_tol
+        sel = (t_ref >= lo_t) & (t_ref <= hi_t)
+        pts = [y_ref[sel]] if np.any(sel) else []
+        for te in (lo_t, hi_t, ti):
+            te = min(max(te, t_ref[0]), t_ref[-1])
+            pts.append(np.array([[np.interp(te, t_ref, y_ref[:, j]) for j in range(y_ref.shape[1])]]))
+        band = np.vstack(pts)
+        lo = band.min(axis=0) - value_tol
+        hi = band.max(axis=0) + value_tol
+        bad += int(np.count_nonzero((y[i] < lo) | (y[i] > hi)))
+    return bad
+
+
+@dataclass
+class Crosscheck:
+    """Result of a cross-check.
+
+    Attributes
+    ----------
+    tool : str — ``rumoca`` or ``ngspice``
+    k : int — neurons
+    final_max_abs_diff : float — ``‖d_tool(t_end) − d_emulator(t_end)‖∞``, problem units
+    tube_violations : int — samples outside the emulator's tube
+    tool_wall_time_s, emulator_wall_time_s : float
+    final_tol, value_tol, time_tol : float — the stated tolerances
+    t_end : float — circuit seconds simulated
+    extra : dict — tool-specific details (paths, optimum error, ...)
+    """
+
+    tool: str
+    k: int
+    final_max_abs_diff: float
+    tube_violations: int
+    tool_wall_time_s: float
+    emulator_wall_time_s: float
+    final_tol: float
+    value_tol: float
+    time_tol: float
+    t_end: float
+    extra: dict = field(default_factory=dict)
+
+    @property
+    def agrees(self) -> bool:
+        return self.final_max_abs_diff <= self.final_tol and self.tube_violations == 0
+
+    def to_dict(self) -> dict:
+        from pdnn_circuit.core.solution import _jsonable
+
+        out = {"tool": self.tool, "k": self.k, "agrees": self.agrees,
+               "final_max_abs_diff": self.final_max_abs_diff, "tube_violations": self.tube_violations,
+               "tool_wall_time_s": self.tool_wall_time_s, "emulator_wall_time_s": self.emulator_wall_time_s,
+               "final_tol": self.final_tol, "value_tol": self.value_tol, "time_tol": self.time_tol,
+               "t_end_s": self.t_end}
+        out.update(self.extra)
+        return _jsonable(out)
+
+
+def tools_required() -> bool:
+    """True when ``PDNN_REQUIRE_TOOLS=1``: a missing tool is then a failure, not a skip."""
+    return os.environ.get("PDNN_REQUIRE_TOOLS", "") == "1"

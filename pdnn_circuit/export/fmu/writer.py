@@ -1,0 +1,458 @@
+"""Export the emulator's circuit as an FMI 2.0 or 3.0 co-simulation FMU (generated C).
+
+One source of truth: the FMU is rendered from the same :class:`~pdnn_circuit.circuit.netlist.Netlist`
+and :class:`~pdnn_circuit.circuit.realization.Realization` that :mod:`pdnn_circuit.circuit.emulator` runs
+(via :func:`pdnn_circuit.circuit.emulator.prepare`). The generated header ``model_data.h`` holds
+the structure (``k, n``, multiplier masks, which neurons have Σ1/Σ4, summer input
+counts) and the *unit draws* ξ ∈ [−1, 1] of every sampled component; the static C core
+``model.c`` computes each component value from ξ and the tolerance parameters exactly
+as :func:`~pdnn_circuit.circuit.realization.realize` does, so tolerances, rails, λ, … are FMU
+parameters (start values: the spec's) while the seed — the board — is fixed.
+
+Conventions of the FMU (see the README, section "FMU export"): inputs ``M[i,j]``, ``p[i]``,
+``lo[i]``, ``hi[i]`` (FMI 3: the arrays ``M``, ``p``, ``lo``, ``hi``) in problem units,
+``|x| ≥ 1e30`` meaning ±∞ for the thresholds and the ideal (infinite) parameters; outputs
+``d[i]`` (FMI 3: ``d``), ``residual``, ``settled``, ``settle_time``. Both versions share
+the model core ``model.c`` and the rendered ``model_data.h``; only the thin API layer
+(``fmi2.c`` or ``fmi3.c``), the headers and the package layout differ.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import os
+import shutil
+import subprocess
+import tempfile
+import uuid
+import zipfile
+from dataclasses import dataclass
+from importlib import resources
+from xml.sax.saxutils import escape
+
+import numpy as np
+
+from pdnn_circuit._version import __version__
+from pdnn_circuit.native.header import (BIG, CFLAGS, DEFAULT_MAX_STEPS, PARAMETERS, c_number,
+                                        model_data_header, parameter_values, source)
+
+__all__ = ["export_fmu", "FmuExport", "PARAMETERS", "variable_names", "BIG"]
+
+FMI_VERSIONS = (2, 3)
+_C_FILES = {2: ("model.c", "fmi2.c"), 3: ("model.c", "fmi3.c")}
+_STATIC_SOURCES = {v: ("model.h",) + files for v, files in _C_FILES.items()}
+_FMI_HEADERS = {2: ("fmi2Functions.h", "fmi2FunctionTypes.h", "fmi2TypesPlatform.h"),
+                3: ("fmi3Functions.h", "fmi3FunctionTypes.h", "fmi3PlatformTypes.h")}
+BINARY_DIRS = {2: "linux64", 3: "x86_64-linux"}
+"""``binaries/<dir>`` of the compiled shared library, by FMI version."""
+
+
+@dataclass
+class FmuExport:
+    """What :func:`export_fmu` wrote.
+
+    Attributes
+    ----------
+    path : str — the ``.fmu`` file
+    guid : str — GUID (FMI 2) or instantiation token (FMI 3), derived from the content
+    model_identifier : str
+    k, n : int — neurons, primal variables
+    kappa : float — start value of the signal scale, V/unit
+    spec : CircuitSpec; seed : int; sparse : bool
+    """
+
+    path: str
+    guid: str
+    model_identifier: str
+    k: int
+    n: int
+    kappa: float
+    spec: object
+    seed: int
+    sparse: bool
+    fmi_version: int = 2
+
+    @property
+    def instantiation_token(self) -> str:
+        """The FMI 3 name of :attr:`guid`."""
+        return self.guid
+
+    def to_dict(self) -> dict:
+        return {"path": self.path, "guid": self.guid, "model_identifier": self.model_identifier,
+                "fmi_version": self.fmi_version, "k": self.k, "n": self.n, "kappa_V_per_unit": self.kappa,
+                "circuit": self.spec.name, "seed": self.seed, "sparse": self.sparse}
+
+
+def variable_names(k: int, fmi_version: int = 2) -> dict:
+    """FMU variable name → value reference (the layout of ``model.h``).
+
+    FMI 2 has one scalar variable per element (``M[1,1]`` … ``d[k]``); FMI 3 has the
+    independent variable ``time`` and one array variable each for ``M`` (k × k,
+    row-major), ``p``, ``lo``, ``hi`` and ``d`` (k). The scalar variables that follow
+    are the same in both.
+    """
+    if fmi_version not in FMI_VERSIONS:
+        raise ValueError(f"fmi_version: must be 2 or 3, got {fmi_version!r}")
+    vr, names = 0, {}
+    if fmi_version == 3:
+        for name in ("time", "M", "p", "lo", "hi", "d"):
+            names[name] = vr
+            vr += 1
+    else:
+        for i in range(k):
+            for j in range(k):
+                names[f"M[{i + 1},{j + 1}]"] = vr
+                vr += 1
+        for fam in ("p", "lo", "hi", "d"):
+            for i in range(k):
+                names[f"{fam}[{i + 1}]"] = vr
+                vr += 1
+    for name in ("residual", "settle_time") + tuple(p[0] for p in PARAMETERS) + (
+            "settled", "max_steps", "seed", "k", "n", "steps", "convergence_rate"):
+        names[name] = vr
+        vr += 1
+    return names
+
+
+_UNITS_XML = """  <UnitDefinitions>
+    <Unit name="s"><BaseUnit s="1"/></Unit>
+    <Unit name="V"><BaseUnit kg="1" m="2" s="-3" A="-1"/></Unit>
+    <Unit name="V/s"><BaseUnit kg="1" m="2" s="-4" A="-1"/></Unit>
+    <Unit name="Hz"><BaseUnit s="-1"/></Unit>
+    <Unit name="1/s"><BaseUnit s="-1"/></Unit>
+    <Unit name="V/unit"><BaseUnit kg="1" m="2" s="-3" A="-1"/></Unit>
+  </UnitDefinitions>
+  <LogCategories>
+    <Category name="logStatusError" description="errors (always logged)"/>
+    <Category name="logAll" description="everything"/>
+  </LogCategories>"""
+
+_DESC = {"residual": "projection residual ||P(d - (M d + p)) - d||_inf of the programmed LVI",
+         "settle_time": "circuit time since the inputs last changed, frozen once settled",
+         "settled": "integrators quiescent since the inputs last changed",
+         "max_steps": "ODE step budget of one doStep",
+         "seed": "seed of the sampled component values (fixed at export)",
+         "k": "neurons", "n": "primal variables",
+         "steps": "ODE steps taken since instantiation",
+         "convergence_rate": "fitted exponential decay rate of the quiescence ||lambda dd/dt||_2 since the inputs "
+                             "last changed (least squares of its log over the points between 10 % of its peak "
+                             "and tol); NaN with fewer than 4 such points"}
+
+
+def _header_attrs(k, n, spec, seed, ident, sparse) -> str:
+    return (f'modelName="{escape(ident)}"\n'
+            f'  description="LVI-PDNN analog QP-solver circuit (Li et al. 2016, Fig. 1): k = {k}, n = {n}, '
+            f'circuit {escape(spec.name)}, seed {seed}, {"sparse" if sparse else "dense"}"\n'
+            f'  generationTool="pdnn-circuit {__version__}"\n'
+            f'  variableNamingConvention="structured"')
+
+
+def _default_experiment(spec) -> str:
+    return f'  <DefaultExperiment startTime="0" stopTime="{c_number(100 * spec.lam)}" stepSize="{c_number(spec.lam)}"/>'
+
+
+def _model_description(k, n, lvi, spec, kappa, tol, seed, guid, ident, sparse) -> str:
+    vrs = variable_names(k)
+    rows, outputs = [], []
+
+    def add(xml, output=False):
+        rows.append(xml)
+        if output:
+            outputs.append(len(rows))
+
+    def real(name, causality, variability, desc, start=None, unit=None, initial=None):
+        attrs = f'name="{escape(name)}" valueReference="{vrs[name]}" causality="{causality}" ' \
+                f'variability="{variability}"'
+        if initial:
+            attrs += f' initial="{initial}"'
+        attrs += f' description="{escape(desc)}"'
+        inner = "<Real"
+        if unit:
+            inner += f' unit="{escape(unit)}"'
+        if start is not None:
+            inner += f' start="{c_number(start)}"'
+        return f"    <ScalarVariable {attrs}>\n      {inner}/>\n    </ScalarVariable>"
+
+    for i in range(k):
+        for j in range(k):
+            add(real(f"M[{i + 1},{j + 1}]", "input", "continuous", "LVI matrix entry (multiplier weight)",
+                     lvi.M[i, j]))
+    for i in range(k):
+        add(real(f"p[{i + 1}]", "input", "continuous", "LVI vector entry (source)", lvi.p[i]))
+    for i in range(k):
+        add(real(f"lo[{i + 1}]", "input", "continuous", "lower limiter threshold (<= -1e30: -inf)", lvi.lo[i]))
+    for i in range(k):
+        add(real(f"hi[{i + 1}]", "input", "continuous", "upper limiter threshold (>= 1e30: +inf)", lvi.hi[i]))
+    for i in range(k):
+        kind = "primal" if i < n else "dual"
+        add(real(f"d[{i + 1}]", "output", "continuous", f"integrator output ({kind}), problem units"),
+            output=True)
+    add(real("residual", "output", "continuous",
+             "projection residual ||P(d - (M d + p)) - d||_inf of the programmed LVI"), output=True)
+    add(real("settle_time", "output", "continuous",
+             "circuit time since the inputs last changed, frozen once settled", unit="s"), output=True)
+    add(real("convergence_rate", "output", "continuous", _DESC["convergence_rate"], unit="1/s"), output=True)
+    for (name, _, unit, desc), val in zip(PARAMETERS, parameter_values(spec, kappa, tol)):
+        add(real(name, "parameter", "fixed", desc, val, unit=unit, initial="exact"))
+    add(f'    <ScalarVariable name="settled" valueReference="{vrs["settled"]}" causality="output" '
+        f'variability="discrete" description="integrators quiescent since the inputs last changed">\n'
+        f'      <Boolean/>\n    </ScalarVariable>', output=True)
+    add(f'    <ScalarVariable name="max_steps" valueReference="{vrs["max_steps"]}" causality="parameter" '
+        f'variability="fixed" initial="exact" description="ODE step budget of one doStep">\n'
+        f'      <Integer start="{DEFAULT_MAX_STEPS}"/>\n    </ScalarVariable>')
+    for name, val, desc in (("seed", seed, "seed of the sampled component values (fixed at export)"),
+                            ("k", k, "neurons"), ("n", n, "primal variables")):
+        add(f'    <ScalarVariable name="{name}" valueReference="{vrs[name]}" causality="local" '
+            f'variability="constant" initial="exact" description="{escape(desc)}">\n'
+            f'      <Integer start="{int(val)}"/>\n    </ScalarVariable>')
+    add(f'    <ScalarVariable name="steps" valueReference="{vrs["steps"]}" causality="local" '
+        f'variability="discrete" initial="calculated" description="ODE steps taken since instantiation">\n'
+        f'      <Integer/>\n    </ScalarVariable>')
+    outs = "\n".join(f'      <Unknown index="{i}"/>' for i in outputs)
+    files = "\n".join(f'        <File name="{f}"/>' for f in _C_FILES[2])
+    return f"""<?xml version="1.0" encoding="UTF-8"?>
+<fmiModelDescription
+  fmiVersion="2.0"
+  guid="{guid}"
+  {_header_attrs(k, n, spec, seed, ident, sparse)}
+  numberOfEventIndicators="0">
+  <CoSimulation
+    modelIdentifier="{ident}"
+    canHandleVariableCommunicationStepSize="true"
+    canGetAndSetFMUstate="true"
+    canSerializeFMUstate="true"
+    canNotUseMemoryManagementFunctions="false"
+    providesDirectionalDerivative="false">
+    <SourceFiles>
+{files}
+    </SourceFiles>
+  </CoSimulation>
+{_UNITS_XML}
+{_default_experiment(spec)}
+  <ModelVariables>
+{chr(10).join(rows)}
+  </ModelVariables>
+  <ModelStructure>
+    <Outputs>
+{outs}
+    </Outputs>
+    <InitialUnknowns>
+{outs}
+    </InitialUnknowns>
+  </ModelStructure>
+</fmiModelDescription>
+"""
+
+
+def _model_description3(k, n, lvi, spec, kappa, tol, seed, token, ident, sparse) -> str:
+    """modelDescription.xml of FMI 3.0: the inputs and ``d`` as arrays with ``<Dimension>``."""
+    vrs = variable_names(k, 3)
+    rows, outputs = [], []
+
+    def var(tag, name, causality, variability, desc, start=None, unit=None, initial=None, dims=(),
+            output=False):
+        attrs = f'name="{name}" valueReference="{vrs[name]}" causality="{causality}"'
+        if variability:
+            attrs += f' variability="{variability}"'
+        if initial:
+            attrs += f' initial="{initial}"'
+        if unit:
+            attrs += f' unit="{escape(unit)}"'
+        attrs += f' description="{escape(desc)}"'
+        if start is not None:
+            vals = np.asarray(start).reshape(-1)
+            attrs += ' start="' + " ".join(c_number(v) if tag == "Float64" else str(int(v)) for v in vals) + '"'
+        if dims:
+            inner = "".join(f'\n      <Dimension start="{d}"/>' for d in dims)
+            rows.append(f"    <{tag} {attrs}>{inner}\n    </{tag}>")
+        else:
+            rows.append(f"    <{tag} {attrs}/>")
+        if output:
+            outputs.append(vrs[name])
+
+    var("Float64", "time", "independent", "continuous", "simulation time", unit="s")
+    var("Float64", "M", "input", "continuous", "LVI matrix (multiplier weights), k x k, row-major", lvi.M,
+        dims=(k, k))
+    var("Float64", "p", "input", "continuous", "LVI vector (sources)", lvi.p, dims=(k,))
+    var("Float64", "lo", "input", "continuous", "lower limiter thresholds (<= -1e30: -inf)", lvi.lo, dims=(k,))
+    var("Float64", "hi", "input", "continuous", "upper limiter thresholds (>= 1e30: +inf)", lvi.hi, dims=(k,))
+    var("Float64", "d", "output", "continuous",
+        f"integrator outputs, problem units: d[1..{n}] primal, d[{n + 1}..{k}] dual", dims=(k,), output=True)
+    var("Float64", "residual", "output", "continuous", _DESC["residual"], output=True)
+    var("Float64", "settle_time", "output", "continuous", _DESC["settle_time"], unit="s", output=True)
+    var("Float64", "convergence_rate", "output", "continuous", _DESC["convergence_rate"], unit="1/s", output=True)
+    for (name, _, unit, desc), val in zip(PARAMETERS, parameter_values(spec, kappa, tol)):
+        var("Float64", name, "parameter", "fixed", desc, val, unit=unit, initial="exact")
+    var("Boolean", "settled", "output", "discrete", _DESC["settled"], output=True)
+    var("Int32", "max_steps", "parameter", "fixed", _DESC["max_steps"], DEFAULT_MAX_STEPS, initial="exact")
+    for name, val in (("seed", seed), ("k", k), ("n", n)):
+        var("Int32", name, "local", "constant", _DESC[name], val, initial="exact")
+    var("Int64", "steps", "local", "discrete", _DESC["steps"], initial="calculated")
+    structure = [f'    <Output valueReference="{vr}"/>' for vr in outputs]
+    structure += [f'    <InitialUnknown valueReference="{vr}"/>' for vr in outputs]
+    return f"""<?xml version="1.0" encoding="UTF-8"?>
+<fmiModelDescription
+  fmiVersion="3.0"
+  instantiationToken="{token}"
+  {_header_attrs(k, n, spec, seed, ident, sparse)}>
+  <CoSimulation
+    modelIdentifier="{ident}"
+    canHandleVariableCommunicationStepSize="true"
+    canGetAndSetFMUState="true"
+    canSerializeFMUState="true"
+    hasEventMode="false"
+    providesIntermediateUpdate="false"
+    mightReturnEarlyFromDoStep="false"/>
+{_UNITS_XML}
+{_default_experiment(spec)}
+  <ModelVariables>
+{chr(10).join(rows)}
+  </ModelVariables>
+  <ModelStructure>
+{chr(10).join(structure)}
+  </ModelStructure>
+</fmiModelDescription>
+"""
+
+
+def _build_description(ident) -> str:
+    """``sources/buildDescription.xml`` (FMI 3.0 source-code FMUs)."""
+    files = "\n".join(f'      <SourceFile name="{f}"/>' for f in _C_FILES[3])
+    return f"""<?xml version="1.0" encoding="UTF-8"?>
+<fmiBuildDescription fmiVersion="3.0">
+  <BuildConfiguration modelIdentifier="{ident}"
+    description="plain C99; needs no preprocessor definitions; link with the C math library (-lm on POSIX)">
+    <SourceFileSet language="C99">
+{files}
+      <IncludeDirectory name="."/>
+    </SourceFileSet>
+  </BuildConfiguration>
+</fmiBuildDescription>
+"""
+
+
+def _api_source(name: str) -> str:
+    """``model.*`` from the native core, ``fmi2.c``/``fmi3.c`` from this package."""
+    if name.startswith("fmi"):
+        return resources.files("pdnn_circuit.export.fmu").joinpath(name).read_text()
+    return source(name)
+
+
+def fmi_headers(version: int = 2) -> dict:
+    """The standard FMI headers shipped with fmpy, ``{name: text}``."""
+    import fmpy
+
+    if version not in FMI_VERSIONS:
+        raise ValueError(f"version: must be 2 or 3, got {version!r}")
+    d = os.path.join(os.path.dirname(fmpy.__file__), "c-code")
+    names = _FMI_HEADERS[version]
+    out = {}
+    for n in names:
+        p = os.path.join(d, n)
+        if not os.path.isfile(p):
+            raise RuntimeError(f"{p}: FMI header not found in the fmpy installation")
+        with open(p) as fh:
+            out[n] = fh.read()
+    return out
+
+
+def compile_sources(src_dir, out_so, c_files=_C_FILES[2], cc=None):
+    """Compile the FMU sources into a shared library with ``-Wall -Wextra -Werror``."""
+    cc = cc or os.environ.get("CC", "gcc")
+    exe = shutil.which(cc)
+    if exe is None:
+        raise RuntimeError(f"{cc}: C compiler not found (install gcc to export FMUs)")
+    cmd = [exe, *CFLAGS, "-I", str(src_dir), "-o", str(out_so),
+           *[os.path.join(src_dir, f) for f in c_files], "-lm"]
+    res = subprocess.run(cmd, capture_output=True, text=True)
+    if res.returncode != 0:
+        errors = [ln for ln in res.stderr.splitlines() if "error" in ln.lower()]
+        first = errors[0].strip() if errors else (res.stderr.strip().splitlines() or ["no message"])[0]
+        raise RuntimeError(f"compiling the FMU failed: {first}\n{' '.join(cmd)}\n{res.stderr}")
+    return out_so
+
+
+def export_fmu(lvi_or_qp, path, *, fmi_version: int = 2, circuit="ideal", seed: int = 0,
+               sparse: bool = False, tol: float = 1e-6, lam: float | None = None,
+               model_identifier: str = "PDNNCircuit", cc: str | None = None) -> FmuExport:
+    """Export the circuit of a QP or LVI as a co-simulation FMU.
+
+    Parameters
+    ----------
+    lvi_or_qp : QP or LVI
+        Its size fixes the circuit; its values are the start values of the inputs.
+    path : str or PathLike — the ``.fmu`` to write
+    fmi_version : int — 2 (FMI 2.0) or 3 (FMI 3.0 co-simulation, array variables)
+    circuit : str or CircuitSpec — ``ideal``, ``typical`` or a TOML file
+    seed : int — seed of the sampled component values (the board; fixed in the FMU)
+    sparse : bool — prune structurally-zero multipliers (from the given problem's M)
+    tol : float — start value of the settling tolerance parameter, problem units
+    lam : float, optional — override the spec's λ, s
+    model_identifier : str — C identifier of the binary
+    cc : str, optional — C compiler (default ``$CC`` or ``gcc``)
+
+    Returns
+    -------
+    FmuExport
+
+    Raises
+    ------
+    ValueError — invalid arguments; RuntimeError — no C compiler or compilation failed
+    """
+    from pdnn_circuit.circuit.emulator import prepare
+    from pdnn_circuit.core.lvi import LVI
+    from pdnn_circuit.core.qp import QP
+
+    if isinstance(fmi_version, bool) or fmi_version not in FMI_VERSIONS:
+        raise ValueError(f"fmi_version: must be 2 or 3, got {fmi_version!r}")
+    if not isinstance(lvi_or_qp, (QP, LVI)):
+        raise TypeError(f"lvi_or_qp: expected a QP or LVI, got {type(lvi_or_qp).__name__}")
+    if not model_identifier.isidentifier():
+        raise ValueError(f"model_identifier: must be a C identifier, got {model_identifier!r}")
+    tol = float(tol)
+    if not (0 < tol < BIG):
+        raise ValueError(f"tol: must be finite and > 0, got {tol!r}")
+    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or not 0 <= seed < 2 ** 31:
+        raise ValueError(f"seed: must be an integer in [0, 2^31), got {seed!r}")
+    net, real, kappa, _ = prepare(lvi_or_qp, circuit, seed=int(seed), sparse=sparse, lam=lam)
+    spec = real.spec
+    lvi = net.lvi
+    data_h = model_data_header(net, real, lvi, spec, kappa, tol, seed)
+    sources = {name: _api_source(name) for name in _STATIC_SOURCES[fmi_version]}
+    sources["model_data.h"] = data_h
+    digest = hashlib.sha256()
+    for name in sorted(sources):
+        digest.update(name.encode() + b"\0" + sources[name].encode() + b"\0")
+    digest.update(model_identifier.encode())
+    guid = "{" + str(uuid.UUID(bytes=digest.digest()[:16], version=4)) + "}"
+    sources["guid.h"] = (f'/* Generated: the content hash of the sources, the FMI {fmi_version} '
+                         f'{"GUID" if fmi_version == 2 else "instantiation token"}. */\n'
+                         f'#define PDNN_GUID "{guid}"\n')
+    sources.update(fmi_headers(fmi_version))
+    md = _model_description if fmi_version == 2 else _model_description3
+    xml = md(net.k, net.n, lvi, spec, kappa, tol, seed, guid, model_identifier, sparse)
+    if fmi_version == 3:
+        sources["buildDescription.xml"] = _build_description(model_identifier)
+    path = os.fspath(path)
+    with tempfile.TemporaryDirectory(prefix="pdnn_fmu_") as tmp:
+        src_dir = os.path.join(tmp, "sources")
+        os.makedirs(src_dir)
+        for name, text in sources.items():
+            with open(os.path.join(src_dir, name), "w") as fh:
+                fh.write(text)
+        bin_dir = os.path.join(tmp, "binaries", BINARY_DIRS[fmi_version])
+        os.makedirs(bin_dir)
+        so = compile_sources(src_dir, os.path.join(bin_dir, model_identifier + ".so"),
+                             c_files=_C_FILES[fmi_version], cc=cc)
+        parent = os.path.dirname(os.path.abspath(path))
+        os.makedirs(parent, exist_ok=True)
+        from pdnn_circuit.core.atomic import atomic_write
+
+        with atomic_write(path, "wb") as fh, zipfile.ZipFile(fh, "w", zipfile.ZIP_DEFLATED) as zf:
+            zf.writestr("modelDescription.xml", xml)  # a complete FMU replaces the old one, or nothing does
+            zf.write(so, f"binaries/{BINARY_DIRS[fmi_version]}/{model_identifier}.so")
+            for name in sorted(sources):
+                zf.write(os.path.join(src_dir, name), f"sources/{name}")
+    return FmuExport(path=path, guid=guid, model_identifier=model_identifier, k=net.k, n=net.n,
+                     kappa=float(kappa), spec=spec, seed=int(seed), sparse=bool(sparse),
+                     fmi_version=int(fmi_version))

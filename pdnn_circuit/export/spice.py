@@ -1,0 +1,562 @@
+"""SPICE export of the circuit (an ngspice deck), and its cross-check with ngspice.
+
+:func:`spice_deck` renders the *same* objects the emulator runs — the netlist of
+:func:`pdnn_circuit.circuit.netlist.build_netlist`, the board drawn by
+:func:`pdnn_circuit.circuit.realization.realize` and the programmed
+:class:`pdnn_circuit.circuit.emulator.CircuitModel` (volts) — as an ngspice deck: one element
+group per netlist component, every value the realised one, written repr-exact
+(``%.17g``). Elements (node names are the net names in lower case, ``d[3]`` → ``d_3``,
+``mA[3,7]`` → ``ma_3_7``):
+
+* programmable sources ``p[i]``, ``lo[i]``, ``hi[i]``: DC voltage sources (the
+  thresholds carry the realised value ``κ·lo + δ_lo``; an infinite threshold of an
+  ideal, rail-less circuit has no source and no limiter side);
+* multiplier: ``B`` voltage source ``V = sat((1 + ε) w·v(x) + o)``;
+* summer: ``B`` voltage source ``V = sat(Σ (1 + ε_j) σ_j v(x_j) + V_os)``; with a finite
+  GBW a behavioural first-order lag instead — a 1 F capacitor charged by a ``B`` current
+  source ``I = (sat(...) − v)/(τ λ)``;
+* limiter: ``B`` voltage source, ``min(max(x, lo), hi)`` or the soft knee
+  ``lo + w·softplus((x − lo)/w) − w·softplus((x − hi)/w)`` with the overflow-free
+  ``softplus(z) = max(z, 0) + ln(1 + exp(−|z|))`` (the emulator's ``logaddexp``);
+* integrator: a 1 F capacitor charged by a ``B`` current source,
+  ``I = clip((v(r) + V_os − v(d)/A₀)/(λ_i), ±SR)`` (V/s); with finite rails the current is
+  gated to 0 while the output is at a rail and pushing outward, and the output net is
+  the capacitor voltage clamped to ``±rail`` (the emulator's post-step clamp).
+
+``sat`` is ``min(max(·, −rail), rail)``. The integrators start discharged (``IC=0`` with
+``uic``), the band-limited summers at their algebraic values for ``d = 0`` (as
+:meth:`CircuitModel.initial_state`). A ``.control`` block runs the ``.tran`` and writes
+the integrator outputs with ``wrdata`` to ``pdnn_spice.out`` in the working directory.
+
+:func:`run_ngspice` runs a deck with ``ngspice -b`` and reads that file;
+:func:`crosscheck_ngspice` compares ngspice with the emulator (see its Notes for the
+tolerances).
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import re
+import subprocess
+import tempfile
+import time
+
+import numpy as np
+
+from pdnn_circuit.crosscheck import common as _cc
+from pdnn_circuit.circuit import emulator
+from pdnn_circuit.core.atomic import atomic_write
+from pdnn_circuit.core.lvi import LVI
+from pdnn_circuit.core.qp import QP
+from pdnn_circuit.circuit.spec import get_spec
+
+__all__ = ["spice_deck", "run_ngspice", "crosscheck_ngspice", "SpiceDeck", "build_deck",
+           "default_t_end", "OUTPUT_FILE", "T_END_FACTOR", "MAX_STEP_LAMBDA"]
+
+OUTPUT_FILE = "pdnn_spice.out"
+"""File (relative to ngspice's working directory) the deck's ``wrdata`` writes."""
+
+T_END_FACTOR = 2.0
+"""Default ``.tran`` stop time: this multiple of the emulator's settling time."""
+
+T_END_MIN_LAMBDA = 10.0
+"""Lower bound of the default stop time, in units of λ."""
+
+MAX_STEP_LAMBDA = 0.1
+"""Default maximum ``.tran`` step, in units of λ (λ/10). The local-truncation-error
+control (reltol 1e-6) sets the step during the transient; this bound only matters
+near equilibrium and keeps the recorded trajectory dense enough for the tube (λ/50
+gave the same final states to 1e-11 on the paper QP at 5x the run time)."""
+
+# Simulator options (trapezoidal rule, ngspice's default method). reltol 1e-6 bounds the
+# Newton and local-truncation errors to ~1e-6 of each node's value, vntol/abstol/chgtol
+# are far below any signal (the smallest programmed offsets are ~1e-4 V). Every element
+# is piecewise linear (or, with a soft knee, smooth), so Newton's last iterate is exact
+# to rounding and equilibria are reproduced to ~1e-11 whatever reltol is; reltol only
+# shapes the transient. Measured on the paper QP (typical, sparse, 10 λ into the
+# transient): reltol 1e-6 → 1.3e-7 from the emulator, 1e-4 → 7e-7; final states 5e-12.
+_OPTIONS = ".options reltol=1e-6 abstol=1e-12 vntol=1e-9 chgtol=1e-16"
+
+
+# --------------------------------------------------------------------- formatting
+def _num(x) -> str:
+    """A float as repr-exact text (``%.17g``); ``0`` for ±0."""
+    x = float(x)
+    if not math.isfinite(x):
+        raise ValueError(f"spice: cannot write the non-finite value {x!r}")
+    return "0" if x == 0.0 else "%.17g" % x
+
+
+def _node(net: str) -> str:
+    """SPICE node of a net: ``mA[3,7]`` → ``ma_3_7``."""
+    return re.sub(r"[\[,]", "_", net).replace("]", "").lower()
+
+
+def _v(net: str) -> str:
+    return f"v({_node(net)})"
+
+
+def _lin(terms, const=0.0) -> str:
+    """``c1*v(a) + c2*v(b) ... + const`` with signs folded (negation is exact)."""
+    out = ""
+    for coef, net in terms:
+        c = float(coef)
+        if not out:
+            out = f"{_num(c)}*{_v(net)}" if c >= 0 else f"-{_num(-c)}*{_v(net)}"
+        else:
+            out += f" + {_num(c)}*{_v(net)}" if c >= 0 else f" - {_num(-c)}*{_v(net)}"
+    if const != 0.0 or not out:
+        c = float(const)
+        if not out:
+            out = _num(c)
+        else:
+            out += f" + {_num(c)}" if c >= 0 else f" - {_num(-c)}"
+    return out
+
+
+def _sat(expr: str, rail: float) -> str:
+    if math.isfinite(rail):
+        r = _num(rail)
+        return f"min(max({expr}, -{r}), {r})"
+    return expr
+
+
+def _softplus(z: str) -> str:
+    return f"(max({z}, 0) + ln(1 + exp(-abs({z}))))"
+
+
+def _wrap(line: str, width: int = 100) -> list:
+    """Split a long element line at spaces into SPICE continuation lines (``+``)."""
+    if len(line) <= width:
+        return [line]
+    out, cur = [], ""
+    for tok in line.split(" "):
+        if cur and len(cur) + 1 + len(tok) > width:
+            out.append(cur)
+            cur = "+ " + tok
+        else:
+            cur = f"{cur} {tok}" if cur else tok
+    out.append(cur)
+    return out
+
+
+# ----------------------------------------------------------------------- the deck
+class SpiceDeck:
+    """A rendered deck and what it was made from.
+
+    Attributes
+    ----------
+    text : str — the deck
+    k, n : int — neurons, primal variables
+    kappa : float — signal scale, V per problem unit
+    t_end, max_step : float — ``.tran`` stop time and maximum step, s
+    nodes : list of str — the recorded integrator output nodes, in order ``d_1 … d_k``
+    model : CircuitModel — the programmed circuit the deck renders
+    netlist : Netlist
+    """
+
+    def __init__(self, text, model, netlist, t_end, max_step, nodes):
+        self.text = text
+        self.model = model
+        self.netlist = netlist
+        self.kappa = model.kappa
+        self.k = model.k
+        self.n = netlist.n
+        self.t_end = t_end
+        self.max_step = max_step
+        self.nodes = nodes
+
+    def to_dict(self) -> dict:
+        return {"k": self.k, "n": self.n, "kappa_V_per_unit": self.kappa, "t_end_s": self.t_end,
+                "max_step_s": self.max_step, "lines": self.text.count("\n"),
+                "components": self.netlist.counts(), "circuit": self.model.real.spec.name}
+
+
+def _prepare(qp_or_lvi, circuit, seed, sparse):
+    if not isinstance(qp_or_lvi, (QP, LVI)):
+        raise TypeError(f"qp_or_lvi: expected a QP or an LVI, got {type(qp_or_lvi).__name__}")
+    spec = get_spec(circuit)
+    net, real, kappa, _ = emulator.prepare(qp_or_lvi, spec, seed=seed, sparse=sparse)
+    model = emulator.program(real, net.lvi, kappa)
+    return net, model
+
+
+def default_t_end(model, tol: float = 1e-6) -> float:
+    """Default ``.tran`` stop time, s: ``T_END_FACTOR`` × the emulator's settling time of
+    ``model`` to ``tol`` (problem units), at least ``T_END_MIN_LAMBDA`` λ.
+
+    Raises ``ValueError`` when the emulator does not settle within its budget (give
+    ``t_end`` explicitly then).
+    """
+    from pdnn_circuit.circuit.solve import DEFAULT_T_MAX_LAMBDA
+
+    lam = model.real.spec.lam
+    run = emulator.run_model(model, tol=tol, t_max=DEFAULT_T_MAX_LAMBDA * lam)
+    ts = float(run.settle_time[0])
+    if not math.isfinite(ts):
+        raise ValueError(f"t_end: the emulator did not settle to tol = {tol:g} ({run.message}); "
+                         "give t_end explicitly")
+    return max(T_END_FACTOR * ts, T_END_MIN_LAMBDA * lam)
+
+
+def build_deck(netlist, model, *, t_end: float, max_step: float | None = None,
+               title: str = "pdnn-circuit LVI-PDNN") -> SpiceDeck:
+    """Render a programmed circuit (instance 0 of ``model``) as an ngspice deck.
+
+    Parameters
+    ----------
+    netlist : Netlist — the components to render (the one ``model`` was realised from)
+    model : CircuitModel — realised values and programmed sources, volts
+    t_end : float — ``.tran`` stop time, s
+    max_step : float, optional — maximum time step, s (default ``MAX_STEP_LAMBDA`` λ)
+    """
+    R = model.real
+    spec = R.spec
+    lam = spec.lam
+    rail = spec.rail
+    k = model.k
+    if not (t_end > 0 and math.isfinite(t_end)):
+        raise ValueError(f"t_end: must be a finite time > 0 s, got {t_end!r}")
+    max_step = MAX_STEP_LAMBDA * lam if max_step is None else float(max_step)
+    if not (max_step > 0 and math.isfinite(max_step)):
+        raise ValueError(f"max_step: must be a finite time > 0 s, got {max_step!r}")
+    bw = model._bw
+    y0 = model.initial_state()[0]
+    role_row = {r: i for i, r in enumerate(emulator._ROLES)}
+    has_rail = math.isfinite(rail)
+    knee = spec.lim_knee
+    A0 = spec.int_dc_gain
+    sr = spec.slew_rate
+
+    mult_index = {c.output: c.index for c in netlist.components if c.kind == "multiplier"}
+
+    L = [f"* {title}: k = {k} neurons (n = {netlist.n} primal), "
+         f"{'sparse' if netlist.sparse else 'dense'} netlist",
+         f"* circuit {spec.name!r}, seed {R.seed!r}, kappa = {_num(model.kappa)} V/unit, "
+         f"lambda = {_num(lam)} s, rail = {_num(rail) if has_rail else 'inf'} V",
+         "* components: " + ", ".join(f"{v} {c}" for c, v in netlist.counts().items()),
+         "* generated by pdnn-circuit from the netlist and board the emulator runs;",
+         "* units: volts, seconds; integrator outputs d_i = kappa * d_i(problem units)",
+         "",
+         "* ---- programmable sources (p: kappa*p; lo/hi: realised thresholds kappa*lo + delta)"]
+    lo_v, hi_v = model.lo_v[0], model.hi_v[0]
+    for i in range(k):
+        I = i + 1
+        L.append(f"Vp_{I} p_{I} 0 DC {_num(model.p_v[i])}")
+        if math.isfinite(lo_v[i]):
+            L.append(f"Vlo_{I} lo_{I} 0 DC {_num(lo_v[i])}")
+        if math.isfinite(hi_v[i]):
+            L.append(f"Vhi_{I} hi_{I} 0 DC {_num(hi_v[i])}")
+
+    def summer_target(comp):
+        """Σ (1 + ε_j) σ_j x_j + V_os, saturated: the summer's (target) output."""
+        role = comp.param("role")
+        i = comp.index[0]
+        signs = comp.param("signs")
+        terms = []
+        if role in ("Md", "MTe"):
+            G = R.gsA[0] if role == "Md" else R.gsB[0]
+            for net, sg in zip(comp.inputs, signs):
+                terms.append((sg * G[mult_index[net]], net))
+            off = (R.o1 if role == "Md" else R.o4)[0, i]
+        else:
+            gains, slots, off = {"s": (R.g2, ("d", "Md", "p"), R.o2),
+                                 "e": (R.g3, ("g", "d"), R.o3),
+                                 "r": (R.g5, ("e", "MTe"), R.o5)}[role]
+            off = off[0, i]
+            for net, sg in zip(comp.inputs, signs):
+                slot = slots.index(net.split("[")[0])
+                terms.append((sg * gains[0, i, slot], net))
+        return _sat(_lin(terms, off), rail)
+
+    for comp in netlist.components:
+        kind = comp.kind
+        out = _node(comp.output)
+        L.append("")
+        L.append(f"* {comp.name}: {kind} {comp.output} <- {', '.join(comp.inputs)}")
+        if kind == "multiplier":
+            i, j = comp.index
+            if comp.name.startswith("mulA"):
+                w, o = model._MA[0, i, j], R.omA[0, i, j]
+            else:
+                w, o = model._MB[0, i, j], R.omB[0, i, j]
+            L += _wrap(f"B{out} {out} 0 V = {_sat(_lin([(w, comp.inputs[0])], o), rail)}")
+        elif kind == "summer":
+            tgt = summer_target(comp)
+            role, i = comp.param("role"), comp.index[0]
+            tau = R.tau[0, role_row[role], i]
+            if bw and tau > 0:
+                tau_s = tau * lam
+                L.append(f"* first-order lag, tau = {_num(tau)} lambda = {_num(tau_s)} s")
+                L += _wrap(f"B{out} 0 {out} I = (({tgt}) - v({out}))/{_num(tau_s)}")
+                L.append(f"C{out} {out} 0 1 IC={_num(y0[k * (role_row[role] + 1) + i])}")
+            else:
+                L += _wrap(f"B{out} {out} 0 V = {tgt}")
+        elif kind == "limiter":
+            i = comp.index[0]
+            x = _v(comp.inputs[0])
+            lo = f"v(lo_{i + 1})" if math.isfinite(lo_v[i]) else None
+            hi = f"v(hi_{i + 1})" if math.isfinite(hi_v[i]) else None
+            if knee <= 0:
+                expr = x
+                if lo:
+                    expr = f"max({expr}, {lo})"
+                if hi:
+                    expr = f"min({expr}, {hi})"
+            else:
+                w = _num(knee)
+                expr = f"{lo} + {w}*{_softplus(f'({x} - {lo})/{w}')}" if lo else x
+                if hi:
+                    expr += f" - {w}*{_softplus(f'({x} - {hi})/{w}')}"
+            L += _wrap(f"B{out} {out} 0 V = {expr}")
+        elif kind == "integrator":
+            i = comp.index[0]
+            I = i + 1
+            rate = f"{_v(comp.inputs[0])}"
+            if R.oI[0, i] != 0.0:
+                rate += (f" + {_num(R.oI[0, i])}" if R.oI[0, i] > 0 else f" - {_num(-R.oI[0, i])}")
+            if math.isfinite(A0):
+                rate += f" - v({out})/{_num(A0)}"
+            rate = f"({rate})/{_num(R.lam_ratio[0, i])}/{_num(lam)}"
+            if math.isfinite(sr):
+                rate = f"min(max({rate}, -{_num(sr)}), {_num(sr)})"
+            L.append(f"* lambda_i = {_num(R.lam_ratio[0, i])} lambda; dv/dt in V/s into 1 F")
+            if has_rail:
+                r = _num(rail)
+                L += _wrap(f"Bdr_{I} dr_{I} 0 V = {rate}")
+                L.append(f"Bi{out} 0 c_{I} I = ((v({out}) >= {r} && v(dr_{I}) > 0) || "
+                         f"(v({out}) <= -{r} && v(dr_{I}) < 0)) ? 0 : v(dr_{I})")
+                L.append(f"Cc_{I} c_{I} 0 1 IC=0")
+                L.append(f"B{out} {out} 0 V = min(max(v(c_{I}), -{r}), {r})")
+            else:
+                L += _wrap(f"Bi{out} 0 {out} I = {rate}")
+                L.append(f"C{out} {out} 0 1 IC=0")
+        else:  # pragma: no cover - the netlist has only these kinds
+            raise ValueError(f"netlist: unknown component kind {kind!r}")
+
+    nodes = [f"d_{i + 1}" for i in range(k)]
+    state_nodes = [f"c_{i + 1}" for i in range(k)] if has_rail else nodes
+    L += ["", "* ---- initial conditions: integrators discharged",
+          *_wrap(".ic " + " ".join(f"v({n})=0" for n in state_nodes)),
+          _OPTIONS,
+          *_wrap(".save " + " ".join(f"v({n})" for n in nodes)),
+          f".tran {_num(max_step)} {_num(t_end)} 0 {_num(max_step)} uic",
+          "", ".control", "set noaskquit", "set wr_singlescale", "set wr_vecnames",
+          "option numdgt=17", "run",
+          *_wrap(f"wrdata {OUTPUT_FILE} " + " ".join(f"v({n})" for n in nodes)),
+          "quit", ".endc", ".end", ""]
+    return SpiceDeck("\n".join(L), model, netlist, float(t_end), max_step, nodes)
+
+
+def spice_deck(qp_or_lvi, *, circuit="ideal", seed=0, sparse=False, t_end=None, tol=1e-6,
+               max_step=None) -> str:
+    """The ngspice deck of the circuit for a problem (text; see the module docstring).
+
+    Parameters
+    ----------
+    qp_or_lvi : QP or LVI
+    circuit : str or CircuitSpec — ``ideal``, ``typical``, a TOML path or a spec
+    seed : int — board number (component values), as for the emulator
+    sparse : bool — prune structurally-zero multipliers
+    t_end : float, optional — ``.tran`` stop time, s; default ``T_END_FACTOR`` (2) × the
+        emulator's settling time to ``tol``, at least 10 λ
+    tol : float — settling tolerance (problem units) of that default
+    max_step : float, optional — maximum time step, s; default λ/10
+
+    Returns
+    -------
+    str — deterministic: the same input gives byte-identical text.
+    """
+    return export_deck(qp_or_lvi, circuit=circuit, seed=seed, sparse=sparse, t_end=t_end, tol=tol,
+                       max_step=max_step).text
+
+
+def export_deck(qp_or_lvi, *, circuit="ideal", seed=0, sparse=False, t_end=None, tol=1e-6,
+                max_step=None) -> SpiceDeck:
+    """As :func:`spice_deck`, returning the :class:`SpiceDeck` (text, model, t_end, ...)."""
+    net, model = _prepare(qp_or_lvi, circuit, seed, sparse)
+    if t_end is None:
+        t_end = default_t_end(model, tol)
+    return build_deck(net, model, t_end=float(t_end), max_step=max_step)
+
+
+# ------------------------------------------------------------------------ running
+def _read_wrdata(path, k):
+    """Read ``wrdata`` output written with ``wr_singlescale`` and ``wr_vecnames``."""
+    with open(path) as fh:
+        header = fh.readline().split()
+        rows = [line.split() for line in fh if line.strip()]
+    if len(header) != k + 1 or header[0] != "time":
+        raise RuntimeError(f"ngspice: unexpected wrdata header in {path}: {' '.join(header)[:200]}")
+    data = np.array(rows, dtype=float)
+    if data.ndim != 2 or data.shape[1] != k + 1:
+        raise RuntimeError(f"ngspice: malformed wrdata table in {path} (shape {data.shape})")
+    return data[:, 0], data[:, 1:]
+
+
+_ERR = re.compile(r"(error|fatal|too small|singular|aborted|not found|no such|unknown|cannot)", re.I)
+
+
+def run_ngspice(deck, workdir=None, *, timeout: float = 600.0):
+    """Run a deck with ``ngspice -b`` and read the integrator outputs it wrote.
+
+    Parameters
+    ----------
+    deck : str or SpiceDeck
+    workdir : path, optional — where ``deck.cir``, the log and ``pdnn_spice.out`` go
+        (default: a temporary directory, removed afterwards)
+    timeout : float — seconds
+
+    Returns
+    -------
+    (t, V) : ndarray (T,) in s and ndarray (T, k) in V (the nodes ``d_1 … d_k``; t = 0 is
+        prepended with the initial state 0 when ngspice did not write it)
+
+    Raises
+    ------
+    crosscheck.ToolMissing — ngspice is not on PATH
+    RuntimeError — ngspice failed (its error lines in the message) or timed out
+    """
+    exe = _cc.require_tool("ngspice", "apt-get install ngspice")
+    text = deck.text if isinstance(deck, SpiceDeck) else str(deck)
+    k = len(re.findall(r"^Vp_\d+ ", text, flags=re.M))
+    if k == 0:
+        raise ValueError("deck: not a pdnn-circuit deck (no Vp_i sources)")
+    if workdir is None:
+        with tempfile.TemporaryDirectory(prefix="pdnn_spice_") as tmp:
+            return run_ngspice(text, tmp, timeout=timeout)
+    workdir = os.fspath(workdir)
+    os.makedirs(workdir, exist_ok=True)
+    cir = os.path.join(workdir, "deck.cir")
+    out = os.path.join(workdir, OUTPUT_FILE)
+    if os.path.exists(out):
+        os.remove(out)
+    with atomic_write(cir) as fh:
+        fh.write(text)
+    try:
+        proc = subprocess.run([exe, "-b", "deck.cir"], cwd=workdir, capture_output=True, text=True,
+                              timeout=timeout)
+    except subprocess.TimeoutExpired:
+        raise RuntimeError(f"ngspice: timed out after {timeout:g} s on {cir}") from None
+    log = proc.stdout + proc.stderr
+    with atomic_write(os.path.join(workdir, "ngspice.log")) as fh:
+        fh.write(log)
+    if proc.returncode != 0 or not os.path.exists(out):
+        lines = [ln.strip() for ln in log.splitlines() if _ERR.search(ln)]
+        msg = "; ".join(lines[:8]) or log.strip()[-500:] or f"exit code {proc.returncode}"
+        raise RuntimeError(f"ngspice: failed on {cir} (exit {proc.returncode}): {msg}")
+    t, V = _read_wrdata(out, k)
+    if t.size == 0:
+        raise RuntimeError(f"ngspice: wrote no time points to {out}")
+    if t[0] > 0:
+        t = np.concatenate([[0.0], t])
+        V = np.vstack([np.zeros((1, k)), V])
+    return t, V
+
+
+# --------------------------------------------------------------------- crosscheck
+def crosscheck_ngspice(qp, *, circuit="ideal", seed=0, sparse=False, tol=1e-9, value_tol=None,
+                       time_tol=None, final_tol=1e-6, t_end=None, max_step=None, workdir=None,
+                       keep_deck=None, stop_on_settle=False) -> "_cc.Crosscheck":
+    """Export the circuit, run it in ngspice and in the emulator, and compare.
+
+    Parameters
+    ----------
+    qp : QP or LVI
+    circuit, seed, sparse : as for :func:`spice_deck`
+    tol : float — settling tolerance (problem units) of the emulator run, and of the
+        default stop time (2 × the emulator's settling time to ``tol``)
+    value_tol : float, optional — tube half-width, problem units; default
+        ``1e-3 · max(peak |d|, 1e-3)`` (see Notes)
+    time_tol : float, optional — tube time widening, s; default ``λ/2``
+    final_tol : float — allowed ``‖d_ngspice(t_end) − d_emulator(t_end)‖∞``, problem units
+    t_end, max_step : float, optional — as for :func:`spice_deck`, s
+    workdir : path, optional — where ngspice runs (default: a temporary directory)
+    keep_deck : path, optional — also write the deck there (``extra["deck"]``)
+    stop_on_settle : bool — stop the emulator at quiescence (``‖λḋ‖₂ ≤ tol``) instead of
+        running it to ``t_end``; its state is then frozen within ``tol`` and the tube is
+        continued by its final value. Saves most of the emulator's time for circuits with
+        summer poles (its explicit steps are stability-limited by them).
+
+    Returns
+    -------
+    crosscheck.Crosscheck — ``extra`` holds ``deck`` (path or None), ``optimum_error``
+    (``max |d_ngspice − d*|`` over the primal part, ``d*`` the ideal PDNN at tol 1e-11;
+    None for an LVI), ``emulator_optimum_error``, ``kappa_V_per_unit``, ``circuit``,
+    ``seed``, ``sparse``, ``ngspice_points``, ``emulator_points``, ``max_step_s``.
+
+    Notes
+    -----
+    Both simulators integrate the same ODE in volts; the comparison is in problem units
+    (V/κ). The final states agree to the simulators' equilibrium accuracy (the emulator
+    stops being quiescent at ``‖λḋ‖₂ ≤ tol``, 1e-9; ngspice's Newton iterate is exact to
+    rounding on these piecewise-linear elements): measured 1e-11 … 1e-8, hence
+    ``final_tol = 1e-6`` (the issue's bound) with a wide margin. During the transient the
+    two differ by their truncation errors (ngspice: trapezoidal rule, reltol 1e-6, steps
+    ≤ λ/10; the emulator: DOPRI5 or, with summer poles, ARK5(4)8L at rtol 0.01·tol) and, at limiter and rail corners, by
+    when each finds the switch. The tube therefore is ``time_tol = λ/2`` (a corner found
+    up to half a time constant apart) and ``value_tol = 0.1 %`` of the peak integrator
+    output (measured differences are ≤ 1e-5 of it): wide enough for both effects. The
+    sharp test of the modelling is the final state: a dropped gain error (≥ 5e-4
+    relative), offset (≥ 1e-4 V) or leak of the typical preset moves the equilibrium by
+    far more than 1e-6.
+    """
+    tw0 = time.perf_counter()
+    net, model = _prepare(qp, circuit, seed, sparse)
+    lam = model.real.spec.lam
+    run = emu_wall = None
+    if t_end is None and stop_on_settle:  # one emulator run gives both t_end and the reference
+        from pdnn_circuit.circuit.solve import DEFAULT_T_MAX_LAMBDA
+
+        t0 = time.perf_counter()
+        run = emulator.run_model(model, tol=tol, t_max=DEFAULT_T_MAX_LAMBDA * lam, record=True,
+                                 max_wall=600.0)
+        emu_wall = time.perf_counter() - t0
+        if run.status != "settled":
+            raise ValueError(f"t_end: the emulator did not settle to tol = {tol:g} ({run.message}); "
+                             "give t_end explicitly")
+        t_end = max(T_END_FACTOR * float(run.settle_time[0]), T_END_MIN_LAMBDA * lam)
+    elif t_end is None:
+        t_end = default_t_end(model, tol)
+    deck = build_deck(net, model, t_end=float(t_end), max_step=max_step)
+    deck_path = None
+    if keep_deck is not None:
+        deck_path = os.fspath(keep_deck)
+        with atomic_write(deck_path) as fh:
+            fh.write(deck.text)
+    t0 = time.perf_counter()
+    t_sp, V_sp = run_ngspice(deck, workdir)
+    tool_wall = time.perf_counter() - t0
+    if run is None:
+        t0 = time.perf_counter()
+        run = emulator.run_model(model, tol=tol, t_max=deck.t_end, record=True,
+                                 stop_on_settle=stop_on_settle, max_wall=600.0)
+        emu_wall = time.perf_counter() - t0
+    kap = model.kappa
+    k = model.k
+    d_sp = V_sp / kap
+    t_em = run.t
+    d_em = run.ys[:, 0, :k] / kap
+    final = float(np.max(np.abs(d_sp[-1] - run.d[0])))
+    peak = float(np.max(np.abs(d_em)))
+    value_tol = 1e-3 * max(peak, 1e-3) if value_tol is None else float(value_tol)
+    time_tol = 0.5 * lam if time_tol is None else float(time_tol)
+    viol = _cc.tube_violations(t_em, d_em, t_sp, d_sp, value_tol=value_tol, time_tol=time_tol)
+    opt_err = emu_opt_err = None
+    n = net.n
+    if isinstance(qp, QP):
+        from pdnn_circuit.circuit.solve import solve
+
+        ref = solve(qp, tol=1e-11, check=False)
+        opt_err = float(np.max(np.abs(d_sp[-1, :n] - ref.d[:n])))
+        emu_opt_err = float(np.max(np.abs(run.d[0, :n] - ref.d[:n])))
+    extra = {"deck": deck_path, "optimum_error": opt_err, "emulator_optimum_error": emu_opt_err,
+             "kappa_V_per_unit": kap, "circuit": model.real.spec.name, "seed": seed, "sparse": sparse,
+             "n": n, "ngspice_points": int(t_sp.size), "emulator_points": int(t_em.size),
+             "emulator_status": run.status, "max_step_s": deck.max_step,
+             "d_ngspice": d_sp[-1], "d_emulator": run.d[0], "total_wall_time_s": None}
+    extra["total_wall_time_s"] = time.perf_counter() - tw0
+    return _cc.Crosscheck(tool="ngspice", k=k, final_max_abs_diff=final, tube_violations=viol,
+                          tool_wall_time_s=tool_wall, emulator_wall_time_s=emu_wall, final_tol=final_tol,
+                          value_tol=value_tol, time_tol=time_tol, t_end=deck.t_end, extra=extra)

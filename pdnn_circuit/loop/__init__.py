@@ -1,0 +1,1 @@
+"""The closed loop: MPC, plant, references, scenarios, co-simulation and its backends."""

@@ -1,0 +1,1 @@
+"""QP-solver backends of the closed loop: the circuit emulator, the FMU, digital solvers."""

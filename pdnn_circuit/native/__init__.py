@@ -1,0 +1,1 @@
+"""The compiled circuit core: C sources, generated header, build and cache, the ctypes kernel."""

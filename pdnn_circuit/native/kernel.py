@@ -1,0 +1,512 @@
+"""The compiled circuit core through ctypes: the FMUs' ``model.c``, without FMI.
+
+The FMUs compile the circuit core (``pdnn_circuit/fmu/model.c``) with a ``model_data.h``
+that holds one board's unit draws ξ. Here the same ``model.c`` is compiled with a
+``model_data.h`` of the structure only (``PDNN_RUNTIME_BOARD``) and a small C API
+(``fmu/kernel_api.c``), and the boards' ξ and the inputs are passed at run time. So one
+shared library per netlist structure and circuit spec serves every seed and every QP of
+that structure; it is cached on disk under the content hash of its sources (in the
+per-user cache folder, see :func:`kernel_cache_dir`; loaded only after its owner,
+permissions and SHA-256 are checked) and built with the
+FMUs' flags (``-O3 -Wall -Wextra -Werror -std=c99``) plus ``-march=native
+-ffp-contract=off``: this library never leaves the machine (the CPU's identity is part of
+its hash), so it may use the CPU's vector units, and with contraction off it computes
+the same doubles as the portable FMU binary (``tests/test_kernel.py`` checks bit for bit).
+Set ``PDNN_KERNEL_PORTABLE=1`` for the FMUs' flags alone.
+
+* :class:`CircuitKernel` — one board, programmed and stepped like an FMU instance
+  (``program``, ``step``, ``outputs``), without the FMI calls' overhead.
+* :func:`run_boards` — ``B`` boards (e.g. a Monte Carlo batch from
+  :func:`~pdnn_circuit.circuit.realization.realize`) with one problem, in one C call per thread.
+  Each board is integrated on its own (its own step sizes), from ``d = 0``, until quiescent.
+
+Example
+-------
+>>> from pdnn_circuit.examples import example_problem
+>>> from pdnn_circuit.kernel import CircuitKernel
+>>> ker = CircuitKernel(example_problem("paper-circle"), circuit="typical", seed=0)
+>>> out = ker.solve(example_problem("paper-circle").to_lvi())
+>>> out.settled, out.d[:2]                                       # doctest: +SKIP
+"""
+
+from __future__ import annotations
+
+import ctypes
+import hashlib
+import os
+import stat
+import sys
+import tempfile
+import threading
+import warnings
+from concurrent.futures import ThreadPoolExecutor
+from dataclasses import dataclass
+
+import numpy as np
+
+from pdnn_circuit.native.header import CFLAGS, model_data_header, pack_inputs, parameter_values, source
+
+__all__ = ["CircuitKernel", "KernelOutputs", "KernelLibrary", "load_kernel", "board_draws", "run_boards",
+           "kernel_cache_dir", "user_cache_dir", "UnsafeCache", "CACHE_ENV"]
+
+_SOURCES = ("model.h", "model.c", "kernel_api.c")
+_NATIVE_FLAGS = ("-march=native", "-ffp-contract=off")
+
+
+def _cpu_identity() -> str:
+    """What ``-march=native`` depends on: the CPU's model and feature flags."""
+    import platform
+
+    ident = platform.machine() + " " + platform.processor()
+    try:
+        with open("/proc/cpuinfo") as fh:
+            for line in fh:
+                if line.startswith(("model name", "flags", "Features")):
+                    ident += "\n" + line.strip()
+                    if line.startswith(("flags", "Features")):
+                        break
+    except OSError:
+        pass
+    return ident
+
+
+def _kernel_flags() -> tuple:
+    if os.environ.get("PDNN_KERNEL_PORTABLE"):
+        return tuple(CFLAGS)
+    return tuple(CFLAGS) + _NATIVE_FLAGS
+_LOCK = threading.Lock()
+_LIBS: dict = {}
+_DP = ctypes.POINTER(ctypes.c_double)
+
+
+CACHE_ENV = "PDNN_CACHE_DIR"
+_POSIX = os.name == "posix"
+_FALLBACK: list = []  # this process's private temporary cache, once one was needed
+
+
+class UnsafeCache(RuntimeError):
+    """A cache folder or file that another user could have written (see :func:`kernel_cache_dir`)."""
+
+
+def user_cache_dir() -> str:
+    """pdnn-circuit's per-user cache folder.
+
+    ``$PDNN_CACHE_DIR`` if set; else the platform's user cache folder:
+    ``$XDG_CACHE_HOME/pdnn-circuit`` (an absolute ``XDG_CACHE_HOME``) or
+    ``~/.cache/pdnn-circuit`` on Linux and other POSIX systems,
+    ``~/Library/Caches/pdnn-circuit`` on macOS, ``%LOCALAPPDATA%\\pdnn-circuit\\Cache`` on
+    Windows.
+    """
+    env = os.environ.get(CACHE_ENV)
+    if env:
+        return os.path.abspath(os.path.expanduser(env))
+    if sys.platform == "win32":
+        base = os.environ.get("LOCALAPPDATA") or os.path.join(os.path.expanduser("~"), "AppData", "Local")
+        return os.path.join(base, "pdnn-circuit", "Cache")
+    if sys.platform == "darwin":
+        return os.path.join(os.path.expanduser("~"), "Library", "Caches", "pdnn-circuit")
+    xdg = os.environ.get("XDG_CACHE_HOME")
+    base = xdg if xdg and os.path.isabs(xdg) else os.path.join(os.path.expanduser("~"), ".cache")
+    return os.path.join(base, "pdnn-circuit")
+
+
+def kernel_cache_dir() -> str:
+    """Where compiled kernels are kept: ``kernels/`` in :func:`user_cache_dir`.
+
+    :func:`load_kernel` uses it only when it and the folders it creates (the cache folder
+    and ``kernels/``, mode 0700) are owned by the user and not writable by group or
+    others, and no folder above them is writable by others (unless sticky, as ``/tmp``)
+    or owned by another user than root; otherwise it warns and uses a private temporary
+    folder for the process.
+    """
+    return os.path.join(user_cache_dir(), "kernels")
+
+
+def _owner_ok(st) -> bool:
+    return not _POSIX or st.st_uid == os.geteuid()
+
+
+def _check_private_dir(path: str) -> None:
+    """``path`` is a folder of ours that nobody else can write, under folders that nobody
+    else can rearrange; raises :class:`UnsafeCache` naming what is wrong."""
+    st = os.stat(path)
+    if not stat.S_ISDIR(st.st_mode):
+        raise UnsafeCache(f"{path}: not a folder")
+    if not _POSIX:
+        return
+    if st.st_uid != os.geteuid():
+        raise UnsafeCache(f"{path}: owned by uid {st.st_uid}, not by this user (uid {os.geteuid()})")
+    if st.st_mode & 0o022:
+        raise UnsafeCache(f"{path}: writable by group or others (mode {stat.S_IMODE(st.st_mode):04o}; "
+                          f"chmod 700 {path})")
+
+
+def _check_ancestors(path: str) -> None:
+    """No folder above ``path`` lets another user swap what is below it."""
+    if not _POSIX:
+        return
+    a = os.path.dirname(path)
+    while True:
+        st = os.stat(a)
+        if st.st_uid not in (0, os.geteuid()):
+            raise UnsafeCache(f"{a}: owned by uid {st.st_uid}, another user (the cache below it is not private)")
+        if st.st_mode & 0o022 and not st.st_mode & stat.S_ISVTX:
+            raise UnsafeCache(f"{a}: writable by group or others and not sticky (mode "
+                              f"{stat.S_IMODE(st.st_mode):04o}; the cache below it is not private)")
+        up = os.path.dirname(a)
+        if up == a:
+            return
+        a = up
+
+
+def _private_cache_dir() -> str:
+    """:func:`kernel_cache_dir`, created (0700) and checked; else, with a warning, a fresh
+    private temporary folder for this process."""
+    root = user_cache_dir()
+    d = os.path.join(root, "kernels")
+    try:
+        os.makedirs(os.path.dirname(root), exist_ok=True)
+        for p in (root, d):
+            try:
+                os.mkdir(p, 0o700)
+            except FileExistsError:
+                pass
+            _check_private_dir(p)
+        _check_ancestors(root)
+        return d
+    except (UnsafeCache, OSError) as exc:
+        if not _FALLBACK:
+            import atexit
+            import shutil
+
+            tmp = tempfile.mkdtemp(prefix="pdnn-circuit-kernels-")
+            atexit.register(shutil.rmtree, tmp, True)
+            _FALLBACK.append(tmp)
+            warnings.warn(f"kernel cache refused: {exc}; compiling into the private temporary folder {tmp} "
+                          f"for this process instead (fix the folder or set {CACHE_ENV})",
+                          RuntimeWarning, stacklevel=3)
+        return _FALLBACK[0]
+
+
+def _read_private_file(path: str):
+    """The bytes of ``path``, a regular file of this user not writable by group or others
+    and not a symbolic link; None when it does not exist. Raises :class:`UnsafeCache`."""
+    try:
+        fd = os.open(path, os.O_RDONLY | getattr(os, "O_NOFOLLOW", 0) | getattr(os, "O_CLOEXEC", 0))
+    except FileNotFoundError:
+        return None
+    except OSError as exc:  # ELOOP: a symbolic link
+        raise UnsafeCache(f"{path}: cannot be opened safely ({exc.strerror})") from None
+    with os.fdopen(fd, "rb") as fh:
+        st = os.fstat(fh.fileno())
+        if not stat.S_ISREG(st.st_mode):
+            raise UnsafeCache(f"{path}: not a regular file")
+        if not _owner_ok(st):
+            raise UnsafeCache(f"{path}: owned by uid {st.st_uid}, not by this user")
+        if _POSIX and st.st_mode & 0o022:
+            raise UnsafeCache(f"{path}: writable by group or others (mode {stat.S_IMODE(st.st_mode):04o})")
+        return fh.read()
+
+
+def _verified(so: str) -> bool:
+    """Is the cached library ``so`` ours and exactly the one we built (the SHA-256 in its
+    ``.sha256`` sidecar)? False, with a warning when something was there but failed a check."""
+    try:
+        side = _read_private_file(so + ".sha256")
+        data = _read_private_file(so)
+        if data is None:
+            return False
+        if side is None:
+            raise UnsafeCache(f"{so}: no {os.path.basename(so)}.sha256 beside it")
+        expected = side.decode("ascii", "replace").split()[:1]
+        if expected != [hashlib.sha256(data).hexdigest()]:
+            raise UnsafeCache(f"{so}: its SHA-256 does not match {os.path.basename(so)}.sha256")
+        return True
+    except UnsafeCache as exc:
+        warnings.warn(f"compiled kernel not loaded: {exc}; rebuilding it", RuntimeWarning, stacklevel=3)
+        return False
+
+
+def _ptr(a: np.ndarray):
+    return a.ctypes.data_as(_DP)
+
+
+class KernelLibrary:
+    """The compiled core for one netlist structure and circuit spec (see :func:`load_kernel`)."""
+
+    def __init__(self, path: str, k: int, n: int):
+        lib = ctypes.CDLL(path)
+        vp, ci, cd, cc = ctypes.c_void_p, ctypes.c_int, ctypes.c_double, ctypes.c_char_p
+        ip = ctypes.POINTER(ctypes.c_int)
+        lib.pdnn_k_info.argtypes = [ip, ip, ip, ip]
+        lib.pdnn_k_info.restype = ci
+        lib.pdnn_k_new.restype = vp
+        lib.pdnn_k_new.argtypes = []
+        lib.pdnn_k_free.argtypes = [vp]
+        lib.pdnn_k_free.restype = None
+        lib.pdnn_k_set_parameters.argtypes = [vp, _DP, ci, cc, ci]
+        lib.pdnn_k_set_parameters.restype = ci
+        lib.pdnn_k_set_board.argtypes = [vp, _DP]
+        lib.pdnn_k_set_board.restype = None
+        lib.pdnn_k_set_inputs.argtypes = [vp, _DP, cc, ci]
+        lib.pdnn_k_set_inputs.restype = ci
+        lib.pdnn_k_discharge.argtypes = [vp]
+        lib.pdnn_k_discharge.restype = None
+        lib.pdnn_k_step.argtypes = [vp, cd, cc, ci]
+        lib.pdnn_k_step.restype = ci
+        lib.pdnn_k_outputs.argtypes = [vp, _DP, _DP]
+        lib.pdnn_k_outputs.restype = None
+        lib.pdnn_k_batch.argtypes = [_DP, ci, _DP, _DP, ci, ci, cd, _DP, _DP, _DP, ip, cc, ci]
+        lib.pdnn_k_batch.restype = ci
+        kk, nn, nxi, npar = ci(), ci(), ci(), ci()
+        lib.pdnn_k_info(ctypes.byref(kk), ctypes.byref(nn), ctypes.byref(nxi), ctypes.byref(npar))
+        if (kk.value, nn.value) != (k, n):
+            raise RuntimeError(f"{path}: built for k = {kk.value}, n = {nn.value}, expected {k}, {n}")
+        self.lib, self.path, self.k, self.n, self.nxi, self.npar = lib, path, k, n, nxi.value, npar.value
+
+
+def load_kernel(net, real, cc=None) -> KernelLibrary:
+    """The compiled kernel of a netlist structure and spec (``real.spec``; the structure
+    tables come from the realisation ``real``, any of its boards), built on first use and
+    cached on disk (content hash of ``model_data.h``, the C sources and the flags) and in
+    memory.
+
+    The disk cache is :func:`kernel_cache_dir` (checked as described there). A cached
+    library is loaded only when it is a regular file of this user, not writable by group
+    or others, and its SHA-256 equals the one written beside it (``.so.sha256``) when it
+    was built; otherwise it is rebuilt, with a warning."""
+    data_h = model_data_header(net, real, net.lvi, real.spec, 1.0, 1e-6, -1, runtime_board=True)
+    sources = {name: source(name) for name in _SOURCES}
+    sources["model_data.h"] = data_h
+    flags = _kernel_flags()
+    digest = hashlib.sha256(" ".join(flags).encode())
+    if _NATIVE_FLAGS[0] in flags:
+        digest.update(_cpu_identity().encode())
+    for name in sorted(sources):
+        digest.update(name.encode() + b"\0" + sources[name].encode() + b"\0")
+    key = digest.hexdigest()[:24]
+    with _LOCK:
+        if key in _LIBS:
+            return _LIBS[key]
+        d = _private_cache_dir()
+        so = os.path.join(d, f"pdnn_kernel_{key}.so")
+        for _ in range(3):  # a concurrent builder may replace the pair between our write and our check
+            if not _verified(so):
+                _build(sources, flags, d, so, cc)
+                if not _verified(so):
+                    continue
+            # the folder is private (checked above), so the checked file is the one dlopen maps
+            lib = KernelLibrary(so, net.k, net.n)
+            _LIBS[key] = lib
+            return lib
+        raise RuntimeError(f"{so}: the compiled kernel failed its content check after rebuilding")
+
+
+def _build(sources: dict, flags: tuple, d: str, so: str, cc=None) -> None:
+    """Compile the kernel in a private folder inside ``d``, write its SHA-256 to
+    ``so + ".sha256"`` (atomically) and rename the library to ``so``."""
+    import shutil
+    import subprocess
+
+    from pdnn_circuit.core.atomic import atomic_write
+
+    cc = cc or os.environ.get("CC", "gcc")
+    exe = shutil.which(cc)
+    if exe is None:
+        raise RuntimeError(f"{cc}: C compiler not found (install gcc to use the compiled kernel)")
+    with tempfile.TemporaryDirectory(prefix="pdnn_kernel_", dir=d) as tmp:
+        for name, text in sources.items():
+            with open(os.path.join(tmp, name), "w") as fh:
+                fh.write(text)
+        out = os.path.join(tmp, "kernel.so")
+        cmd = [exe, *flags, "-I", tmp, "-o", out, os.path.join(tmp, "model.c"),
+               os.path.join(tmp, "kernel_api.c"), "-lm"]
+        res = subprocess.run(cmd, capture_output=True, text=True)
+        if res.returncode != 0 and _NATIVE_FLAGS[0] in flags:  # a compiler without -march=native
+            cmd = [c for c in cmd if c not in _NATIVE_FLAGS]
+            res = subprocess.run(cmd, capture_output=True, text=True)
+        if res.returncode != 0:
+            raise RuntimeError(f"compiling the kernel failed:\n{' '.join(cmd)}\n{res.stderr}")
+        os.chmod(out, 0o700)
+        with open(out, "rb") as fh:
+            digest = hashlib.sha256(fh.read()).hexdigest()
+        with atomic_write(so + ".sha256", private=True) as fh:
+            fh.write(f"{digest}  {os.path.basename(so)}\n")
+        os.replace(out, so)  # atomic: concurrent builders leave one complete file
+
+
+def board_draws(real) -> np.ndarray:
+    """The unit draws ξ of every board of a realisation, ``(B, 6k² + 16k)``, in the order of
+    the C struct ``PdnnXi`` (that of :func:`~pdnn_circuit.circuit.realization.realize`)."""
+    return real.draws()
+
+
+def _inputs(lvi) -> np.ndarray:
+    return pack_inputs(lvi)
+
+
+def _parameters(spec, kappa, tol) -> np.ndarray:
+    return np.ascontiguousarray(parameter_values(spec, kappa, tol), dtype=float)
+
+
+@dataclass
+class KernelOutputs:
+    """What the kernel reports after a step (the FMU's outputs).
+
+    d : ndarray (k,) — integrator outputs, problem units; residual : float — projection
+    residual of the programmed LVI; settle_time : float — s (time since the inputs changed
+    while not settled); settled : bool; convergence_rate : float — 1/s (nan: too few
+    points); steps : int — ODE steps since creation; t : float — kernel time, s
+    """
+
+    d: np.ndarray
+    residual: float
+    settle_time: float
+    settled: bool
+    convergence_rate: float
+    steps: int
+    t: float
+
+
+class CircuitKernel:
+    """One board of a circuit in the compiled core, programmed and stepped like an FMU.
+
+    Parameters
+    ----------
+    qp_or_lvi : QP or LVI — fixes the structure (k, sparse mask) and the default scale
+    circuit : preset name, TOML path or CircuitSpec
+    seed : int — the board (board ``board`` of ``realize(net, spec, seed)``)
+    tol : float — settling tolerance, problem units
+    kappa : float, optional — signal scale, V/unit (default: the one ``emulator.prepare`` picks)
+    sparse : bool — the sparse netlist
+    lam : float, optional — λ override, s
+    max_steps : int — ODE step budget of one ``step``
+    board : int — which board of the seed
+    """
+
+    def __init__(self, qp_or_lvi, circuit="ideal", *, seed=0, tol=1e-6, kappa=None, sparse=False, lam=None,
+                 max_steps=1_000_000, board=0):
+        from pdnn_circuit.circuit.emulator import prepare
+        from pdnn_circuit.circuit.realization import realize
+
+        net, real, kappa0, _ = prepare(qp_or_lvi, circuit, seed=seed, sparse=sparse, lam=lam)
+        if board:
+            real = realize(net, real.spec, seed=seed, batch=1, start=int(board))
+        self.net, self.spec = net, real.spec
+        self.kappa = float(kappa0 if kappa is None else kappa)
+        self.tol = float(tol)
+        self._lib = load_kernel(net, real)
+        L = self._lib.lib
+        self._h = L.pdnn_k_new()
+        if not self._h:
+            raise MemoryError("pdnn_k_new: out of memory")
+        self._msg = ctypes.create_string_buffer(512)
+        self._xi = board_draws(real)[0].copy()
+        self._call(L.pdnn_k_set_parameters, _ptr(_parameters(self.spec, self.kappa, self.tol)), int(max_steps))
+        L.pdnn_k_set_board(self._h, _ptr(self._xi))
+        k = net.k
+        self._d = np.empty(k)
+        self._out = np.empty(6)
+        self._in = np.empty(k * k + 3 * k)
+        self.t = 0.0
+        self.program(net.lvi)
+
+    @property
+    def k(self) -> int:
+        return self.net.k
+
+    def _call(self, fn, *args):
+        if fn(self._h, *args, self._msg, len(self._msg)) != 0:
+            raise RuntimeError(f"{fn.__name__}: {self._msg.value.decode(errors='replace')}")
+
+    def program(self, lvi) -> None:
+        """Set the inputs ``M, p, lo, hi`` (they take effect at the next step)."""
+        k = self.k
+        if lvi.k != k:
+            raise ValueError(f"lvi: has k = {lvi.k}, the kernel has {k}")
+        buf = pack_inputs(lvi, self._in)
+        self._call(self._lib.lib.pdnn_k_set_inputs, _ptr(buf))
+
+    def discharge(self) -> None:
+        """Start the next step from ``d = 0`` (as a fresh FMU), not from the present charge."""
+        self._lib.lib.pdnn_k_discharge(self._h)
+
+    def step(self, h: float) -> None:
+        """Advance ``h`` seconds of circuit time (stops integrating once quiescent)."""
+        self._call(self._lib.lib.pdnn_k_step, float(h))
+        self.t += h
+
+    def outputs(self) -> KernelOutputs:
+        self._lib.lib.pdnn_k_outputs(self._h, _ptr(self._d), _ptr(self._out))
+        o = self._out
+        return KernelOutputs(d=self._d.copy(), residual=float(o[0]), settle_time=float(o[1]), settled=bool(o[2]),
+                             convergence_rate=float(o[3]), steps=int(o[4]), t=float(o[5]))
+
+    def solve(self, lvi, h: float = 0.1, cold: bool = False) -> KernelOutputs:
+        """Program ``lvi``, advance ``h`` seconds (from ``d = 0`` if ``cold``), return the outputs."""
+        self.program(lvi)
+        if cold:
+            self.discharge()
+        self.step(h)
+        return self.outputs()
+
+    def close(self) -> None:
+        if getattr(self, "_h", None):
+            self._lib.lib.pdnn_k_free(self._h)
+            self._h = None
+
+    def __del__(self):
+        self.close()
+
+
+def run_boards(net, real, lvi, kappa, *, tol=1e-6, t_max=None, max_steps=200_000, threads=None):
+    """Run every board of ``real`` with one LVI from ``d = 0`` until quiescent (or ``t_max``).
+
+    Parameters
+    ----------
+    net : Netlist — the structure; real : Realization — ``B`` boards of it
+    lvi : LVI — the programmed problem; kappa : float — signal scale, V/unit
+    tol : float — settling tolerance, problem units
+    t_max : float — circuit-time budget per board, s (default 1e5 λ, as ``solve``)
+    max_steps : int — ODE step budget per board
+    threads : int — C calls run in parallel (ctypes releases the GIL); default: the CPU count, ≤ 4
+
+    Returns
+    -------
+    d : (B, k) problem units; settle_time : (B,) s (nan: not settled); steps : (B,);
+    status : (B,) int (0: ran, 1: error, e.g. a spent step budget); message : str (last error)
+    """
+    from pdnn_circuit.circuit.solve import DEFAULT_T_MAX_LAMBDA
+
+    spec = real.spec
+    lib = load_kernel(net, real)
+    B, k = real.B, net.k
+    t_max = DEFAULT_T_MAX_LAMBDA * spec.lam if t_max is None else float(t_max)
+    xi = board_draws(real)
+    par = _parameters(spec, float(kappa), float(tol))
+    inp = _inputs(lvi)
+    d = np.empty((B, k))
+    settle = np.empty(B)
+    steps = np.empty(B)
+    status = np.zeros(B, dtype=np.intc)
+    threads = min(4, os.cpu_count() or 1) if threads is None else max(1, int(threads))
+    threads = min(threads, B)
+    bounds = np.linspace(0, B, threads + 1).astype(int)
+    msgs = [ctypes.create_string_buffer(512) for _ in range(threads)]
+    ip = status.ctypes.data_as(ctypes.POINTER(ctypes.c_int))
+
+    def work(i):
+        lo, hi = int(bounds[i]), int(bounds[i + 1])
+        r = lib.lib.pdnn_k_batch(_ptr(par), int(max_steps), _ptr(inp), _ptr(xi), lo, hi - lo, t_max * 1.0,
+                                 _ptr(d), _ptr(settle), _ptr(steps), ip, msgs[i], 512)
+        if r < 0:
+            raise RuntimeError(f"pdnn_k_batch: {msgs[i].value.decode(errors='replace')}")
+        return r
+
+    if threads == 1:
+        work(0)
+    else:
+        with ThreadPoolExecutor(threads) as ex:
+            list(ex.map(work, range(threads)))
+    message = next((m.value.decode(errors="replace") for m in msgs if m.value), "")
+    return d, settle, steps, status, message

@@ -1,0 +1,1 @@
+"""Studies over circuits: transients, Monte Carlo, component counts, the peer set."""
