@@ -15,7 +15,7 @@ from pdnn_circuit.core import ode
 from pdnn_circuit.circuit.emulator import prepare, program, run_model
 from pdnn_circuit.loop.examples import example_problem
 from pdnn_circuit.core.ode import ARK_C, ARK_GAMMA, _ark_step, _log_fraction, integrate
-from pdnn_circuit.circuit.solve import local_error_tol
+from pdnn_circuit.core.ideal import local_error_tol
 
 
 def _full(rows, diag=0.0):

@@ -14,7 +14,7 @@ from pdnn_circuit.core.lvi import LVI
 from pdnn_circuit.loop.mpc import MPCConfig
 from pdnn_circuit.circuit.netlist import build_netlist
 from pdnn_circuit.core.ode import integrate
-from pdnn_circuit.circuit.solve import pdnn_rhs
+from pdnn_circuit.core.ideal import pdnn_rhs
 from pdnn_circuit.circuit.realization import realize
 from pdnn_circuit.circuit.spec import PRESETS, CircuitSpec, get_spec
 from test_fmu import require_tool

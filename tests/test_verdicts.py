@@ -18,7 +18,7 @@ from hypothesis import strategies as st
 
 from pdnn_circuit import QP, CircuitSpec, load_qp, solve
 from pdnn_circuit.cli.main import main
-from pdnn_circuit.circuit.solve import min_tol
+from pdnn_circuit.core.ideal import min_tol
 
 # optimum u* = [0, 1]; at scale 10 V/unit the limiter input of u₂ needs 10 V > rail 1 V
 QP01 = QP(W=np.eye(2), c=[0.0, -1.0])

@@ -415,7 +415,7 @@ def run_model(model: CircuitModel, *, tol: float, t_max: float, d0=None, max_ste
     y0 = model.initial_state(d0)
     tol = tol * model.lvi.settle_scale  # the settling threshold (pdnn: ‖λḋ‖₂ ≤ tol·ς)
     settle_v = tol * model.kappa
-    from pdnn_circuit.circuit.solve import local_error_tol
+    from pdnn_circuit.core.ideal import local_error_tol
 
     etol = local_error_tol(tol, model.lvi)  # relative to tol: see pdnn.local_error_tol
     rtol, atol = etol, etol * model.kappa
@@ -534,7 +534,7 @@ def saturation_message(clipped, spec, lvi: LVI, kappa: float) -> str:
 def solve_circuit(qp: QP, circuit, *, lam=None, tol=1e-6, seed=0, d0=None, t_max=None,
                   max_steps=200_000, max_wall=60.0, record=False, sparse=False, wall0=None):
     """Solve a QP on the emulated netlist with a circuit specification (see ``solve``)."""
-    from pdnn_circuit.circuit.solve import DEFAULT_T_MAX_LAMBDA, finish_solution
+    from pdnn_circuit.core.ideal import DEFAULT_T_MAX_LAMBDA, finish_solution
 
     wall0 = time.perf_counter() if wall0 is None else wall0
     spec = get_spec(circuit)

@@ -54,7 +54,7 @@ def choose_scale(lvi: LVI, rail: float, headroom: float = 0.5, *, tol: float = 1
     step point, and returns ``κ = headroom·rail / max peak`` (κ = 1 when ``rail`` is
     infinite) together with the per-family peaks.
     """
-    from pdnn_circuit.circuit.solve import ideal_transient
+    from pdnn_circuit.core.ideal import ideal_transient
 
     run = ideal_transient(lvi, tol=tol, record=True, max_steps=50_000, max_wall=20.0)
     D = np.asarray(run.ys)[:, 0, :]

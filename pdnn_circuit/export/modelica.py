@@ -106,7 +106,7 @@ def _ident(name: str) -> str:
 def default_t_end(lvi, lam: float, *, tol: float = 1e-9) -> float:
     """Circuit seconds a cross-check simulates: 1.5 × the ideal circuit's settling time
     to ``tol`` (eq. (32) from d = 0), at least 20 λ, rounded up to a whole λ."""
-    from pdnn_circuit.circuit.solve import ideal_transient
+    from pdnn_circuit.core.ideal import ideal_transient
 
     run = ideal_transient(lvi, tol=tol)
     ts = float(run.settle_time[0]) if run.status == "settled" else float(run.t)

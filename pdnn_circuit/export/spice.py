@@ -189,7 +189,7 @@ def default_t_end(model, tol: float = 1e-6) -> float:
     Raises ``ValueError`` when the emulator does not settle within its budget (give
     ``t_end`` explicitly then).
     """
-    from pdnn_circuit.circuit.solve import DEFAULT_T_MAX_LAMBDA
+    from pdnn_circuit.core.ideal import DEFAULT_T_MAX_LAMBDA
 
     lam = model.real.spec.lam
     run = emulator.run_model(model, tol=tol, t_max=DEFAULT_T_MAX_LAMBDA * lam)
@@ -507,7 +507,7 @@ def crosscheck_ngspice(qp, *, circuit="ideal", seed=0, sparse=False, tol=1e-9, v
     lam = model.real.spec.lam
     run = emu_wall = None
     if t_end is None and stop_on_settle:  # one emulator run gives both t_end and the reference
-        from pdnn_circuit.circuit.solve import DEFAULT_T_MAX_LAMBDA
+        from pdnn_circuit.core.ideal import DEFAULT_T_MAX_LAMBDA
 
         t0 = time.perf_counter()
         run = emulator.run_model(model, tol=tol, t_max=DEFAULT_T_MAX_LAMBDA * lam, record=True,

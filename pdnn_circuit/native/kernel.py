@@ -476,7 +476,7 @@ def run_boards(net, real, lvi, kappa, *, tol=1e-6, t_max=None, max_steps=200_000
     d : (B, k) problem units; settle_time : (B,) s (nan: not settled); steps : (B,);
     status : (B,) int (0: ran, 1: error, e.g. a spent step budget); message : str (last error)
     """
-    from pdnn_circuit.circuit.solve import DEFAULT_T_MAX_LAMBDA
+    from pdnn_circuit.core.ideal import DEFAULT_T_MAX_LAMBDA
 
     spec = real.spec
     lib = load_kernel(net, real)

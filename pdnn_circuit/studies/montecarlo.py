@@ -223,7 +223,8 @@ def monte_carlo(qp, circuit="typical", samples: int = 1000, seed: int = 0, tol: 
     MonteCarloResult
     """
     from pdnn_circuit.circuit.emulator import prepare, program, run_model
-    from pdnn_circuit.circuit.solve import DEFAULT_T_MAX_LAMBDA, solve
+    from pdnn_circuit.core.ideal import DEFAULT_T_MAX_LAMBDA
+    from pdnn_circuit.circuit.solve import solve
     from pdnn_circuit.core.qp import QP
     from pdnn_circuit.circuit.realization import realize
     from pdnn_circuit.circuit.spec import get_spec
@@ -240,7 +241,7 @@ def monte_carlo(qp, circuit="typical", samples: int = 1000, seed: int = 0, tol: 
         raise ValueError(f"tol: must be a finite number > 0, got {tol!r}")
     wall0 = time.perf_counter()
     spec = get_spec(circuit)
-    from pdnn_circuit.circuit.solve import AUTO_PWL_MAX_K
+    from pdnn_circuit.core.ideal import AUTO_PWL_MAX_K
 
     if u_ref is None and engine == "kernel" and qp.to_lvi().k > AUTO_PWL_MAX_K:
         # beyond pwl's range numpy would run DOPRI5: take the compiled core's instead

@@ -177,7 +177,7 @@ def run_problem(prob: PeerProblem | str | os.PathLike, *, precondition: bool = T
         return PeerRow(prob.name, qp.n, qp.m, qp.meq, feas.status, False, None, None, None, None, None,
                        None, None, feas.status, None, None, wmax_plain, wmax,
                        time.perf_counter() - wall0, 0.0, feas.message), None
-    from pdnn_circuit.circuit.solve import min_tol
+    from pdnn_circuit.core.ideal import min_tol
 
     # the plain circuit at the finest tolerance double precision certifies for it
     tol_plain = max(tol, min_tol(plain_lvi))

@@ -265,7 +265,7 @@ def simulate(qp, circuit="ideal", seed=0, t_end=None, nets=("d",), *, tol: float
     rails). See the module docstring for the settling time and the default ``t_end``.
     """
     from pdnn_circuit.circuit.emulator import prepare, program, run_model
-    from pdnn_circuit.circuit.solve import DEFAULT_T_MAX_LAMBDA
+    from pdnn_circuit.core.ideal import DEFAULT_T_MAX_LAMBDA
     from pdnn_circuit.core.qp import QP
     from pdnn_circuit.circuit.spec import get_spec
 
