@@ -60,9 +60,9 @@ def test_equality_through_the_fmu(tmp_path, reference):
 def test_equality_through_spice_and_modelica(tool, reference):
     try:
         if tool == "ngspice":
-            from pdnn_circuit.export.spice import crosscheck_ngspice as check
+            from pdnn_circuit.crosscheck.ngspice import crosscheck_ngspice as check
         else:
-            from pdnn_circuit.export.modelica import crosscheck_rumoca as check
+            from pdnn_circuit.crosscheck.rumoca import crosscheck_rumoca as check
         res = check(EQ_QP)
     except ToolMissing as exc:
         _tool_or_skip(exc)

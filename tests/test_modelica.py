@@ -3,7 +3,7 @@
 rumoca (PyPI) compiles and simulates the generated model; it is compared with the
 emulator running the very same CircuitModel, and with the ideal optimum. Without rumoca
 these tests skip, unless ``PDNN_REQUIRE_TOOLS=1`` (CI), where they fail.
-Tolerances are those of :func:`pdnn_circuit.export.modelica.crosscheck_rumoca`
+Tolerances are those of :func:`pdnn_circuit.crosscheck.rumoca.crosscheck_rumoca`
 (reasons in its docstring and the README (section on the Modelica package)).
 """
 
@@ -21,8 +21,8 @@ from pdnn_circuit import QP
 from pdnn_circuit.crosscheck.common import ToolMissing, tools_required
 from pdnn_circuit.loop.examples import example_problem
 from pdnn_circuit.circuit.spec import PRESETS
-from pdnn_circuit.export.modelica import (crosscheck_rumoca, export_modelica, modelica_model, package_dir,
-                                          run_rumoca, saturable)
+from pdnn_circuit.crosscheck.rumoca import crosscheck_rumoca, run_rumoca
+from pdnn_circuit.export.modelica import export_modelica, modelica_model, package_dir, saturable
 
 from conftest import random_qp
 

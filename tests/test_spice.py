@@ -16,6 +16,7 @@ import pytest
 from conftest import random_qp
 from pdnn_circuit.circuit import emulator
 from pdnn_circuit.export import spice
+from pdnn_circuit.crosscheck.ngspice import crosscheck_ngspice, run_ngspice
 from pdnn_circuit.crosscheck.common import ToolMissing, require_tool, tools_required
 from pdnn_circuit.loop.examples import example_problem, mpc_example
 from pdnn_circuit.loop.mpc import MPCConfig
@@ -104,13 +105,13 @@ def test_deck_rejects_bad_input(paper_qp):
 def test_run_ngspice_reports_errors(ngspice, tmp_path):
     bad = "* broken\nVp_1 p_1 0 DC 1\nBx x 0 V = nosuchfunction(v(p_1))\n.tran 1e-9 1e-8\n.end\n"
     with pytest.raises(RuntimeError, match="ngspice"):
-        spice.run_ngspice(bad, tmp_path)
+        run_ngspice(bad, tmp_path)
 
 
 def test_run_ngspice_reads_integrators(ngspice, tmp_path):
     qp = small_qp(2)
     deck = spice.export_deck(qp, t_end=20 * LAM)
-    t, V = spice.run_ngspice(deck, tmp_path)
+    t, V = run_ngspice(deck, tmp_path)
     assert t[0] == 0.0 and np.all(np.diff(t) > 0) and abs(t[-1] - 20 * LAM) < 1e-12
     assert V.shape == (t.size, deck.k) and np.all(V[0] == 0.0)
     assert (tmp_path / "deck.cir").read_text() == deck.text
@@ -118,7 +119,7 @@ def test_run_ngspice_reads_integrators(ngspice, tmp_path):
 
 @pytest.mark.slow
 def test_paper_qp_ideal_agrees_with_emulator_and_optimum(ngspice, paper_qp):
-    res = spice.crosscheck_ngspice(paper_qp, circuit="ideal")
+    res = crosscheck_ngspice(paper_qp, circuit="ideal")
     assert_agrees(res)
     assert res.k == 30
     assert res.extra["optimum_error"] <= 1e-6
@@ -128,7 +129,7 @@ def test_paper_qp_ideal_agrees_with_emulator_and_optimum(ngspice, paper_qp):
 
 @pytest.mark.slow
 def test_paper_qp_typical_inside_emulator_tube(ngspice, paper_qp):
-    res = spice.crosscheck_ngspice(paper_qp, circuit="typical", sparse=True, stop_on_settle=True)
+    res = crosscheck_ngspice(paper_qp, circuit="typical", sparse=True, stop_on_settle=True)
     assert_agrees(res)
     # the typical board does not reach the ideal optimum exactly: the deck renders its errors
     assert res.extra["optimum_error"] > 1e-6
@@ -142,7 +143,7 @@ def test_rail_saturation_agrees(ngspice, paper_qp):
     run = emulator.run_model(model, tol=1e-9, t_max=1e-3, record=True)
     sat = model.headroom(run.ys).saturated
     assert any(s.startswith("d[") for s in sat) and any(s.startswith("s[") for s in sat), sat
-    res = spice.crosscheck_ngspice(paper_qp, circuit=spec, sparse=True, stop_on_settle=True)
+    res = crosscheck_ngspice(paper_qp, circuit=spec, sparse=True, stop_on_settle=True)
     assert_agrees(res)
     d_sp = res.extra["d_ngspice"] * kappa
     assert np.max(np.abs(d_sp)) == pytest.approx(1.0, abs=1e-12)  # held exactly at the rail
@@ -155,7 +156,7 @@ def test_offsets_and_bandwidth_agree(ngspice, seed):
     qp = small_qp(seed)
     net, real, _, _ = emulator.prepare(qp, spec, seed=seed)
     assert real.has_bandwidth and np.any(real.oI != 0) and np.any(real.o2 != 0)
-    res = spice.crosscheck_ngspice(qp, circuit=spec, seed=seed, stop_on_settle=True)
+    res = crosscheck_ngspice(qp, circuit=spec, seed=seed, stop_on_settle=True)
     assert_agrees(res)
     assert res.extra["optimum_error"] > 1e-5  # the offsets move the equilibrium
 
@@ -163,20 +164,20 @@ def test_offsets_and_bandwidth_agree(ngspice, seed):
 def test_slew_and_knee_agree(ngspice):
     spec = PRESETS["typical"].with_(name="slew-knee", slew_rate=2e5, lim_knee=2e-2)
     qp = small_qp(6)
-    res = spice.crosscheck_ngspice(qp, circuit=spec, seed=1, stop_on_settle=True)
+    res = crosscheck_ngspice(qp, circuit=spec, seed=1, stop_on_settle=True)
     assert_agrees(res)
 
 
 @pytest.mark.parametrize("seed", range(20))
 def test_random_small_qps_agree(ngspice, seed):
     qp = small_qp(seed)
-    res = spice.crosscheck_ngspice(qp, circuit="ideal", seed=seed, max_step=0.5 * LAM, stop_on_settle=True)
+    res = crosscheck_ngspice(qp, circuit="ideal", seed=seed, max_step=0.5 * LAM, stop_on_settle=True)
     assert_agrees(res)
     assert res.extra["optimum_error"] <= 1e-6
 
 
 def test_crosscheck_to_dict(ngspice, tmp_path):
-    res = spice.crosscheck_ngspice(small_qp(5), keep_deck=tmp_path / "d.cir", stop_on_settle=True)
+    res = crosscheck_ngspice(small_qp(5), keep_deck=tmp_path / "d.cir", stop_on_settle=True)
     d = res.to_dict()
     for key in ("tool", "k", "final_max_abs_diff", "tube_violations", "tool_wall_time_s",
                 "emulator_wall_time_s", "deck", "optimum_error"):

@@ -38,9 +38,9 @@ def _cmd_crosscheck(args) -> int:
         kw["final_tol"] = args.final_tol
     try:
         if args.tool == "ngspice":
-            from pdnn_circuit.export.spice import crosscheck_ngspice as check
+            from pdnn_circuit.crosscheck.ngspice import crosscheck_ngspice as check
         else:
-            from pdnn_circuit.export.modelica import crosscheck_rumoca as check
+            from pdnn_circuit.crosscheck.rumoca import crosscheck_rumoca as check
         res = check(qp, **kw)
     except ToolMissing as exc:
         print(f"pdnn-circuit: error: {exc}", file=sys.stderr)

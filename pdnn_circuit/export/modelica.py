@@ -1,4 +1,4 @@
-"""The emulator's circuit as Modelica source, and its cross-check with rumoca.
+"""The emulator's circuit as Modelica source (simulated by rumoca in :mod:`pdnn_circuit.crosscheck.rumoca`).
 
 One source of truth: the model is rendered from the same objects the emulator runs,
 ``emulator.prepare(qp, spec, seed=seed, sparse=sparse)`` → ``(netlist, realization,
@@ -40,28 +40,21 @@ point.
 from __future__ import annotations
 
 import math
-import os
 import re
-import shutil
-import tempfile
-import time
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
 from pdnn_circuit.core.atomic import atomic_write
-from pdnn_circuit.crosscheck.common import Crosscheck, ToolMissing, tube_violations
-from pdnn_circuit.core.qp import QP
 
-__all__ = ["modelica_model", "export_modelica", "ModelicaExport", "run_rumoca", "crosscheck_rumoca",
-           "package_dir", "default_t_end", "saturable", "BIG"]
+__all__ = ["modelica_model", "export_modelica", "ModelicaExport", "package_dir", "copy_package", "default_t_end",
+           "default_name", "render_model", "board_model", "saturable", "BIG"]
 
 BIG = 1e300
 """Stand-in for ∞ where a Modelica parameter needs a number (leaves every result unchanged)."""
 
 _PKG = "PDNNCircuit"
-_INSTALL_HINT = "pip install rumoca"
 
 
 def package_dir() -> Path:
@@ -114,7 +107,7 @@ def default_t_end(lvi, lam: float, *, tol: float = 1e-9) -> float:
 
 
 # ------------------------------------------------------------------ rendering
-def _build(qp_or_lvi, circuit, seed, sparse):
+def board_model(qp_or_lvi, circuit, seed, sparse):
     from pdnn_circuit.circuit.emulator import prepare, program
     from pdnn_circuit.circuit.spec import get_spec
 
@@ -140,7 +133,7 @@ def saturable(MA, om, rail) -> np.ndarray:
     return np.abs(MA) * rail * (1.0 + _SAT_MARGIN) + np.abs(om) >= rail
 
 
-def _render(net, model, name: str, t_end: float | None) -> str:
+def render_model(net, model, name: str, t_end: float | None) -> str:
     R = model.real
     s = R.spec
     lvi = net.lvi
@@ -269,7 +262,7 @@ def _render(net, model, name: str, t_end: float | None) -> str:
     return "\n".join(L) + "\n"
 
 
-def _default_name(spec_name, k, seed, sparse):
+def default_name(spec_name, k, seed, sparse):
     return _ident(f"PDNN_k{k}_{spec_name}_seed{seed}" + ("_sparse" if sparse else ""))
 
 
@@ -290,9 +283,9 @@ def modelica_model(qp_or_lvi, *, circuit="ideal", seed=0, sparse=False, name=Non
     str — one ``model`` that uses the package ``PDNNCircuit`` (Limiter, Integrator);
     byte-identical for the same input.
     """
-    net, model = _build(qp_or_lvi, circuit, seed, sparse)
-    name = _ident(name) if name else _default_name(model.real.spec.name, model.k, seed, sparse)
-    return _render(net, model, name, t_end)
+    net, model = board_model(qp_or_lvi, circuit, seed, sparse)
+    name = _ident(name) if name else default_name(model.real.spec.name, model.k, seed, sparse)
+    return render_model(net, model, name, t_end)
 
 
 @dataclass
@@ -319,7 +312,7 @@ class ModelicaExport:
                 "files": list(self.files)}
 
 
-def _copy_package(out_dir: Path) -> list:
+def copy_package(out_dir: Path) -> list:
     dst = out_dir / _PKG
     dst.mkdir(parents=True, exist_ok=True)
     files = []
@@ -339,19 +332,19 @@ def export_modelica(qp_or_lvi, out_dir, *, circuit="ideal", seed=0, sparse=False
     (circuit seconds, default :func:`default_t_end`) goes into the model's experiment
     annotation and the script.
     """
-    net, model = _build(qp_or_lvi, circuit, seed, sparse)
+    net, model = board_model(qp_or_lvi, circuit, seed, sparse)
     spec = model.real.spec
     if t_end is None:
         t_end = default_t_end(net.lvi, spec.lam)
     t_end = float(t_end)
     if not (t_end > 0 and math.isfinite(t_end)):
         raise ValueError(f"t_end: must be a finite number > 0, got {t_end!r}")
-    name = _ident(name) if name else _default_name(spec.name, model.k, seed, sparse)
+    name = _ident(name) if name else default_name(spec.name, model.k, seed, sparse)
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    files = _copy_package(out)
+    files = copy_package(out)
     path = out / f"{name}.mo"
-    text = _render(net, model, name, t_end)
+    text = render_model(net, model, name, t_end)
     with atomic_write(path) as fh:
         fh.write(text)
     files.append(str(path))
@@ -368,210 +361,3 @@ def export_modelica(qp_or_lvi, out_dir, *, circuit="ideal", seed=0, sparse=False
     return ModelicaExport(out_dir=str(out), package_dir=str(out / _PKG), model_path=str(path), name=name,
                           k=model.k, n=net.lvi.n, kappa=model.kappa, circuit=spec.name, seed=seed,
                           sparse=sparse, t_end=t_end, files=files)
-
-
-# ------------------------------------------------------------------ rumoca
-def _rumoca():
-    try:
-        import rumoca
-    except ImportError:
-        raise ToolMissing(f"rumoca: not installed ({_INSTALL_HINT})") from None
-    return rumoca
-
-
-def _model_name(text: str) -> str:
-    m = re.search(r"^model\s+([A-Za-z_][A-Za-z0-9_]*)", text, flags=re.M)
-    if not m:
-        raise ValueError("model: no 'model NAME' in the text")
-    return m.group(1)
-
-
-def _rumoca_message(exc) -> str:
-    diags = getattr(exc, "diagnostics", None) or []
-    parts = [str(exc)] + [f"{d.level}: {d.message}" + (f" (line {d.line})" if d.line else "") for d in diags]
-    return "; ".join(p for p in parts if p)
-
-
-def run_rumoca(model_text_or_dir, t_end: float, *, n_out: int = 1000, rtol: float = 1e-10,
-               atol: float | None = None, solver: str = "rk-like", name: str | None = None,
-               max_wall: float | None = None):
-    """Compile and simulate a generated circuit model with rumoca.
-
-    Parameters
-    ----------
-    model_text_or_dir : str or path — Modelica text of :func:`modelica_model`, or a
-        directory written by :func:`export_modelica` (or the ``.mo`` file in it)
-    t_end : float — circuit seconds
-    n_out : int — output intervals (``dt = t_end / n_out``)
-    rtol, atol : float — rumoca's error tolerances (atol default ``rtol``, volts)
-    solver : str — rumoca solver id (``auto``, ``bdf``, ``rk-like``)
-    name : str, optional — model name (default: read from the text)
-
-    Returns
-    -------
-    (t, D, info) — ``t`` (T,) circuit seconds, ``D`` (T, k) integrator outputs in volts,
-    ``info`` a dict with ``compile_s`` and ``simulate_s`` wall times.
-
-    Raises
-    ------
-    ToolMissing — rumoca is not installed; RuntimeError — rumoca failed (its message).
-    """
-    rm = _rumoca()
-    src = Path(model_text_or_dir) if isinstance(model_text_or_dir, os.PathLike) or (
-        isinstance(model_text_or_dir, str) and "\n" not in model_text_or_dir) else None
-    tmp = None
-    try:
-        if src is None:
-            tmp = tempfile.mkdtemp(prefix="pdnn_modelica_")
-            _copy_package(Path(tmp))
-            name = name or _model_name(model_text_or_dir)
-            mo = Path(tmp) / f"{name}.mo"
-            mo.write_text(model_text_or_dir, encoding="utf-8")
-        elif src.is_dir():
-            cands = sorted(p for p in src.glob("*.mo"))
-            if name:
-                cands = [p for p in cands if p.stem == name]
-            if len(cands) != 1:
-                raise ValueError(f"{src}: expected one generated model *.mo, found {len(cands)}")
-            mo = cands[0]
-        else:
-            mo = src
-        if not mo.is_file():
-            raise ValueError(f"{mo}: no such model file")
-        text = mo.read_text(encoding="utf-8")
-        name = name or _model_name(text)
-        root = str(mo.parent)
-        w0 = time.perf_counter()
-        try:
-            sess = rm.Session(roots=[root])
-            model = sess.load(str(mo), model=name)
-            w1 = time.perf_counter()
-            cfg = rm.SimConfig(solver=solver, rtol=rtol, atol=rtol if atol is None else atol,
-                               dt=t_end / n_out, max_wall_seconds=max_wall)
-            res = model.simulate(t=(0.0, float(t_end)), config=cfg)
-        except rm.RumocaError as exc:
-            raise RuntimeError(f"rumoca: {_rumoca_message(exc)}") from None
-        except BaseException as exc:  # the native extension raises plain errors too (pyo3 panics)
-            if isinstance(exc, (KeyboardInterrupt, SystemExit)):
-                raise
-            raise RuntimeError(f"rumoca: {type(exc).__name__}: {exc}") from None
-        w2 = time.perf_counter()
-        k = int(re.search(r"parameter Integer k = (\d+)", text).group(1))
-        names = set(res.names)
-        cols = []
-        for i in range(1, k + 1):
-            for cand in (f"d[{i}]", f"integ[{i}].y"):
-                if cand in names:
-                    cols.append(np.asarray(res[cand], dtype=float))
-                    break
-            else:
-                raise RuntimeError(f"rumoca: result has no d[{i}] (variables: {', '.join(res.names[:8])}, ...)")
-        t = np.asarray(res.time, dtype=float)
-        D = np.column_stack(cols)
-        if D.shape[0] != t.shape[0] or not np.all(np.isfinite(D)):
-            raise RuntimeError(f"rumoca: trajectory not finite or of the wrong length "
-                               f"(termination: {res.termination})")
-        info = {"compile_s": w1 - w0, "simulate_s": w2 - w1, "termination": res.termination,
-                "points": int(t.shape[0]), "model": name, "rumoca_version": rm.version()}
-        return t, D, info
-    finally:
-        if tmp is not None:
-            shutil.rmtree(tmp, ignore_errors=True)
-
-
-def crosscheck_rumoca(qp, *, circuit="ideal", seed=0, sparse=False, tol=1e-9, value_tol=None, time_tol=None,
-                      final_tol=1e-6, t_end=None, rtol=1e-10, solver="rk-like", out_step=0.02,
-                      max_points=20_000, keep_dir=None) -> Crosscheck:
-    """Export the circuit, simulate it with rumoca and with the emulator, compare.
-
-    Both run from discharged integrators to ``t_end`` circuit seconds (default
-    :func:`default_t_end`); the emulator with ``run_model(model, tol=tol, t_max=t_end,
-    record=True, stop_on_settle=False)``. Compared in problem units (V/κ):
-
-    * ``final_max_abs_diff = ‖d_rumoca(t_end) − d_emulator(t_end)‖∞ ≤ final_tol``;
-    * the tube: rumoca's trajectory, read at the emulator's recorded step times, must
-      lie in the emulator's band widened by ``time_tol`` and ``value_tol``
-      (:func:`crosscheck.tube_violations`). rumoca writes a dense grid (every
-      ``out_step`` λ) and is interpolated there, not the emulator: the emulator records
-      only its adaptive steps (up to ~0.75 λ apart on the paper QP), between which a
-      straight line misses the curve by up to ~1e-5 units, while rumoca's grid, 40× finer,
-      misses it by ~1e-8.
-
-    Default tolerances and why:
-
-    * ``time_tol`` = half rumoca's output interval, ``out_step/2 · λ`` = 0.01 λ (the
-      grid is coarsened to at most ``max_points`` samples for long runs, and the time
-      band with it): rumoca's trajectory is known on that grid and read between grid points by linear interpolation, so half the
-      grid spacing is the time resolution of the comparison. It also absorbs limiter
-      switchings (kinks) that fall a little earlier or later in the other solver
-      (rumoca steps over the kinks of ``min``/``max``, ``noEvent``). In the fast first
-      λ of the transient the chord between grid points misses the curve by up to
-      ~4e-5 units (measured on the paper QP; it falls as the grid spacing squared),
-      which the time band covers.
-    * ``value_tol = 1e-7`` units: both simulators hold local errors of ~1e-11
-      (emulator ``0.01·tol``, rumoca ``rtol``); what remains is the interpolation of
-      rumoca's grid, measured on the paper QP after the first 5 λ as 8e-8 at a grid of
-      0.02 λ and 4e-9 at 0.005 λ (∝ spacing², so the solvers agree far better); 1e-7 is
-      10× tighter than the issue's 1e-6 agreement level, with the time band for the rest.
-    * ``final_tol = 1e-6`` units (the issue's figure; met by ~1e-11 on the paper QP).
-
-    Returns
-    -------
-    Crosscheck — ``extra`` has the model name, κ, rumoca's compile and simulate times,
-    ``max_abs_diff_at_emulator_steps``, and the optimum errors
-    ``‖d(t_end) − d*‖∞`` of both against the ideal optimum (``pdnn.solve(qp, tol=1e-11)``).
-    """
-    from pdnn_circuit.circuit.emulator import run_model
-    from pdnn_circuit.circuit.solve import solve
-
-    if not isinstance(qp, QP):
-        raise TypeError(f"qp: expected a QP, got {type(qp).__name__}")
-    _rumoca()  # fail early (ToolMissing) before any work
-    net, model = _build(qp, circuit, seed, sparse)
-    spec = model.real.spec
-    lam = spec.lam
-    if t_end is None:
-        t_end = default_t_end(net.lvi, lam)
-    t_end = float(t_end)
-    value_tol = 1e-7 if value_tol is None else float(value_tol)
-    name = _default_name(spec.name, model.k, seed, sparse)
-    text = _render(net, model, name, t_end)
-    if keep_dir is not None:
-        export_modelica(qp, keep_dir, circuit=circuit, seed=seed, sparse=sparse, t_end=t_end)
-    w0 = time.perf_counter()
-    run = run_model(model, tol=tol, t_max=t_end, record=True, stop_on_settle=False, max_steps=1_000_000,
-                    max_wall=300.0)
-    emu_wall = time.perf_counter() - w0
-    n_out = min(max(100, int(math.ceil(t_end / (out_step * lam)))), max_points)
-    time_tol = 0.5 * t_end / n_out if time_tol is None else float(time_tol)
-    w0 = time.perf_counter()
-    t_tool, D_tool, info = run_rumoca(text, t_end, rtol=rtol, solver=solver, name=name, n_out=n_out)
-    tool_wall = time.perf_counter() - w0
-    kap = model.kappa
-    k = model.k
-    t_emu = run.t
-    D_emu = run.ys[:, 0, :k] / kap
-    Y_tool = D_tool / kap
-    # rumoca may repeat a time point (events): keep the last value of each time for np.interp
-    keep = np.r_[np.diff(t_tool) > 0, True]
-    tt, YY = t_tool[keep], Y_tool[keep]
-    Y_at = np.column_stack([np.interp(t_emu, tt, YY[:, j]) for j in range(k)])
-    final_diff = float(np.max(np.abs(Y_tool[-1] - D_emu[-1])))
-    viol = tube_violations(t_emu, D_emu, t_emu, Y_at, value_tol=value_tol, time_tol=time_tol)
-    ref = solve(qp, tol=1e-11)
-    d_star = ref.d
-    extra = {"model": name, "circuit": spec.name, "seed": seed, "sparse": sparse, "kappa_V_per_unit": kap,
-             "rumoca_compile_s": info["compile_s"], "rumoca_simulate_s": info["simulate_s"],
-             "rumoca_version": info["rumoca_version"], "rumoca_points": info["points"], "rumoca_solver": solver,
-             "rumoca_rtol": rtol, "emulator_status": run.status, "emulator_steps": run.steps,
-             "emulator_tol": tol,
-             "max_abs_diff_at_emulator_steps": float(np.max(np.abs(Y_at - D_emu))),
-             "max_abs_diff_after_5_lambda": float(np.max(np.abs(Y_at - D_emu)[t_emu >= 5 * lam], initial=0.0)),
-             "optimum_error": float(np.max(np.abs(Y_tool[-1] - d_star))),
-             "emulator_optimum_error": float(np.max(np.abs(D_emu[-1] - d_star))),
-             "reference_status": ref.status}
-    if keep_dir is not None:
-        extra["dir"] = str(keep_dir)
-    return Crosscheck(tool="rumoca", k=k, final_max_abs_diff=final_diff, tube_violations=viol,
-                      tool_wall_time_s=tool_wall, emulator_wall_time_s=emu_wall, final_tol=final_tol,
-                      value_tol=value_tol, time_tol=time_tol, t_end=t_end, extra=extra)

@@ -1,0 +1,205 @@
+"""Run an exported SPICE deck in ngspice, and compare ngspice with the emulator.
+
+:func:`run_ngspice` runs a deck of :func:`pdnn_circuit.export.spice.spice_deck` with
+``ngspice -b`` and reads the integrator outputs it wrote; :func:`crosscheck_ngspice`
+compares ngspice with the emulator in a tube (see its Notes for the tolerances).
+"""
+
+from __future__ import annotations
+
+import os
+import re
+import subprocess
+import tempfile
+import time
+
+import numpy as np
+
+from pdnn_circuit.circuit import emulator
+from pdnn_circuit.core.atomic import atomic_write
+from pdnn_circuit.core.qp import QP
+from pdnn_circuit.crosscheck import common as _cc
+from pdnn_circuit.export.spice import (OUTPUT_FILE, T_END_FACTOR, T_END_MIN_LAMBDA, SpiceDeck, board_model, build_deck,
+                                       default_t_end)
+
+__all__ = ["run_ngspice", "crosscheck_ngspice"]
+
+# ------------------------------------------------------------------------ running
+def _read_wrdata(path, k):
+    """Read ``wrdata`` output written with ``wr_singlescale`` and ``wr_vecnames``."""
+    with open(path) as fh:
+        header = fh.readline().split()
+        rows = [line.split() for line in fh if line.strip()]
+    if len(header) != k + 1 or header[0] != "time":
+        raise RuntimeError(f"ngspice: unexpected wrdata header in {path}: {' '.join(header)[:200]}")
+    data = np.array(rows, dtype=float)
+    if data.ndim != 2 or data.shape[1] != k + 1:
+        raise RuntimeError(f"ngspice: malformed wrdata table in {path} (shape {data.shape})")
+    return data[:, 0], data[:, 1:]
+
+
+_ERR = re.compile(r"(error|fatal|too small|singular|aborted|not found|no such|unknown|cannot)", re.I)
+
+
+def run_ngspice(deck, workdir=None, *, timeout: float = 600.0):
+    """Run a deck with ``ngspice -b`` and read the integrator outputs it wrote.
+
+    Parameters
+    ----------
+    deck : str or SpiceDeck
+    workdir : path, optional — where ``deck.cir``, the log and ``pdnn_spice.out`` go
+        (default: a temporary directory, removed afterwards)
+    timeout : float — seconds
+
+    Returns
+    -------
+    (t, V) : ndarray (T,) in s and ndarray (T, k) in V (the nodes ``d_1 … d_k``; t = 0 is
+        prepended with the initial state 0 when ngspice did not write it)
+
+    Raises
+    ------
+    crosscheck.ToolMissing — ngspice is not on PATH
+    RuntimeError — ngspice failed (its error lines in the message) or timed out
+    """
+    exe = _cc.require_tool("ngspice", "apt-get install ngspice")
+    text = deck.text if isinstance(deck, SpiceDeck) else str(deck)
+    k = len(re.findall(r"^Vp_\d+ ", text, flags=re.M))
+    if k == 0:
+        raise ValueError("deck: not a pdnn-circuit deck (no Vp_i sources)")
+    if workdir is None:
+        with tempfile.TemporaryDirectory(prefix="pdnn_spice_") as tmp:
+            return run_ngspice(text, tmp, timeout=timeout)
+    workdir = os.fspath(workdir)
+    os.makedirs(workdir, exist_ok=True)
+    cir = os.path.join(workdir, "deck.cir")
+    out = os.path.join(workdir, OUTPUT_FILE)
+    if os.path.exists(out):
+        os.remove(out)
+    with atomic_write(cir) as fh:
+        fh.write(text)
+    try:
+        proc = subprocess.run([exe, "-b", "deck.cir"], cwd=workdir, capture_output=True, text=True,
+                              timeout=timeout)
+    except subprocess.TimeoutExpired:
+        raise RuntimeError(f"ngspice: timed out after {timeout:g} s on {cir}") from None
+    log = proc.stdout + proc.stderr
+    with atomic_write(os.path.join(workdir, "ngspice.log")) as fh:
+        fh.write(log)
+    if proc.returncode != 0 or not os.path.exists(out):
+        lines = [ln.strip() for ln in log.splitlines() if _ERR.search(ln)]
+        msg = "; ".join(lines[:8]) or log.strip()[-500:] or f"exit code {proc.returncode}"
+        raise RuntimeError(f"ngspice: failed on {cir} (exit {proc.returncode}): {msg}")
+    t, V = _read_wrdata(out, k)
+    if t.size == 0:
+        raise RuntimeError(f"ngspice: wrote no time points to {out}")
+    if t[0] > 0:
+        t = np.concatenate([[0.0], t])
+        V = np.vstack([np.zeros((1, k)), V])
+    return t, V
+
+
+# --------------------------------------------------------------------- crosscheck
+def crosscheck_ngspice(qp, *, circuit="ideal", seed=0, sparse=False, tol=1e-9, value_tol=None,
+                       time_tol=None, final_tol=1e-6, t_end=None, max_step=None, workdir=None,
+                       keep_deck=None, stop_on_settle=False) -> "_cc.Crosscheck":
+    """Export the circuit, run it in ngspice and in the emulator, and compare.
+
+    Parameters
+    ----------
+    qp : QP or LVI
+    circuit, seed, sparse : as for :func:`spice_deck`
+    tol : float — settling tolerance (problem units) of the emulator run, and of the
+        default stop time (2 × the emulator's settling time to ``tol``)
+    value_tol : float, optional — tube half-width, problem units; default
+        ``1e-3 · max(peak |d|, 1e-3)`` (see Notes)
+    time_tol : float, optional — tube time widening, s; default ``λ/2``
+    final_tol : float — allowed ``‖d_ngspice(t_end) − d_emulator(t_end)‖∞``, problem units
+    t_end, max_step : float, optional — as for :func:`spice_deck`, s
+    workdir : path, optional — where ngspice runs (default: a temporary directory)
+    keep_deck : path, optional — also write the deck there (``extra["deck"]``)
+    stop_on_settle : bool — stop the emulator at quiescence (``‖λḋ‖₂ ≤ tol``) instead of
+        running it to ``t_end``; its state is then frozen within ``tol`` and the tube is
+        continued by its final value. Saves most of the emulator's time for circuits with
+        summer poles (its explicit steps are stability-limited by them).
+
+    Returns
+    -------
+    crosscheck.Crosscheck — ``extra`` holds ``deck`` (path or None), ``optimum_error``
+    (``max |d_ngspice − d*|`` over the primal part, ``d*`` the ideal PDNN at tol 1e-11;
+    None for an LVI), ``emulator_optimum_error``, ``kappa_V_per_unit``, ``circuit``,
+    ``seed``, ``sparse``, ``ngspice_points``, ``emulator_points``, ``max_step_s``.
+
+    Notes
+    -----
+    Both simulators integrate the same ODE in volts; the comparison is in problem units
+    (V/κ). The final states agree to the simulators' equilibrium accuracy (the emulator
+    stops being quiescent at ``‖λḋ‖₂ ≤ tol``, 1e-9; ngspice's Newton iterate is exact to
+    rounding on these piecewise-linear elements): measured 1e-11 … 1e-8, hence
+    ``final_tol = 1e-6`` (the issue's bound) with a wide margin. During the transient the
+    two differ by their truncation errors (ngspice: trapezoidal rule, reltol 1e-6, steps
+    ≤ λ/10; the emulator: DOPRI5 or, with summer poles, ARK5(4)8L at rtol 0.01·tol) and, at limiter and rail corners, by
+    when each finds the switch. The tube therefore is ``time_tol = λ/2`` (a corner found
+    up to half a time constant apart) and ``value_tol = 0.1 %`` of the peak integrator
+    output (measured differences are ≤ 1e-5 of it): wide enough for both effects. The
+    sharp test of the modelling is the final state: a dropped gain error (≥ 5e-4
+    relative), offset (≥ 1e-4 V) or leak of the typical preset moves the equilibrium by
+    far more than 1e-6.
+    """
+    tw0 = time.perf_counter()
+    net, model = board_model(qp, circuit, seed, sparse)
+    lam = model.real.spec.lam
+    run = emu_wall = None
+    if t_end is None and stop_on_settle:  # one emulator run gives both t_end and the reference
+        from pdnn_circuit.core.ideal import DEFAULT_T_MAX_LAMBDA
+
+        t0 = time.perf_counter()
+        run = emulator.run_model(model, tol=tol, t_max=DEFAULT_T_MAX_LAMBDA * lam, record=True,
+                                 max_wall=600.0)
+        emu_wall = time.perf_counter() - t0
+        if run.status != "settled":
+            raise ValueError(f"t_end: the emulator did not settle to tol = {tol:g} ({run.message}); "
+                             "give t_end explicitly")
+        t_end = max(T_END_FACTOR * float(run.settle_time[0]), T_END_MIN_LAMBDA * lam)
+    elif t_end is None:
+        t_end = default_t_end(model, tol)
+    deck = build_deck(net, model, t_end=float(t_end), max_step=max_step)
+    deck_path = None
+    if keep_deck is not None:
+        deck_path = os.fspath(keep_deck)
+        with atomic_write(deck_path) as fh:
+            fh.write(deck.text)
+    t0 = time.perf_counter()
+    t_sp, V_sp = run_ngspice(deck, workdir)
+    tool_wall = time.perf_counter() - t0
+    if run is None:
+        t0 = time.perf_counter()
+        run = emulator.run_model(model, tol=tol, t_max=deck.t_end, record=True,
+                                 stop_on_settle=stop_on_settle, max_wall=600.0)
+        emu_wall = time.perf_counter() - t0
+    kap = model.kappa
+    k = model.k
+    d_sp = V_sp / kap
+    t_em = run.t
+    d_em = run.ys[:, 0, :k] / kap
+    final = float(np.max(np.abs(d_sp[-1] - run.d[0])))
+    peak = float(np.max(np.abs(d_em)))
+    value_tol = 1e-3 * max(peak, 1e-3) if value_tol is None else float(value_tol)
+    time_tol = 0.5 * lam if time_tol is None else float(time_tol)
+    viol = _cc.tube_violations(t_em, d_em, t_sp, d_sp, value_tol=value_tol, time_tol=time_tol)
+    opt_err = emu_opt_err = None
+    n = net.n
+    if isinstance(qp, QP):
+        from pdnn_circuit.circuit.solve import solve
+
+        ref = solve(qp, tol=1e-11, check=False)
+        opt_err = float(np.max(np.abs(d_sp[-1, :n] - ref.d[:n])))
+        emu_opt_err = float(np.max(np.abs(run.d[0, :n] - ref.d[:n])))
+    extra = {"deck": deck_path, "optimum_error": opt_err, "emulator_optimum_error": emu_opt_err,
+             "kappa_V_per_unit": kap, "circuit": model.real.spec.name, "seed": seed, "sparse": sparse,
+             "n": n, "ngspice_points": int(t_sp.size), "emulator_points": int(t_em.size),
+             "emulator_status": run.status, "max_step_s": deck.max_step,
+             "d_ngspice": d_sp[-1], "d_emulator": run.d[0], "total_wall_time_s": None}
+    extra["total_wall_time_s"] = time.perf_counter() - tw0
+    return _cc.Crosscheck(tool="ngspice", k=k, final_max_abs_diff=final, tube_violations=viol,
+                          tool_wall_time_s=tool_wall, emulator_wall_time_s=emu_wall, final_tol=final_tol,
+                          value_tol=value_tol, time_tol=time_tol, t_end=deck.t_end, extra=extra)
