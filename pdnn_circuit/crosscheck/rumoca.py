@@ -173,7 +173,7 @@ def crosscheck_rumoca(qp, *, circuit="ideal", seed=0, sparse=False, tol=1e-9, va
     -------
     Crosscheck — ``extra`` has the model name, κ, rumoca's compile and simulate times,
     ``max_abs_diff_at_emulator_steps``, and the optimum errors
-    ``‖d(t_end) − d*‖∞`` of both against the ideal optimum (``pdnn.solve(qp, tol=1e-11)``).
+    ``‖d(t_end) − d*‖∞`` of both against the ideal optimum (``solve(qp, tol=1e-11)``).
     """
     from pdnn_circuit.circuit.emulator import run_model
     from pdnn_circuit.circuit.solve import solve

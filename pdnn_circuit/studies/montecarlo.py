@@ -276,7 +276,7 @@ def monte_carlo(qp, circuit="typical", samples: int = 1000, seed: int = 0, tol: 
             if engine == "kernel":
                 from pdnn_circuit.native.kernel import run_boards
 
-                # the settling threshold tol·ς, as run_model applies it (pdnn.solve's criterion)
+                # the settling threshold tol·ς, as run_model applies it (solve's criterion)
                 d, st, _, bad, msg = run_boards(net, real, net.lvi, kappa, tol=tol * net.lvi.settle_scale,
                                                 t_max=t_max, threads=threads)
                 u = d[:, :n]
