@@ -137,8 +137,9 @@ def generate(out: pathlib.Path, repo: pathlib.Path) -> list[str]:
     for fmu in ("ideal.fmu", "typical.fmu"):
         with zipfile.ZipFile(work / fmu) as z:
             md = GUID.sub("{GUID}", z.read("modelDescription.xml").decode())
-            put(f"{fmu}/modelDescription.xml", md.encode())
-            put(f"{fmu}/model_data.h", z.read("sources/model_data.h"))
+            folder = fmu.replace(".", "_")  # not "*.fmu": that pattern is git-ignored
+            put(f"{folder}/modelDescription.xml", md.encode())
+            put(f"{folder}/model_data.h", z.read("sources/model_data.h"))
     return names
 
 
