@@ -253,3 +253,24 @@ def pytest_terminal_summary(terminalreporter):
         terminalreporter.write_line(f"{category}: {len(errs)} problems, largest {max(errs):.3e}, "
                                     f"median {float(np.median(errs)):.3e}")
     terminalreporter.write_line(f"random QPs checked: {total}")
+
+
+# ------------------------------------------------------------------ documentation
+REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+"""The repository's top folder (README.md, docs/)."""
+
+
+def doc_files() -> list[str]:
+    """Paths of the user documentation: README.md, then every ``docs/*.md`` in name order."""
+    docs = os.path.join(REPO, "docs")
+    pages = sorted(f for f in os.listdir(docs) if f.endswith(".md")) if os.path.isdir(docs) else []
+    return [os.path.join(REPO, "README.md")] + [os.path.join(docs, f) for f in pages]
+
+
+def doc_text() -> str:
+    """The text of README.md and of every ``docs/*.md`` page, concatenated (pages joined by a newline)."""
+    parts = []
+    for path in doc_files():
+        with open(path, encoding="utf-8") as fh:
+            parts.append(fh.read())
+    return "\n".join(parts)
