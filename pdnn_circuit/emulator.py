@@ -567,7 +567,7 @@ def solve_circuit(qp: QP, circuit, *, lam=None, tol=1e-6, seed=0, d0=None, t_max
             extra["pole_stability"] = stab.to_dict()
             if not stab.stable:
                 message += (f"; the board's equilibrium is unstable with its summer poles (a mode grows at "
-                            f"{stab.rate:.3g}/λ, {stab.freq / 1e6:.3g} MHz: README 'Finite bandwidth can make the "
+                            f"{stab.rate:.3g}/λ, {stab.freq / 1e6:.3g} MHz: docs/circuit-model.md, 'Finite bandwidth can make the "
                             "circuit oscillate') — the sparse netlist (faster poles) or a higher summer.gbw may settle")
     return finish_solution(qp, run.d[0], status, message,
                            float(run.settle_time[0]) if status in ("solved", "saturated") else np.nan,

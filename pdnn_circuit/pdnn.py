@@ -35,7 +35,7 @@ METHODS = ("dopri5", "pwl", "auto")
 AUTO_PWL_MAX_K = 400
 """``method="auto"`` runs ``"pwl"`` up to this many neurons (it costs O(k³) per limiter
 pattern), ``"dopri5"`` beyond. Measured once (``solve``, this shared machine; the benchmark
-suite's run in the README differs by its load): ``pwl`` is 4–16× faster
+suite's run in docs/performance.md differs by its load): ``pwl`` is 4–16× faster
 than DOPRI5 on the paper QPs (k = 30: ~6 vs ~30 ms), random QPs (k = 16) and MPC QPs
 up to k = 72, and settles the stiff MPC QPs that DOPRI5 cannot within its budgets
 (k = 138: 0.34 s vs 19 s; k = 180: 1.7 s vs not settled in 30 s)."""

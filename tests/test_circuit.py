@@ -192,7 +192,7 @@ def test_typical_circuit_solves_paper_qp_near_optimum(paper_qp, paper_ref):
     sol = solve(paper_qp, circuit="typical", seed=0)
     assert sol.status == "solved"
     # the typical preset's offsets (0.1-0.5 mV against signals of ~0.4 V) move the
-    # optimum by ~1e-3 in Δu units (|Δu| ≤ 0.1): see the README's error budget
+    # optimum by ~1e-3 in Δu units (|Δu| ≤ 0.1): see docs/circuit-tools.md (Monte Carlo: the error budget)
     assert np.max(np.abs(sol.u - paper_ref.u)) < 2e-2
     assert sol.extra["headroom"]["saturated_nets"] == []
     assert 0 < sol.extra["kappa_V_per_unit"] < INF
@@ -244,7 +244,7 @@ def test_same_seed_same_board_whatever_tolerances():
 
 
 def test_finite_gbw_oscillation_on_the_lane_change_qp():
-    """README, 'Finite bandwidth can make the circuit oscillate': the dense typical board
+    """docs/circuit-model.md, 'Finite bandwidth can make the circuit oscillate': the dense typical board
     does not settle on the lane-change QP (its Σ1/Σ4 poles, noise gain 31, are too slow for
     this loop gain), while the sparse board and the dense one at 200 MHz GBW do; and the
     emulator says where to look."""

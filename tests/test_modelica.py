@@ -4,7 +4,7 @@ rumoca (PyPI) compiles and simulates the generated model; it is compared with th
 emulator running the very same CircuitModel, and with the ideal optimum. Without rumoca
 these tests skip, unless ``PDNN_REQUIRE_TOOLS=1`` (CI), where they fail.
 Tolerances are those of :func:`pdnn_circuit.modelica_export.crosscheck_rumoca`
-(reasons in its docstring and the README (section on the Modelica package)).
+(reasons in its docstring and docs/modelica.md).
 """
 
 from __future__ import annotations

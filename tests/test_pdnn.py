@@ -146,7 +146,7 @@ def test_paper_examples(name):
     assert sol.status == "solved"
     assert min(scaled_error(sol.u, r.u) for r in ref) <= ACCEPT
     if name == "paper-circle":
-        # the README promises active and inactive increment bounds at the solution
+        # the paper QP has active and inactive increment bounds at the solution
         at_bound = np.isclose(np.abs(ref[0].u), 0.1, atol=1e-7)  # reference exact to ~1e-10
         assert at_bound.any() and not at_bound.all()
 

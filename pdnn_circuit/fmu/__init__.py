@@ -5,7 +5,7 @@ into a C header of constant tables, compiles it with the hand-written circuit co
 (``model.c``, a port of :class:`pdnn_circuit.emulator.CircuitModel` and of the
 integrators of :mod:`pdnn_circuit.ode`: Dormand–Prince, ARK5(4)8L[2]SA with summer poles) and
 the FMI 2 or FMI 3 layer, and packs a
-self-contained ``.fmu``. See the README, section "FMU export".
+self-contained ``.fmu``. See docs/fmu.md.
 """
 
 from .export import PARAMETERS, FmuExport, export_fmu, variable_names

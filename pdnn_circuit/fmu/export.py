@@ -9,7 +9,7 @@ counts) and the *unit draws* ξ ∈ [−1, 1] of every sampled component; the st
 as :func:`~pdnn_circuit.realization.realize` does, so tolerances, rails, λ, … are FMU
 parameters (start values: the spec's) while the seed — the board — is fixed.
 
-Conventions of the FMU (see the README, section "FMU export"): inputs ``M[i,j]``, ``p[i]``,
+Conventions of the FMU (see docs/fmu.md): inputs ``M[i,j]``, ``p[i]``,
 ``lo[i]``, ``hi[i]`` (FMI 3: the arrays ``M``, ``p``, ``lo``, ``hi``) in problem units,
 ``|x| ≥ 1e30`` meaning ±∞ for the thresholds and the ideal (infinite) parameters; outputs
 ``d[i]`` (FMI 3: ``d``), ``residual``, ``settled``, ``settle_time``. Both versions share
