@@ -4,7 +4,6 @@ progress only on a terminal, CSV references never extrapolated, honest summaries
 from __future__ import annotations
 
 import csv
-import os
 
 import numpy as np
 import pytest
