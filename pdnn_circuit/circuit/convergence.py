@@ -47,7 +47,7 @@ STAR_FLOOR = 1e-12
 """Lowest quiescence tolerance asked of the ``d*`` run, problem units (double precision)."""
 RESOLUTION = 0.05
 """The re-run resolves ``‖d − d*‖`` down to a few hundredths of ``tol`` (its local error
-tolerances are ``0.01·tol`` or tighter, :func:`pdnn_circuit.circuit.solve.local_error_tol`, and a
+tolerances are ``0.01·tol`` or tighter, :func:`pdnn_circuit.core.ideal.local_error_tol`, and a
 board with summer poles wanders by about that much per step around its equilibrium:
 measured ≈ 0.03·tol on the typical board): the figure draws it down to ``RESOLUTION·tol``."""
 FIT_FLOOR = 0.1
