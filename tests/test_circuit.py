@@ -17,7 +17,7 @@ from pdnn_circuit.core.ode import integrate
 from pdnn_circuit.core.ideal import pdnn_rhs
 from pdnn_circuit.circuit.realization import realize
 from pdnn_circuit.circuit.spec import PRESETS, CircuitSpec, get_spec
-from test_fmu import require_tool
+from helpers import require_tool
 
 IDEAL = CircuitSpec(name="ideal-netlist")
 INF = math.inf

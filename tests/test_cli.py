@@ -8,7 +8,7 @@ import sys
 
 import numpy as np
 import pytest
-from conftest import random_qp
+from helpers import random_qp
 
 from pdnn_circuit import QP, __version__, solve
 from pdnn_circuit.loop.examples import example_problem

@@ -7,20 +7,20 @@ Every test needs gcc; it skips without it, or fails when ``PDNN_REQUIRE_TOOLS`` 
 from __future__ import annotations
 
 import os
-import shutil
 import subprocess
 import zipfile
 
 import numpy as np
 import pytest
 
-from conftest import random_qp, scaled_error
+from helpers import random_qp, scaled_error
 from pdnn_circuit import QP
 from pdnn_circuit.core.baselines import solve_osqp
 from pdnn_circuit.loop.examples import example_problem, mpc_example
 from pdnn_circuit.loop.mpc import MPCConfig, build_qp
 
-from conftest import require_tool
+from helpers import Slave, require_tool
+from helpers import expect_error as _expect_error
 
 
 @pytest.fixture(scope="module")
@@ -39,81 +39,6 @@ def paper_fmus(fmu_dir, paper_qp):
     from pdnn_circuit.export.fmu import export_fmu
 
     return {c: export_fmu(paper_qp, fmu_dir / f"paper_{c}.fmu", circuit=c, seed=0) for c in ("ideal", "typical")}
-
-
-class Slave:
-    """A small driver over fmpy's FMU2Slave that speaks variable names and records log messages."""
-
-    def __init__(self, path, name="inst", tol=None, params=None, init=True):
-        from fmpy import extract, read_model_description
-        from fmpy.fmi2 import FMU2Slave
-
-        from pdnn_circuit.export.fmu.runner import fmi2_callbacks
-
-        self.md = read_model_description(str(path))
-        self.vr = {v.name: v.valueReference for v in self.md.modelVariables}
-        self.k = next(int(v.start) for v in self.md.modelVariables if v.name == "k")
-        self.dir = extract(str(path))
-        self.messages = []
-
-        def logger(env, inst, status, cat, msg):
-            self.messages.append((status, msg.decode()))
-
-        self._cb = cb = fmi2_callbacks(logger)
-        self.s = FMU2Slave(guid=self.md.guid, unzipDirectory=self.dir,
-                           modelIdentifier=self.md.coSimulation.modelIdentifier, instanceName=name)
-        self.s.instantiate(callbacks=cb)
-        self.t = 0.0
-        if init:
-            self.s.setupExperiment(startTime=0.0)
-            self.s.enterInitializationMode()
-            p = dict(params or {})
-            if tol is not None:
-                p["tol"] = tol
-            for key, val in p.items():
-                self.set(key, val)
-            self.s.exitInitializationMode()
-
-    def names(self, fam):
-        return [f"{fam}[{i + 1}]" for i in range(self.k)]
-
-    def set(self, name, value):
-        self.s.setReal([self.vr[name]], [float(value)])
-
-    def program(self, lvi):
-        big = 1e30
-        vrs = [self.vr[f"M[{i + 1},{j + 1}]"] for i in range(self.k) for j in range(self.k)]
-        self.s.setReal(vrs, list(lvi.M.reshape(-1)))
-        self.s.setReal([self.vr[n] for n in self.names("p")], list(lvi.p))
-        self.s.setReal([self.vr[n] for n in self.names("lo")], list(np.maximum(lvi.lo, -big)))
-        self.s.setReal([self.vr[n] for n in self.names("hi")], list(np.minimum(lvi.hi, big)))
-
-    def step(self, h):
-        self.s.doStep(self.t, h)
-        self.t += h
-
-    def step_to(self, t):
-        self.s.doStep(self.t, t - self.t)
-        self.t = t
-
-    @property
-    def d(self):
-        return np.array(self.s.getReal([self.vr[n] for n in self.names("d")]))
-
-    def real(self, name):
-        return self.s.getReal([self.vr[name]])[0]
-
-    @property
-    def settled(self):
-        return bool(self.s.getBoolean([self.vr["settled"]])[0])
-
-    @property
-    def steps(self):
-        return self.s.getInteger([self.vr["steps"]])[0]
-
-    def free(self):
-        self.s.freeInstance()
-        shutil.rmtree(self.dir, ignore_errors=True)
 
 
 # ---------------------------------------------------------------------------- package
@@ -323,16 +248,6 @@ def test_two_instances_do_not_interfere(paper_fmus, paper_qp):
 
 
 # ------------------------------------------------------------------------ robustness
-def _expect_error(s, fn, *args):
-    from fmpy.fmi1 import FMICallException
-
-    before = len(s.messages)
-    with pytest.raises(FMICallException):
-        fn(*args)
-    assert len(s.messages) > before, "an error must come with a log message"
-    return s.messages[-1][1]
-
-
 @pytest.mark.parametrize("name,value", [("p[1]", np.nan), ("M[1,2]", np.inf), ("M[2,2]", -1e30),
                                         ("lo[3]", 1e30), ("hi[2]", -np.inf), ("lo[1]", np.nan)])
 def test_bad_input_is_an_error_and_instance_can_be_freed(paper_fmus, name, value):

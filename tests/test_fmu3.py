@@ -20,8 +20,8 @@ import zipfile
 import numpy as np
 import pytest
 
-from conftest import scaled_error
-from test_fmu import Slave, _expect_error, require_tool
+from helpers import Slave, require_tool, scaled_error
+from helpers import expect_error as _expect_error
 from pdnn_circuit.core.baselines import solve_osqp
 from pdnn_circuit.loop.examples import example_problem
 from pdnn_circuit.loop.mpc import MPCConfig, build_qp

@@ -29,7 +29,7 @@ import pytest
 
 from pdnn_circuit import QP
 from pdnn_circuit.loop.examples import example_problem
-from test_fmu import require_tool
+from helpers import require_tool
 
 STACK = 8 * 1024 * 1024
 

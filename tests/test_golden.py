@@ -20,7 +20,7 @@ import re
 import numpy as np
 import pytest
 
-from conftest import require_tool
+from helpers import require_tool
 
 HERE = pathlib.Path(__file__).parent
 spec = importlib.util.spec_from_file_location("golden_regen", HERE / "golden" / "regen.py")

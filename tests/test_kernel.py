@@ -19,7 +19,7 @@ import dataclasses
 import numpy as np
 import pytest
 
-from test_fmu import Slave, require_tool
+from helpers import Slave, require_tool
 from pdnn_circuit.loop.examples import example_problem
 from pdnn_circuit.core.lvi import LVI
 

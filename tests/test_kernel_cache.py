@@ -19,7 +19,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from test_fmu import require_tool
+from helpers import require_tool
 from pdnn_circuit import QP
 from pdnn_circuit.native import kernel
 from pdnn_circuit.circuit.emulator import prepare

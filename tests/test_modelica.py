@@ -24,7 +24,7 @@ from pdnn_circuit.circuit.spec import PRESETS
 from pdnn_circuit.export.modelica import (crosscheck_rumoca, export_modelica, modelica_model, package_dir,
                                           run_rumoca, saturable)
 
-from conftest import random_qp
+from helpers import random_qp
 
 
 @pytest.fixture(scope="module")

@@ -186,7 +186,7 @@ def test_interrupted_npz_keeps_previous_file(tmp_path, monkeypatch):
 
 @pytest.fixture(scope="module")
 def gcc():
-    from test_fmu import require_tool
+    from helpers import require_tool
 
     return require_tool("gcc")
 

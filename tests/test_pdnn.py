@@ -17,7 +17,7 @@ import math
 
 import numpy as np
 import pytest
-from conftest import random_qp, record_error, require, scaled_error
+from helpers import random_qp, record_error, require, scaled_error
 from hypothesis import Phase, given, settings
 from hypothesis import strategies as st
 

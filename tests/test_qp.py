@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from conftest import kkt_duals, random_qp, require
+from helpers import kkt_duals, random_qp, require
 
 from pdnn_circuit import QP, load_qp
 from pdnn_circuit.core.baselines import solve_daqp, solve_osqp

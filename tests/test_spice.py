@@ -13,7 +13,7 @@ import re
 import numpy as np
 import pytest
 
-from conftest import random_qp
+from helpers import random_qp
 from pdnn_circuit.circuit import emulator
 from pdnn_circuit.export import spice
 from pdnn_circuit.crosscheck.common import ToolMissing, require_tool, tools_required

@@ -12,7 +12,7 @@ import time
 
 import numpy as np
 import pytest
-from conftest import random_qp
+from helpers import random_qp
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -243,7 +243,7 @@ def test_monte_carlo_counts_saturated_boards_apart(engine):
     from pdnn_circuit import monte_carlo
 
     if engine == "kernel":
-        from test_fmu import require_tool
+        from helpers import require_tool
 
         require_tool("gcc")
     over = CircuitSpec(name="overscaled", rail=1.0, scale=10.0, mul_gain_tol=0.01)
@@ -255,7 +255,7 @@ def test_monte_carlo_counts_saturated_boards_apart(engine):
 
 
 def test_fmu_closed_loop_reports_saturated_samples():
-    from test_fmu import require_tool
+    from helpers import require_tool
 
     from pdnn_circuit.loop.cosim import run_closed_loop
     from pdnn_circuit.loop.trajectory import Circle
