@@ -115,7 +115,7 @@ def test_help_documents_limits_and_output_flags(solve_cli):
 
 
 def test_readme_documents_limits():
-    text = open(os.path.join(os.path.dirname(__file__), "..", "README.md"), encoding="utf-8").read()
+    text = open(os.path.join(os.path.dirname(__file__), "..", "..", "README.md"), encoding="utf-8").read()
     for name in LIMIT_NAMES:
         assert f"`{name}`" in text, name
     assert "PDNN_LIMIT_" in text and "--hold-last" in text and "--no-progress" in text
@@ -346,6 +346,6 @@ def test_simulate_volts_csv_headers_carry_units(solve_cli, tmp_path):
 
 
 def test_readme_fmi2_rebuild_names_its_output():
-    text = open(os.path.join(os.path.dirname(__file__), "..", "README.md"), encoding="utf-8").read()
+    text = open(os.path.join(os.path.dirname(__file__), "..", "..", "README.md"), encoding="utf-8").read()
     cmds = [ln for ln in text.splitlines() if "sources/fmi2.c" in ln and ln.lstrip("`").startswith("cc ")]
     assert cmds and all("-o binaries/linux64/PDNNCircuit.so" in c for c in cmds), cmds

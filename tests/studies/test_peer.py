@@ -22,7 +22,7 @@ from pdnn_circuit.core.precondition import precondition
 
 def _peer_dir() -> Path:
     env = os.environ.get("PDNN_PEER_DIR")
-    return Path(env) if env else Path(__file__).resolve().parents[1].parent / "shared/peer/maros_meszaros"
+    return Path(env) if env else Path(__file__).resolve().parents[2].parent / "shared/peer/maros_meszaros"
 
 
 PEER = _peer_dir()
