@@ -223,10 +223,14 @@ def test_interrupted_export_modelica_keeps_previous_files(tmp_path, monkeypatch,
     before = {f: (d / f).read_bytes() for f in _files(d)}
     assert "M.mo" in before and "simulate_M.mos" in before
 
-    def boom(*a, **k):
-        raise KeyboardInterrupt
+    real_write = modelica_export.atomic_write
 
-    monkeypatch.setattr(modelica_export, "_num", boom)  # while simulate_M.mos is being written
+    def boom(path, *a, **k):  # the package is copied again; Ctrl-C before M.mo is replaced
+        if os.path.basename(os.path.dirname(os.fspath(path))) != "PDNNCircuit":
+            raise KeyboardInterrupt
+        return real_write(path, *a, **k)
+
+    monkeypatch.setattr(modelica_export, "atomic_write", boom)
     code, _, _ = _run(["export-modelica", "-o", d, "--name", "M", "--t-end", "1e-4"], capsys)
     assert code == 130
     assert {f: (d / f).read_bytes() for f in _files(d)} == before
