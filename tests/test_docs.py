@@ -15,7 +15,7 @@ import re
 
 import pytest
 
-from conftest import REPO, doc_files
+from helpers import REPO, doc_files
 
 README = os.path.join(REPO, "README.md")
 INDEX = os.path.join(REPO, "docs", "index.md")

@@ -11,7 +11,7 @@ permissions and SHA-256 are checked) and built with the
 FMUs' flags (``-O3 -Wall -Wextra -Werror -std=c99``) plus ``-march=native
 -ffp-contract=off``: this library never leaves the machine (the CPU's identity is part of
 its hash), so it may use the CPU's vector units, and with contraction off it computes
-the same doubles as the portable FMU binary (``tests/test_kernel.py`` checks bit for bit).
+the same doubles as the portable FMU binary (``tests/native/test_kernel.py`` checks bit for bit).
 Set ``PDNN_KERNEL_PORTABLE=1`` for the FMUs' flags alone.
 
 * :class:`CircuitKernel` — one board, programmed and stepped like an FMU instance

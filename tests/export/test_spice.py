@@ -13,7 +13,7 @@ import re
 import numpy as np
 import pytest
 
-from conftest import random_qp
+from helpers import random_qp
 from pdnn_circuit.circuit import emulator
 from pdnn_circuit.export import spice
 from pdnn_circuit.crosscheck.ngspice import crosscheck_ngspice, run_ngspice

@@ -114,7 +114,7 @@ def test_help_documents_limits_and_output_flags(solve_cli):
 
 
 def test_readme_documents_limits():
-    from conftest import doc_text
+    from helpers import doc_text
 
     text = doc_text()  # README.md and docs/*.md
     for name in LIMIT_NAMES:
@@ -347,7 +347,7 @@ def test_simulate_volts_csv_headers_carry_units(solve_cli, tmp_path):
 
 
 def test_readme_fmi2_rebuild_names_its_output():
-    from conftest import doc_text
+    from helpers import doc_text
 
     text = doc_text()  # README.md and docs/*.md
     cmds = [ln for ln in text.splitlines() if "sources/fmi2.c" in ln and ln.lstrip("`").startswith("cc ")]
