@@ -82,10 +82,10 @@ class _OsqpWarm:
         import osqp
         import scipy.sparse as sp
 
-        from pdnn_circuit.core.baselines import _quiet_stdout, _stack
+        from pdnn_circuit.core.baselines import quiet_stdout, stack_constraints
 
-        self._quiet, self._stack, self._sp = _quiet_stdout, _stack, sp
-        A, lo, hi = _stack(qp)
+        self._quiet, self._stack, self._sp = quiet_stdout, stack_constraints, sp
+        A, lo, hi = stack_constraints(qp)
         self._Pmask = np.triu(np.ones_like(qp.W, dtype=bool))
         self._Amask = np.ones_like(A, dtype=bool)
         P = self._full(np.triu(qp.W), self._Pmask)
@@ -202,11 +202,11 @@ class BenchResult:
         return self
 
     def to_dict(self):
-        from pdnn_circuit.core.solution import _jsonable
+        from pdnn_circuit.core.solution import jsonable
 
         scal = {fam: {str(k): v for k, v in d.items()} if isinstance(d, dict) else d
                 for fam, d in self.scaling.items()}
-        return _jsonable({"quick": self.quick, "machine": self.machine, "paper": self.paper,
+        return jsonable({"quick": self.quick, "machine": self.machine, "paper": self.paper,
                           "scaling": scal, "loop": self.loop, "mc": self.mc, "targets": self.targets,
                           "notes": self.notes})
 

@@ -220,9 +220,9 @@ def _flag_for(parser, args, argv, msg):
 
 def _emit_json(obj) -> None:
     """Print ``obj`` as the command's one JSON object (NaN/inf as null)."""
-    from pdnn_circuit.core.solution import _jsonable
+    from pdnn_circuit.core.solution import jsonable
 
-    text = json.dumps(_jsonable(obj), allow_nan=False) + "\n"
+    text = json.dumps(jsonable(obj), allow_nan=False) + "\n"
     guard = _JsonStdout.active
     if guard is None:
         sys.stdout.write(text)

@@ -14,7 +14,7 @@ import numpy as np
 from pdnn_circuit.core.qp import QP
 
 __all__ = ["DigitalResult", "solve_osqp", "solve_daqp", "solve_slsqp", "BASELINES", "solve_digital",
-           "MissingDependency", "available"]
+           "MissingDependency", "available", "quiet_stdout", "stack_constraints"]
 
 
 @dataclass
@@ -43,9 +43,9 @@ class DigitalResult:
         return self.status == "solved"
 
     def to_dict(self) -> dict:
-        from pdnn_circuit.core.solution import _jsonable
+        from pdnn_circuit.core.solution import jsonable
 
-        return _jsonable(dict(solver=self.solver, status=self.status, u=self.u,
+        return jsonable(dict(solver=self.solver, status=self.status, u=self.u,
                               objective=self.objective, wall_time_s=self.wall_time,
                               iterations=self.iterations))
 
@@ -70,7 +70,7 @@ def _need(module):
         raise MissingDependency(f"{module}: not installed (pip install 'pdnn-circuit[test]')") from None
 
 
-class _quiet_stdout:
+class quiet_stdout:
     """Silence a solver's writes to stdout, both through Python's ``sys.stdout`` and at
     the C level (OSQP 1.x prints polishing notes even when not verbose — through
     ``sys.stdout`` — which would break the CLI's one-JSON-object contract)."""
@@ -103,8 +103,14 @@ class _quiet_stdout:
         return False
 
 
-def _stack(qp: QP):
-    """All constraints as ``l ≤ A u ≤ u`` rows: bounds (finite ones), E, Aeq."""
+def stack_constraints(qp: QP):
+    """All constraints of ``qp`` as rows ``lo ≤ A u ≤ hi``: the bounds, E, Aeq.
+
+    Returns
+    -------
+    A : ndarray (n + m + meq, n)
+    lo, hi : ndarray (n + m + meq,) — problem units; ±inf where a side is unbounded
+    """
     n = qp.n
     A = [np.eye(n), qp.E, qp.Aeq]
     lo = [qp.lb, np.full(qp.m, -np.inf), qp.beq]
@@ -122,7 +128,7 @@ def solve_osqp(qp: QP, *, eps: float = 1e-10, polish: bool = True, max_iter: int
     osqp = _need("osqp")
     import scipy.sparse as sp
 
-    A, lo, hi = _stack(qp)
+    A, lo, hi = stack_constraints(qp)
     big = 1e30
     lo = np.where(np.isfinite(lo), lo, -big)
     hi = np.where(np.isfinite(hi), hi, big)
@@ -134,7 +140,7 @@ def solve_osqp(qp: QP, *, eps: float = 1e-10, polish: bool = True, max_iter: int
                  eps_rel=eps, max_iter=max_iter, verbose=False, **opts)
     if warm is not None:
         solver.warm_start(x=np.asarray(warm, dtype=float))
-    with _quiet_stdout():
+    with quiet_stdout():
         res = solver.solve(raise_error=False) if v1 else solver.solve()
     wall = time.perf_counter() - t0
     st = str(res.info.status).lower()

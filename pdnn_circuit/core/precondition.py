@@ -139,9 +139,9 @@ class Preconditioned:
         return np.asarray(d, dtype=float) / self.T
 
     def to_dict(self) -> dict:
-        from pdnn_circuit.core.solution import _jsonable
+        from pdnn_circuit.core.solution import jsonable
 
-        return _jsonable({"sigma": self.sigma, "iterations": self.iterations,
+        return jsonable({"sigma": self.sigma, "iterations": self.iterations,
                           "D_range": [float(self.D.min()), float(self.D.max())],
                           "E_range": ([float(np.min(np.r_[self.Ee, self.Eq])),
                                        float(np.max(np.r_[self.Ee, self.Eq]))]

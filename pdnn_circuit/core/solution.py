@@ -6,19 +6,25 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-__all__ = ["Solution", "STATUSES"]
+__all__ = ["Solution", "STATUSES", "jsonable"]
 
 STATUSES = ("solved", "not_settled", "saturated", "infeasible", "unbounded")
 """Possible values of :attr:`Solution.status`."""
 
 
-def _jsonable(v):
+def jsonable(v):
+    """``v`` with numpy values made plain JSON values, recursively.
+
+    Arrays become (nested) lists, numpy scalars Python ``float``/``int``/``bool``, tuples
+    lists; a non-finite float (NaN, ±inf) becomes ``None`` (JSON ``null``). Dictionaries
+    keep their keys; anything else is returned as it is.
+    """
     if isinstance(v, np.ndarray):
-        return [_jsonable(x) for x in v.tolist()] if v.ndim else _jsonable(v.item())
+        return [jsonable(x) for x in v.tolist()] if v.ndim else jsonable(v.item())
     if isinstance(v, (list, tuple)):
-        return [_jsonable(x) for x in v]
+        return [jsonable(x) for x in v]
     if isinstance(v, dict):
-        return {k: _jsonable(x) for k, x in v.items()}
+        return {k: jsonable(x) for k, x in v.items()}
     if isinstance(v, (float, np.floating)):
         v = float(v)
         return v if np.isfinite(v) else None
@@ -108,4 +114,4 @@ class Solution:
             "nfev": self.nfev,
         }
         out.update(self.extra)
-        return _jsonable(out)
+        return jsonable(out)

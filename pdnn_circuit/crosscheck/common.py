@@ -92,7 +92,7 @@ class Crosscheck:
         return self.final_max_abs_diff <= self.final_tol and self.tube_violations == 0
 
     def to_dict(self) -> dict:
-        from pdnn_circuit.core.solution import _jsonable
+        from pdnn_circuit.core.solution import jsonable
 
         out = {"tool": self.tool, "k": self.k, "agrees": self.agrees,
                "final_max_abs_diff": self.final_max_abs_diff, "tube_violations": self.tube_violations,
@@ -100,7 +100,7 @@ class Crosscheck:
                "final_tol": self.final_tol, "value_tol": self.value_tol, "time_tol": self.time_tol,
                "t_end_s": self.t_end}
         out.update(self.extra)
-        return _jsonable(out)
+        return jsonable(out)
 
 
 def tools_required() -> bool:

@@ -119,9 +119,9 @@ class MonteCarloResult:
         return float(np.mean(self.settled)) if self.samples else np.nan
 
     def to_dict(self) -> dict:
-        from pdnn_circuit.core.solution import _jsonable
+        from pdnn_circuit.core.solution import jsonable
 
-        return _jsonable({
+        return jsonable({
             "circuit": self.circuit, "samples": self.samples, "seed": self.seed, "chunk": self.chunk,
             "tol": self.tol, "lambda_s": self.lam, "kappa_V_per_unit": self.kappa, "t_max_s": self.t_max,
             "settled_fraction": self.settled_fraction,

@@ -122,9 +122,9 @@ class PeerRow:
     tol_plain: float | None = None     # the plain run's tol: raised to what double precision certifies
 
     def to_dict(self) -> dict:
-        from pdnn_circuit.core.solution import _jsonable
+        from pdnn_circuit.core.solution import jsonable
 
-        return _jsonable(asdict(self))
+        return jsonable(asdict(self))
 
 
 def _peak(lvi, traj) -> float | None:

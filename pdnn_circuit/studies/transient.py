@@ -208,9 +208,9 @@ class Transient:
 
     def to_dict(self) -> dict:
         """Summary (no waveforms): settling, final state, residual, headroom."""
-        from pdnn_circuit.core.solution import _jsonable
+        from pdnn_circuit.core.solution import jsonable
 
-        return _jsonable({
+        return jsonable({
             "status": self.status, "message": self.message, "circuit": self.circuit, "seed": self.seed,
             "settle_time_s": self.settle_time,
             "settle_time_lambda": self.settle_time / self.lam,
