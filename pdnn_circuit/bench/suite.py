@@ -431,7 +431,7 @@ def run_bench(quick: bool = False, progress=None, fmu: bool = True) -> BenchResu
         backend = FMUBackend("ideal")
         try:
             t0 = time.perf_counter()
-            backend._instance(build_qp(np.zeros(3), np.zeros(2), 0.5, 0.25, PAPER_CIRCLE).qp.to_lvi())
+            backend.instance(build_qp(np.zeros(3), np.zeros(2), 0.5, 0.25, PAPER_CIRCLE).qp.to_lvi())
             res.loop["export_s"] = time.perf_counter() - t0  # one-time build, not part of the loop
             r = run_closed_loop(Circle(), duration=dur, pose0=(2.3, -0.2, 1.5), backend=backend)
         finally:

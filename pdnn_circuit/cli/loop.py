@@ -332,7 +332,7 @@ def _cmd_reproduce(args) -> int:
 
 
 def register(sub, circuit_args) -> None:
-    from pdnn_circuit.loop.backends.base import BACKENDS
+    from pdnn_circuit.loop.backends import BACKENDS
     from pdnn_circuit.cli.main import finite_float, nonneg_int, output_args, pos_float, pos_int
     from pdnn_circuit.loop.trajectory import TRAJECTORIES
 

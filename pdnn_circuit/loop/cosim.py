@@ -19,7 +19,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from pdnn_circuit.loop.backends.base import Backend, make_backend
+from pdnn_circuit.loop.backends import make_backend
+from pdnn_circuit.loop.backends.base import Backend
 from pdnn_circuit.loop.mpc import MPCConfig, build_qp
 from pdnn_circuit.loop.plant import Unicycle, inputs_from_error_inputs, tracking_error
 

@@ -36,7 +36,7 @@ import os
 from dataclasses import dataclass, field, replace
 
 from pdnn_circuit.core import limits
-from pdnn_circuit.loop.backends.base import BACKENDS
+from pdnn_circuit.loop.backends import BACKENDS
 from pdnn_circuit.loop.mpc import MPCConfig
 from pdnn_circuit.circuit.spec import CircuitSpec, get_spec
 from pdnn_circuit.loop.trajectory import TRAJECTORIES, CsvTrajectory, make_trajectory

@@ -1,5 +1,9 @@
 """QP solver backends of the closed loop: one small interface, swappable.
 
+The concrete backends live in :mod:`~pdnn_circuit.loop.backends.emulator`,
+:mod:`~pdnn_circuit.loop.backends.digital` and :mod:`~pdnn_circuit.loop.backends.fmu`;
+:func:`pdnn_circuit.loop.backends.make_backend` makes one by name.
+
 A backend turns one sample's :class:`~pdnn_circuit.loop.mpc.MPCProblem` into a
 :class:`SampleResult`. The circuit backends keep their state between samples — the
 integrators keep their charge (the physical warm start) and the board (its sampled
@@ -8,17 +12,15 @@ component values) stays the same while it is re-programmed with each sample's QP
 
 from __future__ import annotations
 
-import time
+import functools
+import inspect
 from dataclasses import dataclass, field
 
 import numpy as np
 
 from pdnn_circuit.loop.mpc import MPCProblem
 
-__all__ = ["SampleResult", "Programmed", "Backend", "EmulatorBackend", "DigitalBackend", "make_backend", "BACKENDS",
-           "closed_loop_kappa", "rest_status"]
-
-BACKENDS = ("fmu", "emulator", "slsqp", "osqp")
+__all__ = ["SampleResult", "Programmed", "Backend", "closed_loop_kappa", "rest_status"]
 
 
 def closed_loop_kappa(spec, lvi) -> float:
@@ -115,120 +117,28 @@ class Backend:
     name = "backend"
     is_circuit = False
 
+    def __init_subclass__(cls, **kwargs):
+        """A backend's constructor refuses keyword arguments it does not take with a
+        ``ValueError`` naming them (they are never silently ignored)."""
+        super().__init_subclass__(**kwargs)
+        init = cls.__dict__.get("__init__")
+        if init is None:
+            return
+        params = inspect.signature(init).parameters.values()
+        known = {p.name for p in params if p.kind in (p.POSITIONAL_OR_KEYWORD, p.KEYWORD_ONLY)} - {"self"}
+
+        @functools.wraps(init)
+        def checked(self, *args, **kw):
+            unknown = sorted(set(kw) - known)
+            if unknown:
+                raise ValueError(f"{', '.join(unknown)}: not an option of {cls.__name__} "
+                                 f"(options: {', '.join(sorted(known))})")
+            init(self, *args, **kw)
+
+        cls.__init__ = checked
+
     def solve(self, problem: MPCProblem, record=None) -> SampleResult:  # pragma: no cover - interface
         raise NotImplementedError
 
     def close(self) -> None:
         pass
-
-
-class EmulatorBackend(Backend):
-    """The netlist emulator (:mod:`pdnn_circuit.circuit.emulator`) as the MPC's QP solver.
-
-    Parameters
-    ----------
-    circuit : preset name, TOML path or CircuitSpec
-    seed : int — the board's component values
-    tol : float — settling tolerance (problem units)
-    record : bool — keep every sample's transient (for the convergence figure)
-    warm_start : bool — start each sample from the previous integrator outputs
-    """
-
-    name = "emulator"
-    is_circuit = True
-
-    def __init__(self, circuit="ideal", *, seed=0, tol=1e-6, record=True, warm_start=True,
-                 lam=None, max_wall=30.0):
-        from pdnn_circuit.circuit.spec import get_spec
-
-        self.spec = get_spec(circuit)
-        if lam is not None:
-            self.spec = self.spec.with_(lam=float(lam))
-        self.seed, self.tol, self.record, self.warm = seed, float(tol), record, warm_start
-        self.max_wall = max_wall
-        self._real = None
-        self._kappa = None
-        self._d = None
-        self._rows = None
-
-    def _board(self, lvi):
-        from pdnn_circuit.circuit.emulator import prepare
-
-        if self._real is None or self._real.k != lvi.k:
-            net, real, _, _ = prepare(lvi, self.spec.with_(scale=1.0), seed=self.seed)
-            self._real = real
-            self._kappa = closed_loop_kappa(self.spec, lvi)
-            self._d = None
-        return self._real, self._kappa
-
-    def solve(self, problem: MPCProblem, record=None) -> SampleResult:
-        from pdnn_circuit.circuit.emulator import program, run_model
-
-        t0 = time.perf_counter()
-        lvi = problem.qp.to_lvi()
-        real, kappa = self._board(lvi)
-        model = program(real, lvi, kappa)
-        rows = tuple(problem.state_rows)
-        d0 = self._d if (self.warm and self._d is not None and rows == self._rows) else None
-        run = run_model(model, tol=self.tol, t_max=1e5 * self.spec.lam, d0=d0, record=True,
-                        max_wall=self.max_wall)
-        d = run.d[0]
-        self._d, self._rows = d.copy(), rows
-        clipped = model.clipped_at_rest(run.ys[-1]) if run.status == "settled" else []
-        status = ("saturated" if clipped else "solved") if run.status == "settled" else "not_settled"
-        rec = self.record if record is None else bool(record)
-        start = np.zeros(lvi.k) if d0 is None else np.array(d0, dtype=float)
-        return SampleResult(du=d[:problem.qp.n].copy(), status=status, clipped=clipped,
-                            settle_time=float(run.settle_time[0]), residual=lvi.residual(d),
-                            rate=run.convergence_rate(0, self.tol), wall_time=time.perf_counter() - t0,
-                            t=run.t if rec else None,
-                            d=(run.ys[:, 0, :lvi.k] / kappa) if rec else None,
-                            programmed=Programmed(real, lvi, kappa, start, self.tol) if rec else None)
-
-
-class DigitalBackend(Backend):
-    """A digital QP solver (``slsqp``, the paper's SQP comparison, or ``osqp``, exact
-    reference), warm-started from the previous sample's solution."""
-
-    is_circuit = False
-
-    def __init__(self, solver="osqp"):
-        from pdnn_circuit.core.baselines import BASELINES
-
-        if solver not in BASELINES:
-            raise ValueError(f"solver: unknown digital solver {solver!r}")
-        self.name = solver
-        self._fn = BASELINES[solver]
-        self._prev = None
-
-    def solve(self, problem: MPCProblem, record=None) -> SampleResult:
-        t0 = time.perf_counter()
-        kw = {}
-        if self._prev is not None and self._prev.shape == (problem.qp.n,):
-            kw = {"x0": self._prev} if self.name == "slsqp" else ({"warm": self._prev} if self.name == "osqp" else {})
-        try:
-            res = self._fn(problem.qp, **kw)
-        except MemoryError:
-            raise
-        except Exception as exc:  # the solver gave up on this sample (e.g. OSQP's setup on huge data)
-            self._prev = None
-            return SampleResult(du=np.full(problem.qp.n, np.nan), status=f"failed ({type(exc).__name__})",
-                                wall_time=time.perf_counter() - t0, residual=np.nan)
-        self._prev = res.u.copy()
-        return SampleResult(du=res.u.copy(), status=res.status, wall_time=time.perf_counter() - t0,
-                            residual=np.nan)
-
-
-def make_backend(name: str, *, circuit="ideal", seed=0, tol=1e-6, record=True, **kw) -> Backend:
-    """Backend by name: ``fmu``, ``emulator``, ``slsqp``, ``osqp``."""
-    if name == "emulator":
-        return EmulatorBackend(circuit, seed=seed, tol=tol, record=record, **kw)
-    if name in ("slsqp", "osqp"):
-        return DigitalBackend(name)
-    if name == "fmu":
-        try:
-            from pdnn_circuit.loop.backends.fmu import FMUBackend
-        except ImportError as exc:
-            raise ValueError(f"solver: the fmu backend is not available ({exc})") from None
-        return FMUBackend(circuit, seed=seed, tol=tol, record=record, **kw)
-    raise ValueError(f"solver: unknown backend {name!r} (choose from {', '.join(BACKENDS)})")

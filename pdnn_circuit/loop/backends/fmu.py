@@ -50,7 +50,7 @@ class FMUBackend(Backend):
     is_circuit = True
 
     def __init__(self, circuit="ideal", *, seed=0, tol=1e-6, record=True, lam=None, sub_step=2.0,
-                 max_sub_steps=100, **_ignored):
+                 max_sub_steps=100):
         from pdnn_circuit.circuit.spec import get_spec
 
         self.spec = get_spec(circuit)
@@ -62,7 +62,9 @@ class FMUBackend(Backend):
         self._inst = {}
         self._boards = {}  # (k, n) -> [LVI exported, kappa, Realization or None, LVI programmed last]
 
-    def _instance(self, lvi):
+    def instance(self, lvi):
+        """The FMU instance for this LVI's size: exported, compiled and instantiated on first
+        use (so a caller can pay the one-time build before its timed loop)."""
         from pdnn_circuit.export.fmu.writer import export_fmu
         from pdnn_circuit.export.fmu.runner import FMUInstance
 
@@ -96,7 +98,7 @@ class FMUBackend(Backend):
         t0 = time.perf_counter()
         rec = self.record if record is None else bool(record)
         lvi = problem.qp.to_lvi()
-        fmu = self._instance(lvi)
+        fmu = self.instance(lvi)
         fmu.program(lvi)
         tau = problem.config.tau
         ts = ds = programmed = None
