@@ -237,7 +237,8 @@ def test_tool_missing(monkeypatch):
 
 # ------------------------------------------------------------------ CLI
 def _cli(argv, capsys):
-    from pdnn_circuit.cli.main import UsageError, _circuit_args
+    from pdnn_circuit.cli.common import UsageError
+    from pdnn_circuit.cli.common import circuit_args as _circuit_args
     from pdnn_circuit.cli.modelica import register
 
     parser = argparse.ArgumentParser(prog="pdnn-circuit")

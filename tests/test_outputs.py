@@ -247,7 +247,7 @@ def short_run():
 
 @pytest.mark.parametrize("point", ["log_row", "figure", "summary"])
 def test_interrupted_run_leaves_no_summary_beside_new_files(point, short_run, tmp_path, monkeypatch):
-    import pdnn_circuit.cli.main.loop as cl
+    import pdnn_circuit.cli.loop as cl
 
     res, sc = short_run
     d = tmp_path / "run"
@@ -292,7 +292,7 @@ def _open_refusing_summary(real_open):
 
 
 def test_interrupted_reproduce_removes_its_old_summary(short_run, tmp_path, monkeypatch, capsys):
-    import pdnn_circuit.cli.main.loop as cl
+    import pdnn_circuit.cli.loop as cl
 
     res, _ = short_run
     d = tmp_path / "repro"
@@ -335,7 +335,7 @@ def test_output_into_missing_folder_is_refused(argv, flag, tmp_path, capsys):
 
 
 def test_reproduce_out_into_missing_folder_is_refused(short_run, tmp_path, monkeypatch, capsys):
-    import pdnn_circuit.cli.main.loop as cl
+    import pdnn_circuit.cli.loop as cl
 
     monkeypatch.setattr(cl, "run_scenario", lambda sc, **k: short_run[0])
     code, _, err = _run(["reproduce", "--out", tmp_path / "no" / "such", "--no-typical", "--json"], capsys)

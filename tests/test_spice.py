@@ -188,6 +188,7 @@ def test_crosscheck_to_dict(ngspice, tmp_path):
 # --------------------------------------------------------------------------- CLI
 def _main_with_spice(argv):
     """``cli.main`` with ``export-spice`` registered (the lead adds the hook to cli.py)."""
+    from pdnn_circuit.cli import common
     from pdnn_circuit.cli import main as cli
     from pdnn_circuit.cli import spice as cli_spice
 
@@ -197,7 +198,7 @@ def _main_with_spice(argv):
         p = orig()
         sub = next(a for a in p._actions if isinstance(a, argparse._SubParsersAction))
         if "export-spice" not in sub.choices:
-            cli_spice.register(sub, cli._circuit_args)
+            cli_spice.register(sub, common.circuit_args)
         return p
 
     cli.build_parser = build

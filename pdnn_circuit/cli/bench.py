@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import argparse
 
+from pdnn_circuit.cli import common
+
 __all__ = ["register"]
 
 _EPILOG = """\
@@ -22,7 +24,7 @@ def _cmd_bench(args) -> int:
     import json
 
     from pdnn_circuit.bench.suite import run_bench
-    from pdnn_circuit.cli.main import EXIT_OK, _emit_json, want_progress
+    from pdnn_circuit.cli.common import EXIT_OK, emit_json, want_progress
 
     from pdnn_circuit.core.atomic import out_file
 
@@ -38,13 +40,14 @@ def _cmd_bench(args) -> int:
         with atomic_write(args.json_out) as fh:
             json.dump(res.to_dict(), fh, indent=1)
     if args.json:
-        _emit_json(res.to_dict())
+        emit_json(res.to_dict())
     else:
         print(res.table())
     return EXIT_OK
 
 
-def register(sub, circuit_args) -> None:
+def register(sub, circuit_args=common.circuit_args) -> None:
+    """Add the ``bench`` subcommand to the subparsers ``sub``."""
     p = sub.add_parser("bench", help="benchmark the circuit against digital QP solvers", epilog=_EPILOG,
                        formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--quick", action="store_true", help="small, fast version (CI)")
@@ -52,7 +55,5 @@ def register(sub, circuit_args) -> None:
     p.add_argument("--plot", metavar="FILE.png", help="scaling plot (time per QP vs k, log-log)")
     p.add_argument("--json-out", metavar="FILE.json", help="also write the JSON result to a file")
     p.add_argument("--json", action="store_true", help="print one JSON object")
-    from pdnn_circuit.cli.main import output_args
-
-    output_args(p)
+    common.output_args(p)
     p.set_defaults(func=_cmd_bench)

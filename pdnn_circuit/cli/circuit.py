@@ -1,7 +1,7 @@
 """CLI commands on the circuit: ``report``, ``simulate``, ``montecarlo``.
 
 Registered into ``pdnn-circuit`` by :func:`register` (called from
-:func:`pdnn_circuit.cli.main.build_parser`). Exit codes follow :mod:`pdnn_circuit.cli.main`:
+:func:`pdnn_circuit.cli.main.build_parser`). Exit codes follow :mod:`pdnn_circuit.cli.common`:
 
 * ``report``: 0.
 * ``simulate``: 0 when the circuit is quiescent at the end of the run (settled), 3 when
@@ -18,6 +18,8 @@ from __future__ import annotations
 
 import argparse
 import sys
+
+from pdnn_circuit.cli import common as cli
 
 __all__ = ["register"]
 
@@ -63,12 +65,6 @@ exit codes: 0 ran (see settled_fraction), 2 invalid input, 3 no instance settled
 """
 
 
-def _cli():
-    from pdnn_circuit.cli import main as cli
-
-    return cli
-
-
 def _check_outputs(args, *names) -> None:
     """Refuse an output file (``--csv``, ``--plot``) whose folder does not exist, before the run."""
     from pdnn_circuit.core.atomic import out_file
@@ -80,7 +76,6 @@ def _check_outputs(args, *names) -> None:
 
 # ---------------------------------------------------------------------- report
 def _cmd_report(args) -> int:
-    cli = _cli()
     from pdnn_circuit.core import limits
     from pdnn_circuit.studies.report import complexity_report, complexity_sweep, parse_range
 
@@ -113,7 +108,7 @@ def _cmd_report(args) -> int:
             out["listing"] = listing
         if args.plot:
             out["plot"] = args.plot
-        cli._emit_json(out)
+        cli.emit_json(out)
         return cli.EXIT_OK
     if args.markdown:  # Markdown only: tables, the listing as a code block, the plot as an image
         parts = [rep.to_markdown()]
@@ -154,27 +149,20 @@ def _netlist_listing(N, Nu, which, sparse):
         try:
             neurons = [int(x) for x in which.split(",") if x.strip()]
         except ValueError:
-            raise _cli().UsageError(f"--list: expected neuron numbers like 1,5 or 'all', got {which!r}") from None
+            raise cli.UsageError(f"--list: expected neuron numbers like 1,5 or 'all', got {which!r}") from None
         bad = [i for i in neurons if not 1 <= i <= net.k]
         if bad:
-            raise _cli().UsageError(f"--list: neuron {bad[0]} is not in 1..{net.k}")
+            raise cli.UsageError(f"--list: neuron {bad[0]} is not in 1..{net.k}")
     return net.describe(neurons, max_lines=10 ** 6)
 
 
 # -------------------------------------------------------------------- simulate
 def _cmd_simulate(args) -> int:
-    cli = _cli()
     from pdnn_circuit.studies.transient import simulate
 
     _check_outputs(args, "csv", "plot")
-    from pdnn_circuit.core import limits
-    from pdnn_circuit.circuit.spec import get_spec
-
-    qp, source = cli._load_problem(args)
-    if args.t_end is not None:
-        lam = get_spec(args.circuit).lam
-        limits.check("MAX_T_LAMBDA", args.t_end / lam,
-                     f"--t-end {args.t_end:g} s = {args.t_end / lam:.3g} λ (λ = {lam:g} s)", unit=" λ")
+    qp, source = cli.problem_from_args(args)
+    cli.check_t_end(args.t_end, args.circuit)
     if cli.want_progress(args):
         sys.stderr.write(f"simulate: running the circuit of {source} ...\n")
     tr = simulate(qp, circuit=args.circuit, seed=args.seed, t_end=args.t_end, nets=args.nets, tol=args.tol,
@@ -188,14 +176,14 @@ def _cmd_simulate(args) -> int:
     if args.json:
         out = tr.to_dict()
         out.update(source=source, csv=args.csv, plot=args.plot)
-        cli._emit_json(out)
+        cli.emit_json(out)
         return code
     settle = (f"{tr.settle_time:.4g} s = {tr.settle_time / tr.lam:.4g} λ" if tr.settled else "not settled")
     print(f"problem      {source}: k = {tr.d.size}, n = {tr.n}")
     print(f"circuit      {tr.circuit} (seed {tr.seed}), λ = {tr.lam:g} s, κ = {tr.kappa:.4g} V/unit, tol = {tr.tol:g}")
     print(f"status       {tr.status} ({tr.message})")
     print(f"settle time  {settle} (circuit time); ran to {tr.t_end:.4g} s, {tr.t.size} samples")
-    print(f"u            {cli._fmt_vec(tr.d[:tr.n])}")
+    print(f"u            {cli.fmt_vec(tr.d[:tr.n])}")
     print(f"residual     {tr.residual:.3g}   (nominal LVI, ‖P_Ω(d − (Md + p)) − d‖∞)")
     print("peak |V|     " + ", ".join(f"{k} {v:.3g}" for k, v in tr.peak_kind_V.items()))
     print(f"saturated    {', '.join(tr.saturated) if tr.saturated else 'none'}")
@@ -209,7 +197,6 @@ def _cmd_simulate(args) -> int:
 
 # ------------------------------------------------------------------ montecarlo
 def _cmd_montecarlo(args) -> int:
-    cli = _cli()
     from pdnn_circuit.core import limits
     from pdnn_circuit.studies.montecarlo import monte_carlo
 
@@ -217,26 +204,7 @@ def _cmd_montecarlo(args) -> int:
     limits.check("MAX_SAMPLES", args.samples, f"--samples {args.samples}")
     limits.check("MAX_CHUNK", args.chunk, f"--chunk {args.chunk}")
 
-    if args.N is not None or args.Nu is not None:
-        if args.qp or args.example:
-            raise cli.UsageError("montecarlo: give --N/--Nu, or QP.npz, or --example, not several")
-        from pdnn_circuit.loop.examples import mpc_example
-        from pdnn_circuit.loop.mpc import PAPER_CIRCLE
-
-        N = args.N if args.N is not None else PAPER_CIRCLE.N
-        Nu = args.Nu if args.Nu is not None else min(PAPER_CIRCLE.Nu, N)
-        from dataclasses import replace
-
-        if Nu > N:
-            raise cli.UsageError(f"--Nu: control horizon {Nu} exceeds the prediction horizon --N {N}")
-        cli.check_mpc_size(N, Nu, f"--N {N} --Nu {Nu}")
-        qp = mpc_example("paper-circle", replace(PAPER_CIRCLE, N=N, Nu=Nu)).qp
-        source = f"paper-circle MPC QP with N = {N}, Nu = {Nu}"
-    elif not args.qp and not args.example:
-        args.example = "paper-circle"
-        qp, source = cli._load_problem(args)
-    else:
-        qp, source = cli._load_problem(args)
+    qp, source = cli.problem_from_args(args)
     res = monte_carlo(qp, circuit=args.circuit, samples=args.samples, seed=args.seed, tol=args.tol,
                       chunk=args.chunk, progress=cli.want_progress(args), sparse=args.sparse,
                       engine=args.engine)
@@ -246,7 +214,7 @@ def _cmd_montecarlo(args) -> int:
     if args.json:
         out = res.to_dict()
         out.update(source=source, n=qp.n, k=qp.n + qp.m + qp.meq, plot=args.plot)
-        cli._emit_json(out)
+        cli.emit_json(out)
         return code
     print(f"problem      {source}: n = {qp.n}, k = {qp.n + qp.m + qp.meq}")
     print(res.to_text())
@@ -256,35 +224,13 @@ def _cmd_montecarlo(args) -> int:
 
 
 # -------------------------------------------------------------------- register
-def _pos_int(text):
-    try:
-        v = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected an integer ≥ 1, got {text!r}") from None
-    if v < 1:
-        raise argparse.ArgumentTypeError(f"expected an integer ≥ 1, got {text!r}")
-    return v
-
-
-def _pos_float(text):
-    try:
-        v = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a number > 0, got {text!r}") from None
-    if not (v > 0 and v < float("inf")):
-        raise argparse.ArgumentTypeError(f"expected a finite number > 0, got {text!r}")
-    return v
-
-
-def register(sub, circuit_args) -> None:
+def register(sub, circuit_args=cli.circuit_args) -> None:
     """Add ``report``, ``simulate`` and ``montecarlo`` to the subparsers ``sub``."""
-    from pdnn_circuit.loop.examples import EXAMPLES
-
     fmt = argparse.RawDescriptionHelpFormatter
     p = sub.add_parser("report", help="component and operation counts: paper vs netlist (dense/sparse)",
                        epilog=_EPILOG_REPORT, formatter_class=fmt)
-    p.add_argument("--N", type=_pos_int, default=3, help="prediction horizon (default 3)")
-    p.add_argument("--Nu", type=_pos_int, default=2, help="control horizon (default 2; clipped to ≤ N in a sweep)")
+    p.add_argument("--N", type=cli.pos_int, default=3, help="prediction horizon (default 3)")
+    p.add_argument("--Nu", type=cli.pos_int, default=2, help="control horizon (default 2; clipped to ≤ N in a sweep)")
     p.add_argument("--sweep", metavar="N_MIN:N_MAX", help="also tabulate N = N_MIN … N_MAX (Nu fixed)")
     p.add_argument("--plot", metavar="FILE.png", help="log-log plot of the sweep (needs --sweep)")
     p.add_argument("--markdown", action="store_true", help="print only Markdown: the counts table (and the sweep's)")
@@ -292,15 +238,14 @@ def register(sub, circuit_args) -> None:
                    "(e.g. 1,5 or all), per kind with their nets")
     p.add_argument("--sparse", action="store_true", help="list the sparse netlist (with --list)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
-    _cli().output_args(p, progress=False)
+    cli.output_args(p, progress=False)
     p.set_defaults(func=_cmd_report)
 
     p = sub.add_parser("simulate", help="the circuit's transient: waveforms (CSV, PNG) and headroom",
                        epilog=_EPILOG_SIMULATE, formatter_class=fmt)
-    p.add_argument("qp", nargs="?", metavar="QP.npz", help="problem file")
-    p.add_argument("--example", metavar="NAME", help="built-in problem: " + ", ".join(EXAMPLES))
+    cli.problem_args(p, default=None, show_horizons=False)
     circuit_args(p)
-    p.add_argument("--t-end", dest="t_end", type=_pos_float, default=None, metavar="SECONDS",
+    p.add_argument("--t-end", dest="t_end", type=cli.pos_float, default=None, metavar="SECONDS",
                    help="end of the run, circuit seconds (default: 2 × settling time)")
     p.add_argument("--nets", default="d", metavar="d|e|s|all|NAMES",
                    help="nets to record: a family (d, Md, s, g, e, MTe, r), 'all', or names d[1],e[3] (default d)")
@@ -309,32 +254,24 @@ def register(sub, circuit_args) -> None:
                    help="write the CSV in volts instead of problem units (columns named d[1]_V, ...)")
     p.add_argument("--plot", metavar="FILE.png", help="plot d(t) like the paper's Fig. 6")
     p.add_argument("--duals", action="store_true", help="also plot the dual neurons")
-    p.add_argument("--tol", type=_pos_float, default=1e-6, help="settling tolerance (default 1e-6)")
+    p.add_argument("--tol", type=cli.pos_float, default=1e-6, help="settling tolerance (default 1e-6)")
     p.add_argument("--sparse", action="store_true", help="prune structurally-zero weights")
     p.add_argument("--json", action="store_true", help="print one JSON summary object")
-    _cli().output_args(p)
+    cli.output_args(p)
     p.set_defaults(func=_cmd_simulate)
 
     p = sub.add_parser("montecarlo", help="Monte Carlo over circuit instances: solution error, settling time",
                        epilog=_EPILOG_MC, formatter_class=fmt)
-    p.add_argument("qp", nargs="?", metavar="QP.npz", help="problem file")
-    p.add_argument("--example", metavar="NAME", help="built-in problem: " + ", ".join(EXAMPLES) +
-                   " (default paper-circle)")
-    p.add_argument("--N", type=_pos_int, default=None, help="paper-circle MPC QP with this prediction horizon")
-    p.add_argument("--Nu", type=_pos_int, default=None, help="… and this control horizon")
-    circuit_args(p)
-    p.set_defaults(circuit="typical")
-    for act in p._actions:
-        if act.dest == "circuit":
-            act.help = "circuit specification: a preset name or a TOML file (default: typical)"
-    p.add_argument("--samples", type=_pos_int, default=1000, help="circuit instances (default 1000)")
-    p.add_argument("--chunk", type=_pos_int, default=100, help="instances per batched run (default 100)")
+    cli.problem_args(p, default="paper-circle", show_horizons=False)
+    circuit_args(p, default="typical")
+    p.add_argument("--samples", type=cli.pos_int, default=1000, help="circuit instances (default 1000)")
+    p.add_argument("--chunk", type=cli.pos_int, default=100, help="instances per batched run (default 100)")
     p.add_argument("--engine", choices=("emulator", "kernel"), default="emulator",
                    help="emulator (numpy, the reference) or kernel (the FMU's compiled C core through "
                         "ctypes; needs gcc; ~10x faster)")
-    p.add_argument("--tol", type=_pos_float, default=1e-6, help="settling tolerance (default 1e-6)")
+    p.add_argument("--tol", type=cli.pos_float, default=1e-6, help="settling tolerance (default 1e-6)")
     p.add_argument("--sparse", action="store_true", help="prune structurally-zero weights")
     p.add_argument("--plot", metavar="FILE.png", help="histograms of error and settling time")
     p.add_argument("--json", action="store_true", help="print one JSON object (no progress bar)")
-    _cli().output_args(p)
+    cli.output_args(p)
     p.set_defaults(func=_cmd_montecarlo)

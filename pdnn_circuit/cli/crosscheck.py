@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import argparse
 
+from pdnn_circuit.cli import common
+
 __all__ = ["register"]
 
 _EPILOG = """\
@@ -15,20 +17,17 @@ the tube's value band, times by its time band).
 examples:
   pdnn-circuit crosscheck --tool ngspice
   pdnn-circuit crosscheck --tool rumoca --circuit typical --json
-  pdnn-circuit crosscheck --tool ngspice --qp problem.npz --seed 3
+  pdnn-circuit crosscheck --tool ngspice problem.npz --seed 3        (or --qp problem.npz)
 
 exit codes: 0 agree; 2 invalid input or tool missing; 3 computed but disagree
 """
 
 
 def _cmd_crosscheck(args) -> int:
-    from pdnn_circuit.cli.main import EXIT_INPUT, EXIT_OK, EXIT_TOLERANCE, _emit_json
-    from pdnn_circuit.crosscheck.common import ToolMissing
     import sys
 
-    from pdnn_circuit.cli.main import problem_from_args
-
-    from pdnn_circuit.cli.main import want_progress
+    from pdnn_circuit.cli.common import EXIT_INPUT, EXIT_OK, EXIT_TOLERANCE, emit_json, problem_from_args, want_progress
+    from pdnn_circuit.crosscheck.common import ToolMissing
 
     qp, source = problem_from_args(args)
     if want_progress(args):
@@ -47,7 +46,7 @@ def _cmd_crosscheck(args) -> int:
         return EXIT_INPUT
     code = EXIT_OK if res.agrees else EXIT_TOLERANCE
     if args.json:
-        _emit_json(dict(res.to_dict(), source=source))
+        emit_json(dict(res.to_dict(), source=source))
         return code
     print(f"problem      {source}, k = {res.k}, circuit {args.circuit} (seed {args.seed})")
     print(f"tool         {res.tool}: {res.tool_wall_time_s:.3g} s wall; emulator {res.emulator_wall_time_s:.3g} s")
@@ -57,17 +56,14 @@ def _cmd_crosscheck(args) -> int:
     return code
 
 
-def register(sub, circuit_args) -> None:
+def register(sub, circuit_args=common.circuit_args) -> None:
+    """Add the ``crosscheck`` subcommand to the subparsers ``sub``."""
     p = sub.add_parser("crosscheck", help="compare the emulator with rumoca or ngspice", epilog=_EPILOG,
                        formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--tool", required=True, choices=("rumoca", "ngspice"), help="independent simulator")
-    from pdnn_circuit.cli.main import problem_args
-
-    problem_args(p, what="cross-check the circuit of this QP")
-    from pdnn_circuit.cli.main import output_args, pos_float
-
-    p.add_argument("--final-tol", type=pos_float, help="tolerance on the final states (problem units)")
+    common.problem_args(p)
+    p.add_argument("--final-tol", type=common.pos_float, help="tolerance on the final states (problem units)")
     circuit_args(p)
     p.add_argument("--json", action="store_true", help="print one JSON object")
-    output_args(p)
+    common.output_args(p)
     p.set_defaults(func=_cmd_crosscheck)

@@ -8,7 +8,8 @@ from __future__ import annotations
 import argparse
 import sys
 
-from pdnn_circuit.cli.main import output_args, pos_float, problem_args, problem_from_args
+from pdnn_circuit.cli import common
+from pdnn_circuit.cli.common import output_args, pos_float, problem_args, problem_from_args
 
 __all__ = ["register"]
 
@@ -22,12 +23,12 @@ Needs gcc.
 examples:
   pdnn-circuit export-fmu -o pdnn.fmu                        paper circle QP, N = 3, Nu = 2, ideal
   pdnn-circuit export-fmu --N 5 --Nu 3 --circuit typical --seed 2 -o pdnn.fmu
-  pdnn-circuit export-fmu --qp problem.npz --sparse -o pdnn.fmu --json
+  pdnn-circuit export-fmu problem.npz --sparse -o pdnn.fmu --json     (or --qp problem.npz)
   pdnn-circuit export-fmu --fmi 3 --circuit typical -o pdnn3.fmu     FMI 3.0, array variables
 """
 
 
-def register(sub, circuit_args) -> None:
+def register(sub, circuit_args=common.circuit_args) -> None:
     """Add the ``export-fmu`` subcommand to the subparsers ``sub``."""
     p = sub.add_parser("export-fmu", help="export the circuit as an FMI 2.0 or 3.0 co-simulation FMU",
                        epilog=_EPILOG, formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -49,7 +50,7 @@ def register(sub, circuit_args) -> None:
 
 
 def _cmd_export_fmu(args) -> int:
-    from pdnn_circuit.cli.main import EXIT_INPUT, EXIT_OK, _emit_json
+    from pdnn_circuit.cli.common import EXIT_INPUT, EXIT_OK, emit_json
     from pdnn_circuit.export.fmu.writer import export_fmu
 
     from pdnn_circuit.core.atomic import out_file
@@ -66,7 +67,7 @@ def _cmd_export_fmu(args) -> int:
     if args.json:
         out = res.to_dict()
         out["source"] = source
-        _emit_json(out)
+        emit_json(out)
         return EXIT_OK
     token = "guid" if res.fmi_version == 2 else "instantiationToken"
     print(f"wrote {res.path}: FMI {res.fmi_version} co-simulation, {res.model_identifier}, {token} {res.guid}")

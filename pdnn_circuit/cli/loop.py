@@ -7,6 +7,8 @@ import math
 import os
 import sys
 
+from pdnn_circuit.cli import common
+
 __all__ = ["register", "run_scenario", "write_outputs"]
 
 _EPILOG_COSIM = """\
@@ -46,7 +48,7 @@ def _scenario_from_args(args):
     from dataclasses import replace
 
     from pdnn_circuit.core import limits
-    from pdnn_circuit.cli.main import UsageError, check_mpc_size, log
+    from pdnn_circuit.cli.common import UsageError, check_mpc_size, log
     from pdnn_circuit.loop.mpc import MPCConfig
     from pdnn_circuit.loop.scenario import default_scenario_path, load_scenario
     from pdnn_circuit.circuit.spec import get_spec
@@ -134,7 +136,7 @@ def _check_first_qp(sc, traj, args):
     whose QP is not finite are refused naming the flags that set them."""
     import numpy as np
 
-    from pdnn_circuit.cli.main import UsageError
+    from pdnn_circuit.cli.common import UsageError
     from pdnn_circuit.loop.mpc import build_qp
     from pdnn_circuit.loop.plant import tracking_error
 
@@ -217,9 +219,9 @@ def _out_folder(given, default) -> str:
 
 
 def _cmd_cosim(args) -> int:
-    from pdnn_circuit.cli.main import EXIT_OK, EXIT_TOLERANCE, _emit_json
+    from pdnn_circuit.cli.common import EXIT_OK, EXIT_TOLERANCE, emit_json
 
-    from pdnn_circuit.cli.main import log, want_progress
+    from pdnn_circuit.cli.common import log, want_progress
 
     sc, _ = _scenario_from_args(args)
     out = _out_folder(args.out, os.path.join("results", sc.name))
@@ -231,7 +233,7 @@ def _cmd_cosim(args) -> int:
     s = res.summary()
     code = EXIT_OK if res.failed_steps == 0 else EXIT_TOLERANCE
     if args.json:
-        _emit_json(dict(s, scenario=sc.to_dict(), outputs=paths))
+        emit_json(dict(s, scenario=sc.to_dict(), outputs=paths))
         return code
     print(f"scenario     {sc.name} ({sc.trajectory}, {res.steps} samples of {res.tau:g} s)")
     print(f"solver       {res.solver}: {SOLVER_TEXT.get(res.solver, res.solver)}")
@@ -253,7 +255,7 @@ def _cmd_reproduce(args) -> int:
     import numpy as np
 
     from pdnn_circuit.core.atomic import atomic_write, discard
-    from pdnn_circuit.cli.main import EXIT_OK, EXIT_TOLERANCE, _emit_json, log, want_progress
+    from pdnn_circuit.cli.common import EXIT_OK, EXIT_TOLERANCE, emit_json, log, want_progress
     from pdnn_circuit.loop.scenario import default_scenario_path, load_scenario
 
     show = want_progress(args)
@@ -324,16 +326,17 @@ def _cmd_reproduce(args) -> int:
     with atomic_write(os.path.join(out, "summary.md")) as fh:  # last: the folder is complete
         fh.write("\n".join(md) + "\n")
     if args.json:
-        _emit_json({"rows": rows, "summary": os.path.join(out, "summary.md")})
+        emit_json({"rows": rows, "summary": os.path.join(out, "summary.md")})
     else:
         print("\n".join(md[:6 + len(rows)]))
         print(f"\nfigures and summary in {out}/")
     return code
 
 
-def register(sub, circuit_args) -> None:
+def register(sub, circuit_args=common.circuit_args) -> None:
+    """Add ``cosim`` and ``reproduce`` to the subparsers ``sub``."""
     from pdnn_circuit.loop.backends import BACKENDS
-    from pdnn_circuit.cli.main import finite_float, nonneg_int, output_args, pos_float, pos_int
+    from pdnn_circuit.cli.common import finite_float, nonneg_int, output_args, pos_float, pos_int
     from pdnn_circuit.loop.trajectory import TRAJECTORIES
 
     p = sub.add_parser("cosim", help="closed-loop co-simulation of robot, MPC and circuit",

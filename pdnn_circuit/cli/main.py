@@ -1,4 +1,11 @@
-"""Command-line interface ``pdnn-circuit`` (also ``python -m pdnn_circuit``).
+"""Command-line interface ``pdnn-circuit`` (also ``python -m pdnn_circuit``): the parser and
+the dispatch.
+
+Every command lives in a module of its group (:mod:`~pdnn_circuit.cli.solve`,
+:mod:`~pdnn_circuit.cli.circuit`, :mod:`~pdnn_circuit.cli.loop`, :mod:`~pdnn_circuit.cli.crosscheck`,
+:mod:`~pdnn_circuit.cli.modelica`, :mod:`~pdnn_circuit.cli.spice`, :mod:`~pdnn_circuit.cli.fmu`,
+:mod:`~pdnn_circuit.cli.peer`, :mod:`~pdnn_circuit.cli.bench`) that adds it through its
+``register(sub)``; what they share is in :mod:`pdnn_circuit.cli.common`.
 
 Exit codes: 0 success; 2 invalid input or usage (one line on stderr, no traceback);
 3 computed but did not meet its tolerance (not settled, infeasible, unbounded).
@@ -8,146 +15,26 @@ Every computing command accepts ``--json`` and then prints exactly one JSON obje
 from __future__ import annotations
 
 import argparse
-import json
 import logging
-import math
 import sys
 
 from pdnn_circuit._version import __version__
+from pdnn_circuit.cli import bench as cli_bench
+from pdnn_circuit.cli import circuit as cli_circuit
+from pdnn_circuit.cli import crosscheck as cli_crosscheck
+from pdnn_circuit.cli import fmu as cli_fmu
+from pdnn_circuit.cli import loop as cli_loop
+from pdnn_circuit.cli import modelica as cli_modelica
+from pdnn_circuit.cli import peer as cli_peer
+from pdnn_circuit.cli import solve as cli_solve
+from pdnn_circuit.cli import spice as cli_spice
+from pdnn_circuit.cli.common import EXIT_INPUT, EXIT_OK, JsonStdout, Parser, UsageError, log
 
-__all__ = ["main", "EXIT_OK", "EXIT_INPUT", "EXIT_TOLERANCE", "output_args", "want_progress",
-           "pos_float", "finite_float", "pos_int", "nonneg_int"]
+__all__ = ["main", "build_parser"]
 
-log = logging.getLogger("pdnn_circuit")
-
-EXIT_OK = 0
-EXIT_INPUT = 2
-EXIT_TOLERANCE = 3
-
-
-class UsageError(Exception):
-    """Invalid command-line usage or input (exit code 2)."""
-
-
-class _Parser(argparse.ArgumentParser):
-    def error(self, message):  # one clear line, exit 2
-        raise UsageError(f"{self.prog}: {message} (see --help)")
-
-
-class _JsonStdout:
-    """While a ``--json`` command runs, whatever else is written to standard output — by
-    Python code, or at the C level by a library (LAPACK's ``DLASCL`` lines, a solver's
-    banner) — goes to standard error; the one JSON object is held back and written to the
-    real standard output when the command ends. So ``--json`` prints exactly one object."""
-
-    active = None
-
-    def __init__(self):
-        self.pending = None
-
-    def __enter__(self):
-        import os
-
-        sys.stdout.flush()
-        self._py = sys.stdout
-        sys.stdout = sys.stderr
-        try:
-            self._saved = os.dup(1)
-            os.dup2(2, 1)
-        except OSError:  # no file descriptors (embedded interpreters)
-            self._saved = None
-        _JsonStdout.active = self
-        return self
-
-    def __exit__(self, *exc):
-        import os
-
-        _JsonStdout.active = None
-        try:
-            sys.stdout.flush()
-        except (OSError, ValueError):
-            pass
-        sys.stdout = self._py
-        if self._saved is not None:
-            os.dup2(self._saved, 1)
-            os.close(self._saved)
-        if self.pending is not None and exc[0] is None:
-            sys.stdout.write(self.pending)
-            sys.stdout.flush()
-        return False
-
-
-# ---------------------------------------------------------- argument types
-def _number(text):
-    try:
-        return float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
-
-
-def pos_float(text):
-    """argparse type: a finite number > 0 (NaN, ±inf, 0 and negatives are refused)."""
-    v = _number(text)
-    if not (v > 0 and math.isfinite(v)):
-        raise argparse.ArgumentTypeError(f"expected a finite number > 0, got {text!r}")
-    return v
-
-
-def finite_float(text):
-    """argparse type: a finite number (NaN and ±inf are refused)."""
-    v = _number(text)
-    if not math.isfinite(v):
-        raise argparse.ArgumentTypeError(f"expected a finite number, got {text!r}")
-    return v
-
-
-def _int(text, lo):
-    try:
-        v = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected an integer ≥ {lo}, got {text!r}") from None
-    if v < lo:
-        raise argparse.ArgumentTypeError(f"expected an integer ≥ {lo}, got {text!r}")
-    return v
-
-
-def pos_int(text):
-    """argparse type: an integer ≥ 1."""
-    return _int(text, 1)
-
-
-def nonneg_int(text):
-    """argparse type: an integer ≥ 0 (seeds)."""
-    v = _int(text, 0)
-    if v >= 2 ** 63:
-        raise argparse.ArgumentTypeError(f"expected an integer below 2**63, got {text!r}")
-    return v
-
-
-# ------------------------------------------------- progress, quiet, verbose
-def output_args(p, *, progress: bool = True) -> None:
-    """Add ``-q/--quiet``, ``-v/--verbose`` and (long commands) ``--progress/--no-progress``."""
-    if progress:
-        p.add_argument("--progress", action=argparse.BooleanOptionalAction, default=None,
-                       help="progress on stderr (default: only when stderr is a terminal, not with --json or -q)")
-    p.add_argument("-q", "--quiet", action="store_true", default=argparse.SUPPRESS,
-                   help="no progress and no warnings on stderr; errors only")
-    p.add_argument("-v", "--verbose", action="count", default=argparse.SUPPRESS,
-                   help="diagnostics on stderr through logging (-vv: debug, with tracebacks)")
-
-
-def want_progress(args) -> bool:
-    """Show progress? ``--progress``/``--no-progress`` if given, else only on a terminal
-    (never with ``--json`` or ``-q``)."""
-    p = getattr(args, "progress", None)
-    if p is not None:
-        return bool(p)
-    if getattr(args, "quiet", False) or getattr(args, "json", False):
-        return False
-    try:
-        return sys.stderr.isatty()
-    except (AttributeError, ValueError):
-        return False
+COMMAND_GROUPS = (cli_solve, cli_circuit, cli_loop, cli_crosscheck, cli_bench, cli_fmu, cli_peer, cli_spice,
+                  cli_modelica)
+"""The command modules, in the order their commands appear in ``--help``."""
 
 
 class _StderrHandler(logging.StreamHandler):
@@ -203,139 +90,16 @@ def _flag_for(parser, args, argv, msg):
     head, sep, rest = msg.partition(":")
     if not sep or " " in head.strip():
         return msg
-    sub = None
-    for act in parser._actions:
-        if isinstance(act, argparse._SubParsersAction):
-            sub = act.choices.get(getattr(args, "command", None))
+    sub = getattr(parser, "commands", {}).get(getattr(args, "command", None))
     if sub is None:
         return msg
     typed = [a.split("=", 1)[0] for a in (argv if argv is not None else sys.argv[1:])]
-    for act in sub._actions:
+    for act in getattr(sub, "arguments", ()):
         if act.dest == head.strip() and act.option_strings:
             used = [o for o in act.option_strings if o in typed]
             if used:
                 return used[0] + ":" + rest
     return msg
-
-
-def _emit_json(obj) -> None:
-    """Print ``obj`` as the command's one JSON object (NaN/inf as null)."""
-    from pdnn_circuit.core.solution import jsonable
-
-    text = json.dumps(jsonable(obj), allow_nan=False) + "\n"
-    guard = _JsonStdout.active
-    if guard is None:
-        sys.stdout.write(text)
-    elif guard.pending is not None:
-        raise RuntimeError("a --json command emitted a second JSON object")
-    else:
-        guard.pending = text
-
-
-def _fmt_vec(v, prec=6):
-    return "[" + ", ".join(f"{x:.{prec}g}" for x in v) + "]"
-
-
-# ----------------------------------------------------------------------- solve
-def _load_problem(args):
-    """QP from a file argument or ``--example`` (exactly one of them)."""
-    from pdnn_circuit.loop.examples import EXAMPLES, example_problem
-
-    if args.qp and args.example:
-        raise UsageError("give either QP.npz or --example, not both")
-    if args.example:
-        if args.example not in EXAMPLES:
-            raise UsageError(f"--example: unknown example {args.example!r} (choose from {', '.join(EXAMPLES)})")
-        return example_problem(args.example), f"example {args.example}"
-    if not args.qp:
-        raise UsageError("give a QP.npz file or --example NAME")
-    return load_problem_file(args.qp), args.qp
-
-
-def load_problem_file(path):
-    """:func:`~pdnn_circuit.core.qp.load_qp`, with the file named in every error it raises."""
-    from pdnn_circuit.core.qp import load_qp
-
-    try:
-        return load_qp(path)
-    except (ValueError, TypeError, KeyError, IndexError, EOFError) as exc:
-        text = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
-        raise ValueError(text if str(path) in text else f"{path}: {text}") from None
-
-
-def problem_args(p, what="export the circuit of this QP instead") -> None:
-    """Add ``--N``, ``--Nu``, ``--example`` and ``--qp`` (an MPC example or a QP file)."""
-    p.add_argument("--N", type=pos_int, default=None, help="MPC prediction horizon (default 3)")
-    p.add_argument("--Nu", type=pos_int, default=None, help="MPC control horizon (default 2)")
-    p.add_argument("--example", metavar="NAME", default=None,
-                   help="built-in MPC problem (default paper-circle)")
-    p.add_argument("--qp", metavar="FILE.npz", default=None, help=what)
-
-
-def problem_from_args(args):
-    """The QP named by :func:`problem_args` flags, and a description of it."""
-    from dataclasses import replace
-
-    from pdnn_circuit.loop.examples import EXAMPLES, mpc_example
-    from pdnn_circuit.loop.mpc import PAPER_CIRCLE, PAPER_LANE_CHANGE
-
-    if args.qp:
-        if args.example or args.N is not None or args.Nu is not None:
-            raise UsageError("--qp excludes --example, --N and --Nu")
-        return load_problem_file(args.qp), args.qp
-    name = args.example or "paper-circle"
-    if name not in EXAMPLES:
-        raise UsageError(f"--example: unknown example {name!r} (choose from {', '.join(EXAMPLES)})")
-    base = PAPER_CIRCLE if name == "paper-circle" else PAPER_LANE_CHANGE
-    for flag, v in (("--N", args.N), ("--Nu", args.Nu)):
-        if v is not None and v < 1:
-            raise UsageError(f"{flag}: must be ≥ 1, got {v}")
-    N = args.N if args.N is not None else base.N
-    Nu = args.Nu if args.Nu is not None else base.Nu
-    check_mpc_size(N, Nu, "--N {N} --Nu {Nu}".format(N=N, Nu=Nu))
-    cfg = replace(base, N=args.N if args.N is not None else base.N,
-                  Nu=args.Nu if args.Nu is not None else base.Nu)
-    return mpc_example(name, cfg).qp, f"example {name} (N = {cfg.N}, Nu = {cfg.Nu})"
-
-
-def check_mpc_size(N, Nu, what, limit="MAX_K"):
-    """Refuse MPC horizons whose QP would exceed the work limit ``limit`` (k ≤ 6N + 6N_u)."""
-    from pdnn_circuit.core import limits
-
-    limits.check(limit, limits.mpc_k(N, Nu), f"{what}: the MPC QP has k = {limits.mpc_k(N, Nu)} neurons, which")
-
-
-def _circuit_args(p):
-    p.add_argument("--circuit", default="ideal", metavar="ideal|typical|FILE.toml",
-                   help="circuit specification: a preset name or a TOML file (default: ideal)")
-    p.add_argument("--seed", type=nonneg_int, default=0, help="seed of the sampled component values (default 0)")
-
-
-def _cmd_solve(args) -> int:
-    from pdnn_circuit.circuit.solve import solve
-
-    qp, source = _load_problem(args)
-    pre = {"off": False, "on": True, "auto": "auto"}[args.precondition]
-    sol = solve(qp, lam=args.lam, tol=args.tol, circuit=args.circuit, seed=args.seed,
-                check=not args.no_check, max_wall=args.max_wall, sparse=args.sparse,
-                method=args.method, precondition=pre)
-    code = EXIT_OK if sol.status == "solved" else EXIT_TOLERANCE
-    if args.json:
-        out = sol.to_dict()
-        out.update(source=source, n=qp.n, m=qp.m, meq=qp.meq, k=qp.n + qp.m + qp.meq, tol=args.tol)
-        _emit_json(out)
-        return code
-    print(f"problem      {source}: n = {qp.n}, m = {qp.m}, meq = {qp.meq}, k = {qp.n + qp.m + qp.meq}")
-    print(f"circuit      {sol.circuit}, λ = {sol.lam:g} s, tol = {args.tol:g}")
-    print(f"status       {sol.status} ({sol.message})")
-    if sol.status in ("solved", "not_settled", "saturated"):
-        print(f"u            {_fmt_vec(sol.u)}")
-        print(f"objective    {sol.objective:.10g}")
-        print(f"residual     {sol.residual:.3g}   (‖P_Ω(d − (Md + p)) − d‖∞)")
-        print(f"violation    {sol.violation:.3g}")
-        print(f"settle time  {sol.settle_time:.4g} s = {sol.settle_time_lambda:.4g} λ (circuit time)")
-    print(f"wall time    {sol.wall_time * 1e3:.3g} ms (emulation on this computer)")
-    return code
 
 
 # ------------------------------------------------------------------- the parser
@@ -344,6 +108,10 @@ examples:
   pdnn-circuit solve --example paper-circle          the paper's MPC QP, ideal circuit
   pdnn-circuit solve problem.npz --lambda 1e-6 --json
   pdnn-circuit solve --example paper-circle --circuit typical --seed 3
+
+problems: every command that takes a QP (solve, simulate, montecarlo, crosscheck,
+export-spice, export-modelica, export-fmu) reads it the same way: a file QP.npz (or
+--qp FILE.npz), or a built-in MPC problem --example NAME with horizons --N and --Nu
 
 exit codes: 0 success, 2 invalid input or usage, 3 computed but not within tolerance
 outputs: every file is replaced atomically (never left half-written); an output file's
@@ -357,82 +125,21 @@ PDNN_LIMIT_<NAME>=<value>, e.g. PDNN_LIMIT_MAX_K=5000):
 {limits}
 """
 
-_EPILOG_SOLVE = """\
-The .npz holds W, c and optionally E with b, lb, ub (missing bounds are ±inf), Aeq
-with beq, and constant (added to the objective). The circuit starts discharged (d = 0)
-and runs until its integrators are quiescent:
-
-    ‖λ ḋ‖₂ ≤ tol·ς,   ς = min(1, max(max|M_ij|, max|p_i|))
-
-(absolute for data of order one or more, relative for problems whose data are all
-small), which implies a projection residual ≤ tol·ς on the ideal circuit. A tol below
-4·√k·ε·max(1, max|p_i|)/ς cannot be certified in double precision and is refused.
-
-status: solved (exit 0); not_settled, saturated (settled with nets held at the rails:
-not the QP's solution), infeasible, unbounded (exit 3). The digital pre-check (two
-LPs on equilibrated rows) reports infeasible/unbounded only when sure; when it cannot
-tell, the circuit runs and decides. --no-check skips it. wall_time_s is the emulation's
-time (not the pre-check's, reported as pre_check_time_s).
-
-examples:
-  pdnn-circuit solve --example paper-circle
-  pdnn-circuit solve qp.npz --lambda 1e-7 --tol 1e-9 --json
-"""
-
 
 def build_parser() -> argparse.ArgumentParser:
+    """The ``pdnn-circuit`` parser with every command of :data:`COMMAND_GROUPS`."""
     from pdnn_circuit.core import limits
-    from pdnn_circuit.loop.examples import EXAMPLES
 
-    parser = _Parser(prog="pdnn-circuit", description="Emulate the LVI-PDNN analog QP-solver circuit "
-                     "of Li et al. (2016) and close a robot's MPC loop through it.",
-                     epilog=_EPILOG_MAIN.format(limits=limits.help_text()), formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser = Parser(prog="pdnn-circuit", description="Emulate the LVI-PDNN analog QP-solver circuit "
+                    "of Li et al. (2016) and close a robot's MPC loop through it.",
+                    epilog=_EPILOG_MAIN.format(limits=limits.help_text()), formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--version", action="version", version=f"pdnn-circuit {__version__}")
     parser.add_argument("-q", "--quiet", action="store_true", help="errors only on stderr (every command)")
     parser.add_argument("-v", "--verbose", action="count", default=0,
                         help="diagnostics on stderr through logging (-vv: debug; every command)")
-    sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
-
-    p = sub.add_parser("solve", help="solve one QP with the PDNN circuit", epilog=_EPILOG_SOLVE,
-                       formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("qp", nargs="?", metavar="QP.npz", help="problem file")
-    p.add_argument("--example", metavar="NAME", help="built-in problem: " + ", ".join(EXAMPLES))
-    p.add_argument("--lambda", dest="lam", type=pos_float, default=None, metavar="SECONDS",
-                   help="integrator time constant λ = RC (default: the circuit's, 1e-6 s for the presets)")
-    p.add_argument("--tol", type=pos_float, default=1e-6,
-                   help="settling tolerance: quiescent when ‖λḋ‖₂ ≤ tol·ς (see below; default 1e-6)")
-    p.add_argument("--max-wall", type=pos_float, default=60.0, metavar="SECONDS",
-                   help="wall-time budget of the emulation (default 60 s)")
-    p.add_argument("--no-check", action="store_true",
-                   help="skip the digital feasibility pre-check (an infeasible QP then ends not_settled or saturated)")
-    p.add_argument("--sparse", action="store_true", help="prune structurally-zero weights (non-ideal circuits)")
-    p.add_argument("--method", choices=("auto", "dopri5", "pwl"), default="auto",
-                   help="integrator of the ideal circuit: adaptive Dormand-Prince, exact piecewise-linear, "
-                        "or auto (pwl up to k = 400; default)")
-    p.add_argument("--precondition", choices=("off", "on", "auto"), default="off",
-                   help="program the circuit with the Ruiz-scaled QP and unscale its output (default off)")
-    _circuit_args(p)
-    p.add_argument("--json", action="store_true", help="print one JSON object")
-    output_args(p, progress=False)
-    p.set_defaults(func=_cmd_solve)
-    from pdnn_circuit.cli import bench as cli_bench
-    from pdnn_circuit.cli import circuit as cli_circuit
-    from pdnn_circuit.cli import crosscheck as cli_crosscheck
-    from pdnn_circuit.cli import loop as cli_loop
-
-    cli_circuit.register(sub, _circuit_args)
-    cli_loop.register(sub, _circuit_args)
-    cli_crosscheck.register(sub, _circuit_args)
-    cli_bench.register(sub, _circuit_args)
-    from pdnn_circuit.cli import fmu as fmu_cli
-    fmu_cli.register(sub, _circuit_args)
-    from pdnn_circuit.cli import modelica as cli_modelica
-    from pdnn_circuit.cli import peer as cli_peer
-    from pdnn_circuit.cli import spice as cli_spice
-
-    cli_peer.register(sub, _circuit_args)
-    cli_spice.register(sub, _circuit_args)
-    cli_modelica.register(sub, _circuit_args)
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=Parser)
+    for group in COMMAND_GROUPS:
+        group.register(sub)
     return parser
 
 
@@ -448,7 +155,7 @@ def main(argv=None) -> int:
             parser.print_help()
             return EXIT_INPUT
         if getattr(args, "json", False):
-            with _JsonStdout():
+            with JsonStdout():
                 return int(args.func(args))
         return int(args.func(args))
     except UsageError as exc:

@@ -6,9 +6,8 @@ Registered from :func:`pdnn_circuit.cli.main.build_parser` through :func:`regist
 from __future__ import annotations
 
 import argparse
-import sys
 
-from pdnn_circuit.cli import main as cli
+from pdnn_circuit.cli import common as cli
 
 __all__ = ["register"]
 
@@ -24,11 +23,11 @@ objects the emulator runs. Simulate it with rumoca:
 examples:
   pdnn-circuit export-modelica -o out                       paper circle QP, N = 3, Nu = 2, ideal
   pdnn-circuit export-modelica --N 5 --Nu 3 --circuit typical --seed 2 -o out
-  pdnn-circuit export-modelica --qp problem.npz --sparse -o out --json
+  pdnn-circuit export-modelica problem.npz --sparse -o out --json      (or --qp problem.npz)
 """
 
 
-def register(sub, circuit_args) -> None:
+def register(sub, circuit_args=cli.circuit_args) -> None:
     """Add the ``export-modelica`` subcommand to the subparsers ``sub``."""
     p = sub.add_parser("export-modelica", help="export the circuit as a Modelica model (package PDNNCircuit)",
                        epilog=_EPILOG, formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -47,7 +46,7 @@ def register(sub, circuit_args) -> None:
 
 
 def _cmd_export_modelica(args) -> int:
-    from pdnn_circuit.cli.main import EXIT_OK, _emit_json
+    from pdnn_circuit.cli.common import EXIT_OK, emit_json
     from pdnn_circuit.export.modelica import export_modelica
 
     import re
@@ -60,19 +59,13 @@ def _cmd_export_modelica(args) -> int:
 
     out_dir(args.output, "-o/--output")
     qp, source = cli.problem_from_args(args)
-    if args.t_end is not None:
-        from pdnn_circuit.core import limits
-        from pdnn_circuit.circuit.spec import get_spec
-
-        lam = get_spec(args.circuit).lam
-        limits.check("MAX_T_LAMBDA", args.t_end / lam,
-                     f"--t-end {args.t_end:g} s = {args.t_end / lam:.3g} λ (λ = {lam:g} s)", unit=" λ")
+    cli.check_t_end(args.t_end, args.circuit)
     res = export_modelica(qp, args.output, circuit=args.circuit, seed=args.seed, sparse=args.sparse,
                           name=args.name, t_end=args.t_end)
     if args.json:
         out = res.to_dict()
         out["source"] = source
-        _emit_json(out)
+        emit_json(out)
         return EXIT_OK
     print(f"wrote {res.model_path} (model {res.name}) and the package {res.package_dir}")
     print(f"circuit {res.circuit}, seed {res.seed}, k = {res.k} neurons (n = {res.n}), "

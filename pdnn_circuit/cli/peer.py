@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import argparse
 
+from pdnn_circuit.cli import common
+
 __all__ = ["register"]
 
 _EPILOG = """\
@@ -123,7 +125,7 @@ def _cmd_peer(args) -> int:
     from pathlib import Path
 
     from pdnn_circuit.core import limits
-    from pdnn_circuit.cli.main import EXIT_OK, EXIT_TOLERANCE, _emit_json, log, want_progress
+    from pdnn_circuit.cli.common import EXIT_OK, EXIT_TOLERANCE, emit_json, log, want_progress
     from pdnn_circuit.studies.peer import load_peer, run_problem, summary
 
     limits.check("MAX_T_LAMBDA", args.t_max, f"--t-max {args.t_max:g} λ", unit=" λ")
@@ -162,7 +164,7 @@ def _cmd_peer(args) -> int:
         _plot(rows, args.plot)
     code = EXIT_OK if summ["all_correct"] else EXIT_TOLERANCE
     if args.json:
-        _emit_json({"rows": [r.to_dict() for r in rows], "summary": summ})
+        emit_json({"rows": [r.to_dict() for r in rows], "summary": summ})
         return code
     head = (f"{'problem':9s} {'n':>3s} {'m':>4s} {'meq':>3s} {'status':11s} {'obj err':>8s} "
             f"{'viol':>8s} {'settle/λ plain':>14s} {'settle/λ prec':>13s} {'peak plain':>10s} "
@@ -180,7 +182,8 @@ def _cmd_peer(args) -> int:
     return code
 
 
-def register(sub, circuit_args) -> None:
+def register(sub, circuit_args=common.circuit_args) -> None:
+    """Add the ``peer`` subcommand to the subparsers ``sub``."""
     p = sub.add_parser("peer", help="run a folder of peer QPs (Maros–Mészáros .npz) on the ideal circuit",
                        epilog=_EPILOG, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("dir", metavar="DIR", help="folder of .npz problems")
@@ -192,8 +195,7 @@ def register(sub, circuit_args) -> None:
     p.add_argument("--no-compare", action="store_true", help="skip the before/after comparison run")
     p.add_argument("--native-equalities", action="store_true",
                    help="turn pairs of opposite rows into native equalities (free multipliers)")
-    from pdnn_circuit.cli.main import output_args, pos_float
-
+    pos_float = common.pos_float
     p.add_argument("--tol", type=pos_float, default=1e-9, help="settling tolerance (default 1e-9)")
     p.add_argument("--t-max", type=pos_float, default=1e6, metavar="LAMBDAS",
                    help="circuit-time budget per problem, in λ (default 1e6; at most MAX_T_LAMBDA)")
@@ -201,5 +203,5 @@ def register(sub, circuit_args) -> None:
                    help="wall-time budget of the reported run per problem (default 60 s)")
     p.add_argument("--max-wall-plain", type=pos_float, default=10.0, metavar="S",
                    help="wall-time budget of the comparison run per problem (default 10 s)")
-    output_args(p)
+    common.output_args(p)
     p.set_defaults(func=_cmd_peer)

@@ -1,14 +1,13 @@
 """``pdnn-circuit export-spice``: write the circuit as an ngspice deck.
 
-Registered from :func:`pdnn_circuit.cli.main.build_parser` through :func:`register`
-(``cli_spice.register(sub, _circuit_args)``).
+Registered from :func:`pdnn_circuit.cli.main.build_parser` through :func:`register`.
 """
 
 from __future__ import annotations
 
 import argparse
 
-from pdnn_circuit.cli import main as cli
+from pdnn_circuit.cli import common as cli
 
 __all__ = ["register"]
 
@@ -24,10 +23,11 @@ examples:
   pdnn-circuit export-spice -o deck.cir                       paper circle QP, ideal
   pdnn-circuit export-spice --circuit typical --seed 2 --sparse -o deck.cir --json
   pdnn-circuit export-spice --N 5 --Nu 3 -o deck.cir && ngspice -b deck.cir
+  pdnn-circuit export-spice qp.npz --sparse -o deck.cir         a QP file (or --qp qp.npz)
 """
 
 
-def register(sub, circuit_args) -> None:
+def register(sub, circuit_args=cli.circuit_args) -> None:
     """Add the ``export-spice`` subcommand to the subparsers ``sub``."""
     p = sub.add_parser("export-spice", help="export the circuit as an ngspice deck",
                        epilog=_EPILOG, formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -48,19 +48,8 @@ def register(sub, circuit_args) -> None:
     p.set_defaults(func=_cmd_export_spice)
 
 
-def _check_t_end(args):
-    """``--t-end`` within the work limit ``MAX_T_LAMBDA`` (in λ of the circuit)."""
-    from pdnn_circuit.core import limits
-    from pdnn_circuit.circuit.spec import get_spec
-
-    lam = get_spec(args.circuit).lam
-    if args.t_end is not None:
-        limits.check("MAX_T_LAMBDA", args.t_end / lam,
-                     f"--t-end {args.t_end:g} s = {args.t_end / lam:.3g} λ (λ = {lam:g} s)", unit=" λ")
-
-
 def _cmd_export_spice(args) -> int:
-    from pdnn_circuit.cli.main import EXIT_OK, UsageError, _emit_json
+    from pdnn_circuit.cli.common import EXIT_OK, UsageError, emit_json
     from pdnn_circuit.export.spice import export_deck
 
     for flag, v in (("--t-end", args.t_end), ("--max-step", args.max_step)):
@@ -72,7 +61,7 @@ def _cmd_export_spice(args) -> int:
 
     out_file(args.output, "-o/--output")
     qp, source = cli.problem_from_args(args)
-    _check_t_end(args)
+    cli.check_t_end(args.t_end, args.circuit)
     deck = export_deck(qp, circuit=args.circuit, seed=args.seed, sparse=args.sparse, t_end=args.t_end,
                        tol=args.tol, max_step=args.max_step)
     with atomic_write(args.output) as fh:
@@ -81,7 +70,7 @@ def _cmd_export_spice(args) -> int:
         out = deck.to_dict()
         out.update(path=args.output, source=source, seed=args.seed, sparse=args.sparse,
                    output_nodes=deck.nodes)
-        _emit_json(out)
+        emit_json(out)
         return EXIT_OK
     print(f"wrote {args.output}: ngspice deck, {deck.text.count(chr(10))} lines; from {source}")
     print(f"circuit {deck.model.real.spec.name}, seed {args.seed}, k = {deck.k} neurons (n = {deck.n}), "
