@@ -29,11 +29,11 @@ import sys
 
 _MEASURE = r"""
 import json, statistics, tempfile, time
-from pdnn_circuit.bench.suite import _fmu_runner, _kernel_runner, _paper_states, _sequence_time
+from pdnn_circuit.bench.suite import fmu_runner, kernel_runner, paper_states, sequence_time
 from pdnn_circuit.studies.montecarlo import monte_carlo
 from pdnn_circuit.circuit.solve import solve
 
-qps = [p.qp for p in _paper_states(6)]
+qps = [p.qp for p in paper_states(6)]
 out = {}
 
 def med(f, reps):
@@ -45,11 +45,11 @@ def med(f, reps):
 out["emulator_ideal_ms"] = 1e3 * statistics.median(med(lambda q=q: solve(q, check=False), 5) for q in qps)
 out["emulator_typical_ms"] = 1e3 * med(lambda: solve(qps[0], circuit="typical", check=False), 2)
 for circ in ("ideal", "typical"):
-    ker, run, _ = _kernel_runner(qps[0], circ)
-    out[f"kernel_{circ}_ms"] = 1e3 * _sequence_time(run, qps, 5)[0]
+    ker, run, _ = kernel_runner(qps[0], circ)
+    out[f"kernel_{circ}_ms"] = 1e3 * sequence_time(run, qps, 5)[0]
     ker.close()
-inst, run, _ = _fmu_runner(qps[0], "typical", tempfile.mkdtemp())
-out["fmu_typical_ms"] = 1e3 * _sequence_time(run, qps, 3)[0]
+inst, run, _ = fmu_runner(qps[0], "typical", tempfile.mkdtemp())
+out["fmu_typical_ms"] = 1e3 * sequence_time(run, qps, 3)[0]
 inst.close()
 monte_carlo(qps[0], circuit="typical", samples=2, seed=0, engine="kernel", progress=False)
 t = time.perf_counter()

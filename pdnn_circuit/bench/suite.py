@@ -38,7 +38,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-__all__ = ["run_bench", "BenchResult", "TARGETS"]
+__all__ = ["run_bench", "BenchResult", "TARGETS", "paper_states", "fmu_runner", "kernel_runner", "sequence_time"]
 
 TARGETS = (
     # (name, measured key, baseline key or None, limit, description)
@@ -63,7 +63,9 @@ def _median_time(fn, repeat):
     return statistics.median(times), out
 
 
-def _paper_states(count):
+def paper_states(count):
+    """``count`` MPC problems of the paper's circle (N = 3, N_u = 2) at random tracking errors
+    (|x_e| ≤ 0.3) and previous inputs (|u| ≤ 0.2), from a fixed seed: the benchmark's QPs."""
     from pdnn_circuit.loop.mpc import PAPER_CIRCLE, build_qp
 
     rng = np.random.default_rng(2016)
@@ -111,7 +113,10 @@ class _OsqpWarm:
         return np.asarray(res.x)
 
 
-def _fmu_runner(qp, circuit, tmp, tol=1e-6):
+def fmu_runner(qp, circuit, tmp, tol=1e-6):
+    """The exported FMU of ``qp``'s structure on board ``circuit`` (written into folder ``tmp``):
+    ``(instance, run, export_s)`` where ``run(q)`` programs q, advances 0.1 s and returns
+    ``(u, settled)``, and ``export_s`` is the export's wall time, s."""
     from pdnn_circuit.loop.backends.base import closed_loop_kappa
     from pdnn_circuit.export.fmu.writer import export_fmu
     from pdnn_circuit.export.fmu.runner import FMUInstance
@@ -133,8 +138,10 @@ def _fmu_runner(qp, circuit, tmp, tol=1e-6):
     return inst, run, export_s
 
 
-def _kernel_runner(qp, circuit, tol=1e-6, cold=False, max_steps=1_000_000):
-    """The ctypes kernel of ``qp``'s structure: ``run(q)`` programs q and advances 0.1 s."""
+def kernel_runner(qp, circuit, tol=1e-6, cold=False, max_steps=1_000_000):
+    """The ctypes kernel of ``qp``'s structure: ``(kernel, run, build_s)`` where ``run(q)``
+    programs q, advances 0.1 s and returns ``(u, settled)``; ``build_s`` is the build's wall
+    time, s."""
     from pdnn_circuit.loop.backends.base import closed_loop_kappa
     from pdnn_circuit.native.kernel import CircuitKernel
     from pdnn_circuit.circuit.spec import get_spec
@@ -153,7 +160,7 @@ def _kernel_runner(qp, circuit, tol=1e-6, cold=False, max_steps=1_000_000):
     return ker, run, build_s
 
 
-def _sequence_time(fn, qs, rounds):
+def sequence_time(fn, qs, rounds):
     """Median time per QP of ``fn`` over ``rounds`` passes through ``qs`` in order (each QP
     starts from the previous one's result: the warm start of the closed loop), and the
     outputs of the last pass."""
@@ -309,7 +316,7 @@ def run_bench(quick: bool = False, progress=None, fmu: bool = True) -> BenchResu
                                             "platform": platform.platform()})
     tmp = tempfile.mkdtemp(prefix="pdnn_bench_")
     repeat = 3 if quick else 7
-    probs = _paper_states(2 if quick else 6)
+    probs = paper_states(2 if quick else 6)
     qps = [p.qp for p in probs]
     ref = [solve_daqp(q).u for q in qps]
 
@@ -340,15 +347,15 @@ def run_bench(quick: bool = False, progress=None, fmu: bool = True) -> BenchResu
     rounds = 3 if quick else 7
     say("paper QP: OSQP warm along the sequence of QPs")
     seq_warm = _OsqpWarm(qps[0])
-    res.paper["osqp_warm_seq"], outs = _sequence_time(seq_warm.solve, qps, rounds)
+    res.paper["osqp_warm_seq"], outs = sequence_time(seq_warm.solve, qps, rounds)
     if not all(close(i, u) for i, u in enumerate(outs)):
         res.notes.append("osqp_warm_seq did not meet tolerance")
     if fmu:
         say("paper QP: compiled circuit (FMU, one doStep per QP)")
         for circ in ("ideal", "typical"):
-            inst, run, export_s = _fmu_runner(qps[0], circ, tmp)
+            inst, run, export_s = fmu_runner(qps[0], circ, tmp)
             try:
-                res.paper[f"fmu_{circ}"], outs = _sequence_time(run, qps, rounds)
+                res.paper[f"fmu_{circ}"], outs = sequence_time(run, qps, rounds)
                 res.paper[f"fmu_{circ}_export_s"] = export_s
                 if circ == "ideal" and not all(s and close(i, u) for i, (u, s) in enumerate(outs)):
                     res.notes.append("fmu_ideal did not meet tolerance")
@@ -357,10 +364,10 @@ def run_bench(quick: bool = False, progress=None, fmu: bool = True) -> BenchResu
         say("paper QP: compiled circuit (ctypes kernel)")
         for circ in ("ideal", "typical"):
             for cold in (False, True):
-                ker, run, build_s = _kernel_runner(qps[0], circ, cold=cold)
+                ker, run, build_s = kernel_runner(qps[0], circ, cold=cold)
                 name = f"kernel_{circ}" + ("_cold" if cold else "")
                 try:
-                    res.paper[name], outs = _sequence_time(run, qps, rounds if circ == "ideal" else 1)
+                    res.paper[name], outs = sequence_time(run, qps, rounds if circ == "ideal" else 1)
                     res.paper[name + "_build_s"] = build_s
                     if circ == "ideal" and not all(s and close(i, u) for i, (u, s) in enumerate(outs)):
                         res.notes.append(f"{name} did not meet tolerance")
@@ -393,7 +400,7 @@ def run_bench(quick: bool = False, progress=None, fmu: bool = True) -> BenchResu
         if not fmu:
             continue
         try:  # a step budget, so that a size that does not settle costs seconds, not minutes
-            ker, run, _ = _kernel_runner(q, "ideal", cold=True, max_steps=20_000)
+            ker, run, _ = kernel_runner(q, "ideal", cold=True, max_steps=20_000)
             try:
                 t, (u, settled) = _median_time(lambda: run(q), repeat)
                 res.scaling["kernel_ideal"][k] = t if settled else float("nan")
@@ -405,7 +412,7 @@ def run_bench(quick: bool = False, progress=None, fmu: bool = True) -> BenchResu
         if k > fmu_k_max:
             continue
         try:
-            inst, run, export_s = _fmu_runner(q, "ideal", tmp)
+            inst, run, export_s = fmu_runner(q, "ideal", tmp)
         except Exception as exc:  # compile limits at large k are a finding, not a crash
             res.notes.append(f"fmu at k = {k}: export failed ({str(exc)[:120]})")
             res.scaling["fmu_ideal"][k] = float("nan")
