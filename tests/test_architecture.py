@@ -18,7 +18,7 @@ import collections
 import functools
 from pathlib import Path
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = next(p for p in Path(__file__).resolve().parents if (p / "pdnn_circuit" / "__init__.py").is_file())
 PKG = ROOT / "pdnn_circuit"
 LAYERS = ("core", "circuit", "native", "export", "crosscheck", "loop", "studies", "bench", "cli")
 OUTSIDE_LAYERS = {"pdnn_circuit", "pdnn_circuit.__main__"}  # the package's face: they may import any layer
