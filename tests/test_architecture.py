@@ -43,10 +43,7 @@ ALLOWED_PRIVATE = {
 # Upward imports of the SPICE and Modelica writers into crosscheck/: the ngspice and rumoca
 # drivers still sit beside the writers on this branch's base; main has moved them into
 # crosscheck/ (commit 7f0617f), so drop these entries when this branch is merged.
-ALLOWED_UPWARD = {
-    ("pdnn_circuit.export.spice", "pdnn_circuit.crosscheck.common"),
-    ("pdnn_circuit.export.modelica", "pdnn_circuit.crosscheck.common"),
-}
+ALLOWED_UPWARD: set = set()
 
 
 def _modules() -> dict[str, Path]:

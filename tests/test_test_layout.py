@@ -48,8 +48,6 @@ UNIT_TESTS = {
 # public, the lowered board replaces the emulator's matrices): (test file, name) -> why it is
 # still here. The test fails once an entry is no longer needed: then delete it.
 PENDING = {
-    ("export/test_modelica.py", "_circuit_args"): "pdnn_circuit.cli.main: the CLI's circuit flags",
-    ("export/test_spice.py", "_circuit_args"): "pdnn_circuit.cli.main: the CLI's circuit flags",
     ("export/test_modelica.py", "_MA"): "pdnn_circuit.circuit.emulator: the model's A-bank matrix",
 }
 
