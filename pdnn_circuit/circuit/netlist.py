@@ -34,15 +34,14 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from pdnn_circuit.circuit.roles import (BANK_INPUT, BANK_NET, BANK_SUMMER, INTEGRATOR, LIMITER, SUMMER_INPUTS,
+                                        SUMMER_ROLES)
 from pdnn_circuit.core.lvi import LVI
 
 __all__ = ["Component", "Netlist", "build_netlist", "KINDS", "SUMMER_ROLES"]
 
 KINDS = ("integrator", "limiter", "multiplier", "summer")
 """Component kinds of Fig. 1 (sources of the programmable inputs are not counted)."""
-
-SUMMER_ROLES = ("Md", "s", "e", "MTe", "r")
-"""The five summers of each neuron, in signal order."""
 
 
 @dataclass(frozen=True)
@@ -60,6 +59,16 @@ class Component:
         (the programmable input it multiplies by, e.g. ``M[3,7]``); a summer's ``role``
         and per-input ``signs``; a limiter's ``lo``/``hi`` sources
     index : tuple — position in the lowered arrays (``(i, j)`` or ``(i,)``, 0-based)
+    role : str — the role of its output net (:mod:`pdnn_circuit.circuit.roles`): ``mA``/``mB``
+        for a multiplier, ``Md``, ``s``, ``e``, ``MTe``, ``r`` for a summer, ``g`` for a
+        limiter, ``d`` for an integrator
+    bank : str — a multiplier's bank, ``A`` (``M_ij d_j``) or ``B`` (``M_ji e_j``); ``""``
+        for the other kinds
+    input_roles : tuple of str — the role of each input net, in the order of ``inputs``
+        (``p`` for the programmable source of Σ2)
+
+    The renderers and the realisation read a component's role, bank and index from these
+    fields; its name is for people (listings, comments in generated files).
     """
 
     kind: str
@@ -69,6 +78,9 @@ class Component:
     neuron: int
     params: tuple = ()
     index: tuple = ()
+    role: str = ""
+    bank: str = ""
+    input_roles: tuple = ()
 
     def param(self, key, default=None):
         for k, v in self.params:
@@ -121,7 +133,8 @@ class Netlist:
                 "multipliers": c["multiplier"], "summers": c["summer"]}
 
     def summers_by_role(self) -> dict:
-        return dict(Counter(c.param("role") for c in self.of_kind("summer")))
+        """Summers per role (``Md``, ``s``, ``e``, ``MTe``, ``r``), in the order met."""
+        return dict(Counter(c.role for c in self.of_kind("summer")))
 
     def operations(self) -> int:
         """Arithmetic operations per evaluation of the circuit's right-hand side,
@@ -172,20 +185,22 @@ def _idx(*ij):
     return ",".join(str(a + 1) for a in ij)
 
 
-def _weighted_sum(comps, i, mask_row, bank, src, weight_of, role) -> bool:
-    """Append neuron i's multiplier bank ``bank`` (inputs ``src[j]``, weights
-    ``weight_of(j)``) and the summer ``role`` that adds their outputs; False when the
-    bank is empty (then there is no summer either)."""
+def _weighted_sum(comps, i, mask_row, bank, weight_of) -> bool:
+    """Append neuron i's multiplier bank ``bank`` (inputs ``BANK_INPUT[bank][j]``, weights
+    ``weight_of(j)``) and the summer ``BANK_SUMMER[bank]`` that adds their outputs; False
+    when the bank is empty (then there is no summer either)."""
+    src, role, mrole = BANK_INPUT[bank], BANK_SUMMER[bank], BANK_NET[bank]
     nets = []
     for j in np.flatnonzero(mask_row):
         j = int(j)
-        net = f"m{bank}[{_idx(i, j)}]"
+        net = f"{mrole}[{_idx(i, j)}]"
         comps.append(Component("multiplier", f"mul{bank}[{_idx(i, j)}]", (f"{src}[{_idx(j)}]",), net, i + 1,
-                               (("weight", weight_of(j)),), (i, j)))
+                               (("weight", weight_of(j)),), (i, j), mrole, bank, (src,)))
         nets.append(net)
     if nets:
         comps.append(Component("summer", f"sum{role}[{_idx(i)}]", tuple(nets), f"{role}[{_idx(i)}]", i + 1,
-                               (("role", role), ("signs", (1,) * len(nets))), (i,)))
+                               (("role", role), ("signs", (1,) * len(nets))), (i,), role, "",
+                               (mrole,) * len(nets)))
     return bool(nets)
 
 
@@ -248,32 +263,37 @@ def _cached_components(k, mask_bytes):
 
 def _components(k, maskA, maskB) -> tuple:
     comps = []
+    s_roles, e_roles, r_roles = SUMMER_INPUTS["s"], SUMMER_INPUTS["e"], SUMMER_INPUTS["r"]
     for i in range(k):
         I = _idx(i)
         nb = i + 1
         # 1. Σ1: (M d)_i from the A multipliers
-        s_inputs, s_signs = [f"d[{I}]"], [1]
-        if _weighted_sum(comps, i, maskA[i], "A", "d", lambda j: f"M[{_idx(i, j)}]", "Md"):
+        s_inputs, s_signs, s_in_roles = [f"d[{I}]"], [1], [s_roles[0]]
+        if _weighted_sum(comps, i, maskA[i], "A", lambda j: f"M[{_idx(i, j)}]"):
             s_inputs.append(f"Md[{I}]")
             s_signs.append(-1)
+            s_in_roles.append(s_roles[1])
         s_inputs.append(f"p[{I}]")
         s_signs.append(-1)
+        s_in_roles.append(s_roles[2])
         # 2. Σ2: s_i = d_i − Md_i − p_i, the limiter's input
         comps.append(Component("summer", f"sums[{I}]", tuple(s_inputs), f"s[{I}]", nb,
-                               (("role", "s"), ("signs", tuple(s_signs))), (i,)))
+                               (("role", "s"), ("signs", tuple(s_signs))), (i,), "s", "", tuple(s_in_roles)))
         # 3. limiter P(s_i) on [lo_i, hi_i]
         comps.append(Component("limiter", f"lim[{I}]", (f"s[{I}]",), f"g[{I}]", nb,
-                               (("lo", f"lo[{I}]"), ("hi", f"hi[{I}]")), (i,)))
+                               (("lo", f"lo[{I}]"), ("hi", f"hi[{I}]")), (i,), LIMITER, "", ("s",)))
         # 4. Σ3: e_i = g_i − d_i
         comps.append(Component("summer", f"sume[{I}]", (f"g[{I}]", f"d[{I}]"), f"e[{I}]", nb,
-                               (("role", "e"), ("signs", (1, -1))), (i,)))
+                               (("role", "e"), ("signs", (1, -1))), (i,), "e", "", e_roles))
         # 5. Σ4: (Mᵀ e)_i from the B multipliers, Σ5: r_i = e_i + (Mᵀe)_i
-        r_inputs, r_signs = [f"e[{I}]"], [1]
-        if _weighted_sum(comps, i, maskB[i], "B", "e", lambda j: f"M[{_idx(j, i)}]", "MTe"):
+        r_inputs, r_signs, r_in_roles = [f"e[{I}]"], [1], [r_roles[0]]
+        if _weighted_sum(comps, i, maskB[i], "B", lambda j: f"M[{_idx(j, i)}]"):
             r_inputs.append(f"MTe[{I}]")
             r_signs.append(1)
+            r_in_roles.append(r_roles[1])
         comps.append(Component("summer", f"sumr[{I}]", tuple(r_inputs), f"r[{I}]", nb,
-                               (("role", "r"), ("signs", tuple(r_signs))), (i,)))
+                               (("role", "r"), ("signs", tuple(r_signs))), (i,), "r", "", tuple(r_in_roles)))
         # 6. integrator λ ḋ_i = r_i
-        comps.append(Component("integrator", f"int[{I}]", (f"r[{I}]",), f"d[{I}]", nb, (), (i,)))
+        comps.append(Component("integrator", f"int[{I}]", (f"r[{I}]",), f"d[{I}]", nb, (), (i,), INTEGRATOR, "",
+                               ("r",)))
     return tuple(comps)

@@ -22,6 +22,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from pdnn_circuit.circuit.netlist import Netlist
+from pdnn_circuit.circuit.roles import BANK_SUMMER, SUMMER_ROLES
 from pdnn_circuit.circuit.spec import CircuitSpec
 
 __all__ = ["Realization", "realize", "realize_like", "summer_poles", "XI_ORDER"]
@@ -147,11 +148,12 @@ def realize(netlist: Netlist, spec: CircuitSpec, seed=0, batch: int = 1, start: 
     """Draw the component values of ``batch`` instances of ``netlist`` from ``seed``.
 
     The structure (which multipliers and summers exist, each summer's inputs) is read
-    from the netlist's components. Instance ``b`` is board number ``start + b`` of the
-    seed: its values come from its own generator ``default_rng([seed, start + b])`` in a
-    fixed order, so a board does not depend on the batch it is drawn in — board 0 of a
-    seed is what ``solve(..., seed=seed)`` runs, and Monte Carlo samples do not change
-    with the chunk size.
+    from the netlist's components: their ``kind``, ``role``, ``bank`` and ``index``
+    fields. Instance ``b`` is board number ``start + b`` of the seed: its values come
+    from its own generator ``default_rng([seed, start + b])`` in a fixed order, so a
+    board does not depend on the batch it is drawn in — board 0 of a seed is what
+    ``solve(..., seed=seed)`` runs, and Monte Carlo samples do not change with the chunk
+    size.
     """
     if not isinstance(netlist, Netlist):
         raise TypeError(f"netlist: expected a Netlist, got {type(netlist).__name__}")
@@ -163,18 +165,17 @@ def realize(netlist: Netlist, spec: CircuitSpec, seed=0, batch: int = 1, start: 
     maskB = np.zeros((k, k), dtype=bool)
     hasMd = np.zeros(k, dtype=bool)
     hasMTe = np.zeros(k, dtype=bool)
-    n_in = np.zeros((5, k))
-    role_row = {r: i for i, r in enumerate(("Md", "s", "e", "MTe", "r"))}
+    n_in = np.zeros((len(SUMMER_ROLES), k))
+    role_row = {r: i for i, r in enumerate(SUMMER_ROLES)}
+    bank_mask = {"A": maskA, "B": maskB}
+    has_summer = {BANK_SUMMER["A"]: hasMd, BANK_SUMMER["B"]: hasMTe}
     for comp in netlist.components:
         if comp.kind == "multiplier":
-            (maskA if comp.name.startswith("mulA") else maskB)[comp.index] = True
+            bank_mask[comp.bank][comp.index] = True
         elif comp.kind == "summer":
-            role = comp.param("role")
-            n_in[role_row[role], comp.index[0]] = len(comp.inputs)
-            if role == "Md":
-                hasMd[comp.index] = True
-            elif role == "MTe":
-                hasMTe[comp.index] = True
+            n_in[role_row[comp.role], comp.index[0]] = len(comp.inputs)
+            if comp.role in has_summer:
+                has_summer[comp.role][comp.index] = True
     noise_gain = 1.0 + n_in  # unit-weight summing amplifiers
     if seed is None:
         seed = int(np.random.SeedSequence().entropy)

@@ -14,12 +14,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from pdnn_circuit.circuit.roles import NET_ROLES
 from pdnn_circuit.core.lvi import LVI, project
 
 __all__ = ["ideal_nets", "net_peaks", "choose_scale", "Headroom", "NET_ROLES"]
-
-NET_ROLES = ("d", "mA", "Md", "s", "g", "e", "mB", "MTe", "r")
-"""Net families of a neuron in signal order (``mA``/``mB`` are the multiplier outputs)."""
 
 
 def ideal_nets(lvi: LVI, D: np.ndarray) -> dict:
@@ -39,7 +37,8 @@ def ideal_nets(lvi: LVI, D: np.ndarray) -> dict:
     absM = np.abs(M)
     mA = np.max(absM[None, :, :] * np.abs(D)[:, None, :], axis=2)
     mB = np.max(absM.T[None, :, :] * np.abs(e)[:, None, :], axis=2)
-    return {"d": D, "mA": mA, "Md": Md, "s": s, "g": g, "e": e, "mB": mB, "MTe": MTe, "r": r}
+    nets = {"d": D, "mA": mA, "Md": Md, "s": s, "g": g, "e": e, "mB": mB, "MTe": MTe, "r": r}
+    return {role: nets[role] for role in NET_ROLES}
 
 
 def net_peaks(nets: dict) -> dict:
