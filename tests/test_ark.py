@@ -137,7 +137,8 @@ def test_log_fraction_is_exact_for_an_exponential():
 @pytest.fixture(scope="module")
 def typical_model():
     qp = example_problem("paper-circle")
-    net, real, kappa, _ = prepare(qp, "typical", seed=0)
+    board = prepare(qp, "typical", seed=0)
+    net, real, kappa = board.netlist, board.real, board.kappa
     return program(real, net.lvi, kappa)
 
 
@@ -193,6 +194,7 @@ def test_integrator_name_is_checked(typical_model):
 
 def test_ark_on_a_board_without_poles_is_refused():
     qp = example_problem("paper-circle")
-    net, real, kappa, _ = prepare(qp, "ideal", seed=0)
+    board = prepare(qp, "ideal", seed=0)
+    net, real, kappa = board.netlist, board.real, board.kappa
     with pytest.raises(ValueError, match="needs summer poles"):
         run_model(program(real, net.lvi, kappa), tol=1e-6, t_max=1e-5, integrator="ark")

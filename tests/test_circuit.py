@@ -168,7 +168,8 @@ PERTURBED = [
 def test_perturbed_circuit_solves_perturbed_projection_equation(example, spec, seed):
     qp = example_problem(example)
     ideal = solve(qp, tol=1e-11)
-    net, real, kappa, _ = prepare(qp, spec, seed=seed)
+    board = prepare(qp, spec, seed=seed)
+    net, real, kappa = board.netlist, board.real, board.kappa
     model = program(real, net.lvi, kappa)
     run = run_model(model, tol=1e-11, t_max=1e-3)
     assert run.status == "settled"
@@ -200,7 +201,8 @@ def test_typical_circuit_solves_paper_qp_near_optimum(paper_qp, paper_ref):
 
 def test_batch_instances_match_single_instances(paper_qp):
     spec = PRESETS["typical"].with_(gbw=INF)
-    net, real, kappa, _ = prepare(paper_qp, spec, seed=7, batch=3)
+    board = prepare(paper_qp, spec, seed=7, batch=3)
+    net, real, kappa = board.netlist, board.real, board.kappa
     run = run_model(program(real, net.lvi, kappa), tol=1e-9, t_max=1e-3)
     for b in range(3):
         single = run_model(program(real.instance(b), net.lvi, kappa), tol=1e-9, t_max=1e-3)
@@ -277,7 +279,8 @@ def test_pole_stability_explains_the_oscillation():
     for name, sparse, stable in (("paper-lane-change", False, False), ("paper-lane-change", True, True),
                                  ("paper-circle", False, True)):
         qp = example_problem(name)
-        net, real, kappa, _ = prepare(qp, "typical", seed=0, sparse=sparse)
+        board = prepare(qp, "typical", seed=0, sparse=sparse)
+        net, real, kappa = board.netlist, board.real, board.kappa
         model = program(real, net.lvi, kappa)
         st = pole_stability(model)
         assert st.stable == stable, (name, sparse, st)

@@ -209,7 +209,8 @@ def test_typical_trajectory_agrees_with_emulator(paper_fmus, paper_qp):
     points lies in a tube of 1e-6 (relative to max(1, |d|)), and the end points agree."""
     from pdnn_circuit.circuit.emulator import prepare, program, run_model
 
-    net, real, kappa, _ = prepare(paper_qp, "typical", seed=0)
+    board = prepare(paper_qp, "typical", seed=0)
+    net, real, kappa = board.netlist, board.real, board.kappa
     model = program(real, net.lvi, kappa)
     run = run_model(model, tol=1e-6, t_max=1e-3, record=True)
     assert run.status == "settled"
@@ -464,7 +465,8 @@ def test_convergence_rate_output_equals_emulator_fit(paper_fmus, paper_qp, circu
     by well under 1 %; NaN before the first step."""
     from pdnn_circuit.circuit.emulator import prepare, program, run_model
 
-    net, real, kappa, _ = prepare(paper_qp, circuit, seed=0)
+    board = prepare(paper_qp, circuit, seed=0)
+    net, real, kappa = board.netlist, board.real, board.kappa
     run = run_model(program(real, net.lvi, kappa), tol=1e-6, t_max=1e-3, record=True)
     ref = run.convergence_rate(0, 1e-6)
     one = Slave(paper_fmus[circuit].path)

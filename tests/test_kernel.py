@@ -44,7 +44,8 @@ def test_kernel_ark_mirrors_emulator_ark(gcc, paper_qp, seed):
     from pdnn_circuit.circuit.emulator import prepare, program, run_model
     from pdnn_circuit.native.kernel import CircuitKernel
 
-    net, real, kappa, _ = prepare(paper_qp, "typical", seed=seed)
+    board = prepare(paper_qp, "typical", seed=seed)
+    net, real, kappa = board.netlist, board.real, board.kappa
     run = run_model(program(real, net.lvi, kappa), tol=TOL, t_max=1e-3)
     assert run.status == "settled" and run.rejected > 0  # rejections are part of what is compared
     ker = CircuitKernel(paper_qp, "typical", seed=seed, tol=TOL)
@@ -63,7 +64,8 @@ def test_kernel_equals_emulator_on_paper_qp(gcc, paper_qp, circuit):
     from pdnn_circuit.circuit.emulator import prepare, program, run_model
     from pdnn_circuit.native.kernel import CircuitKernel
 
-    net, real, kappa, _ = prepare(paper_qp, circuit, seed=0)
+    board = prepare(paper_qp, circuit, seed=0)
+    net, real, kappa = board.netlist, board.real, board.kappa
     run = run_model(program(real, net.lvi, kappa), tol=TOL, t_max=1e-3, record=True)
     assert run.status == "settled"
     ker = CircuitKernel(paper_qp, circuit, seed=0, tol=TOL)
@@ -111,9 +113,10 @@ def test_kernel_boards_equal_emulator_boards(gcc, paper_qp):
     from pdnn_circuit.native.kernel import run_boards
     from pdnn_circuit.circuit.realization import realize
 
-    net, real, kappa, _ = prepare(paper_qp, "typical", seed=5)
+    board = prepare(paper_qp, "typical", seed=5)
+    net, real, kappa = board.netlist, board.real, board.kappa
     boards = realize(net, real.spec, seed=5, batch=4)
-    d, st, steps, status, _ = run_boards(net, boards, net.lvi, kappa, tol=TOL, threads=2)
+    d, st, steps, status, _ = run_boards(board.with_boards(boards), tol=TOL, threads=2)
     assert np.all(status == 0) and np.all(np.isfinite(st))
     for b in range(4):
         one = realize(net, real.spec, seed=5, batch=1, start=b)
@@ -142,12 +145,12 @@ def test_kernel_cache_and_errors(gcc, tmp_path, monkeypatch, paper_qp):
 
     monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path))
     monkeypatch.setattr(kernel, "_LIBS", {})
-    net, real, _, _ = prepare(paper_qp, "ideal")
-    lib = kernel.load_kernel(net, real)
+    board = prepare(paper_qp, "ideal")
+    lib = kernel.load_kernel(board)
     assert lib.path.startswith(str(tmp_path / "pdnn-circuit" / "kernels"))
-    assert kernel.load_kernel(net, real) is lib
+    assert kernel.load_kernel(board) is lib
     monkeypatch.setattr(kernel, "_LIBS", {})
-    assert kernel.load_kernel(net, real).path == lib.path  # from the disk cache, not rebuilt
+    assert kernel.load_kernel(board).path == lib.path  # from the disk cache, not rebuilt
     ker = kernel.CircuitKernel(paper_qp, "ideal")
     try:
         lvi = paper_qp.to_lvi()

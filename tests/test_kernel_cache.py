@@ -40,8 +40,8 @@ import numpy as np
 from pdnn_circuit import QP
 from pdnn_circuit.native import kernel
 from pdnn_circuit.circuit.emulator import prepare
-net, real, _, _ = prepare(QP(W=np.eye(1), c=-np.ones(1)), "ideal")
-lib = kernel.load_kernel(net, real)
+board = prepare(QP(W=np.eye(1), c=-np.ones(1)), "ideal")
+lib = kernel.load_kernel(board)
 print(lib.path, lib.k)
 """
 
@@ -74,8 +74,8 @@ def _isolate(mp, tmp):
 
 @pytest.fixture(scope="module")
 def tiny():
-    """The netlist and board of a one-variable QP (k = 1: the quickest kernel to build)."""
-    return prepare(QP(W=np.eye(1), c=-np.ones(1)), "ideal")[:2]
+    """The lowered board of a one-variable QP (k = 1: the quickest kernel to build)."""
+    return prepare(QP(W=np.eye(1), c=-np.ones(1)), "ideal")
 
 
 @pytest.fixture(scope="module")
@@ -85,7 +85,7 @@ def built(tmp_path_factory, tiny):
     tmp = tmp_path_factory.mktemp("built")
     with pytest.MonkeyPatch.context() as mp:
         _isolate(mp, tmp)
-        lib = kernel.load_kernel(*tiny)
+        lib = kernel.load_kernel(tiny)
     return os.path.dirname(os.path.dirname(lib.path)), lib.path
 
 

@@ -70,7 +70,8 @@ def test_model_holds_the_emulator_values(paper):
     from pdnn_circuit.circuit.emulator import prepare, program
 
     text = modelica_model(paper, circuit="typical", seed=1)
-    net, real, kappa, _ = prepare(paper, "typical", seed=1)
+    board = prepare(paper, "typical", seed=1)
+    net, real, kappa = board.netlist, board.real, board.kappa
     model = program(real, net.lvi, kappa)
 
     def vec(name):
@@ -84,7 +85,7 @@ def test_model_holds_the_emulator_values(paper):
     assert np.array_equal(vec("loV"), model.lo_v[0])
     assert f"parameter Real kappa(unit = \"V\") = {kappa!r}" in text or "%.17g" % kappa in text
     # the saturable multipliers are written out one by one, the others as a matrix product
-    n_sat = int(saturable(model._MA[0], real.omA[0], real.spec.rail).sum())
+    n_sat = int(saturable(board.MA[0], real.omA[0], real.spec.rail).sum())
     assert 0 < n_sat < 30 * 30
     assert text.count("omA") == 0 and "GA*d + cA" in text
 

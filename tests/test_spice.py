@@ -67,7 +67,7 @@ def test_deck_is_deterministic(circuit, paper_qp):
 
 
 def test_deck_has_one_element_group_per_component(paper_qp):
-    net, real, kappa, _ = emulator.prepare(paper_qp, "typical", seed=0, sparse=True)
+    net = emulator.prepare(paper_qp, "typical", seed=0, sparse=True).netlist
     text = spice.spice_deck(paper_qp, circuit="typical", seed=0, sparse=True, t_end=5e-5)
     cnt = net.counts()
     assert len(re.findall(r"^Bm[ab]_\d+_\d+ ", text, flags=re.M)) == cnt["multipliers"]
@@ -137,7 +137,8 @@ def test_paper_qp_typical_inside_emulator_tube(ngspice, paper_qp):
 def test_rail_saturation_agrees(ngspice, paper_qp):
     """A 1 V rail at κ = 15 V/unit: integrators hold at the rail and summers clip."""
     spec = PRESETS["ideal"].with_(name="rail1", rail=1.0, scale=15.0)
-    net, real, kappa, _ = emulator.prepare(paper_qp, spec, seed=0, sparse=True)
+    board = emulator.prepare(paper_qp, spec, seed=0, sparse=True)
+    net, real, kappa = board.netlist, board.real, board.kappa
     model = emulator.program(real, net.lvi, kappa)
     run = emulator.run_model(model, tol=1e-9, t_max=1e-3, record=True)
     sat = model.headroom(run.ys).saturated
@@ -153,7 +154,7 @@ def test_offsets_and_bandwidth_agree(ngspice, seed):
     spec = PRESETS["ideal"].with_(name="os-bw", rail=10.0, gbw=20e6, int_offset=1e-3, sum_offset=1e-3,
                                   mul_offset=1e-3, sum_gain_tol=1e-3, int_dc_gain=1e4, scale=1.0)
     qp = small_qp(seed)
-    net, real, _, _ = emulator.prepare(qp, spec, seed=seed)
+    real = emulator.prepare(qp, spec, seed=seed).real
     assert real.has_bandwidth and np.any(real.oI != 0) and np.any(real.o2 != 0)
     res = spice.crosscheck_ngspice(qp, circuit=spec, seed=seed, stop_on_settle=True)
     assert_agrees(res)

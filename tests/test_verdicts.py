@@ -99,7 +99,8 @@ def test_rest_status_of_a_clean_board_is_solved():
     from pdnn_circuit.circuit.emulator import prepare, program
 
     lvi = QP01.to_lvi()
-    _, real, kappa, _ = prepare(lvi, CircuitSpec(name="auto", rail=1.0))
+    board = prepare(lvi, CircuitSpec(name="auto", rail=1.0))
+    real, kappa = board.real, board.kappa
     model = program(real, lvi, kappa)
     assert rest_status(model, np.array([0.0, 1.0]), True) == ("solved", [])
     assert rest_status(model, np.array([0.0, 1.0]), False) == ("not_settled", [])

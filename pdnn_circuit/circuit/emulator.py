@@ -1,7 +1,9 @@
 """The circuit emulator: a netlist with its component values, as a vectorised ODE.
 
-:class:`CircuitModel` is a :class:`~pdnn_circuit.circuit.realization.Realization` (the board)
-programmed with an LVI's ``M, p, lo, hi`` at a signal scale κ (V per unit). Its state is
+:class:`CircuitModel` runs a lowered :class:`~pdnn_circuit.circuit.board.Board`: the drawn
+component values of ``B`` boards programmed with an LVI's ``M, p, lo, hi`` at a signal
+scale κ (V per unit); :func:`prepare` lowers a problem (:func:`~pdnn_circuit.circuit.board.lower`)
+and :func:`program` wraps a board, or drawn boards with new inputs. Its state is
 the integrator outputs (V) and, when the summers have finite bandwidth, the summer
 outputs. Time runs in units of the nominal λ; with every non-ideality off the
 right-hand side is exactly eq. (32).
@@ -19,18 +21,17 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from pdnn_circuit.circuit.board import Board, lower
+from pdnn_circuit.circuit.realization import Realization, realize_like
+from pdnn_circuit.circuit.roles import STATE_ROLES, SUMMER_ROLES
+from pdnn_circuit.circuit.scaling import Headroom, choose_scale
+from pdnn_circuit.circuit.spec import get_spec
 from pdnn_circuit.core.lvi import LVI
-from pdnn_circuit.circuit.netlist import Netlist, build_netlist
 from pdnn_circuit.core.ode import integrate
 from pdnn_circuit.core.qp import QP
-from pdnn_circuit.circuit.realization import Realization, realize, realize_like
-from pdnn_circuit.circuit.scaling import Headroom, choose_scale
-from pdnn_circuit.circuit.spec import CircuitSpec, get_spec
 
 __all__ = ["CircuitModel", "program", "solve_circuit", "run_model", "ModelRun", "pole_stability",
            "PoleStability", "saturation_message"]
-
-_ROLES = ("Md", "s", "e", "MTe", "r")
 
 
 def _sat(x, rail):
@@ -56,47 +57,46 @@ def _soft_clip(x, lo, hi, knee):
 
 @dataclass(eq=False)
 class CircuitModel:
-    """A realised circuit programmed with one LVI (volts, time in units of λ).
+    """A lowered board as a vectorised ODE (volts, time in units of λ).
+
+    Reads only its :class:`~pdnn_circuit.circuit.board.Board`: the drawn values of its
+    ``B`` boards, the programmed LVI and the scale.
 
     Attributes
     ----------
-    real : Realization — the board (B instances)
-    lvi : LVI — the programmed problem (problem units)
-    kappa : float — signal scale, V per problem unit
-    p_v, lo_v, hi_v : ndarray (k,) — programmed sources, V (``±inf`` → ``±rail``)
+    board : Board — the programmed circuit
+    real : Realization — the drawn boards (``board.real``)
+    lvi : LVI — the programmed problem, problem units (``board.lvi``)
+    kappa : float — signal scale, V per problem unit (``board.kappa``)
+    p_v, lo_v, hi_v : ndarray — programmed sources, V (``board.p_v`` (k,), ``board.lo_v``,
+        ``board.hi_v`` (B, k); ``±inf`` → ``±rail``)
     """
 
-    real: Realization
-    lvi: LVI
-    kappa: float
+    board: Board
+    real: Realization = field(init=False)
+    lvi: LVI = field(init=False)
+    kappa: float = field(init=False)
     p_v: np.ndarray = field(init=False)
     lo_v: np.ndarray = field(init=False)
     hi_v: np.ndarray = field(init=False)
 
     def __post_init__(self):
-        s = self.real.spec
-        lvi, kap = self.lvi, self.kappa
-        rail = s.rail
-        self.p_v = kap * lvi.p
-        lo, hi = kap * lvi.lo, kap * lvi.hi
-        if np.isfinite(rail):
-            lo = np.where(np.isfinite(lo), lo, -rail)
-            hi = np.where(np.isfinite(hi), hi, rail)
-        self.lo_v = lo[None, :] + self.real.dlo
-        self.hi_v = hi[None, :] + self.real.dhi
-        R = self.real
-        M = lvi.M
-        self._MA = R.gmA * (M * R.maskA)[None]          # multiplier gains × weights
-        self._GA = R.gsA * self._MA                      # through Σ1's input gains
-        self._cA = np.einsum("bij,bij->bi", R.gsA, R.omA) + R.o1
-        self._MB = R.gmB * (M.T * R.maskB)[None]
-        self._GB = R.gsB * self._MB
-        self._cB = np.einsum("bij,bij->bi", R.gsB, R.omB) + R.o4
-        self._maxMA = np.max(np.abs(self._MA), axis=2)  # (B, k) per-neuron max |gain·weight|
-        self._maxMB = np.max(np.abs(self._MB), axis=2)
-        self._bw = R.has_bandwidth
-        self._A0 = s.int_dc_gain
-        self._sr = s.slew_rate * s.lam  # V per λ
+        bd = self.board
+        if not isinstance(bd, Board):
+            raise TypeError(f"board: expected a Board, got {type(bd).__name__}")
+        self.real, self.lvi, self.kappa = bd.real, bd.lvi, bd.kappa
+        self.p_v, self.lo_v, self.hi_v = bd.p_v, bd.lo_v, bd.hi_v
+        # the hot path's arrays, looked up once
+        self._MA, self._GA, self._cA, self._maxMA = bd.MA, bd.GA, bd.cA, bd.maxMA
+        self._MB, self._GB, self._cB, self._maxMB = bd.MB, bd.GB, bd.cB, bd.maxMB
+        self._bw = bd.has_bandwidth
+        self._A0 = bd.int_dc_gain
+        self._sr = bd.slew_per_lambda  # V per λ
+
+    @property
+    def has_bandwidth(self) -> bool:
+        """Whether the summers have output poles (then they are states)."""
+        return self._bw
 
     # ------------------------------------------------------------------ shape
     @property
@@ -121,7 +121,7 @@ class CircuitModel:
         if not self._bw:
             return v
         nets = self.nets_algebraic(v)
-        return np.concatenate([v] + [nets[r] for r in _ROLES], axis=1)
+        return np.concatenate([v] + [nets[r] for r in SUMMER_ROLES], axis=1)
 
     # ------------------------------------------------------------- evaluation
     def _multA(self, v):
@@ -287,7 +287,7 @@ class CircuitModel:
         nets = self.nets(y)
         knee = 10.0 * self.real.spec.lim_knee
         out = []
-        for role in ("d", "Md", "s", "e", "MTe", "r"):
+        for role in STATE_ROLES:
             x = nets[role][0]
             hit = np.abs(x) >= top
             if role == "s":
@@ -312,7 +312,7 @@ class CircuitModel:
     def headroom(self, ys, b: int = 0) -> Headroom:
         """Peaks and saturated nets over recorded states ``ys`` (T, B, n_states) of instance ``b``."""
         rail = self.real.spec.rail
-        one = self if self.B == 1 else program(self.real.instance(b), self.lvi, self.kappa)
+        one = self if self.B == 1 else CircuitModel(self.board.instance(b))
         Y = np.asarray(ys)[:, b, :]
         nets = one.nets(Y)  # the T states as a batch of one board
         peaks, sat = {}, []
@@ -337,11 +337,25 @@ class CircuitModel:
         return Headroom(rail=rail, peaks=peaks, saturated=sat)
 
 
-def program(real: Realization, lvi: LVI, kappa: float) -> CircuitModel:
-    """Program a realised board with an LVI at scale κ (V/unit)."""
-    if real.k != lvi.k:
-        raise ValueError(f"lvi: has k = {lvi.k}, the circuit has {real.k} neurons")
-    return CircuitModel(real=real, lvi=lvi, kappa=float(kappa))
+def program(real, lvi: LVI | None = None, kappa: float | None = None) -> CircuitModel:
+    """The numpy model of a board.
+
+    ``program(board)`` runs a :class:`~pdnn_circuit.circuit.board.Board` as it is;
+    ``program(board, lvi, kappa)`` re-programs it (:meth:`Board.programmed`);
+    ``program(real, lvi, kappa)`` programs drawn boards (a
+    :class:`~pdnn_circuit.circuit.realization.Realization`) without their netlist — the
+    model needs only the arrays.
+    """
+    if isinstance(real, Board):
+        board = real if lvi is None and kappa is None else real.programmed(
+            real.lvi if lvi is None else lvi, kappa)
+    else:
+        if lvi is None or kappa is None:
+            raise ValueError("program: a Realization needs the lvi and kappa to program it with")
+        if real.k != lvi.k:
+            raise ValueError(f"lvi: has k = {lvi.k}, the circuit has {real.k} neurons")
+        board = Board(netlist=None, real=real, lvi=lvi, kappa=float(kappa))
+    return CircuitModel(board)
 
 
 @dataclass
@@ -440,22 +454,15 @@ def run_model(model: CircuitModel, *, tol: float, t_max: float, d0=None, max_ste
                     qs=np.asarray(run.qs) / model.kappa if record else None)
 
 
-def prepare(qp_or_lvi, circuit, *, seed=0, sparse=False, batch=1, lam=None):
-    """Netlist, realisation and scale for a problem: ``(netlist, real, kappa, peaks)``."""
-    spec = get_spec(circuit)
-    if lam is not None and lam != spec.lam:
-        spec = spec.with_(lam=float(lam))
-    lvi = qp_or_lvi.to_lvi() if isinstance(qp_or_lvi, QP) else qp_or_lvi
-    net = build_netlist(lvi, sparse=sparse)
-    real = realize(net, spec, seed=seed, batch=batch)
-    peaks = None
-    if spec.scale == "auto" and not np.isfinite(spec.rail):
-        kappa = 1.0  # what choose_scale gives without rails, without its ideal run
-    elif spec.scale == "auto":
-        kappa, peaks = choose_scale(lvi, spec.rail, spec.headroom)
-    else:
-        kappa = float(spec.scale)
-    return net, real, kappa, peaks
+def prepare(qp_or_lvi, circuit, *, seed=0, sparse=False, batch=1, lam=None) -> Board:
+    """The lowered board of a problem: :func:`pdnn_circuit.circuit.board.lower`.
+
+    Returns
+    -------
+    Board — ``.netlist``, ``.real`` (``batch`` drawn boards), ``.kappa`` (V/unit),
+    ``.peaks`` (the ideal run's net peaks behind an auto scale, or None), ``.lvi``.
+    """
+    return lower(qp_or_lvi, circuit, seed=seed, sparse=sparse, batch=batch, lam=lam)
 
 
 @dataclass
@@ -493,7 +500,7 @@ def pole_stability(model: CircuitModel, t_max: float = 1e5, eps: float = 1e-7,
     if model.B != 1 or not model._bw:
         raise ValueError("model: expected one board with summer poles (finite summer.gbw)")
     real = model.real
-    still = program(realize_like(real, gbw=np.inf), model.lvi, model.kappa)
+    still = CircuitModel(model.board.with_boards(realize_like(real, gbw=np.inf)))
     run = run_model(still, tol=1e-9, t_max=t_max * real.spec.lam, max_wall=max_wall)
     if run.status != "settled":
         raise ValueError(f"model: the board without summer poles does not settle either ({run.message})")
@@ -538,9 +545,9 @@ def solve_circuit(qp: QP, circuit, *, lam=None, tol=1e-6, seed=0, d0=None, t_max
 
     wall0 = time.perf_counter() if wall0 is None else wall0
     spec = get_spec(circuit)
-    net, real, kappa, _ = prepare(qp, spec, seed=seed, sparse=sparse, lam=lam)
-    spec = real.spec
-    model = program(real, net.lvi, kappa)
+    board = lower(qp, spec, seed=seed, sparse=sparse, lam=lam)
+    net, spec, kappa = board.netlist, board.spec, board.kappa
+    model = CircuitModel(board)
     t_max = DEFAULT_T_MAX_LAMBDA * spec.lam if t_max is None else t_max
     run = run_model(model, tol=tol, t_max=t_max, d0=d0, max_steps=max_steps, max_wall=max_wall,
                     record=True)

@@ -1,8 +1,8 @@
 """The emulator's circuit as Modelica source, and its cross-check with rumoca.
 
-One source of truth: the model is rendered from the same objects the emulator runs,
-``emulator.prepare(qp, spec, seed=seed, sparse=sparse)`` → ``(netlist, realization,
-κ, peaks)`` and ``emulator.program(real, lvi, κ)`` → :class:`~pdnn_circuit.circuit.emulator.CircuitModel`.
+One source of truth: the model is rendered from the same object the emulator runs, the
+lowered :class:`~pdnn_circuit.circuit.board.Board` of
+``emulator.prepare(qp, spec, seed=seed, sparse=sparse)`` (its board 0).
 Every array of the model (weights times gain factors, offsets, thresholds, time
 constants, poles) is a parameter holding that object's value for board 0 of the seed,
 printed repr-exact (``%.17g``), so the same input gives a byte-identical file.
@@ -33,8 +33,9 @@ out when the rail is infinite; ``.*`` elementwise; all per-neuron vectors of len
 A sparse netlist is rendered with the full k×k arrays: its pruned multipliers have
 weight 0 and offset 0 (the realization masks them), so they add exactly 0. Infinite
 values that need a number (the leak, slew rate and rail of the Integrator component,
-infinite thresholds of a hard clip) are 1e300, which changes no result in floating
-point.
+infinite thresholds of a hard clip) are written 1e300 (:mod:`pdnn_circuit.core.infinity`:
+``|x| ≥ 1e30`` is infinite, Modelica writes it as the package's 1e300), which changes no
+result in floating point.
 """
 
 from __future__ import annotations
@@ -50,15 +51,18 @@ from pathlib import Path
 
 import numpy as np
 
+from pdnn_circuit.circuit.roles import BANKS, BANK_INPUT, SUMMER_ROLES
 from pdnn_circuit.core.atomic import atomic_write
+from pdnn_circuit.core.infinity import MODELICA_BIG, render_number
 from pdnn_circuit.crosscheck.common import Crosscheck, ToolMissing, tube_violations
 from pdnn_circuit.core.qp import QP
 
-__all__ = ["modelica_model", "export_modelica", "ModelicaExport", "run_rumoca", "crosscheck_rumoca",
+__all__ = ["modelica_model", "render_model", "board_model", "export_modelica", "ModelicaExport", "run_rumoca",
+           "crosscheck_rumoca",
            "package_dir", "default_t_end", "saturable", "BIG"]
 
-BIG = 1e300
-"""Stand-in for ∞ where a Modelica parameter needs a number (leaves every result unchanged)."""
+BIG = MODELICA_BIG
+"""What a Modelica model writes for ∞ (:data:`pdnn_circuit.core.infinity.MODELICA_BIG`)."""
 
 _PKG = "PDNNCircuit"
 _INSTALL_HINT = "pip install rumoca"
@@ -71,13 +75,9 @@ def package_dir() -> Path:
 
 # ------------------------------------------------------------------ formatting
 def _num(x) -> str:
-    x = float(x)
-    if math.isnan(x):
-        raise ValueError("modelica: cannot render NaN")
-    if math.isinf(x):
-        return repr(BIG) if x > 0 else repr(-BIG)
-    s = "%.17g" % x
-    return s
+    """A number as Modelica text (``%.17g``; infinite values as ``±1e+300``):
+    :func:`pdnn_circuit.core.infinity.render_number`, target ``"modelica"``."""
+    return render_number(x, "modelica")
 
 
 def _term(x) -> str:
@@ -114,13 +114,12 @@ def default_t_end(lvi, lam: float, *, tol: float = 1e-9) -> float:
 
 
 # ------------------------------------------------------------------ rendering
-def _build(qp_or_lvi, circuit, seed, sparse):
-    from pdnn_circuit.circuit.emulator import prepare, program
-    from pdnn_circuit.circuit.spec import get_spec
+def board_model(qp_or_lvi, circuit, seed=0, sparse=False):
+    """The lowered board (board 0 of the seed) a model renders
+    (:func:`pdnn_circuit.circuit.emulator.prepare`)."""
+    from pdnn_circuit.circuit.emulator import prepare
 
-    spec = get_spec(circuit)
-    net, real, kappa, _ = prepare(qp_or_lvi, spec, seed=seed, sparse=sparse)
-    return net, program(real.instance(0) if real.B > 1 else real, net.lvi, kappa)
+    return prepare(qp_or_lvi, circuit, seed=seed, sparse=sparse).instance(0)
 
 
 _SAT_MARGIN = 1e-6
@@ -140,14 +139,18 @@ def saturable(MA, om, rail) -> np.ndarray:
     return np.abs(MA) * rail * (1.0 + _SAT_MARGIN) + np.abs(om) >= rail
 
 
-def _render(net, model, name: str, t_end: float | None) -> str:
-    R = model.real
-    s = R.spec
-    lvi = net.lvi
-    k = model.k
-    rail = s.rail
+def _render(board, name: str, t_end: float | None) -> str:
+    """The Modelica model of board 0 of a lowered :class:`~pdnn_circuit.circuit.board.Board`."""
+    from pdnn_circuit.circuit.emulator import program
+
+    net = board.structure()
+    R = board.real
+    s = board.spec
+    lvi = board.lvi
+    k = board.k
+    rail = board.rail
     fin_rail = math.isfinite(rail)
-    bw = R.has_bandwidth
+    bw = board.has_bandwidth
     b = 0
 
     def sat(expr):
@@ -155,12 +158,12 @@ def _render(net, model, name: str, t_end: float | None) -> str:
 
     # multipliers: linear part (provably unsaturated) and the saturable ones
     mult = {}
-    for tag, MA, om, gs, o, x in (("A", model._MA[b], R.omA[b], R.gsA[b], R.o1[b], "d"),
-                                  ("B", model._MB[b], R.omB[b], R.gsB[b], R.o4[b], "e")):
+    for tag in BANKS:
+        MA, om, gs, o = board.bank(tag, b)
         sm = saturable(MA, om, rail)
         G = np.where(sm, 0.0, gs * MA)
         c = np.sum(np.where(sm, 0.0, gs * om), axis=1) + o
-        mult[tag] = (sm, G, c, MA, om, gs, x)
+        mult[tag] = (sm, G, c, MA, om, gs, BANK_INPUT[tag])
 
     L = []
     a = L.append
@@ -171,14 +174,14 @@ def _render(net, model, name: str, t_end: float | None) -> str:
     a("  // Volts and physical seconds; d = kappa * (problem-unit solution of the LVI).")
     a(f"  parameter Integer k = {k} \"neurons\";")
     a(f"  parameter Real lam(unit = \"s\") = {_num(s.lam)} \"nominal integrator time constant lambda = RC\";")
-    a(f"  parameter Real kappa(unit = \"V\") = {_num(model.kappa)} \"signal scale, volts per problem unit\";")
+    a(f"  parameter Real kappa(unit = \"V\") = {_num(board.kappa)} \"signal scale, volts per problem unit\";")
     if fin_rail:
         a(f"  parameter Real rail(unit = \"V\") = {_num(rail)} \"op-amp output saturation\";")
     a("  // ---- programmed inputs (the LVI: weights dimensionless, sources in volts)")
     a(f"  parameter Real M[k, k] = {_mat(lvi.M)} \"LVI weights M[i,j] (programmed)\";")
-    a(f"  parameter Real pV[k](each unit = \"V\") = {_vec(model.p_v)} \"kappa p\";")
-    a(f"  parameter Real loV[k](each unit = \"V\") = {_vec(model.lo_v[b])} \"limiter lower thresholds: kappa lo + dlo\";")
-    a(f"  parameter Real hiV[k](each unit = \"V\") = {_vec(model.hi_v[b])} \"limiter upper thresholds: kappa hi + dhi\";")
+    a(f"  parameter Real pV[k](each unit = \"V\") = {_vec(board.p_v)} \"kappa p\";")
+    a(f"  parameter Real loV[k](each unit = \"V\") = {_vec(board.lo_v[b])} \"limiter lower thresholds: kappa lo + dlo\";")
+    a(f"  parameter Real hiV[k](each unit = \"V\") = {_vec(board.hi_v[b])} \"limiter upper thresholds: kappa hi + dhi\";")
     a("  // ---- the board: sampled component values (Realization, instance 0 of the seed)")
     for tag, sigma, role in (("A", "Sigma1", "M[i,j] d[j]"), ("B", "Sigma4", "M[j,i] e[j]")):
         sm, G, c, MA, om, gs, x = mult[tag]
@@ -199,7 +202,7 @@ def _render(net, model, name: str, t_end: float | None) -> str:
         unit = '(each unit = "V")' if nm[0] == "o" else ""
         a(f"  parameter Real {nm}[k]{unit} = {_vec(val)} \"{desc}\";")
     a("  parameter Real Tint[k](each unit = \"s\") = lam*lamRatio \"each integrator's time constant\";")
-    roles = ("Md", "s", "e", "MTe", "r")
+    roles = SUMMER_ROLES
     if bw:
         for i, role in enumerate(roles):
             tau = np.where(R.tau[b, i] > 0, R.tau[b, i], 1.0)
@@ -209,7 +212,7 @@ def _render(net, model, name: str, t_end: float | None) -> str:
     a(f"  {_PKG}.Integrator integ[k](T = Tint, offset = oI, each A0 = {_num(s.int_dc_gain)}, "
       f"each slewRate = {_num(s.slew_rate)}, each yMax = {_num(rail)}, each y_start = 0);")
     a("  Real d[k](each unit = \"V\") \"integrator outputs\";")
-    y0 = model.initial_state()[b]
+    y0 = program(board).initial_state()[b]
     for i, role in enumerate(roles):
         desc = {"Md": "Sigma1 output (M d)_i", "s": "Sigma2 output, the limiter input",
                 "e": "Sigma3 output P(s) - d", "MTe": "Sigma4 output (M^T e)_i",
@@ -223,7 +226,7 @@ def _render(net, model, name: str, t_end: float | None) -> str:
     a("  Real g[k](each unit = \"V\") \"limiter outputs\";")
     a("  Real MdSum[k](each unit = \"V\") \"Sigma1 before its saturation\";")
     a("  Real MTeSum[k](each unit = \"V\") \"Sigma4 before its saturation\";")
-    for tag in ("A", "B"):
+    for tag in BANKS:
         if mult[tag][0].any():
             a(f"  Real lin{tag}[k](each unit = \"V\") \"{'Sigma1' if tag == 'A' else 'Sigma4'}: "
               f"the linear (unsaturable) part\";")
@@ -273,6 +276,24 @@ def _default_name(spec_name, k, seed, sparse):
     return _ident(f"PDNN_k{k}_{spec_name}_seed{seed}" + ("_sparse" if sparse else ""))
 
 
+def render_model(board, name=None, t_end=None) -> str:
+    """Modelica source of board 0 of a lowered :class:`~pdnn_circuit.circuit.board.Board`.
+
+    Parameters
+    ----------
+    board : Board — from :func:`pdnn_circuit.circuit.board.lower` (it needs its netlist)
+    name : str, optional — model name (default ``PDNN_k<k>_<circuit>_seed<seed>``)
+    t_end : float, optional — circuit seconds for the ``experiment`` annotation
+
+    Returns
+    -------
+    str — as :func:`modelica_model` (which lowers the problem and calls this)
+    """
+    board = board.instance(0)
+    name = _ident(name) if name else _default_name(board.spec.name, board.k, board.seed, board.sparse)
+    return _render(board, name, t_end)
+
+
 def modelica_model(qp_or_lvi, *, circuit="ideal", seed=0, sparse=False, name=None, t_end=None) -> str:
     """Modelica source of the complete circuit for a QP (or LVI), its data as parameters.
 
@@ -290,9 +311,9 @@ def modelica_model(qp_or_lvi, *, circuit="ideal", seed=0, sparse=False, name=Non
     str — one ``model`` that uses the package ``PDNNCircuit`` (Limiter, Integrator);
     byte-identical for the same input.
     """
-    net, model = _build(qp_or_lvi, circuit, seed, sparse)
-    name = _ident(name) if name else _default_name(model.real.spec.name, model.k, seed, sparse)
-    return _render(net, model, name, t_end)
+    board = board_model(qp_or_lvi, circuit, seed, sparse)
+    name = _ident(name) if name else _default_name(board.spec.name, board.k, seed, sparse)
+    return _render(board, name, t_end)
 
 
 @dataclass
@@ -339,19 +360,19 @@ def export_modelica(qp_or_lvi, out_dir, *, circuit="ideal", seed=0, sparse=False
     (circuit seconds, default :func:`default_t_end`) goes into the model's experiment
     annotation and the script.
     """
-    net, model = _build(qp_or_lvi, circuit, seed, sparse)
-    spec = model.real.spec
+    board = board_model(qp_or_lvi, circuit, seed, sparse)
+    spec = board.spec
     if t_end is None:
-        t_end = default_t_end(net.lvi, spec.lam)
+        t_end = default_t_end(board.lvi, spec.lam)
     t_end = float(t_end)
     if not (t_end > 0 and math.isfinite(t_end)):
         raise ValueError(f"t_end: must be a finite number > 0, got {t_end!r}")
-    name = _ident(name) if name else _default_name(spec.name, model.k, seed, sparse)
+    name = _ident(name) if name else _default_name(spec.name, board.k, seed, sparse)
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     files = _copy_package(out)
     path = out / f"{name}.mo"
-    text = _render(net, model, name, t_end)
+    text = _render(board, name, t_end)
     with atomic_write(path) as fh:
         fh.write(text)
     files.append(str(path))
@@ -366,7 +387,7 @@ def export_modelica(qp_or_lvi, out_dir, *, circuit="ideal", seed=0, sparse=False
             % (name, name, _PKG, name, name, _num(t_end)))
     files.append(str(mos))
     return ModelicaExport(out_dir=str(out), package_dir=str(out / _PKG), model_path=str(path), name=name,
-                          k=model.k, n=net.lvi.n, kappa=model.kappa, circuit=spec.name, seed=seed,
+                          k=board.k, n=board.lvi.n, kappa=board.kappa, circuit=spec.name, seed=seed,
                           sparse=sparse, t_end=t_end, files=files)
 
 
@@ -521,21 +542,22 @@ def crosscheck_rumoca(qp, *, circuit="ideal", seed=0, sparse=False, tol=1e-9, va
     ``max_abs_diff_at_emulator_steps``, and the optimum errors
     ``‖d(t_end) − d*‖∞`` of both against the ideal optimum (``pdnn.solve(qp, tol=1e-11)``).
     """
-    from pdnn_circuit.circuit.emulator import run_model
+    from pdnn_circuit.circuit.emulator import program, run_model
     from pdnn_circuit.circuit.solve import solve
 
     if not isinstance(qp, QP):
         raise TypeError(f"qp: expected a QP, got {type(qp).__name__}")
     _rumoca()  # fail early (ToolMissing) before any work
-    net, model = _build(qp, circuit, seed, sparse)
-    spec = model.real.spec
+    board = board_model(qp, circuit, seed, sparse)
+    model = program(board)
+    spec = board.spec
     lam = spec.lam
     if t_end is None:
-        t_end = default_t_end(net.lvi, lam)
+        t_end = default_t_end(board.lvi, lam)
     t_end = float(t_end)
     value_tol = 1e-7 if value_tol is None else float(value_tol)
-    name = _default_name(spec.name, model.k, seed, sparse)
-    text = _render(net, model, name, t_end)
+    name = _default_name(spec.name, board.k, seed, sparse)
+    text = _render(board, name, t_end)
     if keep_dir is not None:
         export_modelica(qp, keep_dir, circuit=circuit, seed=seed, sparse=sparse, t_end=t_end)
     w0 = time.perf_counter()

@@ -1,11 +1,11 @@
 """SPICE export of the circuit (an ngspice deck), and its cross-check with ngspice.
 
-:func:`spice_deck` renders the *same* objects the emulator runs — the netlist of
-:func:`pdnn_circuit.circuit.netlist.build_netlist`, the board drawn by
-:func:`pdnn_circuit.circuit.realization.realize` and the programmed
-:class:`pdnn_circuit.circuit.emulator.CircuitModel` (volts) — as an ngspice deck: one element
-group per netlist component, every value the realised one, written repr-exact
-(``%.17g``). Elements (node names are the net names in lower case, ``d[3]`` → ``d_3``,
+:func:`spice_deck` renders the *same* object the emulator runs — the lowered
+:class:`~pdnn_circuit.circuit.board.Board` (netlist, drawn values, programmed sources in
+volts) — as an ngspice deck: one element group per netlist component (read by its kind,
+role, bank and index fields), every value the realised one, written repr-exact
+(``%.17g``; an infinite value, ``|x| ≥ 1e30``, is never written: its element is left
+out). Elements (node names are the net names in lower case, ``d[3]`` → ``d_3``,
 ``mA[3,7]`` → ``ma_3_7``):
 
 * programmable sources ``p[i]``, ``lo[i]``, ``hi[i]``: DC voltage sources (the
@@ -46,12 +46,13 @@ import numpy as np
 
 from pdnn_circuit.crosscheck import common as _cc
 from pdnn_circuit.circuit import emulator
+from pdnn_circuit.circuit.board import Board
+from pdnn_circuit.circuit.roles import SUMMER_ROLES
 from pdnn_circuit.core.atomic import atomic_write
-from pdnn_circuit.core.lvi import LVI
+from pdnn_circuit.core.infinity import is_infinite, render_number
 from pdnn_circuit.core.qp import QP
-from pdnn_circuit.circuit.spec import get_spec
 
-__all__ = ["spice_deck", "run_ngspice", "crosscheck_ngspice", "SpiceDeck", "build_deck",
+__all__ = ["spice_deck", "run_ngspice", "crosscheck_ngspice", "SpiceDeck", "build_deck", "board_model",
            "default_t_end", "OUTPUT_FILE", "T_END_FACTOR", "MAX_STEP_LAMBDA"]
 
 OUTPUT_FILE = "pdnn_spice.out"
@@ -81,11 +82,9 @@ _OPTIONS = ".options reltol=1e-6 abstol=1e-12 vntol=1e-9 chgtol=1e-16"
 
 # --------------------------------------------------------------------- formatting
 def _num(x) -> str:
-    """A float as repr-exact text (``%.17g``); ``0`` for ±0."""
-    x = float(x)
-    if not math.isfinite(x):
-        raise ValueError(f"spice: cannot write the non-finite value {x!r}")
-    return "0" if x == 0.0 else "%.17g" % x
+    """A float as repr-exact text (``%.17g``); ``0`` for ±0; infinite values are refused
+    (:func:`pdnn_circuit.core.infinity.render_number`, target ``"spice"``)."""
+    return render_number(x, "spice")
 
 
 def _node(net: str) -> str:
@@ -115,8 +114,14 @@ def _lin(terms, const=0.0) -> str:
     return out
 
 
+def _finite(x) -> bool:
+    """Not infinite by the one rule of :mod:`pdnn_circuit.core.infinity` (``|x| < BIG``):
+    an infinite threshold, leak, slew limit or rail is left out of the deck."""
+    return not is_infinite(x)
+
+
 def _sat(expr: str, rail: float) -> str:
-    if math.isfinite(rail):
+    if _finite(rail):
         r = _num(rail)
         return f"min(max({expr}, -{r}), {r})"
     return expr
@@ -152,17 +157,19 @@ class SpiceDeck:
     kappa : float — signal scale, V per problem unit
     t_end, max_step : float — ``.tran`` stop time and maximum step, s
     nodes : list of str — the recorded integrator output nodes, in order ``d_1 … d_k``
-    model : CircuitModel — the programmed circuit the deck renders
-    netlist : Netlist
+    board : Board — the lowered board the deck renders
+    model : CircuitModel — the numpy model of that board
+    netlist : Netlist — ``board.netlist``
     """
 
-    def __init__(self, text, model, netlist, t_end, max_step, nodes):
+    def __init__(self, text, board, t_end, max_step, nodes, model=None):
         self.text = text
-        self.model = model
-        self.netlist = netlist
-        self.kappa = model.kappa
-        self.k = model.k
-        self.n = netlist.n
+        self.board = board
+        self.model = emulator.program(board) if model is None else model
+        self.netlist = board.netlist
+        self.kappa = board.kappa
+        self.k = board.k
+        self.n = board.netlist.n
         self.t_end = t_end
         self.max_step = max_step
         self.nodes = nodes
@@ -170,27 +177,25 @@ class SpiceDeck:
     def to_dict(self) -> dict:
         return {"k": self.k, "n": self.n, "kappa_V_per_unit": self.kappa, "t_end_s": self.t_end,
                 "max_step_s": self.max_step, "lines": self.text.count("\n"),
-                "components": self.netlist.counts(), "circuit": self.model.real.spec.name}
+                "components": self.netlist.counts(), "circuit": self.board.spec.name}
 
 
-def _prepare(qp_or_lvi, circuit, seed, sparse):
-    if not isinstance(qp_or_lvi, (QP, LVI)):
-        raise TypeError(f"qp_or_lvi: expected a QP or an LVI, got {type(qp_or_lvi).__name__}")
-    spec = get_spec(circuit)
-    net, real, kappa, _ = emulator.prepare(qp_or_lvi, spec, seed=seed, sparse=sparse)
-    model = emulator.program(real, net.lvi, kappa)
-    return net, model
+def board_model(qp_or_lvi, circuit, seed=0, sparse=False) -> Board:
+    """The lowered board a deck renders (:func:`pdnn_circuit.circuit.emulator.prepare`)."""
+    return emulator.prepare(qp_or_lvi, circuit, seed=seed, sparse=sparse)
 
 
-def default_t_end(model, tol: float = 1e-6) -> float:
+def default_t_end(board, tol: float = 1e-6) -> float:
     """Default ``.tran`` stop time, s: ``T_END_FACTOR`` × the emulator's settling time of
-    ``model`` to ``tol`` (problem units), at least ``T_END_MIN_LAMBDA`` λ.
+    ``board`` (a Board, or its CircuitModel) to ``tol`` (problem units), at least
+    ``T_END_MIN_LAMBDA`` λ.
 
     Raises ``ValueError`` when the emulator does not settle within its budget (give
     ``t_end`` explicitly then).
     """
     from pdnn_circuit.core.ideal import DEFAULT_T_MAX_LAMBDA
 
+    model = emulator.program(board) if isinstance(board, Board) else board
     lam = model.real.spec.lam
     run = emulator.run_model(model, tol=tol, t_max=DEFAULT_T_MAX_LAMBDA * lam)
     ts = float(run.settle_time[0])
@@ -200,75 +205,56 @@ def default_t_end(model, tol: float = 1e-6) -> float:
     return max(T_END_FACTOR * ts, T_END_MIN_LAMBDA * lam)
 
 
-def build_deck(netlist, model, *, t_end: float, max_step: float | None = None,
+def build_deck(board, *, t_end: float, max_step: float | None = None,
                title: str = "pdnn-circuit LVI-PDNN") -> SpiceDeck:
-    """Render a programmed circuit (instance 0 of ``model``) as an ngspice deck.
+    """Render a lowered board (its board 0) as an ngspice deck.
 
     Parameters
     ----------
-    netlist : Netlist — the components to render (the one ``model`` was realised from)
-    model : CircuitModel — realised values and programmed sources, volts
+    board : Board — the components to render (``board.netlist``: kind, role, bank, index
+        of each), their drawn values and the programmed sources, volts
     t_end : float — ``.tran`` stop time, s
     max_step : float, optional — maximum time step, s (default ``MAX_STEP_LAMBDA`` λ)
     """
-    R = model.real
-    spec = R.spec
-    lam = spec.lam
-    rail = spec.rail
-    k = model.k
+    if not isinstance(board, Board):
+        raise TypeError(f"board: expected a Board, got {type(board).__name__}")
+    netlist = board.structure()
+    board = board.instance(0)
+    R = board.real
+    spec = board.spec
+    lam = board.lam
+    rail = board.rail
+    k = board.k
     if not (t_end > 0 and math.isfinite(t_end)):
         raise ValueError(f"t_end: must be a finite time > 0 s, got {t_end!r}")
     max_step = MAX_STEP_LAMBDA * lam if max_step is None else float(max_step)
     if not (max_step > 0 and math.isfinite(max_step)):
         raise ValueError(f"max_step: must be a finite time > 0 s, got {max_step!r}")
-    bw = model._bw
+    model = emulator.program(board)
+    bw = board.has_bandwidth
     y0 = model.initial_state()[0]
-    role_row = {r: i for i, r in enumerate(emulator._ROLES)}
-    has_rail = math.isfinite(rail)
-    knee = spec.lim_knee
-    A0 = spec.int_dc_gain
-    sr = spec.slew_rate
-
-    mult_index = {c.output: c.index for c in netlist.components if c.kind == "multiplier"}
+    has_rail = _finite(rail)
+    knee = board.knee
+    A0 = board.int_dc_gain
+    sr = board.slew_rate
 
     L = [f"* {title}: k = {k} neurons (n = {netlist.n} primal), "
          f"{'sparse' if netlist.sparse else 'dense'} netlist",
-         f"* circuit {spec.name!r}, seed {R.seed!r}, kappa = {_num(model.kappa)} V/unit, "
+         f"* circuit {spec.name!r}, seed {R.seed!r}, kappa = {_num(board.kappa)} V/unit, "
          f"lambda = {_num(lam)} s, rail = {_num(rail) if has_rail else 'inf'} V",
          "* components: " + ", ".join(f"{v} {c}" for c, v in netlist.counts().items()),
          "* generated by pdnn-circuit from the netlist and board the emulator runs;",
          "* units: volts, seconds; integrator outputs d_i = kappa * d_i(problem units)",
          "",
          "* ---- programmable sources (p: kappa*p; lo/hi: realised thresholds kappa*lo + delta)"]
-    lo_v, hi_v = model.lo_v[0], model.hi_v[0]
+    lo_v, hi_v = board.lo_v[0], board.hi_v[0]
     for i in range(k):
         I = i + 1
-        L.append(f"Vp_{I} p_{I} 0 DC {_num(model.p_v[i])}")
-        if math.isfinite(lo_v[i]):
+        L.append(f"Vp_{I} p_{I} 0 DC {_num(board.p_v[i])}")
+        if _finite(lo_v[i]):
             L.append(f"Vlo_{I} lo_{I} 0 DC {_num(lo_v[i])}")
-        if math.isfinite(hi_v[i]):
+        if _finite(hi_v[i]):
             L.append(f"Vhi_{I} hi_{I} 0 DC {_num(hi_v[i])}")
-
-    def summer_target(comp):
-        """Σ (1 + ε_j) σ_j x_j + V_os, saturated: the summer's (target) output."""
-        role = comp.param("role")
-        i = comp.index[0]
-        signs = comp.param("signs")
-        terms = []
-        if role in ("Md", "MTe"):
-            G = R.gsA[0] if role == "Md" else R.gsB[0]
-            for net, sg in zip(comp.inputs, signs):
-                terms.append((sg * G[mult_index[net]], net))
-            off = (R.o1 if role == "Md" else R.o4)[0, i]
-        else:
-            gains, slots, off = {"s": (R.g2, ("d", "Md", "p"), R.o2),
-                                 "e": (R.g3, ("g", "d"), R.o3),
-                                 "r": (R.g5, ("e", "MTe"), R.o5)}[role]
-            off = off[0, i]
-            for net, sg in zip(comp.inputs, signs):
-                slot = slots.index(net.split("[")[0])
-                terms.append((sg * gains[0, i, slot], net))
-        return _sat(_lin(terms, off), rail)
 
     for comp in netlist.components:
         kind = comp.kind
@@ -276,28 +262,25 @@ def build_deck(netlist, model, *, t_end: float, max_step: float | None = None,
         L.append("")
         L.append(f"* {comp.name}: {kind} {comp.output} <- {', '.join(comp.inputs)}")
         if kind == "multiplier":
-            i, j = comp.index
-            if comp.name.startswith("mulA"):
-                w, o = model._MA[0, i, j], R.omA[0, i, j]
-            else:
-                w, o = model._MB[0, i, j], R.omB[0, i, j]
+            w, o = board.multiplier(comp)
             L += _wrap(f"B{out} {out} 0 V = {_sat(_lin([(w, comp.inputs[0])], o), rail)}")
         elif kind == "summer":
-            tgt = summer_target(comp)
-            role, i = comp.param("role"), comp.index[0]
-            tau = R.tau[0, role_row[role], i]
+            # Σ (1 + ε_j) σ_j x_j + V_os, saturated: the summer's (target) output
+            tgt = _sat(_lin(*board.summer(comp)), rail)
+            i = comp.index[0]
+            tau = board.pole(comp)
             if bw and tau > 0:
                 tau_s = tau * lam
                 L.append(f"* first-order lag, tau = {_num(tau)} lambda = {_num(tau_s)} s")
                 L += _wrap(f"B{out} 0 {out} I = (({tgt}) - v({out}))/{_num(tau_s)}")
-                L.append(f"C{out} {out} 0 1 IC={_num(y0[k * (role_row[role] + 1) + i])}")
+                L.append(f"C{out} {out} 0 1 IC={_num(y0[k * (SUMMER_ROLES.index(comp.role) + 1) + i])}")
             else:
                 L += _wrap(f"B{out} {out} 0 V = {tgt}")
         elif kind == "limiter":
             i = comp.index[0]
             x = _v(comp.inputs[0])
-            lo = f"v(lo_{i + 1})" if math.isfinite(lo_v[i]) else None
-            hi = f"v(hi_{i + 1})" if math.isfinite(hi_v[i]) else None
+            lo = f"v(lo_{i + 1})" if _finite(lo_v[i]) else None
+            hi = f"v(hi_{i + 1})" if _finite(hi_v[i]) else None
             if knee <= 0:
                 expr = x
                 if lo:
@@ -316,10 +299,10 @@ def build_deck(netlist, model, *, t_end: float, max_step: float | None = None,
             rate = f"{_v(comp.inputs[0])}"
             if R.oI[0, i] != 0.0:
                 rate += (f" + {_num(R.oI[0, i])}" if R.oI[0, i] > 0 else f" - {_num(-R.oI[0, i])}")
-            if math.isfinite(A0):
+            if _finite(A0):
                 rate += f" - v({out})/{_num(A0)}"
             rate = f"({rate})/{_num(R.lam_ratio[0, i])}/{_num(lam)}"
-            if math.isfinite(sr):
+            if _finite(sr):
                 rate = f"min(max({rate}, -{_num(sr)}), {_num(sr)})"
             L.append(f"* lambda_i = {_num(R.lam_ratio[0, i])} lambda; dv/dt in V/s into 1 F")
             if has_rail:
@@ -346,7 +329,7 @@ def build_deck(netlist, model, *, t_end: float, max_step: float | None = None,
           "option numdgt=17", "run",
           *_wrap(f"wrdata {OUTPUT_FILE} " + " ".join(f"v({n})" for n in nodes)),
           "quit", ".endc", ".end", ""]
-    return SpiceDeck("\n".join(L), model, netlist, float(t_end), max_step, nodes)
+    return SpiceDeck("\n".join(L), board, float(t_end), max_step, nodes, model=model)
 
 
 def spice_deck(qp_or_lvi, *, circuit="ideal", seed=0, sparse=False, t_end=None, tol=1e-6,
@@ -375,10 +358,10 @@ def spice_deck(qp_or_lvi, *, circuit="ideal", seed=0, sparse=False, t_end=None, 
 def export_deck(qp_or_lvi, *, circuit="ideal", seed=0, sparse=False, t_end=None, tol=1e-6,
                 max_step=None) -> SpiceDeck:
     """As :func:`spice_deck`, returning the :class:`SpiceDeck` (text, model, t_end, ...)."""
-    net, model = _prepare(qp_or_lvi, circuit, seed, sparse)
+    board = board_model(qp_or_lvi, circuit, seed, sparse)
     if t_end is None:
-        t_end = default_t_end(model, tol)
-    return build_deck(net, model, t_end=float(t_end), max_step=max_step)
+        t_end = default_t_end(board, tol)
+    return build_deck(board, t_end=float(t_end), max_step=max_step)
 
 
 # ------------------------------------------------------------------------ running
@@ -503,8 +486,9 @@ def crosscheck_ngspice(qp, *, circuit="ideal", seed=0, sparse=False, tol=1e-9, v
     far more than 1e-6.
     """
     tw0 = time.perf_counter()
-    net, model = _prepare(qp, circuit, seed, sparse)
-    lam = model.real.spec.lam
+    board = board_model(qp, circuit, seed, sparse)
+    net, model = board.netlist, emulator.program(board)
+    lam = board.lam
     run = emu_wall = None
     if t_end is None and stop_on_settle:  # one emulator run gives both t_end and the reference
         from pdnn_circuit.core.ideal import DEFAULT_T_MAX_LAMBDA
@@ -519,7 +503,7 @@ def crosscheck_ngspice(qp, *, circuit="ideal", seed=0, sparse=False, tol=1e-9, v
         t_end = max(T_END_FACTOR * float(run.settle_time[0]), T_END_MIN_LAMBDA * lam)
     elif t_end is None:
         t_end = default_t_end(model, tol)
-    deck = build_deck(net, model, t_end=float(t_end), max_step=max_step)
+    deck = build_deck(board, t_end=float(t_end), max_step=max_step)
     deck_path = None
     if keep_deck is not None:
         deck_path = os.fspath(keep_deck)

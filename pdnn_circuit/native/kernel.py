@@ -265,17 +265,18 @@ class KernelLibrary:
         self.lib, self.path, self.k, self.n, self.nxi, self.npar = lib, path, k, n, nxi.value, npar.value
 
 
-def load_kernel(net, real, cc=None) -> KernelLibrary:
-    """The compiled kernel of a netlist structure and spec (``real.spec``; the structure
-    tables come from the realisation ``real``, any of its boards), built on first use and
-    cached on disk (content hash of ``model_data.h``, the C sources and the flags) and in
-    memory.
+def load_kernel(board, cc=None) -> KernelLibrary:
+    """The compiled kernel of a board's structure and spec (a lowered
+    :class:`~pdnn_circuit.circuit.board.Board`: its netlist, the realisation's structure
+    tables — any of its boards — and ``board.spec``), built on first use and cached on
+    disk (content hash of ``model_data.h``, the C sources and the flags) and in memory.
 
     The disk cache is :func:`kernel_cache_dir` (checked as described there). A cached
     library is loaded only when it is a regular file of this user, not writable by group
     or others, and its SHA-256 equals the one written beside it (``.so.sha256``) when it
     was built; otherwise it is rebuilt, with a warning."""
-    data_h = model_data_header(net, real, net.lvi, real.spec, 1.0, 1e-6, -1, runtime_board=True)
+    net = board.structure()
+    data_h = model_data_header(board, 1e-6, runtime_board=True)
     sources = {name: source(name) for name in _SOURCES}
     sources["model_data.h"] = data_h
     flags = _kernel_flags()
@@ -389,13 +390,15 @@ class CircuitKernel:
         from pdnn_circuit.circuit.emulator import prepare
         from pdnn_circuit.circuit.realization import realize
 
-        net, real, kappa0, _ = prepare(qp_or_lvi, circuit, seed=seed, sparse=sparse, lam=lam)
+        lowered = prepare(qp_or_lvi, circuit, seed=seed, sparse=sparse, lam=lam)
+        net = lowered.netlist
         if board:
-            real = realize(net, real.spec, seed=seed, batch=1, start=int(board))
-        self.net, self.spec = net, real.spec
-        self.kappa = float(kappa0 if kappa is None else kappa)
+            lowered = lowered.with_boards(realize(net, lowered.spec, seed=seed, batch=1, start=int(board)))
+        real = lowered.real
+        self.net, self.spec = net, lowered.spec
+        self.kappa = float(lowered.kappa if kappa is None else kappa)
         self.tol = float(tol)
-        self._lib = load_kernel(net, real)
+        self._lib = load_kernel(lowered)
         L = self._lib.lib
         self._h = L.pdnn_k_new()
         if not self._h:
@@ -459,13 +462,13 @@ class CircuitKernel:
         self.close()
 
 
-def run_boards(net, real, lvi, kappa, *, tol=1e-6, t_max=None, max_steps=200_000, threads=None):
-    """Run every board of ``real`` with one LVI from ``d = 0`` until quiescent (or ``t_max``).
+def run_boards(board, *, tol=1e-6, t_max=None, max_steps=200_000, threads=None):
+    """Run every board of a lowered board batch from ``d = 0`` until quiescent (or ``t_max``).
 
     Parameters
     ----------
-    net : Netlist — the structure; real : Realization — ``B`` boards of it
-    lvi : LVI — the programmed problem; kappa : float — signal scale, V/unit
+    board : Board — the structure (``netlist``), ``B`` drawn boards (``real``), the
+        programmed problem (``lvi``) and the signal scale (``kappa``, V/unit)
     tol : float — settling tolerance, problem units
     t_max : float — circuit-time budget per board, s (default 1e5 λ, as ``solve``)
     max_steps : int — ODE step budget per board
@@ -478,13 +481,13 @@ def run_boards(net, real, lvi, kappa, *, tol=1e-6, t_max=None, max_steps=200_000
     """
     from pdnn_circuit.core.ideal import DEFAULT_T_MAX_LAMBDA
 
-    spec = real.spec
-    lib = load_kernel(net, real)
-    B, k = real.B, net.k
+    spec, real = board.spec, board.real
+    lib = load_kernel(board)
+    B, k = board.B, board.k
     t_max = DEFAULT_T_MAX_LAMBDA * spec.lam if t_max is None else float(t_max)
     xi = board_draws(real)
-    par = _parameters(spec, float(kappa), float(tol))
-    inp = _inputs(lvi)
+    par = _parameters(spec, board.kappa, float(tol))
+    inp = _inputs(board.lvi)
     d = np.empty((B, k))
     settle = np.empty(B)
     steps = np.empty(B)

@@ -262,8 +262,8 @@ def monte_carlo(qp, circuit="typical", samples: int = 1000, seed: int = 0, tol: 
         u_ref = ref.u
     u_ref = np.asarray(u_ref, dtype=float)
     n = qp.n
-    net, real0, kappa, _ = prepare(qp, spec, seed=int(seed), sparse=sparse, lam=lam, batch=min(chunk, samples))
-    spec = real0.spec
+    board0 = prepare(qp, spec, seed=int(seed), sparse=sparse, lam=lam, batch=min(chunk, samples))
+    net, spec = board0.netlist, board0.spec
     t_max = DEFAULT_T_MAX_LAMBDA * spec.lam if t_max is None else float(t_max)
     errors, settles, us, statuses, sats = [], [], [], [], []
     bar = _Bar(samples, progress)
@@ -272,19 +272,20 @@ def monte_carlo(qp, circuit="typical", samples: int = 1000, seed: int = 0, tol: 
     try:
         while done < samples:
             B = min(chunk, samples - done)
-            real = real0 if c == 0 else realize(net, spec, seed=int(seed), batch=B, start=done)
+            board = board0 if c == 0 else board0.with_boards(realize(net, spec, seed=int(seed), batch=B,
+                                                                            start=done))
             if engine == "kernel":
                 from pdnn_circuit.native.kernel import run_boards
 
                 # the settling threshold tol·ς, as run_model applies it (pdnn.solve's criterion)
-                d, st, _, bad, msg = run_boards(net, real, net.lvi, kappa, tol=tol * net.lvi.settle_scale,
-                                                t_max=t_max, threads=threads)
+                d, st, _, bad, msg = run_boards(board, tol=tol * net.lvi.settle_scale, t_max=t_max,
+                                                threads=threads)
                 u = d[:, :n]
-                model = program(real, net.lvi, kappa)
+                model = program(board)
                 st = np.where(bad == 0, st, np.nan)
                 status = "settled" if np.all(np.isfinite(st)) else (f"error: {msg}" if np.any(bad) else "t_end")
             else:
-                model = program(real, net.lvi, kappa)
+                model = program(board)
                 run = run_model(model, tol=tol, t_max=t_max, max_wall=max_wall)
                 u, st, status = run.d[:, :n], np.asarray(run.settle_time, dtype=float), run.status
                 d = run.d
@@ -304,5 +305,5 @@ def monte_carlo(qp, circuit="typical", samples: int = 1000, seed: int = 0, tol: 
     return MonteCarloResult(errors=np.concatenate(errors), settle_times=st, settled=np.isfinite(st) & ~sat,
                             saturated=sat,
                             u=np.concatenate(us), u_ref=u_ref, lam=spec.lam, tol=tol, circuit=spec.name,
-                            seed=int(seed), chunk=int(chunk), kappa=kappa, t_max=t_max,
+                            seed=int(seed), chunk=int(chunk), kappa=board0.kappa, t_max=t_max,
                             wall_time=time.perf_counter() - wall0, statuses=statuses)

@@ -37,15 +37,16 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from pdnn_circuit.circuit.roles import MULTIPLIER_ROLES, NET_ROLES, SUMMER_ROLES
+
 __all__ = ["Transient", "simulate", "NET_FAMILIES", "parse_nets"]
 
-NET_FAMILIES = ("d", "Md", "s", "g", "e", "MTe", "r")
-"""Net families of every neuron, in signal order (see :mod:`pdnn_circuit.circuit.netlist`)."""
+NET_FAMILIES = tuple(role for role in NET_ROLES if role not in MULTIPLIER_ROLES)
+"""Net families of every neuron, in signal order (see :mod:`pdnn_circuit.circuit.roles`)."""
 
-_KIND_OF_FAMILY = {"d": "integrator", "g": "limiter", "Md": "summer", "s": "summer",
-                   "e": "summer", "MTe": "summer", "r": "summer"}
+_KIND_OF_FAMILY = {"d": "integrator", "g": "limiter", **{role: "summer" for role in SUMMER_ROLES}}
 
-_NAME_RE = re.compile(r"^(d|Md|s|g|e|MTe|r)\[(\d+)\]$")
+_NAME_RE = re.compile(r"^(" + "|".join(NET_FAMILIES) + r")\[(\d+)\]$")
 
 
 def parse_nets(nets, k: int) -> list:
@@ -278,12 +279,11 @@ def simulate(qp, circuit="ideal", seed=0, t_end=None, nets=("d",), *, tol: float
         if not np.isfinite(t_end) or t_end <= 0:
             raise ValueError(f"t_end: must be a finite number of seconds > 0, got {t_end!r}")
     spec = get_spec(circuit)
-    net, real, kappa, _ = prepare(qp, spec, seed=seed, sparse=sparse, lam=lam)
-    spec = real.spec
-    lvi = net.lvi
+    board = prepare(qp, spec, seed=seed, sparse=sparse, lam=lam)
+    real, kappa, spec, lvi = board.real, board.kappa, board.spec, board.lvi
     k = lvi.k
     names = parse_nets(nets, k)
-    model = program(real, lvi, kappa)
+    model = program(board)
     budget = DEFAULT_T_MAX_LAMBDA * spec.lam
     steps = 0
     if t_end is None:
@@ -312,8 +312,7 @@ def simulate(qp, circuit="ideal", seed=0, t_end=None, nets=("d",), *, tol: float
     volts = np.empty((len(t), len(names)))
     peak_fam = {f: 0.0 for f in NET_FAMILIES}
     peak_mul = 0.0
-    MA = real.gmA[0] * (lvi.M * real.maskA)
-    MB = real.gmB[0] * (lvi.M.T * real.maskB)
+    MA, MB = board.MA[0], board.MB[0]
     for it, y in enumerate(ys):
         nv = model.nets(y[:1])
         for j, (fam, i) in enumerate(cols):
@@ -327,7 +326,7 @@ def simulate(qp, circuit="ideal", seed=0, t_end=None, nets=("d",), *, tol: float
     if np.isfinite(rail):
         peak_mul = min(peak_mul, rail)
     peak_kind = {"integrator": peak_fam["d"], "limiter": peak_fam["g"],
-                 "summer": max(peak_fam[f] for f in ("Md", "s", "e", "MTe", "r")), "multiplier": peak_mul}
+                 "summer": max(peak_fam[f] for f in SUMMER_ROLES), "multiplier": peak_mul}
     head = model.headroom(ys)
     d = run.d[0]
     residual = float(lvi.residual(d)) if np.all(np.isfinite(d)) else np.nan

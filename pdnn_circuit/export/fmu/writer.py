@@ -1,8 +1,8 @@
 """Export the emulator's circuit as an FMI 2.0 or 3.0 co-simulation FMU (generated C).
 
-One source of truth: the FMU is rendered from the same :class:`~pdnn_circuit.circuit.netlist.Netlist`
-and :class:`~pdnn_circuit.circuit.realization.Realization` that :mod:`pdnn_circuit.circuit.emulator` runs
-(via :func:`pdnn_circuit.circuit.emulator.prepare`). The generated header ``model_data.h`` holds
+One source of truth: the FMU is rendered from the same lowered
+:class:`~pdnn_circuit.circuit.board.Board` that :mod:`pdnn_circuit.circuit.emulator` runs
+(:func:`pdnn_circuit.circuit.emulator.prepare`). The generated header ``model_data.h`` holds
 the structure (``k, n``, multiplier masks, which neurons have Σ1/Σ4, summer input
 counts) and the *unit draws* ξ ∈ [−1, 1] of every sampled component; the static C core
 ``model.c`` computes each component value from ξ and the tolerance parameters exactly
@@ -414,10 +414,9 @@ def export_fmu(lvi_or_qp, path, *, fmi_version: int = 2, circuit="ideal", seed: 
         raise ValueError(f"tol: must be finite and > 0, got {tol!r}")
     if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or not 0 <= seed < 2 ** 31:
         raise ValueError(f"seed: must be an integer in [0, 2^31), got {seed!r}")
-    net, real, kappa, _ = prepare(lvi_or_qp, circuit, seed=int(seed), sparse=sparse, lam=lam)
-    spec = real.spec
-    lvi = net.lvi
-    data_h = model_data_header(net, real, lvi, spec, kappa, tol, seed)
+    board = prepare(lvi_or_qp, circuit, seed=int(seed), sparse=sparse, lam=lam)
+    net, spec, lvi, kappa = board.netlist, board.spec, board.lvi, board.kappa
+    data_h = model_data_header(board, tol)
     sources = {name: _api_source(name) for name in _STATIC_SOURCES[fmi_version]}
     sources["model_data.h"] = data_h
     digest = hashlib.sha256()

@@ -155,8 +155,7 @@ class EmulatorBackend(Backend):
         from pdnn_circuit.circuit.emulator import prepare
 
         if self._real is None or self._real.k != lvi.k:
-            net, real, _, _ = prepare(lvi, self.spec.with_(scale=1.0), seed=self.seed)
-            self._real = real
+            self._real = prepare(lvi, self.spec.with_(scale=1.0), seed=self.seed).real
             self._kappa = closed_loop_kappa(self.spec, lvi)
             self._d = None
         return self._real, self._kappa

@@ -83,7 +83,7 @@ class FMUBackend(Backend):
 
         board = self._boards[(lvi.k, lvi.n)]
         if board[2] is None:
-            board[2] = prepare(board[0], self.spec.with_(scale=1.0), seed=self.seed)[1]
+            board[2] = prepare(board[0], self.spec.with_(scale=1.0), seed=self.seed).real
         return board[2]
 
     def _model(self, lvi):
