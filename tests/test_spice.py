@@ -67,7 +67,8 @@ def test_deck_is_deterministic(circuit, paper_qp):
 
 
 def test_deck_has_one_element_group_per_component(paper_qp):
-    net = emulator.prepare(paper_qp, "typical", seed=0, sparse=True).netlist
+    board = emulator.prepare(paper_qp, "typical", seed=0, sparse=True)
+    net, real = board.netlist, board.real
     text = spice.spice_deck(paper_qp, circuit="typical", seed=0, sparse=True, t_end=5e-5)
     cnt = net.counts()
     assert len(re.findall(r"^Bm[ab]_\d+_\d+ ", text, flags=re.M)) == cnt["multipliers"]
