@@ -24,25 +24,10 @@ LAYERS = ("core", "circuit", "native", "export", "crosscheck", "loop", "studies"
 OUTSIDE_LAYERS = {"pdnn_circuit", "pdnn_circuit.__main__"}  # the package's face: they may import any layer
 TOP_LEVEL = {"pdnn_circuit._version": "core"}  # top-level modules that sit in a layer
 
-# Private reads of the circuit model that the lowered board (branch s9-board) replaces
-# with the public board object; drop these entries when that branch is merged.
-ALLOWED_PRIVATE = {
-    ("pdnn_circuit.export.modelica", "model._MA"),
-    ("pdnn_circuit.export.modelica", "model._MB"),
-    ("pdnn_circuit.export.modelica", "model._bw"),
-    ("pdnn_circuit.export.spice", "model._MA"),
-    ("pdnn_circuit.export.spice", "model._MB"),
-    ("pdnn_circuit.export.spice", "model._bw"),
-    ("pdnn_circuit.export.spice", "emulator._ROLES"),
-    ("pdnn_circuit.circuit.effective", "model._GA"),
-    ("pdnn_circuit.circuit.effective", "model._cA"),
-    ("pdnn_circuit.circuit.effective", "model._GB"),
-    ("pdnn_circuit.circuit.effective", "model._cB"),
-}
+# (module, "obj._name") reads that are allowed although private: none.
+ALLOWED_PRIVATE: set = set()
 
-# Upward imports of the SPICE and Modelica writers into crosscheck/: the ngspice and rumoca
-# drivers still sit beside the writers on this branch's base; main has moved them into
-# crosscheck/ (commit 7f0617f), so drop these entries when this branch is merged.
+# (module, imported module) upward imports that are allowed: none.
 ALLOWED_UPWARD: set = set()
 
 

@@ -146,8 +146,9 @@ def crosscheck_ngspice(qp, *, circuit="ideal", seed=0, sparse=False, tol=1e-9, v
     far more than 1e-6.
     """
     tw0 = time.perf_counter()
-    net, model = board_model(qp, circuit, seed, sparse)
-    lam = model.real.spec.lam
+    board = board_model(qp, circuit, seed, sparse)
+    net, model = board.netlist, emulator.program(board)
+    lam = board.lam
     run = emu_wall = None
     if t_end is None and stop_on_settle:  # one emulator run gives both t_end and the reference
         from pdnn_circuit.core.ideal import DEFAULT_T_MAX_LAMBDA
@@ -162,7 +163,7 @@ def crosscheck_ngspice(qp, *, circuit="ideal", seed=0, sparse=False, tol=1e-9, v
         t_end = max(T_END_FACTOR * float(run.settle_time[0]), T_END_MIN_LAMBDA * lam)
     elif t_end is None:
         t_end = default_t_end(model, tol)
-    deck = build_deck(net, model, t_end=float(t_end), max_step=max_step)
+    deck = build_deck(board, t_end=float(t_end), max_step=max_step)
     deck_path = None
     if keep_deck is not None:
         deck_path = os.fspath(keep_deck)

@@ -175,21 +175,22 @@ def crosscheck_rumoca(qp, *, circuit="ideal", seed=0, sparse=False, tol=1e-9, va
     ``max_abs_diff_at_emulator_steps``, and the optimum errors
     ``‖d(t_end) − d*‖∞`` of both against the ideal optimum (``solve(qp, tol=1e-11)``).
     """
-    from pdnn_circuit.circuit.emulator import run_model
+    from pdnn_circuit.circuit.emulator import program, run_model
     from pdnn_circuit.circuit.solve import solve
 
     if not isinstance(qp, QP):
         raise TypeError(f"qp: expected a QP, got {type(qp).__name__}")
     _rumoca()  # fail early (ToolMissing) before any work
-    net, model = board_model(qp, circuit, seed, sparse)
-    spec = model.real.spec
+    board = board_model(qp, circuit, seed, sparse)
+    model = program(board)
+    spec = board.spec
     lam = spec.lam
     if t_end is None:
-        t_end = default_t_end(net.lvi, lam)
+        t_end = default_t_end(board.lvi, lam)
     t_end = float(t_end)
     value_tol = 1e-7 if value_tol is None else float(value_tol)
     name = default_name(spec.name, model.k, seed, sparse)
-    text = render_model(net, model, name, t_end)
+    text = render_model(board, name, t_end)
     if keep_dir is not None:
         export_modelica(qp, keep_dir, circuit=circuit, seed=seed, sparse=sparse, t_end=t_end)
     w0 = time.perf_counter()
