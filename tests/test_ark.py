@@ -28,10 +28,10 @@ def _full(rows, diag=0.0):
     return A
 
 
-AE = _full(ode._AE)
-AI = _full(ode._AI, ARK_GAMMA)
-B = ode._ARK_B
-BHAT = ode._ARK_B - ode._ARK_E
+AE = _full(ode.ARK_AE)
+AI = _full(ode.ARK_AI, ARK_GAMMA)
+B = ode.ARK_B
+BHAT = ode.ARK_B - ode.ARK_E
 
 
 @pytest.mark.parametrize("A", [AE, AI], ids=["explicit", "implicit"])

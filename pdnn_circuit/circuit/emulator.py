@@ -371,14 +371,21 @@ class ModelRun:
             raise ValueError("record: the run was not recorded")
         q = self.qs[:, b]
         t = self.t
-        top = 0.1 * np.max(q)
+        top = RATE_FIT_TOP * np.max(q)
         floor = 0.0 if tol is None else tol
         sel = (q < top) & (q > floor) & (t > 0)
-        if np.count_nonzero(sel) < 4:
+        if np.count_nonzero(sel) < RATE_FIT_MIN_POINTS:
             return float("nan")
         slope = np.polyfit(t[sel], np.log(q[sel]), 1)[0]
         return float(-slope)
 
+
+RATE_FIT_TOP = 0.1
+"""The convergence-rate fit (:meth:`ModelRun.convergence_rate`, and the FMU's and kernel's
+``convergence_rate`` through ``pdnn_constants.h``) uses the points below this fraction of
+the peak quiescence ..."""
+RATE_FIT_MIN_POINTS = 4
+"""... and gives ``nan`` with fewer points than this."""
 
 INTEGRATORS = ("auto", "dopri5", "ark")
 POLE_ATOL_FRACTION = 0.01
@@ -392,7 +399,8 @@ DOPRI5 reference (the comparison ``tests/test_ark.py`` makes on the built-in exa
 settle times within 0.7 %, integrator outputs within 2.5 µV, summer outputs within 70 µV
 after the first 0.2 λ, with 126–202 accepted steps (motion term 1e-5:
 158–230 steps, the same accuracy; no motion term: 280–410; summer outputs left
-uncontrolled: settle times up to 2.5 % off)."""
+uncontrolled: settle times up to 2.5 % off). Defined here only: the compiled core reads both
+from the generated header ``pdnn_constants.h`` (:mod:`pdnn_circuit.native.constants`)."""
 
 
 def run_model(model: CircuitModel, *, tol: float, t_max: float, d0=None, max_steps=200_000,

@@ -24,7 +24,7 @@ import numpy as np
 from pdnn_circuit.circuit.netlist import Netlist
 from pdnn_circuit.circuit.spec import CircuitSpec
 
-__all__ = ["Realization", "realize", "realize_like", "summer_poles", "XI_ORDER"]
+__all__ = ["Realization", "realize", "realize_like", "summer_poles", "XI_ORDER", "XI_SHAPES"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -117,7 +117,9 @@ class Realization:
 
 def summer_poles(spec: CircuitSpec, noise_gain, n_inputs, B: int) -> np.ndarray:
     """Summer output poles ``τ = (1 + n_in)/(2π·GBW)/λ`` (units of λ) of ``B`` boards,
-    ``(B, 5, k)``; 0 for summers without inputs and for an infinite GBW."""
+    ``(B, 5, k)``; 0 for summers without inputs and for an infinite GBW. The compiled core
+    computes the same doubles with ``pdnn_summer_pole`` of ``pdnn_constants.h``
+    (:mod:`pdnn_circuit.native.constants`)."""
     shape = (int(B),) + np.shape(noise_gain)
     if not np.isfinite(spec.gbw):
         return np.zeros(shape)
@@ -140,7 +142,13 @@ def realize_like(real: "Realization", **changes) -> "Realization":
 
 XI_ORDER = ("gmA", "omA", "gsA", "o1", "g2", "o2", "dlo", "dhi", "g3", "o3",
             "gmB", "omB", "gsB", "o4", "g5", "o5", "lam_ratio", "oI")
-"""The unit draws ξ of a board, in the order they are drawn (and of the C ``PdnnXi``)."""
+"""The unit draws ξ of a board, in the order they are drawn (and of the C ``PdnnXi``,
+generated from it into ``pdnn_constants.h`` by :mod:`pdnn_circuit.native.constants`)."""
+XI_SHAPES = {"gmA": ("k", "k"), "omA": ("k", "k"), "gsA": ("k", "k"), "g2": ("k", 3), "g3": ("k", 2),
+             "gmB": ("k", "k"), "omB": ("k", "k"), "gsB": ("k", "k"), "g5": ("k", 2)}
+"""Shape of one board's draws of each name of :data:`XI_ORDER` not of shape ``("k",)``
+(``"k"``: the number of neurons): the multipliers and their summer inputs are k × k, the
+input gains of the summers s, e and r k × 3, k × 2 and k × 2."""
 
 
 def realize(netlist: Netlist, spec: CircuitSpec, seed=0, batch: int = 1, start: int = 0) -> Realization:
@@ -182,7 +190,6 @@ def realize(netlist: Netlist, spec: CircuitSpec, seed=0, batch: int = 1, start: 
     if any(x < 0 for x in base):
         raise ValueError(f"seed: must be ≥ 0, got {seed!r}")
     rngs = [np.random.default_rng(base + [int(start) + b]) for b in range(B)]
-    kk, kv = (B, k, k), (B, k)
     # Unit draws ξ ∈ [−1, 1], always all of them and in this order, so that a seed fixes
     # the same board whatever tolerances are switched on (common random numbers), and
     # exporters can ship ξ and apply the tolerances as parameters.
@@ -190,9 +197,8 @@ def realize(netlist: Netlist, spec: CircuitSpec, seed=0, batch: int = 1, start: 
     # same stream as drawing the pieces one by one in this order (and 18× fewer calls).
     # Generator.uniform(-1, 1) is -1 + 2·u with u = random(): 2·u is exact, so filling
     # the rows in place and mapping them gives the same doubles without temporaries.
-    shape_of = {"gmA": kk, "omA": kk, "gsA": kk, "g2": (B, k, 3), "g3": (B, k, 2), "gmB": kk, "omB": kk,
-                "gsB": kk, "g5": (B, k, 2)}
-    shapes = [(name, shape_of.get(name, kv)) for name in XI_ORDER]
+    shapes = [(name, (B,) + tuple(k if d == "k" else d for d in XI_SHAPES.get(name, ("k",))))
+              for name in XI_ORDER]
     sizes = [int(np.prod(shape[1:])) for _, shape in shapes]
     flat = np.empty((B, sum(sizes)))
     for b, r in enumerate(rngs):

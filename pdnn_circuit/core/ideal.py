@@ -29,7 +29,8 @@ from pdnn_circuit.core.solution import Solution
 
 __all__ = ["pdnn_rhs", "ideal_transient", "stiffness", "local_error_tol", "rounding_bound", "min_tol", "check_tol",
            "check_positive", "empty_solution", "finish_solution", "DEFAULT_LAMBDA", "DEFAULT_TOL",
-           "DEFAULT_T_MAX_LAMBDA", "METHODS", "AUTO_PWL_MAX_K", "ERR_FACTOR", "STIFFNESS_ITERATIONS", "TOL_ULPS"]
+           "DEFAULT_T_MAX_LAMBDA", "METHODS", "AUTO_PWL_MAX_K", "ERR_FACTOR", "STIFFNESS_ITERATIONS",
+           "STIFFNESS_MARGIN", "TOL_ULPS"]
 
 METHODS = ("dopri5", "pwl", "auto")
 """Integrators of the ideal circuit (see ``solve``)."""
@@ -61,7 +62,15 @@ paper QP: rtol = atol = tol stalls for 2·10⁴ steps, 0.01·tol settles in ~100
 
 
 STIFFNESS_ITERATIONS = 20
-"""Power iterations behind :func:`stiffness` (the compiled core uses the same number)."""
+"""Power iterations behind :func:`stiffness`."""
+
+STIFFNESS_MARGIN = 1.05
+"""Factor on the power-iteration estimate of ``‖M‖₂`` in :func:`stiffness` (the iteration
+approaches it from below).
+
+:data:`ERR_FACTOR`, :data:`STIFFNESS_ITERATIONS` and :data:`STIFFNESS_MARGIN` are defined
+here only; the compiled circuit core (``pdnn_circuit/native/model.c``) reads them from the
+generated header ``pdnn_constants.h`` (:mod:`pdnn_circuit.native.constants`)."""
 
 
 def stiffness(lvi: LVI) -> float:
@@ -71,7 +80,7 @@ def stiffness(lvi: LVI) -> float:
     circuit's Jacobian closely (paper QP: 9.8 against 6.3; ``E = [[30]]``: 961 against
     902), where norm bounds such as ``‖M‖∞(1 + ‖M‖₁)`` overshoot 4×. σ comes from
     :data:`STIFFNESS_ITERATIONS` power iterations on ``MᵀM`` from the all-ones vector,
-    times 1.05 (power iteration approaches σ from below) — the same arithmetic as the
+    times :data:`STIFFNESS_MARGIN` (power iteration approaches σ from below) — the same arithmetic as the
     compiled core's ``program()``, O(k²) per iteration."""
     M = lvi.M
     k = lvi.k
@@ -85,7 +94,7 @@ def stiffness(lvi: LVI) -> float:
         if sig2 == 0.0:
             break
         x = y / sig2
-    sigma = 1.05 * np.sqrt(sig2)
+    sigma = STIFFNESS_MARGIN * np.sqrt(sig2)
     return float(sigma * (1.0 + sigma))
 
 
@@ -94,7 +103,7 @@ def local_error_tol(tol: float, lvi: LVI) -> float:
 
     Where the step is limited by stability, the state wanders by about the local error
     tolerance per step, and the fastest modes amplify that into ``λḋ`` by up to the
-    stiffness ``‖(I + Mᵀ)M‖``; so the local tolerance is ``0.01·tol`` divided by the
+    stiffness ``‖(I + Mᵀ)M‖``; so the local tolerance is ``ERR_FACTOR·tol`` (0.01·tol) divided by the
     stiffness (when above 1), or quiescence ``‖λḋ‖ ≤ tol`` would never be observed.
     (Measured: ``QP([[1]], [-2], E=[[30]], b=[30])`` with ``0.01·tol`` stalls at
     ``‖λḋ‖ ≈ 3.6·tol`` for 2·10⁵ steps; divided by its stiffness 930 it settles.)

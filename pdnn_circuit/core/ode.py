@@ -30,11 +30,14 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-__all__ = ["OdeRun", "integrate", "SplitODE"]
+__all__ = ["OdeRun", "integrate", "SplitODE", "DP_A", "DP_E", "ARK_GAMMA", "ARK_AE", "ARK_AI", "ARK_B", "ARK_E",
+           "ARK_C", "STEP_SAFETY", "STEP_MAX_FACTOR", "STEP_MIN_FACTOR", "STEP_REJECT_MIN_FACTOR", "STEP_EXPONENT",
+           "H0_FRACTION", "H0_NORM_FLOOR", "H0_DEFAULT", "H0_MAX", "T_END_RTOL", "H_UNDERFLOW", "ERR_NONFINITE",
+           "DIVERGE_AT"]
 
 # Dormand-Prince 5(4) tableau (Hairer, Nørsett & Wanner, Table 5.2).
 _C = np.array([0.0, 1 / 5, 3 / 10, 4 / 5, 8 / 9, 1.0, 1.0])
-_A = [
+DP_A = [
     [],
     [1 / 5],
     [3 / 40, 9 / 40],
@@ -43,16 +46,16 @@ _A = [
     [9017 / 3168, -355 / 33, 46732 / 5247, 49 / 176, -5103 / 18656],
     [35 / 384, 0.0, 500 / 1113, 125 / 192, -2187 / 6784, 11 / 84],
 ]
-_A_ROWS = [np.array(a, dtype=float) for a in _A]
+_A_ROWS = [np.array(a, dtype=float) for a in DP_A]
 _B = np.array([35 / 384, 0.0, 500 / 1113, 125 / 192, -2187 / 6784, 11 / 84, 0.0])
-_E = _B - np.array([5179 / 57600, 0.0, 7571 / 16695, 393 / 640, -92097 / 339200, 187 / 2100, 1 / 40])
+DP_E = _B - np.array([5179 / 57600, 0.0, 7571 / 16695, 393 / 640, -92097 / 339200, 187 / 2100, 1 / 40])
 
 # ARK5(4)8L[2]SA (Kennedy & Carpenter 2003, Tables 6–7; the same rationals as SUNDIALS
 # ARKODE's ARK548L2SA_ERK_8_4_5 / ARK548L2SA_DIRK_8_4_5). Explicit table AE, implicit
 # ESDIRK table AI (diagonal γ = 41/200, L-stable, stiffly accurate), shared weights b
 # and embedding b̂ (4th order).
 ARK_GAMMA = 41 / 200
-_AE = [
+ARK_AE = [
     [],
     [41 / 100],
     [367902744464 / 2072280473677, 677623207551 / 8224143866563],
@@ -65,7 +68,7 @@ _AE = [
     [-19977161125411 / 11928030595625, 0.0, -40795976796054 / 6384907823539, 177454434618887 / 12078138498510,
      782672205425 / 8267701900261, -69563011059811 / 9646580694205, 7356628210526 / 4942186776405],
 ]
-_AI = [
+ARK_AI = [
     [],
     [41 / 200],
     [41 / 400, -567603406766 / 11931857230679],
@@ -78,16 +81,48 @@ _AI = [
     [-872700587467 / 9133579230613, 0.0, 0.0, 22348218063261 / 9555858737531, -1143369518992 / 8141816002931,
      -39379526789629 / 19018526304540, 32727382324388 / 42900044865799],
 ]
-_ARK_B = np.array([-872700587467 / 9133579230613, 0.0, 0.0, 22348218063261 / 9555858737531,
-                   -1143369518992 / 8141816002931, -39379526789629 / 19018526304540,
-                   32727382324388 / 42900044865799, 41 / 200])
-_ARK_E = _ARK_B - np.array([-975461918565 / 9796059967033, 0.0, 0.0, 78070527104295 / 32432590147079,
-                            -548382580838 / 3424219808633, -33438840321285 / 15594753105479,
-                            3629800801594 / 4656183773603, 4035322873751 / 18575991585200])
+ARK_B = np.array([-872700587467 / 9133579230613, 0.0, 0.0, 22348218063261 / 9555858737531,
+                  -1143369518992 / 8141816002931, -39379526789629 / 19018526304540,
+                  32727382324388 / 42900044865799, 41 / 200])
+ARK_E = ARK_B - np.array([-975461918565 / 9796059967033, 0.0, 0.0, 78070527104295 / 32432590147079,
+                           -548382580838 / 3424219808633, -33438840321285 / 15594753105479,
+                           3629800801594 / 4656183773603, 4035322873751 / 18575991585200])
 ARK_C = np.array([0.0, 41 / 100, 2935347310677 / 11292855782101, 1426016391358 / 7196633302097,
                   92 / 100, 24 / 100, 3 / 5, 1.0])
-_AE_ROWS = [np.array(a, dtype=float) for a in _AE]
-_AI_ROWS = [np.array(a, dtype=float) for a in _AI]
+_AE_ROWS = [np.array(a, dtype=float) for a in ARK_AE]
+_AI_ROWS = [np.array(a, dtype=float) for a in ARK_AI]
+
+# The step-size controller and the first-step estimate of :func:`integrate`. The compiled
+# circuit core (``pdnn_circuit/native/model.c``) uses the same numbers through the generated
+# header ``pdnn_constants.h`` (:mod:`pdnn_circuit.native.constants`), as it uses the tableaus
+# above (DP_A, DP_E, ARK_GAMMA, ARK_AE, ARK_AI, ARK_B, ARK_E).
+STEP_SAFETY = 0.9
+"""Safety factor of the step-size controller, ``h·SAFETY·err^STEP_EXPONENT``."""
+STEP_EXPONENT = -0.2
+"""``-1/(q + 1)`` with ``q = 4``, the order of the embedded solution of both pairs."""
+STEP_MAX_FACTOR = 5.0
+"""Largest growth of the step after an accepted step (also the growth at ``err = 0``)."""
+STEP_MIN_FACTOR = 0.2
+"""Smallest factor applied to the step after an accepted step."""
+STEP_REJECT_MIN_FACTOR = 0.1
+"""Smallest factor applied to the step after a rejected step."""
+H0_FRACTION = 0.01
+"""First step ``H0_FRACTION·d0/d1`` (``d0``, ``d1``: RMS norms of ``y`` and ``f`` in units of
+the error scale; Hairer, Nørsett & Wanner, II.4) ..."""
+H0_NORM_FLOOR = 1e-5
+"""... when both norms exceed ``H0_NORM_FLOOR``, else ``H0_DEFAULT``; never above ``H0_MAX``."""
+H0_DEFAULT = 1e-6
+"""First step when ``y`` or ``f`` is too small to estimate it (ODE time units)."""
+H0_MAX = 0.1
+"""Largest first step (ODE time units: λ for the circuit)."""
+T_END_RTOL = 1e-15
+"""The run has reached ``t_end`` at ``t ≥ t_end·(1 − T_END_RTOL)`` (rounding of the step sum)."""
+H_UNDERFLOW = 1e-14
+"""A rejected step below ``H_UNDERFLOW·max(1, t)`` ends the run (step size underflow)."""
+ERR_NONFINITE = 1e10
+"""Error norm given to a step whose error is not finite (the step is rejected and shrunk)."""
+DIVERGE_AT = 1e12
+"""Default ``diverge_at``: a state entry beyond this magnitude ends the run as diverged."""
 
 
 class SplitODE:
@@ -112,7 +147,7 @@ def _dopri5_step(fun, y, f, h):
     for s in range(1, 7):
         ys = y + h * _combine(_A_ROWS[s], K)
         K.append(fun(ys))
-    return ys, K[6], h * _combine(_E, K), 6  # stage 7 is the 5th-order solution (FSAL)
+    return ys, K[6], h * _combine(DP_E, K), 6  # stage 7 is the 5th-order solution (FSAL)
 
 
 def _ark_step(split, y, parts, h):
@@ -126,7 +161,7 @@ def _ark_step(split, y, parts, h):
         KE.append(fe)
         KI.append(fi)
     K = [a + b for a, b in zip(KE, KI)]
-    return y + h * _combine(_ARK_B, K), None, h * _combine(_ARK_E, K), 7
+    return y + h * _combine(ARK_B, K), None, h * _combine(ARK_E, K), 7
 
 
 @dataclass
@@ -187,7 +222,7 @@ def _l2(y, f):
 
 def integrate(fun, y0, *, t_end=np.inf, settle_tol=1e-6, rtol=1e-6, atol=1e-9,
               quiet=None, h0=None, h_max=np.inf, max_steps=200_000, max_wall=np.inf,
-              stop_on_settle=True, record=False, diverge_at=1e12, post_step=None,
+              stop_on_settle=True, record=False, diverge_at=DIVERGE_AT, post_step=None,
               split=None, atol_q=None) -> OdeRun:
     """Integrate ``ẏ = fun(y)`` from ``y0`` (shape (B, n)) with adaptive DOPRI5, or with
     ARK5(4)8L[2]SA when ``split`` is given.
@@ -243,15 +278,15 @@ def integrate(fun, y0, *, t_end=np.inf, settle_tol=1e-6, rtol=1e-6, atol=1e-9,
     if h0 is None:
         d0 = np.sqrt(np.mean((y / scale0) ** 2))
         d1 = np.sqrt(np.mean((f / scale0) ** 2))
-        h0 = 0.01 * d0 / d1 if d0 > 1e-5 and d1 > 1e-5 else 1e-6
-        h0 = min(h0, 0.1)
+        h0 = H0_FRACTION * d0 / d1 if d0 > H0_NORM_FLOOR and d1 > H0_NORM_FLOOR else H0_DEFAULT
+        h0 = min(h0, H0_MAX)
     h = min(h0, h_max, t_end)
     steps = rejected = 0
     wall0 = time.perf_counter()
-    expo = -0.2  # -1 / (order of the embedded solution + 1): 4 in both pairs
+    expo = STEP_EXPONENT
     status, message = "t_end", f"reached t_end = {t_end:g}"
     while True:
-        if t >= t_end * (1 - 1e-15):
+        if t >= t_end * (1 - T_END_RTOL):
             break
         if steps + rejected >= max_steps:
             status, message = "max_steps", f"step budget of {max_steps} spent at t = {t:.6g}"
@@ -270,7 +305,7 @@ def integrate(fun, y0, *, t_end=np.inf, settle_tol=1e-6, rtol=1e-6, atol=1e-9,
             scale = scale + atol_q * q[:, None]
         err = float(np.sqrt(np.max(np.mean((err_vec / scale) ** 2, axis=-1))))
         if not np.isfinite(err):
-            err = 1e10
+            err = ERR_NONFINITE
         if err <= 1.0:
             t += h
             steps += 1
@@ -300,12 +335,12 @@ def integrate(fun, y0, *, t_end=np.inf, settle_tol=1e-6, rtol=1e-6, atol=1e-9,
             if stop_on_settle and np.all(~np.isnan(settle)):
                 status, message = "settled", f"quiescent (≤ {settle_tol:g}) at t = {t:.6g}"
                 break
-            fac = 0.9 * err ** expo if err > 0 else 5.0
-            h *= min(5.0, max(0.2, fac))
+            fac = STEP_SAFETY * err ** expo if err > 0 else STEP_MAX_FACTOR
+            h *= min(STEP_MAX_FACTOR, max(STEP_MIN_FACTOR, fac))
         else:
             rejected += 1
-            h *= max(0.1, 0.9 * err ** expo)
-            if h < 1e-14 * max(1.0, t):
+            h *= max(STEP_REJECT_MIN_FACTOR, STEP_SAFETY * err ** expo)
+            if h < H_UNDERFLOW * max(1.0, t):
                 status, message = "max_steps", f"step size underflow at t = {t:.6g}"
                 break
     run.t, run.y, run.f, run.quiet, run.settle_time = t, y, f, q, settle

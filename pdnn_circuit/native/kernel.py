@@ -1,9 +1,9 @@
 """The compiled circuit core through ctypes: the FMUs' ``model.c``, without FMI.
 
-The FMUs compile the circuit core (``pdnn_circuit/fmu/model.c``) with a ``model_data.h``
+The FMUs compile the circuit core (``pdnn_circuit/native/model.c``) with a ``model_data.h``
 that holds one board's unit draws ξ. Here the same ``model.c`` is compiled with a
 ``model_data.h`` of the structure only (``PDNN_RUNTIME_BOARD``) and a small C API
-(``fmu/kernel_api.c``), and the boards' ξ and the inputs are passed at run time. So one
+(``native/kernel_api.c``), and the boards' ξ and the inputs are passed at run time. So one
 shared library per netlist structure and circuit spec serves every seed and every QP of
 that structure; it is cached on disk under the content hash of its sources (in the
 per-user cache folder, see :func:`kernel_cache_dir`; loaded only after its owner,
@@ -44,6 +44,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from pdnn_circuit.native.constants import HEADER_NAME, KERNEL_OUTPUTS, constants_header
 from pdnn_circuit.native.header import CFLAGS, model_data_header, pack_inputs, parameter_values, source
 
 __all__ = ["CircuitKernel", "KernelOutputs", "KernelLibrary", "load_kernel", "board_draws", "run_boards",
@@ -268,7 +269,7 @@ class KernelLibrary:
 def load_kernel(net, real, cc=None) -> KernelLibrary:
     """The compiled kernel of a netlist structure and spec (``real.spec``; the structure
     tables come from the realisation ``real``, any of its boards), built on first use and
-    cached on disk (content hash of ``model_data.h``, the C sources and the flags) and in
+    cached on disk (content hash of ``model_data.h``, ``pdnn_constants.h``, the C sources and the flags) and in
     memory.
 
     The disk cache is :func:`kernel_cache_dir` (checked as described there). A cached
@@ -278,6 +279,7 @@ def load_kernel(net, real, cc=None) -> KernelLibrary:
     data_h = model_data_header(net, real, net.lvi, real.spec, 1.0, 1e-6, -1, runtime_board=True)
     sources = {name: source(name) for name in _SOURCES}
     sources["model_data.h"] = data_h
+    sources[HEADER_NAME] = constants_header()
     flags = _kernel_flags()
     digest = hashlib.sha256(" ".join(flags).encode())
     if _NATIVE_FLAGS[0] in flags:
@@ -406,7 +408,7 @@ class CircuitKernel:
         L.pdnn_k_set_board(self._h, _ptr(self._xi))
         k = net.k
         self._d = np.empty(k)
-        self._out = np.empty(6)
+        self._out = np.empty(len(KERNEL_OUTPUTS))
         self._in = np.empty(k * k + 3 * k)
         self.t = 0.0
         self.program(net.lvi)
@@ -438,9 +440,10 @@ class CircuitKernel:
 
     def outputs(self) -> KernelOutputs:
         self._lib.lib.pdnn_k_outputs(self._h, _ptr(self._d), _ptr(self._out))
-        o = self._out
-        return KernelOutputs(d=self._d.copy(), residual=float(o[0]), settle_time=float(o[1]), settled=bool(o[2]),
-                             convergence_rate=float(o[3]), steps=int(o[4]), t=float(o[5]))
+        o = dict(zip(KERNEL_OUTPUTS, self._out.tolist()))
+        return KernelOutputs(d=self._d.copy(), residual=o["residual"], settle_time=o["settle_time"],
+                             settled=bool(o["settled"]), convergence_rate=o["convergence_rate"], steps=int(o["steps"]),
+                             t=o["t"])
 
     def solve(self, lvi, h: float = 0.1, cold: bool = False) -> KernelOutputs:
         """Program ``lvi``, advance ``h`` seconds (from ``d = 0`` if ``cold``), return the outputs."""

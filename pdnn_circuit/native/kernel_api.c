@@ -1,4 +1,4 @@
-/* ctypes API of the PDNN circuit core (pdnn_circuit.kernel): the model.c of the FMUs,
+/* ctypes API of the PDNN circuit core (pdnn_circuit.native.kernel): the model.c of the FMUs,
  * compiled with a model_data.h that holds only the structure (PDNN_RUNTIME_BOARD), so that
  * the boards' unit draws xi and the inputs come from the caller.  No FMI state machine:
  * Python checks the call order; every computation is in model.c. */
@@ -74,18 +74,19 @@ int pdnn_k_step(void *hv, double H, char *msg, int len)
     return pdnn_do_step_board(&h->m, &h->xi, H, msg, len);
 }
 
-/* d (k, problem units) and out = [residual, settle_time, settled, convergence_rate, steps, t] */
+/* d (k, problem units) and out (PDNN_KOUT_COUNT): residual, settle_time, settled,
+ * convergence_rate, steps, t (pdnn_constants.h, pdnn_circuit.native.constants.KERNEL_OUTPUTS) */
 void pdnn_k_outputs(const void *hv, double *d, double *out)
 {
     const Kernel *h = (const Kernel *)hv;
     int i;
     for (i = 0; i < PDNN_K; i++) d[i] = pdnn_output_d(&h->m, i);
-    out[0] = pdnn_residual(&h->m);
-    out[1] = pdnn_settle_time(&h->m);
-    out[2] = (h->m.started && h->m.settled) ? 1.0 : 0.0;
-    out[3] = pdnn_convergence_rate(&h->m);
-    out[4] = (double)h->m.steps;
-    out[5] = h->m.t;
+    out[PDNN_KOUT_RESIDUAL] = pdnn_residual(&h->m);
+    out[PDNN_KOUT_SETTLE_TIME] = pdnn_settle_time(&h->m);
+    out[PDNN_KOUT_SETTLED] = (h->m.started && h->m.settled) ? 1.0 : 0.0;
+    out[PDNN_KOUT_CONVERGENCE_RATE] = pdnn_convergence_rate(&h->m);
+    out[PDNN_KOUT_STEPS] = (double)h->m.steps;
+    out[PDNN_KOUT_T] = h->m.t;
 }
 
 /* B boards (xi: B x PDNN_NXI), each discharged, programmed with the same inputs and run for

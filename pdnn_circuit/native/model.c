@@ -1,5 +1,6 @@
-/* PDNN circuit core: see model.h.  Mirrors pdnn_circuit/emulator.py (CircuitModel) and
- * pdnn_circuit/ode.py (integrate) line by line; keep the two in step.  Boards without summer
+/* PDNN circuit core: see model.h.  Mirrors pdnn_circuit/circuit/emulator.py (CircuitModel) and
+ * pdnn_circuit/core/ode.py (integrate) line by line; keep the two in step.  Every number it
+ * shares with them comes from the generated pdnn_constants.h (pdnn_circuit.native.constants).  Boards without summer
  * poles run Dormand-Prince 5(4); with poles, the IMEX pair ARK5(4)8L[2]SA (poles implicit,
  * each implicit stage solved exactly along the feed-forward chain of lags). */
 #include <math.h>
@@ -11,8 +12,10 @@
 
 #define K PDNN_K
 #define KK PDNN_KK
+#define NET(role) ((role) * K)        /* offset of a role's k nets (w_nets, tau, pdnn_n_inputs) */
+#define POLE(role) ((1 + (role)) * K) /* offset of a role's k pole states (after the integrators) */
 
-static double inf_if_big(double x) { return fabs(x) >= PDNN_INF_THRESHOLD ? (x > 0 ? INFINITY : -INFINITY) : x; }
+static double inf_if_big(double x) { return fabs(x) >= PDNN_BIG ? (x > 0 ? INFINITY : -INFINITY) : x; }
 static double sat(double x, double rail) { return x > rail ? rail : (x < -rail ? -rail : x); }
 static double softplus(double z) { return (z > 0 ? z : 0.0) + log1p(exp(-fabs(z))); }
 
@@ -29,8 +32,8 @@ void pdnn_defaults(PdnnModel *m)
     memcpy(m->hi, pdnn_hi0, sizeof(m->hi));
 #else /* the inputs come at run time: start from the empty problem, d = 0 on R^k */
     for (i = 0; i < K; i++) {
-        m->lo[i] = -PDNN_INF_THRESHOLD;
-        m->hi[i] = PDNN_INF_THRESHOLD;
+        m->lo[i] = -PDNN_BIG;
+        m->hi[i] = PDNN_BIG;
     }
 #endif
     m->rate_stride = 1;
@@ -39,9 +42,7 @@ void pdnn_defaults(PdnnModel *m)
 
 int pdnn_check_parameters(const PdnnModel *m, char *msg, int len)
 {
-    static const char *names[P_NPAR] = {"lambda", "lam_tol", "int_dc_gain", "int_offset", "slew_rate",
-        "sum_gain_tol", "sum_offset", "gbw", "mul_gain_tol", "mul_offset", "lim_threshold_tol",
-        "lim_knee", "rail", "kappa", "tol"};
+    static const char *names[P_NPAR] = PDNN_PARAMETER_NAMES;
     int i;
     for (i = 0; i < P_NPAR; i++) {
         double v = m->par[i];
@@ -49,7 +50,7 @@ int pdnn_check_parameters(const PdnnModel *m, char *msg, int len)
         if (isnan(v)) why = "is NaN";
         else switch (i) {
         case P_LAMBDA: case P_KAPPA: case P_TOL:
-            if (!(v > 0 && v < PDNN_INF_THRESHOLD)) why = "must be finite and > 0";
+            if (!(v > 0 && v < PDNN_BIG)) why = "must be finite and > 0";
             break;
         case P_INT_DC_GAIN: case P_SLEW_RATE: case P_GBW: case P_RAIL:
             if (!(v > 0)) why = "must be > 0 (>= 1e30 means ideal, infinite)";
@@ -58,7 +59,7 @@ int pdnn_check_parameters(const PdnnModel *m, char *msg, int len)
             if (!(v >= 0 && v < 1)) why = "a relative tolerance must be in [0, 1)";
             break;
         default:
-            if (!(v >= 0 && v < PDNN_INF_THRESHOLD)) why = "must be finite and >= 0";
+            if (!(v >= 0 && v < PDNN_BIG)) why = "must be finite and >= 0";
         }
         if (why) {
             snprintf(msg, (size_t)len, "parameter %s = %g: %s", names[i], v, why);
@@ -91,11 +92,11 @@ int pdnn_check_input(unsigned idx, double v, char *msg, int len)
     }
     if (isnan(v)) why = "is NaN";
     else if (idx < VR_LO) { /* M, p: finite */
-        if (!(fabs(v) < PDNN_INF_THRESHOLD)) why = "must be finite (|x| < 1e30)";
+        if (!(fabs(v) < PDNN_BIG)) why = "must be finite (|x| < 1e30)";
     } else if (idx < VR_HI) { /* lo: finite or -inf (<= -1e30) */
-        if (isinf(v) || v >= PDNN_INF_THRESHOLD) why = "must be finite or <= -1e30 (= -inf)";
+        if (isinf(v) || v >= PDNN_BIG) why = "must be finite or <= -1e30 (= -inf)";
     } else { /* hi: finite or +inf (>= 1e30) */
-        if (isinf(v) || v <= -PDNN_INF_THRESHOLD) why = "must be finite or >= 1e30 (= +inf)";
+        if (isinf(v) || v <= -PDNN_BIG) why = "must be finite or >= 1e30 (= +inf)";
     }
     if (why) { /* the name only when needed: this check runs for every input of every sample */
         input_name(idx, name, sizeof(name));
@@ -164,24 +165,9 @@ int pdnn_check_step(const PdnnModel *m, double tc, double H, char *msg, int len)
 
 void pdnn_xi_from_flat(PdnnXi *xi, const double *f)
 {
-    xi->gmA = f; f += KK;
-    xi->omA = f; f += KK;
-    xi->gsA = f; f += KK;
-    xi->o1 = f; f += K;
-    xi->g2 = f; f += 3 * K;
-    xi->o2 = f; f += K;
-    xi->dlo = f; f += K;
-    xi->dhi = f; f += K;
-    xi->g3 = f; f += 2 * K;
-    xi->o3 = f; f += K;
-    xi->gmB = f; f += KK;
-    xi->omB = f; f += KK;
-    xi->gsB = f; f += KK;
-    xi->o4 = f; f += K;
-    xi->g5 = f; f += 2 * K;
-    xi->o5 = f; f += K;
-    xi->lam_ratio = f; f += K;
-    xi->oI = f;
+#define PDNN_XI_TAKE(name, count) xi->name = f; f += (count);
+    PDNN_XI_FIELDS(PDNN_XI_TAKE)
+#undef PDNN_XI_TAKE
 }
 
 /* Component values from the unit draws and the tolerance parameters (realization.realize)
@@ -199,12 +185,13 @@ static int program(PdnnModel *m, const PdnnXi *xi, char *msg, int len)
             return PDNN_ERROR;
         }
     }
-    {   /* stiffness sigma (1 + sigma), sigma ~ ||M||_2 by 20 power iterations on M^T M from
-         * the all-ones vector, times 1.05 (pdnn.stiffness, the same arithmetic) */
+    {   /* stiffness sigma (1 + sigma), sigma ~ ||M||_2 by PDNN_STIFFNESS_ITERATIONS power
+         * iterations on M^T M from the all-ones vector, times PDNN_STIFFNESS_MARGIN
+         * (ideal.stiffness, the same arithmetic) */
         double *x = m->w_pow, *w = m->w_pow + K, *y = m->w_pow + 2 * K, sig2 = 0.0, nrm;
         int it;
         for (i = 0; i < K; i++) x[i] = 1.0 / sqrt((double)K);
-        for (it = 0; it < 20; it++) {
+        for (it = 0; it < PDNN_STIFFNESS_ITERATIONS; it++) {
             for (i = 0; i < K; i++) {
                 double a = 0.0;
                 for (j = 0; j < K; j++) a += m->M[i * K + j] * x[j];
@@ -221,15 +208,14 @@ static int program(PdnnModel *m, const PdnnXi *xi, char *msg, int len)
             if (sig2 == 0.0) break;
             for (i = 0; i < K; i++) x[i] = y[i] / sig2;
         }
-        nrm = 1.05 * sqrt(sig2);
-        m->stiff = nrm * (1.0 + nrm);
+        m->stiff = pdnn_stiffness(sig2);
     }
     m->rail = rail;
     m->A0 = inf_if_big(P[P_INT_DC_GAIN]);
     m->sr = inf_if_big(P[P_SLEW_RATE]) * P[P_LAMBDA];
     m->knee = P[P_LIM_KNEE];
     m->bw = isfinite(gbw);
-    m->ns = m->bw ? 6 * K : K;
+    m->ns = m->bw ? POLE(PDNN_NROLES) : K;
     m->maxomA = m->maxomB = 0.0;
     m->nzA_ptr[0] = m->nzB_ptr[0] = 0;
     for (i = 0; i < K; i++) {
@@ -253,11 +239,12 @@ static int program(PdnnModel *m, const PdnnXi *xi, char *msg, int len)
             if (fabs(m->omA[ij]) > m->maxomA) m->maxomA = fabs(m->omA[ij]);
             if (fabs(m->omB[ij]) > m->maxomB) m->maxomB = fabs(m->omB[ij]);
         }
-        m->o1[i] = P[P_SUM_OFFSET] * xi->o1[i] * (1.0 + pdnn_n_inputs[0 * K + i]) * pdnn_hasMd[i];
-        m->o2[i] = P[P_SUM_OFFSET] * xi->o2[i] * (1.0 + pdnn_n_inputs[1 * K + i]);
-        m->o3[i] = P[P_SUM_OFFSET] * xi->o3[i] * (1.0 + pdnn_n_inputs[2 * K + i]);
-        m->o4[i] = P[P_SUM_OFFSET] * xi->o4[i] * (1.0 + pdnn_n_inputs[3 * K + i]) * pdnn_hasMTe[i];
-        m->o5[i] = P[P_SUM_OFFSET] * xi->o5[i] * (1.0 + pdnn_n_inputs[4 * K + i]);
+        m->o1[i] = P[P_SUM_OFFSET] * xi->o1[i] * pdnn_noise_gain(pdnn_n_inputs[NET(PDNN_ROLE_MD) + i]) * pdnn_hasMd[i];
+        m->o2[i] = P[P_SUM_OFFSET] * xi->o2[i] * pdnn_noise_gain(pdnn_n_inputs[NET(PDNN_ROLE_S) + i]);
+        m->o3[i] = P[P_SUM_OFFSET] * xi->o3[i] * pdnn_noise_gain(pdnn_n_inputs[NET(PDNN_ROLE_E) + i]);
+        m->o4[i] = P[P_SUM_OFFSET] * xi->o4[i] * pdnn_noise_gain(pdnn_n_inputs[NET(PDNN_ROLE_MTE) + i])
+                   * pdnn_hasMTe[i];
+        m->o5[i] = P[P_SUM_OFFSET] * xi->o5[i] * pdnn_noise_gain(pdnn_n_inputs[NET(PDNN_ROLE_R) + i]);
         m->cA[i] = cA + m->o1[i];
         m->cB[i] = cB + m->o4[i];
         m->maxMA[i] = mxA;
@@ -275,17 +262,18 @@ static int program(PdnnModel *m, const PdnnXi *xi, char *msg, int len)
                 m->nzB_G[m->nzB_ptr[i + 1]++] = m->GB[ij];
             }
         }
-        for (j = 0; j < 3; j++) m->g2[3 * i + j] = 1.0 + P[P_SUM_GAIN_TOL] * xi->g2[3 * i + j];
-        for (j = 0; j < 2; j++) {
-            m->g3[2 * i + j] = 1.0 + P[P_SUM_GAIN_TOL] * xi->g3[2 * i + j];
-            m->g5[2 * i + j] = 1.0 + P[P_SUM_GAIN_TOL] * xi->g5[2 * i + j];
-        }
+        for (j = 0; j < PDNN_XI_COLS_G2; j++)
+            m->g2[PDNN_XI_COLS_G2 * i + j] = 1.0 + P[P_SUM_GAIN_TOL] * xi->g2[PDNN_XI_COLS_G2 * i + j];
+        for (j = 0; j < PDNN_XI_COLS_G3; j++)
+            m->g3[PDNN_XI_COLS_G3 * i + j] = 1.0 + P[P_SUM_GAIN_TOL] * xi->g3[PDNN_XI_COLS_G3 * i + j];
+        for (j = 0; j < PDNN_XI_COLS_G5; j++)
+            m->g5[PDNN_XI_COLS_G5 * i + j] = 1.0 + P[P_SUM_GAIN_TOL] * xi->g5[PDNN_XI_COLS_G5 * i + j];
         m->lam_ratio[i] = 1.0 + P[P_LAM_TOL] * xi->lam_ratio[i];
         m->oI[i] = P[P_INT_OFFSET] * xi->oI[i];
-        for (j = 0; j < 5; j++) {
-            double ng = 1.0 + pdnn_n_inputs[j * K + i];
-            m->tau[j * K + i] = (m->bw && pdnn_n_inputs[j * K + i] > 0)
-                ? ng / (2.0 * 3.14159265358979323846 * gbw) / P[P_LAMBDA] : 0.0;
+        for (j = 0; j < PDNN_NROLES; j++) {
+            double ng = pdnn_noise_gain(pdnn_n_inputs[NET(j) + i]);
+            m->tau[NET(j) + i] = (m->bw && pdnn_n_inputs[NET(j) + i] > 0)
+                ? pdnn_summer_pole(ng, gbw, P[P_LAMBDA]) : 0.0;
         }
         /* sources: kappa * value; infinite thresholds -> the rails when they are finite */
         m->p_v[i] = kap * m->p[i];
@@ -342,7 +330,7 @@ static void mult(const PdnnModel *m, int which_b, const double *restrict x, doub
 
 static double net_s(const PdnnModel *m, int i, double v, double Md)
 {
-    const double *g2 = m->g2 + 3 * i;
+    const double *g2 = m->g2 + PDNN_XI_COLS_G2 * i;
     return sat(g2[0] * v - g2[1] * Md - g2[2] * m->p_v[i] + m->o2[i], m->rail);
 }
 
@@ -376,13 +364,13 @@ static double net_g(const PdnnModel *m, int i, double s)
 
 static double net_e(const PdnnModel *m, int i, double g, double v)
 {
-    const double *g3 = m->g3 + 2 * i;
+    const double *g3 = m->g3 + PDNN_XI_COLS_G3 * i;
     return sat(g3[0] * g - g3[1] * v + m->o3[i], m->rail);
 }
 
 static double net_r(const PdnnModel *m, int i, double e, double MTe)
 {
-    const double *g5 = m->g5 + 2 * i;
+    const double *g5 = m->g5 + PDNN_XI_COLS_G5 * i;
     return sat(g5[0] * e + g5[1] * MTe + m->o5[i], m->rail);
 }
 
@@ -399,7 +387,8 @@ static double integrator(const PdnnModel *m, int i, double v, double r)
 /* all nets with instantaneous summers at integrator outputs v: Md, s, e, MTe, r (k each) */
 static void nets_algebraic(const PdnnModel *m, const double *restrict v, double *restrict nets)
 {
-    double *Md = nets, *s = nets + K, *e = nets + 2 * K, *MTe = nets + 3 * K, *r = nets + 4 * K;
+    double *Md = nets + NET(PDNN_ROLE_MD), *s = nets + NET(PDNN_ROLE_S), *e = nets + NET(PDNN_ROLE_E);
+    double *MTe = nets + NET(PDNN_ROLE_MTE), *r = nets + NET(PDNN_ROLE_R);
     int i;
     mult(m, 0, v, Md);
     for (i = 0; i < K; i++) {
@@ -418,23 +407,24 @@ static void rhs(PdnnModel *m, const double *y, double *f)
     int i, j;
     if (!m->bw) {
         nets_algebraic(m, v, nets);
-        for (i = 0; i < K; i++) f[i] = integrator(m, i, v[i], nets[4 * K + i]);
+        for (i = 0; i < K; i++) f[i] = integrator(m, i, v[i], nets[NET(PDNN_ROLE_R) + i]);
         return;
     }
     {
-        const double *Md = y + K, *s = y + 2 * K, *e = y + 3 * K, *MTe = y + 4 * K, *r = y + 5 * K;
+        const double *Md = y + POLE(PDNN_ROLE_MD), *s = y + POLE(PDNN_ROLE_S), *e = y + POLE(PDNN_ROLE_E);
+        const double *MTe = y + POLE(PDNN_ROLE_MTE), *r = y + POLE(PDNN_ROLE_R);
         for (i = 0; i < K; i++) f[i] = integrator(m, i, v[i], r[i]);
         mult(m, 0, v, tg);
-        for (i = 0; i < K; i++) nets[i] = tg[i];
-        for (i = 0; i < K; i++) nets[K + i] = net_s(m, i, v[i], Md[i]);
-        for (i = 0; i < K; i++) nets[2 * K + i] = net_e(m, i, net_g(m, i, s[i]), v[i]);
+        for (i = 0; i < K; i++) nets[NET(PDNN_ROLE_MD) + i] = tg[i];
+        for (i = 0; i < K; i++) nets[NET(PDNN_ROLE_S) + i] = net_s(m, i, v[i], Md[i]);
+        for (i = 0; i < K; i++) nets[NET(PDNN_ROLE_E) + i] = net_e(m, i, net_g(m, i, s[i]), v[i]);
         mult(m, 1, e, tg);
-        for (i = 0; i < K; i++) nets[3 * K + i] = tg[i];
-        for (i = 0; i < K; i++) nets[4 * K + i] = net_r(m, i, e[i], MTe[i]);
-        for (j = 0; j < 5; j++)
+        for (i = 0; i < K; i++) nets[NET(PDNN_ROLE_MTE) + i] = tg[i];
+        for (i = 0; i < K; i++) nets[NET(PDNN_ROLE_R) + i] = net_r(m, i, e[i], MTe[i]);
+        for (j = 0; j < PDNN_NROLES; j++)
             for (i = 0; i < K; i++) {
-                double ti = m->tau[j * K + i];
-                f[(j + 1) * K + i] = ti > 0 ? (nets[j * K + i] - y[(j + 1) * K + i]) / ti : 0.0;
+                double ti = m->tau[NET(j) + i];
+                f[POLE(j) + i] = ti > 0 ? (nets[NET(j) + i] - y[POLE(j) + i]) / ti : 0.0;
             }
     }
 }
@@ -448,7 +438,7 @@ static double quiet(const PdnnModel *m, const double *f)
     int i;
     for (i = 0; i < K; i++) s += f[i] * f[i];
     if (m->bw)
-        for (i = 0; i < 5 * K; i++) {
+        for (i = 0; i < NET(PDNN_NROLES); i++) {
             double lag = m->tau[i] * f[K + i];
             s += lag * lag;
         }
@@ -473,70 +463,17 @@ static void initial_state(PdnnModel *m)
     if (m->bw) nets_algebraic(m, m->y, m->y + K);
 }
 
-/* ------------------------------------------------------------ Dormand-Prince */
-static const double DP_A[7][6] = {
-    {0, 0, 0, 0, 0, 0},
-    {1.0 / 5, 0, 0, 0, 0, 0},
-    {3.0 / 40, 9.0 / 40, 0, 0, 0, 0},
-    {44.0 / 45, -56.0 / 15, 32.0 / 9, 0, 0, 0},
-    {19372.0 / 6561, -25360.0 / 2187, 64448.0 / 6561, -212.0 / 729, 0, 0},
-    {9017.0 / 3168, -355.0 / 33, 46732.0 / 5247, 49.0 / 176, -5103.0 / 18656, 0},
-    {35.0 / 384, 0.0, 500.0 / 1113, 125.0 / 192, -2187.0 / 6784, 11.0 / 84},
-};
-static const double DP_E[7] = {
-    35.0 / 384 - 5179.0 / 57600, 0.0, 500.0 / 1113 - 7571.0 / 16695, 125.0 / 192 - 393.0 / 640,
-    -2187.0 / 6784 + 92097.0 / 339200, 11.0 / 84 - 187.0 / 2100, -1.0 / 40,
-};
-
-/* ARK5(4)8L[2]SA (Kennedy & Carpenter 2003; ode.py has the same rationals) */
-#define ARK_GAMMA (41.0 / 200)
-#define PDNN_POLE_ATOL_FRACTION 0.01 /* emulator.POLE_ATOL_FRACTION */
-#define PDNN_POLE_ATOL_MOTION 1e-4   /* emulator.POLE_ATOL_MOTION */
-static const double ARK_AE[8][7] = {
-    {0},
-    {41.0 / 100},
-    {367902744464.0 / 2072280473677, 677623207551.0 / 8224143866563},
-    {1268023523408.0 / 10340822734521, 0.0, 1029933939417.0 / 13636558850479},
-    {14463281900351.0 / 6315353703477, 0.0, 66114435211212.0 / 5879490589093, -54053170152839.0 / 4284798021562},
-    {14090043504691.0 / 34967701212078, 0.0, 15191511035443.0 / 11219624916014,
-     -18461159152457.0 / 12425892160975, -281667163811.0 / 9011619295870},
-    {19230459214898.0 / 13134317526959, 0.0, 21275331358303.0 / 2942455364971,
-     -38145345988419.0 / 4862620318723, -1.0 / 8, -1.0 / 8},
-    {-19977161125411.0 / 11928030595625, 0.0, -40795976796054.0 / 6384907823539,
-     177454434618887.0 / 12078138498510, 782672205425.0 / 8267701900261, -69563011059811.0 / 9646580694205,
-     7356628210526.0 / 4942186776405},
-};
-static const double ARK_AI[8][7] = {
-    {0},
-    {41.0 / 200},
-    {41.0 / 400, -567603406766.0 / 11931857230679},
-    {683785636431.0 / 9252920307686, 0.0, -110385047103.0 / 1367015193373},
-    {3016520224154.0 / 10081342136671, 0.0, 30586259806659.0 / 12414158314087, -22760509404356.0 / 11113319521817},
-    {218866479029.0 / 1489978393911, 0.0, 638256894668.0 / 5436446318841, -1179710474555.0 / 5321154724896,
-     -60928119172.0 / 8023461067671},
-    {1020004230633.0 / 5715676835656, 0.0, 25762820946817.0 / 25263940353407, -2161375909145.0 / 9755907335909,
-     -211217309593.0 / 5846859502534, -4269925059573.0 / 7827059040749},
-    {-872700587467.0 / 9133579230613, 0.0, 0.0, 22348218063261.0 / 9555858737531,
-     -1143369518992.0 / 8141816002931, -39379526789629.0 / 19018526304540, 32727382324388.0 / 42900044865799},
-};
-static const double ARK_B[8] = {
-    -872700587467.0 / 9133579230613, 0.0, 0.0, 22348218063261.0 / 9555858737531,
-    -1143369518992.0 / 8141816002931, -39379526789629.0 / 19018526304540, 32727382324388.0 / 42900044865799,
-    41.0 / 200,
-};
-static const double ARK_BHAT[8] = {
-    -975461918565.0 / 9796059967033, 0.0, 0.0, 78070527104295.0 / 32432590147079,
-    -548382580838.0 / 3424219808633, -33438840321285.0 / 15594753105479, 3629800801594.0 / 4656183773603,
-    4035322873751.0 / 18575991585200,
-};
+/* The Dormand-Prince and ARK5(4)8L[2]SA tableaus (PDNN_DP_A, PDNN_DP_E, PDNN_ARK_AE,
+ * PDNN_ARK_AI, PDNN_ARK_B, PDNN_ARK_E, PDNN_ARK_GAMMA) are pdnn_circuit.core.ode's, rendered
+ * into pdnn_constants.h. */
 
 /* one lag of the chain at an implicit stage: x = target + (z - target) w, w = 1/(1 + ha/tau)
  * (x = z where tau = 0: w < 0 flags it); K gets f_I = (x - z)/ha (emulator.CircuitModel.solve_stage) */
 static double lag_stage(int role, int i, const double *restrict Z, const double *restrict w, double inv_ha,
                         double tgt, double *restrict Y, double *restrict Kst)
 {
-    int idx = (role + 1) * K + i;
-    double wi = w[role * K + i], x;
+    int idx = POLE(role) + i;
+    double wi = w[NET(role) + i], x;
     if (wi >= 0) {
         x = tgt + (Z[idx] - tgt) * wi;
         Kst[idx] = (x - Z[idx]) * inv_ha;
@@ -555,16 +492,17 @@ static void ark_stage(const PdnnModel *m, const double *restrict Z, const double
                       double *restrict Y, double *restrict Kst, double *restrict tg)
 {
     const double *v = Z;
-    double *Md = Y + K, *s = Y + 2 * K, *e = Y + 3 * K, *MTe = Y + 4 * K, *r = Y + 5 * K;
+    double *Md = Y + POLE(PDNN_ROLE_MD), *s = Y + POLE(PDNN_ROLE_S), *e = Y + POLE(PDNN_ROLE_E);
+    double *MTe = Y + POLE(PDNN_ROLE_MTE), *r = Y + POLE(PDNN_ROLE_R);
     int i;
     memcpy(Y, Z, sizeof(double) * K);
     mult(m, 0, v, tg);
-    for (i = 0; i < K; i++) lag_stage(0, i, Z, w, inv_ha, tg[i], Y, Kst);
-    for (i = 0; i < K; i++) lag_stage(1, i, Z, w, inv_ha, net_s(m, i, v[i], Md[i]), Y, Kst);
-    for (i = 0; i < K; i++) lag_stage(2, i, Z, w, inv_ha, net_e(m, i, net_g(m, i, s[i]), v[i]), Y, Kst);
+    for (i = 0; i < K; i++) lag_stage(PDNN_ROLE_MD, i, Z, w, inv_ha, tg[i], Y, Kst);
+    for (i = 0; i < K; i++) lag_stage(PDNN_ROLE_S, i, Z, w, inv_ha, net_s(m, i, v[i], Md[i]), Y, Kst);
+    for (i = 0; i < K; i++) lag_stage(PDNN_ROLE_E, i, Z, w, inv_ha, net_e(m, i, net_g(m, i, s[i]), v[i]), Y, Kst);
     mult(m, 1, e, tg);
-    for (i = 0; i < K; i++) lag_stage(3, i, Z, w, inv_ha, tg[i], Y, Kst);
-    for (i = 0; i < K; i++) lag_stage(4, i, Z, w, inv_ha, net_r(m, i, e[i], MTe[i]), Y, Kst);
+    for (i = 0; i < K; i++) lag_stage(PDNN_ROLE_MTE, i, Z, w, inv_ha, tg[i], Y, Kst);
+    for (i = 0; i < K; i++) lag_stage(PDNN_ROLE_R, i, Z, w, inv_ha, net_r(m, i, e[i], MTe[i]), Y, Kst);
     for (i = 0; i < K; i++) Kst[i] = integrator(m, i, v[i], r[i]);
 }
 
@@ -572,7 +510,7 @@ static void ark_stage(const PdnnModel *m, const double *restrict Z, const double
 static void ark_weights(const PdnnModel *m, double ha, double *w)
 {
     int i;
-    for (i = 0; i < 5 * K; i++) w[i] = m->tau[i] > 0 ? 1.0 / (1.0 + ha / m->tau[i]) : -1.0;
+    for (i = 0; i < NET(PDNN_NROLES); i++) w[i] = m->tau[i] > 0 ? 1.0 / (1.0 + ha / m->tau[i]) : -1.0;
 }
 
 /* where q crosses tol between qa > tol and qb <= tol, as a fraction of the step, log q
@@ -606,10 +544,10 @@ static void rate_record(PdnnModel *m, double t_rel, double q)
 }
 
 /* emulator.ModelRun.convergence_rate: least squares of log q against circuit time over
- * the points with 0 < t, floor < q < 10 % of the peak, floor = tol (problem units) */
+ * the points with 0 < t, floor < q < PDNN_RATE_FIT_TOP of the peak, floor = tol (problem units) */
 double pdnn_convergence_rate(const PdnnModel *m)
 {
-    const double top = 0.1 * m->rate_qmax, floor = m->par[P_TOL] * m->par[P_KAPPA];
+    const double top = PDNN_RATE_FIT_TOP * m->rate_qmax, floor = m->par[P_TOL] * m->par[P_KAPPA];
     double st = 0.0, sl = 0.0, stt = 0.0, stl = 0.0, mt, ml;
     int i, n = 0;
     if (!m->started) return NAN;
@@ -621,7 +559,7 @@ double pdnn_convergence_rate(const PdnnModel *m)
             n++;
         }
     }
-    if (n < 4) return NAN;
+    if (n < PDNN_RATE_FIT_MIN_POINTS) return NAN;
     mt = st / n;
     ml = sl / n;
     for (i = 0; i < m->rate_n; i++) {
@@ -635,11 +573,9 @@ double pdnn_convergence_rate(const PdnnModel *m)
 }
 
 #ifndef PDNN_RUNTIME_BOARD
-static const PdnnXi board = {
-    pdnn_xi_gmA, pdnn_xi_omA, pdnn_xi_gsA, pdnn_xi_o1, pdnn_xi_g2, pdnn_xi_o2, pdnn_xi_dlo, pdnn_xi_dhi,
-    pdnn_xi_g3, pdnn_xi_o3, pdnn_xi_gmB, pdnn_xi_omB, pdnn_xi_gsB, pdnn_xi_o4, pdnn_xi_g5, pdnn_xi_o5,
-    pdnn_xi_lam_ratio, pdnn_xi_oI,
-};
+#define PDNN_XI_TABLE(name, count) pdnn_xi_##name,
+static const PdnnXi board = {PDNN_XI_FIELDS(PDNN_XI_TABLE)};
+#undef PDNN_XI_TABLE
 
 int pdnn_do_step(PdnnModel *m, double H, char *msg, int len) { return pdnn_do_step_board(m, &board, H, msg, len); }
 #endif
@@ -676,13 +612,13 @@ int pdnn_do_step_board(PdnnModel *m, const PdnnXi *xi, double H, char *msg, int 
         m->t += H;
         return PDNN_OK;
     }
-    /* local error tolerance 0.01 tol over the stiffness bound (pdnn.local_error_tol) */
-    rtol = 0.01 * tol / fmax(1.0, m->stiff);
+    /* local error tolerance PDNN_ERR_FACTOR tol over the stiffness bound (ideal.local_error_tol) */
+    rtol = pdnn_local_error_tol(tol, m->stiff);
     atol = rtol * m->par[P_KAPPA];
     n = m->ns;
     T = H / lam;
     if (m->h <= 0) { /* first step of a transient (ode.integrate) */
-        double d0 = 0.0, d1 = 0.0, h0;
+        double d0 = 0.0, d1 = 0.0;
         for (i = 0; i < n; i++) { /* with summer poles (ARK) their states' tolerance is absolute */
             double sc = (m->bw && i >= K) ? PDNN_POLE_ATOL_FRACTION * settle_v : atol + rtol * fabs(m->y[i]);
             d0 += (m->y[i] / sc) * (m->y[i] / sc);
@@ -690,10 +626,9 @@ int pdnn_do_step_board(PdnnModel *m, const PdnnXi *xi, double H, char *msg, int 
         }
         d0 = sqrt(d0 / n);
         d1 = sqrt(d1 / n);
-        h0 = (d0 > 1e-5 && d1 > 1e-5) ? 0.01 * d0 / d1 : 1e-6;
-        m->h = fmin(h0, 0.1);
+        m->h = pdnn_first_step(d0, d1);
     }
-    while (s < T * (1 - 1e-15)) {
+    while (s < T * (1 - PDNN_T_END_RTOL)) {
         double hh = fmin(m->h, T - s), err = 0.0;
         int truncated = hh < m->h;
         if (++nstep > m->max_steps) {
@@ -703,18 +638,18 @@ int pdnn_do_step_board(PdnnModel *m, const PdnnXi *xi, double H, char *msg, int 
         }
         memcpy(m->stage[0], m->f, sizeof(double) * (size_t)n);
         if (!m->bw) { /* Dormand-Prince 5(4) */
-            for (st = 1; st < 7; st++) {
+            for (st = 1; st < PDNN_DP_STAGES; st++) {
                 int q;
                 for (i = 0; i < n; i++) {
                     double acc = 0.0;
-                    for (q = 0; q < st; q++) acc += DP_A[st][q] * m->stage[q][i];
+                    for (q = 0; q < st; q++) acc += PDNN_DP_A[st][q] * m->stage[q][i];
                     m->ytmp[i] = m->y[i] + hh * acc;
                 }
                 rhs(m, m->ytmp, m->stage[st]);
             }
             for (i = 0; i < n; i++) {
                 double ev = 0.0, sc;
-                for (st = 0; st < 7; st++) ev += DP_E[st] * m->stage[st][i];
+                for (st = 0; st < PDNN_DP_STAGES; st++) ev += PDNN_DP_E[st] * m->stage[st][i];
                 ev *= hh;
                 sc = atol + rtol * fmax(fabs(m->y[i]), fabs(m->ytmp[i]));
                 err += (ev / sc) * (ev / sc);
@@ -723,18 +658,18 @@ int pdnn_do_step_board(PdnnModel *m, const PdnnXi *xi, double H, char *msg, int 
         } else { /* ARK5(4)8L[2]SA: explicit table on the integrators, ESDIRK on the poles;
                   * summer outputs held to PDNN_POLE_ATOL_FRACTION of the quiescence threshold
                   * plus PDNN_POLE_ATOL_MOTION of the present quiescence (emulator.run_model) */
-            double *restrict Z = m->ytmp, *restrict Y = m->w_Y, *restrict w = m->w_lag, ha = hh * ARK_GAMMA;
+            double *restrict Z = m->ytmp, *restrict Y = m->w_Y, *restrict w = m->w_lag, ha = hh * PDNN_ARK_GAMMA;
             const double *restrict y0 = m->y;
             ark_weights(m, ha, w);
-            double *restrict ev = m->w_ev, psc = PDNN_POLE_ATOL_FRACTION * settle_v + PDNN_POLE_ATOL_MOTION * m->q_last;
+            double *restrict ev = m->w_ev, psc = pdnn_pole_atol(settle_v, m->q_last);
             /* stage sums column by column (q outer: contiguous, vectorisable); the same
              * additions in the same order as a per-state loop from 0.0 */
-            for (st = 1; st < 8; st++) {
+            for (st = 1; st < PDNN_ARK_STAGES; st++) {
                 int q;
-                for (i = 0; i < K; i++) Z[i] = ARK_AE[st][0] * m->stage[0][i];
-                for (i = K; i < n; i++) Z[i] = ARK_AI[st][0] * m->stage[0][i];
+                for (i = 0; i < K; i++) Z[i] = PDNN_ARK_AE[st][0] * m->stage[0][i];
+                for (i = K; i < n; i++) Z[i] = PDNN_ARK_AI[st][0] * m->stage[0][i];
                 for (q = 1; q < st; q++) {
-                    const double aE = ARK_AE[st][q], aI = ARK_AI[st][q], *restrict kq = m->stage[q];
+                    const double aE = PDNN_ARK_AE[st][q], aI = PDNN_ARK_AI[st][q], *restrict kq = m->stage[q];
                     if (aE != 0.0)
                         for (i = 0; i < K; i++) Z[i] += aE * kq[i];
                     if (aI != 0.0)
@@ -744,11 +679,11 @@ int pdnn_do_step_board(PdnnModel *m, const PdnnXi *xi, double H, char *msg, int 
                 ark_stage(m, Z, w, 1.0 / ha, Y, m->stage[st], m->w_tg);
             }
             for (i = 0; i < n; i++) {
-                Z[i] = ARK_B[0] * m->stage[0][i]; /* now the new state */
-                ev[i] = (ARK_B[0] - ARK_BHAT[0]) * m->stage[0][i];
+                Z[i] = PDNN_ARK_B[0] * m->stage[0][i]; /* now the new state */
+                ev[i] = PDNN_ARK_E[0] * m->stage[0][i];
             }
-            for (st = 1; st < 8; st++) {
-                const double b = ARK_B[st], e = ARK_B[st] - ARK_BHAT[st], *restrict ks = m->stage[st];
+            for (st = 1; st < PDNN_ARK_STAGES; st++) {
+                const double b = PDNN_ARK_B[st], e = PDNN_ARK_E[st], *restrict ks = m->stage[st];
                 if (b == 0.0 && e == 0.0) continue;
                 for (i = 0; i < n; i++) {
                     Z[i] += b * ks[i];
@@ -762,16 +697,16 @@ int pdnn_do_step_board(PdnnModel *m, const PdnnXi *xi, double H, char *msg, int 
             }
             err = sqrt(err / n);
         }
-        if (!isfinite(err)) err = 1e10;
+        if (!isfinite(err)) err = PDNN_ERR_NONFINITE;
         m->steps++;
         if (err <= 1.0) {
-            double fac, hnew, q;
+            double hnew, q;
             s += hh;
             if (clamp(m, m->ytmp) || m->bw) rhs(m, m->ytmp, m->f);
-            else memcpy(m->f, m->stage[6], sizeof(double) * (size_t)n);
+            else memcpy(m->f, m->stage[PDNN_DP_STAGES - 1], sizeof(double) * (size_t)n); /* FSAL */
             memcpy(m->y, m->ytmp, sizeof(double) * (size_t)n);
             for (i = 0; i < n; i++)
-                if (!isfinite(m->y[i]) || fabs(m->y[i]) > 1e12) {
+                if (!isfinite(m->y[i]) || fabs(m->y[i]) > PDNN_DIVERGE_AT) {
                     snprintf(msg, (size_t)len, "the circuit state diverged at t = %.6g s", m->t + s * lam);
                     return PDNN_ERROR;
                 }
@@ -784,12 +719,11 @@ int pdnn_do_step_board(PdnnModel *m, const PdnnXi *xi, double H, char *msg, int 
                 break;
             }
             m->q_last = q;
-            fac = err > 0 ? 0.9 * pow(err, -0.2) : 5.0;
-            hnew = hh * fmin(5.0, fmax(0.2, fac));
+            hnew = hh * pdnn_step_grow(err);
             m->h = truncated ? fmax(m->h, hnew) : hnew;
         } else {
-            m->h = hh * fmax(0.1, 0.9 * pow(err, -0.2));
-            if (m->h < 1e-14 * fmax(1.0, (m->t - m->t_change) / lam + s)) {
+            m->h = hh * pdnn_step_shrink(err);
+            if (m->h < PDNN_H_UNDERFLOW * fmax(1.0, (m->t - m->t_change) / lam + s)) {
                 snprintf(msg, (size_t)len, "step size underflow at t = %.6g s", m->t + s * lam);
                 return PDNN_ERROR;
             }
@@ -930,7 +864,8 @@ int pdnn_check_model_state(const PdnnModel *m, char *msg, int len)
     const char *why = NULL;
     if (!is_flag(m->inputs_changed) || !is_flag(m->bw) || !is_flag(m->started) || !is_flag(m->settled))
         why = "a flag is neither 0 nor 1";
-    else if ((m->started || m->ns != 0) ? m->ns != (m->bw ? 6 * K : K) : m->bw != 0) /* ns = 0: never programmed */
+    else if ((m->started || m->ns != 0) ? m->ns != (m->bw ? POLE(PDNN_NROLES) : K)
+                                        : m->bw != 0) /* ns = 0: never programmed */
         why = "the number of states does not match the summer poles";
     else if (m->rate_n < 0 || m->rate_n > PDNN_RATE_BUF || m->rate_stride < 1 || m->rate_stride > (1 << 30)
              || (m->rate_stride & (m->rate_stride - 1)) != 0 || m->rate_count < 0)

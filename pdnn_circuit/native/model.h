@@ -3,9 +3,12 @@
  *
  * Hand-written and static; every size and table comes from the generated header
  * model_data.h (k, n, structure masks, unit draws xi, default inputs and parameters),
- * which pdnn_circuit.fmu.export renders from the same Netlist and Realization objects
- * the Python emulator runs.  Time inside the integrator is in units of the nominal
- * lambda; voltages are volts; the FMI inputs and outputs are problem units.
+ * which pdnn_circuit.native.header renders from the same Netlist and Realization objects
+ * the Python emulator runs, and every number shared with the Python code (tolerance
+ * factors, the integrators' tableaus and step control, the parameter and role enums, the
+ * layout of xi) from the generated pdnn_constants.h (pdnn_circuit.native.constants).
+ * Time inside the integrator is in units of the nominal lambda; voltages are volts; the
+ * FMI inputs and outputs are problem units.
  */
 #ifndef PDNN_MODEL_H
 #define PDNN_MODEL_H
@@ -14,6 +17,7 @@
 #include <stdint.h>
 
 #include "model_data.h"
+#include "pdnn_constants.h"
 
 /* the core indexes the k x k arrays with int */
 #if PDNN_K > 46340
@@ -21,71 +25,33 @@
 #endif
 
 #define PDNN_KK (PDNN_K * PDNN_K)
-#define PDNN_NS_MAX (6 * PDNN_K)
-#define PDNN_INF_THRESHOLD 1e30 /* |x| >= 1e30 means infinite (thresholds, ideal gains) */
+/* states: the integrators, and with summer poles one per summer role too; |x| >= PDNN_BIG
+ * means infinite (thresholds, ideal gains); PDNN_NXI unit draws xi per board, flat in the
+ * order of PdnnXi (all three from pdnn_constants.h) */
+#define PDNN_NS_MAX ((1 + PDNN_NROLES) * PDNN_K)
 #define PDNN_RATE_BUF 2048       /* recorded (t, quiescence) points of one transient for the rate fit */
-/* number of unit draws xi of one board, flat in the order of PdnnXi */
-#define PDNN_NXI (6 * PDNN_KK + 16 * PDNN_K)
+#if PDNN_DP_STAGES > PDNN_ARK_STAGES
+#error "the stage buffer holds PDNN_ARK_STAGES stages: DOPRI5 needs more"
+#endif
 
 /* The unit draws xi in [-1, 1] of one board (realization.realize, the same order and shapes:
- * k x k row-major for the multipliers and their summer inputs, k x 3 / k x 2 for g2, g3, g5).
+ * k x k row-major for the multipliers and their summer inputs, k x PDNN_XI_COLS_G2 / _G3 / _G5
+ * for g2, g3, g5; PDNN_XI_FIELDS of pdnn_constants.h lists them).
  * The FMUs use the tables of model_data.h; the ctypes kernel passes other boards' draws. */
+#define PDNN_XI_MEMBER(name, count) const double *name;
 typedef struct {
-    const double *gmA, *omA, *gsA, *o1, *g2, *o2, *dlo, *dhi, *g3, *o3;
-    const double *gmB, *omB, *gsB, *o4, *g5, *o5, *lam_ratio, *oI;
+    PDNN_XI_FIELDS(PDNN_XI_MEMBER)
 } PdnnXi;
 
-/* parameters, in the order of pdnn_circuit.fmu.export.PARAMETERS */
-enum {
-    P_LAMBDA = 0, P_LAM_TOL, P_INT_DC_GAIN, P_INT_OFFSET, P_SLEW_RATE, P_SUM_GAIN_TOL,
-    P_SUM_OFFSET, P_GBW, P_MUL_GAIN_TOL, P_MUL_OFFSET, P_LIM_THRESHOLD_TOL, P_LIM_KNEE,
-    P_RAIL, P_KAPPA, P_TOL
-};
-#define P_NPAR 15
+/* the parameters P_LAMBDA ... P_TOL, P_NPAR of them, come from pdnn_constants.h
+ * (the order of pdnn_circuit.native.header.PARAMETERS) */
 #if PDNN_NPAR != P_NPAR
 #error "model_data.h does not match model.h (number of parameters)"
 #endif
 
-/* FMI 2 value references (the same layout is written into modelDescription.xml).  The
- * inputs' references VR_M ... VR_D - 1 double as the core's flat input index (M row-major,
- * then p, lo, hi) that pdnn_set_input and pdnn_get_input take. */
-#define VR_M 0u
-#define VR_P ((unsigned)PDNN_KK)
-#define VR_LO (VR_P + PDNN_K)
-#define VR_HI (VR_LO + PDNN_K)
-#define VR_D (VR_HI + PDNN_K)
-#define VR_RESIDUAL (VR_D + PDNN_K)
-#define VR_SETTLE_TIME (VR_RESIDUAL + 1u)
-#define VR_PAR (VR_SETTLE_TIME + 1u)
-#define VR_SETTLED (VR_PAR + P_NPAR)
-#define VR_MAX_STEPS (VR_SETTLED + 1u)
-#define VR_SEED (VR_MAX_STEPS + 1u)
-#define VR_KCONST (VR_SEED + 1u)
-#define VR_NCONST (VR_KCONST + 1u)
-#define VR_STEPS (VR_NCONST + 1u)
-#define VR_RATE (VR_STEPS + 1u) /* convergence_rate, appended so earlier references stay put */
-#define VR_COUNT (VR_RATE + 1u)
+/* the FMI 2 (VR_*) and FMI 3 (VR3_*) value references come from pdnn_constants.h
+ * (pdnn_circuit.native.constants.FMI_VARIABLES, the layout of modelDescription.xml) */
 #define PDNN_NIN VR_D /* number of scalar inputs */
-
-/* FMI 3 value references: one per (array) variable, mirrored by
- * pdnn_circuit.fmu.export.variable_names(k, fmi_version=3) */
-#define VR3_TIME 0u
-#define VR3_M 1u           /* k x k, row-major */
-#define VR3_P 2u           /* k */
-#define VR3_LO 3u          /* k */
-#define VR3_HI 4u          /* k */
-#define VR3_D 5u           /* k */
-#define VR3_RESIDUAL 6u
-#define VR3_SETTLE_TIME 7u
-#define VR3_PAR 8u         /* P_NPAR Float64 parameters */
-#define VR3_SETTLED (VR3_PAR + P_NPAR)
-#define VR3_MAX_STEPS (VR3_SETTLED + 1u)
-#define VR3_SEED (VR3_MAX_STEPS + 1u)
-#define VR3_KCONST (VR3_SEED + 1u)
-#define VR3_NCONST (VR3_KCONST + 1u)
-#define VR3_STEPS (VR3_NCONST + 1u)
-#define VR3_RATE (VR3_STEPS + 1u) /* convergence_rate (Float64) */
-#define VR3_COUNT (VR3_RATE + 1u)
 
 typedef struct {
     /* parameters and inputs (problem units) */
@@ -99,7 +65,7 @@ typedef struct {
     int ns;               /* number of states */
     double rail, A0, sr;  /* rail (inf = none), integrator DC gain, slew per lambda */
     double knee;
-    double stiff;         /* sigma (1 + sigma), sigma ~ ||M||_2: the fastest rate (per lambda), pdnn.stiffness */
+    double stiff;         /* sigma (1 + sigma), sigma ~ ||M||_2: the fastest rate (per lambda), ideal.stiffness */
     double MA[PDNN_KK], GA[PDNN_KK], gsA[PDNN_KK], omA[PDNN_KK], cA[PDNN_K], maxMA[PDNN_K];
     double MB[PDNN_KK], GB[PDNN_KK], gsB[PDNN_KK], omB[PDNN_KK], cB[PDNN_K], maxMB[PDNN_K];
     double maxomA, maxomB;
@@ -107,10 +73,10 @@ typedef struct {
      * offset, which the constants cA, cB already hold, so the products skip it */
     int nzA_ptr[PDNN_K + 1], nzA_col[PDNN_KK], nzB_ptr[PDNN_K + 1], nzB_col[PDNN_KK];
     double nzA_G[PDNN_KK], nzB_G[PDNN_KK];
-    double o1[PDNN_K], g2[3 * PDNN_K], o2[PDNN_K], g3[2 * PDNN_K], o3[PDNN_K];
-    double o4[PDNN_K], g5[2 * PDNN_K], o5[PDNN_K];
+    double o1[PDNN_K], g2[PDNN_XI_COLS_G2 * PDNN_K], o2[PDNN_K], g3[PDNN_XI_COLS_G3 * PDNN_K], o3[PDNN_K];
+    double o4[PDNN_K], g5[PDNN_XI_COLS_G5 * PDNN_K], o5[PDNN_K];
     double p_v[PDNN_K], lo_v[PDNN_K], hi_v[PDNN_K];
-    double lam_ratio[PDNN_K], oI[PDNN_K], tau[5 * PDNN_K];
+    double lam_ratio[PDNN_K], oI[PDNN_K], tau[PDNN_NROLES * PDNN_K]; /* tau: rows in role order */
 
     /* state */
     int started;          /* the state has been initialised (first doStep) */
@@ -134,12 +100,13 @@ typedef struct {
 
     /* scratch (not part of the meaningful state): every work array of the core lives here,
      * on the heap with the instance, so that no model-sized data is on the stack */
-    double stage[8][PDNN_NS_MAX]; /* DOPRI5: 7 stages; ARK5(4)8L: 8 (f_E on the integrators, f_I on the poles) */
+    double stage[PDNN_ARK_STAGES][PDNN_NS_MAX]; /* DOPRI5 or ARK5(4)8L stages (ARK: f_E on the
+                                                 * integrators, f_I on the poles) */
     double ytmp[PDNN_NS_MAX];
     double w_Y[PDNN_NS_MAX];      /* an ARK implicit stage */
     double w_ev[PDNN_NS_MAX];     /* the ARK error estimate */
-    double w_lag[5 * PDNN_K];     /* the ARK lag weights of a step */
-    double w_nets[5 * PDNN_K];    /* rhs: the nets Md, s, e, MTe, r */
+    double w_lag[PDNN_NROLES * PDNN_K];  /* the ARK lag weights of a step */
+    double w_nets[PDNN_NROLES * PDNN_K]; /* rhs: the nets Md, s, e, MTe, r */
     double w_tg[PDNN_K];          /* rhs, ARK stage: a multiplier bank's outputs */
     double w_pow[3 * PDNN_K];     /* program: the power iteration's vectors */
 } PdnnModel;
@@ -213,7 +180,8 @@ double pdnn_output_d(const PdnnModel *m, int i);
 double pdnn_residual(const PdnnModel *m);
 double pdnn_settle_time(const PdnnModel *m);
 /* fitted exponential decay rate (1/s) of the quiescence over the present transient; NaN
- * with fewer than 4 points between 10 % of its peak and the floor tol */
+ * with fewer than PDNN_RATE_FIT_MIN_POINTS points between PDNN_RATE_FIT_TOP of its peak
+ * and the floor tol */
 double pdnn_convergence_rate(const PdnnModel *m);
 
 #endif

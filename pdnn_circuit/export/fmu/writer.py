@@ -13,7 +13,8 @@ Conventions of the FMU (see the README, section "FMU export"): inputs ``M[i,j]``
 ``lo[i]``, ``hi[i]`` (FMI 3: the arrays ``M``, ``p``, ``lo``, ``hi``) in problem units,
 ``|x| ≥ 1e30`` meaning ±∞ for the thresholds and the ideal (infinite) parameters; outputs
 ``d[i]`` (FMI 3: ``d``), ``residual``, ``settled``, ``settle_time``. Both versions share
-the model core ``model.c`` and the rendered ``model_data.h``; only the thin API layer
+the model core ``model.c``, the rendered ``model_data.h`` and the constants it shares with
+the Python code, ``pdnn_constants.h`` (:mod:`pdnn_circuit.native.constants`); only the thin API layer
 (``fmi2.c`` or ``fmi3.c``), the headers and the package layout differ.
 """
 
@@ -33,6 +34,7 @@ from xml.sax.saxutils import escape
 import numpy as np
 
 from pdnn_circuit._version import __version__
+from pdnn_circuit.native.constants import FMI_VARIABLES, HEADER_NAME, constants_header
 from pdnn_circuit.native.header import (BIG, CFLAGS, DEFAULT_MAX_STEPS, PARAMETERS, c_number,
                                         model_data_header, parameter_values, source)
 
@@ -84,7 +86,8 @@ class FmuExport:
 
 
 def variable_names(k: int, fmi_version: int = 2) -> dict:
-    """FMU variable name → value reference (the layout of ``model.h``).
+    """FMU variable name → value reference (:data:`~pdnn_circuit.native.constants.FMI_VARIABLES`,
+    the layout of the C core's ``VR_*`` / ``VR3_*``).
 
     FMI 2 has one scalar variable per element (``M[1,1]`` … ``d[k]``); FMI 3 has the
     independent variable ``time`` and one array variable each for ``M`` (k × k,
@@ -93,24 +96,18 @@ def variable_names(k: int, fmi_version: int = 2) -> dict:
     """
     if fmi_version not in FMI_VERSIONS:
         raise ValueError(f"fmi_version: must be 2 or 3, got {fmi_version!r}")
-    vr, names = 0, {}
-    if fmi_version == 3:
-        for name in ("time", "M", "p", "lo", "hi", "d"):
-            names[name] = vr
-            vr += 1
-    else:
-        for i in range(k):
-            for j in range(k):
-                names[f"M[{i + 1},{j + 1}]"] = vr
-                vr += 1
-        for fam in ("p", "lo", "hi", "d"):
-            for i in range(k):
-                names[f"{fam}[{i + 1}]"] = vr
-                vr += 1
-    for name in ("residual", "settle_time") + tuple(p[0] for p in PARAMETERS) + (
-            "settled", "max_steps", "seed", "k", "n", "steps", "convergence_rate"):
-        names[name] = vr
-        vr += 1
+    names = {"time": 0} if fmi_version == 3 else {}
+    for var, size in FMI_VARIABLES:  # the order of the C core's VR_* / VR3_* (pdnn_constants.h)
+        if size == "npar":
+            elements = [p[0] for p in PARAMETERS]
+        elif size == 1 or fmi_version == 3:
+            elements = [var]
+        elif size == "kk":
+            elements = [f"{var}[{i + 1},{j + 1}]" for i in range(k) for j in range(k)]
+        else:
+            elements = [f"{var}[{i + 1}]" for i in range(k)]
+        for name in elements:
+            names[name] = len(names)
     return names
 
 
@@ -420,6 +417,7 @@ def export_fmu(lvi_or_qp, path, *, fmi_version: int = 2, circuit="ideal", seed: 
     data_h = model_data_header(net, real, lvi, spec, kappa, tol, seed)
     sources = {name: _api_source(name) for name in _STATIC_SOURCES[fmi_version]}
     sources["model_data.h"] = data_h
+    sources[HEADER_NAME] = constants_header()
     digest = hashlib.sha256()
     for name in sorted(sources):
         digest.update(name.encode() + b"\0" + sources[name].encode() + b"\0")

@@ -1,0 +1,360 @@
+"""The numbers and formulas the C circuit core shares with Python, rendered into ``pdnn_constants.h``.
+
+Every constant the compiled core (``model.c``, ``model.h``, ``kernel_api.c`` beside this
+module, and the FMU layers ``fmi2.c``, ``fmi3.c`` of :mod:`pdnn_circuit.export.fmu`) has in
+common with the Python code is defined once, in the module that uses it in Python, and
+read from there:
+
+====================================  =========================================================
+where it lives                        what the C core gets
+====================================  =========================================================
+:mod:`pdnn_circuit.core.ideal`        ``ERR_FACTOR``, ``STIFFNESS_ITERATIONS``, ``STIFFNESS_MARGIN``
+                                      (the stiffness bound and the local error tolerance)
+:mod:`pdnn_circuit.core.ode`          the Dormand-Prince and ARK5(4)8L[2]SA tableaus, the
+                                      step-size controller and first-step constants, ``DIVERGE_AT``
+:mod:`pdnn_circuit.circuit.emulator`  ``POLE_ATOL_FRACTION``, ``POLE_ATOL_MOTION`` (summer outputs'
+                                      error scale), ``RATE_FIT_TOP``, ``RATE_FIT_MIN_POINTS``
+                                      (the convergence-rate fit)
+:mod:`pdnn_circuit.circuit.realization`  ``XI_ORDER``, ``XI_SHAPES`` (the struct ``PdnnXi``),
+                                      the summer pole ``τ = (1 + n_in)/(2π·GBW)/λ``
+:mod:`pdnn_circuit.circuit.netlist`   ``SUMMER_ROLES`` (the role enum, the order of the nets)
+:mod:`pdnn_circuit.native.header`     ``BIG`` (the FMU's ∞), ``PARAMETERS`` (the parameter enum)
+====================================  =========================================================
+
+:func:`constants_header` renders them as ``#define PDNN_...`` (integers as written, doubles
+as their ``repr``, which C reads back to the same double), enums generated from the Python
+tuples, tables, and the shared formulas as ``static inline`` functions written with the
+same operations in the same order as the Python expressions, so the C core computes the
+same doubles. The FMU writer and the ctypes kernel (:func:`pdnn_circuit.native.kernel.load_kernel`)
+ship this header with the sources (it is part of the FMU's GUID and of the kernel's cache
+key); the hand-written C sources carry no copy of any of these numbers (checked by the tests).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from pdnn_circuit.circuit import emulator, netlist, realization
+from pdnn_circuit.core import ideal, ode
+from pdnn_circuit.native import header
+
+__all__ = ["HEADER_NAME", "Constant", "SCALARS", "TABLES", "FMI_VARIABLES", "KERNEL_OUTPUTS", "constants_header",
+           "shared_values"]
+
+HEADER_NAME = "pdnn_constants.h"
+"""File name of the generated header (``#include``d by ``model.h``)."""
+
+
+@dataclass(frozen=True)
+class Constant:
+    """One shared constant: the C macro ``c_name`` renders ``getattr(module, name)``.
+
+    Attributes
+    ----------
+    c_name : str — the C name (macro or table)
+    module : module — the Python module that defines it
+    name : str — its name there
+    doc : str — what it is (a C comment in the header)
+    """
+
+    c_name: str
+    module: object
+    name: str
+    doc: str
+
+    @property
+    def owner(self) -> str:
+        """``module.NAME`` of the Python definition."""
+        return f"{self.module.__name__}.{self.name}"
+
+    @property
+    def value(self):
+        return getattr(self.module, self.name)
+
+
+SCALARS = (
+    Constant("PDNN_BIG", header, "BIG", "|x| >= PDNN_BIG means infinite (thresholds, ideal parameters)"),
+    Constant("PDNN_STIFFNESS_ITERATIONS", ideal, "STIFFNESS_ITERATIONS", "power iterations of the stiffness bound"),
+    Constant("PDNN_STIFFNESS_MARGIN", ideal, "STIFFNESS_MARGIN", "factor on the power-iteration estimate of ||M||_2"),
+    Constant("PDNN_ERR_FACTOR", ideal, "ERR_FACTOR", "local error tolerance / settling tolerance"),
+    Constant("PDNN_POLE_ATOL_FRACTION", emulator, "POLE_ATOL_FRACTION",
+             "summer outputs' error scale: this fraction of the quiescence threshold ..."),
+    Constant("PDNN_POLE_ATOL_MOTION", emulator, "POLE_ATOL_MOTION", "... plus this fraction of the quiescence"),
+    Constant("PDNN_RATE_FIT_TOP", emulator, "RATE_FIT_TOP",
+             "convergence-rate fit: points below this fraction of the peak quiescence ..."),
+    Constant("PDNN_RATE_FIT_MIN_POINTS", emulator, "RATE_FIT_MIN_POINTS", "... and at least this many (else NaN)"),
+    Constant("PDNN_STEP_SAFETY", ode, "STEP_SAFETY", "step-size controller: safety factor"),
+    Constant("PDNN_STEP_EXPONENT", ode, "STEP_EXPONENT", "step-size controller: -1/(order of the embedding + 1)"),
+    Constant("PDNN_STEP_MAX_FACTOR", ode, "STEP_MAX_FACTOR", "largest step growth after an accepted step"),
+    Constant("PDNN_STEP_MIN_FACTOR", ode, "STEP_MIN_FACTOR", "smallest step factor after an accepted step"),
+    Constant("PDNN_STEP_REJECT_MIN_FACTOR", ode, "STEP_REJECT_MIN_FACTOR", "smallest step factor after a rejection"),
+    Constant("PDNN_H0_FRACTION", ode, "H0_FRACTION", "first step: this fraction of d0/d1 ..."),
+    Constant("PDNN_H0_NORM_FLOOR", ode, "H0_NORM_FLOOR", "... when both norms exceed this ..."),
+    Constant("PDNN_H0_DEFAULT", ode, "H0_DEFAULT", "... else this (units of lambda) ..."),
+    Constant("PDNN_H0_MAX", ode, "H0_MAX", "... and never above this (units of lambda)"),
+    Constant("PDNN_T_END_RTOL", ode, "T_END_RTOL", "the end of a step is reached at t >= t_end (1 - this)"),
+    Constant("PDNN_H_UNDERFLOW", ode, "H_UNDERFLOW", "a rejected step below this times max(1, t) is an underflow"),
+    Constant("PDNN_ERR_NONFINITE", ode, "ERR_NONFINITE", "error norm of a step whose error is not finite"),
+    Constant("PDNN_DIVERGE_AT", ode, "DIVERGE_AT", "a state entry beyond this magnitude (V) is divergence"),
+    Constant("PDNN_ARK_GAMMA", ode, "ARK_GAMMA", "ARK5(4)8L[2]SA: the diagonal of the implicit table"),
+)
+"""The scalar constants, in the order of the header."""
+
+TABLES = (
+    Constant("PDNN_DP_A", ode, "DP_A", "Dormand-Prince 5(4): stage coefficients (row s: stage s)"),
+    Constant("PDNN_DP_E", ode, "DP_E", "Dormand-Prince 5(4): error weights b - b_hat"),
+    Constant("PDNN_ARK_AE", ode, "ARK_AE", "ARK5(4)8L[2]SA: explicit table"),
+    Constant("PDNN_ARK_AI", ode, "ARK_AI", "ARK5(4)8L[2]SA: implicit (ESDIRK) table, without its diagonal"),
+    Constant("PDNN_ARK_B", ode, "ARK_B", "ARK5(4)8L[2]SA: weights b"),
+    Constant("PDNN_ARK_E", ode, "ARK_E", "ARK5(4)8L[2]SA: error weights b - b_hat"),
+)
+"""The tables (Butcher tableaus), rendered inside ``#ifdef PDNN_MODEL_TABLES`` (``model.c``)."""
+
+
+FMI_VARIABLES = (("M", "kk"), ("p", "k"), ("lo", "k"), ("hi", "k"), ("d", "k"), ("residual", 1),
+                 ("settle_time", 1), ("parameters", "npar"), ("settled", 1), ("max_steps", 1), ("seed", 1),
+                 ("k", 1), ("n", 1), ("steps", 1), ("convergence_rate", 1))
+"""The FMU's variables in the order of their value references, with their number of
+elements (``"kk"``: k × k, row-major; ``"k"``; ``"npar"``: the block of
+:data:`~pdnn_circuit.native.header.PARAMETERS`). FMI 2 gives every element its own
+reference; FMI 3 starts with ``time`` and gives each array one reference (each parameter
+still its own). ``convergence_rate`` comes last so that the earlier references stay put.
+Read by :func:`pdnn_circuit.export.fmu.writer.variable_names` and rendered as the
+``VR_*`` (FMI 2) and ``VR3_*`` (FMI 3) macros of ``pdnn_constants.h``."""
+
+_VR_NAMES = {"M": "M", "p": "P", "lo": "LO", "hi": "HI", "d": "D", "residual": "RESIDUAL",
+             "settle_time": "SETTLE_TIME", "parameters": "PAR", "settled": "SETTLED", "max_steps": "MAX_STEPS",
+             "seed": "SEED", "k": "KCONST", "n": "NCONST", "steps": "STEPS", "convergence_rate": "RATE"}
+
+KERNEL_OUTPUTS = ("residual", "settle_time", "settled", "convergence_rate", "steps", "t")
+"""The scalar outputs the ctypes kernel's ``pdnn_k_outputs`` writes, in this order (read by
+:meth:`pdnn_circuit.native.kernel.CircuitKernel.outputs`; ``PDNN_KOUT_*`` in C)."""
+
+
+def _c_double(x) -> str:
+    x = float(x)
+    if not np.isfinite(x):
+        raise ValueError(f"cannot render {x!r} as a C constant")
+    return repr(x)
+
+
+def _c_value(v) -> str:
+    """A macro's replacement text: the integer, or the double's ``repr``; negative values in
+    parentheses (so that ``a - PDNN_X`` cannot become ``a--0.2``)."""
+    if isinstance(v, (bool, np.bool_)):
+        raise ValueError(f"cannot render the flag {v!r} as a C constant")
+    text = str(int(v)) if isinstance(v, (int, np.integer)) else _c_double(v)
+    return f"({text})" if text.startswith("-") else text
+
+
+def _is_vector(value) -> bool:
+    return isinstance(value, np.ndarray) and value.ndim == 1
+
+
+def _rows(value) -> list:
+    """A table as a list of rows of floats, ragged rows padded with 0.0 (a vector: one row)."""
+    if _is_vector(value):
+        return [[float(x) for x in value]]
+    rows = [[float(x) for x in np.asarray(r, float).reshape(-1)] for r in value]
+    width = max(len(r) for r in rows)
+    return [r + [0.0] * (width - len(r)) for r in rows]
+
+
+def _table(c: Constant) -> list:
+    rows = _rows(c.value)
+    flat = _is_vector(c.value)
+    lines = [f"/* {c.owner}: {c.doc} */"]
+    if flat:
+        items = [_c_double(x) for x in rows[0]]
+        lines.append(f"static const double {c.c_name}[{len(items)}] = {{")
+        lines += ["    " + ", ".join(items[i:i + 4]) + "," for i in range(0, len(items), 4)]
+        lines.append("};")
+    else:
+        lines.append(f"static const double {c.c_name}[{len(rows)}][{len(rows[0])}] = {{")
+        lines += ["    {" + ", ".join(_c_double(x) for x in r) + "}," for r in rows]
+        lines.append("};")
+    return lines
+
+
+def _xi_size(name: str) -> str:
+    """The C expression of one board's number of draws ``name`` (``XI_SHAPES``)."""
+    dims = realization.XI_SHAPES.get(name, ("k",))
+    if tuple(dims) == ("k", "k"):
+        return "PDNN_KK"
+    if tuple(dims) == ("k",):
+        return "PDNN_K"
+    if len(dims) == 2 and dims[0] == "k" and isinstance(dims[1], int):
+        return f"({dims[1]} * PDNN_K)"
+    raise ValueError(f"XI_SHAPES[{name!r}] = {dims!r}: not k, k x k or k x c")
+
+
+def _enum(prefix: str, names) -> str:
+    items = [f"{prefix}{n.upper()}" + (" = 0" if i == 0 else "") for i, n in enumerate(names)]
+    out, line = [], "   "
+    for it in items:
+        if len(line) + len(it) + 2 > 110:
+            out.append(line.rstrip())
+            line = "   "
+        line += f" {it},"
+    out.append(line.rstrip(","))
+    return "enum {\n" + "\n".join(out) + "\n};"
+
+
+_FORMULAS = """\
+/* noise gain 1 + n_in of a unit-weight summer with n_in inputs (realization.realize) */
+static inline double pdnn_noise_gain(double n_in) { return 1.0 + n_in; }
+
+/* summer output pole tau = noise_gain / (2 pi GBW) / lambda, units of lambda
+ * (pdnn_circuit.circuit.realization.summer_poles, the same operations) */
+static inline double pdnn_summer_pole(double noise_gain, double gbw, double lam)
+{
+    return noise_gain / (2.0 * PDNN_PI * gbw) / lam;
+}
+
+/* sigma (1 + sigma), sigma = PDNN_STIFFNESS_MARGIN sqrt(sig2), sig2 ~ ||M^T M||_2 after
+ * PDNN_STIFFNESS_ITERATIONS power iterations (pdnn_circuit.core.ideal.stiffness) */
+static inline double pdnn_stiffness(double sig2)
+{
+    double sigma = PDNN_STIFFNESS_MARGIN * sqrt(sig2);
+    return sigma * (1.0 + sigma);
+}
+
+/* relative local error tolerance for a settling tolerance tol (pdnn_circuit.core.ideal.local_error_tol) */
+static inline double pdnn_local_error_tol(double tol, double stiff) { return PDNN_ERR_FACTOR * tol / fmax(1.0, stiff); }
+
+/* error scale (V) of a summer output in an ARK step: settle_v = the quiescence threshold,
+ * q = the quiescence at the start of the step (pdnn_circuit.circuit.emulator.run_model) */
+static inline double pdnn_pole_atol(double settle_v, double q)
+{
+    return PDNN_POLE_ATOL_FRACTION * settle_v + PDNN_POLE_ATOL_MOTION * q;
+}
+
+/* first step from the RMS norms d0 = |y/sc|, d1 = |f/sc| (pdnn_circuit.core.ode.integrate) */
+static inline double pdnn_first_step(double d0, double d1)
+{
+    double h0 = (d0 > PDNN_H0_NORM_FLOOR && d1 > PDNN_H0_NORM_FLOOR) ? PDNN_H0_FRACTION * d0 / d1 : PDNN_H0_DEFAULT;
+    return fmin(h0, PDNN_H0_MAX);
+}
+
+/* step factor after an accepted step of error norm err <= 1 (pdnn_circuit.core.ode.integrate) */
+static inline double pdnn_step_grow(double err)
+{
+    double fac = err > 0 ? PDNN_STEP_SAFETY * pow(err, PDNN_STEP_EXPONENT) : PDNN_STEP_MAX_FACTOR;
+    return fmin(PDNN_STEP_MAX_FACTOR, fmax(PDNN_STEP_MIN_FACTOR, fac));
+}
+
+/* step factor after a rejected step of error norm err > 1 (pdnn_circuit.core.ode.integrate) */
+static inline double pdnn_step_shrink(double err)
+{
+    return fmax(PDNN_STEP_REJECT_MIN_FACTOR, PDNN_STEP_SAFETY * pow(err, PDNN_STEP_EXPONENT));
+}
+"""
+
+
+def _value_references() -> list:
+    """``VR_*`` (FMI 2, one per element) and ``VR3_*`` (FMI 3, one per array) of :data:`FMI_VARIABLES`."""
+    size2 = {"kk": "(unsigned)PDNN_KK", "k": "PDNN_K", "npar": "P_NPAR", 1: "1u"}
+    size3 = {"kk": "1u", "k": "1u", "npar": "P_NPAR", 1: "1u"}
+    out = ["/* FMI 2 value references (pdnn_circuit.native.constants.FMI_VARIABLES, the layout of",
+           " * modelDescription.xml): one per element.  The inputs' references VR_M ... VR_D - 1 double",
+           " * as the core's flat input index (M row-major, then p, lo, hi) */"]
+    prev = None
+    for name, size in FMI_VARIABLES + (("count", None),):
+        c = "VR_" + _VR_NAMES.get(name, name.upper())
+        out.append(f"#define {c} " + ("0u" if prev is None else f"({prev[0]} + {size2[prev[1]]})"))
+        prev = (c, size)
+    out.append("/* FMI 3 value references: time, then one per variable (arrays: M k x k row-major; p, lo,")
+    out.append(" * hi, d: k), one per parameter */")
+    prev = ("VR3_TIME", 1)
+    out.append("#define VR3_TIME 0u")
+    for name, size in FMI_VARIABLES + (("count", None),):
+        c = "VR3_" + _VR_NAMES.get(name, name.upper())
+        out.append(f"#define {c} ({prev[0]} + {size3[prev[1]]})")
+        prev = (c, size)
+    out.append("")
+    return out
+
+
+def constants_header() -> str:
+    """The text of ``pdnn_constants.h``: the shared constants, enums, tables and formulas.
+
+    It does not depend on the board or the problem (``PDNN_K``, ``PDNN_KK`` in its macros
+    come from ``model_data.h`` and ``model.h`` where they are expanded)."""
+    out = ["/* Generated by pdnn-circuit (pdnn_circuit.native.constants) from the Python definitions",
+           " * named beside each constant.  Do not edit: change the Python definition. */",
+           "#ifndef PDNN_CONSTANTS_H", "#define PDNN_CONSTANTS_H", "", "#include <math.h>", ""]
+    for c in SCALARS:
+        out.append(f"/* {c.owner}: {c.doc} */")
+        out.append(f"#define {c.c_name} {_c_value(c.value)}")
+    out.append(f"#define PDNN_PI {_c_double(np.pi)} /* numpy.pi (summer poles) */")
+    out.append("")
+    for c in TABLES:  # the sizes of the tables, for loops and buffers
+        rows = _rows(c.value)
+        if _is_vector(c.value):
+            out.append(f"#define {c.c_name}_LEN {len(rows[0])} /* {c.owner}: number of weights */")
+    out.append(f"#define PDNN_DP_STAGES {len(ode.DP_A)} /* pdnn_circuit.core.ode.DP_A: stages of DOPRI5 */")
+    out.append(f"#define PDNN_ARK_STAGES {len(ode.ARK_AE)} /* pdnn_circuit.core.ode.ARK_AE: stages of ARK5(4)8L */")
+    out.append("")
+    names = [p[0] for p in header.PARAMETERS]
+    out.append("/* parameters, in the order of pdnn_circuit.native.header.PARAMETERS */")
+    out.append(_enum("P_", names))
+    out.append(f"#define P_NPAR {len(names)}")
+    out.append("#define PDNN_PARAMETER_NAMES { \\")
+    line = "   "
+    for n in names:
+        if len(line) + len(n) + 4 > 108:
+            out.append(line + " \\")
+            line = "   "
+        line += f' "{n}",'
+    out.append(line + " \\")
+    out.append("}")
+    out.append("")
+    out += _value_references()
+    out.append("/* the scalar outputs of the ctypes kernel (pdnn_circuit.native.constants.KERNEL_OUTPUTS) */")
+    out.append(_enum("PDNN_KOUT_", KERNEL_OUTPUTS))
+    out.append(f"#define PDNN_KOUT_COUNT {len(KERNEL_OUTPUTS)}")
+    out.append("")
+    out.append("/* the summers of a neuron, in the order of pdnn_circuit.circuit.netlist.SUMMER_ROLES: the rows of")
+    out.append(" * pdnn_n_inputs and tau, the nets and the pole states */")
+    out.append(_enum("PDNN_ROLE_", netlist.SUMMER_ROLES))
+    out.append(f"#define PDNN_NROLES {len(netlist.SUMMER_ROLES)}")
+    out.append("")
+    out.append("/* the unit draws xi of a board, in the order of pdnn_circuit.circuit.realization.XI_ORDER, with")
+    out.append(" * their number per board (XI_SHAPES): X(name, count) for each */")
+    out.append("#define PDNN_XI_FIELDS(X) \\")
+    out += [f"    X({n}, {_xi_size(n)}) \\" for n in realization.XI_ORDER]
+    out.append("    /* end */")
+    for n in realization.XI_ORDER:
+        dims = realization.XI_SHAPES.get(n, ("k",))
+        if len(dims) == 2 and isinstance(dims[1], int):
+            out.append(f"#define PDNN_XI_COLS_{n.upper()} {dims[1]} /* columns of {n}: k x {dims[1]} */")
+    n_kk = n_k = 0
+    for n in realization.XI_ORDER:
+        dims = tuple(realization.XI_SHAPES.get(n, ("k",)))
+        if dims == ("k", "k"):
+            n_kk += 1
+        else:
+            n_k += 1 if dims == ("k",) else dims[1]
+    out.append(f"#define PDNN_NXI ({n_kk} * PDNN_KK + {n_k} * PDNN_K) /* draws per board */")
+    out.append("")
+    out.append(_FORMULAS)
+    out.append("#ifdef PDNN_MODEL_TABLES /* the tables only in model.c */")
+    for c in TABLES:
+        out += _table(c)
+    out.append("#endif /* PDNN_MODEL_TABLES */")
+    out.append("#endif")
+    return "\n".join(out) + "\n"
+
+
+def shared_values() -> dict:
+    """``{owner: value}`` of every shared number (scalars and every table entry), for the
+    check that no C source repeats one as a literal."""
+    vals = {c.owner: float(c.value) for c in SCALARS}
+    vals["numpy.pi"] = float(np.pi)
+    for c in TABLES:
+        for i, row in enumerate(_rows(c.value)):
+            for j, x in enumerate(row):
+                vals[f"{c.owner}[{i}][{j}]"] = x
+    return vals
