@@ -288,7 +288,8 @@ def constants_header() -> str:
     for c in SCALARS:
         out.append(f"/* {c.owner}: {c.doc} */")
         out.append(f"#define {c.c_name} {_c_value(c.value)}")
-    out.append(f"#define PDNN_PI {_c_double(np.pi)} /* numpy.pi (summer poles) */")
+    out.append("/* numpy.pi: pi of the summer poles */")
+    out.append(f"#define PDNN_PI {_c_double(np.pi)}")
     out.append("")
     for c in TABLES:  # the sizes of the tables, for loops and buffers
         rows = _rows(c.value)

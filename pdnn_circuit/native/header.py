@@ -18,9 +18,11 @@ __all__ = ["BIG", "PARAMETERS", "CFLAGS", "DEFAULT_MAX_STEPS", "c_number", "c_ar
            "model_data_header", "source", "pack_inputs"]
 
 BIG = 1e30
-"""Stand-in for ∞ in the FMU (XML start values and C): ``|x| ≥ 1e30`` means infinite."""
+"""Stand-in for ∞ in the FMU (XML start values and C): ``|x| ≥ 1e30`` means infinite (the C
+core's ``PDNN_BIG``, generated into ``pdnn_constants.h`` by :mod:`pdnn_circuit.native.constants`)."""
 
-# (FMU name, CircuitSpec field or None, unit, description) — the order of model.h's enum
+# (FMU name, CircuitSpec field or None, unit, description) — the order of the C core's parameter
+# enum P_LAMBDA ... P_TOL, generated from this tuple into pdnn_constants.h
 PARAMETERS = (
     ("lambda", "lam", "s", "integrator time constant lambda = RC (gamma = 1/lambda)"),
     ("lam_tol", "lam_tol", None, "relative tolerance of each integrator's lambda, [0, 1)"),
