@@ -19,7 +19,8 @@ from pdnn_circuit.core.infinity import BIG, clip_big, render_number, render_numb
 __all__ = ["BIG", "PARAMETERS", "CFLAGS", "DEFAULT_MAX_STEPS", "c_number", "c_array", "parameter_values",
            "model_data_header", "source", "pack_inputs"]
 
-# (FMU name, CircuitSpec field or None, unit, description) — the order of model.h's enum
+# (FMU name, CircuitSpec field or None, unit, description) — the order of the C core's parameter
+# enum P_LAMBDA ... P_TOL, generated from this tuple into pdnn_constants.h
 PARAMETERS = (
     ("lambda", "lam", "s", "integrator time constant lambda = RC (gamma = 1/lambda)"),
     ("lam_tol", "lam_tol", None, "relative tolerance of each integrator's lambda, [0, 1)"),
