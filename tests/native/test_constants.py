@@ -19,7 +19,7 @@ from importlib import resources
 import numpy as np
 import pytest
 
-from conftest import require_tool
+from helpers import require_tool
 from pdnn_circuit.circuit import emulator, netlist, realization
 from pdnn_circuit.core import ideal, ode
 from pdnn_circuit.native import constants, header
