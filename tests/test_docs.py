@@ -86,3 +86,22 @@ def test_readme_python_example_runs(tmp_path, monkeypatch, capsys):
     exec(compile(code.group(1), "README.md", "exec"), {"__name__": "readme_example"})
     out = capsys.readouterr().out
     assert out.startswith("solved "), out
+
+
+IMPORT_LINE = re.compile(r"^\s*from (pdnn_circuit[\w.]*) import ([\w, ]+)$", re.M)
+
+
+def test_every_documented_import_exists():
+    """Each ``from pdnn_circuit... import ...`` line shown in the docs names a real module and names."""
+    import importlib
+
+    seen = 0
+    for path in doc_files():
+        with open(path, encoding="utf-8") as fh:
+            text = fh.read()
+        for mod, names in IMPORT_LINE.findall(text):
+            module = importlib.import_module(mod)
+            for name in (n.strip() for n in names.split(",") if n.strip()):
+                assert hasattr(module, name), f"{os.path.basename(path)}: {mod} has no {name}"
+                seen += 1
+    assert seen > 5  # the pages do show imports

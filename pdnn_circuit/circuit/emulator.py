@@ -409,7 +409,7 @@ POLE_ATOL_MOTION = 1e-4
 start of the step — tight where settling is decided, looser while the circuit moves fast.
 Measured (once, during development) on four paper-circle QPs — the built-in example and
 three of the benchmark's robot states — on the typical board (seed 0) against a 0.002 λ-step
-DOPRI5 reference (the comparison ``tests/test_ark.py`` makes on the built-in example):
+DOPRI5 reference (the comparison ``tests/core/test_ark.py`` makes on the built-in example):
 settle times within 0.7 %, integrator outputs within 2.5 µV, summer outputs within 70 µV
 after the first 0.2 λ, with 126–202 accepted steps (motion term 1e-5:
 158–230 steps, the same accuracy; no motion term: 280–410; summer outputs left

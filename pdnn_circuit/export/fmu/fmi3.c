@@ -1,6 +1,6 @@
 /* FMI 3.0 co-simulation layer over the PDNN circuit core (model.h).  Thin: state machine,
  * array value references, status and logging; every computation is in model.c, and the
- * semantics are those of fmi2.c (see the README, section "FMU export").
+ * semantics are those of fmi2.c (see docs/fmu.md).
  *
  * Arrays: M (k x k, row-major), p, lo, hi and d (k) are one variable each.  A get/set call
  * passes nValues = the total number of scalar values of all the references, in order. */
