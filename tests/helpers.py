@@ -310,3 +310,17 @@ def doc_text() -> str:
         with open(path, encoding="utf-8") as fh:
             parts.append(fh.read())
     return "\n".join(parts)
+
+
+def package_modules(root) -> dict:
+    """``{dotted module name: path}`` of every module of ``root/pdnn_circuit`` (packages by their ``__init__``)."""
+    import pathlib
+
+    root = pathlib.Path(root)
+    mods = {}
+    for f in sorted((root / "pdnn_circuit").rglob("*.py")):
+        parts = f.relative_to(root).with_suffix("").parts
+        if parts[-1] == "__init__":
+            parts = parts[:-1]
+        mods[".".join(parts)] = f
+    return mods

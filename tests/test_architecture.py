@@ -18,6 +18,8 @@ import collections
 import functools
 from pathlib import Path
 
+from helpers import package_modules
+
 ROOT = next(p for p in Path(__file__).resolve().parents if (p / "pdnn_circuit" / "__init__.py").is_file())
 PKG = ROOT / "pdnn_circuit"
 LAYERS = ("core", "circuit", "native", "export", "crosscheck", "loop", "studies", "bench", "cli")
@@ -31,17 +33,7 @@ ALLOWED_PRIVATE: set = set()
 ALLOWED_UPWARD: set = set()
 
 
-def _modules() -> dict[str, Path]:
-    mods = {}
-    for f in sorted(PKG.rglob("*.py")):
-        parts = f.relative_to(ROOT).with_suffix("").parts
-        if parts[-1] == "__init__":
-            parts = parts[:-1]
-        mods[".".join(parts)] = f
-    return mods
-
-
-MODS = _modules()
+MODS = package_modules(ROOT)
 TREES = {name: ast.parse(f.read_text(encoding="utf-8"), filename=str(f)) for name, f in MODS.items()}
 NODES = {name: list(ast.walk(tree)) for name, tree in TREES.items()}
 

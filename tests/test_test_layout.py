@@ -25,6 +25,8 @@ import ast
 import functools
 from pathlib import Path
 
+from helpers import package_modules
+
 TESTS = Path(__file__).resolve().parent
 ROOT = TESTS.parent
 PKG = ROOT / "pdnn_circuit"
@@ -55,17 +57,7 @@ def _private(name: str) -> bool:
     return len(name) > 1 and name.startswith("_") and not (name.startswith("__") and name.endswith("__"))
 
 
-def _package_modules() -> dict[str, Path]:
-    mods = {}
-    for f in sorted(PKG.rglob("*.py")):
-        parts = f.relative_to(ROOT).with_suffix("").parts
-        if parts[-1] == "__init__":
-            parts = parts[:-1]
-        mods[".".join(parts)] = f
-    return mods
-
-
-MODS = _package_modules()
+MODS = package_modules(ROOT)
 
 
 def _definitions() -> dict[str, set[str]]:

@@ -1,19 +1,11 @@
 """``solve``: run a QP on the ideal LVI-PDNN, eq. (32), or on a non-ideal board.
 
-    λ ḋ = (I + Mᵀ) { P_Ω(d − (M d + p)) − d },     γ = 1/λ
-
-By Theorem 1 ``d(t)`` converges exponentially to the LVI solution ``d*`` from every
-start. The integration runs in normalised time ``s = t/λ`` (so the dynamics does not
-depend on λ and circuit seconds are ``t = λ s``) and stops when the integrators are
-quiescent:
-
-    ‖λ ḋ‖₂ = ‖(I + Mᵀ) e(d)‖₂ ≤ tol·ς,    ς = min(1, max(max|M_ij|, max|p_i|))
-
-(``ς``: :attr:`LVI.settle_scale` — absolute for data of order one or more, relative for
-problems whose data are all small). Since ``xᵀ(I + Mᵀ)x ≥ ‖x‖²`` (``M + Mᵀ`` is PSD) this
-implies ``‖e(d)‖∞ ≤ ‖e(d)‖₂ ≤ tol·ς ≤ tol``: the projection residual is below ``tol``
-whenever the ideal circuit reports ``solved`` (checked on the result). A ``tol`` below
-what double precision can certify for the problem (:func:`min_tol`) is refused.
+The ideal circuit is integrated by :mod:`pdnn_circuit.core.ideal` (or exactly,
+piecewise-linearly, by :mod:`pdnn_circuit.core.pwl`), a board by
+:mod:`pdnn_circuit.circuit.emulator`; both stop at quiescence ``‖λ ḋ‖₂ ≤ tol·ς`` (see
+:mod:`pdnn_circuit.core.ideal` for the criterion and what it certifies). A ``tol`` below
+what double precision can certify for the problem (:func:`~pdnn_circuit.core.ideal.min_tol`)
+is refused.
 """
 
 from __future__ import annotations
@@ -26,7 +18,9 @@ from pdnn_circuit.core.lvi import LVI
 from pdnn_circuit.core.ode import integrate
 from pdnn_circuit.core.qp import QP
 from pdnn_circuit.core.solution import Solution
-from pdnn_circuit.core.ideal import (AUTO_PWL_MAX_K, DEFAULT_LAMBDA, DEFAULT_TOL, DEFAULT_T_MAX_LAMBDA, METHODS, check_positive, empty_solution, check_tol, finish_solution, local_error_tol, min_tol, pdnn_rhs, rounding_bound, stiffness)
+from pdnn_circuit.core.ideal import (AUTO_PWL_MAX_K, DEFAULT_LAMBDA, DEFAULT_T_MAX_LAMBDA, DEFAULT_TOL, METHODS,
+                                     check_positive, check_tol, empty_solution, finish_solution, local_error_tol,
+                                     pdnn_rhs, rounding_bound)
 
 __all__ = ["solve"]
 
