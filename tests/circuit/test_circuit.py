@@ -265,7 +265,7 @@ def test_finite_gbw_oscillation_on_the_lane_change_qp():
         assert out.settled == settles, (circuit, sparse)
         if not settles:
             assert out.residual > 1e-2  # not merely slow: far from any equilibrium
-    sol = solve(qp, circuit="typical", check=False, t_max=3e-5)
+    sol = solve(qp, circuit="typical", check=False, t_max=3e-5, max_wall=600.0)  # t_max, not wall time, ends it
     assert sol.status == "not_settled" and "Finite bandwidth" in sol.message  # see also test_pole_stability
 
 
@@ -291,6 +291,6 @@ def test_pole_stability_explains_the_oscillation():
     assert not np.any(summer_poles(real.spec.with_(gbw=math.inf), real.noise_gain, real.n_inputs, 1))
     with pytest.raises(ValueError, match="changes"):
         realize_like(real, mul_offset=0.0)
-    sol = solve(example_problem("paper-lane-change"), circuit="typical", check=False, t_max=3e-5)
+    sol = solve(example_problem("paper-lane-change"), circuit="typical", check=False, t_max=3e-5, max_wall=600.0)
     assert sol.status == "not_settled" and sol.extra["pole_stability"]["stable"] is False
     assert "unstable with its summer poles" in sol.message
