@@ -372,10 +372,10 @@ def test_compiled_core_results_unchanged(circuit):
     from pdnn_circuit.native.kernel import CircuitKernel
 
     qp = example_problem("paper-circle")
-    net, _, _, _ = prepare(qp, circuit, seed=0)
+    lvi = prepare(qp, circuit, seed=0).lvi
     ker = CircuitKernel(qp, circuit, seed=0, tol=1e-6)
     try:
-        out = ker.solve(net.lvi, 1e-3, cold=True)
+        out = ker.solve(lvi, 1e-3, cold=True)
     finally:
         ker.close()
     assert _fingerprint(out) == _FINGERPRINTS[circuit]
