@@ -17,11 +17,28 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-__all__ = ["Crosscheck", "tube_violations", "require_tool", "ToolMissing"]
+__all__ = ["Crosscheck", "tube_violations", "require_tool", "ToolMissing", "Unfinished", "check_finished",
+           "DEFAULT_MAX_WALL"]
+
+DEFAULT_MAX_WALL = 600.0
+"""Default wall-time budget, s, of each of a cross-check's two simulations (the tool's and the emulator's)."""
 
 
 class ToolMissing(RuntimeError):
     """An external tool (ngspice, rumoca, gcc) is not installed."""
+
+
+class Unfinished(RuntimeError):
+    """A simulation of a cross-check did not reach its stop time (wall-time or step budget,
+    divergence): there is nothing to compare, so no verdict. The message says which and why."""
+
+
+def check_finished(run, t_end: float, who: str = "emulator") -> None:
+    """Raise :class:`Unfinished` unless the emulator ``run`` (a ``ModelRun``) reached
+    ``t_end`` or settled (then its state holds within the tolerance)."""
+    if run.status not in ("t_end", "settled"):
+        raise Unfinished(f"{who}: stopped at t = {run.t_reached:.6g} s of t_end = {t_end:.6g} s "
+                         f"({run.status}: {run.message})")
 
 
 def require_tool(name: str, hint: str) -> str:

@@ -19,8 +19,7 @@ from pdnn_circuit.circuit import emulator
 from pdnn_circuit.core.atomic import atomic_write
 from pdnn_circuit.core.qp import QP
 from pdnn_circuit.crosscheck import common as _cc
-from pdnn_circuit.export.spice import (OUTPUT_FILE, T_END_FACTOR, T_END_MIN_LAMBDA, SpiceDeck, board_model, build_deck,
-                                       default_t_end)
+from pdnn_circuit.export.spice import OUTPUT_FILE, T_END_FACTOR, T_END_MIN_LAMBDA, SpiceDeck, board_model, build_deck
 
 __all__ = ["run_ngspice", "crosscheck_ngspice"]
 
@@ -59,7 +58,8 @@ def run_ngspice(deck, workdir=None, *, timeout: float = 600.0):
     Raises
     ------
     crosscheck.ToolMissing — ngspice is not on PATH
-    RuntimeError — ngspice failed (its error lines in the message) or timed out
+    crosscheck.Unfinished — ngspice did not finish within ``timeout``
+    RuntimeError — ngspice failed (its error lines in the message)
     """
     exe = _cc.require_tool("ngspice", "apt-get install ngspice")
     text = deck.text if isinstance(deck, SpiceDeck) else str(deck)
@@ -81,7 +81,7 @@ def run_ngspice(deck, workdir=None, *, timeout: float = 600.0):
         proc = subprocess.run([exe, "-b", "deck.cir"], cwd=workdir, capture_output=True, text=True,
                               timeout=timeout)
     except subprocess.TimeoutExpired:
-        raise RuntimeError(f"ngspice: timed out after {timeout:g} s on {cir}") from None
+        raise _cc.Unfinished(f"ngspice: wall-time budget of {timeout:g} s spent on {cir}") from None
     log = proc.stdout + proc.stderr
     with atomic_write(os.path.join(workdir, "ngspice.log")) as fh:
         fh.write(log)
@@ -101,7 +101,8 @@ def run_ngspice(deck, workdir=None, *, timeout: float = 600.0):
 # --------------------------------------------------------------------- crosscheck
 def crosscheck_ngspice(qp, *, circuit="ideal", seed=0, sparse=False, tol=1e-9, value_tol=None,
                        time_tol=None, final_tol=1e-6, t_end=None, max_step=None, workdir=None,
-                       keep_deck=None, stop_on_settle=False) -> "_cc.Crosscheck":
+                       keep_deck=None, stop_on_settle=False,
+                       max_wall: float = _cc.DEFAULT_MAX_WALL) -> "_cc.Crosscheck":
     """Export the circuit, run it in ngspice and in the emulator, and compare.
 
     Parameters
@@ -121,6 +122,9 @@ def crosscheck_ngspice(qp, *, circuit="ideal", seed=0, sparse=False, tol=1e-9, v
         running it to ``t_end``; its state is then frozen within ``tol`` and the tube is
         continued by its final value. Saves most of the emulator's time for circuits with
         summer poles (its explicit steps are stability-limited by them).
+    max_wall : float — wall-time budget, s, of each simulation (ngspice's run, the
+        emulator's run); one that does not reach ``t_end`` within it raises
+        :class:`crosscheck.Unfinished` (an oscillating board: give a shorter ``t_end``)
 
     Returns
     -------
@@ -150,19 +154,18 @@ def crosscheck_ngspice(qp, *, circuit="ideal", seed=0, sparse=False, tol=1e-9, v
     net, model = board.netlist, emulator.program(board)
     lam = board.lam
     run = emu_wall = None
-    if t_end is None and stop_on_settle:  # one emulator run gives both t_end and the reference
+    if t_end is None:  # the emulator's settling time sets the stop time (and, with stop_on_settle, is the reference)
         from pdnn_circuit.core.ideal import DEFAULT_T_MAX_LAMBDA
 
         t0 = time.perf_counter()
-        run = emulator.run_model(model, tol=tol, t_max=DEFAULT_T_MAX_LAMBDA * lam, record=True,
-                                 max_wall=600.0)
-        emu_wall = time.perf_counter() - t0
-        if run.status != "settled":
-            raise ValueError(f"t_end: the emulator did not settle to tol = {tol:g} ({run.message}); "
-                             "give t_end explicitly")
-        t_end = max(T_END_FACTOR * float(run.settle_time[0]), T_END_MIN_LAMBDA * lam)
-    elif t_end is None:
-        t_end = default_t_end(model, tol)
+        probe = emulator.run_model(model, tol=tol, t_max=DEFAULT_T_MAX_LAMBDA * lam, record=stop_on_settle,
+                                   max_wall=max_wall)
+        if probe.status != "settled":
+            raise _cc.Unfinished(f"t_end: the emulator did not settle to tol = {tol:g} ({probe.message}); "
+                                 "give t_end (--t-end) explicitly")
+        t_end = max(T_END_FACTOR * float(probe.settle_time[0]), T_END_MIN_LAMBDA * lam)
+        if stop_on_settle:
+            run, emu_wall = probe, time.perf_counter() - t0
     deck = build_deck(board, t_end=float(t_end), max_step=max_step)
     deck_path = None
     if keep_deck is not None:
@@ -170,13 +173,14 @@ def crosscheck_ngspice(qp, *, circuit="ideal", seed=0, sparse=False, tol=1e-9, v
         with atomic_write(deck_path) as fh:
             fh.write(deck.text)
     t0 = time.perf_counter()
-    t_sp, V_sp = run_ngspice(deck, workdir)
+    t_sp, V_sp = run_ngspice(deck, workdir, timeout=max_wall)
     tool_wall = time.perf_counter() - t0
     if run is None:
         t0 = time.perf_counter()
         run = emulator.run_model(model, tol=tol, t_max=deck.t_end, record=True,
-                                 stop_on_settle=stop_on_settle, max_wall=600.0)
+                                 stop_on_settle=stop_on_settle, max_wall=max_wall)
         emu_wall = time.perf_counter() - t0
+        _cc.check_finished(run, deck.t_end)
     kap = model.kappa
     k = model.k
     d_sp = V_sp / kap

@@ -17,7 +17,8 @@ from pathlib import Path
 import numpy as np
 
 from pdnn_circuit.core.qp import QP
-from pdnn_circuit.crosscheck.common import Crosscheck, ToolMissing, tube_violations
+from pdnn_circuit.crosscheck.common import (DEFAULT_MAX_WALL, Crosscheck, ToolMissing, Unfinished, check_finished,
+                                           tube_violations)
 from pdnn_circuit.export.modelica import board_model, copy_package, default_name, default_t_end, export_modelica, render_model
 
 __all__ = ["run_rumoca", "crosscheck_rumoca"]
@@ -60,6 +61,7 @@ def run_rumoca(model_text_or_dir, t_end: float, *, n_out: int = 1000, rtol: floa
     rtol, atol : float — rumoca's error tolerances (atol default ``rtol``, volts)
     solver : str — rumoca solver id (``auto``, ``bdf``, ``rk-like``)
     name : str, optional — model name (default: read from the text)
+    max_wall : float, optional — wall-time budget of the simulation, s (default: none)
 
     Returns
     -------
@@ -68,7 +70,8 @@ def run_rumoca(model_text_or_dir, t_end: float, *, n_out: int = 1000, rtol: floa
 
     Raises
     ------
-    ToolMissing — rumoca is not installed; RuntimeError — rumoca failed (its message).
+    ToolMissing — rumoca is not installed; crosscheck.Unfinished — the simulation did not
+    finish within ``max_wall``; RuntimeError — rumoca failed (its message).
     """
     rm = _rumoca()
     src = Path(model_text_or_dir) if isinstance(model_text_or_dir, os.PathLike) or (
@@ -103,12 +106,13 @@ def run_rumoca(model_text_or_dir, t_end: float, *, n_out: int = 1000, rtol: floa
             cfg = rm.SimConfig(solver=solver, rtol=rtol, atol=rtol if atol is None else atol,
                                dt=t_end / n_out, max_wall_seconds=max_wall)
             res = model.simulate(t=(0.0, float(t_end)), config=cfg)
-        except rm.RumocaError as exc:
-            raise RuntimeError(f"rumoca: {_rumoca_message(exc)}") from None
         except BaseException as exc:  # the native extension raises plain errors too (pyo3 panics)
             if isinstance(exc, (KeyboardInterrupt, SystemExit)):
                 raise
-            raise RuntimeError(f"rumoca: {type(exc).__name__}: {exc}") from None
+            msg = _rumoca_message(exc) if isinstance(exc, rm.RumocaError) else f"{type(exc).__name__}: {exc}"
+            if max_wall is not None and time.perf_counter() - w0 >= max_wall:
+                raise Unfinished(f"rumoca: wall-time budget of {max_wall:g} s spent ({msg})") from None
+            raise RuntimeError(f"rumoca: {msg}") from None
         w2 = time.perf_counter()
         k = int(re.search(r"parameter Integer k = (\d+)", text).group(1))
         names = set(res.names)
@@ -135,11 +139,12 @@ def run_rumoca(model_text_or_dir, t_end: float, *, n_out: int = 1000, rtol: floa
 
 def crosscheck_rumoca(qp, *, circuit="ideal", seed=0, sparse=False, tol=1e-9, value_tol=None, time_tol=None,
                       final_tol=1e-6, t_end=None, rtol=1e-10, solver="rk-like", out_step=0.02,
-                      max_points=20_000, keep_dir=None) -> Crosscheck:
+                      max_points=20_000, keep_dir=None, max_wall: float = DEFAULT_MAX_WALL) -> Crosscheck:
     """Export the circuit, simulate it with rumoca and with the emulator, compare.
 
     Both run from discharged integrators to ``t_end`` circuit seconds (default
-    :func:`default_t_end`); the emulator with ``run_model(model, tol=tol, t_max=t_end,
+    :func:`default_t_end`), each within ``max_wall`` seconds of wall time (else
+    :class:`~pdnn_circuit.crosscheck.common.Unfinished`: no verdict); the emulator with ``run_model(model, tol=tol, t_max=t_end,
     record=True, stop_on_settle=False)``. Compared in problem units (V/κ):
 
     * ``final_max_abs_diff = ‖d_rumoca(t_end) − d_emulator(t_end)‖∞ ≤ final_tol``;
@@ -195,12 +200,14 @@ def crosscheck_rumoca(qp, *, circuit="ideal", seed=0, sparse=False, tol=1e-9, va
         export_modelica(qp, keep_dir, circuit=circuit, seed=seed, sparse=sparse, t_end=t_end)
     w0 = time.perf_counter()
     run = run_model(model, tol=tol, t_max=t_end, record=True, stop_on_settle=False, max_steps=1_000_000,
-                    max_wall=300.0)
+                    max_wall=max_wall)
     emu_wall = time.perf_counter() - w0
+    check_finished(run, t_end)
     n_out = min(max(100, int(math.ceil(t_end / (out_step * lam)))), max_points)
     time_tol = 0.5 * t_end / n_out if time_tol is None else float(time_tol)
     w0 = time.perf_counter()
-    t_tool, D_tool, info = run_rumoca(text, t_end, rtol=rtol, solver=solver, name=name, n_out=n_out)
+    t_tool, D_tool, info = run_rumoca(text, t_end, rtol=rtol, solver=solver, name=name, n_out=n_out,
+                                      max_wall=max_wall)
     tool_wall = time.perf_counter() - w0
     kap = model.kappa
     k = model.k
