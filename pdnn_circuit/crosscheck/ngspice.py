@@ -19,7 +19,7 @@ from pdnn_circuit.circuit import emulator
 from pdnn_circuit.core.atomic import atomic_write
 from pdnn_circuit.core.qp import QP
 from pdnn_circuit.crosscheck import common as _cc
-from pdnn_circuit.export.spice import OUTPUT_FILE, T_END_FACTOR, T_END_MIN_LAMBDA, SpiceDeck, board_model, build_deck
+from pdnn_circuit.export.spice import OUTPUT_FILE, SpiceDeck, board_model, build_deck, stop_time
 
 __all__ = ["run_ngspice", "crosscheck_ngspice"]
 
@@ -163,7 +163,7 @@ def crosscheck_ngspice(qp, *, circuit="ideal", seed=0, sparse=False, tol=1e-9, v
         if probe.status != "settled":
             raise _cc.Unfinished(f"t_end: the emulator did not settle to tol = {tol:g} ({probe.message}); "
                                  "give t_end (--t-end) explicitly")
-        t_end = max(T_END_FACTOR * float(probe.settle_time[0]), T_END_MIN_LAMBDA * lam)
+        t_end = stop_time(float(probe.settle_time[0]), lam)
         if stop_on_settle:
             run, emu_wall = probe, time.perf_counter() - t0
     deck = build_deck(board, t_end=float(t_end), max_step=max_step)

@@ -41,7 +41,7 @@ from pdnn_circuit.circuit.roles import SUMMER_ROLES
 from pdnn_circuit.core.infinity import is_infinite, render_number
 
 __all__ = ["spice_deck", "export_deck", "board_model", "SpiceDeck", "build_deck",
-           "default_t_end", "OUTPUT_FILE", "T_END_FACTOR", "MAX_STEP_LAMBDA"]
+           "default_t_end", "stop_time", "OUTPUT_FILE", "T_END_FACTOR", "MAX_STEP_LAMBDA"]
 
 OUTPUT_FILE = "pdnn_spice.out"
 """File (relative to ngspice's working directory) the deck's ``wrdata`` writes."""
@@ -173,6 +173,12 @@ def board_model(qp_or_lvi, circuit, seed=0, sparse=False) -> Board:
     return emulator.prepare(qp_or_lvi, circuit, seed=seed, sparse=sparse)
 
 
+def stop_time(settle_time: float, lam: float) -> float:
+    """``.tran`` stop time, s, for a circuit that settles in ``settle_time`` s:
+    ``T_END_FACTOR`` × it, at least ``T_END_MIN_LAMBDA`` λ."""
+    return max(T_END_FACTOR * settle_time, T_END_MIN_LAMBDA * lam)
+
+
 def default_t_end(board, tol: float = 1e-6) -> float:
     """Default ``.tran`` stop time, s: ``T_END_FACTOR`` × the emulator's settling time of
     ``board`` (a Board, or its CircuitModel) to ``tol`` (problem units), at least
@@ -190,7 +196,7 @@ def default_t_end(board, tol: float = 1e-6) -> float:
     if not math.isfinite(ts):
         raise ValueError(f"t_end: the emulator did not settle to tol = {tol:g} ({run.message}); "
                          "give t_end explicitly")
-    return max(T_END_FACTOR * ts, T_END_MIN_LAMBDA * lam)
+    return stop_time(ts, lam)
 
 
 def build_deck(board, *, t_end: float, max_step: float | None = None,
