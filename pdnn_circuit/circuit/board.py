@@ -34,9 +34,14 @@ from pdnn_circuit.circuit.roles import BANK_SUMMER, SUMMER_INPUTS, SUMMER_ROLES
 from pdnn_circuit.circuit.scaling import choose_scale
 from pdnn_circuit.circuit.spec import CircuitSpec, get_spec
 from pdnn_circuit.core.lvi import LVI
+from pdnn_circuit.core.precondition import Equilibrated, equilibrate
 from pdnn_circuit.core.qp import QP
 
-__all__ = ["Board", "lower"]
+__all__ = ["Board", "lower", "PROGRAMMINGS"]
+
+PROGRAMMINGS = ("scaled", "raw")
+"""How :func:`lower` programs a problem: ``"scaled"`` (the equilibrated LVI, every weight
+within the multipliers' range; the default) or ``"raw"`` (the LVI as posed)."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -65,6 +70,11 @@ class Board:
     peaks : dict or None
         With ``scale = "auto"`` and finite rails: the ideal circuit's peak |value| per
         net family (problem units) that κ was chosen from (κ = headroom·rail / max peak).
+    equilibration : Equilibrated or None
+        With programming ``"scaled"``: the problem as posed and the map ``d = T d̃`` of
+        the circuit's state back to it (``lvi`` is then the equilibrated LVI, ``M̃ = c T M T``);
+        ``None``: the problem is programmed raw. Read it through :attr:`programming`,
+        :attr:`problem`, :meth:`unscale`, :meth:`scale` and :meth:`quiescence_tol`.
 
     Derived (cached)
     ----------------
@@ -84,6 +94,7 @@ class Board:
     lvi: LVI
     kappa: float
     peaks: dict | None = None
+    equilibration: Equilibrated | None = None
 
     def __post_init__(self):
         if not isinstance(self.real, Realization):
@@ -95,6 +106,37 @@ class Board:
         if self.netlist is not None and self.netlist.k != self.real.k:
             raise ValueError(f"netlist: has k = {self.netlist.k}, the realisation has {self.real.k}")
         object.__setattr__(self, "kappa", float(self.kappa))
+        _check_range(self.lvi, self.real.spec)
+
+    # ------------------------------------------------------------ programming
+    @property
+    def programming(self) -> str:
+        """``"scaled"`` (the equilibrated problem is programmed) or ``"raw"``."""
+        return "raw" if self.equilibration is None else "scaled"
+
+    @property
+    def problem(self) -> LVI:
+        """The LVI as posed, problem units (``lvi`` is what is programmed)."""
+        return self.lvi if self.equilibration is None else self.equilibration.problem
+
+    @property
+    def max_abs_weight(self) -> float:
+        """``max |M_ij|`` of the programmed LVI (what the multipliers realise)."""
+        return float(np.max(np.abs(self.lvi.M))) if self.lvi.k else 0.0
+
+    def unscale(self, d) -> np.ndarray:
+        """The circuit's integrator outputs ``d̃`` (programmed units; (..., k)) → the
+        problem's ``d = T d̃`` (the identity for a raw board)."""
+        return np.asarray(d, dtype=float) if self.equilibration is None else self.equilibration.unscale(d)
+
+    def scale(self, d) -> np.ndarray:
+        """Inverse of :meth:`unscale`: a problem-unit state (a warm start) → programmed units."""
+        return np.asarray(d, dtype=float) if self.equilibration is None else self.equilibration.scale(d)
+
+    def quiescence_tol(self, tol: float) -> float:
+        """The settling tolerance on the programmed LVI that implies ``tol`` on the problem
+        (:meth:`~pdnn_circuit.core.precondition.Equilibrated.quiescence_tol`; ``tol`` when raw)."""
+        return float(tol) if self.equilibration is None else self.equilibration.quiescence_tol(tol)
 
     # ---------------------------------------------------------------- identity
     @property
@@ -297,15 +339,18 @@ class Board:
 
     # ---------------------------------------------------------- variations
     def programmed(self, lvi: LVI, kappa: float | None = None) -> "Board":
-        """The same boards programmed with another LVI (of the same size), at scale
-        ``kappa`` (default: this board's)."""
-        return Board(netlist=self.netlist, real=self.real, lvi=lvi,
-                     kappa=self.kappa if kappa is None else kappa, peaks=None)
+        """The same boards programmed with another problem (an LVI of the same size, problem
+        units) as this board programs (:attr:`programming`), at scale ``kappa`` (default:
+        this board's)."""
+        eq = None if self.equilibration is None else equilibrate(lvi, self.equilibration.target)
+        return Board(netlist=self.netlist, real=self.real, lvi=lvi if eq is None else eq.lvi,
+                     kappa=self.kappa if kappa is None else kappa, peaks=None, equilibration=eq)
 
     def with_boards(self, real: Realization) -> "Board":
         """The same structure and inputs on other drawn boards (e.g. the next Monte Carlo
         chunk of the seed)."""
-        return Board(netlist=self.netlist, real=real, lvi=self.lvi, kappa=self.kappa, peaks=self.peaks)
+        return Board(netlist=self.netlist, real=real, lvi=self.lvi, kappa=self.kappa, peaks=self.peaks,
+                     equilibration=self.equilibration)
 
     def instance(self, b: int) -> "Board":
         """Board ``b`` of the batch alone (B = 1)."""
@@ -314,7 +359,18 @@ class Board:
         return replace(self, real=self.real.instance(b))
 
 
-def lower(qp_or_lvi, circuit, *, seed=0, sparse=False, batch: int = 1, lam=None) -> Board:
+def _check_range(lvi: LVI, spec: CircuitSpec) -> None:
+    """``ValueError`` naming the largest programmed weight when it is beyond ``multiplier.range``."""
+    top = spec.mul_range
+    if lvi.k and np.isfinite(top) and np.max(np.abs(lvi.M)) > top:
+        i, j = np.unravel_index(np.argmax(np.abs(lvi.M)), lvi.M.shape)
+        raise ValueError(f"M[{i + 1},{j + 1}] = {lvi.M[i, j]:.4g} is beyond multiplier.range = {top:g} (the largest "
+                         f"|weight| the {spec.mul_kind} multipliers realise); use programming 'scaled', which "
+                         "programs the equilibrated problem within the range")
+
+
+def lower(qp_or_lvi, circuit, *, seed=0, sparse=False, batch: int = 1, lam=None,
+          programming: str = "scaled") -> Board:
     """Lower a problem onto the circuit: netlist, drawn boards and scale, as a :class:`Board`.
 
     Parameters
@@ -332,6 +388,13 @@ def lower(qp_or_lvi, circuit, *, seed=0, sparse=False, batch: int = 1, lam=None)
         Boards to draw (``B``).
     lam : float, optional
         Override the specification's λ, s.
+    programming : {"scaled", "raw"}, default "scaled"
+        ``"scaled"``: program the equilibrated LVI
+        (:func:`~pdnn_circuit.core.precondition.equilibrate`: ``M̃ = c T M T``, rows
+        attenuated until ``|M̃_ij| ≤ multiplier.range``; a problem that fits is programmed as
+        posed), and map the circuit's state back with :meth:`Board.unscale`; ``"raw"``:
+        program the LVI as posed (a weight beyond ``multiplier.range`` is then a
+        ``ValueError`` naming it).
 
     Returns
     -------
@@ -345,7 +408,12 @@ def lower(qp_or_lvi, circuit, *, seed=0, sparse=False, batch: int = 1, lam=None)
     spec = get_spec(circuit)
     if lam is not None and lam != spec.lam:
         spec = spec.with_(lam=float(lam))
+    if programming not in PROGRAMMINGS:
+        raise ValueError(f"programming: expected one of {', '.join(PROGRAMMINGS)}, got {programming!r}")
     lvi = qp_or_lvi.to_lvi() if isinstance(qp_or_lvi, QP) else qp_or_lvi
+    eq = equilibrate(lvi, spec.mul_range) if programming == "scaled" else None
+    lvi = lvi if eq is None else eq.lvi
+    _check_range(lvi, spec)  # before the scale's ideal run
     net = build_netlist(lvi, sparse=sparse)
     real = realize(net, spec, seed=seed, batch=batch)
     peaks = None
@@ -355,4 +423,4 @@ def lower(qp_or_lvi, circuit, *, seed=0, sparse=False, batch: int = 1, lam=None)
         kappa, peaks = choose_scale(lvi, spec.rail, spec.headroom)
     else:
         kappa = float(spec.scale)
-    return Board(netlist=net, real=real, lvi=lvi, kappa=kappa, peaks=peaks)
+    return Board(netlist=net, real=real, lvi=lvi, kappa=kappa, peaks=peaks, equilibration=eq)

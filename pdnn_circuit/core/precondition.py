@@ -23,6 +23,18 @@ Default rule (see :func:`should_precondition`): ``peer`` always preconditions;
 cheap estimate :func:`imbalance` of the KKT matrix (ratio of the largest to the smallest
 row ∞-norm, together with the spread of ``|W|``'s diagonal) exceeds
 ``AUTO_THRESHOLD``. The paper's MPC QPs (imbalance ≈ 10) are left untouched.
+
+Programming within the multipliers' range (:func:`equilibrate`) works on the LVI itself:
+for any positive diagonal ``T`` and any ``c > 0`` the projection equation
+``P_Ω(d − (Md + p)) = d`` has the solutions ``d = T d̃`` of
+
+    P_Ω̃(d̃ − (M̃ d̃ + p̃)) = d̃,   M̃ = c T M T,  p̃ = c T p,  Ω̃ = [lo / T, hi / T]
+
+(a box maps to a box, and each row of the projection equation keeps its solutions when
+its step is multiplied by the positive ``c T_i²``). ``T`` comes from Ruiz sweeps over
+``|M|`` (the same steps as :func:`precondition`, whose KKT matrix has the same absolute
+values) that only attenuate; ``c`` brings the largest weight within the bound. The
+congruence keeps ``M̃`` monotone (``xᵀM̃x = c (Tx)ᵀM(Tx)``), so Theorem 1 still applies.
 """
 
 from __future__ import annotations
@@ -34,12 +46,19 @@ import numpy as np
 from pdnn_circuit.core.qp import QP
 
 __all__ = ["Preconditioned", "precondition", "imbalance", "should_precondition",
-           "AUTO_THRESHOLD", "lvi_report"]
+           "AUTO_THRESHOLD", "lvi_report", "Equilibrated", "equilibrate"]
 
 AUTO_THRESHOLD = 100.0
 """``"auto"`` preconditions when :func:`imbalance` exceeds this (a ratio of norms)."""
 
 _SCALE_MIN, _SCALE_MAX = 1e-4, 1e4  # OSQP's bounds on each Ruiz step and on σ
+
+
+def _ruiz_factor(norms: np.ndarray) -> np.ndarray:
+    """One Ruiz sweep's scaling of rows/columns with ∞-norms ``norms``: ``1/√norm``
+    (1 for an empty row), bounded to OSQP's ``[1e-4, 1e4]``."""
+    f = np.where(norms > 0, 1.0 / np.sqrt(np.where(norms > 0, norms, 1.0)), 1.0)
+    return np.clip(f, _SCALE_MIN, _SCALE_MAX)
 
 
 def _kkt(qp: QP) -> np.ndarray:
@@ -193,10 +212,8 @@ def precondition(qp: QP, *, iterations: int = 25, cost_scaling: bool = False,
         ca = np.max(np.abs(A), axis=0) if A.shape[0] else np.zeros(n)
         col_u = np.maximum(cw, ca)
         col_y = np.max(np.abs(A), axis=1) if A.shape[0] else np.zeros(0)
-        du = np.where(col_u > 0, 1.0 / np.sqrt(np.where(col_u > 0, col_u, 1.0)), 1.0)
-        dy = np.where(col_y > 0, 1.0 / np.sqrt(np.where(col_y > 0, col_y, 1.0)), 1.0)
-        du = np.clip(du, _SCALE_MIN, _SCALE_MAX)
-        dy = np.clip(dy, _SCALE_MIN, _SCALE_MAX)
+        du = _ruiz_factor(col_u)
+        dy = _ruiz_factor(col_y)
         W = du[:, None] * W * du[None, :]
         c = du * c
         A = dy[:, None] * A * du[None, :]
@@ -221,3 +238,123 @@ def precondition(qp: QP, *, iterations: int = 25, cost_scaling: bool = False,
         rep = {"before": lvi_report(qp.to_lvi()), "after": lvi_report(scaled.to_lvi())}
     return Preconditioned(qp=qp, scaled=scaled, D=D, Ee=Ee, Eq=Eq, sigma=sigma,
                           iterations=iterations, report=rep)
+
+
+@dataclass(frozen=True, eq=False)
+class Equilibrated:
+    """An LVI programmed as ``M̃ = c T M T``, ``p̃ = c T p``, ``Ω̃ = Ω / T`` (see the module
+    notes), and the map of its solution back: ``d = T d̃``.
+
+    Attributes
+    ----------
+    problem : LVI — the LVI as posed
+    lvi : LVI — the equilibrated LVI (what is programmed)
+    T : ndarray (k,) — the state map ``d = T d̃``, ``0 < T_i ≤ 1`` with ``max T = 1``
+    c : float — the common step, ``0 < c ≤ 1``
+    target : float — the bound asked for, ``|M̃_ij| ≤ target`` (``inf``: none)
+    sweeps : int — attenuating Ruiz sweeps run
+    """
+
+    problem: object
+    lvi: object
+    T: np.ndarray
+    c: float
+    target: float
+    sweeps: int
+
+    def unscale(self, d) -> np.ndarray:
+        """Circuit state ``d̃`` (programmed units) → ``d = T d̃`` (the problem's units);
+        works on a trajectory (..., k) too."""
+        return np.asarray(d, dtype=float) * self.T
+
+    def scale(self, d) -> np.ndarray:
+        """Inverse of :meth:`unscale` (e.g. a warm start ``d0`` into programmed units)."""
+        return np.asarray(d, dtype=float) / self.T
+
+    def quiescence_tol(self, tol: float) -> float:
+        """The tolerance for the programmed LVI's quiescence test ``‖λḋ̃‖₂ ≤ tol̃·ς̃`` that
+        implies the problem's ``‖λḋ‖₂ ≤ tol·ς`` (``ς`` each LVI's
+        :attr:`~pdnn_circuit.core.lvi.LVI.settle_scale`): since ``T ≤ 1``,
+        ``‖λḋ‖₂ = ‖T ⊙ λḋ̃‖₂ ≤ ‖λḋ̃‖₂``, so ``tol̃ = tol·ς/ς̃``."""
+        return float(tol) * self.problem.settle_scale / self.lvi.settle_scale
+
+    def to_dict(self) -> dict:
+        return {"c": self.c, "target": self.target, "sweeps": self.sweeps,
+                "T_range": [float(self.T.min()), float(self.T.max())] if self.T.size else None,
+                "max_abs_weight_problem": _max_abs(self.problem.M),
+                "max_abs_weight_programmed": _max_abs(self.lvi.M)}
+
+
+def _max_abs(M) -> float:
+    return float(np.max(np.abs(M))) if np.size(M) else 0.0
+
+
+def equilibrate(lvi, target: float = 1.0, *, iterations: int = 25) -> Equilibrated:
+    """Scale an LVI so that every weight satisfies ``|M̃_ij| ≤ target``, attenuating only
+    the rows that need it.
+
+    Ruiz sweeps over ``|M|`` (the absolute KKT matrix, as in :func:`precondition`) with each
+    step's factor ``√(target / ‖row‖∞)`` capped at 1, so rows and columns are only ever
+    attenuated, towards ∞-norm ``target``; then ``T`` is normalised to ``max T = 1`` and
+    the common step ``c ≤ 1`` brings the largest weight to ``target`` at most. A problem
+    whose weights already fit is returned as posed (``T = 1``, ``c = 1``).
+
+    Full (two-sided) equilibration is not used: it also amplifies rows with small
+    coefficients (on the paper's circle QP a dual row by ``c T_i² ≈ 4·10⁴``), so their
+    limiter inputs grow by as much and the signal scale that keeps them inside the rails
+    shrinks the solution's share of the voltage range by the same factor.
+
+    Parameters
+    ----------
+    lvi : LVI
+        The problem ``(M, p, lo, hi)``.
+    target : float, default 1
+        The bound on ``|M̃_ij|`` (e.g. the multipliers' range), > 0; ``inf``: none (the
+        problem is returned as posed).
+    iterations : int, default 25
+        Largest number of sweeps (they stop once no row is above ``target``).
+
+    Returns
+    -------
+    Equilibrated
+
+    Examples
+    --------
+    >>> from pdnn_circuit.core.qp import QP
+    >>> eq = equilibrate(QP([[8.0, 0.0], [0.0, 0.5]], [1.0, -1.0]).to_lvi())
+    >>> [round(float(t), 4) for t in eq.T], round(float(eq.lvi.M[0, 0]), 12), float(eq.lvi.M[1, 1])
+    ([0.3536, 1.0], 1.0, 0.5)
+    """
+    from pdnn_circuit.core.lvi import LVI
+
+    if not isinstance(lvi, LVI):
+        raise TypeError(f"lvi: expected an LVI, got {type(lvi).__name__}")
+    target = float(target)
+    if not target > 0:  # NaN fails this too
+        raise ValueError(f"target: must be a number > 0, got {target!r}")
+    iterations = int(iterations)
+    if iterations < 0:
+        raise ValueError(f"iterations: must be ≥ 0, got {iterations}")
+    A = np.abs(np.asarray(lvi.M, dtype=float))
+    k = A.shape[0]
+    T = np.ones(k)
+    sweeps = 0
+    if k and np.isfinite(target):
+        for sweeps in range(1, iterations + 1):
+            S = T[:, None] * A * T[None, :]
+            f = np.minimum(1.0, _ruiz_factor(np.maximum(np.max(S, axis=0), np.max(S, axis=1)) / target))
+            if np.all(f == 1.0):
+                sweeps -= 1
+                break
+            T = T * f
+        T = T / np.max(T)  # the same M̃ (c absorbs it); T ≤ 1 makes ‖λḋ̃‖ bound the read-out's motion
+    peak = float(np.max(T[:, None] * A * T[None, :])) if k else 0.0
+    c = min(1.0, target / peak) if peak > 0 else 1.0
+    M = c * (T[:, None] * lvi.M * T[None, :]) if c != 1.0 or np.any(T != 1.0) else lvi.M
+    while k and np.max(np.abs(M)) > target:  # rounding: at most an ulp or two above
+        c = float(np.nextafter(c, 0.0))
+        M = c * (T[:, None] * lvi.M * T[None, :])
+    if M is lvi.M:
+        return Equilibrated(problem=lvi, lvi=lvi, T=T, c=1.0, target=target, sweeps=sweeps)
+    scaled = LVI(M=M, p=c * T * lvi.p, lo=lvi.lo / T, hi=lvi.hi / T, n=lvi.n)
+    return Equilibrated(problem=lvi, lvi=scaled, T=T, c=float(c), target=target, sweeps=sweeps)
