@@ -176,7 +176,9 @@ def sample_convergence(programmed, *, qp=None, settle_hint=None, points: int = 1
 
     Parameters
     ----------
-    programmed : Programmed — board, LVI, κ, start and tolerance of the sample
+    programmed : Programmed — board, LVI, κ, start and tolerance of the sample; with its
+        ``T`` (a scaled programming) the dense output, ``d*`` and the error are unscaled to
+        the problem's units, ``d = T d̃``
     qp : QP, optional — the sample's QP, for the check against a digital solution
     settle_hint : float, optional — the backend's settling time, s: the re-run then goes
         straight to ``extend`` × it (a first run to quiescence finds it otherwise, or when
@@ -226,11 +228,12 @@ def sample_convergence(programmed, *, qp=None, settle_hint=None, points: int = 1
     Y = run.ys[:, 0, :]
     F = model.rhs(Y) / lam  # the model's rhs is λ·ẏ
     grid = np.linspace(0.0, float(run.t[-1]), points)
-    knots_d, knots_ddot = Y[:, :k] / p.kappa, F[:, :k] / p.kappa
+    T = np.ones(k) if getattr(p, "T", None) is None else np.asarray(p.T, dtype=float)
+    knots_d, knots_ddot = T * Y[:, :k] / p.kappa, T * F[:, :k] / p.kappa  # the problem's units (d = T d̃)
     d = hermite_dense(run.t, knots_d, knots_ddot, grid)
     tol_star = max(STAR_FACTOR * p.tol, STAR_FLOOR)
     star = run_model(model, tol=tol_star, t_max=t_max_lambda * lam, d0=run.d[0], max_wall=max_wall)
-    d_star = star.d[0]
+    d_star = T * star.d[0]
     err = np.linalg.norm(d - d_star, axis=1)
     rate, log_c, window = _fit_tail(grid, err, max(FIT_FLOOR * p.tol, 1e3 * tol_star))
     gap, solver = (float("nan"), "")

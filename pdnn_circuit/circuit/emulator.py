@@ -462,7 +462,7 @@ def run_model(model: CircuitModel, *, tol: float, t_max: float, d0=None, max_ste
                     qs=np.asarray(run.qs) / model.kappa if record else None)
 
 
-def prepare(qp_or_lvi, circuit, *, seed=0, sparse=False, batch=1, lam=None) -> Board:
+def prepare(qp_or_lvi, circuit, *, seed=0, sparse=False, batch=1, lam=None, programming="scaled") -> Board:
     """The lowered board of a problem: :func:`pdnn_circuit.circuit.board.lower`.
 
     Returns
@@ -470,7 +470,7 @@ def prepare(qp_or_lvi, circuit, *, seed=0, sparse=False, batch=1, lam=None) -> B
     Board — ``.netlist``, ``.real`` (``batch`` drawn boards), ``.kappa`` (V/unit),
     ``.peaks`` (the ideal run's net peaks behind an auto scale, or None), ``.lvi``.
     """
-    return lower(qp_or_lvi, circuit, seed=seed, sparse=sparse, batch=batch, lam=lam)
+    return lower(qp_or_lvi, circuit, seed=seed, sparse=sparse, batch=batch, lam=lam, programming=programming)
 
 
 @dataclass
@@ -547,18 +547,23 @@ def saturation_message(clipped, spec, lvi: LVI, kappa: float) -> str:
 
 
 def solve_circuit(qp: QP, circuit, *, lam=None, tol=1e-6, seed=0, d0=None, t_max=None,
-                  max_steps=200_000, max_wall=60.0, record=False, sparse=False, wall0=None):
-    """Solve a QP on the emulated netlist with a circuit specification (see ``solve``)."""
+                  max_steps=200_000, max_wall=60.0, record=False, sparse=False, wall0=None,
+                  programming="scaled"):
+    """Solve a QP on the emulated netlist with a circuit specification (see ``solve``).
+
+    ``programming``: see :func:`~pdnn_circuit.circuit.board.lower`; ``tol`` and ``d0`` are in
+    the problem's units, the output is unscaled (:meth:`~pdnn_circuit.circuit.board.Board.unscale`)."""
     from pdnn_circuit.core.ideal import DEFAULT_T_MAX_LAMBDA, finish_solution
 
     wall0 = time.perf_counter() if wall0 is None else wall0
     spec = get_spec(circuit)
-    board = lower(qp, spec, seed=seed, sparse=sparse, lam=lam)
+    board = lower(qp, spec, seed=seed, sparse=sparse, lam=lam, programming=programming)
     net, spec, kappa = board.netlist, board.spec, board.kappa
     model = CircuitModel(board)
     t_max = DEFAULT_T_MAX_LAMBDA * spec.lam if t_max is None else t_max
-    run = run_model(model, tol=tol, t_max=t_max, d0=d0, max_steps=max_steps, max_wall=max_wall,
-                    record=True)
+    run = run_model(model, tol=board.quiescence_tol(tol), t_max=t_max,
+                    d0=None if d0 is None else board.scale(np.asarray(d0, dtype=float)),
+                    max_steps=max_steps, max_wall=max_wall, record=True)
     status = "solved" if run.status == "settled" else "not_settled"
     head = model.headroom(run.ys)
     clipped = model.clipped_at_rest(run.ys[-1]) if status == "solved" else []
@@ -571,7 +576,8 @@ def solve_circuit(qp: QP, circuit, *, lam=None, tol=1e-6, seed=0, d0=None, t_max
         message = f"{run.status}: {run.message.replace('t = ', 't/λ = ')}"
     extra = {"kappa_V_per_unit": kappa, "headroom": head.to_dict(), "sparse": sparse,
              "seed": seed, "components": net.counts(), "t_reached_s": run.t_reached,
-             "clipped_at_rest": clipped, "settle_threshold": tol * net.lvi.settle_scale}
+             "clipped_at_rest": clipped, "settle_threshold": tol * board.problem.settle_scale,
+             "programming": board.programming, "max_abs_weight": board.max_abs_weight}
     if status != "solved" and model._bw:  # did the summer poles destabilise the loop?
         try:
             # within what is left of the solve's wall-time budget
@@ -584,9 +590,10 @@ def solve_circuit(qp: QP, circuit, *, lam=None, tol=1e-6, seed=0, d0=None, t_max
                 message += (f"; the board's equilibrium is unstable with its summer poles (a mode grows at "
                             f"{stab.rate:.3g}/λ, {stab.freq / 1e6:.3g} MHz: docs/circuit-model.md, 'Finite bandwidth can make the "
                             "circuit oscillate') — the sparse netlist (faster poles) or a higher summer.gbw may settle")
-    return finish_solution(qp, run.d[0], status, message,
+    return finish_solution(qp, board.unscale(run.d[0]), status, message,
                            float(run.settle_time[0]) if status in ("solved", "saturated") else np.nan,
                            spec.lam, wall0,
                            circuit=spec.name, steps=run.steps, nfev=run.nfev,
                            t=run.t if record else None,
-                           trajectory=run.ys[:, 0, :model.k] / kappa if record else None, extra=extra)
+                           trajectory=board.unscale(run.ys[:, 0, :model.k] / kappa) if record else None,
+                           extra=extra)

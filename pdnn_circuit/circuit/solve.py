@@ -27,7 +27,7 @@ __all__ = ["solve"]
 def solve(qp: QP, *, lam: float | None = None, tol: float = DEFAULT_TOL, circuit=None,
           seed=0, d0=None, t_max=None, max_steps: int = 200_000, max_wall: float = 60.0,
           check: bool = True, record: bool = False, sparse: bool = False,
-          method: str = "auto", precondition=False, _weights=None) -> Solution:
+          method: str = "auto", precondition=False, programming: str = "scaled", _weights=None) -> Solution:
     """Solve a QP with the LVI-PDNN circuit.
 
     Parameters
@@ -76,6 +76,12 @@ def solve(qp: QP, *, lam: float | None = None, tol: float = DEFAULT_TOL, circuit
         :data:`pdnn_circuit.core.precondition.AUTO_THRESHOLD`. Quiescence is then observed on
         the unscaled read-out ``‖T ⊙ λḋ̃‖₂ ≤ tol`` (``d = T d̃``), so ``tol`` keeps its
         meaning in problem units. The report lands in ``extra["precondition"]``.
+    programming : {"scaled", "raw"}, default "scaled"
+        How a board is programmed (:func:`pdnn_circuit.circuit.board.lower`): the
+        equilibrated LVI, every weight within ``multiplier.range``, its output unscaled;
+        or the LVI as posed (a weight beyond the range is a ``ValueError`` naming it). The
+        ideal circuit has no range, so both program it as posed. ``extra`` reports the
+        ``programming`` and the largest programmed weight ``max_abs_weight``.
 
     Returns
     -------
@@ -96,12 +102,16 @@ def solve(qp: QP, *, lam: float | None = None, tol: float = DEFAULT_TOL, circuit
         raise TypeError(f"qp: expected a QP, got {type(qp).__name__}")
     if method not in METHODS:
         raise ValueError(f"method: expected one of {', '.join(METHODS)}, got {method!r}")
+    from pdnn_circuit.circuit.board import PROGRAMMINGS
     from pdnn_circuit.core.precondition import should_precondition
 
+    if programming not in PROGRAMMINGS:
+        raise ValueError(f"programming: expected one of {', '.join(PROGRAMMINGS)}, got {programming!r}")
     if should_precondition(qp, precondition):
         return _solve_preconditioned(qp, lam=lam, tol=tol, circuit=circuit, seed=seed,
                                      d0=d0, t_max=t_max, max_steps=max_steps, max_wall=max_wall,
-                                     check=check, record=record, sparse=sparse, method=method)
+                                     check=check, record=record, sparse=sparse, method=method,
+                                     programming=programming)
     is_ideal = _is_ideal(circuit)
     if lam is None:
         from pdnn_circuit.circuit.spec import get_spec
@@ -122,7 +132,7 @@ def solve(qp: QP, *, lam: float | None = None, tol: float = DEFAULT_TOL, circuit
 
         sol = solve_circuit(qp, circuit, lam=lam, tol=tol, seed=seed, d0=d0, t_max=t_max,
                             max_steps=max_steps, max_wall=max_wall, record=record,
-                            sparse=sparse, wall0=wall0)
+                            sparse=sparse, wall0=wall0, programming=programming)
         sol.extra.update(pre_check)
         return sol
     k = lvi.k
@@ -135,6 +145,7 @@ def solve(qp: QP, *, lam: float | None = None, tol: float = DEFAULT_TOL, circuit
     if method == "auto":
         method = _auto_method(lvi)
     extra = dict(pre_check)
+    extra.update(programming=programming, max_abs_weight=float(np.max(np.abs(lvi.M))) if k else 0.0)
     settle_tol = tol * lvi.settle_scale
     if method == "pwl":
         from pdnn_circuit.core.pwl import integrate_pwl
@@ -215,7 +226,7 @@ def _auto_method(lvi: LVI) -> str:
 
 
 def _solve_preconditioned(qp: QP, *, lam, tol, circuit, seed, d0, t_max, max_steps,
-                          max_wall, check, record, sparse, method) -> Solution:
+                          max_wall, check, record, sparse, method, programming) -> Solution:
     """Program the circuit with the scaled QP, run it, and unscale its output."""
     from pdnn_circuit.core.precondition import precondition as _precondition
 
@@ -231,13 +242,13 @@ def _solve_preconditioned(qp: QP, *, lam, tol, circuit, seed, d0, t_max, max_ste
     if is_ideal and not sparse:
         sub = solve(pre.scaled, lam=lam, tol=tol, d0=d0s, t_max=t_max, max_steps=max_steps,
                     max_wall=max_wall, check=False, record=record, method=method,
-                    precondition=False, _weights=T)
+                    precondition=False, programming=programming, _weights=T)
     else:
         # the netlist emulator observes quiescence on its own nets: tighten tol so that
         # the unscaled read-out moves by at most tol
         sub = solve(pre.scaled, lam=lam, tol=tol / max(1.0, float(np.max(T))), circuit=circuit,
                     seed=seed, d0=d0s, t_max=t_max, max_steps=max_steps, max_wall=max_wall,
-                    check=False, record=record, sparse=sparse, precondition=False)
+                    check=False, record=record, sparse=sparse, precondition=False, programming=programming)
     extra = dict(sub.extra)
     extra.update(pre_check)
     extra["precondition"] = pre.to_dict()

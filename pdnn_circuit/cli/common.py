@@ -21,7 +21,7 @@ import sys
 
 __all__ = ["EXIT_OK", "EXIT_INPUT", "EXIT_TOLERANCE", "UsageError", "Parser", "JsonStdout", "emit_json",
            "fmt_vec", "log", "pos_float", "finite_float", "pos_int", "nonneg_int", "output_args",
-           "want_progress", "circuit_args", "problem_args", "problem_from_args", "load_problem_file",
+           "want_progress", "circuit_args", "programming_args", "problem_args", "problem_from_args", "load_problem_file",
            "check_mpc_size", "check_t_end"]
 
 log = logging.getLogger("pdnn_circuit")
@@ -216,6 +216,17 @@ def circuit_args(p, default: str = "ideal") -> None:
     p.add_argument("--circuit", default=default, metavar="ideal|typical|FILE.toml",
                    help=f"circuit specification: a preset name or a TOML file (default: {default})")
     p.add_argument("--seed", type=nonneg_int, default=0, help="seed of the sampled component values (default 0)")
+
+
+def programming_args(p) -> None:
+    """Add ``--programming scaled|raw``: how a command programs its circuit's multipliers
+    (:func:`pdnn_circuit.circuit.board.lower`)."""
+    from pdnn_circuit.circuit.board import PROGRAMMINGS
+
+    p.add_argument("--programming", choices=PROGRAMMINGS, default="scaled",
+                   help="scaled: program the equilibrated problem, every weight within multiplier.range, and "
+                        "unscale the output (default); raw: the problem as posed (a weight beyond the range is "
+                        "an error)")
 
 
 def check_t_end(t_end, circuit) -> None:

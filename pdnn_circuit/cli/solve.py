@@ -21,6 +21,10 @@ circuit starts discharged (d = 0) and runs until its integrators are quiescent:
 small), which implies a projection residual ≤ tol·ς on the ideal circuit. A tol below
 4·√k·ε·max(1, max|p_i|)/ς cannot be certified in double precision and is refused.
 
+--programming scaled (default) programs a board with the equilibrated problem, every
+weight within multiplier.range, and unscales its output; raw programs the problem as
+posed. --json reports the programming and max_abs_weight, the largest |M_ij| programmed.
+
 status: solved (exit 0); not_settled, saturated (settled with nets held at the rails:
 not the QP's solution), infeasible, unbounded (exit 3). The digital pre-check (two
 LPs on equilibrated rows) reports infeasible/unbounded only when sure; when it cannot
@@ -41,7 +45,7 @@ def _cmd_solve(args) -> int:
     pre = {"off": False, "on": True, "auto": "auto"}[args.precondition]
     sol = solve(qp, lam=args.lam, tol=args.tol, circuit=args.circuit, seed=args.seed,
                 check=not args.no_check, max_wall=args.max_wall, sparse=args.sparse,
-                method=args.method, precondition=pre)
+                method=args.method, precondition=pre, programming=args.programming)
     code = EXIT_OK if sol.status == "solved" else EXIT_TOLERANCE
     if args.json:
         out = sol.to_dict()
@@ -50,6 +54,8 @@ def _cmd_solve(args) -> int:
         return code
     print(f"problem      {source}: n = {qp.n}, m = {qp.m}, meq = {qp.meq}, k = {qp.n + qp.m + qp.meq}")
     print(f"circuit      {sol.circuit}, λ = {sol.lam:g} s, tol = {args.tol:g}")
+    if "max_abs_weight" in sol.extra:
+        print(f"programming  {sol.extra['programming']}: max |M_ij| = {sol.extra['max_abs_weight']:.4g} as programmed")
     print(f"status       {sol.status} ({sol.message})")
     if sol.status in ("solved", "not_settled", "saturated"):
         print(f"u            {fmt_vec(sol.u)}")
@@ -81,6 +87,7 @@ def register(sub, circuit_args=common.circuit_args) -> None:
     p.add_argument("--precondition", choices=("off", "on", "auto"), default="off",
                    help="program the circuit with the Ruiz-scaled QP and unscale its output (default off)")
     circuit_args(p)
+    common.programming_args(p)
     p.add_argument("--json", action="store_true", help="print one JSON object")
     output_args(p, progress=False)
     p.set_defaults(func=_cmd_solve)

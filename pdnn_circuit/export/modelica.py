@@ -106,12 +106,12 @@ def default_t_end(lvi, lam: float, *, tol: float = 1e-9) -> float:
 
 
 # ------------------------------------------------------------------ rendering
-def board_model(qp_or_lvi, circuit, seed=0, sparse=False):
+def board_model(qp_or_lvi, circuit, seed=0, sparse=False, programming="scaled"):
     """The lowered board (board 0 of the seed) a model renders
     (:func:`pdnn_circuit.circuit.emulator.prepare`)."""
     from pdnn_circuit.circuit.emulator import prepare
 
-    return prepare(qp_or_lvi, circuit, seed=seed, sparse=sparse).instance(0)
+    return prepare(qp_or_lvi, circuit, seed=seed, sparse=sparse, programming=programming).instance(0)
 
 
 _SAT_MARGIN = 1e-6
@@ -285,7 +285,8 @@ def render_model(board, name=None, t_end=None) -> str:
     return _render(board, name, t_end)
 
 
-def modelica_model(qp_or_lvi, *, circuit="ideal", seed=0, sparse=False, name=None, t_end=None) -> str:
+def modelica_model(qp_or_lvi, *, circuit="ideal", seed=0, sparse=False, name=None, t_end=None,
+                   programming="scaled") -> str:
     """Modelica source of the complete circuit for a QP (or LVI), its data as parameters.
 
     Parameters
@@ -296,13 +297,15 @@ def modelica_model(qp_or_lvi, *, circuit="ideal", seed=0, sparse=False, name=Non
     sparse : bool — the sparse netlist's realization (rendered with full k×k arrays)
     name : str, optional — model name (default ``PDNN_k<k>_<circuit>_seed<seed>``)
     t_end : float, optional — circuit seconds for the ``experiment`` annotation
+    programming : {"scaled", "raw"} — how the problem is programmed
+        (:func:`pdnn_circuit.circuit.board.lower`); the model's ``d`` is the programmed state
 
     Returns
     -------
     str — one ``model`` that uses the package ``PDNNCircuit`` (Limiter, Integrator);
     byte-identical for the same input.
     """
-    board = board_model(qp_or_lvi, circuit, seed, sparse)
+    board = board_model(qp_or_lvi, circuit, seed, sparse, programming)
     name = _ident(name) if name else default_name(board.spec.name, board.k, seed, sparse)
     return _render(board, name, t_end)
 
@@ -344,14 +347,14 @@ def copy_package(out_dir: Path) -> list:
 
 
 def export_modelica(qp_or_lvi, out_dir, *, circuit="ideal", seed=0, sparse=False, name=None,
-                    t_end=None) -> ModelicaExport:
+                    t_end=None, programming="scaled") -> ModelicaExport:
     """Write ``out_dir/PDNNCircuit/`` (the package) and ``out_dir/<name>.mo`` (the circuit).
 
     Also writes ``out_dir/simulate_<name>.mos``, an OpenModelica script. ``t_end``
     (circuit seconds, default :func:`default_t_end`) goes into the model's experiment
-    annotation and the script.
+    annotation and the script. ``programming``: as :func:`modelica_model`.
     """
-    board = board_model(qp_or_lvi, circuit, seed, sparse)
+    board = board_model(qp_or_lvi, circuit, seed, sparse, programming)
     spec = board.spec
     if t_end is None:
         t_end = default_t_end(board.lvi, spec.lam)

@@ -168,9 +168,10 @@ class SpiceDeck:
                 "components": self.netlist.counts(), "circuit": self.board.spec.name}
 
 
-def board_model(qp_or_lvi, circuit, seed=0, sparse=False) -> Board:
-    """The lowered board a deck renders (:func:`pdnn_circuit.circuit.emulator.prepare`)."""
-    return emulator.prepare(qp_or_lvi, circuit, seed=seed, sparse=sparse)
+def board_model(qp_or_lvi, circuit, seed=0, sparse=False, programming="scaled") -> Board:
+    """The lowered board a deck renders (:func:`pdnn_circuit.circuit.emulator.prepare`; its
+    ``programming`` decides the programmed values, which the deck renders as they are)."""
+    return emulator.prepare(qp_or_lvi, circuit, seed=seed, sparse=sparse, programming=programming)
 
 
 def stop_time(settle_time: float, lam: float) -> float:
@@ -327,7 +328,7 @@ def build_deck(board, *, t_end: float, max_step: float | None = None,
 
 
 def spice_deck(qp_or_lvi, *, circuit="ideal", seed=0, sparse=False, t_end=None, tol=1e-6,
-               max_step=None) -> str:
+               max_step=None, programming="scaled") -> str:
     """The ngspice deck of the circuit for a problem (text; see the module docstring).
 
     Parameters
@@ -340,20 +341,23 @@ def spice_deck(qp_or_lvi, *, circuit="ideal", seed=0, sparse=False, t_end=None, 
         emulator's settling time to ``tol``, at least 10 λ
     tol : float — settling tolerance (problem units) of that default
     max_step : float, optional — maximum time step, s; default λ/10
+    programming : {"scaled", "raw"} — how the problem is programmed
+        (:func:`pdnn_circuit.circuit.board.lower`); the deck's ``d_i`` are the programmed
+        state ``d̃`` (``d = T d̃``: :meth:`~pdnn_circuit.circuit.board.Board.unscale`)
 
     Returns
     -------
     str — deterministic: the same input gives byte-identical text.
     """
     return export_deck(qp_or_lvi, circuit=circuit, seed=seed, sparse=sparse, t_end=t_end, tol=tol,
-                       max_step=max_step).text
+                       max_step=max_step, programming=programming).text
 
 
 def export_deck(qp_or_lvi, *, circuit="ideal", seed=0, sparse=False, t_end=None, tol=1e-6,
-                max_step=None) -> SpiceDeck:
+                max_step=None, programming="scaled") -> SpiceDeck:
     """As :func:`spice_deck`, returning the :class:`SpiceDeck` (text, model, t_end, ...)."""
-    board = board_model(qp_or_lvi, circuit, seed, sparse)
+    board = board_model(qp_or_lvi, circuit, seed, sparse, programming)
     if t_end is None:
-        t_end = default_t_end(board, tol)
+        t_end = default_t_end(board, board.quiescence_tol(tol))
     return build_deck(board, t_end=float(t_end), max_step=max_step)
 

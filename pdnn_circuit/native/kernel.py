@@ -386,21 +386,26 @@ class CircuitKernel:
     lam : float, optional — λ override, s
     max_steps : int — ODE step budget of one ``step``
     board : int — which board of the seed
+    programming : {"scaled", "raw"} — how ``qp_or_lvi`` is programmed
+        (:func:`pdnn_circuit.circuit.board.lower`); :attr:`lowered` is that board:
+        ``lowered.programmed(lvi).lvi`` are another problem's inputs for :meth:`program`,
+        ``lowered.unscale`` maps the kernel's ``d`` back. ``tol`` is in the problem's units
+        (the kernel's parameter is its equivalent on the programmed state).
     """
 
     def __init__(self, qp_or_lvi, circuit="ideal", *, seed=0, tol=1e-6, kappa=None, sparse=False, lam=None,
-                 max_steps=1_000_000, board=0):
+                 max_steps=1_000_000, board=0, programming="scaled"):
         from pdnn_circuit.circuit.emulator import prepare
         from pdnn_circuit.circuit.realization import realize
 
-        lowered = prepare(qp_or_lvi, circuit, seed=seed, sparse=sparse, lam=lam)
+        lowered = prepare(qp_or_lvi, circuit, seed=seed, sparse=sparse, lam=lam, programming=programming)
         net = lowered.netlist
         if board:
             lowered = lowered.with_boards(realize(net, lowered.spec, seed=seed, batch=1, start=int(board)))
         real = lowered.real
-        self.net, self.spec = net, lowered.spec
+        self.net, self.spec, self.lowered = net, lowered.spec, lowered
         self.kappa = float(lowered.kappa if kappa is None else kappa)
-        self.tol = float(tol)
+        self.tol = lowered.quiescence_tol(float(tol))
         self._lib = load_kernel(lowered)
         L = self._lib.lib
         self._h = L.pdnn_k_new()

@@ -195,7 +195,8 @@ ENGINES = ("emulator", "kernel")
 
 def monte_carlo(qp, circuit="typical", samples: int = 1000, seed: int = 0, tol: float = 1e-6,
                 chunk: int = 100, progress=None, *, lam=None, sparse: bool = False, t_max=None,
-                max_wall: float = 600.0, u_ref=None, engine: str = "emulator", threads=None) -> MonteCarloResult:
+                max_wall: float = 600.0, u_ref=None, engine: str = "emulator", threads=None,
+                programming: str = "scaled") -> MonteCarloResult:
     """Distribution of solution error and settling time over sampled circuit instances.
 
     Parameters
@@ -217,6 +218,8 @@ def monte_carlo(qp, circuit="typical", samples: int = 1000, seed: int = 0, tol: 
         (the compiled circuit core of the FMUs through ctypes, :func:`pdnn_circuit.native.kernel.run_boards`:
         the same boards — the same ξ from ``realize`` — each integrated on its own; needs gcc)
     threads : int, optional — kernel engine: parallel C calls (default: CPU count, ≤ 4)
+    programming : {"scaled", "raw"} — how the boards are programmed
+        (:func:`pdnn_circuit.circuit.board.lower`); their outputs are unscaled
 
     Returns
     -------
@@ -262,7 +265,9 @@ def monte_carlo(qp, circuit="typical", samples: int = 1000, seed: int = 0, tol: 
         u_ref = ref.u
     u_ref = np.asarray(u_ref, dtype=float)
     n = qp.n
-    board0 = prepare(qp, spec, seed=int(seed), sparse=sparse, lam=lam, batch=min(chunk, samples))
+    board0 = prepare(qp, spec, seed=int(seed), sparse=sparse, lam=lam, batch=min(chunk, samples),
+                     programming=programming)
+    tol_c = board0.quiescence_tol(tol)  # the programmed state's tolerance
     net, spec = board0.netlist, board0.spec
     t_max = DEFAULT_T_MAX_LAMBDA * spec.lam if t_max is None else float(t_max)
     errors, settles, us, statuses, sats = [], [], [], [], []
@@ -278,16 +283,16 @@ def monte_carlo(qp, circuit="typical", samples: int = 1000, seed: int = 0, tol: 
                 from pdnn_circuit.native.kernel import run_boards
 
                 # the settling threshold tol·ς, as run_model applies it (solve's criterion)
-                d, st, _, bad, msg = run_boards(board, tol=tol * net.lvi.settle_scale, t_max=t_max,
+                d, st, _, bad, msg = run_boards(board, tol=tol_c * net.lvi.settle_scale, t_max=t_max,
                                                 threads=threads)
-                u = d[:, :n]
+                u = board.unscale(d)[:, :n]
                 model = program(board)
                 st = np.where(bad == 0, st, np.nan)
                 status = "settled" if np.all(np.isfinite(st)) else (f"error: {msg}" if np.any(bad) else "t_end")
             else:
                 model = program(board)
-                run = run_model(model, tol=tol, t_max=t_max, max_wall=max_wall)
-                u, st, status = run.d[:, :n], np.asarray(run.settle_time, dtype=float), run.status
+                run = run_model(model, tol=tol_c, t_max=t_max, max_wall=max_wall)
+                u, st, status = board.unscale(run.d)[:, :n], np.asarray(run.settle_time, dtype=float), run.status
                 d = run.d
             rest = model.initial_state(np.where(np.isfinite(d), d, 0.0))
             sats.append(np.array([bool(np.isfinite(st[b]) and model.clipped_at_rest(rest, b)) for b in range(B)]))

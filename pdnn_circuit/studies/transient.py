@@ -240,7 +240,7 @@ def _settle_from_record(t, q, thr):
 
 def simulate(qp, circuit="ideal", seed=0, t_end=None, nets=("d",), *, tol: float = 1e-6,
              lam=None, sparse: bool = False, d0=None, max_steps: int = 200_000,
-             max_wall: float = 120.0) -> Transient:
+             max_wall: float = 120.0, programming: str = "scaled") -> Transient:
     """Run the netlist's transient and record the chosen nets.
 
     Parameters
@@ -255,6 +255,9 @@ def simulate(qp, circuit="ideal", seed=0, t_end=None, nets=("d",), *, tol: float
     sparse : bool — use the sparse netlist
     d0 : array_like (k,), optional — initial integrator outputs, problem units
     max_steps, max_wall : work budgets of each run
+    programming : {"scaled", "raw"} — how the problem is programmed
+        (:func:`pdnn_circuit.circuit.board.lower`): the recorded nets are the programmed
+        circuit's (``values`` = volts / κ), ``d`` and ``residual`` are unscaled to the problem
 
     Returns
     -------
@@ -279,24 +282,26 @@ def simulate(qp, circuit="ideal", seed=0, t_end=None, nets=("d",), *, tol: float
         if not np.isfinite(t_end) or t_end <= 0:
             raise ValueError(f"t_end: must be a finite number of seconds > 0, got {t_end!r}")
     spec = get_spec(circuit)
-    board = prepare(qp, spec, seed=seed, sparse=sparse, lam=lam)
+    board = prepare(qp, spec, seed=seed, sparse=sparse, lam=lam, programming=programming)
     real, kappa, spec, lvi = board.real, board.kappa, board.spec, board.lvi
+    tol_c = board.quiescence_tol(tol)  # on the programmed state
+    d0 = None if d0 is None else board.scale(np.asarray(d0, dtype=float))
     k = lvi.k
     names = parse_nets(nets, k)
     model = program(board)
     budget = DEFAULT_T_MAX_LAMBDA * spec.lam
     steps = 0
     if t_end is None:
-        first = run_model(model, tol=tol, t_max=budget, d0=d0, max_steps=max_steps, max_wall=max_wall)
+        first = run_model(model, tol=tol_c, t_max=budget, d0=d0, max_steps=max_steps, max_wall=max_wall)
         steps += first.steps
         t_end = 2.0 * float(first.settle_time[0]) if first.status == "settled" else first.t_reached
         if not t_end > 0:  # quiescent at t = 0
             t_end = 10.0 * spec.lam
-    run = run_model(model, tol=tol, t_max=t_end, d0=d0, max_steps=max_steps, max_wall=max_wall,
+    run = run_model(model, tol=tol_c, t_max=t_end, d0=d0, max_steps=max_steps, max_wall=max_wall,
                     record=True, stop_on_settle=False)
     steps += run.steps
     t, ys = run.t, run.ys
-    thr = tol * kappa
+    thr = tol_c * kappa
     q = model.quiescence(ys[:, 0, :]) if model.B == 1 else np.array([model.quiescence(y)[0] for y in ys])
     settle = _settle_from_record(t, q, thr)
     first_settle = float(run.settle_time[0])
@@ -328,8 +333,8 @@ def simulate(qp, circuit="ideal", seed=0, t_end=None, nets=("d",), *, tol: float
     peak_kind = {"integrator": peak_fam["d"], "limiter": peak_fam["g"],
                  "summer": max(peak_fam[f] for f in SUMMER_ROLES), "multiplier": peak_mul}
     head = model.headroom(ys)
-    d = run.d[0]
-    residual = float(lvi.residual(d)) if np.all(np.isfinite(d)) else np.nan
+    d = board.unscale(run.d[0])
+    residual = float(board.problem.residual(d)) if np.all(np.isfinite(d)) else np.nan
     n = qp.n if isinstance(qp, QP) else lvi.n
     return Transient(t=np.asarray(t), names=names, values=volts / kappa, volts=volts, kappa=kappa, lam=spec.lam,
                      tol=tol, settle_time=settle, first_settle_time=first_settle, d=d.copy(), n=n,

@@ -61,6 +61,9 @@ class FmuExport:
     k, n : int — neurons, primal variables
     kappa : float — start value of the signal scale, V/unit
     spec : CircuitSpec; seed : int; sparse : bool
+    board : Board — the lowered board the FMU renders: ``board.lvi`` the programmed inputs,
+        ``board.unscale`` maps the FMU's ``d`` to the problem's, ``board.programmed(lvi)``
+        gives another problem's inputs
     """
 
     path: str
@@ -73,6 +76,7 @@ class FmuExport:
     seed: int
     sparse: bool
     fmi_version: int = 2
+    board: object = None
 
     @property
     def instantiation_token(self) -> str:
@@ -82,7 +86,9 @@ class FmuExport:
     def to_dict(self) -> dict:
         return {"path": self.path, "guid": self.guid, "model_identifier": self.model_identifier,
                 "fmi_version": self.fmi_version, "k": self.k, "n": self.n, "kappa_V_per_unit": self.kappa,
-                "circuit": self.spec.name, "seed": self.seed, "sparse": self.sparse}
+                "circuit": self.spec.name, "seed": self.seed, "sparse": self.sparse,
+                **({"programming": self.board.programming, "max_abs_weight": self.board.max_abs_weight}
+                   if self.board is not None else {})}
 
 
 def variable_names(k: int, fmi_version: int = 2) -> dict:
@@ -371,7 +377,8 @@ def compile_sources(src_dir, out_so, c_files=_C_FILES[2], cc=None):
 
 def export_fmu(lvi_or_qp, path, *, fmi_version: int = 2, circuit="ideal", seed: int = 0,
                sparse: bool = False, tol: float = 1e-6, lam: float | None = None,
-               model_identifier: str = "PDNNCircuit", cc: str | None = None) -> FmuExport:
+               model_identifier: str = "PDNNCircuit", cc: str | None = None,
+               programming: str = "scaled") -> FmuExport:
     """Export the circuit of a QP or LVI as a co-simulation FMU.
 
     Parameters
@@ -383,10 +390,15 @@ def export_fmu(lvi_or_qp, path, *, fmi_version: int = 2, circuit="ideal", seed: 
     circuit : str or CircuitSpec — ``ideal``, ``typical`` or a TOML file
     seed : int — seed of the sampled component values (the board; fixed in the FMU)
     sparse : bool — prune structurally-zero multipliers (from the given problem's M)
-    tol : float — start value of the settling tolerance parameter, problem units
+    tol : float — settling tolerance, problem units (the FMU's parameter ``tol`` starts at its
+        equivalent on the programmed state, :meth:`~pdnn_circuit.circuit.board.Board.quiescence_tol`)
     lam : float, optional — override the spec's λ, s
     model_identifier : str — C identifier of the binary
     cc : str, optional — C compiler (default ``$CC`` or ``gcc``)
+    programming : {"scaled", "raw"} — how the problem is programmed
+        (:func:`pdnn_circuit.circuit.board.lower`): the FMU's inputs ``M, p, lo, hi`` start
+        at the programmed (for ``"scaled"``: equilibrated) values and its ``d`` is the
+        programmed state (docs/fmu.md, "Programming")
 
     Returns
     -------
@@ -411,8 +423,9 @@ def export_fmu(lvi_or_qp, path, *, fmi_version: int = 2, circuit="ideal", seed: 
         raise ValueError(f"tol: must be finite and > 0, got {tol!r}")
     if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or not 0 <= seed < 2 ** 31:
         raise ValueError(f"seed: must be an integer in [0, 2^31), got {seed!r}")
-    board = prepare(lvi_or_qp, circuit, seed=int(seed), sparse=sparse, lam=lam)
+    board = prepare(lvi_or_qp, circuit, seed=int(seed), sparse=sparse, lam=lam, programming=programming)
     net, spec, lvi, kappa = board.netlist, board.spec, board.lvi, board.kappa
+    tol = board.quiescence_tol(tol)  # the FMU's quiescence test is on its programmed state
     data_h = model_data_header(board, tol)
     sources = {name: _api_source(name) for name in _STATIC_SOURCES[fmi_version]}
     sources["model_data.h"] = data_h
@@ -452,4 +465,4 @@ def export_fmu(lvi_or_qp, path, *, fmi_version: int = 2, circuit="ideal", seed: 
                 zf.write(os.path.join(src_dir, name), f"sources/{name}")
     return FmuExport(path=path, guid=guid, model_identifier=model_identifier, k=net.k, n=net.n,
                      kappa=float(kappa), spec=spec, seed=int(seed), sparse=bool(sparse),
-                     fmi_version=int(fmi_version))
+                     fmi_version=int(fmi_version), board=board)

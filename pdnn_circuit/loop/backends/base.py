@@ -55,6 +55,9 @@ class Programmed:
     y0 : ndarray (n_states,) or None — the whole circuit state at the start, V, where it is
         not ``CircuitModel.initial_state(d0)`` (summer outputs carried over from the previous
         sample's programming, as the FMU does)
+    T : ndarray (k,) or None — with a scaled programming, the map of the circuit's state to
+        the problem's, ``d = T d̃`` (:meth:`~pdnn_circuit.circuit.board.Board.unscale`); then
+        ``lvi``, ``d0`` and ``tol`` are the programmed problem's (None: raw, ``T = 1``)
     """
 
     real: object
@@ -63,6 +66,7 @@ class Programmed:
     d0: np.ndarray
     tol: float
     y0: np.ndarray | None = None
+    T: np.ndarray | None = None
 
 
 @dataclass

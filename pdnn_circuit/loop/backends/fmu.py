@@ -16,6 +16,11 @@ asks for the few samples of its convergence figure) is advanced in sub-steps of
 returns what was programmed (:class:`~pdnn_circuit.loop.backends.base.Programmed`: the FMU's board,
 the LVI, κ and the integrator outputs at the start), so that the figure can run it again
 on the emulator and draw its dense output.
+
+The FMU's inputs are the programmed values: with ``programming="scaled"`` (the default)
+each sample's LVI is equilibrated as the export's board programs it
+(:meth:`pdnn_circuit.circuit.board.Board.programmed`), those ``M̃, p̃, lõ, hĩ`` are set, and
+the FMU's ``d`` is unscaled to the problem's (docs/fmu.md, "Programming").
 """
 
 from __future__ import annotations
@@ -44,14 +49,20 @@ class FMUBackend(Backend):
     record : bool — default of ``solve``'s ``record``: return every sample's transient
     sub_step : float — communication sub-step of a recorded transient, in units of λ
     max_sub_steps : int — sub-steps per recorded sample before one large step finishes it
+    programming : {"scaled", "raw"} — how each sample's QP is programmed into the FMU's inputs
     """
 
     name = "fmu"
     is_circuit = True
 
     def __init__(self, circuit="ideal", *, seed=0, tol=1e-6, record=True, lam=None, sub_step=2.0,
-                 max_sub_steps=100):
+                 max_sub_steps=100, programming="scaled"):
+        from pdnn_circuit.circuit.board import PROGRAMMINGS
         from pdnn_circuit.circuit.spec import get_spec
+
+        if programming not in PROGRAMMINGS:
+            raise ValueError(f"programming: expected one of {', '.join(PROGRAMMINGS)}, got {programming!r}")
+        self.programming = programming
 
         self.spec = get_spec(circuit)
         if lam is not None:
@@ -60,7 +71,7 @@ class FMUBackend(Backend):
         self.sub_step, self.max_sub = float(sub_step), int(max_sub_steps)
         self._tmp = tempfile.mkdtemp(prefix="pdnn_fmu_backend_")
         self._inst = {}
-        self._boards = {}  # (k, n) -> [LVI exported, kappa, Realization or None, LVI programmed last]
+        self._boards = {}  # (k, n) -> [the export's Board, kappa, the FMU's tol, LVI programmed last]
 
     def instance(self, lvi):
         """The FMU instance for this LVI's size: exported, compiled and instantiated on first
@@ -71,42 +82,39 @@ class FMUBackend(Backend):
         key = (lvi.k, lvi.n)
         if key not in self._inst:
             path = os.path.join(self._tmp, f"pdnn_k{lvi.k}.fmu")
-            export_fmu(lvi, path, circuit=self.spec, seed=self.seed, tol=self.tol)
-            kappa = closed_loop_kappa(self.spec, lvi)
-            self._boards[key] = [lvi, kappa, None, None]
-            self._inst[key] = FMUInstance(path, params={"tol": self.tol, "kappa": kappa},
+            exp = export_fmu(lvi, path, circuit=self.spec, seed=self.seed, tol=self.tol,
+                             programming=self.programming)
+            kappa = closed_loop_kappa(self.spec, exp.board.lvi)
+            # the FMU's quiescence test is on its programmed state (fixed at instantiation)
+            tol = exp.board.quiescence_tol(self.tol)
+            self._boards[key] = [exp.board, kappa, tol, None]
+            self._inst[key] = FMUInstance(path, params={"tol": tol, "kappa": kappa},
                                           name=f"pdnn_k{lvi.k}")
         return self._inst[key]
 
-    def _real(self, lvi):
-        """The FMU's board as the numpy model draws it (the realisation its export drew:
-        same LVI size, spec and seed)."""
-        from pdnn_circuit.circuit.emulator import prepare
-
-        board = self._boards[(lvi.k, lvi.n)]
-        if board[2] is None:
-            board[2] = prepare(board[0], self.spec.with_(scale=1.0), seed=self.seed).real
-        return board[2]
-
-    def _model(self, lvi):
-        """The FMU's board programmed with this sample's LVI: used to check for nets at the rails."""
-        from pdnn_circuit.circuit.emulator import program
-
-        return program(self._real(lvi), lvi, self._boards[(lvi.k, lvi.n)][1])
+    def programmed(self, lvi):
+        """The FMU's board programmed with a sample's LVI (problem units) as its export
+        programs: ``.lvi`` the FMU's inputs, ``.unscale`` its read-out."""
+        self.instance(lvi)
+        base, kappa = self._boards[(lvi.k, lvi.n)][:2]
+        return base.programmed(lvi, kappa)
 
     def solve(self, problem: MPCProblem, record=None) -> SampleResult:
+        from pdnn_circuit.circuit.emulator import program
+
         t0 = time.perf_counter()
         rec = self.record if record is None else bool(record)
         lvi = problem.qp.to_lvi()
         fmu = self.instance(lvi)
-        fmu.program(lvi)
+        board = self.programmed(lvi)
+        fmu.program(board.lvi)
         tau = problem.config.tau
         ts = ds = programmed = None
         used = 0.0
         if rec:  # sub-steps for the figure: d at every communication point until settled
             h = self.sub_step * self.spec.lam
             ts, ds = [0.0], [fmu.d]
-            programmed = self._programmed(lvi, ds[0])
+            programmed = self._programmed(board, ds[0])
             for _ in range(self.max_sub):
                 if used + h >= tau:
                     break
@@ -118,31 +126,35 @@ class FMUBackend(Backend):
                 if settled:
                     break
         fmu.step(tau - used)
-        self._boards[(lvi.k, lvi.n)][3] = lvi
-        d, residual, settle, rate, settled = fmu.outputs()
+        self._boards[(lvi.k, lvi.n)][3] = board.lvi
+        dt, residual, settle, rate, settled = fmu.outputs()
         if np.isfinite(self.spec.rail):  # nets can sit at the rails only where there are rails
-            status, clipped = rest_status(self._model(lvi), d, bool(settled))
+            status, clipped = rest_status(program(board), dt, bool(settled))
         else:
             status, clipped = ("solved" if settled else "not_settled"), []
+        d = board.unscale(dt)
+        if board.lvi is not lvi:  # the FMU's residual is the programmed LVI's: the problem's here
+            residual = lvi.residual(d)
         return SampleResult(du=d[:problem.qp.n].copy(), status=status, clipped=clipped,
                             settle_time=settle if settled else np.nan, residual=residual, rate=rate,
                             wall_time=time.perf_counter() - t0,
                             t=np.asarray(ts) if rec else None,
-                            d=np.asarray(ds) if rec else None, programmed=programmed)
+                            d=board.unscale(np.asarray(ds)) if rec else None, programmed=programmed)
 
-    def _programmed(self, lvi, d0) -> Programmed:
+    def _programmed(self, board, d0) -> Programmed:
         """The FMU's board (the realisation its export drew: same LVI size, spec and seed),
         this sample's LVI, κ and start ``d0`` (problem units) — and, with summer poles, the
         summer outputs the FMU carries over: at rest for the previous programming at ``d0``."""
         from pdnn_circuit.circuit.emulator import program
 
-        board = self._boards[(lvi.k, lvi.n)]
-        real, kappa, prev = self._real(lvi), board[1], board[3]
+        _, kappa, tol, prev = self._boards[(board.k, board.n)]
+        real = board.real
         d0 = np.array(d0, dtype=float)
         y0 = None
         if real.has_bandwidth and prev is not None:
             y0 = program(real, prev, kappa).initial_state(d0)[0]
-        return Programmed(real, lvi, kappa, d0, self.tol, y0)
+        T = None if board.programming == "raw" else board.equilibration.T
+        return Programmed(real, board.lvi, kappa, d0, tol, y0, T=T)
 
     def close(self) -> None:
         for inst in self._inst.values():
