@@ -166,7 +166,7 @@ def _cmd_simulate(args) -> int:
     if cli.want_progress(args):
         sys.stderr.write(f"simulate: running the circuit of {source} ...\n")
     tr = simulate(qp, circuit=args.circuit, seed=args.seed, t_end=args.t_end, nets=args.nets, tol=args.tol,
-                  sparse=args.sparse)
+                  sparse=args.sparse, programming=args.programming)
     cli.log.info("simulate: %d steps to t_end = %.4g s in %.3g s", tr.steps, tr.t_end, tr.wall_time)
     if args.csv:
         tr.to_csv(args.csv, units="volts" if args.volts else "problem")
@@ -207,7 +207,7 @@ def _cmd_montecarlo(args) -> int:
     qp, source = cli.problem_from_args(args)
     res = monte_carlo(qp, circuit=args.circuit, samples=args.samples, seed=args.seed, tol=args.tol,
                       chunk=args.chunk, progress=cli.want_progress(args), sparse=args.sparse,
-                      engine=args.engine)
+                      engine=args.engine, programming=args.programming)
     if args.plot:
         res.plot(args.plot)
     code = cli.EXIT_OK if res.settled.any() else cli.EXIT_TOLERANCE
@@ -245,6 +245,7 @@ def register(sub, circuit_args=cli.circuit_args) -> None:
                        epilog=_EPILOG_SIMULATE, formatter_class=fmt)
     cli.problem_args(p, default=None, show_horizons=False)
     circuit_args(p)
+    cli.programming_args(p)
     p.add_argument("--t-end", dest="t_end", type=cli.pos_float, default=None, metavar="SECONDS",
                    help="end of the run, circuit seconds (default: 2 × settling time)")
     p.add_argument("--nets", default="d", metavar="d|e|s|all|NAMES",
@@ -264,6 +265,7 @@ def register(sub, circuit_args=cli.circuit_args) -> None:
                        epilog=_EPILOG_MC, formatter_class=fmt)
     cli.problem_args(p, default="paper-circle", show_horizons=False)
     circuit_args(p, default="typical")
+    cli.programming_args(p)
     p.add_argument("--samples", type=cli.pos_int, default=1000, help="circuit instances (default 1000)")
     p.add_argument("--chunk", type=cli.pos_int, default=100, help="instances per batched run (default 100)")
     p.add_argument("--engine", choices=("emulator", "kernel"), default="emulator",

@@ -39,7 +39,7 @@ def _cmd_crosscheck(args) -> int:
     qp, source = problem_from_args(args)
     if want_progress(args):
         sys.stderr.write(f"crosscheck: exporting the circuit of {source}, running {args.tool} and the emulator ...\n")
-    kw = dict(circuit=args.circuit, seed=args.seed, max_wall=args.max_wall)
+    kw = dict(circuit=args.circuit, seed=args.seed, max_wall=args.max_wall, programming=args.programming)
     if args.t_end is not None:
         kw["t_end"] = args.t_end
     if args.final_tol is not None:
@@ -83,6 +83,7 @@ def register(sub, circuit_args=common.circuit_args) -> None:
     p.add_argument("--max-wall", type=common.pos_float, metavar="S", default=DEFAULT_MAX_WALL,
                    help=f"wall-time budget of each simulation, s (default {DEFAULT_MAX_WALL:g})")
     circuit_args(p)
+    common.programming_args(p)
     p.add_argument("--json", action="store_true", help="print one JSON object")
     common.output_args(p)
     p.set_defaults(func=_cmd_crosscheck)

@@ -42,6 +42,7 @@ def register(sub, circuit_args=common.circuit_args) -> None:
                    help="integrator time constant (default: the circuit's, 1e-6 s)")
     p.add_argument("--model-identifier", default="PDNNCircuit", help="C name of the binary (default PDNNCircuit)")
     circuit_args(p)
+    common.programming_args(p)
     p.add_argument("-o", "--output", required=True, metavar="FILE.fmu",
                    help="FMU to write (replaced atomically; its folder must exist)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
@@ -60,7 +61,7 @@ def _cmd_export_fmu(args) -> int:
     try:
         res = export_fmu(qp, args.output, fmi_version=args.fmi, circuit=args.circuit, seed=args.seed,
                          sparse=args.sparse, tol=args.tol, lam=args.lam,
-                         model_identifier=args.model_identifier)
+                         model_identifier=args.model_identifier, programming=args.programming)
     except RuntimeError as exc:
         print(f"pdnn-circuit: error: {str(exc).splitlines()[0]}", file=sys.stderr)
         return EXIT_INPUT

@@ -110,6 +110,8 @@ def _scenario_from_args(args):
         ch["seed"] = args.seed
     if args.tol is not None:
         ch["tol"] = args.tol
+    if args.programming is not None:
+        ch["programming"] = args.programming
     sc = replace(sc, **ch) if ch else sc
     dflag = (f"--duration {sc.duration:g} s" if args.duration is not None else
              f"the duration {sc.duration:g} s (the data's span)" if args.trajectory_csv else
@@ -157,7 +159,7 @@ def run_scenario(sc, *, solver=None, progress=False):
 
     return run_closed_loop(sc.make_trajectory(), duration=sc.duration, config=sc.mpc, pose0=sc.pose0,
                            solver=solver or sc.solver, circuit=sc.circuit, seed=sc.seed, tol=sc.tol,
-                           progress=progress)
+                           progress=progress, programming=sc.programming)
 
 
 SOLVER_TEXT = {
@@ -273,7 +275,7 @@ def _cmd_reproduce(args) -> int:
     total = sum(len(b) for _, _, b in runs)
     done = 0
     for scen, label, backends in runs:
-        sc = load_scenario(default_scenario_path(scen))
+        sc = load_scenario(default_scenario_path(scen)).with_(programming=args.programming)
         for backend in backends:
             if show:
                 sys.stderr.write(f"[{done + 1}/{total}] {label} with {backend}\n")
@@ -335,6 +337,7 @@ def _cmd_reproduce(args) -> int:
 
 def register(sub, circuit_args=common.circuit_args) -> None:
     """Add ``cosim`` and ``reproduce`` to the subparsers ``sub``."""
+    from pdnn_circuit.circuit.board import PROGRAMMINGS
     from pdnn_circuit.loop.backends import BACKENDS
     from pdnn_circuit.cli.common import finite_float, nonneg_int, output_args, pos_float, pos_int
     from pdnn_circuit.loop.trajectory import TRAJECTORIES
@@ -359,6 +362,9 @@ def register(sub, circuit_args=common.circuit_args) -> None:
     p.add_argument("--circuit", metavar="ideal|typical|FILE.toml", help="circuit specification")
     p.add_argument("--seed", type=nonneg_int, help="board seed")
     p.add_argument("--tol", type=pos_float, help="circuit settling tolerance (every backend checks it)")
+    p.add_argument("--programming", choices=PROGRAMMINGS, default=None,
+                   help="scaled: program the equilibrated QP, every weight within multiplier.range, and unscale "
+                        "the output; raw: the QP as posed (default: the scenario's solver.programming, scaled)")
     p.add_argument("--out", metavar="DIR", help="output folder (default results/<scenario>/; created if missing, "
                    "its parent must exist)")
     p.add_argument("--no-figures", action="store_true", help="skip the PNG figures")
@@ -374,6 +380,7 @@ def register(sub, circuit_args=common.circuit_args) -> None:
                    help="how to run the circuit (default fmu)")
     p.add_argument("--no-typical", action="store_true",
                    help="skip the circle with the typical non-ideal circuit (the slowest run)")
+    common.programming_args(p)
     p.add_argument("--json", action="store_true", help="print one JSON object")
     output_args(p)
     p.set_defaults(func=_cmd_reproduce)

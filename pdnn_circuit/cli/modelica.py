@@ -37,6 +37,7 @@ def register(sub, circuit_args=cli.circuit_args) -> None:
     p.add_argument("--t-end", dest="t_end", type=cli.pos_float, default=None, metavar="SECONDS",
                    help="stop time of the experiment annotation (default 1.5 x the ideal settling time)")
     circuit_args(p)
+    cli.programming_args(p)
     p.add_argument("-o", "--output", required=True, metavar="DIR",
                    help="directory to write (created if missing, its parent must exist; each file replaced "
                         "atomically)")
@@ -61,10 +62,10 @@ def _cmd_export_modelica(args) -> int:
     qp, source = cli.problem_from_args(args)
     cli.check_t_end(args.t_end, args.circuit)
     res = export_modelica(qp, args.output, circuit=args.circuit, seed=args.seed, sparse=args.sparse,
-                          name=args.name, t_end=args.t_end)
+                          name=args.name, t_end=args.t_end, programming=args.programming)
     if args.json:
         out = res.to_dict()
-        out["source"] = source
+        out.update(source=source, programming=args.programming)
         emit_json(out)
         return EXIT_OK
     print(f"wrote {res.model_path} (model {res.name}) and the package {res.package_dir}")

@@ -41,6 +41,7 @@ def register(sub, circuit_args=cli.circuit_args) -> None:
     p.add_argument("--tol", type=cli.pos_float, default=1e-6,
                    help="settling tolerance behind the default stop time (default 1e-6)")
     circuit_args(p)
+    cli.programming_args(p)
     p.add_argument("-o", "--output", required=True, metavar="deck.cir",
                    help="deck to write (replaced atomically; its folder must exist)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
@@ -63,13 +64,14 @@ def _cmd_export_spice(args) -> int:
     qp, source = cli.problem_from_args(args)
     cli.check_t_end(args.t_end, args.circuit)
     deck = export_deck(qp, circuit=args.circuit, seed=args.seed, sparse=args.sparse, t_end=args.t_end,
-                       tol=args.tol, max_step=args.max_step)
+                       tol=args.tol, max_step=args.max_step, programming=args.programming)
     with atomic_write(args.output) as fh:
         fh.write(deck.text)
     if args.json:
         out = deck.to_dict()
         out.update(path=args.output, source=source, seed=args.seed, sparse=args.sparse,
-                   output_nodes=deck.nodes)
+                   output_nodes=deck.nodes, programming=deck.board.programming,
+                   max_abs_weight=deck.board.max_abs_weight)
         emit_json(out)
         return EXIT_OK
     print(f"wrote {args.output}: ngspice deck, {deck.text.count(chr(10))} lines; from {source}")

@@ -102,7 +102,7 @@ def run_ngspice(deck, workdir=None, *, timeout: float = 600.0):
 def crosscheck_ngspice(qp, *, circuit="ideal", seed=0, sparse=False, tol=1e-9, value_tol=None,
                        time_tol=None, final_tol=1e-6, t_end=None, max_step=None, workdir=None,
                        keep_deck=None, stop_on_settle=False,
-                       max_wall: float = _cc.DEFAULT_MAX_WALL) -> "_cc.Crosscheck":
+                       max_wall: float = _cc.DEFAULT_MAX_WALL, programming="scaled") -> "_cc.Crosscheck":
     """Export the circuit, run it in ngspice and in the emulator, and compare.
 
     Parameters
@@ -125,6 +125,9 @@ def crosscheck_ngspice(qp, *, circuit="ideal", seed=0, sparse=False, tol=1e-9, v
     max_wall : float — wall-time budget, s, of each simulation (ngspice's run, the
         emulator's run); one that does not reach ``t_end`` within it raises
         :class:`crosscheck.Unfinished` (an oscillating board: give a shorter ``t_end``)
+    programming : {"scaled", "raw"} — how the problem is programmed
+        (:func:`pdnn_circuit.circuit.board.lower`); both simulators run that board and are
+        compared on its programmed state
 
     Returns
     -------
@@ -150,7 +153,7 @@ def crosscheck_ngspice(qp, *, circuit="ideal", seed=0, sparse=False, tol=1e-9, v
     far more than 1e-6.
     """
     tw0 = time.perf_counter()
-    board = board_model(qp, circuit, seed, sparse)
+    board = board_model(qp, circuit, seed, sparse, programming)  # both tools run the programmed board
     net, model = board.netlist, emulator.program(board)
     lam = board.lam
     run = emu_wall = None

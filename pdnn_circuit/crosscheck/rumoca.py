@@ -139,7 +139,8 @@ def run_rumoca(model_text_or_dir, t_end: float, *, n_out: int = 1000, rtol: floa
 
 def crosscheck_rumoca(qp, *, circuit="ideal", seed=0, sparse=False, tol=1e-9, value_tol=None, time_tol=None,
                       final_tol=1e-6, t_end=None, rtol=1e-10, solver="rk-like", out_step=0.02,
-                      max_points=20_000, keep_dir=None, max_wall: float = DEFAULT_MAX_WALL) -> Crosscheck:
+                      max_points=20_000, keep_dir=None, max_wall: float = DEFAULT_MAX_WALL,
+                      programming="scaled") -> Crosscheck:
     """Export the circuit, simulate it with rumoca and with the emulator, compare.
 
     Both run from discharged integrators to ``t_end`` circuit seconds (default
@@ -186,7 +187,7 @@ def crosscheck_rumoca(qp, *, circuit="ideal", seed=0, sparse=False, tol=1e-9, va
     if not isinstance(qp, QP):
         raise TypeError(f"qp: expected a QP, got {type(qp).__name__}")
     _rumoca()  # fail early (ToolMissing) before any work
-    board = board_model(qp, circuit, seed, sparse)
+    board = board_model(qp, circuit, seed, sparse, programming)  # both tools run the programmed board
     model = program(board)
     spec = board.spec
     lam = spec.lam

@@ -19,6 +19,7 @@ Layout (unknown keys are errors naming the key)::
     [solver]
     backend = "fmu"                       # fmu | emulator | slsqp | osqp
     tol = 1e-6                            # circuit settling tolerance
+    programming = "scaled"                # scaled | raw: how the circuit is programmed
     [circuit]
     preset = "ideal"                      # or "typical"; further CircuitSpec tables may
     seed = 0                              # override it, as in a circuit TOML file
@@ -63,6 +64,7 @@ class Scenario:
     mpc : MPCConfig
     solver : str — backend
     tol : float — circuit settling tolerance
+    programming : str — ``"scaled"`` or ``"raw"`` (:func:`pdnn_circuit.circuit.board.lower`)
     circuit : CircuitSpec
     seed : int
     description : str
@@ -79,6 +81,7 @@ class Scenario:
     circuit: CircuitSpec = CircuitSpec(name="ideal")
     seed: int = 0
     description: str = ""
+    programming: str = "scaled"
 
     def __post_init__(self):
         check_name(self.name, "name")
@@ -98,7 +101,7 @@ class Scenario:
         return {"name": self.name, "duration": self.duration, "trajectory": self.trajectory,
                 "trajectory_params": dict(self.trajectory_params), "pose0": list(self.pose0),
                 "mpc": self.mpc.to_dict(), "solver": self.solver, "tol": self.tol,
-                "circuit": self.circuit.name, "seed": self.seed}
+                "circuit": self.circuit.name, "seed": self.seed, "programming": self.programming}
 
 
 def check_name(name, key: str = "name") -> str:
@@ -209,9 +212,16 @@ def scenario_from_mapping(data: dict, *, source: str = "<mapping>", base_dir: st
     sol = data.get("solver", {})
     if not isinstance(sol, dict):
         raise ValueError(f"solver: expected a [solver] table in {source}")
-    extra = sorted(set(sol) - {"backend", "tol"})
+    extra = sorted(set(sol) - {"backend", "tol", "programming"})
     if extra:
-        raise ValueError(f"solver.{extra[0]}: unknown key (allowed: backend, tol)")
+        raise ValueError(f"solver.{extra[0]}: unknown key (allowed: backend, tol, programming)")
+    if "programming" in sol:
+        from pdnn_circuit.circuit.board import PROGRAMMINGS
+
+        if sol["programming"] not in PROGRAMMINGS:
+            raise ValueError(f"solver.programming: expected one of {', '.join(PROGRAMMINGS)}, "
+                             f"got {sol['programming']!r}")
+        kw["programming"] = sol["programming"]
     if "backend" in sol:
         if sol["backend"] not in BACKENDS:
             raise ValueError(f"solver.backend: unknown backend {sol['backend']!r} (choose from {', '.join(BACKENDS)})")

@@ -17,7 +17,8 @@ BACKENDS = ("fmu", "emulator", "slsqp", "osqp")
 """Names :func:`make_backend` knows (``--solver`` choices, scenario key ``solver.backend``)."""
 
 
-def make_backend(name: str, *, circuit="ideal", seed=0, tol=1e-6, record=True, **options) -> Backend:
+def make_backend(name: str, *, circuit="ideal", seed=0, tol=1e-6, record=True, programming="scaled",
+                 **options) -> Backend:
     """Backend by name: ``fmu``, ``emulator``, ``slsqp``, ``osqp``.
 
     Parameters
@@ -25,6 +26,8 @@ def make_backend(name: str, *, circuit="ideal", seed=0, tol=1e-6, record=True, *
     name : str — one of :data:`BACKENDS`
     circuit, seed, tol, record — the circuit backends' board, settling tolerance (problem
         units) and transient recording; the digital solvers do not use them
+    programming : {"scaled", "raw"} — how the circuit backends program each QP
+        (:func:`pdnn_circuit.circuit.board.lower`); the digital solvers do not use it
     **options — further keyword arguments of the backend's constructor (e.g. ``lam``,
         ``max_wall`` for ``emulator``; ``lam``, ``sub_step`` for ``fmu``)
 
@@ -33,9 +36,9 @@ def make_backend(name: str, *, circuit="ideal", seed=0, tol=1e-6, record=True, *
     ValueError — an unknown ``name``, or an option the backend does not take (named)
     """
     if name == "emulator":
-        return EmulatorBackend(circuit, seed=seed, tol=tol, record=record, **options)
+        return EmulatorBackend(circuit, seed=seed, tol=tol, record=record, programming=programming, **options)
     if name in ("slsqp", "osqp"):
         return DigitalBackend(name, **options)
     if name == "fmu":
-        return FMUBackend(circuit, seed=seed, tol=tol, record=record, **options)
+        return FMUBackend(circuit, seed=seed, tol=tol, record=record, programming=programming, **options)
     raise ValueError(f"solver: unknown backend {name!r} (choose from {', '.join(BACKENDS)})")
