@@ -245,19 +245,26 @@ def test_same_seed_same_board_whatever_tolerances():
     assert not np.array_equal(a.gsA, realize(net, CircuitSpec(sum_gain_tol=1e-3), seed=6).gsA)
 
 
+def _raw_typical(**changes):
+    """The typical board with multipliers of unbounded range, so that the lane-change QP
+    (|M_ij| up to 3.4) can be programmed raw."""
+    return get_spec("typical").with_(mul_range=math.inf, mul_bits=math.inf, **changes)
+
+
 def test_finite_gbw_oscillation_on_the_lane_change_qp():
     """docs/circuit-model.md, 'Finite bandwidth can make the circuit oscillate': the dense typical board
-    does not settle on the lane-change QP (its Σ1/Σ4 poles, noise gain 31, are too slow for
-    this loop gain), while the sparse board and the dense one at 200 MHz GBW do; and the
-    emulator says where to look."""
+    programmed raw does not settle on the lane-change QP (its Σ1/Σ4 poles, noise gain 31, are
+    too slow for this loop gain), while the sparse board and the dense one at 200 MHz GBW do;
+    and the emulator says where to look. Programmed scaled (weights within range 1, so a
+    smaller loop gain), the dense typical board settles."""
     from pdnn_circuit.native.kernel import CircuitKernel
 
     require_tool("gcc")
     qp = example_problem("paper-lane-change")
     lvi = qp.to_lvi()
-    for circuit, sparse, settles in (("typical", False, False), ("typical", True, True),
-                                     (get_spec("typical").with_(gbw=200e6), False, True)):
-        ker = CircuitKernel(qp, circuit, tol=1e-6, sparse=sparse, max_steps=1_000_000)
+    for circuit, sparse, settles in ((_raw_typical(), False, False), (_raw_typical(), True, True),
+                                     (_raw_typical(gbw=200e6), False, True)):
+        ker = CircuitKernel(qp, circuit, tol=1e-6, sparse=sparse, max_steps=1_000_000, programming="raw")
         try:
             out = ker.solve(lvi, 5e-4, cold=True)  # 500 λ; a settling board needs ~10 λ
         finally:
@@ -265,8 +272,10 @@ def test_finite_gbw_oscillation_on_the_lane_change_qp():
         assert out.settled == settles, (circuit, sparse)
         if not settles:
             assert out.residual > 1e-2  # not merely slow: far from any equilibrium
-    sol = solve(qp, circuit="typical", check=False, t_max=3e-5, max_wall=600.0)  # t_max, not wall time, ends it
+    sol = solve(qp, circuit=_raw_typical(), check=False, t_max=3e-5, max_wall=600.0,
+                programming="raw")  # t_max, not wall time, ends it
     assert sol.status == "not_settled" and "Finite bandwidth" in sol.message  # see also test_pole_stability
+    assert solve(qp, circuit="typical", check=False).status == "solved"  # scaled (the default)
 
 
 def test_pole_stability_explains_the_oscillation():
@@ -279,7 +288,7 @@ def test_pole_stability_explains_the_oscillation():
     for name, sparse, stable in (("paper-lane-change", False, False), ("paper-lane-change", True, True),
                                  ("paper-circle", False, True)):
         qp = example_problem(name)
-        board = prepare(qp, "typical", seed=0, sparse=sparse)
+        board = prepare(qp, _raw_typical(), seed=0, sparse=sparse, programming="raw")
         net, real, kappa = board.netlist, board.real, board.kappa
         model = program(real, net.lvi, kappa)
         st = pole_stability(model)
@@ -291,6 +300,7 @@ def test_pole_stability_explains_the_oscillation():
     assert not np.any(summer_poles(real.spec.with_(gbw=math.inf), real.noise_gain, real.n_inputs, 1))
     with pytest.raises(ValueError, match="changes"):
         realize_like(real, mul_offset=0.0)
-    sol = solve(example_problem("paper-lane-change"), circuit="typical", check=False, t_max=3e-5, max_wall=600.0)
+    sol = solve(example_problem("paper-lane-change"), circuit=_raw_typical(), check=False, t_max=3e-5,
+                max_wall=600.0, programming="raw")
     assert sol.status == "not_settled" and sol.extra["pole_stability"]["stable"] is False
     assert "unstable with its summer poles" in sol.message
