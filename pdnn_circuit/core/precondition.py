@@ -252,7 +252,7 @@ class Equilibrated:
     T : ndarray (k,) — the state map ``d = T d̃``, ``0 < T_i ≤ 1`` with ``max T = 1``
     c : float — the common step, ``0 < c ≤ 1``
     target : float — the bound asked for, ``|M̃_ij| ≤ target`` (``inf``: none)
-    sweeps : int — attenuating Ruiz sweeps run
+    sweeps : int — Ruiz sweeps run
     """
 
     problem: object
@@ -289,14 +289,20 @@ def _max_abs(M) -> float:
     return float(np.max(np.abs(M))) if np.size(M) else 0.0
 
 
+RUIZ_RTOL = 1e-3
+""":func:`equilibrate` stops its sweeps once no factor of ``T`` moves by more than this
+(relative); the common step ``c`` then fits the weights exactly."""
+
+
 def equilibrate(lvi, target: float = 1.0, *, iterations: int = 25) -> Equilibrated:
     """Scale an LVI so that every weight satisfies ``|M̃_ij| ≤ target``, attenuating only
     the rows that need it.
 
-    Ruiz sweeps over ``|M|`` (the absolute KKT matrix, as in :func:`precondition`) with each
-    step's factor ``√(target / ‖row‖∞)`` capped at 1, so rows and columns are only ever
-    attenuated, towards ∞-norm ``target``; then ``T`` is normalised to ``max T = 1`` and
-    the common step ``c ≤ 1`` brings the largest weight to ``target`` at most. A problem
+    Ruiz sweeps over ``|M|`` (the absolute KKT matrix, as in :func:`precondition`), each
+    multiplying ``T_i`` by ``√(target / ‖row i‖∞)`` but keeping ``T_i ≤ 1``: the rows above
+    ``target`` are attenuated towards ∞-norm ``target`` and no row is amplified beyond the
+    problem as posed; then ``T`` is normalised to ``max T = 1`` and the common step
+    ``c ≤ 1`` brings the largest weight to ``target`` at most. A problem
     whose weights already fit is returned as posed (``T = 1``, ``c = 1``).
 
     Full (two-sided) equilibration is not used: it also amplifies rows with small
@@ -312,7 +318,8 @@ def equilibrate(lvi, target: float = 1.0, *, iterations: int = 25) -> Equilibrat
         The bound on ``|M̃_ij|`` (e.g. the multipliers' range), > 0; ``inf``: none (the
         problem is returned as posed).
     iterations : int, default 25
-        Largest number of sweeps (they stop once no row is above ``target``).
+        Largest number of sweeps (they stop once ``T`` moves by less than
+        :data:`RUIZ_RTOL`).
 
     Returns
     -------
@@ -342,11 +349,13 @@ def equilibrate(lvi, target: float = 1.0, *, iterations: int = 25) -> Equilibrat
     if k and np.isfinite(target):
         for sweeps in range(1, iterations + 1):
             S = T[:, None] * A * T[None, :]
-            f = np.minimum(1.0, _ruiz_factor(np.maximum(np.max(S, axis=0), np.max(S, axis=1)) / target))
-            if np.all(f == 1.0):
-                sweeps -= 1
+            # a Ruiz step towards ∞-norm target, but T ≤ 1: an attenuated row may recover
+            # (up to as posed), a row that fits is never amplified
+            new = np.minimum(1.0, T * _ruiz_factor(np.maximum(np.max(S, axis=0), np.max(S, axis=1)) / target))
+            done = np.allclose(new, T, rtol=RUIZ_RTOL, atol=0.0)
+            T = new
+            if done:
                 break
-            T = T * f
         T = T / np.max(T)  # the same M̃ (c absorbs it); T ≤ 1 makes ‖λḋ̃‖ bound the read-out's motion
     peak = float(np.max(T[:, None] * A * T[None, :])) if k else 0.0
     c = min(1.0, target / peak) if peak > 0 else 1.0
