@@ -329,7 +329,7 @@ def equilibrate(lvi, target: float = 1.0, *, iterations: int = 25) -> Equilibrat
     --------
     >>> from pdnn_circuit.core.qp import QP
     >>> eq = equilibrate(QP([[8.0, 0.0], [0.0, 0.5]], [1.0, -1.0]).to_lvi())
-    >>> [round(float(t), 4) for t in eq.T], round(float(eq.lvi.M[0, 0]), 12), float(eq.lvi.M[1, 1])
+    >>> [round(float(t), 4) for t in eq.T], round(float(eq.lvi.M[0, 0]), 12), round(float(eq.lvi.M[1, 1]), 12)
     ([0.3536, 1.0], 1.0, 0.5)
     """
     from pdnn_circuit.core.lvi import LVI
