@@ -54,3 +54,36 @@ def test_make_backend_knows_every_name():
 def test_unknown_options_are_refused_by_name(make, name):
     with pytest.raises(ValueError, match=f"^{name}: not an option of"):
         make()
+
+
+def test_fmu_and_emulator_agree_under_scaled_programming(gcc):
+    """A lane-change sample (|M_ij| up to 3.41) on the typical board (multiplier range 1):
+    both backends program the equilibrated LVI — the FMU's inputs are those programmed
+    values, within the range — and their unscaled Δu agree with each other (the same board
+    and ODE in C and numpy, to the integrators' local error) and with OSQP to the boards'
+    non-idealities (gain errors 5e-4, offsets 0.5 mV at κ ≈ 4 V/unit: ~1e-3)."""
+    from pdnn_circuit.loop.mpc import PAPER_LANE_CHANGE
+
+    probs = [build_qp([0.05, -0.1, 0.05], [0.0, 0.0], 1.0, 0.0, PAPER_LANE_CHANGE),
+             build_qp([0.04, -0.09, 0.04], [0.01, 0.0], 1.0, 0.02, PAPER_LANE_CHANGE)]
+    fmu, emu = FMUBackend("typical", record=False), EmulatorBackend("typical", record=False)
+    from pdnn_circuit.core.baselines import available
+
+    ref = DigitalBackend("osqp" if available("osqp") else "slsqp")
+    try:
+        for prob in probs:
+            lvi = prob.qp.to_lvi()
+            a, b = fmu.solve(prob), emu.solve(prob)
+            board = fmu.programmed(lvi)
+            assert board.programming == "scaled" and board.max_abs_weight <= 1.0 < np.max(np.abs(lvi.M))
+            inst = fmu.instance(lvi)
+            i, j = np.unravel_index(np.argmax(np.abs(board.lvi.M)), lvi.M.shape)
+            assert inst.real(f"M[{i + 1},{j + 1}]") == board.lvi.M[i, j]  # the FMU holds the programmed value
+            assert inst.real("p[1]") == board.lvi.p[0]
+            assert a.status == b.status == "solved"
+            assert np.max(np.abs(a.du - b.du)) < 1e-5
+            assert a.residual == pytest.approx(b.residual, rel=1e-3, abs=1e-6)  # the problem's residual, both
+            assert np.max(np.abs(a.du - ref.solve(prob).du)) < 5e-3
+    finally:
+        fmu.close()
+        emu.close()
