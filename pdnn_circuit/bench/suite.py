@@ -125,15 +125,17 @@ def fmu_runner(qp, circuit, tmp, tol=1e-6):
     lvi = qp.to_lvi()
     path = os.path.join(tmp, f"bench_{lvi.k}_{get_spec(circuit).name}.fmu")
     t0 = time.perf_counter()
-    export_fmu(qp, path, circuit=circuit, seed=0, tol=tol)
+    board = export_fmu(qp, path, circuit=circuit, seed=0, tol=tol).board  # scaled programming
     export_s = time.perf_counter() - t0
-    inst = FMUInstance(path, params={"tol": tol, "kappa": closed_loop_kappa(get_spec(circuit), lvi)})
+    kappa = closed_loop_kappa(get_spec(circuit), board.lvi)
+    inst = FMUInstance(path, params={"tol": board.quiescence_tol(tol), "kappa": kappa})
 
     def run(q):
-        inst.program(q.to_lvi())
+        b = board.programmed(q.to_lvi(), kappa)
+        inst.program(b.lvi)
         inst.step(0.1)
         d, _, _, _, settled = inst.outputs()
-        return d[:q.n], settled
+        return b.unscale(d)[:q.n], settled
 
     return inst, run, export_s
 
@@ -149,13 +151,17 @@ def kernel_runner(qp, circuit, tol=1e-6, cold=False, max_steps=1_000_000):
     spec = get_spec(circuit)
     if not math.isfinite(spec.rail):  # no rails: any scale gives the same transient in problem units, and
         spec = spec.with_(scale=1.0)  # the auto scale's ideal-net trajectory is k² per step (GBs at k = 360)
+    from pdnn_circuit.core.precondition import equilibrate
+
     t0 = time.perf_counter()
-    ker = CircuitKernel(qp, spec, seed=0, tol=tol, kappa=closed_loop_kappa(spec, qp.to_lvi()), max_steps=max_steps)
+    kappa = closed_loop_kappa(spec, equilibrate(qp.to_lvi(), spec.mul_range).lvi)  # of the programmed LVI
+    ker = CircuitKernel(qp, spec, seed=0, tol=tol, kappa=kappa, max_steps=max_steps)
     build_s = time.perf_counter() - t0
 
     def run(q):
-        out = ker.solve(q.to_lvi(), 0.1, cold=cold)
-        return out.d[:q.n], out.settled
+        b = ker.lowered.programmed(q.to_lvi())  # scaled programming, as the kernel's board
+        out = ker.solve(b.lvi, 0.1, cold=cold)
+        return b.unscale(out.d)[:q.n], out.settled
 
     return ker, run, build_s
 

@@ -342,11 +342,13 @@ def equilibrate(lvi, target: float = 1.0, *, iterations: int = 25) -> Equilibrat
     iterations = int(iterations)
     if iterations < 0:
         raise ValueError(f"iterations: must be ≥ 0, got {iterations}")
+    k = lvi.k
+    if not np.isfinite(target):  # no range to fit: the problem as posed
+        return Equilibrated(problem=lvi, lvi=lvi, T=np.ones(k), c=1.0, target=target, sweeps=0)
     A = np.abs(np.asarray(lvi.M, dtype=float))
-    k = A.shape[0]
     T = np.ones(k)
     sweeps = 0
-    if k and np.isfinite(target):
+    if k:
         for sweeps in range(1, iterations + 1):
             S = T[:, None] * A * T[None, :]
             # a Ruiz step towards ∞-norm target, but T ≤ 1: an attenuated row may recover
