@@ -190,7 +190,8 @@ def write_outputs(result, sc, out_dir, *, figures=True) -> dict:
     if figures:
         paths.update(closed_loop_figures(result, out_dir))
     s = result.summary()
-    circuit = (f"circuit `{sc.circuit.name}` (seed {sc.seed}, settling tolerance {sc.tol:g})"
+    circuit = (f"circuit `{sc.circuit.name}` (seed {sc.seed}, settling tolerance {sc.tol:g}, "
+               f"programming {sc.programming})"
                if result.solver in CIRCUIT_BACKENDS else "no circuit")
     lines = [f"# {sc.name} — {result.solver}", "", sc.description or "", "",
              f"QP solver: `{result.solver}`, {SOLVER_TEXT.get(result.solver, result.solver)}.", "",
@@ -291,6 +292,7 @@ def _cmd_reproduce(args) -> int:
             st = res.log["settle_time_s"]
             rows.append({
                 "experiment": label, "solver": backend,
+                "programming": sc.programming if backend in CIRCUIT_BACKENDS else None,
                 "rms_position_error_m": s["rms_position_error_m"],
                 "max_position_error_m": s["max_position_error_m"],
                 "final_position_error_m": s["final_position_error_m"],
