@@ -36,7 +36,26 @@ from pdnn_circuit.circuit.spec import CircuitSpec, get_spec
 from pdnn_circuit.core.lvi import LVI
 from pdnn_circuit.core.qp import QP
 
-__all__ = ["Board", "lower"]
+__all__ = ["Board", "lower", "quantise_weights", "time_constant"]
+
+
+def quantise_weights(M, spec: CircuitSpec) -> np.ndarray:
+    """The weights a board's multipliers realise for programmed weights ``M``.
+
+    With ``multiplier.bits`` finite, each weight is rounded to the code grid
+    ``q·rint(M/q)``, ``q = range / 2^(bits−1)`` (bipolar codes, sign included; ``rint``
+    rounds half to even, as C's ``rint``); with ``bits = inf`` the weights are exact.
+    """
+    M = np.asarray(M, dtype=float)
+    if not np.isfinite(spec.mul_bits):
+        return M
+    q = np.ldexp(spec.mul_range, 1 - int(spec.mul_bits))
+    return np.rint(M / q) * q
+
+
+def time_constant(freq_hz: float, lam: float) -> float:
+    """A first-order pole ``τ = 1/(2π f)`` in units of ``λ`` (0 for ``f = inf``: no pole)."""
+    return 0.0 if not np.isfinite(freq_hz) else 1.0 / (2 * np.pi * freq_hz) / lam
 
 
 @dataclass(frozen=True, eq=False)
@@ -71,8 +90,9 @@ class Board:
     p_v : (k,) — programmed sources ``κ p``, V
     lo_v, hi_v : (B, k) — realised thresholds ``κ lo + δ_lo``, ``κ hi + δ_hi``, V (with
         finite rails an infinite threshold is the rail)
-    MA, MB : (B, k, k) — multiplier gain × weight of bank A (``(1 + ε) M_ij``) and B
-        (``(1 + ε) M_ji``), 0 where the multiplier does not exist
+    W : (k, k) — the weights the multipliers realise (:func:`quantise_weights` of ``M``)
+    MA, MB : (B, k, k) — multiplier gain × weight of bank A (``(1 + ε) W_ij``) and B
+        (``(1 + ε) W_ji``), 0 where the multiplier does not exist
     GA, GB : (B, k, k) — the same through Σ1's / Σ4's input gains
     cA, cB : (B, k) — Σ1's / Σ4's constant term (its gains × the multiplier offsets +
         its output offset), V
@@ -171,6 +191,38 @@ class Board:
         return self.real.has_bandwidth
 
     @property
+    def has_lags(self) -> bool:
+        """Whether any component besides the integrators has dynamics (summer, multiplier or
+        integrator op-amp poles, limiter recovery): then the circuit's state holds them."""
+        return self.real.spec.has_lags
+
+    @property
+    def tau_int(self) -> float:
+        """The integrator op-amp's pole ``1/(2π·integrator.gbw)`` in series with each
+        integrator, units of λ (0: none)."""
+        return time_constant(self.real.spec.int_gbw, self.real.spec.lam)
+
+    @property
+    def tau_mul(self) -> float:
+        """Each multiplier's output pole ``1/(2π·multiplier.bandwidth)``, units of λ (0: none)."""
+        return time_constant(self.real.spec.mul_bandwidth, self.real.spec.lam)
+
+    @property
+    def mul_slew_per_lambda(self) -> float:
+        """The multipliers' output slew-rate limit, V per λ (``inf``: none)."""
+        return self.real.spec.mul_slew_rate * self.real.spec.lam
+
+    @property
+    def tau_rec(self) -> float:
+        """The limiters' overdrive recovery time constant, units of λ (0: instant)."""
+        return self.real.spec.lim_recovery / self.real.spec.lam
+
+    @property
+    def input_range(self) -> float:
+        """Largest |x| at a multiplier's signal input, V (``inf``: no clip)."""
+        return self.real.spec.mul_input_range
+
+    @property
     def tau(self) -> np.ndarray:
         """Summer output poles (B, 5, k), units of λ, rows in
         :data:`~pdnn_circuit.circuit.roles.SUMMER_ROLES` order."""
@@ -198,14 +250,18 @@ class Board:
         return hi[None, :] + self.real.dhi
 
     @cached_property
+    def W(self) -> np.ndarray:
+        return quantise_weights(self.lvi.M, self.real.spec)
+
+    @cached_property
     def MA(self) -> np.ndarray:
         R = self.real
-        return R.gmA * (self.lvi.M * R.maskA)[None]
+        return R.gmA * (self.W * R.maskA)[None]
 
     @cached_property
     def MB(self) -> np.ndarray:
         R = self.real
-        return R.gmB * (self.lvi.M.T * R.maskB)[None]
+        return R.gmB * (self.W.T * R.maskB)[None]
 
     @cached_property
     def GA(self) -> np.ndarray:

@@ -22,7 +22,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from pdnn_circuit.circuit.board import Board, lower
-from pdnn_circuit.circuit.realization import Realization, realize_like
+from pdnn_circuit.circuit.realization import NO_LAGS, Realization, realize_like
 from pdnn_circuit.circuit.roles import STATE_ROLES, SUMMER_ROLES
 from pdnn_circuit.circuit.scaling import Headroom, choose_scale
 from pdnn_circuit.circuit.spec import get_spec
@@ -89,14 +89,72 @@ class CircuitModel:
         # the hot path's arrays, looked up once
         self._MA, self._GA, self._cA, self._maxMA = bd.MA, bd.GA, bd.cA, bd.maxMA
         self._MB, self._GB, self._cB, self._maxMB = bd.MB, bd.GB, bd.cB, bd.maxMB
-        self._bw = bd.has_bandwidth
         self._A0 = bd.int_dc_gain
         self._sr = bd.slew_per_lambda  # V per λ
+        self._xr = bd.input_range      # V
+        # lag states after the integrators (docs/circuit-model.md, "State"): each block is
+        # present only when its effect is on; (name, offset, size)
+        k = self.k
+        self._bw = bd.has_bandwidth            # summer poles
+        self._tI, self._tR, self._tM = bd.tau_int, bd.tau_rec, bd.tau_mul
+        self._srM = bd.mul_slew_per_lambda     # V per λ
+        # Without a slew limit the multiplier poles are held as the row sums Σ_j g_ij m_ij
+        # of each bank (k states, not k²): all share one τ and the lag is linear, so the
+        # row sum obeys τ ẏ_i = Σ_j g_ij P_ij − y_i exactly (saturated products included).
+        self._per_product = self._tM > 0 and np.isfinite(self._srM)
+        msize = k * k if self._per_product else k
+        blocks, at = {}, k
+        for name, on, size in (("sum", self._bw, 5 * k), ("ri", self._tI > 0, k), ("q", self._tR > 0, k),
+                               ("mA", self._tM > 0, msize), ("mB", self._tM > 0, msize)):
+            if on:
+                blocks[name] = slice(at, at + size)
+                at += size
+        self._blocks = blocks
+        self._n = at
+        self._lags = at > k
+        # τ of every lag state, units of λ (B, n − k): the summers' drawn poles, the rest nominal
+        B = self.B
+        taus = []
+        if self._bw:
+            taus.append(self.real.tau.reshape(B, -1))
+        for name, t in (("ri", self._tI), ("q", self._tR), ("mA", self._tM), ("mB", self._tM)):
+            if name in blocks:
+                taus.append(np.full((B, blocks[name].stop - blocks[name].start), t))
+        self._tau_lags = np.concatenate(taus, axis=1) if taus else np.zeros((B, 0))
 
     @property
     def has_bandwidth(self) -> bool:
         """Whether the summers have output poles (then they are states)."""
         return self._bw
+
+    @property
+    def has_lags(self) -> bool:
+        """Whether the state holds lags besides the integrators (summer, multiplier or
+        integrator op-amp poles, limiter recovery)."""
+        return self._lags
+
+    @property
+    def error_weights(self):
+        """Weights of the states in the integrator's error norm, or None (all 1): with one
+        state per multiplier, each of a bank's k² products weighs 1/k, so that the bank
+        counts as the k row sums it stands for and its quiet states do not dilute the
+        error of the others."""
+        if not self._per_product:
+            return None
+        w = np.ones(self._n)
+        for bank in ("mA", "mB"):
+            w[self._blocks[bank]] = 1.0 / self.k
+        return w
+
+    @property
+    def lag_taus(self) -> np.ndarray:
+        """Time constants of the lag states (B, n_states − k), units of λ (0: algebraic)."""
+        return self._tau_lags
+
+    def block(self, name: str):
+        """The slice of a lag block of the state (``"sum"``: the five summers, ``"ri"``,
+        ``"q"``, ``"mA"``, ``"mB"``), or None when the board has no such block."""
+        return self._blocks.get(name)
 
     # ------------------------------------------------------------------ shape
     @property
@@ -109,23 +167,28 @@ class CircuitModel:
 
     @property
     def n_states(self) -> int:
-        return self.k * (6 if self._bw else 1)
+        return self._n
 
     def initial_state(self, d0=None) -> np.ndarray:
-        """State (B, n_states) with integrators at ``d0`` (problem units, default 0) and,
-        with bandwidth, summers at their outputs for that state (inputs applied while the
-        integrators are held in reset, then released at t = 0)."""
+        """State (B, n_states) with integrators at ``d0`` (problem units, default 0) and
+        every lag at its target for that state (inputs applied while the integrators are
+        held in reset, then released at t = 0)."""
         k, B = self.k, self.B
         v = np.zeros((B, k)) if d0 is None else np.broadcast_to(
             self.kappa * np.asarray(d0, dtype=float), (B, k)).copy()
-        if not self._bw:
+        if not self._lags:
             return v
-        nets = self.nets_algebraic(v)
-        return np.concatenate([v] + [nets[r] for r in SUMMER_ROLES], axis=1)
+        y = np.zeros((B, self._n))
+        y[:, :k] = v
+        return self._chain(y, rest=True)[0]
 
     # ------------------------------------------------------------- evaluation
+    def _clip_in(self, x):
+        return np.clip(x, -self._xr, self._xr) if np.isfinite(self._xr) else x
+
     def _multA(self, v):
         R, rail = self.real, self.real.spec.rail
+        v = self._clip_in(v)
         if np.isfinite(rail) and np.any(self._maxMA * np.max(np.abs(v), axis=1, keepdims=True)
                                         + np.abs(R.omA).max() >= rail):
             P = _sat(self._MA * v[:, None, :] + R.omA, rail)
@@ -136,6 +199,7 @@ class CircuitModel:
 
     def _multB(self, e):
         R, rail = self.real, self.real.spec.rail
+        e = self._clip_in(e)
         if np.isfinite(rail) and np.any(self._maxMB * np.max(np.abs(e), axis=1, keepdims=True)
                                         + np.abs(R.omB).max() >= rail):
             P = _sat(self._MB * e[:, None, :] + R.omB, rail)
@@ -144,6 +208,27 @@ class CircuitModel:
             out = np.einsum("bij,bj->bi", self._GB, e) + self._cB
         return _sat(out, rail) * R.hasMTe
 
+    def _products(self, bank, x):
+        """Multiplier output targets of a bank (B, k·k), V: ``sat((1+ε) W x_in + o)``."""
+        R, rail = self.real, self.real.spec.rail
+        G, off = (self._MA, R.omA) if bank == "A" else (self._MB, R.omB)
+        P = G * self._clip_in(x)[:, None, :] + off
+        return _sat(P, rail).reshape(P.shape[0], -1)
+
+    def _row_sums(self, bank, P):
+        """``Σ_j g_ij P_ij`` of a bank's products ``P`` (B, k·k) through its summer's input gains, V."""
+        k = self.k
+        gs = self.real.gsA if bank == "A" else self.real.gsB
+        return (gs * P.reshape(P.shape[0], k, k)).sum(axis=2)
+
+    def _bank_sum(self, bank, m):
+        """Σ1 / Σ4 target from the multiplier outputs: ``m`` (B, k·k) per product, or their
+        row sums (B, k) through the summer's gains; V."""
+        R, rail = self.real, self.real.spec.rail
+        o, has = (R.o1, R.hasMd) if bank == "A" else (R.o4, R.hasMTe)
+        y = self._row_sums(bank, m) if m.shape[1] != self.k else m
+        return _sat(y + o, rail) * has
+
     def _s(self, v, Md):
         g2 = self.real.g2
         return _sat(g2[..., 0] * v - g2[..., 1] * Md - g2[..., 2] * self.p_v + self.real.o2,
@@ -151,6 +236,10 @@ class CircuitModel:
 
     def _g(self, s):
         return _soft_clip(s, self.lo_v, self.hi_v, self.real.spec.lim_knee)
+
+    def _overdrive(self, s):
+        """How far the limiter input lies beyond its thresholds (hard), V."""
+        return s - np.minimum(np.maximum(s, self.lo_v), self.hi_v)
 
     def _e(self, g, v):
         g3 = self.real.g3
@@ -161,7 +250,7 @@ class CircuitModel:
         return _sat(g5[..., 0] * e + g5[..., 1] * MTe + self.real.o5, self.real.spec.rail)
 
     def nets_algebraic(self, v) -> dict:
-        """All nets (V) when the summers respond instantly, at integrator outputs ``v``."""
+        """All nets (V) when every component responds instantly, at integrator outputs ``v``."""
         Md = self._multA(v)
         s = self._s(v, Md)
         g = self._g(s)
@@ -170,14 +259,92 @@ class CircuitModel:
         r = self._r(e, MTe)
         return {"d": v, "Md": Md, "s": s, "g": g, "e": e, "MTe": MTe, "r": r}
 
+    def _chain(self, y, ha=None, rest=False):
+        """Walk the signal chain at state ``y`` (B, n_states) with the integrators fixed.
+
+        Returns ``(Y, F, nets, ri)``: ``Y`` the lag states used (``y``'s own; with ``ha``,
+        the exact solution of the implicit stage ``Y = y + ha·f_I(Y)``; with ``rest``, every
+        lag at its target), ``F`` the lags' ``λ ẋ`` (B, n_states, zero on the integrators),
+        the nets (V) and the integrators' input ``ri`` (``r`` behind the op-amp pole). At fixed ``d`` the lags form the feed-forward chain
+        mA → Md → s → q → e → mB → MTe → r → ri, so each is solved with its target known.
+        """
+        k, B = self.k, self.B
+        v = y[:, :k]
+        Y = y.copy() if (ha is not None or rest) else y
+        F = np.zeros_like(y)
+        taus = self._tau_lags
+        if ha is not None:  # one h·γ per step: the step's stages share the weights
+            cached = getattr(self, "_lag_weights", None)
+            if cached is None or cached[0] != ha:
+                pos_all = taus > 0
+                self._lag_weights = cached = (ha, np.where(pos_all, 1.0 / (1.0 + ha / np.where(pos_all, taus, 1.0)),
+                                                           0.0))
+            weights = cached[1]
+
+        def lag(sl, tgt, sr=np.inf):
+            z = y[:, sl]
+            lsl = slice(sl.start - k, sl.stop - k)
+            tau = taus[:, lsl]
+            pos = tau > 0
+            tp = np.where(pos, tau, 1.0)
+            if rest:
+                x = tgt
+            elif ha is None:
+                x = np.where(pos, z, tgt)
+            else:
+                x = tgt + (z - tgt) * weights[:, lsl]
+                if np.isfinite(sr):  # the slew limit binds: x moves at ±sr
+                    step = ha * sr
+                    x = np.where(np.abs(x - z) > step, z + np.sign(tgt - z) * step, x)
+                x = np.where(pos, x, tgt)
+            if Y is not y:
+                Y[:, sl] = x
+            rate = np.where(pos, (tgt - x) / tp, 0.0)
+            if np.isfinite(sr):
+                rate = np.clip(rate, -sr, sr)
+            F[:, sl] = rate
+            return x
+
+        bl = self._blocks
+        sumsl = bl.get("sum")
+
+        def summer(i, tgt):
+            if sumsl is None:
+                return tgt
+            a = sumsl.start + i * k
+            return lag(slice(a, a + k), tgt)
+
+        def products(bank, x):
+            P = self._products(bank, x)
+            return P if self._per_product else self._row_sums(bank, P)
+
+        if "mA" in bl:
+            mA = lag(bl["mA"], products("A", v), self._srM)
+            Md = summer(0, self._bank_sum("A", mA))
+        else:
+            Md = summer(0, self._multA(v))
+        s = summer(1, self._s(v, Md))
+        if "q" in bl:
+            q = lag(bl["q"], self._overdrive(s))
+            g = self._g(s + q)
+        else:
+            g = self._g(s)
+        e = summer(2, self._e(g, v))
+        if "mB" in bl:
+            mB = lag(bl["mB"], products("B", e), self._srM)
+            MTe = summer(3, self._bank_sum("B", mB))
+        else:
+            MTe = summer(3, self._multB(e))
+        r = summer(4, self._r(e, MTe))
+        ri = lag(bl["ri"], r) if "ri" in bl else r
+        nets = {"d": v, "Md": Md, "s": s, "g": g, "e": e, "MTe": MTe, "r": r}
+        return Y, F, nets, ri
+
     def nets(self, y) -> dict:
         """All nets (V) at state ``y`` (B, n_states)."""
-        k = self.k
-        v = y[:, :k]
-        if not self._bw:
-            return self.nets_algebraic(v)
-        Md, s, e, MTe, r = (y[:, k * (i + 1):k * (i + 2)] for i in range(5))
-        return {"d": v, "Md": Md, "s": s, "g": self._g(s), "e": e, "MTe": MTe, "r": r}
+        if not self._lags:
+            return self.nets_algebraic(y[:, :self.k])
+        return self._chain(y)[2]
 
     def _integrator(self, v, r):
         R = self.real
@@ -196,21 +363,16 @@ class CircuitModel:
         """``λ ẏ`` at state ``y`` (B, n_states), V per λ."""
         k = self.k
         v = y[:, :k]
-        if not self._bw:
+        if not self._lags:
             return self._integrator(v, self.nets_algebraic(v)["r"])
-        Md, s, e, MTe, r = (y[:, k * (i + 1):k * (i + 2)] for i in range(5))
-        tau = self.real.tau
-        targets = [self._multA(v), self._s(v, Md), self._e(self._g(s), v), self._multB(e), self._r(e, MTe)]
-        out = [self._integrator(v, r)]
-        for i, (x, tgt) in enumerate(zip((Md, s, e, MTe, r), targets)):
-            ti = tau[:, i, :]
-            out.append(np.where(ti > 0, (tgt - x) / np.where(ti > 0, ti, 1.0), 0.0))
-        return np.concatenate(out, axis=1)
+        _, F, _, ri = self._chain(y)
+        F[:, :k] = self._integrator(v, ri)
+        return F
 
     # ----------------------------------------------- IMEX split (ode.SplitODE)
     def split(self, y):
         """``(f_E, f_I)`` with ``f_E + f_I = rhs(y)``: the integrators (explicit part) and
-        the summer poles' lags (stiff part), each zero on the other's states."""
+        the lags (stiff part), each zero on the other's states."""
         k = self.k
         f = self.rhs(y)
         fE = np.zeros_like(f)
@@ -221,51 +383,36 @@ class CircuitModel:
     def solve_stage(self, Z, ha):
         """Solve the implicit stage ``Y = Z + ha·f_I(Y)`` exactly (ode.SplitODE).
 
-        At fixed integrator outputs ``v = Z_v`` the lags form a feed-forward chain
-        Md → s → e → MTe → r; in that order each ``τ ẋ = target − x`` with its target
-        already known is a scalar linear equation: ``x = target + (z − target)·w``,
-        ``w = 1/(1 + ha/τ)``
-        (``x = z`` where τ = 0). Returns ``(Y, f_E(Y), f_I(Y))``.
+        At fixed integrator outputs ``v = Z_v`` the lags form a feed-forward chain (see
+        :meth:`_chain`); in that order each ``τ ẋ = target − x`` with its target already
+        known is a scalar linear equation: ``x = target + (z − target)·w``,
+        ``w = 1/(1 + ha/τ)`` (``x = target`` where τ = 0), and where a slew limit binds
+        ``x = z ± ha·SR``. Returns ``(Y, f_E(Y), f_I(Y))``.
         """
         k = self.k
-        v = Z[:, :k]
-        tau = self.real.tau
-        pos = tau > 0
-        cached = getattr(self, "_lag_weights", None)
-        if cached is None or cached[0] != ha:  # one h·γ per step: the step's 7 stages share w
-            w = np.where(pos, 1.0 / (1.0 + ha / np.where(pos, tau, 1.0)), 0.0)  # (B, 5, k)
-            self._lag_weights = cached = (ha, w)
-        w = cached[1]
-        Y = np.empty_like(Z)
-        Y[:, :k] = v
-
-        def lag(i, tgt):
-            z = Z[:, k * (i + 1):k * (i + 2)]
-            x = np.where(pos[:, i, :], tgt + (z - tgt) * w[:, i, :], z)
-            Y[:, k * (i + 1):k * (i + 2)] = x
-            return x
-
-        Md = lag(0, self._multA(v))
-        s = lag(1, self._s(v, Md))
-        e = lag(2, self._e(self._g(s), v))
-        MTe = lag(3, self._multB(e))
-        r = lag(4, self._r(e, MTe))
+        Y, _, _, ri = self._chain(Z, ha=ha)
         fE = np.zeros_like(Z)
-        fE[:, :k] = self._integrator(v, r)
-        fI = np.zeros_like(Z)
-        fI[:, k:] = (Y[:, k:] - Z[:, k:]) * (1.0 / ha)
+        fE[:, :k] = self._integrator(Z[:, :k], ri)
+        fI = (Y - Z) * (1.0 / ha)
+        fI[:, :k] = 0.0
         return Y, fE, fI
 
     def quiescence(self, y, f=None) -> np.ndarray:
         """How far from rest each instance is (B,), V: ``‖λ ḋ‖₂`` over the integrators
-        and, with summer poles, their lags ``τ ẋ = target − x`` — so that an input change
-        still held back by the poles is not taken for rest. ``f = rhs(y)`` if given."""
+        and the lags' ``τ ẋ = target − x`` — so that an input change still held back by a
+        pole is not taken for rest. ``f = rhs(y)`` if given."""
         f = self.rhs(y) if f is None else f
         k = self.k
         fk = f[:, :k]
         q = np.einsum("bi,bi->b", fk, fk)
         if f.shape[1] > k:
-            lag = self.real.tau.reshape(self.B, -1) * f[:, k:]
+            lag = self._tau_lags * f[:, k:]
+            if self._per_product:  # the products count by the motion their summer sees: the row sums
+                parts = [lag[:, :self._blocks["mA"].start - k]]
+                for bank in ("A", "B"):
+                    sl = self._blocks["m" + bank]
+                    parts.append(self._row_sums(bank, lag[:, sl.start - k:sl.stop - k]))
+                lag = np.concatenate(parts, axis=1)
             q = q + np.einsum("bi,bi->b", lag, lag)
         return np.sqrt(q)
 
@@ -284,21 +431,22 @@ class CircuitModel:
             return []
         top = rail * (1.0 - 1e-9)
         y = np.asarray(y, dtype=float)[b:b + 1]
-        nets = self.nets(y)
+        one = self if self.B == 1 else CircuitModel(self.board.instance(b))
+        nets = one.nets(y)
         knee = 10.0 * self.real.spec.lim_knee
         out = []
         for role in STATE_ROLES:
             x = nets[role][0]
             hit = np.abs(x) >= top
             if role == "s":
-                inside_hi = self.hi_v[min(b, self.hi_v.shape[0] - 1)] < top - knee
-                inside_lo = self.lo_v[min(b, self.lo_v.shape[0] - 1)] > -top + knee
+                inside_hi = one.hi_v[0] < top - knee
+                inside_lo = one.lo_v[0] > -top + knee
                 hit &= ~(((x > 0) & inside_hi) | ((x < 0) & inside_lo))
             out += [f"{role}[{i + 1}]" for i in np.flatnonzero(hit)]
-        R = self.real
-        for role, G, off, mask, x in (("mA", self._MA[b], R.omA[b], R.maskA, nets["d"][0]),
-                                      ("mB", self._MB[b], R.omB[b], R.maskB, nets["e"][0])):
-            P = G * x[None, :] + off
+        R = one.real
+        for role, G, off, mask, x in (("mA", one._MA[0], R.omA[0], R.maskA, nets["d"][0]),
+                                      ("mB", one._MB[0], R.omB[0], R.maskB, nets["e"][0])):
+            P = G * one._clip_in(x)[None, :] + off
             out += [f"{role}[{i + 1},{j + 1}]" for i, j in np.argwhere((np.abs(P) >= top) & mask)]
         return out
 
@@ -424,15 +572,16 @@ def run_model(model: CircuitModel, *, tol: float, t_max: float, d0=None, max_ste
     Quiescent: ``‖λḋ‖₂ ≤ tol·ς·κ`` (V) over the integrators and the summer poles' lags,
     ``ς`` the problem's :attr:`~pdnn_circuit.core.lvi.LVI.settle_scale`.
 
-    ``integrator``: ``"dopri5"`` (explicit), ``"ark"`` (IMEX: summer poles implicit, see
-    :mod:`pdnn_circuit.core.ode`) or ``"auto"`` — ``"ark"`` when the board has summer poles.
+    ``integrator``: ``"dopri5"`` (explicit), ``"ark"`` (IMEX: the lags — summer, multiplier
+    and integrator op-amp poles, limiter recovery — implicit, see :mod:`pdnn_circuit.core.ode`)
+    or ``"auto"`` — ``"ark"`` when the board has lags.
     """
     if integrator not in INTEGRATORS:
         raise ValueError(f"integrator: expected one of {', '.join(INTEGRATORS)}, got {integrator!r}")
-    if integrator == "ark" and not model._bw:
-        raise ValueError("integrator: 'ark' needs summer poles (a finite summer.gbw); this board has none, "
-                         "use 'auto' or 'dopri5'")
-    use_ark = model._bw and integrator in ("auto", "ark")
+    if integrator == "ark" and not model._lags:
+        raise ValueError("integrator: 'ark' needs lags (a finite summer.gbw, integrator.gbw or "
+                         "multiplier.bandwidth, or limiter.recovery > 0); this board has none, use 'auto' or 'dopri5'")
+    use_ark = model._lags and integrator in ("auto", "ark")
     lam = model.real.spec.lam
     y0 = model.initial_state(d0)
     tol = tol * model.lvi.settle_scale  # the settling threshold (pdnn: ‖λḋ‖₂ ≤ tol·ς)
@@ -442,7 +591,7 @@ def run_model(model: CircuitModel, *, tol: float, t_max: float, d0=None, max_ste
     etol = local_error_tol(tol, model.lvi)  # relative to tol: see pdnn.local_error_tol
     rtol, atol = etol, etol * model.kappa
     if use_ark:
-        # the summer outputs (stiff, damped by the L-stable stages) enter λḋ and the lags of
+        # the lag states (stiff, damped by the L-stable stages) enter λḋ and the lags of
         # the quiescence measure directly: hold each, per step, to POLE_ATOL_FRACTION of the
         # quiescence threshold plus POLE_ATOL_MOTION of the present quiescence (V)
         k, n = model.k, model.n_states
@@ -453,7 +602,7 @@ def run_model(model: CircuitModel, *, tol: float, t_max: float, d0=None, max_ste
     run = integrate(model.rhs, y0, t_end=t_max / lam, settle_tol=settle_v, rtol=rtol,
                     atol=atol, quiet=model.quiescence, max_steps=max_steps, max_wall=max_wall, record=record,
                     stop_on_settle=stop_on_settle, post_step=model.clamp, split=model if use_ark else None,
-                    atol_q=atol_q if use_ark else None)
+                    atol_q=atol_q if use_ark else None, err_weights=model.error_weights)
     d = run.y[:, :model.k] / model.kappa
     return ModelRun(d=d, settle_time=run.settle_time * lam, status=run.status, message=run.message,
                     t_reached=run.t * lam, steps=run.steps, nfev=run.nfev, rejected=run.rejected,
@@ -475,13 +624,13 @@ def prepare(qp_or_lvi, circuit, *, seed=0, sparse=False, batch=1, lam=None) -> B
 
 @dataclass
 class PoleStability:
-    """Small-signal stability of a board with summer poles at its own equilibrium.
+    """Small-signal stability of a board with lags (poles) at its own equilibrium.
 
     ``rate`` is the largest real part of the eigenvalues of the circuit's Jacobian (1/λ;
     > 0: the equilibrium is unstable and the circuit oscillates or drifts away), ``freq``
     the frequency of that mode (Hz, 0 for a real one), ``d_eq`` the equilibrium (problem
-    units) — the same board without summer poles, solved to 1e-9 (poles do not move an
-    equilibrium: at rest every summer output equals its target).
+    units) — the same board without lags, solved to 1e-9 (lags do not move an
+    equilibrium: at rest every lag equals its target).
     """
 
     rate: float
@@ -497,24 +646,38 @@ class PoleStability:
 
 
 def pole_stability(model: CircuitModel, t_max: float = 1e5, eps: float = 1e-7,
-                   max_wall: float = 60.0) -> PoleStability:
-    """Linearise a one-board circuit with summer poles at its equilibrium (see
+                   max_wall: float = 60.0, d_eq=None) -> PoleStability:
+    """Linearise a one-board circuit with lags at its equilibrium (see
     :class:`PoleStability`): forward differences of ``rhs`` (relative step ``eps``) over the
-    states that move (integrators and summers with τ > 0), then their eigenvalues.
+    states that move (integrators, and every summer, multiplier and integrator op-amp pole
+    and limiter recovery state with τ > 0), then their eigenvalues.
+
+    ``d_eq``: the equilibrium (problem units) when it is known, e.g. a settled sample;
+    otherwise it is found by a run of the board without lags.
 
     ``t_max``: budget of the pole-free run that finds the equilibrium, units of λ;
     ``max_wall``: its wall-time budget, s.
     """
-    if model.B != 1 or not model._bw:
-        raise ValueError("model: expected one board with summer poles (finite summer.gbw)")
+    if model.B != 1 or not model._lags:
+        raise ValueError("model: expected one board with lags (a finite summer.gbw, integrator.gbw or "
+                         "multiplier.bandwidth, or limiter.recovery > 0)")
     real = model.real
-    still = CircuitModel(model.board.with_boards(realize_like(real, gbw=np.inf)))
-    run = run_model(still, tol=1e-9, t_max=t_max * real.spec.lam, max_wall=max_wall)
-    if run.status != "settled":
-        raise ValueError(f"model: the board without summer poles does not settle either ({run.message})")
-    y0 = model.initial_state(run.d[0])
+    if d_eq is None:
+        still = CircuitModel(model.board.with_boards(realize_like(real, **NO_LAGS)))
+        run = run_model(still, tol=1e-9, t_max=t_max * real.spec.lam, max_wall=max_wall)
+        if run.status != "settled":
+            raise ValueError(f"model: the board without lags does not settle either ({run.message})")
+        d_eq = run.d[0]
+    d_eq = np.asarray(d_eq, dtype=float).reshape(model.k)
+    per_product = model._per_product
+    if per_product:
+        # at rest no slew limit binds, so the linearisation is the board without one, whose
+        # multipliers are held as row sums (exact, see CircuitModel); the product
+        # combinations no summer sees decay alone at −1/τ_m
+        model = CircuitModel(model.board.with_boards(realize_like(real, mul_slew_rate=np.inf)))
+    y0 = model.initial_state(d_eq)
     f0 = model.rhs(y0)[0]
-    moving = np.concatenate([np.ones(model.k, dtype=bool), real.tau[0].reshape(-1) > 0])
+    moving = np.concatenate([np.ones(model.k, dtype=bool), model.lag_taus[0] > 0])
     idx = np.flatnonzero(moving)
     J = np.empty((idx.size, idx.size))
     for c, j in enumerate(idx):
@@ -523,9 +686,11 @@ def pole_stability(model: CircuitModel, t_max: float = 1e5, eps: float = 1e-7,
         y[0, j] += h
         J[:, c] = (model.rhs(y)[0, idx] - f0[idx]) / h
     ev = np.linalg.eigvals(J)
+    if per_product:
+        ev = np.append(ev, -1.0 / model._tM)
     top = ev[np.argmax(ev.real)]
     return PoleStability(rate=float(top.real), freq=float(abs(top.imag)) / (2 * np.pi * real.spec.lam),
-                         d_eq=run.d[0])
+                         d_eq=d_eq)
 
 
 def saturation_message(clipped, spec, lvi: LVI, kappa: float) -> str:
@@ -572,7 +737,7 @@ def solve_circuit(qp: QP, circuit, *, lam=None, tol=1e-6, seed=0, d0=None, t_max
     extra = {"kappa_V_per_unit": kappa, "headroom": head.to_dict(), "sparse": sparse,
              "seed": seed, "components": net.counts(), "t_reached_s": run.t_reached,
              "clipped_at_rest": clipped, "settle_threshold": tol * net.lvi.settle_scale}
-    if status != "solved" and model._bw:  # did the summer poles destabilise the loop?
+    if status != "solved" and model._lags:  # did the poles destabilise the loop?
         try:
             # within what is left of the solve's wall-time budget
             stab = pole_stability(model, max_wall=max(0.0, max_wall - (time.perf_counter() - wall0)))
@@ -581,9 +746,10 @@ def solve_circuit(qp: QP, circuit, *, lam=None, tol=1e-6, seed=0, d0=None, t_max
         if stab is not None:
             extra["pole_stability"] = stab.to_dict()
             if not stab.stable:
-                message += (f"; the board's equilibrium is unstable with its summer poles (a mode grows at "
+                message += (f"; the board's equilibrium is unstable with its poles (a mode grows at "
                             f"{stab.rate:.3g}/λ, {stab.freq / 1e6:.3g} MHz: docs/circuit-model.md, 'Finite bandwidth can make the "
-                            "circuit oscillate') — the sparse netlist (faster poles) or a higher summer.gbw may settle")
+                            "circuit oscillate') — a larger λ (pdnn-circuit design), the sparse netlist (faster poles) or "
+                            "faster parts may settle")
     return finish_solution(qp, run.d[0], status, message,
                            float(run.settle_time[0]) if status in ("solved", "saturated") else np.nan,
                            spec.lam, wall0,

@@ -8,11 +8,16 @@ board is re-programmed at every MPC sample.
 
 Models (per component; ε uniform in ±tolerance, offsets uniform in ± their bound):
 
-* multiplier ``y = sat((1 + ε_m) w x + o_m)``
+* multiplier ``y = sat((1 + ε_m) w x + o_m)`` with ``w`` the realised (quantised) weight
+  and ``x`` clipped at the input range; optional output pole and slew limit
 * summer ``y = sat(Σ_j (1 + ε_j) σ_j x_j + (1 + n_in) V_os)``, σ_j = ±1 nominal signs,
   optional pole ``τ ẏ = y_target − y`` with ``τ = (1 + n_in)/(2π GBW)``
-* limiter: thresholds ``lo + δ_lo``, ``hi + δ_hi``; optional soft knee
-* integrator ``λ(1 + ε_λ) ḋ = r + V_os − d/A₀``, slew-limited, saturating at the rails
+* limiter: thresholds ``lo + δ_lo``, ``hi + δ_hi``; optional soft knee and overdrive recovery
+* integrator ``λ(1 + ε_λ) ḋ = r + V_os − d/A₀``, slew-limited, saturating at the rails,
+  optionally behind its op-amp's pole
+
+Poles, slew limits and the recovery time are nominal (the same on every board); the
+drawn values are the gain errors, offsets, threshold errors and λ_i.
 """
 
 from __future__ import annotations
@@ -25,7 +30,8 @@ from pdnn_circuit.circuit.netlist import Netlist
 from pdnn_circuit.circuit.roles import BANK_SUMMER, SUMMER_ROLES
 from pdnn_circuit.circuit.spec import CircuitSpec
 
-__all__ = ["Realization", "realize", "realize_like", "summer_poles", "XI_ORDER", "XI_SHAPES"]
+__all__ = ["Realization", "realize", "realize_like", "summer_poles", "XI_ORDER", "XI_SHAPES", "LAG_FIELDS",
+           "NO_LAGS"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -128,13 +134,21 @@ def summer_poles(spec: CircuitSpec, noise_gain, n_inputs, B: int) -> np.ndarray:
     return np.broadcast_to(tau1 * (np.asarray(n_inputs) > 0), shape).copy()
 
 
+LAG_FIELDS = ("gbw", "int_gbw", "mul_bandwidth", "mul_slew_rate", "lim_recovery")
+"""The spec fields that give components dynamics without moving the equilibrium: every lag
+rests at its target (:func:`realize_like` may change them on drawn boards)."""
+NO_LAGS = {"gbw": np.inf, "int_gbw": np.inf, "mul_bandwidth": np.inf, "mul_slew_rate": np.inf,
+           "lim_recovery": 0.0}
+"""The values of :data:`LAG_FIELDS` that switch every lag off (the quasi-static board)."""
+
+
 def realize_like(real: "Realization", **changes) -> "Realization":
-    """The same boards (the same unit draws ξ) with another summer GBW, e.g. ``gbw=inf``
-    for the board without summer poles. Other keys scale the drawn values (tolerances,
-    offsets) and need ``realize`` again."""
+    """The same boards (the same unit draws ξ) with other dynamics: keys of
+    :data:`LAG_FIELDS` (e.g. ``**NO_LAGS`` for the board without any pole) and ``name``.
+    Other keys scale the drawn values (tolerances, offsets) and need ``realize`` again."""
     from dataclasses import replace
 
-    allowed = {"gbw", "name"}
+    allowed = set(LAG_FIELDS) | {"name"}
     if set(changes) - allowed:
         raise ValueError(f"changes: only {sorted(allowed)} keep the drawn values valid, got {sorted(changes)}")
     spec = real.spec.with_(**changes)

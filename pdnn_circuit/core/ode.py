@@ -223,7 +223,7 @@ def _l2(y, f):
 def integrate(fun, y0, *, t_end=np.inf, settle_tol=1e-6, rtol=1e-6, atol=1e-9,
               quiet=None, h0=None, h_max=np.inf, max_steps=200_000, max_wall=np.inf,
               stop_on_settle=True, record=False, diverge_at=DIVERGE_AT, post_step=None,
-              split=None, atol_q=None) -> OdeRun:
+              split=None, atol_q=None, err_weights=None) -> OdeRun:
     """Integrate ``ẏ = fun(y)`` from ``y0`` (shape (B, n)) with adaptive DOPRI5, or with
     ARK5(4)8L[2]SA when ``split`` is given.
 
@@ -234,6 +234,9 @@ def integrate(fun, y0, *, t_end=np.inf, settle_tol=1e-6, rtol=1e-6, atol=1e-9,
     t_end : float — stop time (may be ``inf`` when ``stop_on_settle``)
     settle_tol : float — quiescence threshold for ``quiet(y, f)``
     rtol, atol : float or ndarray (n,) — local error tolerances (per state if arrays)
+    err_weights : ndarray (n,), optional — weights of the states in the RMS error norm
+        (``sqrt(Σ w e² / Σ w)``); e.g. ``1/m`` for each of ``m`` states that stand for one
+        signal, so that many quiet states do not dilute the error of the others
     quiet : callable ``(y, f) -> (B,)``; default ``‖f‖₂`` per instance
     h0, h_max : float — first and largest step
     max_steps : int — step budget (accepted + rejected)
@@ -255,6 +258,11 @@ def integrate(fun, y0, *, t_end=np.inf, settle_tol=1e-6, rtol=1e-6, atol=1e-9,
     """
     qfun = quiet or _l2
     y = np.array(y0, dtype=float, copy=True)
+    if err_weights is not None:
+        err_weights = np.asarray(err_weights, dtype=float)
+        if err_weights.shape != (y.shape[-1],) or not np.all(err_weights > 0):
+            raise ValueError(f"err_weights: expected {y.shape[-1]} positive weights")
+        wsum = float(err_weights.sum())
     if y.ndim != 2:
         raise ValueError(f"y0: expected shape (B, n), got {y.shape}")
     t = 0.0
@@ -303,7 +311,10 @@ def integrate(fun, y0, *, t_end=np.inf, settle_tol=1e-6, rtol=1e-6, atol=1e-9,
         scale = atol + rtol * np.maximum(np.abs(y), np.abs(y_new))
         if atol_q is not None:
             scale = scale + atol_q * q[:, None]
-        err = float(np.sqrt(np.max(np.mean((err_vec / scale) ** 2, axis=-1))))
+        if err_weights is None:
+            err = float(np.sqrt(np.max(np.mean((err_vec / scale) ** 2, axis=-1))))
+        else:
+            err = float(np.sqrt(np.max(((err_vec / scale) ** 2) @ err_weights) / wsum))
         if not np.isfinite(err):
             err = ERR_NONFINITE
         if err <= 1.0:

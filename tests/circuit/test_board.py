@@ -91,6 +91,10 @@ def test_sparse_board_structure():
 def test_board_values_and_variations(paper_board):
     b = paper_board
     R, M = b.real, b.lvi.M
+    # the realised weights are the programmed ones on the 14-bit grid of the MDACs
+    q = b.spec.mul_range / 2 ** (b.spec.mul_bits - 1)
+    assert np.max(np.abs(b.W - M)) <= q / 2 and np.allclose(b.W / q, np.round(b.W / q), rtol=0, atol=1e-9)
+    M = b.W
     np.testing.assert_array_equal(b.MA, R.gmA * (M * R.maskA)[None])
     np.testing.assert_array_equal(b.GB, R.gsB * (R.gmB * (M.T * R.maskB)[None]))
     assert b.p_v.shape == (30,) and b.lo_v.shape == (1, 30)

@@ -255,8 +255,10 @@ def test_finite_gbw_oscillation_on_the_lane_change_qp():
     require_tool("gcc")
     qp = example_problem("paper-lane-change")
     lvi = qp.to_lvi()
-    for circuit, sparse, settles in (("typical", False, False), ("typical", True, True),
-                                     (get_spec("typical").with_(gbw=200e6), False, True)):
+    # the summer poles alone: without the MDACs' 10 MHz pole and the integrators' op-amp pole
+    summers_only = get_spec("typical").with_(mul_bandwidth=math.inf, int_gbw=math.inf)
+    for circuit, sparse, settles in (("typical", False, False), (summers_only, True, True),
+                                     (summers_only.with_(gbw=200e6), False, True)):
         ker = CircuitKernel(qp, circuit, tol=1e-6, sparse=sparse, max_steps=1_000_000)
         try:
             out = ker.solve(lvi, 5e-4, cold=True)  # 500 λ; a settling board needs ~10 λ
@@ -276,14 +278,18 @@ def test_pole_stability_explains_the_oscillation():
     from pdnn_circuit.circuit.emulator import pole_stability
     from pdnn_circuit.circuit.realization import realize_like, summer_poles
 
-    for name, sparse, stable in (("paper-lane-change", False, False), ("paper-lane-change", True, True),
-                                 ("paper-circle", False, True)):
+    summers_only = get_spec("typical").with_(mul_bandwidth=math.inf, int_gbw=math.inf)
+    for name, circuit, sparse, stable in (("paper-lane-change", "typical", False, False),
+                                          ("paper-lane-change", summers_only, True, True),
+                                          # the MDACs' 10 MHz pole destabilises the sparse board too
+                                          ("paper-lane-change", "typical", True, False),
+                                          ("paper-circle", "typical", False, True)):
         qp = example_problem(name)
-        board = prepare(qp, "typical", seed=0, sparse=sparse)
+        board = prepare(qp, circuit, seed=0, sparse=sparse)
         net, real, kappa = board.netlist, board.real, board.kappa
         model = program(real, net.lvi, kappa)
         st = pole_stability(model)
-        assert st.stable == stable, (name, sparse, st)
+        assert st.stable == stable, (name, circuit, sparse, st)
         assert np.max(np.abs(model.rhs(model.initial_state(st.d_eq)))) < 1e-7 * kappa  # an equilibrium
         if not stable:
             assert st.rate > 0.05 and 0.1e6 < st.freq < 50e6  # an oscillation, not a drift
@@ -293,4 +299,4 @@ def test_pole_stability_explains_the_oscillation():
         realize_like(real, mul_offset=0.0)
     sol = solve(example_problem("paper-lane-change"), circuit="typical", check=False, t_max=3e-5, max_wall=600.0)
     assert sol.status == "not_settled" and sol.extra["pole_stability"]["stable"] is False
-    assert "unstable with its summer poles" in sol.message
+    assert "unstable with its poles" in sol.message

@@ -196,5 +196,5 @@ def test_ark_on_a_board_without_poles_is_refused():
     qp = example_problem("paper-circle")
     board = prepare(qp, "ideal", seed=0)
     net, real, kappa = board.netlist, board.real, board.kappa
-    with pytest.raises(ValueError, match="needs summer poles"):
+    with pytest.raises(ValueError, match="needs lags"):
         run_model(program(real, net.lvi, kappa), tol=1e-6, t_max=1e-5, integrator="ark")
