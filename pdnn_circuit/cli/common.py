@@ -22,7 +22,7 @@ import sys
 __all__ = ["EXIT_OK", "EXIT_INPUT", "EXIT_TOLERANCE", "UsageError", "Parser", "JsonStdout", "emit_json",
            "fmt_vec", "log", "pos_float", "finite_float", "pos_int", "nonneg_int", "output_args",
            "want_progress", "circuit_args", "problem_args", "problem_from_args", "load_problem_file",
-           "check_mpc_size", "check_t_end"]
+           "check_mpc_size", "check_t_end", "prediction_arg"]
 
 log = logging.getLogger("pdnn_circuit")
 """The package's logger; the CLI routes it to stderr (``-v``: info, ``-vv``: debug)."""
@@ -232,11 +232,23 @@ def check_t_end(t_end, circuit) -> None:
 
 
 # ------------------------------------------------------------- the problem
+def prediction_arg(p, default: str = "condensed") -> None:
+    """Add ``--prediction paper|condensed``: which prediction matrix G the MPC QPs use
+    (:mod:`pdnn_circuit.loop.mpc`). The parsed value is ``None`` when the flag is not given;
+    ``default`` only names, in the help, what applies then."""
+    from pdnn_circuit.loop.mpc import PREDICTIONS
+
+    p.add_argument("--prediction", choices=PREDICTIONS, default=None,
+                   help=f"MPC prediction: condensed (exact for the linear error model) or paper (the paper's "
+                        f"printed G, whose lateral-error rows are zero: no lateral correction); default {default}")
+
+
 def problem_args(p, *, default: str | None = "paper-circle", show_horizons: bool = True) -> None:
     """Add the problem flags every problem-taking command shares.
 
     ``QP.npz`` (positional) or its synonym ``--qp FILE.npz``: a problem file;
-    ``--example NAME``: a built-in MPC problem, whose horizons ``--N`` and ``--Nu`` set.
+    ``--example NAME``: a built-in MPC problem, whose horizons ``--N`` and ``--Nu`` and
+    prediction ``--prediction`` set.
     :func:`problem_from_args` reads them.
 
     Parameters
@@ -260,6 +272,7 @@ def problem_args(p, *, default: str | None = "paper-circle", show_horizons: bool
                    help=f"prediction horizon of the MPC example (default {PAPER_CIRCLE.N})")
     p.add_argument("--Nu", type=pos_int, default=None,
                    help=f"control horizon of the MPC example (default {PAPER_CIRCLE.Nu}, at most --N)")
+    prediction_arg(p)
     p.set_defaults(problem_default=default, problem_show_horizons=show_horizons)
 
 
@@ -270,7 +283,8 @@ def problem_from_args(args):
     -------
     qp : QP
     source : str — the file name, or ``"example NAME"`` (with ``" (N = .., Nu = ..)"`` when
-        horizons were given or the command shows them)
+        horizons were given or the command shows them, and ``"paper prediction"`` in the
+        parentheses with ``--prediction paper``)
 
     Raises
     ------
@@ -285,6 +299,7 @@ def problem_from_args(args):
 
     qp_pos, qp_file = getattr(args, "qp", None), getattr(args, "qp_file", None)
     N, Nu, example = getattr(args, "N", None), getattr(args, "Nu", None), getattr(args, "example", None)
+    pred = getattr(args, "prediction", None)
     if qp_pos and qp_file:
         raise UsageError("--qp: give the problem file once, as QP.npz or as --qp FILE.npz")
     path = qp_pos or qp_file
@@ -294,6 +309,9 @@ def problem_from_args(args):
         for flag, v in (("--N", N), ("--Nu", Nu)):
             if v is not None:
                 raise UsageError(f"{flag}: sets a horizon of an --example, not of a problem file (QP.npz or --qp)")
+        if pred is not None:
+            raise UsageError("--prediction: sets the prediction of an --example, not of a problem file "
+                             "(QP.npz or --qp)")
         return load_problem_file(path), path
     name = example or getattr(args, "problem_default", None)
     if not name:
@@ -301,15 +319,17 @@ def problem_from_args(args):
     if name not in EXAMPLES:
         raise UsageError(f"--example: unknown example {name!r} (choose from {', '.join(EXAMPLES)})")
     base = PAPER_CIRCLE if name == "paper-circle" else PAPER_LANE_CHANGE
+    base = replace(base, prediction=pred or base.prediction)
+    tag = "" if base.prediction == "condensed" else f"{base.prediction} prediction"
     if N is None and Nu is None and not getattr(args, "problem_show_horizons", True):
-        return mpc_example(name).qp, f"example {name}"
+        return mpc_example(name, base).qp, f"example {name}" + (f" ({tag})" if tag else "")
     N = N if N is not None else base.N
     Nu = Nu if Nu is not None else min(base.Nu, N)
     if Nu > N:
         raise UsageError(f"--Nu: control horizon {Nu} exceeds the prediction horizon --N {N}")
     check_mpc_size(N, Nu, f"--N {N} --Nu {Nu}")
     cfg = replace(base, N=N, Nu=Nu)
-    return mpc_example(name, cfg).qp, f"example {name} (N = {cfg.N}, Nu = {cfg.Nu})"
+    return mpc_example(name, cfg).qp, f"example {name} (N = {cfg.N}, Nu = {cfg.Nu}{', ' + tag if tag else ''})"
 
 
 def load_problem_file(path):

@@ -91,16 +91,17 @@ def _scenario_from_args(args):
                              f"give --duration")
         ch["duration"] = traj.span
     mpc = {}
-    for name in ("N", "Nu", "q", "r"):
-        v = getattr(args, name)
+    for name in ("N", "Nu", "q", "r", "prediction"):
+        v = getattr(args, name, None)
         if v is not None:
             mpc[name] = v
-    if mpc:
+    if mpc.keys() - {"prediction"}:
         N, Nu = mpc.get("N", sc.mpc.N), mpc.get("Nu", sc.mpc.Nu)
         if Nu > N:
             flag = "--Nu" if "Nu" in mpc else "--N"
             raise UsageError(f"{flag}: control horizon Nu = {Nu} exceeds the prediction horizon N = {N}")
         check_mpc_size(N, Nu, f"--N {N} --Nu {Nu}")
+    if mpc:
         ch["mpc"] = replace(sc.mpc, **mpc)
     if args.solver:
         ch["solver"] = args.solver
@@ -170,6 +171,13 @@ SOLVER_TEXT = {
 
 CIRCUIT_BACKENDS = ("fmu", "emulator")
 
+PREDICTION_TEXT = {
+    "condensed": "the exact prediction of the linear error model (G of stacked A^i B products)",
+    "paper": "the paper's printed G (plain g = τB blocks; its lateral-error rows are zero, "
+             "so the MPC does not correct a lateral offset)",
+}
+"""What each ``--prediction`` means (``pdnn_circuit.loop.mpc``)."""
+
 
 def write_outputs(result, sc, out_dir, *, figures=True) -> dict:
     """log.csv, figures and summary.md of one run; returns the paths.
@@ -194,6 +202,7 @@ def write_outputs(result, sc, out_dir, *, figures=True) -> dict:
              f"QP solver: `{result.solver}`, {SOLVER_TEXT.get(result.solver, result.solver)}.", "",
              f"trajectory `{sc.trajectory}`, initial pose {tuple(round(v, 4) for v in sc.pose0)}, "
              f"N = {sc.mpc.N}, N_u = {sc.mpc.Nu}, q = {sc.mpc.q:g}, r = {sc.mpc.r:g}, τ = {sc.mpc.tau:g} s, "
+             f"{sc.mpc.prediction} prediction, "
              f"{circuit}, duration {sc.duration:g} s", "",
              "| quantity | value |", "|---|---|"]
     for k, v in s.items():
@@ -237,6 +246,8 @@ def _cmd_cosim(args) -> int:
         return code
     print(f"scenario     {sc.name} ({sc.trajectory}, {res.steps} samples of {res.tau:g} s)")
     print(f"solver       {res.solver}: {SOLVER_TEXT.get(res.solver, res.solver)}")
+    if sc.mpc.prediction != "condensed":
+        print(f"prediction   {sc.mpc.prediction}: {PREDICTION_TEXT[sc.mpc.prediction]}")
     print(f"tracking     rms {s['rms_position_error_m']:.4g} m, max {s['max_position_error_m']:.4g} m, "
           f"final {s['final_position_error_m']:.4g} m, max |θ_e| {s['max_abs_heading_error_rad']:.4g} rad")
     print(f"QPs          infeasible (softened) {s['infeasible_steps']}, failed {s['failed_steps']} "
@@ -252,6 +263,8 @@ def _cmd_cosim(args) -> int:
 
 
 def _cmd_reproduce(args) -> int:
+    from dataclasses import replace
+
     import numpy as np
 
     from pdnn_circuit.core.atomic import atomic_write, discard
@@ -274,6 +287,8 @@ def _cmd_reproduce(args) -> int:
     done = 0
     for scen, label, backends in runs:
         sc = load_scenario(default_scenario_path(scen))
+        if args.prediction is not None:
+            sc = sc.with_(mpc=replace(sc.mpc, prediction=args.prediction))
         for backend in backends:
             if show:
                 sys.stderr.write(f"[{done + 1}/{total}] {label} with {backend}\n")
@@ -288,7 +303,7 @@ def _cmd_reproduce(args) -> int:
                 code = EXIT_TOLERANCE
             st = res.log["settle_time_s"]
             rows.append({
-                "experiment": label, "solver": backend,
+                "experiment": label, "solver": backend, "prediction": sc.mpc.prediction,
                 "rms_position_error_m": s["rms_position_error_m"],
                 "max_position_error_m": s["max_position_error_m"],
                 "final_position_error_m": s["final_position_error_m"],
@@ -336,7 +351,7 @@ def _cmd_reproduce(args) -> int:
 def register(sub, circuit_args=common.circuit_args) -> None:
     """Add ``cosim`` and ``reproduce`` to the subparsers ``sub``."""
     from pdnn_circuit.loop.backends import BACKENDS
-    from pdnn_circuit.cli.common import finite_float, nonneg_int, output_args, pos_float, pos_int
+    from pdnn_circuit.cli.common import finite_float, nonneg_int, output_args, pos_float, pos_int, prediction_arg
     from pdnn_circuit.loop.trajectory import TRAJECTORIES
 
     p = sub.add_parser("cosim", help="closed-loop co-simulation of robot, MPC and circuit",
@@ -356,6 +371,7 @@ def register(sub, circuit_args=common.circuit_args) -> None:
     p.add_argument("--Nu", type=pos_int, help="control horizon")
     p.add_argument("--q", type=pos_float, help="state weight (Q = q I)")
     p.add_argument("--r", type=pos_float, help="increment weight (R = r I)")
+    prediction_arg(p, "the scenario's mpc.prediction, condensed unless it sets one")
     p.add_argument("--circuit", metavar="ideal|typical|FILE.toml", help="circuit specification")
     p.add_argument("--seed", type=nonneg_int, help="board seed")
     p.add_argument("--tol", type=pos_float, help="circuit settling tolerance (every backend checks it)")
@@ -374,6 +390,7 @@ def register(sub, circuit_args=common.circuit_args) -> None:
                    help="how to run the circuit (default fmu)")
     p.add_argument("--no-typical", action="store_true",
                    help="skip the circle with the typical non-ideal circuit (the slowest run)")
+    prediction_arg(p, "condensed")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     output_args(p)
     p.set_defaults(func=_cmd_reproduce)

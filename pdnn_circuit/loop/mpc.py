@@ -11,6 +11,24 @@ Decision variable: the input increments ``Δu ∈ R^{2N_u}``; inputs are held af
     W = 2(GᵀQG + R),  c = 2GᵀQ(f + g̃),
     E = [−T; T; −G; G],  b = [−u_min + U; u_max − U; −x_min + f + g̃; x_max − f − g̃],
     Δu_min ≤ Δu ≤ Δu_max.
+
+Two predictions (``MPCConfig.prediction``):
+
+``"condensed"`` (the default)
+    The exact prediction of the linear model: block ``G[j, i] = Σ_{l=0}^{j−i} A^l B``
+    (``i ≤ min(j, N_u − 1)``), the stacked products ``A^l B``.
+``"paper"``
+    The paper's G exactly as printed under (20): every nonzero block is the plain input
+    matrix ``g(x_e) = τ B_c`` (= ``B``), ``G[j, i] = g(x_e(k+j|k−1))`` for ``i ≤ j``, so
+    ``G = tril(1_{N×N_u}) ⊗ B``. An increment then acts on each predicted state only
+    through one step of ``B``, never through ``A``; since ``B``'s lateral row is zero, the
+    lateral-error rows of G are zero: the QP sees no effect of ``Δu`` on ``y_e`` and
+    cannot correct a lateral offset.
+
+Both use the same ``f + g̃``. The paper evaluates ``f(x_e) = A x_e`` and
+``g̃ = g u(k−1)`` along predicted states ``x_e(k+j|k−1)``; taken along the prediction with
+``u(k−1)`` held from the measured ``x_e(k)``, that sum is the condensed free response
+``A^{j+1} x_e(k) + Σ_{l≤j} A^l B u(k−1)``, so the two options differ only in G.
 """
 
 from __future__ import annotations
@@ -23,6 +41,7 @@ from pdnn_circuit.core.qp import QP
 
 __all__ = [
     "MPCConfig",
+    "PREDICTIONS",
     "PAPER_CIRCLE",
     "PAPER_LANE_CHANGE",
     "error_model",
@@ -32,6 +51,10 @@ __all__ = [
     "MPCProblem",
     "structural_pattern",
 ]
+
+
+PREDICTIONS = ("condensed", "paper")
+"""The predictions :class:`MPCConfig` offers (see the module docstring)."""
 
 
 def _bound(name, value, size, sign):
@@ -64,6 +87,9 @@ class MPCConfig:
     du_min, du_max : float or 2 values — bounds on each increment ``Δu``
     x_min, x_max : float or 3 values — bounds on predicted ``x_e`` (m, m, rad);
         ``±inf`` drops those rows from ``E``.
+    prediction : str — ``"condensed"`` (default: the exact prediction of the linear
+        model) or ``"paper"`` (the paper's printed G of plain ``g = τ B_c`` blocks, whose
+        lateral-error rows are zero); see the module docstring.
 
     Defaults are the paper's circle experiment: N = 3, N_u = 2, Q = I, R = 0.1 I,
     u ∈ [−1, 1], Δu ∈ [−0.1, 0.1], X ∈ [−1, 1].
@@ -80,8 +106,12 @@ class MPCConfig:
     du_max: tuple = 0.1
     x_min: tuple = -1.0
     x_max: tuple = 1.0
+    prediction: str = "condensed"
 
     def __post_init__(self):
+        if not isinstance(self.prediction, str) or self.prediction not in PREDICTIONS:
+            raise ValueError(f"prediction: unknown prediction {self.prediction!r} "
+                             f"(choose from {', '.join(PREDICTIONS)})")
         for name in ("N", "Nu"):
             v = getattr(self, name)
             if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or v < 1:
@@ -145,29 +175,47 @@ def error_model(v_r: float, omega_r: float, tau: float):
 
 @dataclass(frozen=True)
 class Prediction:
-    """Condensed prediction ``X = G Δu + f + g̃`` (20).
+    """Prediction ``X = G Δu + f + g̃`` (20).
 
     Attributes
     ----------
-    G : ndarray (3N, 2N_u) — ``G[j, i] = Σ_{l=i}^{j} A^{j−l} B`` (block rows j = 0..N−1)
+    G : ndarray (3N, 2N_u) — condensed: ``G[j, i] = Σ_{l=i}^{j} A^{j−l} B`` (block rows
+        j = 0..N−1, ``i ≤ min(j, N_u − 1)``); paper: ``G[j, i] = B`` there
     f : ndarray (3N,) — free response ``A^{j+1} x_e(k)``
     g : ndarray (3N,) — effect of holding ``u(k−1)``: ``Σ_{l=0}^{j} A^{j−l} B u(k−1)``
+    kind : str — ``"condensed"`` or ``"paper"`` (which G)
     """
 
     G: np.ndarray
     f: np.ndarray
     g: np.ndarray
+    kind: str = "condensed"
 
     def predict(self, du) -> np.ndarray:
         """Predicted errors ``X`` (3N,) for increments ``du`` (2N_u,)."""
         return self.G @ np.asarray(du, dtype=float) + self.f + self.g
 
 
-def prediction(A, B, x_e, u_prev, N: int, Nu: int) -> Prediction:
-    """Build the condensed prediction (20) of the linear error model.
+def prediction(A, B, x_e, u_prev, N: int, Nu: int, kind: str = "condensed") -> Prediction:
+    """Build the prediction (20) of the linear error model.
 
     ``x_e(k+j+1) = A x_e(k+j) + B u(k+j)``, ``u(k+j) = u(k−1) + Σ_{i≤min(j,N_u−1)} Δu(k+i)``.
+
+    Parameters
+    ----------
+    A : array_like (n_x, n_x), B : array_like (n_x, n_u) — the discrete model
+    x_e : array_like (n_x,) — state at sample k
+    u_prev : array_like (n_u,) — input ``u(k−1)``
+    N, Nu : int — prediction and control horizons
+    kind : str — ``"condensed"`` (exact: blocks ``Σ A^l B``) or ``"paper"`` (the paper's
+        printed G: plain ``B`` blocks); ``f`` and ``g̃`` are the same for both
+
+    Returns
+    -------
+    Prediction
     """
+    if kind not in PREDICTIONS:
+        raise ValueError(f"prediction: unknown prediction {kind!r} (choose from {', '.join(PREDICTIONS)})")
     A = np.asarray(A, dtype=float)
     B = np.asarray(B, dtype=float)
     x_e = np.asarray(x_e, dtype=float)
@@ -185,10 +233,10 @@ def prediction(A, B, x_e, u_prev, N: int, Nu: int) -> Prediction:
     G = np.zeros((nx * N, nu * Nu))
     for j in range(N):           # block row: x(k+j+1)
         for i in range(min(j + 1, Nu)):  # Δu(k+i) acts on u(k+i) ... u(k+j)
-            G[nx * j:nx * (j + 1), nu * i:nu * (i + 1)] = S[j - i]
+            G[nx * j:nx * (j + 1), nu * i:nu * (i + 1)] = S[j - i] if kind == "condensed" else B
     f = np.concatenate([powers[j + 1] @ x_e for j in range(N)])
     g = np.concatenate([S[j] @ u_prev for j in range(N)])
-    return Prediction(G=G, f=f, g=g)
+    return Prediction(G=G, f=f, g=g, kind=kind)
 
 
 @dataclass(frozen=True)
@@ -230,7 +278,7 @@ def build_qp(x_e, u_prev, v_r: float, omega_r: float, config: MPCConfig = PAPER_
     x_e : array_like (3,) — tracking error ``(x_e, y_e, θ_e)`` (m, m, rad), eq. (3)
     u_prev : array_like (2,) — previous error-model input ``u_e(k−1)``
     v_r, omega_r : float — reference speed (m/s) and angular rate (rad/s) at the sample
-    config : MPCConfig
+    config : MPCConfig — horizons, weights, bounds, τ and the prediction (condensed or paper)
     soften_state : bool
         Drop the state-bound rows ``x_min ≤ X ≤ x_max`` (the fallback for a sample whose
         state constraints cannot be met, e.g. an initial error outside the bounds).
@@ -245,7 +293,7 @@ def build_qp(x_e, u_prev, v_r: float, omega_r: float, config: MPCConfig = PAPER_
         raise ValueError("x_e: tracking error and previous input must be finite")
     N, Nu = config.N, config.Nu
     A, B = error_model(v_r, omega_r, config.tau)
-    pred = prediction(A, B, x_e, u_prev, N, Nu)
+    pred = prediction(A, B, x_e, u_prev, N, Nu, config.prediction)
     G, fg = pred.G, pred.f + pred.g
     W = 2.0 * (config.q * G.T @ G + config.r * np.eye(2 * Nu))
     c = 2.0 * config.q * G.T @ fg

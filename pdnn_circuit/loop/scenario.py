@@ -16,6 +16,7 @@ Layout (unknown keys are errors naming the key)::
     [mpc]                                 # MPCConfig fields: N, Nu, q, r, tau, u_min ...
     N = 3
     Nu = 2
+    # prediction = "paper"                # "condensed" (default) or the paper's printed G
     [solver]
     backend = "fmu"                       # fmu | emulator | slsqp | osqp
     tol = 1e-6                            # circuit settling tolerance
@@ -196,6 +197,10 @@ def scenario_from_mapping(data: dict, *, source: str = "<mapping>", base_dir: st
     if extra:
         raise ValueError(f"mpc.{extra[0]}: unknown key (allowed: {', '.join(sorted(_MPC_KEYS))})")
     for k, v in mpc.items():
+        if k == "prediction":  # the one string key; MPCConfig names the allowed values
+            if not isinstance(v, str):
+                raise ValueError(f"mpc.prediction: must be a string (condensed or paper), got {v!r}")
+            continue
         _mpc_value(k, v)
     try:
         kw["mpc"] = MPCConfig(**mpc)
