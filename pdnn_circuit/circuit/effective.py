@@ -1,10 +1,15 @@
 """The projection equation a non-ideal circuit actually solves, read off its components.
 
-With gain errors, offsets and threshold errors (but no saturation, soft knee or slew
-limit active at the equilibrium), every summer and multiplier is affine, so the
-circuit's equilibrium satisfies a perturbed projection equation (31)::
+With gain errors, offsets, threshold errors and quantised weights (but no saturation,
+input clip or slew limit active at the equilibrium), every summer and multiplier is
+affine, so the circuit's equilibrium satisfies a perturbed projection equation (31)::
 
-    P_Ω̃(z − (M̃ z + p̃)) = z,     d = D⁻¹(z − δ) / κ
+    L_Ω̃(z − (M̃ z + p̃)) = z,     d = D⁻¹(z − δ) / κ
+
+where ``L`` is the limiters' transfer: the projection ``P_Ω̃`` for a hard clip, or with a
+soft knee of width κ_n the smooth clip ``lo + κ_n·softplus((x − lo)/κ_n) −
+κ_n·softplus((x − hi)/κ_n)`` the emulator's limiters use. Poles, slew limits and overdrive
+recovery do not move an equilibrium (every lag rests at its target).
 
 with ``(M̃, p̃, Ω̃, D, δ)`` computed here from the realised component values only — not
 from a simulation. :func:`solve_projection` solves it by a semismooth Newton method,
@@ -39,6 +44,7 @@ class EffectiveLVI:
     D : ndarray (k, k) — ``z = D v + δ``
     delta : ndarray (k,)
     kappa : float — V per problem unit
+    knee : float — the limiters' soft-knee width, V (0: hard clip)
     """
 
     M: np.ndarray
@@ -48,10 +54,17 @@ class EffectiveLVI:
     D: np.ndarray
     delta: np.ndarray
     kappa: float
+    knee: float = 0.0
 
     def to_d(self, z) -> np.ndarray:
         """Integrator outputs in problem units for a solution ``z``."""
         return np.linalg.solve(self.D, z - self.delta) / self.kappa
+
+    def solve(self, z0=None, *, tol=1e-13, max_iter=100) -> np.ndarray:
+        """The solution ``z`` of the perturbed equation with the limiters' own transfer
+        (:func:`solve_projection` with this board's knee)."""
+        return solve_projection(self.M, self.p, self.lo, self.hi, z0, tol=tol, max_iter=max_iter,
+                                knee=self.knee)
 
 
 def effective_lvi(model: CircuitModel, b: int = 0) -> EffectiveLVI:
@@ -82,15 +95,32 @@ def effective_lvi(model: CircuitModel, b: int = 0) -> EffectiveLVI:
     Mt = I - At @ Dinv
     pt = At @ Dinv @ delta - at
     return EffectiveLVI(M=Mt, p=pt, lo=model.lo_v[b].copy(), hi=model.hi_v[b].copy(), D=D,
-                        delta=delta, kappa=model.kappa)
+                        delta=delta, kappa=model.kappa, knee=float(R.spec.lim_knee))
 
 
-def solve_projection(M, p, lo, hi, z0=None, *, tol=1e-13, max_iter=100):
-    """Solve ``P_[lo,hi](z − (Mz + p)) = z`` by semismooth Newton with backtracking.
+def _limiter(x, lo, hi, knee):
+    """The limiters' transfer and its derivative: the projection (knee 0) or the soft clip
+    of the emulator (:func:`pdnn_circuit.circuit.emulator` ``_soft_clip``'s formula)."""
+    if knee <= 0:
+        return np.clip(x, lo, hi), ((x > lo) & (x < hi)).astype(float)
+    out, slope = x.copy(), np.ones_like(x)
+    fl, fh = np.isfinite(lo), np.isfinite(hi)
+    zl = np.where(fl, (x - lo) / knee, 0.0)
+    zh = np.where(fh, (x - hi) / knee, 0.0)
+    out = np.where(fl, lo + knee * np.logaddexp(0.0, zl), out)
+    out = out - np.where(fh, knee * np.logaddexp(0.0, zh), 0.0)
+    sig = lambda z: 0.5 * (1.0 + np.tanh(0.5 * z))  # noqa: E731 - the logistic function, overflow-free
+    slope = np.where(fl, sig(zl), slope) - np.where(fh, sig(zh), 0.0)
+    return out, slope
 
-    The residual ``F(z) = z − P(z − Mz − p)`` is piecewise linear; its generalised
-    Jacobian is ``I − S(I − M)`` with ``S`` the diagonal of unclipped components.
-    Returns ``z``; raises ``RuntimeError`` if it does not converge.
+
+def solve_projection(M, p, lo, hi, z0=None, *, tol=1e-13, max_iter=100, knee=0.0):
+    """Solve ``L_[lo,hi](z − (Mz + p)) = z`` by (semismooth) Newton with backtracking.
+
+    ``L`` is the projection ``P`` (``knee = 0``) or the soft clip of width ``knee`` (V).
+    The residual ``F(z) = z − L(z − Mz − p)`` has the (generalised) Jacobian
+    ``I − S(I − M)`` with ``S`` the diagonal of the limiters' slopes (1 where unclipped
+    for the projection). Returns ``z``; raises ``RuntimeError`` if it does not converge.
     """
     M = np.asarray(M, float)
     k = M.shape[0]
@@ -98,7 +128,7 @@ def solve_projection(M, p, lo, hi, z0=None, *, tol=1e-13, max_iter=100):
     z = np.zeros(k) if z0 is None else np.asarray(z0, float).copy()
 
     def F(z):
-        return z - np.clip(z - M @ z - p, lo, hi)
+        return z - _limiter(z - M @ z - p, lo, hi, knee)[0]
 
     f = F(z)
     for _ in range(max_iter):
@@ -106,7 +136,7 @@ def solve_projection(M, p, lo, hi, z0=None, *, tol=1e-13, max_iter=100):
         if nf <= tol * max(1.0, np.linalg.norm(z)):
             return z
         w = z - M @ z - p
-        S = ((w > lo) & (w < hi)).astype(float)
+        S = _limiter(w, lo, hi, knee)[1]
         J = I - S[:, None] * (I - M)
         dz = np.linalg.lstsq(J, -f, rcond=None)[0]
         t = 1.0
@@ -119,4 +149,4 @@ def solve_projection(M, p, lo, hi, z0=None, *, tol=1e-13, max_iter=100):
         z, f = zn, fn
     if np.linalg.norm(f) <= 1e3 * tol * max(1.0, np.linalg.norm(z)):
         return z
-    raise RuntimeError(f"semismooth Newton did not converge (‖F‖ = {np.linalg.norm(f):.3g})")
+    raise RuntimeError(f"Newton did not converge (‖F‖ = {np.linalg.norm(f):.3g})")

@@ -23,7 +23,7 @@ import numpy as np
 
 from pdnn_circuit.circuit.board import Board, lower
 from pdnn_circuit.circuit.realization import NO_LAGS, Realization, realize_like
-from pdnn_circuit.circuit.roles import STATE_ROLES, SUMMER_ROLES
+from pdnn_circuit.circuit.roles import STATE_ROLES
 from pdnn_circuit.circuit.scaling import Headroom, choose_scale
 from pdnn_circuit.circuit.spec import get_spec
 from pdnn_circuit.core.lvi import LVI
@@ -268,7 +268,7 @@ class CircuitModel:
         the nets (V) and the integrators' input ``ri`` (``r`` behind the op-amp pole). At fixed ``d`` the lags form the feed-forward chain
         mA → Md → s → q → e → mB → MTe → r → ri, so each is solved with its target known.
         """
-        k, B = self.k, self.B
+        k = self.k
         v = y[:, :k]
         Y = y.copy() if (ha is not None or rest) else y
         F = np.zeros_like(y)
