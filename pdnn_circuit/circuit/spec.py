@@ -40,6 +40,13 @@ _LAYOUT = {
 }
 _FIELD_KEY = {f: f"{sec}.{key}" for sec, keys in _LAYOUT.items() for key, f in keys.items()}
 
+_UNITS = {"lam": "s", "int_offset": "V", "slew_rate": "V/s", "int_gbw": "Hz", "sum_offset": "V", "gbw": "Hz",
+          "mul_offset": "V", "mul_input_range": "V", "mul_bandwidth": "Hz", "mul_slew_rate": "V/s",
+          "lim_threshold_tol": "V", "lim_knee": "V", "lim_recovery": "s", "rail": "V", "scale": "V/unit",
+          "mul_bits": "bits"}
+_PART = {"integrator": "integrators", "summer": "summers", "multiplier": "multipliers", "limiter": "limiters",
+         "signals": "signals"}
+
 MULTIPLIER_KINDS = ("mdac", "analog")
 """``multiplier.kind``: a multiplying DAC (the weight is a digital code, the signal its
 reference input) or a four-quadrant analog multiplier (the weight is a voltage ``Y``)."""
@@ -216,6 +223,35 @@ class CircuitSpec:
 
     def to_dict(self) -> dict:
         return asdict(self)
+
+    def parts(self) -> list:
+        """The spec as a parts list: one row per value, ``{"part", "key", "value", "unit",
+        "ideal"}`` — ``key`` the TOML key (``multiplier.bandwidth``), ``ideal`` whether the
+        value is the ideal component's (the effect is off; None for values that are not an
+        effect: λ, the kind, the scaling)."""
+        off = CircuitSpec()
+        rows = []
+        for sec, keys in _LAYOUT.items():
+            for key, f in keys.items():
+                v = getattr(self, f)
+                rows.append({"part": _PART[sec], "key": f"{sec}.{key}", "value": v, "unit": _UNITS.get(f, ""),
+                             "ideal": None if f in ("lam", "scale", "headroom", "mul_kind") else v == getattr(off, f)})
+        return rows
+
+    def parts_text(self) -> str:
+        """:meth:`parts` as an aligned text table (``off`` marks an effect switched off)."""
+        def fmt(v):
+            if isinstance(v, str):
+                return v
+            if math.isinf(v):
+                return "inf"
+            return f"{v:g}"
+
+        out = [f"circuit      {self.name}: parts and values (off = ideal, the effect is not modelled)"]
+        for r in self.parts():
+            mark = "  off" if r["ideal"] else ""
+            out.append(f"  {r['part']:12s} {r['key']:26s} {fmt(r['value']):>12s} {r['unit']:7s}{mark}")
+        return "\n".join(out)
 
     def to_toml(self) -> str:
         """The spec as TOML text in the layout :func:`load_spec` reads."""

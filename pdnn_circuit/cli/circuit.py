@@ -33,6 +33,7 @@ examples:
   pdnn-circuit report --N 3 --Nu 2
   pdnn-circuit report --N 3 --Nu 2 --json
   pdnn-circuit report --Nu 2 --sweep 3:30 --plot counts.png
+  pdnn-circuit report --circuit analog-multiplier      (the parts and values of a spec)
 """
 
 _EPILOG_SIMULATE = """\
@@ -96,6 +97,14 @@ def _cmd_report(args) -> int:
         listing = _netlist_listing(args.N, args.Nu, args.list, args.sparse)
     elif args.sparse:
         raise cli.UsageError("report: --sparse needs --list NEURONS")
+    spec = None
+    if args.circuit is not None:
+        from pdnn_circuit.circuit.spec import get_spec
+
+        try:
+            spec = get_spec(args.circuit)
+        except ValueError as exc:
+            raise cli.UsageError(f"--circuit: {exc}") from None
     rep = complexity_report(args.N, args.Nu)
     sweep = complexity_sweep(*sweep_range, args.Nu) if sweep_range else None
     if sweep is not None and args.plot:
@@ -106,6 +115,8 @@ def _cmd_report(args) -> int:
             out.update(sweep.to_dict())
         if listing is not None:
             out["listing"] = listing
+        if spec is not None:
+            out["parts"] = {"circuit": spec.name, "rows": spec.parts()}
         if args.plot:
             out["plot"] = args.plot
         cli.emit_json(out)
@@ -116,6 +127,11 @@ def _cmd_report(args) -> int:
             parts.append("```\n" + listing + "\n```")
         if sweep is not None:
             parts.append(sweep.to_markdown())
+        if spec is not None:
+            rows = ["| part | key | value | unit | |", "|---|---|---|---|---|"]
+            rows += [f"| {r['part']} | `{r['key']}` | {r['value']} | {r['unit']} | {'off' if r['ideal'] else ''} |"
+                     for r in spec.parts()]
+            parts.append(f"Parts of `{spec.name}`:\n\n" + "\n".join(rows))
         if args.plot:
             parts.append(f"![component and operation counts]({args.plot})")
         print("\n\n".join(parts))
@@ -127,6 +143,9 @@ def _cmd_report(args) -> int:
     if sweep is not None:
         print()
         print(sweep.to_text())
+    if spec is not None:
+        print()
+        print(spec.parts_text())
     if args.plot:
         print(f"plot         {args.plot}")
     return cli.EXIT_OK
@@ -237,6 +256,8 @@ def register(sub, circuit_args=cli.circuit_args) -> None:
     p.add_argument("--list", metavar="NEURONS", help="also list the netlist's components of these neurons "
                    "(e.g. 1,5 or all), per kind with their nets")
     p.add_argument("--sparse", action="store_true", help="list the sparse netlist (with --list)")
+    p.add_argument("--circuit", default=None, metavar="ideal|typical|analog-multiplier|FILE.toml",
+                   help="also list the parts and values of this circuit specification")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     cli.output_args(p, progress=False)
     p.set_defaults(func=_cmd_report)

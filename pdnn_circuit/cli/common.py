@@ -213,7 +213,7 @@ def want_progress(args) -> bool:
 # ------------------------------------------------------------- the circuit
 def circuit_args(p, default: str = "ideal") -> None:
     """Add ``--circuit`` (a preset name or a TOML file; default ``default``) and ``--seed``."""
-    p.add_argument("--circuit", default=default, metavar="ideal|typical|FILE.toml",
+    p.add_argument("--circuit", default=default, metavar="ideal|typical|analog-multiplier|FILE.toml",
                    help=f"circuit specification: a preset name or a TOML file (default: {default})")
     p.add_argument("--seed", type=nonneg_int, default=0, help="seed of the sampled component values (default 0)")
 

@@ -372,7 +372,7 @@ def register(sub, circuit_args=common.circuit_args) -> None:
     p.add_argument("--q", type=pos_float, help="state weight (Q = q I)")
     p.add_argument("--r", type=pos_float, help="increment weight (R = r I)")
     prediction_arg(p, "the scenario's mpc.prediction, condensed unless it sets one")
-    p.add_argument("--circuit", metavar="ideal|typical|FILE.toml", help="circuit specification")
+    p.add_argument("--circuit", metavar="ideal|typical|analog-multiplier|FILE.toml", help="circuit specification")
     p.add_argument("--seed", type=nonneg_int, help="board seed")
     p.add_argument("--tol", type=pos_float, help="circuit settling tolerance (every backend checks it)")
     p.add_argument("--out", metavar="DIR", help="output folder (default results/<scenario>/; created if missing, "

@@ -39,8 +39,30 @@ def test_report_sweep_plot(solve_cli, tmp_path):
     assert r.code == 0 and "ops dense" in r.out
 
 
+def test_report_lists_the_parts_of_a_spec(solve_cli, tmp_path):
+    r = solve_cli(["report", "--circuit", "analog-multiplier", "--json"])
+    assert r.code == 0, r.err
+    parts = json.loads(r.out)["parts"]
+    rows = {row["key"]: row for row in parts["rows"]}
+    assert parts["circuit"] == "analog-multiplier"
+    assert rows["multiplier.kind"]["value"] == "analog" and rows["multiplier.bandwidth"]["value"] == 1e6
+    assert rows["multiplier.bandwidth"]["unit"] == "Hz" and rows["multiplier.bandwidth"]["ideal"] is False
+    # every key of the TOML layout is listed, once
+    assert len(rows) == len(parts["rows"]) == sum(1 for line in PRESETS["ideal"].to_toml().splitlines()
+                                                  if " = " in line and not line.startswith("name"))
+    f = tmp_path / "board.toml"
+    f.write_text('preset = "typical"\n[limiter]\nrecovery = 2e-7\n')
+    r = solve_cli(["report", "--circuit", f])
+    assert r.code == 0 and "limiter.recovery" in r.out and "2e-07" in r.out
+    assert "multiplier.slew_rate" in r.out and "off" in r.out  # typical has no multiplier slew limit
+    r = solve_cli(["report", "--circuit", "ideal"])
+    assert all(line.rstrip().endswith("off") for line in r.out.splitlines()
+               if line.startswith("  ") and "multiplier.bandwidth" in line)
+
+
 @pytest.mark.parametrize("argv", [["report", "--sweep", "9:3"], ["report", "--plot", "x.png"],
-                                  ["report", "--N", "2", "--Nu", "3"], ["report", "--N", "0"]])
+                                  ["report", "--N", "2", "--Nu", "3"], ["report", "--N", "0"],
+                                  ["report", "--circuit", "no-such-part"]])
 def test_report_bad_input(solve_cli, argv):
     r = solve_cli(argv)
     assert r.code == 2 and r.out == "" and len(r.err.strip().splitlines()) == 1
