@@ -4,13 +4,14 @@
 component values of ``B`` boards programmed with an LVI's ``M, p, lo, hi`` at a signal
 scale κ (V per unit); :func:`prepare` lowers a problem (:func:`~pdnn_circuit.circuit.board.lower`)
 and :func:`program` wraps a board, or drawn boards with new inputs. Its state is
-the integrator outputs (V) and, when the summers have finite bandwidth, the summer
-outputs. Time runs in units of the nominal λ; with every non-ideality off the
-right-hand side is exactly eq. (32).
+the integrator outputs (V) and the lags of the effects that are on: summer outputs
+(finite summer GBW), the integrators' op-amp poles, the limiters' stored overdrive and
+the multiplier outputs (docs/circuit-model.md, "State"). Time runs in units of the
+nominal λ; with every non-ideality off the right-hand side is exactly eq. (32).
 
 Settling: the run stops when the circuit is quiescent, ``‖λ ḋ‖₂ ≤ tol·κ`` over the
 integrator outputs (they no longer move by more than ``tol`` problem units per λ) —
-with summer poles, the lags ``τ ẋ = target − x`` (V) of the summer outputs count too. For
+with lags, their ``τ ẋ = target − x`` (V) count too. For
 an ideal circuit this bounds the projection residual by ``tol`` (see :mod:`pdnn`).
 """
 
