@@ -66,7 +66,14 @@ def test_fmu_and_emulator_agree_under_scaled_programming(gcc):
 
     probs = [build_qp([0.05, -0.1, 0.05], [0.0, 0.0], 1.0, 0.0, PAPER_LANE_CHANGE),
              build_qp([0.04, -0.09, 0.04], [0.01, 0.0], 1.0, 0.02, PAPER_LANE_CHANGE)]
-    fmu, emu = FMUBackend("typical", record=False), EmulatorBackend("typical", record=False)
+    import math
+
+    from pdnn_circuit.circuit.spec import get_spec
+
+    # the typical board's range-1 multipliers, with the parts both cores model (no multiplier or
+    # integrator op-amp poles, exact weights)
+    spec = get_spec("typical").with_(mul_bandwidth=math.inf, int_gbw=math.inf, mul_bits=math.inf)
+    fmu, emu = FMUBackend(spec, record=False), EmulatorBackend(spec, record=False)
     from pdnn_circuit.core.baselines import available
 
     ref = DigitalBackend("osqp" if available("osqp") else "slsqp")
