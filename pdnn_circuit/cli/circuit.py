@@ -8,7 +8,8 @@ Registered into ``pdnn-circuit`` by :func:`register` (called from
   it is not (``--t-end`` too short, budget spent, diverged).
 * ``montecarlo``: 0 when the run completed — the fraction of instances that settled is
   a *result* (``settled_fraction``), not a failure of the command; 3 only when no
-  instance settled at all.
+  instance settled at all. The closed-loop mode (``--scenario``,
+  :mod:`pdnn_circuit.cli.loop_montecarlo`): 3 when some board could not be judged.
 
 Invalid input (bad circuit TOML, unknown nets, bad ranges) gives exit 2 with one line
 naming the offending key.
@@ -197,9 +198,13 @@ def _cmd_simulate(args) -> int:
 
 # ------------------------------------------------------------------ montecarlo
 def _cmd_montecarlo(args) -> int:
+    from pdnn_circuit.cli import loop_montecarlo
     from pdnn_circuit.core import limits
     from pdnn_circuit.studies.montecarlo import monte_carlo
 
+    if args.scenario is not None:  # the closed-loop mode
+        return loop_montecarlo.run(args)
+    loop_montecarlo.resolve_qp_defaults(args)
     _check_outputs(args, "plot")
     limits.check("MAX_SAMPLES", args.samples, f"--samples {args.samples}")
     limits.check("MAX_CHUNK", args.chunk, f"--chunk {args.chunk}")
@@ -226,6 +231,8 @@ def _cmd_montecarlo(args) -> int:
 # -------------------------------------------------------------------- register
 def register(sub, circuit_args=cli.circuit_args) -> None:
     """Add ``report``, ``simulate`` and ``montecarlo`` to the subparsers ``sub``."""
+    from pdnn_circuit.cli import loop_montecarlo
+
     fmt = argparse.RawDescriptionHelpFormatter
     p = sub.add_parser("report", help="component and operation counts: paper vs netlist (dense/sparse)",
                        epilog=_EPILOG_REPORT, formatter_class=fmt)
@@ -260,8 +267,9 @@ def register(sub, circuit_args=cli.circuit_args) -> None:
     cli.output_args(p)
     p.set_defaults(func=_cmd_simulate)
 
-    p = sub.add_parser("montecarlo", help="Monte Carlo over circuit instances: solution error, settling time",
-                       epilog=_EPILOG_MC, formatter_class=fmt)
+    p = sub.add_parser("montecarlo", help="Monte Carlo over circuit instances: solution error, settling time; "
+                       "closed-loop tracking-error yield (--scenario)",
+                       epilog=_EPILOG_MC + "\n" + loop_montecarlo.EPILOG, formatter_class=fmt)
     cli.problem_args(p, default="paper-circle", show_horizons=False)
     circuit_args(p, default="typical")
     p.add_argument("--samples", type=cli.pos_int, default=1000, help="circuit instances (default 1000)")
@@ -274,4 +282,7 @@ def register(sub, circuit_args=cli.circuit_args) -> None:
     p.add_argument("--plot", metavar="FILE.png", help="histograms of error and settling time")
     p.add_argument("--json", action="store_true", help="print one JSON object (no progress bar)")
     cli.output_args(p)
-    p.set_defaults(func=_cmd_montecarlo)
+    loop_montecarlo.add_args(p)
+    # None: the QP mode's defaults are filled in later (loop_montecarlo.QP_DEFAULTS), the
+    # closed-loop mode takes the scenario's
+    p.set_defaults(func=_cmd_montecarlo, **{k: None for k in loop_montecarlo.QP_DEFAULTS})

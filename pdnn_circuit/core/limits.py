@@ -13,6 +13,7 @@ name                    default    what it bounds
 ``MAX_SWEEP``           100        horizons N in one ``report --sweep``
 ``MAX_SAMPLES``         100000     Monte Carlo instances (``montecarlo --samples``)
 ``MAX_CHUNK``           10000      instances in one batched transient (``--chunk``)
+``MAX_BOARDS``          10000      closed-loop Monte Carlo boards (``montecarlo --boards``)
 ``MAX_COSIM_SAMPLES``   100000     closed-loop samples, duration / τ (``cosim --duration``)
 ``MAX_T_LAMBDA``        1e7        circuit time of one run in units of λ (``--t-end``, ``--t-max``)
 ======================  =========  ==========================================================
@@ -27,13 +28,14 @@ import math
 import os
 
 __all__ = ["LimitError", "LIMITS", "MAX_K", "MAX_REPORT_K", "MAX_SWEEP", "MAX_SAMPLES", "MAX_CHUNK",
-           "MAX_COSIM_SAMPLES", "MAX_T_LAMBDA", "get", "check", "mpc_k", "env_name", "help_text"]
+           "MAX_BOARDS", "MAX_COSIM_SAMPLES", "MAX_T_LAMBDA", "get", "check", "mpc_k", "env_name", "help_text"]
 
 MAX_K = 2000
 MAX_REPORT_K = 800
 MAX_SWEEP = 100
 MAX_SAMPLES = 100_000
 MAX_CHUNK = 10_000
+MAX_BOARDS = 10_000
 MAX_COSIM_SAMPLES = 100_000
 MAX_T_LAMBDA = 1e7
 
@@ -43,6 +45,7 @@ LIMITS = {
     "MAX_SWEEP": (MAX_SWEEP, "horizons in one report --sweep"),
     "MAX_SAMPLES": (MAX_SAMPLES, "Monte Carlo instances"),
     "MAX_CHUNK": (MAX_CHUNK, "instances per batched transient"),
+    "MAX_BOARDS": (MAX_BOARDS, "closed-loop Monte Carlo boards"),
     "MAX_COSIM_SAMPLES": (MAX_COSIM_SAMPLES, "closed-loop samples (duration / tau)"),
     "MAX_T_LAMBDA": (MAX_T_LAMBDA, "circuit time of one run, in units of lambda"),
 }

@@ -10,7 +10,8 @@ import pytest
 
 from pdnn_circuit.loop.trajectory import CsvTrajectory
 
-LIMIT_NAMES = ("MAX_K", "MAX_REPORT_K", "MAX_SWEEP", "MAX_SAMPLES", "MAX_CHUNK", "MAX_COSIM_SAMPLES", "MAX_T_LAMBDA")
+LIMIT_NAMES = ("MAX_K", "MAX_REPORT_K", "MAX_SWEEP", "MAX_SAMPLES", "MAX_CHUNK", "MAX_BOARDS", "MAX_COSIM_SAMPLES",
+               "MAX_T_LAMBDA")
 
 
 def one_error_line(res, *needles):

@@ -19,6 +19,8 @@ class EmulatorBackend(Backend):
     ----------
     circuit : preset name, TOML path or CircuitSpec
     seed : int — the board's component values
+    board : int — which board of the seed (board ``b`` is drawn from ``(seed, b)``, as in
+        :func:`~pdnn_circuit.circuit.realization.realize`; board 0 is the one ``solve --seed`` runs)
     tol : float — settling tolerance (problem units)
     record : bool — keep every sample's transient (for the convergence figure)
     warm_start : bool — start each sample from the previous integrator outputs
@@ -28,7 +30,7 @@ class EmulatorBackend(Backend):
     is_circuit = True
 
     def __init__(self, circuit="ideal", *, seed=0, tol=1e-6, record=True, warm_start=True,
-                 lam=None, max_wall=30.0):
+                 lam=None, max_wall=30.0, board=0):
         from pdnn_circuit.circuit.spec import get_spec
 
         self.spec = get_spec(circuit)
@@ -36,6 +38,9 @@ class EmulatorBackend(Backend):
             self.spec = self.spec.with_(lam=float(lam))
         self.seed, self.tol, self.record, self.warm = seed, float(tol), record, warm_start
         self.max_wall = max_wall
+        if isinstance(board, bool) or not isinstance(board, (int, np.integer)) or board < 0:
+            raise ValueError(f"board: must be an integer ≥ 0, got {board!r}")
+        self.board = int(board)
         self._real = None
         self._kappa = None
         self._d = None
@@ -43,9 +48,12 @@ class EmulatorBackend(Backend):
 
     def _board(self, lvi):
         from pdnn_circuit.circuit.emulator import prepare
+        from pdnn_circuit.circuit.realization import realize
 
         if self._real is None or self._real.k != lvi.k:
-            self._real = prepare(lvi, self.spec.with_(scale=1.0), seed=self.seed).real
+            lowered = prepare(lvi, self.spec.with_(scale=1.0), seed=self.seed)
+            self._real = (lowered.real if self.board == 0 else
+                          realize(lowered.netlist, lowered.spec, seed=self.seed, batch=1, start=self.board))
             self._kappa = closed_loop_kappa(self.spec, lvi)
             self._d = None
         return self._real, self._kappa
