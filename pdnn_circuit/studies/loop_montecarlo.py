@@ -239,7 +239,7 @@ class LoopMonteCarloResult:
                 lo, hi = lo - max(abs(lo), 1e-9) * 1e-3, hi + max(abs(hi), 1e-9) * 1e-3
             bins = np.linspace(lo, hi, min(40, max(6, both.size // 3)) + 1)
             ax.hist([ok, bad], bins=bins, stacked=True, color=["C0", "C3"],
-                    label=[f"ok ({ok.size})", f"failed samples ({bad.size})"])
+                    label=[f"ok ({ok.size})", f"failed: a sample not solved ({bad.size})"])
         if self.target is not None:
             ax.axvline(self.target, color="k", ls="--", lw=1.2, label=f"target {self.target:g} m")
         if self.reference:
@@ -248,7 +248,7 @@ class LoopMonteCarloResult:
         ax.set_xlabel(f"{self.metric} position error, m")
         ax.set_ylabel("boards")
         ax.set_title(f"tracking error over {self.boards} boards" + (f" ({n_err} not judged)" if n_err else ""))
-        ax.legend(fontsize=8)
+        ax.legend(fontsize=8, loc="best", framealpha=0.8)
         ax.grid(True, alpha=0.3)
         ax = axes[1]
         if ok.size:  # fraction of all boards that are ok and within x: equals the yield at the target
