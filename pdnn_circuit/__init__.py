@@ -9,6 +9,7 @@ CircuitSpec, get_spec, PRESETS : circuit specifications (``ideal``, ``typical``,
 build_netlist, Netlist : Fig. 1 as data
 simulate, monte_carlo, complexity_report : transients, tolerance studies, counts
 run_closed_loop, load_scenario : the closed-loop co-simulation
+loop_monte_carlo : the closed loop over sampled boards: tracking-error distribution and yield
 export_fmu (in ``pdnn_circuit.export.fmu``), spice_deck, modelica_model : the exporters
 precondition : Ruiz preconditioning of a QP before it is programmed
 """
@@ -18,6 +19,7 @@ from pdnn_circuit.loop.cosim import run_closed_loop
 from pdnn_circuit.core.lvi import LVI
 from pdnn_circuit.export.modelica import modelica_model
 from pdnn_circuit.studies.montecarlo import monte_carlo
+from pdnn_circuit.studies.loop_montecarlo import loop_monte_carlo
 from pdnn_circuit.loop.mpc import PAPER_CIRCLE, PAPER_LANE_CHANGE, MPCConfig, build_qp
 from pdnn_circuit.circuit.netlist import Netlist, build_netlist
 from pdnn_circuit.circuit.solve import solve
@@ -51,6 +53,7 @@ __all__ = [
     "complexity_report",
     "run_closed_loop",
     "load_scenario",
+    "loop_monte_carlo",
     "spice_deck",
     "modelica_model",
     "precondition",

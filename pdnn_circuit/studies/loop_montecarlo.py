@@ -167,8 +167,8 @@ class LoopMonteCarloResult:
                                 "method": self.interval} if ci else None),
             "distribution": stats,
             "reference": self.reference,
-            "failures": [{"board": b, "status": next(r["status"] for r in self.rows if r["board"] == b),
-                          "reason": why} for b, why in self.reasons().items()],
+            "failures": [{"board": r["board"], "status": r["status"], "reason": r["reason"]}
+                         for r in self.rows if r["status"] != "ok"],
             "rows": self.rows,
             "wall_time_s": self.wall_time,
             **self.extra,
