@@ -28,13 +28,14 @@ import csv
 import math
 import sys
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
 from pdnn_circuit.studies.montecarlo import summary_stats
 
-__all__ = ["LoopMonteCarloResult", "loop_monte_carlo", "yield_interval", "METRICS", "INTERVALS", "ROW_COLUMNS"]
+__all__ = ["LoopMonteCarloResult", "loop_monte_carlo", "yield_interval", "METRICS", "INTERVALS", "ROW_COLUMNS",
+           "STATUSES"]
 
 METRICS = {"rms": "rms_position_error_m", "max": "max_position_error_m", "final": "final_position_error_m"}
 """Tracking-error metric name → the per-board column it reads (metres)."""
@@ -49,6 +50,7 @@ ROW_COLUMNS = ("board", "seed", "status", "meets_target", "rms_position_error_m"
 """Columns of a per-board row (and of ``boards.csv``)."""
 
 STATUSES = ("ok", "failed", "error")
+"""A board's status (see the module docstring)."""
 
 
 def yield_interval(k: int, n: int, confidence: float = 0.95, method: str = "clopper-pearson") -> tuple:
@@ -117,20 +119,22 @@ class LoopMonteCarloResult:
     seed: int = 0
     reference: dict | None = None
     wall_time: float = 0.0
-    extra: dict = field(default_factory=dict, repr=False)
 
     @property
     def boards(self) -> int:
         return len(self.rows)
 
     def column(self, name) -> np.ndarray:
+        """One column of the rows as floats (e.g. ``"rms_position_error_m"``; NaN where not measured)."""
         return np.array([r[name] for r in self.rows], dtype=float)
 
     def count(self, status) -> int:
+        """Boards with this status (``"ok"``, ``"failed"``, ``"error"``)."""
         return sum(r["status"] == status for r in self.rows)
 
     @property
     def passes(self) -> int:
+        """Boards that are ``ok`` and within the target."""
         return sum(bool(r["meets_target"]) for r in self.rows)
 
     @property
@@ -139,6 +143,7 @@ class LoopMonteCarloResult:
         return None if self.target is None or not self.boards else self.passes / self.boards
 
     def yield_ci(self):
+        """``(low, high)`` of the yield (:func:`yield_interval`), None without a target."""
         if self.target is None or not self.boards:
             return None
         return yield_interval(self.passes, self.boards, self.confidence, self.interval)
@@ -171,7 +176,6 @@ class LoopMonteCarloResult:
                          for r in self.rows if r["status"] != "ok"],
             "rows": self.rows,
             "wall_time_s": self.wall_time,
-            **self.extra,
         })
 
     def to_text(self) -> str:
