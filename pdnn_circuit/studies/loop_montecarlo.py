@@ -206,7 +206,7 @@ class LoopMonteCarloResult:
             lines.append(f"board {b:<6} {why}")
         if len(self.reasons()) > 10:
             lines.append(f"             ... and {len(self.reasons()) - 10} more boards not ok (see boards.csv)")
-        lines.append(f"wall time    {self.wall_time:.3g} s (emulation on this computer)")
+        lines.append(f"wall time    {self.wall_time:.4g} s (emulation on this computer)")
         return "\n".join(lines)
 
     def to_csv(self, path) -> None:
