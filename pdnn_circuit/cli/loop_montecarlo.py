@@ -29,7 +29,7 @@ of all boards that ran with every sample solved and whose --metric error is at m
 --target, with a binomial confidence interval (Clopper-Pearson unless --interval wilson).
 A board with a sample that did not settle or came to rest saturated is "failed": counted,
 reported and never within the target. --circuit, --seed and --tol default to the
-scenario's. Outputs in --out (default results/montecarlo_<scenario>/): boards.csv (one
+scenario's, --prediction overrides its [mpc] prediction. Outputs in --out (default results/montecarlo_<scenario>/): boards.csv (one
 row per board), tracking_error.png (histogram and empirical CDF with the target and the
 yield), summary.md (written last). One progress line per board on stderr.
 
@@ -145,6 +145,10 @@ def run(args) -> int:
     boards = DEFAULT_BOARDS if args.boards is None else args.boards
     limits.check("MAX_BOARDS", boards, f"--boards {boards}")
     sc, label = _scenario(args.scenario)
+    if getattr(args, "prediction", None):  # --prediction sets the scenario's MPC prediction
+        from dataclasses import replace
+
+        sc = sc.with_(mpc=replace(sc.mpc, prediction=args.prediction))
     if args.duration is not None:
         limits.check("MAX_COSIM_SAMPLES", args.duration / sc.mpc.tau,
                      f"--duration {args.duration:g} s at τ = {sc.mpc.tau:g} s: "

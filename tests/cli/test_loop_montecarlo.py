@@ -65,6 +65,13 @@ def test_text_and_progress(solve_cli, fast_toml, tmp_path):
     assert "yield        1/1" in r.out and "wilson" in r.out and "max error" in r.out
 
 
+def test_prediction_sets_the_scenarios_mpc(solve_cli, fast_toml, tmp_path):
+    r = solve_cli(["montecarlo", "--scenario", "paper_circle", "--circuit", fast_toml, "--boards", "1",
+                   "--duration", "0.1", "--prediction", "paper", "--no-reference", "--out", tmp_path / "o", "--json"])
+    assert r.code == 0, r.err
+    assert json.loads(r.out)["scenario"]["mpc"]["prediction"] == "paper"
+
+
 def test_unjudged_board_exits_3_and_says_why(solve_cli, fast_toml, tmp_path, monkeypatch):
     solve = EmulatorBackend.solve
 
