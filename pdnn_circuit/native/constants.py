@@ -18,6 +18,7 @@ where it lives                        what the C core gets
 :mod:`pdnn_circuit.circuit.realization`  ``XI_ORDER``, ``XI_SHAPES`` (the struct ``PdnnXi``),
                                       the summer pole ``τ = (1 + n_in)/(2π·GBW)/λ``
 :mod:`pdnn_circuit.circuit.netlist`   ``SUMMER_ROLES`` (the role enum, the order of the nets)
+:mod:`pdnn_circuit.circuit.spec`      ``MAX_BITS`` (the largest finite weight resolution)
 :mod:`pdnn_circuit.native.header`     ``BIG`` (the FMU's ∞), ``PARAMETERS`` (the parameter enum)
 ====================================  =========================================================
 
@@ -36,7 +37,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from pdnn_circuit.circuit import emulator, netlist, realization
+from pdnn_circuit.circuit import emulator, netlist, realization, spec
 from pdnn_circuit.core import ideal, ode
 from pdnn_circuit.native import header
 
@@ -99,6 +100,7 @@ SCALARS = (
     Constant("PDNN_ERR_NONFINITE", ode, "ERR_NONFINITE", "error norm of a step whose error is not finite"),
     Constant("PDNN_DIVERGE_AT", ode, "DIVERGE_AT", "a state entry beyond this magnitude (V) is divergence"),
     Constant("PDNN_ARK_GAMMA", ode, "ARK_GAMMA", "ARK5(4)8L[2]SA: the diagonal of the implicit table"),
+    Constant("PDNN_MUL_MAX_BITS", spec, "MAX_BITS", "largest finite mul_bits (weight resolution, bits)"),
 )
 """The scalar constants, in the order of the header."""
 
@@ -212,6 +214,15 @@ static inline double pdnn_summer_pole(double noise_gain, double gbw, double lam)
 {
     return noise_gain / (2.0 * PDNN_PI * gbw) / lam;
 }
+
+/* a first-order lag of bandwidth f (Hz): tau = 1/(2 pi f)/lambda, units of lambda (the
+ * multipliers' output poles and the integrators' op-amp poles; the same operations as the
+ * numpy model) */
+static inline double pdnn_lag_pole(double f, double lam) { return 1.0 / (2.0 * PDNN_PI * f) / lam; }
+
+/* the step of a weight quantised to bits (with the sign) over +-range: range / 2^(bits - 1)
+ * (a power-of-two scaling, exact) */
+static inline double pdnn_weight_step(double range, double bits) { return ldexp(range, 1 - (int)bits); }
 
 /* sigma (1 + sigma), sigma = PDNN_STIFFNESS_MARGIN sqrt(sig2), sig2 ~ ||M^T M||_2 after
  * PDNN_STIFFNESS_ITERATIONS power iterations (pdnn_circuit.core.ideal.stiffness) */

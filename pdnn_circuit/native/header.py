@@ -27,13 +27,26 @@ PARAMETERS = (
     ("int_dc_gain", "int_dc_gain", None, "integrator op-amp DC gain A0 (leak -d/A0); >= 1e30: ideal"),
     ("int_offset", "int_offset", "V", "integrator input offset bound"),
     ("slew_rate", "slew_rate", "V/s", "integrator slew-rate limit; >= 1e30: ideal"),
+    ("int_gbw", "int_gbw", "Hz", "integrator op-amp gain-bandwidth product (a pole in series with each "
+     "integrator); >= 1e30: ideal"),
     ("sum_gain_tol", "sum_gain_tol", None, "relative error bound of each summer input weight"),
     ("sum_offset", "sum_offset", "V", "summer input offset bound (times the noise gain)"),
     ("gbw", "gbw", "Hz", "summer op-amp gain-bandwidth product (output pole); >= 1e30: ideal"),
     ("mul_gain_tol", "mul_gain_tol", None, "relative gain error bound of each multiplier"),
     ("mul_offset", "mul_offset", "V", "multiplier output offset bound"),
+    ("mul_range", "mul_range", None, "largest |M[i,j]| a multiplier realises (an input beyond it is an error); "
+     ">= 1e30: unbounded"),
+    ("mul_bits", "mul_bits", None, "resolution of the weights, bits with the sign: M realised as q*rint(M/q), "
+     "q = mul_range/2^(bits-1); >= 1e30: exact"),
+    ("mul_input_range", "mul_input_range", "V", "multiplier signal input range (the input clips beyond it); "
+     ">= 1e30: unbounded"),
+    ("mul_bandwidth", "mul_bandwidth", "Hz", "multiplier bandwidth (a first-order pole at each multiplier "
+     "output); >= 1e30: ideal"),
+    ("mul_slew_rate", "mul_slew_rate", "V/s", "multiplier output slew-rate limit (needs a finite "
+     "mul_bandwidth); >= 1e30: ideal"),
     ("lim_threshold_tol", "lim_threshold_tol", "V", "limiter threshold error bound"),
     ("lim_knee", "lim_knee", "V", "limiter soft-knee width; 0: hard clip"),
+    ("lim_recovery", "lim_recovery", "s", "limiter overdrive recovery time constant; 0: instant recovery"),
     ("rail", "rail", "V", "op-amp output saturation +-rail; >= 1e30: none"),
     ("kappa", None, "V/unit", "signal scale, volts per problem unit"),
     ("tol", None, None, "settling tolerance: quiescent when ||lambda dd/dt||_2 <= tol*kappa (problem units)"),
@@ -87,17 +100,22 @@ def model_data_header(board, tol, runtime_board=False) -> str:
         (``M, p, lo, hi`` start values), the spec and κ (parameter start values) and the seed
     tol : float — start value of the settling-tolerance parameter, problem units
     runtime_board : bool
-        For the ctypes kernel (:mod:`pdnn_circuit.native.kernel`): only the structure and
-        the parameter start values of the spec (with κ = 1 and ``tol``); the boards' unit
-        draws, κ and the inputs are passed at run time, so one build serves every seed.
+        For the ctypes kernel (:mod:`pdnn_circuit.native.kernel`): only the structure, and
+        as parameter start values those of the ideal circuit (κ = 1, ``tol``); the boards'
+        unit draws, the parameters (the spec, κ) and the inputs are passed at run time, so
+        one build serves every seed and every spec of a structure.
 
     Returns
     -------
     str — the header text (deterministic)
     """
+    from pdnn_circuit.circuit.spec import CircuitSpec
+
     net = board.structure()
     real, lvi, spec = board.real, board.lvi, board.spec
     kappa = 1.0 if runtime_board else board.kappa
+    if runtime_board:  # the kernel sets every parameter before it runs: none of the spec is compiled in
+        spec = CircuitSpec(name="set at run time")
     seed = board.seed
     k = net.k
     board_txt = "boards at run time" if runtime_board else f"seed {seed}"

@@ -3,9 +3,9 @@
 The FMUs compile the circuit core (``pdnn_circuit/native/model.c``) with a ``model_data.h``
 that holds one board's unit draws ξ. Here the same ``model.c`` is compiled with a
 ``model_data.h`` of the structure only (``PDNN_RUNTIME_BOARD``) and a small C API
-(``native/kernel_api.c``), and the boards' ξ and the inputs are passed at run time. So one
-shared library per netlist structure and circuit spec serves every seed and every QP of
-that structure; it is cached on disk under the content hash of its sources (in the
+(``native/kernel_api.c``), and the boards' ξ, the parameters and the inputs are passed at
+run time. So one shared library per netlist structure serves every circuit spec, every
+seed and every QP of that structure; it is cached on disk under the content hash of its sources (in the
 per-user cache folder, see :func:`kernel_cache_dir`; loaded only after its owner,
 permissions and SHA-256 are checked) and built with the
 FMUs' flags (``-O3 -Wall -Wextra -Werror -std=c99``) plus ``-march=native
@@ -233,7 +233,7 @@ def _ptr(a: np.ndarray):
 
 
 class KernelLibrary:
-    """The compiled core for one netlist structure and circuit spec (see :func:`load_kernel`)."""
+    """The compiled core for one netlist structure (see :func:`load_kernel`)."""
 
     def __init__(self, path: str, k: int, n: int):
         lib = ctypes.CDLL(path)
@@ -267,9 +267,10 @@ class KernelLibrary:
 
 
 def load_kernel(board, cc=None) -> KernelLibrary:
-    """The compiled kernel of a board's structure and spec (a lowered
-    :class:`~pdnn_circuit.circuit.board.Board`: its netlist, the realisation's structure
-    tables — any of its boards — and ``board.spec``), built on first use and cached on
+    """The compiled kernel of a board's structure (a lowered
+    :class:`~pdnn_circuit.circuit.board.Board`: its netlist and the realisation's structure
+    tables — any of its boards, any spec: the parameters are set at run time), built on
+    first use and cached on
     disk (content hash of ``model_data.h``, ``pdnn_constants.h``, the C sources and the
     flags) and in memory.
 
@@ -408,7 +409,8 @@ class CircuitKernel:
             raise MemoryError("pdnn_k_new: out of memory")
         self._msg = ctypes.create_string_buffer(512)
         self._xi = board_draws(real)[0].copy()
-        self._call(L.pdnn_k_set_parameters, _ptr(_parameters(self.spec, self.kappa, self.tol)), int(max_steps))
+        self._call(L.pdnn_k_set_parameters, _ptr(_parameters(self.spec, self.kappa, self.tol)), int(max_steps),
+                   error=ValueError)
         L.pdnn_k_set_board(self._h, _ptr(self._xi))
         k = net.k
         self._d = np.empty(k)
@@ -421,17 +423,24 @@ class CircuitKernel:
     def k(self) -> int:
         return self.net.k
 
-    def _call(self, fn, *args):
+    def _call(self, fn, *args, error=RuntimeError):
         if fn(self._h, *args, self._msg, len(self._msg)) != 0:
-            raise RuntimeError(f"{fn.__name__}: {self._msg.value.decode(errors='replace')}")
+            raise error(f"{fn.__name__}: {self._msg.value.decode(errors='replace')}")
 
     def program(self, lvi) -> None:
-        """Set the inputs ``M, p, lo, hi`` (they take effect at the next step)."""
+        """Set the inputs ``M, p, lo, hi`` (they take effect at the next step).
+
+        Raises
+        ------
+        ValueError — naming the input (``M[i,j]``, ``p[i]``, ``lo[i]``, ``hi[i]``, 1-based)
+            that is NaN, infinite where it must be finite, or a weight beyond the
+            multipliers' range (``|M[i,j]| > mul_range``)
+        """
         k = self.k
         if lvi.k != k:
             raise ValueError(f"lvi: has k = {lvi.k}, the kernel has {k}")
         buf = pack_inputs(lvi, self._in)
-        self._call(self._lib.lib.pdnn_k_set_inputs, _ptr(buf))
+        self._call(self._lib.lib.pdnn_k_set_inputs, _ptr(buf), error=ValueError)
 
     def discharge(self) -> None:
         """Start the next step from ``d = 0`` (as a fresh FMU), not from the present charge."""
@@ -482,6 +491,11 @@ def run_boards(board, *, tol=1e-6, t_max=None, max_steps=200_000, threads=None):
     -------
     d : (B, k) problem units; settle_time : (B,) s (nan: not settled); steps : (B,);
     status : (B,) int (0: ran, 1: error, e.g. a spent step budget); message : str (last error)
+
+    Raises
+    ------
+    ValueError — an input the core refuses, named (e.g. ``M[i,j]`` beyond ``mul_range``),
+        or an invalid parameter
     """
     from pdnn_circuit.core.ideal import DEFAULT_T_MAX_LAMBDA
 
@@ -506,8 +520,8 @@ def run_boards(board, *, tol=1e-6, t_max=None, max_steps=200_000, threads=None):
         lo, hi = int(bounds[i]), int(bounds[i + 1])
         r = lib.lib.pdnn_k_batch(_ptr(par), int(max_steps), _ptr(inp), _ptr(xi), lo, hi - lo, t_max * 1.0,
                                  _ptr(d), _ptr(settle), _ptr(steps), ip, msgs[i], 512)
-        if r < 0:
-            raise RuntimeError(f"pdnn_k_batch: {msgs[i].value.decode(errors='replace')}")
+        if r < 0:  # -2: parameters or inputs refused (invalid), -1: out of memory
+            raise (ValueError if r == -2 else RuntimeError)(f"pdnn_k_batch: {msgs[i].value.decode(errors='replace')}")
         return r
 
     if threads == 1:

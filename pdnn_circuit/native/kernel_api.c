@@ -92,7 +92,9 @@ void pdnn_k_outputs(const void *hv, double *d, double *out)
 /* B boards (xi: B x PDNN_NXI), each discharged, programmed with the same inputs and run for
  * H seconds (it stops integrating once quiescent).  Per board: d (B x k), settle time
  * (NaN: not settled), steps and status (0 ok, 1 error: its message is in msg).  Boards
- * first .. first + count - 1 only, so that callers can split a batch between threads. */
+ * first .. first + count - 1 only, so that callers can split a batch between threads.
+ * Returns the number of boards in error, -1 when out of memory, -2 when the parameters or
+ * the inputs are refused (message in msg). */
 int pdnn_k_batch(const double *par, int max_steps, const double *in, const double *xi, int first, int count,
                  double H, double *d, double *settle, double *steps, int *status, char *msg, int len)
 {
@@ -105,7 +107,7 @@ int pdnn_k_batch(const double *par, int max_steps, const double *in, const doubl
         if (pdnn_k_set_parameters(h, par, max_steps, msg, len) != PDNN_OK
             || pdnn_k_set_inputs(h, in, msg, len) != PDNN_OK) {
             free(h);
-            return -1;
+            return -2;
         }
         pdnn_xi_from_flat(&h->xi, xi + (size_t)b * PDNN_NXI);
         if (pdnn_do_step_board(&h->m, &h->xi, H, msg, len) != PDNN_OK) {

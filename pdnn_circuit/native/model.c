@@ -43,6 +43,7 @@ void pdnn_defaults(PdnnModel *m)
 int pdnn_check_parameters(const PdnnModel *m, char *msg, int len)
 {
     static const char *names[P_NPAR] = PDNN_PARAMETER_NAMES;
+    char whybuf[96];
     int i;
     for (i = 0; i < P_NPAR; i++) {
         double v = m->par[i];
@@ -52,8 +53,18 @@ int pdnn_check_parameters(const PdnnModel *m, char *msg, int len)
         case P_LAMBDA: case P_KAPPA: case P_TOL:
             if (!(v > 0 && v < PDNN_BIG)) why = "must be finite and > 0";
             break;
-        case P_INT_DC_GAIN: case P_SLEW_RATE: case P_GBW: case P_RAIL:
+        case P_INT_DC_GAIN: case P_SLEW_RATE: case P_GBW: case P_RAIL: case P_INT_GBW: case P_MUL_RANGE:
+        case P_MUL_INPUT_RANGE: case P_MUL_BANDWIDTH: case P_MUL_SLEW_RATE:
             if (!(v > 0)) why = "must be > 0 (>= 1e30 means ideal, infinite)";
+            break;
+        case P_MUL_BITS:
+            if (!(v > 0)) why = "must be > 0 (>= 1e30 means exact weights)";
+            else if (v < PDNN_BIG && !(v == floor(v) && v >= 2 && v <= PDNN_MUL_MAX_BITS)) {
+                snprintf(whybuf, sizeof(whybuf), "must be a whole number of bits in [2, %d] or >= 1e30 "
+                         "(exact weights)", PDNN_MUL_MAX_BITS);
+                why = whybuf;
+            } else if (v < PDNN_BIG && !(m->par[P_MUL_RANGE] < PDNN_BIG))
+                why = "quantised weights need a finite mul_range (the full scale the bits divide)";
             break;
         case P_LAM_TOL: case P_SUM_GAIN_TOL: case P_MUL_GAIN_TOL:
             if (!(v >= 0 && v < 1)) why = "a relative tolerance must be in [0, 1)";
@@ -66,10 +77,17 @@ int pdnn_check_parameters(const PdnnModel *m, char *msg, int len)
             return PDNN_ERROR;
         }
     }
+    if (m->par[P_MUL_SLEW_RATE] < PDNN_BIG && !(m->par[P_MUL_BANDWIDTH] < PDNN_BIG)) {
+        snprintf(msg, (size_t)len, "parameter mul_slew_rate = %g: a slew-rate limit acts on the multiplier's "
+                 "output pole; give a finite mul_bandwidth too", m->par[P_MUL_SLEW_RATE]);
+        return PDNN_ERROR;
+    }
     if (m->max_steps < 1) {
         snprintf(msg, (size_t)len, "parameter max_steps = %d: must be >= 1", m->max_steps);
         return PDNN_ERROR;
     }
+    for (i = 0; i < KK; i++) /* inputs set before the range was */
+        if (pdnn_check_input_range(m, (unsigned)i, m->M[i], msg, len) != PDNN_OK) return PDNN_ERROR;
     return PDNN_OK;
 }
 
@@ -106,6 +124,19 @@ int pdnn_check_input(unsigned idx, double v, char *msg, int len)
     return PDNN_OK;
 }
 
+int pdnn_check_input_range(const PdnnModel *m, unsigned idx, double v, char *msg, int len)
+{
+    char name[48];
+    if (pdnn_check_input(idx, v, msg, len) != PDNN_OK) return PDNN_ERROR;
+    if (idx < VR_P && fabs(v) > m->par[P_MUL_RANGE]) {
+        input_name(idx, name, sizeof(name));
+        snprintf(msg, (size_t)len, "input %s = %g: beyond the multiplier range mul_range = %g (|M[i,j]| <= "
+                 "mul_range; program the circuit with scaled weights)", name, v, m->par[P_MUL_RANGE]);
+        return PDNN_ERROR;
+    }
+    return PDNN_OK;
+}
+
 static double *input_slot(PdnnModel *m, unsigned idx)
 {
     return idx < VR_P ? &m->M[idx] : idx < VR_LO ? &m->p[idx - VR_P]
@@ -115,7 +146,7 @@ static double *input_slot(PdnnModel *m, unsigned idx)
 int pdnn_set_input(PdnnModel *m, unsigned idx, double v, char *msg, int len)
 {
     double *slot;
-    if (pdnn_check_input(idx, v, msg, len) != PDNN_OK) return PDNN_ERROR;
+    if (pdnn_check_input_range(m, idx, v, msg, len) != PDNN_OK) return PDNN_ERROR;
     slot = input_slot(m, idx);
     if (*slot != v) {
         *slot = v;
@@ -170,12 +201,30 @@ void pdnn_xi_from_flat(PdnnXi *xi, const double *f)
 #undef PDNN_XI_TAKE
 }
 
+/* the state layout of a board with these lags (model.h): the offsets of the ri, q, mA and mB
+ * blocks (where they would start when absent) and the number of states */
+static void state_layout(int bw, int ibw, int rec, int mbw, int *ri, int *q, int *ma, int *mb, int *ns)
+{
+    int at = K + (bw ? PDNN_NROLES * K : 0);
+    *ri = at;
+    at += ibw ? K : 0;
+    *q = at;
+    at += rec ? K : 0;
+    *ma = at;
+    *mb = at + KK;
+    *ns = at + (mbw ? 2 * KK : 0);
+}
+
 /* Component values from the unit draws and the tolerance parameters (realization.realize)
  * and the programmed inputs (emulator.CircuitModel.__post_init__). */
 static int program(PdnnModel *m, const PdnnXi *xi, char *msg, int len)
 {
     const double *P = m->par;
     double kap = P[P_KAPPA], rail = inf_if_big(P[P_RAIL]), gbw = inf_if_big(P[P_GBW]);
+    double igbw = inf_if_big(P[P_INT_GBW]), mbw = inf_if_big(P[P_MUL_BANDWIDTH]);
+    /* quantised weights W = q rint(M / q) (board.Board), q = range / 2^(bits - 1); exact
+     * (q = 0: none) with infinite bits */
+    double q = P[P_MUL_BITS] < PDNN_BIG ? pdnn_weight_step(P[P_MUL_RANGE], P[P_MUL_BITS]) : 0.0;
     int i, j;
     for (i = 0; i < K; i++) {
         double lo = inf_if_big(m->lo[i]), hi = inf_if_big(m->hi[i]);
@@ -214,8 +263,21 @@ static int program(PdnnModel *m, const PdnnXi *xi, char *msg, int len)
     m->A0 = inf_if_big(P[P_INT_DC_GAIN]);
     m->sr = inf_if_big(P[P_SLEW_RATE]) * P[P_LAMBDA];
     m->knee = P[P_LIM_KNEE];
+    m->xr = inf_if_big(P[P_MUL_INPUT_RANGE]);
+    m->srm = inf_if_big(P[P_MUL_SLEW_RATE]) * P[P_LAMBDA];
     m->bw = isfinite(gbw);
-    m->ns = m->bw ? POLE(PDNN_NROLES) : K;
+    m->ibw = isfinite(igbw);
+    m->rec = P[P_LIM_RECOVERY] > 0;
+    m->mbw = isfinite(mbw);
+    m->lags = m->bw || m->ibw || m->rec || m->mbw;
+    state_layout(m->bw, m->ibw, m->rec, m->mbw, &m->off_ri, &m->off_q, &m->off_ma, &m->off_mb, &m->ns);
+    for (i = 0; i < PDNN_NLAG_MAX; i++) m->tau[i] = 0.0;
+    if (m->ibw)
+        for (i = 0; i < K; i++) m->tau[m->off_ri - K + i] = pdnn_lag_pole(igbw, P[P_LAMBDA]);
+    if (m->rec)
+        for (i = 0; i < K; i++) m->tau[m->off_q - K + i] = P[P_LIM_RECOVERY] / P[P_LAMBDA];
+    if (m->mbw)
+        for (i = 0; i < 2 * KK; i++) m->tau[m->off_ma - K + i] = pdnn_lag_pole(mbw, P[P_LAMBDA]);
     m->maxomA = m->maxomB = 0.0;
     m->nzA_ptr[0] = m->nzB_ptr[0] = 0;
     for (i = 0; i < K; i++) {
@@ -228,8 +290,9 @@ static int program(PdnnModel *m, const PdnnXi *xi, char *msg, int len)
             m->omB[ij] = P[P_MUL_OFFSET] * xi->omB[ij] * pdnn_maskB[ij];
             m->gsA[ij] = 1.0 + P[P_SUM_GAIN_TOL] * xi->gsA[ij];
             m->gsB[ij] = 1.0 + P[P_SUM_GAIN_TOL] * xi->gsB[ij];
-            m->MA[ij] = gmA * (pdnn_maskA[ij] ? m->M[ij] : 0.0);
-            m->MB[ij] = gmB * (pdnn_maskB[ij] ? m->M[ji] : 0.0);
+            double wij = q > 0 ? q * rint(m->M[ij] / q) : m->M[ij], wji = q > 0 ? q * rint(m->M[ji] / q) : m->M[ji];
+            m->MA[ij] = gmA * (pdnn_maskA[ij] ? wij : 0.0);
+            m->MB[ij] = gmB * (pdnn_maskB[ij] ? wji : 0.0);
             m->GA[ij] = m->gsA[ij] * m->MA[ij];
             m->GB[ij] = m->gsB[ij] * m->MB[ij];
             cA += m->gsA[ij] * m->omA[ij];
@@ -270,10 +333,9 @@ static int program(PdnnModel *m, const PdnnXi *xi, char *msg, int len)
             m->g5[PDNN_XI_COLS_G5 * i + j] = 1.0 + P[P_SUM_GAIN_TOL] * xi->g5[PDNN_XI_COLS_G5 * i + j];
         m->lam_ratio[i] = 1.0 + P[P_LAM_TOL] * xi->lam_ratio[i];
         m->oI[i] = P[P_INT_OFFSET] * xi->oI[i];
-        for (j = 0; j < PDNN_NROLES; j++) {
+        for (j = 0; m->bw && j < PDNN_NROLES; j++) { /* the summer block: the first 5k lags */
             double ng = pdnn_noise_gain(pdnn_n_inputs[NET(j) + i]);
-            m->tau[NET(j) + i] = (m->bw && pdnn_n_inputs[NET(j) + i] > 0)
-                ? pdnn_summer_pole(ng, gbw, P[P_LAMBDA]) : 0.0;
+            m->tau[NET(j) + i] = pdnn_n_inputs[NET(j) + i] > 0 ? pdnn_summer_pole(ng, gbw, P[P_LAMBDA]) : 0.0;
         }
         /* sources: kappa * value; infinite thresholds -> the rails when they are finite */
         m->p_v[i] = kap * m->p[i];
@@ -384,64 +446,163 @@ static double integrator(const PdnnModel *m, int i, double v, double r)
     return dv;
 }
 
-/* all nets with instantaneous summers at integrator outputs v: Md, s, e, MTe, r (k each) */
-static void nets_algebraic(const PdnnModel *m, const double *restrict v, double *restrict nets)
+/* a bank's signal inputs after the multipliers' input clip, clip(x, -input_range, +input_range)
+ * (x itself without an input range) */
+static const double *clip_inputs(const PdnnModel *m, const double *restrict x, double *restrict buf)
+{
+    const double xr = m->xr;
+    int j;
+    if (!isfinite(xr)) return x;
+    for (j = 0; j < K; j++) buf[j] = x[j] > xr ? xr : (x[j] < -xr ? -xr : x[j]);
+    return buf;
+}
+
+/* the limiter's overdrive: its input beyond the hard-clip thresholds, s - clip(s, lo, hi) (V) */
+static double overdrive(const PdnnModel *m, int i, double s) { return s - fmin(fmax(s, m->lo_v[i]), m->hi_v[i]); }
+
+/* all nets of a board without lags at integrator outputs v: Md, s, e, MTe, r (k each) */
+static void nets_algebraic(PdnnModel *m, const double *restrict v, double *restrict nets)
 {
     double *Md = nets + NET(PDNN_ROLE_MD), *s = nets + NET(PDNN_ROLE_S), *e = nets + NET(PDNN_ROLE_E);
     double *MTe = nets + NET(PDNN_ROLE_MTE), *r = nets + NET(PDNN_ROLE_R);
     int i;
-    mult(m, 0, v, Md);
+    mult(m, 0, clip_inputs(m, v, m->w_xin), Md);
     for (i = 0; i < K; i++) {
         s[i] = net_s(m, i, v[i], Md[i]);
         e[i] = net_e(m, i, net_g(m, i, s[i]), v[i]);
     }
-    mult(m, 1, e, MTe);
+    mult(m, 1, clip_inputs(m, e, m->w_xin), MTe);
     for (i = 0; i < K; i++) r[i] = net_r(m, i, e[i], MTe[i]);
+}
+
+/* How chain() treats the lags:
+ *  MODE_RHS: a lag's value is its state Z[idx]; F[idx] gets its rate clip((target - x)/tau, +-SR)
+ *            (0 where tau = 0);
+ *  MODE_STAGE: the implicit ARK stage Y = Z + ha f_I(Y): with its target known, a lag is
+ *            x = target + (z - target) w, w = 1/(1 + ha/tau) (the step's weights, < 0 where
+ *            tau = 0: x = z); with a slew limit SR, if |(target - x)/tau| > SR then
+ *            x = z +- ha SR; Y[idx] = x and F[idx] = f_I = (x - z)/ha
+ *            (emulator.CircuitModel.solve_stage);
+ *  MODE_INIT: a lag sits at its target (Y[idx]), the initial state. */
+enum { MODE_RHS, MODE_STAGE, MODE_INIT };
+typedef struct {
+    const double *Z; /* the state (RHS, INIT: also Y) or the stage's explicit part (STAGE) */
+    double *Y, *F;   /* the solved stage or initial state; the rates */
+    const double *w; /* STAGE: the step's lag weights (ark_weights) */
+    double ha, inv_ha;
+} Chain;
+
+/* one lag (state idx >= K) toward tgt with slew limit sr (per lambda, inf: none); its value.
+ * (inline with a constant mode: each mode gets its own copy of the chain, without branches) */
+static inline double lag(const PdnnModel *m, const Chain *c, const int mode, int idx, double tgt, double sr)
+{
+    const double z = c->Z[idx], tau = m->tau[idx - K];
+    double x;
+    if (mode == MODE_RHS) {
+        double f = tau > 0 ? (tgt - z) / tau : 0.0;
+        c->F[idx] = f > sr ? sr : (f < -sr ? -sr : f);
+        return z;
+    }
+    if (mode == MODE_INIT) {
+        c->Y[idx] = tgt;
+        return tgt;
+    }
+    if (c->w[idx - K] >= 0) {
+        x = tgt + (z - tgt) * c->w[idx - K];
+        if (isfinite(sr) && fabs((tgt - x) / tau) > sr) x = tgt > x ? z + c->ha * sr : z - c->ha * sr;
+        c->F[idx] = (x - z) * c->inv_ha;
+    } else {
+        x = z;
+        c->F[idx] = 0.0;
+    }
+    c->Y[idx] = x;
+    return x;
+}
+
+/* Sigma1 or Sigma4 over the multiplier poles: the lags m_ij (the k x k block at off_ma /
+ * off_mb) toward the products P_ij = sat(Mg_ij x_j + om_ij), then out_i =
+ * sat(sum_j gs_ij m_ij + o_i) * has_i (x: the bank's clipped inputs) */
+static inline void mult_lagged(const PdnnModel *m, const Chain *c, const int mode, int which_b,
+                               const double *restrict x, double *restrict out)
+{
+    const double *Mg = which_b ? m->MB : m->MA, *gs = which_b ? m->gsB : m->gsA, *om = which_b ? m->omB : m->omA;
+    const double *o = which_b ? m->o4 : m->o1, rail = m->rail, sr = m->srm;
+    const unsigned char *has = which_b ? pdnn_hasMTe : pdnn_hasMd;
+    const int off = which_b ? m->off_mb : m->off_ma;
+    int i, j;
+    for (i = 0; i < K; i++) {
+        double s = 0.0;
+        for (j = 0; j < K; j++) {
+            const int ij = i * K + j;
+            s += gs[ij] * lag(m, c, mode, off + ij, sat(Mg[ij] * x[j] + om[ij], rail), sr);
+        }
+        s += o[i];
+        if (isfinite(rail)) s = sat(s, rail);
+        out[i] = has[i] ? s : 0.0;
+    }
+}
+
+/* The board at integrator outputs v = Z[0, K), with lags: every net in signal order along
+ * the feed-forward chain mA -> Md -> s -> q -> (g) -> e -> mB -> MTe -> r -> ri -> integrator,
+ * each lag as mode says (lag), the other nets algebraic; F[0, K) gets the integrators'
+ * rates (f_E) and, but in MODE_RHS, Y[0, K) = v. */
+static inline void chain(PdnnModel *m, const Chain *c, const int mode)
+{
+    const double *v = c->Z;
+    double *Md = m->w_nets + NET(PDNN_ROLE_MD), *s = m->w_nets + NET(PDNN_ROLE_S), *e = m->w_nets + NET(PDNN_ROLE_E);
+    double *MTe = m->w_nets + NET(PDNN_ROLE_MTE), *r = m->w_nets + NET(PDNN_ROLE_R), *tg = m->w_tg;
+    const int bw = m->bw;
+    int i;
+    if (mode != MODE_RHS && c->Y != c->Z) memcpy(c->Y, c->Z, sizeof(double) * K);
+    if (m->mbw) mult_lagged(m, c, mode, 0, clip_inputs(m, v, m->w_xin), tg);
+    else mult(m, 0, clip_inputs(m, v, m->w_xin), tg);
+    for (i = 0; i < K; i++) Md[i] = bw ? lag(m, c, mode, POLE(PDNN_ROLE_MD) + i, tg[i], INFINITY) : tg[i];
+    for (i = 0; i < K; i++) {
+        const double si = net_s(m, i, v[i], Md[i]);
+        s[i] = bw ? lag(m, c, mode, POLE(PDNN_ROLE_S) + i, si, INFINITY) : si;
+    }
+    for (i = 0; i < K; i++) {
+        const double g = m->rec ? net_g(m, i, s[i] + lag(m, c, mode, m->off_q + i, overdrive(m, i, s[i]), INFINITY))
+                                : net_g(m, i, s[i]);
+        const double ei = net_e(m, i, g, v[i]);
+        e[i] = bw ? lag(m, c, mode, POLE(PDNN_ROLE_E) + i, ei, INFINITY) : ei;
+    }
+    if (m->mbw) mult_lagged(m, c, mode, 1, clip_inputs(m, e, m->w_xin), tg);
+    else mult(m, 1, clip_inputs(m, e, m->w_xin), tg);
+    for (i = 0; i < K; i++) MTe[i] = bw ? lag(m, c, mode, POLE(PDNN_ROLE_MTE) + i, tg[i], INFINITY) : tg[i];
+    for (i = 0; i < K; i++) {
+        const double ri = net_r(m, i, e[i], MTe[i]);
+        r[i] = bw ? lag(m, c, mode, POLE(PDNN_ROLE_R) + i, ri, INFINITY) : ri;
+    }
+    for (i = 0; i < K; i++)
+        c->F[i] = integrator(m, i, v[i], m->ibw ? lag(m, c, mode, m->off_ri + i, r[i], INFINITY) : r[i]);
 }
 
 /* lambda * dy/dt at state y (emulator.CircuitModel.rhs) */
 static void rhs(PdnnModel *m, const double *y, double *f)
 {
-    double *restrict nets = m->w_nets, *restrict tg = m->w_tg;
-    const double *v = y;
-    int i, j;
-    if (!m->bw) {
-        nets_algebraic(m, v, nets);
-        for (i = 0; i < K; i++) f[i] = integrator(m, i, v[i], nets[NET(PDNN_ROLE_R) + i]);
+    Chain c = {y, NULL, f, NULL, 0.0, 0.0};
+    int i;
+    if (!m->lags) {
+        nets_algebraic(m, y, m->w_nets);
+        for (i = 0; i < K; i++) f[i] = integrator(m, i, y[i], m->w_nets[NET(PDNN_ROLE_R) + i]);
         return;
     }
-    {
-        const double *Md = y + POLE(PDNN_ROLE_MD), *s = y + POLE(PDNN_ROLE_S), *e = y + POLE(PDNN_ROLE_E);
-        const double *MTe = y + POLE(PDNN_ROLE_MTE), *r = y + POLE(PDNN_ROLE_R);
-        for (i = 0; i < K; i++) f[i] = integrator(m, i, v[i], r[i]);
-        mult(m, 0, v, tg);
-        for (i = 0; i < K; i++) nets[NET(PDNN_ROLE_MD) + i] = tg[i];
-        for (i = 0; i < K; i++) nets[NET(PDNN_ROLE_S) + i] = net_s(m, i, v[i], Md[i]);
-        for (i = 0; i < K; i++) nets[NET(PDNN_ROLE_E) + i] = net_e(m, i, net_g(m, i, s[i]), v[i]);
-        mult(m, 1, e, tg);
-        for (i = 0; i < K; i++) nets[NET(PDNN_ROLE_MTE) + i] = tg[i];
-        for (i = 0; i < K; i++) nets[NET(PDNN_ROLE_R) + i] = net_r(m, i, e[i], MTe[i]);
-        for (j = 0; j < PDNN_NROLES; j++)
-            for (i = 0; i < K; i++) {
-                double ti = m->tau[NET(j) + i];
-                f[POLE(j) + i] = ti > 0 ? (nets[NET(j) + i] - y[POLE(j) + i]) / ti : 0.0;
-            }
-    }
+    chain(m, &c, MODE_RHS);
 }
 
-/* quiescence (emulator.run_model): ||lambda dd/dt||_2 over the integrators, and with
- * summer poles also their lags tau*dx/dt = target - x (volts), so that a fresh input
- * change still held back by the poles is not mistaken for rest */
+/* quiescence (emulator.run_model): ||lambda dd/dt||_2 over the integrators and the lags
+ * tau*dx/dt = target - x (volts, slew-clipped), so that a fresh input change still held
+ * back by a lag is not mistaken for rest */
 static double quiet(const PdnnModel *m, const double *f)
 {
     double s = 0.0;
     int i;
     for (i = 0; i < K; i++) s += f[i] * f[i];
-    if (m->bw)
-        for (i = 0; i < NET(PDNN_NROLES); i++) {
-            double lag = m->tau[i] * f[K + i];
-            s += lag * lag;
-        }
+    for (i = 0; i < m->ns - K; i++) {
+        double lg = m->tau[i] * f[K + i];
+        s += lg * lg;
+    }
     return sqrt(s);
 }
 
@@ -457,60 +618,32 @@ static int clamp(const PdnnModel *m, double *y)
     return moved;
 }
 
+/* d = 0 and every lag at its target (the inputs applied with the integrators held in reset) */
 static void initial_state(PdnnModel *m)
 {
+    Chain c = {m->y, m->y, m->f, NULL, 0.0, 0.0};
     memset(m->y, 0, sizeof(m->y));
-    if (m->bw) nets_algebraic(m, m->y, m->y + K);
+    if (m->lags) chain(m, &c, MODE_INIT);
 }
 
 /* The Dormand-Prince and ARK5(4)8L[2]SA tableaus (PDNN_DP_A, PDNN_DP_E, PDNN_ARK_AE,
  * PDNN_ARK_AI, PDNN_ARK_B, PDNN_ARK_E, PDNN_ARK_GAMMA) are pdnn_circuit.core.ode's, rendered
  * into pdnn_constants.h. */
 
-/* one lag of the chain at an implicit stage: x = target + (z - target) w, w = 1/(1 + ha/tau)
- * (x = z where tau = 0: w < 0 flags it); K gets f_I = (x - z)/ha (emulator.CircuitModel.solve_stage) */
-static double lag_stage(int role, int i, const double *restrict Z, const double *restrict w, double inv_ha,
-                        double tgt, double *restrict Y, double *restrict Kst)
+/* the implicit stage Y = Z + ha f_I(Y), solved exactly along the chain at fixed integrator
+ * outputs v = Z_v; Kst = f_E(Y) on the integrators, f_I(Y) on the lags; w: the step's lag
+ * weights (ark_weights) */
+static void ark_stage(PdnnModel *m, const double *Z, const double *w, double ha, double *Y, double *Kst)
 {
-    int idx = POLE(role) + i;
-    double wi = w[NET(role) + i], x;
-    if (wi >= 0) {
-        x = tgt + (Z[idx] - tgt) * wi;
-        Kst[idx] = (x - Z[idx]) * inv_ha;
-    } else {
-        x = Z[idx];
-        Kst[idx] = 0.0;
-    }
-    Y[idx] = x;
-    return x;
-}
-
-/* the implicit stage Y = Z + ha f_I(Y), solved exactly in chain order Md, s, e, MTe, r at
- * fixed integrator outputs v = Z_v; Kst = f_E(Y) on the integrators, f_I(Y) on the poles;
- * w, inv_ha: the step's lag weights (ark_weights); tg: k doubles of scratch */
-static void ark_stage(const PdnnModel *m, const double *restrict Z, const double *restrict w, double inv_ha,
-                      double *restrict Y, double *restrict Kst, double *restrict tg)
-{
-    const double *v = Z;
-    double *Md = Y + POLE(PDNN_ROLE_MD), *s = Y + POLE(PDNN_ROLE_S), *e = Y + POLE(PDNN_ROLE_E);
-    double *MTe = Y + POLE(PDNN_ROLE_MTE), *r = Y + POLE(PDNN_ROLE_R);
-    int i;
-    memcpy(Y, Z, sizeof(double) * K);
-    mult(m, 0, v, tg);
-    for (i = 0; i < K; i++) lag_stage(PDNN_ROLE_MD, i, Z, w, inv_ha, tg[i], Y, Kst);
-    for (i = 0; i < K; i++) lag_stage(PDNN_ROLE_S, i, Z, w, inv_ha, net_s(m, i, v[i], Md[i]), Y, Kst);
-    for (i = 0; i < K; i++) lag_stage(PDNN_ROLE_E, i, Z, w, inv_ha, net_e(m, i, net_g(m, i, s[i]), v[i]), Y, Kst);
-    mult(m, 1, e, tg);
-    for (i = 0; i < K; i++) lag_stage(PDNN_ROLE_MTE, i, Z, w, inv_ha, tg[i], Y, Kst);
-    for (i = 0; i < K; i++) lag_stage(PDNN_ROLE_R, i, Z, w, inv_ha, net_r(m, i, e[i], MTe[i]), Y, Kst);
-    for (i = 0; i < K; i++) Kst[i] = integrator(m, i, v[i], r[i]);
+    Chain c = {Z, Y, Kst, w, ha, 1.0 / ha};
+    chain(m, &c, MODE_STAGE);
 }
 
 /* the lag weights of one step: w = 1/(1 + ha/tau), -1 where tau = 0 */
 static void ark_weights(const PdnnModel *m, double ha, double *w)
 {
     int i;
-    for (i = 0; i < NET(PDNN_NROLES); i++) w[i] = m->tau[i] > 0 ? 1.0 / (1.0 + ha / m->tau[i]) : -1.0;
+    for (i = 0; i < m->ns - K; i++) w[i] = m->tau[i] > 0 ? 1.0 / (1.0 + ha / m->tau[i]) : -1.0;
 }
 
 /* where q crosses tol between qa > tol and qb <= tol, as a fraction of the step, log q
@@ -619,8 +752,8 @@ int pdnn_do_step_board(PdnnModel *m, const PdnnXi *xi, double H, char *msg, int 
     T = H / lam;
     if (m->h <= 0) { /* first step of a transient (ode.integrate) */
         double d0 = 0.0, d1 = 0.0;
-        for (i = 0; i < n; i++) { /* with summer poles (ARK) their states' tolerance is absolute */
-            double sc = (m->bw && i >= K) ? PDNN_POLE_ATOL_FRACTION * settle_v : atol + rtol * fabs(m->y[i]);
+        for (i = 0; i < n; i++) { /* with lags (ARK) their states' tolerance is absolute */
+            double sc = (m->lags && i >= K) ? PDNN_POLE_ATOL_FRACTION * settle_v : atol + rtol * fabs(m->y[i]);
             d0 += (m->y[i] / sc) * (m->y[i] / sc);
             d1 += (m->f[i] / sc) * (m->f[i] / sc);
         }
@@ -637,7 +770,7 @@ int pdnn_do_step_board(PdnnModel *m, const PdnnXi *xi, double H, char *msg, int 
             return PDNN_ERROR;
         }
         memcpy(m->stage[0], m->f, sizeof(double) * (size_t)n);
-        if (!m->bw) { /* Dormand-Prince 5(4) */
+        if (!m->lags) { /* Dormand-Prince 5(4) */
             for (st = 1; st < PDNN_DP_STAGES; st++) {
                 int q;
                 for (i = 0; i < n; i++) {
@@ -676,7 +809,7 @@ int pdnn_do_step_board(PdnnModel *m, const PdnnXi *xi, double H, char *msg, int 
                         for (i = K; i < n; i++) Z[i] += aI * kq[i];
                 }
                 for (i = 0; i < n; i++) Z[i] = y0[i] + hh * Z[i];
-                ark_stage(m, Z, w, 1.0 / ha, Y, m->stage[st], m->w_tg);
+                ark_stage(m, Z, w, ha, Y, m->stage[st]);
             }
             for (i = 0; i < n; i++) {
                 Z[i] = PDNN_ARK_B[0] * m->stage[0][i]; /* now the new state */
@@ -702,7 +835,7 @@ int pdnn_do_step_board(PdnnModel *m, const PdnnXi *xi, double H, char *msg, int 
         if (err <= 1.0) {
             double hnew, q;
             s += hh;
-            if (clamp(m, m->ytmp) || m->bw) rhs(m, m->ytmp, m->f);
+            if (clamp(m, m->ytmp) || m->lags) rhs(m, m->ytmp, m->f);
             else memcpy(m->f, m->stage[PDNN_DP_STAGES - 1], sizeof(double) * (size_t)n); /* FSAL */
             memcpy(m->y, m->ytmp, sizeof(double) * (size_t)n);
             for (i = 0; i < n; i++)
@@ -860,13 +993,17 @@ static int is_flag(int v) { return v == 0 || v == 1; }
 
 int pdnn_check_model_state(const PdnnModel *m, char *msg, int len)
 {
-    int i, j, which;
+    int i, j, which, ri, q, ma, mb, ns;
     const char *why = NULL;
-    if (!is_flag(m->inputs_changed) || !is_flag(m->bw) || !is_flag(m->started) || !is_flag(m->settled))
+    state_layout(m->bw, m->ibw, m->rec, m->mbw, &ri, &q, &ma, &mb, &ns);
+    if (!is_flag(m->inputs_changed) || !is_flag(m->bw) || !is_flag(m->ibw) || !is_flag(m->rec)
+        || !is_flag(m->mbw) || !is_flag(m->lags) || !is_flag(m->started) || !is_flag(m->settled))
         why = "a flag is neither 0 nor 1";
-    else if ((m->started || m->ns != 0) ? m->ns != (m->bw ? POLE(PDNN_NROLES) : K)
-                                        : m->bw != 0) /* ns = 0: never programmed */
-        why = "the number of states does not match the summer poles";
+    else if ((m->started || m->ns != 0)
+                 ? (m->ns != ns || m->off_ri != ri || m->off_q != q || m->off_ma != ma || m->off_mb != mb
+                    || m->lags != (m->bw || m->ibw || m->rec || m->mbw))
+                 : (m->bw || m->ibw || m->rec || m->mbw || m->lags)) /* ns = 0: never programmed */
+        why = "the number of states does not match the lags";
     else if (m->rate_n < 0 || m->rate_n > PDNN_RATE_BUF || m->rate_stride < 1 || m->rate_stride > (1 << 30)
              || (m->rate_stride & (m->rate_stride - 1)) != 0 || m->rate_count < 0)
         why = "the convergence record is inconsistent";
@@ -885,7 +1022,8 @@ int pdnn_check_model_state(const PdnnModel *m, char *msg, int len)
         if (isnan(m->par[i])) why = "a parameter is NaN";
     for (i = 0; !why && i < (int)PDNN_NIN; i++) {
         char in_msg[160];
-        if (pdnn_check_input((unsigned)i, pdnn_get_input(m, (unsigned)i), in_msg, (int)sizeof(in_msg)) != PDNN_OK) {
+        if (pdnn_check_input_range(m, (unsigned)i, pdnn_get_input(m, (unsigned)i), in_msg, (int)sizeof(in_msg))
+            != PDNN_OK) {
             snprintf(msg, (size_t)len, "the state is invalid: %s", in_msg);
             return PDNN_ERROR;
         }

@@ -25,10 +25,15 @@
 #endif
 
 #define PDNN_KK (PDNN_K * PDNN_K)
-/* states: the integrators, and with summer poles one per summer role too; |x| >= PDNN_BIG
- * means infinite (thresholds, ideal gains); PDNN_NXI unit draws xi per board, flat in the
- * order of PdnnXi (all three from pdnn_constants.h) */
-#define PDNN_NS_MAX ((1 + PDNN_NROLES) * PDNN_K)
+/* states (emulator.CircuitModel): the integrators d (k), then the lags present, in this
+ * order: the summers Md, s, e, MTe, r (5k, finite gbw), the integrator op-amp poles ri (k,
+ * finite int_gbw), the limiters' overdrive memories q (k, lim_recovery > 0) and the
+ * multiplier outputs mA, mB (k x k each, row-major, finite mul_bandwidth).  The arrays
+ * hold the largest layout, PDNN_NS_MAX; |x| >= PDNN_BIG means infinite (thresholds, ideal
+ * gains); PDNN_NXI unit draws xi per board, flat in the order of PdnnXi (all three from
+ * pdnn_constants.h) */
+#define PDNN_NS_MAX ((1 + PDNN_NROLES + 2) * PDNN_K + 2 * PDNN_KK)
+#define PDNN_NLAG_MAX (PDNN_NS_MAX - PDNN_K) /* lag states at most */
 #define PDNN_RATE_BUF 2048       /* recorded (t, quiescence) points of one transient for the rate fit */
 #if PDNN_DP_STAGES > PDNN_ARK_STAGES
 #error "the stage buffer holds PDNN_ARK_STAGES stages: DOPRI5 needs more"
@@ -61,9 +66,15 @@ typedef struct {
     int inputs_changed;
 
     /* component values (volts), set by pdnn_program from par, inputs and xi */
-    int bw;               /* summers have poles (finite GBW): 6k states, else k */
+    int bw;               /* summers have poles (finite GBW): 5k lag states */
+    int ibw;              /* integrator op-amp poles (finite int_gbw): k lag states ri */
+    int rec;              /* limiter overdrive recovery (lim_recovery > 0): k lag states q */
+    int mbw;              /* multiplier poles (finite mul_bandwidth): 2 k^2 lag states mA, mB */
+    int lags;             /* any of the four: the IMEX integrator (ARK), else DOPRI5 */
     int ns;               /* number of states */
+    int off_ri, off_q, off_ma, off_mb; /* offsets of those lag blocks in the state (where present) */
     double rail, A0, sr;  /* rail (inf = none), integrator DC gain, slew per lambda */
+    double xr, srm;       /* multiplier input range (V, inf = none), output slew per lambda (inf = none) */
     double knee;
     double stiff;         /* sigma (1 + sigma), sigma ~ ||M||_2: the fastest rate (per lambda), ideal.stiffness */
     double MA[PDNN_KK], GA[PDNN_KK], gsA[PDNN_KK], omA[PDNN_KK], cA[PDNN_K], maxMA[PDNN_K];
@@ -76,7 +87,9 @@ typedef struct {
     double o1[PDNN_K], g2[PDNN_XI_COLS_G2 * PDNN_K], o2[PDNN_K], g3[PDNN_XI_COLS_G3 * PDNN_K], o3[PDNN_K];
     double o4[PDNN_K], g5[PDNN_XI_COLS_G5 * PDNN_K], o5[PDNN_K];
     double p_v[PDNN_K], lo_v[PDNN_K], hi_v[PDNN_K];
-    double lam_ratio[PDNN_K], oI[PDNN_K], tau[PDNN_NROLES * PDNN_K]; /* tau: rows in role order */
+    double lam_ratio[PDNN_K], oI[PDNN_K];
+    double tau[PDNN_NLAG_MAX]; /* the time constant of each lag state (units of lambda, 0: none),
+                                * state K + i at tau[i]: the summers' rows in role order first */
 
     /* state */
     int started;          /* the state has been initialised (first doStep) */
@@ -105,9 +118,10 @@ typedef struct {
     double ytmp[PDNN_NS_MAX];
     double w_Y[PDNN_NS_MAX];      /* an ARK implicit stage */
     double w_ev[PDNN_NS_MAX];     /* the ARK error estimate */
-    double w_lag[PDNN_NROLES * PDNN_K];  /* the ARK lag weights of a step */
-    double w_nets[PDNN_NROLES * PDNN_K]; /* rhs: the nets Md, s, e, MTe, r */
+    double w_lag[PDNN_NLAG_MAX];         /* the ARK lag weights of a step */
+    double w_nets[PDNN_NROLES * PDNN_K]; /* rhs, ARK stage: the nets Md, s, e, MTe, r */
     double w_tg[PDNN_K];          /* rhs, ARK stage: a multiplier bank's outputs */
+    double w_xin[PDNN_K];         /* a multiplier bank's inputs after the input clip */
     double w_pow[3 * PDNN_K];     /* program: the power iteration's vectors */
 } PdnnModel;
 
@@ -154,12 +168,16 @@ int pdnn_state_deserialize(const unsigned char *bytes, size_t size, PdnnState *s
 int pdnn_check_model_state(const PdnnModel *m, char *msg, int len);
 
 void pdnn_defaults(PdnnModel *m);
-/* Check parameters; returns PDNN_OK or PDNN_ERROR with a message in msg. */
+/* Check parameters, and the inputs M against mul_range; returns PDNN_OK or PDNN_ERROR with a
+ * message in msg. */
 int pdnn_check_parameters(const PdnnModel *m, char *msg, int len);
 /* Check one input value (flat input index of M, p, lo, hi); returns PDNN_OK or PDNN_ERROR. */
 int pdnn_check_input(unsigned idx, double value, char *msg, int len);
-/* Set one input (flat index < PDNN_NIN) after checking it; a new value takes effect at the
- * start of the next step.  Returns PDNN_OK or PDNN_ERROR with a message (nothing is set). */
+/* Check an input value against the parameters too: |M[i,j]| <= mul_range. */
+int pdnn_check_input_range(const PdnnModel *m, unsigned idx, double value, char *msg, int len);
+/* Set one input (flat index < PDNN_NIN) after checking it (pdnn_check_input_range); a new
+ * value takes effect at the start of the next step.  Returns PDNN_OK or PDNN_ERROR with a
+ * message (nothing is set). */
 int pdnn_set_input(PdnnModel *m, unsigned idx, double value, char *msg, int len);
 double pdnn_get_input(const PdnnModel *m, unsigned idx);
 /* Set parameter i (< P_NPAR); NaN is refused at once, the range at pdnn_check_parameters. */

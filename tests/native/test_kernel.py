@@ -155,7 +155,7 @@ def test_kernel_cache_and_errors(gcc, tmp_path, monkeypatch, paper_qp):
     try:
         lvi = paper_qp.to_lvi()
         bad = dataclasses.replace(lvi, p=np.where(np.arange(lvi.k) == 2, np.nan, lvi.p))
-        with pytest.raises(RuntimeError, match=r"p\[3\].*NaN"):
+        with pytest.raises(ValueError, match=r"p\[3\].*NaN"):
             ker.program(bad)
         with pytest.raises(ValueError, match="lvi"):
             ker.program(LVI(M=np.eye(2), p=np.zeros(2), lo=-np.ones(2), hi=np.ones(2), n=2))
