@@ -43,6 +43,7 @@ C_ONLY = {
     64: "model.h PDNN_TOKEN_MAX: bytes of the GUID kept in a saved FMU state",
     0x534E4450: "model.h PDNN_STATE_MAGIC, 'PDNS'",
     48: "model.c: buffer for an input's name",
+    96: "model.c pdnn_check_parameters: buffer for a formatted reason (mul_bits)",
     160: "model.c: buffer for a message about a state's input",
     128: "fmi2.c: buffer for the instance name",
     512: "fmi2.c, fmi3.c: MSG_LEN, buffer for a log message",
@@ -363,17 +364,23 @@ def _fingerprint(out) -> str:
 def test_compiled_core_results_unchanged(circuit):
     """Generating the shared numbers changed no double the kernel (= the FMU binary,
     tests/test_kernel.py) computes: DOPRI5 on the ideal board, ARK with summer poles on
-    the typical one."""
+    the typical one — as ``typical`` was before it gained the multipliers' range, bits and
+    poles and the integrators' op-amp poles: with those switched off, the core that models
+    them computes the doubles it computed before them too."""
     require_tool("gcc")
     if platform.system() != "Linux" or platform.machine() != "x86_64" or platform.libc_ver()[0] != "glibc":
         pytest.skip("fingerprints recorded on x86-64 Linux with glibc")
     from pdnn_circuit.circuit.emulator import prepare
+    from pdnn_circuit.circuit.spec import get_spec
     from pdnn_circuit.loop.examples import example_problem
     from pdnn_circuit.native.kernel import CircuitKernel
 
     qp = example_problem("paper-circle")
-    lvi = prepare(qp, circuit, seed=0).lvi
-    ker = CircuitKernel(qp, circuit, seed=0, tol=1e-6)
+    spec = get_spec(circuit)
+    if circuit == "typical":  # the preset as the fingerprint was recorded
+        spec = spec.with_(int_gbw=np.inf, mul_range=np.inf, mul_bits=np.inf, mul_bandwidth=np.inf)
+    lvi = prepare(qp, spec, seed=0).lvi
+    ker = CircuitKernel(qp, spec, seed=0, tol=1e-6)
     try:
         out = ker.solve(lvi, 1e-3, cold=True)
     finally:
