@@ -353,7 +353,8 @@ def test_valgrind_1000_cycles(fmu_dir):
     from pdnn_circuit.export.fmu import export_fmu
     from pdnn_circuit.export.fmu.writer import CFLAGS
 
-    qp = QP(W=[[2.0, 0.5], [0.5, 1.0]], c=[-1.0, 0.5], E=[[1.0, 1.0]], b=[0.5], lb=[-1.0, -1.0], ub=[1.0, 1.0])
+    # the weights within the typical multipliers' range |w| <= 1 (a weight beyond it is an error)
+    qp = QP(W=[[1.0, 0.25], [0.25, 0.5]], c=[-0.5, 0.25], E=[[0.5, 0.5]], b=[0.25], lb=[-1.0, -1.0], ub=[1.0, 1.0])
     res = export_fmu(qp, fmu_dir / "vg.fmu", circuit="typical")
     src = fmu_dir / "vg_src"
     with zipfile.ZipFile(res.path) as zf:
