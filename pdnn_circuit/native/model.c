@@ -203,16 +203,16 @@ void pdnn_xi_from_flat(PdnnXi *xi, const double *f)
 
 /* the state layout of a board with these lags (model.h): the offsets of the ri, q, mA and mB
  * blocks (where they would start when absent) and the number of states */
-static void state_layout(int bw, int ibw, int rec, int mbw, int *ri, int *q, int *ma, int *mb, int *ns)
+static void state_layout(int bw, int ibw, int rec, int mbw, int mpp, int *ri, int *q, int *ma, int *mb, int *ns)
 {
-    int at = K + (bw ? PDNN_NROLES * K : 0);
+    int at = K + (bw ? PDNN_NROLES * K : 0), msize = mpp ? KK : K;
     *ri = at;
     at += ibw ? K : 0;
     *q = at;
     at += rec ? K : 0;
     *ma = at;
-    *mb = at + KK;
-    *ns = at + (mbw ? 2 * KK : 0);
+    *mb = at + msize;
+    *ns = at + (mbw ? 2 * msize : 0);
 }
 
 /* Component values from the unit draws and the tolerance parameters (realization.realize)
@@ -269,15 +269,16 @@ static int program(PdnnModel *m, const PdnnXi *xi, char *msg, int len)
     m->ibw = isfinite(igbw);
     m->rec = P[P_LIM_RECOVERY] > 0;
     m->mbw = isfinite(mbw);
+    m->mpp = m->mbw && isfinite(m->srm);
     m->lags = m->bw || m->ibw || m->rec || m->mbw;
-    state_layout(m->bw, m->ibw, m->rec, m->mbw, &m->off_ri, &m->off_q, &m->off_ma, &m->off_mb, &m->ns);
+    state_layout(m->bw, m->ibw, m->rec, m->mbw, m->mpp, &m->off_ri, &m->off_q, &m->off_ma, &m->off_mb, &m->ns);
     for (i = 0; i < PDNN_NLAG_MAX; i++) m->tau[i] = 0.0;
     if (m->ibw)
         for (i = 0; i < K; i++) m->tau[m->off_ri - K + i] = pdnn_lag_pole(igbw, P[P_LAMBDA]);
     if (m->rec)
         for (i = 0; i < K; i++) m->tau[m->off_q - K + i] = P[P_LIM_RECOVERY] / P[P_LAMBDA];
     if (m->mbw)
-        for (i = 0; i < 2 * KK; i++) m->tau[m->off_ma - K + i] = pdnn_lag_pole(mbw, P[P_LAMBDA]);
+        for (i = 0; i < m->ns - m->off_ma; i++) m->tau[m->off_ma - K + i] = pdnn_lag_pole(mbw, P[P_LAMBDA]);
     m->maxomA = m->maxomB = 0.0;
     m->nzA_ptr[0] = m->nzB_ptr[0] = 0;
     for (i = 0; i < K; i++) {
@@ -499,7 +500,12 @@ static inline double lag(const PdnnModel *m, const Chain *c, const int mode, int
     const double z = c->Z[idx], tau = m->tau[idx - K];
     double x;
     if (mode == MODE_RHS) {
-        double f = tau > 0 ? (tgt - z) / tau : 0.0;
+        double f;
+        if (!(tau > 0)) { /* no pole: the net is its target */
+            c->F[idx] = 0.0;
+            return tgt;
+        }
+        f = (tgt - z) / tau;
         c->F[idx] = f > sr ? sr : (f < -sr ? -sr : f);
         return z;
     }
@@ -509,32 +515,39 @@ static inline double lag(const PdnnModel *m, const Chain *c, const int mode, int
     }
     if (c->w[idx - K] >= 0) {
         x = tgt + (z - tgt) * c->w[idx - K];
-        if (isfinite(sr) && fabs((tgt - x) / tau) > sr) x = tgt > x ? z + c->ha * sr : z - c->ha * sr;
-        c->F[idx] = (x - z) * c->inv_ha;
+        if (isfinite(sr) && fabs(x - z) > c->ha * sr) /* the slew limit binds: x moves at +-sr */
+            x = tgt > z ? z + c->ha * sr : (tgt < z ? z - c->ha * sr : z);
     } else {
-        x = z;
-        c->F[idx] = 0.0;
+        x = tgt;
     }
+    c->F[idx] = (x - z) * c->inv_ha;
     c->Y[idx] = x;
     return x;
 }
 
-/* Sigma1 or Sigma4 over the multiplier poles: the lags m_ij (the k x k block at off_ma /
- * off_mb) toward the products P_ij = sat(Mg_ij x_j + om_ij), then out_i =
- * sat(sum_j gs_ij m_ij + o_i) * has_i (x: the bank's clipped inputs) */
+/* Sigma1 or Sigma4 over the multiplier poles (emulator.CircuitModel._chain): the products
+ * P_ij = sat(Mg_ij x_j + om_ij) (x: the bank's clipped inputs) are the targets of the lags
+ * m_ij (per product, the k x k block at off_ma / off_mb), and out_i = sat(sum_j gs_ij m_ij
+ * + o_i) has_i; or, without a slew limit, sum_j gs_ij P_ij is the target of the row-sum
+ * lag y_i (the k states there) and out_i = sat(y_i + o_i) has_i */
 static inline void mult_lagged(const PdnnModel *m, const Chain *c, const int mode, int which_b,
                                const double *restrict x, double *restrict out)
 {
     const double *Mg = which_b ? m->MB : m->MA, *gs = which_b ? m->gsB : m->gsA, *om = which_b ? m->omB : m->omA;
     const double *o = which_b ? m->o4 : m->o1, rail = m->rail, sr = m->srm;
     const unsigned char *has = which_b ? pdnn_hasMTe : pdnn_hasMd;
-    const int off = which_b ? m->off_mb : m->off_ma;
+    const int off = which_b ? m->off_mb : m->off_ma, mpp = m->mpp;
     int i, j;
     for (i = 0; i < K; i++) {
         double s = 0.0;
-        for (j = 0; j < K; j++) {
-            const int ij = i * K + j;
-            s += gs[ij] * lag(m, c, mode, off + ij, sat(Mg[ij] * x[j] + om[ij], rail), sr);
+        if (mpp)
+            for (j = 0; j < K; j++) {
+                const int ij = i * K + j;
+                s += gs[ij] * lag(m, c, mode, off + ij, sat(Mg[ij] * x[j] + om[ij], rail), sr);
+            }
+        else {
+            for (j = 0; j < K; j++) s += gs[i * K + j] * sat(Mg[i * K + j] * x[j] + om[i * K + j], rail);
+            s = lag(m, c, mode, off + i, s, INFINITY);
         }
         s += o[i];
         if (isfinite(rail)) s = sat(s, rail);
@@ -598,10 +611,23 @@ static double quiet(const PdnnModel *m, const double *f)
 {
     double s = 0.0;
     int i;
+    const int nl = m->mpp ? m->off_ma - K : m->ns - K; /* the lags counted one by one */
+    int which, j;
     for (i = 0; i < K; i++) s += f[i] * f[i];
-    for (i = 0; i < m->ns - K; i++) {
+    for (i = 0; i < nl; i++) {
         double lg = m->tau[i] * f[K + i];
         s += lg * lg;
+    }
+    /* per-product multiplier lags count by the motion their summer sees: the row sums
+     * sum_j gs_ij tau m'_ij */
+    for (which = 0; m->mpp && which < 2; which++) {
+        const double *gs = which ? m->gsB : m->gsA;
+        const int off = which ? m->off_mb : m->off_ma;
+        for (i = 0; i < K; i++) {
+            double lg = 0.0;
+            for (j = 0; j < K; j++) lg += gs[i * K + j] * (m->tau[off - K + i * K + j] * f[off + i * K + j]);
+            s += lg * lg;
+        }
     }
     return sqrt(s);
 }
@@ -824,11 +850,26 @@ int pdnn_do_step_board(PdnnModel *m, const PdnnXi *xi, double H, char *msg, int 
                 }
             }
             for (i = 0; i < n; i++) Z[i] = y0[i] + hh * Z[i];
-            for (i = 0; i < n; i++) {
-                double sc = i < K ? atol + rtol * fmax(fabs(y0[i]), fabs(Z[i])) : psc, r_ = hh * ev[i] / sc;
-                err += r_ * r_;
+            if (!m->mpp) {
+                for (i = 0; i < n; i++) {
+                    double sc = i < K ? atol + rtol * fmax(fabs(y0[i]), fabs(Z[i])) : psc, r_ = hh * ev[i] / sc;
+                    err += r_ * r_;
+                }
+                err = sqrt(err / n);
+            } else { /* the k^2 products of a bank weigh 1/k each: the k row sums they stand
+                      * for, so that their quiet states do not dilute the others' error
+                      * (emulator.CircuitModel.error_weights) */
+                double emul = 0.0;
+                for (i = 0; i < m->off_ma; i++) {
+                    double sc = i < K ? atol + rtol * fmax(fabs(y0[i]), fabs(Z[i])) : psc, r_ = hh * ev[i] / sc;
+                    err += r_ * r_;
+                }
+                for (i = m->off_ma; i < n; i++) {
+                    double r_ = hh * ev[i] / psc;
+                    emul += r_ * r_;
+                }
+                err = sqrt((err + emul / K) / (m->off_ma + 2.0 * K));
             }
-            err = sqrt(err / n);
         }
         if (!isfinite(err)) err = PDNN_ERR_NONFINITE;
         m->steps++;
@@ -995,14 +1036,15 @@ int pdnn_check_model_state(const PdnnModel *m, char *msg, int len)
 {
     int i, j, which, ri, q, ma, mb, ns;
     const char *why = NULL;
-    state_layout(m->bw, m->ibw, m->rec, m->mbw, &ri, &q, &ma, &mb, &ns);
+    state_layout(m->bw, m->ibw, m->rec, m->mbw, m->mpp, &ri, &q, &ma, &mb, &ns);
     if (!is_flag(m->inputs_changed) || !is_flag(m->bw) || !is_flag(m->ibw) || !is_flag(m->rec)
-        || !is_flag(m->mbw) || !is_flag(m->lags) || !is_flag(m->started) || !is_flag(m->settled))
+        || !is_flag(m->mbw) || !is_flag(m->mpp) || !is_flag(m->lags) || !is_flag(m->started)
+        || !is_flag(m->settled) || (m->mpp && !m->mbw))
         why = "a flag is neither 0 nor 1";
     else if ((m->started || m->ns != 0)
                  ? (m->ns != ns || m->off_ri != ri || m->off_q != q || m->off_ma != ma || m->off_mb != mb
                     || m->lags != (m->bw || m->ibw || m->rec || m->mbw))
-                 : (m->bw || m->ibw || m->rec || m->mbw || m->lags)) /* ns = 0: never programmed */
+                 : (m->bw || m->ibw || m->rec || m->mbw || m->mpp || m->lags)) /* ns = 0: never programmed */
         why = "the number of states does not match the lags";
     else if (m->rate_n < 0 || m->rate_n > PDNN_RATE_BUF || m->rate_stride < 1 || m->rate_stride > (1 << 30)
              || (m->rate_stride & (m->rate_stride - 1)) != 0 || m->rate_count < 0)

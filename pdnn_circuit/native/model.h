@@ -28,8 +28,10 @@
 /* states (emulator.CircuitModel): the integrators d (k), then the lags present, in this
  * order: the summers Md, s, e, MTe, r (5k, finite gbw), the integrator op-amp poles ri (k,
  * finite int_gbw), the limiters' overdrive memories q (k, lim_recovery > 0) and the
- * multiplier outputs mA, mB (k x k each, row-major, finite mul_bandwidth).  The arrays
- * hold the largest layout, PDNN_NS_MAX; |x| >= PDNN_BIG means infinite (thresholds, ideal
+ * multiplier outputs of banks A and B (finite mul_bandwidth): with a slew limit one per
+ * product (k x k each, row-major), without one their row sums through the summer's input
+ * gains (k each: one tau, a linear lag, so the row sum is exact).  The arrays hold the
+ * largest layout, PDNN_NS_MAX; |x| >= PDNN_BIG means infinite (thresholds, ideal
  * gains); PDNN_NXI unit draws xi per board, flat in the order of PdnnXi (all three from
  * pdnn_constants.h) */
 #define PDNN_NS_MAX ((1 + PDNN_NROLES + 2) * PDNN_K + 2 * PDNN_KK)
@@ -69,7 +71,8 @@ typedef struct {
     int bw;               /* summers have poles (finite GBW): 5k lag states */
     int ibw;              /* integrator op-amp poles (finite int_gbw): k lag states ri */
     int rec;              /* limiter overdrive recovery (lim_recovery > 0): k lag states q */
-    int mbw;              /* multiplier poles (finite mul_bandwidth): 2 k^2 lag states mA, mB */
+    int mbw;              /* multiplier poles (finite mul_bandwidth): lag states mA, mB ... */
+    int mpp;              /* ... one per product (a finite mul_slew_rate: 2 k^2), else row sums (2k) */
     int lags;             /* any of the four: the IMEX integrator (ARK), else DOPRI5 */
     int ns;               /* number of states */
     int off_ri, off_q, off_ma, off_mb; /* offsets of those lag blocks in the state (where present) */
