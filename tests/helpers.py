@@ -324,3 +324,31 @@ def package_modules(root) -> dict:
             parts = parts[:-1]
         mods[".".join(parts)] = f
     return mods
+
+
+# ------------------------------------------------------------- the circuit's effects
+def effect_boards() -> dict:
+    """Circuit specs with each multiplier, integrator and limiter effect alone on an
+    otherwise ideal board, and all of them (the ``analog-multiplier`` preset), by name."""
+    from pdnn_circuit.circuit.spec import get_spec
+
+    ideal = get_spec("ideal")
+    return {
+        "bits": ideal.with_(name="bits", mul_range=1.0, mul_bits=8),
+        "input-clip": ideal.with_(name="input-clip", mul_input_range=0.3),
+        "mul-poles": ideal.with_(name="mul-poles", mul_bandwidth=1e6),
+        "mul-slew": ideal.with_(name="mul-slew", mul_bandwidth=1e6, mul_slew_rate=2e5),
+        "int-pole": ideal.with_(name="int-pole", int_gbw=1e6),
+        "recovery": ideal.with_(name="recovery", lim_recovery=2e-7),
+        "analog-multiplier": get_spec("analog-multiplier"),
+    }
+
+
+def unit_weight_lvi(seed: int, n: int = 4, m: int = 3):
+    """A random QP's LVI with its weights and sources divided by ``max |M|``: within every
+    preset's multiplier range (any LVI is a valid program of the board)."""
+    from pdnn_circuit.core.lvi import LVI
+
+    lvi = random_qp(np.random.default_rng(seed), n, m, inf_bounds=False).qp.to_lvi()
+    c = float(np.max(np.abs(lvi.M)))
+    return LVI(M=lvi.M / c, p=lvi.p / c, lo=lvi.lo, hi=lvi.hi, n=lvi.n)
