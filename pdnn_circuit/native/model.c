@@ -1,8 +1,9 @@
 /* PDNN circuit core: see model.h.  Mirrors pdnn_circuit/circuit/emulator.py (CircuitModel) and
  * pdnn_circuit/core/ode.py (integrate) line by line; keep the two in step.  Every number it
- * shares with them comes from the generated pdnn_constants.h (pdnn_circuit.native.constants).  Boards without summer
- * poles run Dormand-Prince 5(4); with poles, the IMEX pair ARK5(4)8L[2]SA (poles implicit,
- * each implicit stage solved exactly along the feed-forward chain of lags). */
+ * shares with them comes from the generated pdnn_constants.h (pdnn_circuit.native.constants).
+ * Boards without lags run Dormand-Prince 5(4); with lags (summer, multiplier or integrator
+ * op-amp poles, limiter recovery), the IMEX pair ARK5(4)8L[2]SA (lags implicit, each
+ * implicit stage solved exactly along the feed-forward chain of lags, chain()). */
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -814,8 +815,8 @@ int pdnn_do_step_board(PdnnModel *m, const PdnnXi *xi, double H, char *msg, int 
                 err += (ev / sc) * (ev / sc);
             }
             err = sqrt(err / n);
-        } else { /* ARK5(4)8L[2]SA: explicit table on the integrators, ESDIRK on the poles;
-                  * summer outputs held to PDNN_POLE_ATOL_FRACTION of the quiescence threshold
+        } else { /* ARK5(4)8L[2]SA: explicit table on the integrators, ESDIRK on the lags;
+                  * lag states held to PDNN_POLE_ATOL_FRACTION of the quiescence threshold
                   * plus PDNN_POLE_ATOL_MOTION of the present quiescence (emulator.run_model) */
             double *restrict Z = m->ytmp, *restrict Y = m->w_Y, *restrict w = m->w_lag, ha = hh * PDNN_ARK_GAMMA;
             const double *restrict y0 = m->y;
