@@ -157,7 +157,7 @@ int main(void)
     printf("{\n");
     O(h.version); O(h.fmi_version); O(h.fmi_state); O(h.token); O(h.k); O(h.n); O(h.nin); O(h.npar);
     O(h.model_size); O(h.state_size); O(m.par); O(m.M); O(m.inputs_changed); O(m.bw); O(m.ns);
-    O(m.ibw); O(m.rec); O(m.mbw); O(m.lags); O(m.off_ri); O(m.off_q); O(m.off_ma); O(m.off_mb);
+    O(m.ibw); O(m.rec); O(m.mbw); O(m.mpp); O(m.lags); O(m.off_ri); O(m.off_q); O(m.off_ma); O(m.off_mb);
     O(m.started); O(m.settled); O(m.rate_n); O(m.rate_stride); O(m.nzA_ptr); O(m.nzA_col); O(m.nzB_ptr);
     O(m.nzB_col); O(m.steps);
     printf("\"K\": %d, \"KK\": %d, \"RATE_BUF\": %d, \"state\": %lu}\n", PDNN_K, PDNN_KK, PDNN_RATE_BUF,
@@ -333,17 +333,20 @@ fnv = fnv_c(fmu.dir)
 assert fnv(good[:-8]) == fnv1a64(good[:-8]) == struct.unpack("<Q", good[-8:])[0]
 K, KK, BUF = off["K"], off["KK"], off["RATE_BUF"]
 ns = struct.unpack_from("<i", good, off["m.ns"])[0]
-bw, ibw, rec, mbw = (struct.unpack_from("<i", good, off[f])[0] for f in ("m.bw", "m.ibw", "m.rec", "m.mbw"))
+bw, ibw, rec, mbw, mpp = (struct.unpack_from("<i", good, off[f])[0]
+                          for f in ("m.bw", "m.ibw", "m.rec", "m.mbw", "m.mpp"))
 nnz = struct.unpack_from("<i", good, off["m.nzA_ptr"] + 4 * K)[0]
-# the layout of model.h: d, the summers (5k), ri (k), q (k), mA and mB (k x k each), where present
-assert ns == K * (1 + 5 * bw + ibw + rec) + 2 * KK * mbw and 0 < nnz <= KK, (ns, bw, ibw, rec, mbw, nnz)
+# the layout of model.h: d, the summers (5k), ri (k), q (k), mA and mB (k x k each per
+# product, k each as row sums), where present
+assert ns == K * (1 + 5 * bw + ibw + rec) + 2 * (KK if mpp else K) * mbw and 0 < nnz <= KK, \
+    (ns, bw, ibw, rec, mbw, mpp, nnz)
 off_ma = struct.unpack_from("<i", good, off["m.off_ma"])[0]
 forged = [("h.fmi_state", "<i", v) for v in (-1, 5, 99)] + [("h.fmi_version", "<I", v) for v in (1, 5)]
 forged += [("h.version", "<I", 2), ("h.k", "<Q", K + 1), ("h.model_size", "<Q", off["state"]),
            ("h.state_size", "<Q", off["state"] + 8), ("h.token", "B", 0), ("h.n", "<Q", 0)]
 forged += [("m.ns", "<i", v) for v in (K if bw else 6 * K, ns + 1, ns - K, -1, 2 ** 31 - 1)]
 forged += [("m.bw", "<i", v) for v in (1 - bw, 2)] + [("m.mbw", "<i", v) for v in (1 - mbw, 2)]
-forged += [("m.ibw", "<i", 1 - ibw), ("m.rec", "<i", 1 - rec), ("m.lags", "<i", 2)]
+forged += [("m.ibw", "<i", 1 - ibw), ("m.rec", "<i", 1 - rec), ("m.lags", "<i", 2), ("m.mpp", "<i", 1 - mpp)]
 forged += [("m.off_ma", "<i", v) for v in (off_ma + 1, -1, 2 ** 31 - 1)] + [("m.off_mb", "<i", off_ma)]
 forged += [(f, "<i", v) for f in ("m.started", "m.settled", "m.inputs_changed") for v in (2, -1)]
 forged += [("m.rate_n", "<i", v) for v in (BUF + 1, -1, 2 ** 31 - 1)]
