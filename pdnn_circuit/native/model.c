@@ -5,6 +5,7 @@
  * op-amp poles, limiter recovery), the IMEX pair ARK5(4)8L[2]SA (lags implicit, each
  * implicit stage solved exactly along the feed-forward chain of lags, chain()). */
 #include <math.h>
+#include <stddef.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -23,7 +24,9 @@ static double softplus(double z) { return (z > 0 ? z : 0.0) + log1p(exp(-fabs(z)
 void pdnn_defaults(PdnnModel *m)
 {
     int i;
-    memset(m, 0, sizeof(*m));
+    /* everything but the scratch arrays (from stage on: each is written before it is read,
+     * and they are most of the model's bytes at large k) */
+    memset(m, 0, offsetof(PdnnModel, stage));
     for (i = 0; i < P_NPAR; i++) m->par[i] = pdnn_par0[i];
     m->max_steps = PDNN_MAX_STEPS0;
 #ifndef PDNN_RUNTIME_BOARD
@@ -273,7 +276,7 @@ static int program(PdnnModel *m, const PdnnXi *xi, char *msg, int len)
     m->mpp = m->mbw && isfinite(m->srm);
     m->lags = m->bw || m->ibw || m->rec || m->mbw;
     state_layout(m->bw, m->ibw, m->rec, m->mbw, m->mpp, &m->off_ri, &m->off_q, &m->off_ma, &m->off_mb, &m->ns);
-    for (i = 0; i < PDNN_NLAG_MAX; i++) m->tau[i] = 0.0;
+    for (i = 0; i < m->ns - K; i++) m->tau[i] = 0.0;
     if (m->ibw)
         for (i = 0; i < K; i++) m->tau[m->off_ri - K + i] = pdnn_lag_pole(igbw, P[P_LAMBDA]);
     if (m->rec)
@@ -649,7 +652,7 @@ static int clamp(const PdnnModel *m, double *y)
 static void initial_state(PdnnModel *m)
 {
     Chain c = {m->y, m->y, m->f, NULL, 0.0, 0.0};
-    memset(m->y, 0, sizeof(m->y));
+    memset(m->y, 0, sizeof(double) * (size_t)m->ns);
     if (m->lags) chain(m, &c, MODE_INIT);
 }
 
