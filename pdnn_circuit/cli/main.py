@@ -2,7 +2,7 @@
 the dispatch.
 
 Every command lives in a module of its group (:mod:`~pdnn_circuit.cli.solve`,
-:mod:`~pdnn_circuit.cli.circuit`, :mod:`~pdnn_circuit.cli.loop`, :mod:`~pdnn_circuit.cli.crosscheck`,
+:mod:`~pdnn_circuit.cli.circuit`, :mod:`~pdnn_circuit.cli.loop`, :mod:`~pdnn_circuit.cli.design`, :mod:`~pdnn_circuit.cli.crosscheck`,
 :mod:`~pdnn_circuit.cli.modelica`, :mod:`~pdnn_circuit.cli.spice`, :mod:`~pdnn_circuit.cli.fmu`,
 :mod:`~pdnn_circuit.cli.peer`, :mod:`~pdnn_circuit.cli.bench`) that adds it through its
 ``register(sub)``; what they share is in :mod:`pdnn_circuit.cli.common`.
@@ -22,6 +22,7 @@ from pdnn_circuit._version import __version__
 from pdnn_circuit.cli import bench as cli_bench
 from pdnn_circuit.cli import circuit as cli_circuit
 from pdnn_circuit.cli import crosscheck as cli_crosscheck
+from pdnn_circuit.cli import design as cli_design
 from pdnn_circuit.cli import fmu as cli_fmu
 from pdnn_circuit.cli import loop as cli_loop
 from pdnn_circuit.cli import modelica as cli_modelica
@@ -32,7 +33,7 @@ from pdnn_circuit.cli.common import EXIT_INPUT, EXIT_OK, JsonStdout, Parser, Usa
 
 __all__ = ["main", "build_parser"]
 
-COMMAND_GROUPS = (cli_solve, cli_circuit, cli_loop, cli_crosscheck, cli_bench, cli_fmu, cli_peer, cli_spice,
+COMMAND_GROUPS = (cli_solve, cli_circuit, cli_loop, cli_design, cli_crosscheck, cli_bench, cli_fmu, cli_peer, cli_spice,
                   cli_modelica)
 """The command modules, in the order their commands appear in ``--help``."""
 
