@@ -139,3 +139,38 @@ def _nonneg_float(text):
     if v < 0:
         raise argparse.ArgumentTypeError(f"must be ≥ 0, got {text}")
     return v
+
+
+# ------------------------------------------------ the warnings of solve, export-fmu, cosim
+def _warn(check, what) -> list:
+    from pdnn_circuit.cli.common import log
+
+    text = check.warning(what)
+    if text is None:
+        return []
+    log.warning(text)
+    return [text]
+
+
+def stability_warnings(qp, circuit, *, lam=None, seed=0, sparse=False, precondition=False, kappa=None) -> list:
+    """Warn (stderr, and the returned list for ``--json``) when λ is unstable for the QP
+    on this board, or when that could not be checked; nothing for a board without
+    parasitic poles or a stable one (:func:`pdnn_circuit.studies.design.check_problem`)."""
+    from pdnn_circuit.studies.design import check_problem
+
+    return _warn(check_problem(qp, circuit, lam=lam, seed=seed, sparse=sparse, precondition=precondition,
+                               kappa=kappa), "this QP")
+
+
+def first_sample_warnings(result, circuit) -> list:
+    """The warnings of ``cosim``: the first sample as the circuit backend programmed it
+    (:func:`pdnn_circuit.studies.design.check_programmed`); nothing for digital solvers."""
+    from pdnn_circuit.circuit.spec import get_spec
+    from pdnn_circuit.studies.design import check_programmed
+
+    if result.solver not in ("fmu", "emulator"):
+        return []
+    if not get_spec(circuit).has_lags:
+        return []
+    first = next((tr for tr in result.transients if tr.k == 0), None)
+    return _warn(check_programmed(None if first is None else first.programmed), "the first sample's QP")

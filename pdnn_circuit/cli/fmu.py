@@ -64,9 +64,14 @@ def _cmd_export_fmu(args) -> int:
     except RuntimeError as exc:
         print(f"pdnn-circuit: error: {str(exc).splitlines()[0]}", file=sys.stderr)
         return EXIT_INPUT
+    from pdnn_circuit.cli.design import stability_warnings
+
+    warnings = stability_warnings(qp, res.spec, lam=args.lam, seed=res.seed, sparse=res.sparse,
+                                         kappa=res.kappa)
     if args.json:
         out = res.to_dict()
         out["source"] = source
+        out["warnings"] = warnings
         emit_json(out)
         return EXIT_OK
     token = "guid" if res.fmi_version == 2 else "instantiationToken"

@@ -232,8 +232,11 @@ def _cmd_cosim(args) -> int:
     log.info("cosim: wrote %s", ", ".join(paths.values()))
     s = res.summary()
     code = EXIT_OK if res.failed_steps == 0 else EXIT_TOLERANCE
+    from pdnn_circuit.cli.design import first_sample_warnings
+
+    warnings = first_sample_warnings(res, sc.circuit)
     if args.json:
-        emit_json(dict(s, scenario=sc.to_dict(), outputs=paths))
+        emit_json(dict(s, scenario=sc.to_dict(), outputs=paths, warnings=warnings))
         return code
     print(f"scenario     {sc.name} ({sc.trajectory}, {res.steps} samples of {res.tau:g} s)")
     print(f"solver       {res.solver}: {SOLVER_TEXT.get(res.solver, res.solver)}")

@@ -43,9 +43,14 @@ def _cmd_solve(args) -> int:
                 check=not args.no_check, max_wall=args.max_wall, sparse=args.sparse,
                 method=args.method, precondition=pre)
     code = EXIT_OK if sol.status == "solved" else EXIT_TOLERANCE
+    from pdnn_circuit.cli.design import stability_warnings
+
+    warnings = stability_warnings(qp, args.circuit, lam=args.lam, seed=args.seed, sparse=args.sparse,
+                                         precondition=pre)
     if args.json:
         out = sol.to_dict()
-        out.update(source=source, n=qp.n, m=qp.m, meq=qp.meq, k=qp.n + qp.m + qp.meq, tol=args.tol)
+        out.update(source=source, n=qp.n, m=qp.m, meq=qp.meq, k=qp.n + qp.m + qp.meq, tol=args.tol,
+                   warnings=warnings)
         emit_json(out)
         return code
     print(f"problem      {source}: n = {qp.n}, m = {qp.m}, meq = {qp.meq}, k = {qp.n + qp.m + qp.meq}")
