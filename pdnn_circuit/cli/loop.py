@@ -36,8 +36,10 @@ exit codes: 0 every sample solved; 2 invalid input; 3 some sample's QP did not s
 _EPILOG_REPRO = """\
 Runs the paper's two experiments (circle, lane change) with the PDNN circuit and with
 SQP (scipy SLSQP), and OSQP as the exact digital reference, plus the circle with the
-typical non-ideal circuit; writes every figure (the paper's Figs. 4-15 equivalents)
-and summary.md with tracking errors and cost per QP.
+typical non-ideal circuit, and the circle and lane change on the analog-multiplier
+board at the λ that `pdnn-circuit design` chooses for each; writes every figure (the
+paper's Figs. 4-15 equivalents) and summary.md with tracking errors, worst settling
+time, real-time margin and cost per QP.
 
 example:
   pdnn-circuit reproduce --out results/reproduce
@@ -273,10 +275,22 @@ def _cmd_reproduce(args) -> int:
             ("paper_lane_change", "lane change", [cb] + digital)]
     if not args.no_typical:
         runs.append(("paper_circle_typical", "circle, typical circuit", [cb]))
+    if not (args.no_typical or args.no_analog_multiplier):  # at the λ that `design` chooses
+        runs += [("paper_circle", DESIGNED_LABEL.format("circle"), [cb]),
+                 ("paper_lane_change", DESIGNED_LABEL.format("lane change"), [cb])]
     total = sum(len(b) for _, _, b in runs)
     done = 0
     for scen, label, backends in runs:
         sc = load_scenario(default_scenario_path(scen))
+        if label.endswith(DESIGNED_LABEL.format("")):
+            sc, row = _designed(sc, label, show)
+            if sc is None:
+                rows.append(row)
+                code = EXIT_TOLERANCE
+                done += len(backends)
+                continue
+            label = row
+            scen = sc.name
         for backend in backends:
             if show:
                 sys.stderr.write(f"[{done + 1}/{total}] {label} with {backend}\n")
@@ -301,12 +315,14 @@ def _cmd_reproduce(args) -> int:
                 "realtime_margin": s["realtime_margin"],
                 "wall_per_qp_s": s["wall_per_step_s"],
                 "failed_steps": s["failed_steps"],
+                "lambda_s": sc.circuit.lam if backend in CIRCUIT_BACKENDS else None,
             })
     md = ["# Reproduction of Li et al. (2016), Figs. 4-15", "",
           "Cost per QP: the circuit's settling time is physical circuit time (λ = 1 µs); "
           "wall time is what one closed-loop sample costs on this computer (QP build + solve + plant). "
           "The paper reports 0.038 s per QP for the PDNN and 0.3 s for SQP on a 2010 PC, "
-          "against a 0.1 s sampling interval.", "",
+          "against a 0.1 s sampling interval. The analog-multiplier rows run at the λ that "
+          "`pdnn-circuit design` chooses for that scenario (margin 1), named in the row.", "",
           "| experiment | solver | rms pos. err (m) | max pos. err (m) | final pos. err (m) | max abs θ_e (rad) "
           "| median settle (s) | max settle (s) | real-time margin | wall per sample (s) |",
           "|---|---|---|---|---|---|---|---|---|---|"]
@@ -334,6 +350,29 @@ def _cmd_reproduce(args) -> int:
         print("\n".join(md[:6 + len(rows)]))
         print(f"\nfigures and summary in {out}/")
     return code
+
+
+DESIGNED_LABEL = "{}, analog-multiplier"
+"""Label of the reproduction's runs on the analog-multiplier board at its designed λ."""
+
+
+def _designed(sc, label, show):
+    """``(scenario at its designed λ, its label)``, or ``(None, a failed row)``."""
+    from pdnn_circuit.cli.common import log
+    from pdnn_circuit.studies.design import designed_scenario
+
+    if show:
+        sys.stderr.write(f"designing λ for {label}\n")
+    out, res = designed_scenario(sc, "analog-multiplier", progress=show)
+    if out is None:
+        log.warning("reproduce: %s: no λ designed: %s", label, res.reason)
+        nan = float("nan")
+        return None, {"experiment": f"{label}: no λ designed ({res.reason})", "solver": "—",
+                      **{k: nan for k in ("rms_position_error_m", "max_position_error_m", "final_position_error_m",
+                                          "max_abs_heading_error_rad", "median_settle_time_s", "max_settle_time_s",
+                                          "realtime_margin", "wall_per_qp_s")},
+                      "failed_steps": None, "lambda_s": None}
+    return out, f"{label} at designed λ = {res.lambda_s:.3g} s"
 
 
 def register(sub, circuit_args=common.circuit_args) -> None:
@@ -376,7 +415,11 @@ def register(sub, circuit_args=common.circuit_args) -> None:
     p.add_argument("--circuit-backend", choices=("fmu", "emulator"), default="fmu",
                    help="how to run the circuit (default fmu)")
     p.add_argument("--no-typical", action="store_true",
-                   help="skip the circle with the typical non-ideal circuit (the slowest run)")
+                   help="skip the runs on non-ideal boards: the circle with the typical circuit and the "
+                        "analog-multiplier runs (the slowest)")
+    p.add_argument("--no-analog-multiplier", action="store_true",
+                   help="skip the circle and lane change on the analog-multiplier board at its designed λ "
+                        "(each needs a `design` run first)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     output_args(p)
     p.set_defaults(func=_cmd_reproduce)

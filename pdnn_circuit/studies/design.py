@@ -68,7 +68,7 @@ import numpy as np
 __all__ = ["DesignResult", "DesignSample", "Linearisation", "DEFAULT_MARGIN", "DEFAULT_RTOL", "LAMBDA_RANGE",
            "RATE_TOL", "lag_free", "linearise", "equilibrium", "design_lambda", "collect_samples",
            "design_scenario", "StabilityCheck", "check_stability", "check_problem", "check_programmed",
-           "verify_closed_loop", "MARGIN_TEXT"]
+           "verify_closed_loop", "designed_scenario", "MARGIN_TEXT"]
 
 DEFAULT_MARGIN = 1.0
 """Default margin ``M``: stable with every parasitic time constant ``1 + M`` = 2 times longer."""
@@ -692,3 +692,21 @@ def design_scenario(sc, circuit=None, *, margin=DEFAULT_MARGIN, lambda_range=LAM
                           f"({res.verify['saturated_steps']} saturated): the settling is not established")
     res.wall_time = time.perf_counter() - t0
     return res
+
+
+def designed_scenario(sc, circuit, *, margin=DEFAULT_MARGIN, progress=False):
+    """``(scenario, result)``: the scenario on ``circuit`` at its designed λ (named
+    ``<name>_<circuit>``), or ``(None, result)`` when no λ was designed
+    (``result.reason``). The closed loop at ``lambda_s`` is left to the caller."""
+    from dataclasses import replace
+
+    from pdnn_circuit.circuit.spec import get_spec
+
+    spec = get_spec(circuit)
+    res = design_scenario(sc, spec, margin=margin, verify=False, progress=progress)
+    if not res.ok:
+        return None, res
+    tag = spec.name.replace("-", "_")
+    return replace(sc, name=f"{sc.name}_{tag}", circuit=spec.with_(lam=res.lambda_s),
+                   description=(f"{sc.description} — on the {spec.name} board at its designed "
+                                f"λ = {res.lambda_s:.3g} s (margin {margin:g})")), res

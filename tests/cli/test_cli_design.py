@@ -147,3 +147,46 @@ def test_cosim_warns_at_an_unstable_lambda(solve_cli, tmp_path, scenario):
                    "--out", tmp_path / "o", "--json"])
     d = json.loads(r.out)
     assert len(d["warnings"]) == 1 and "first sample" in d["warnings"][0]
+
+
+# ------------------------------------------------------------------ reproduce
+def test_reproduce_adds_the_designed_runs(solve_cli, tmp_path, monkeypatch):
+    """reproduce runs the circle and lane change on analog-multiplier at the designed λ
+    (here the design and the runs are stand-ins: the plumbing, rows and labels)."""
+    from dataclasses import replace
+
+    import pdnn_circuit.cli.loop as cl
+    import pdnn_circuit.studies.design as design
+    from pdnn_circuit.circuit.spec import get_spec
+    from pdnn_circuit.loop.scenario import default_scenario_path, load_scenario
+
+    short = load_scenario(default_scenario_path("paper_circle")).with_(duration=0.2, solver="slsqp")
+    res = cl.run_scenario(short)
+    ran = []
+
+    def fake_run(sc, solver=None, progress=False):
+        ran.append((sc.name, sc.circuit.name, sc.circuit.lam, solver))
+        return res
+
+    class Fake:
+        ok, lambda_s, reason = True, 2.5e-5, ""
+
+    def fake_design(sc, circuit, progress=False):
+        if sc.name == "paper_lane_change":
+            return None, type("R", (), {"ok": False, "reason": "no λ up to lambda_max", "lambda_s": None})()
+        return replace(sc, name=sc.name + "_am", circuit=get_spec(circuit).with_(lam=2.5e-5)), Fake()
+
+    monkeypatch.setattr(cl, "run_scenario", fake_run)
+    monkeypatch.setattr(cl, "write_outputs", lambda *a, **k: {})  # no figures: the rows are the point
+    monkeypatch.setattr(design, "designed_scenario", fake_design)
+    r = solve_cli(["reproduce", "--out", tmp_path, "--json"])
+    assert r.code == 3  # the lane change has no designed λ
+    rows = json.loads(r.out)["rows"]
+    am = [row for row in rows if "analog-multiplier" in row["experiment"]]
+    assert len(am) == 2
+    assert am[0]["experiment"] == "circle, analog-multiplier at designed λ = 2.5e-05 s" and am[0]["lambda_s"] == 2.5e-5
+    assert "no λ designed (no λ up to lambda_max)" in am[1]["experiment"]
+    assert ("paper_circle_am", "analog-multiplier", 2.5e-5, "fmu") in ran
+    assert "designed λ = 2.5e-05 s" in (tmp_path / "summary.md").read_text()
+    r = solve_cli(["reproduce", "--out", tmp_path, "--no-analog-multiplier", "--json"])
+    assert not [row for row in json.loads(r.out)["rows"] if "analog-multiplier" in row["experiment"]]
