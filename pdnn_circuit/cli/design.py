@@ -63,7 +63,7 @@ def _cmd_design(args) -> int:
         raise UsageError(f"--rtol: must be in (0, 1), got {args.rtol:g}")
     res = design_scenario(sc, spec, margin=args.margin, lambda_range=(lo, hi), rtol=args.rtol, seed=args.seed,
                           backend=args.backend, verify=not args.no_verify, check_lambdas=args.check_lambda or (),
-                          progress=want_progress(args))
+                          max_wall=args.max_wall, progress=want_progress(args))
     code = EXIT_OK if res.ok else EXIT_TOLERANCE
     seed = sc.seed if args.seed is None else args.seed
     if args.json:
@@ -125,6 +125,8 @@ def register(sub) -> None:
     p.add_argument("--duration", type=pos_float, metavar="S", help="simulated time, s (default the scenario's)")
     p.add_argument("--backend", choices=("fmu", "emulator"),
                    help="circuit backend of the closed loop at lambda_s (default the scenario's, else emulator)")
+    p.add_argument("--max-wall", type=pos_float, metavar="SECONDS",
+                   help="wall-time budget of one sample on the board without poles (default 300 s)")
     p.add_argument("--no-verify", action="store_true",
                    help="skip the closed loop at lambda_s (no settling times, no real-time margin)")
     p.add_argument("--json", action="store_true", help="print one JSON object")

@@ -68,7 +68,8 @@ import numpy as np
 __all__ = ["DesignResult", "DesignSample", "Linearisation", "DEFAULT_MARGIN", "DEFAULT_RTOL", "LAMBDA_RANGE",
            "RATE_TOL", "lag_free", "linearise", "equilibrium", "design_lambda", "collect_samples",
            "design_scenario", "StabilityCheck", "check_stability", "check_problem", "check_programmed",
-           "verify_closed_loop", "designed_scenario", "MARGIN_TEXT"]
+           "verify_closed_loop", "designed_scenario", "MARGIN_TEXT", "DesignFailed",
+           "MAX_WALL_SAMPLE"]
 
 DEFAULT_MARGIN = 1.0
 """Default margin ``M``: stable with every parasitic time constant ``1 + M`` = 2 times longer."""
@@ -81,6 +82,8 @@ RATE_TOL = 1e-6
 forward-difference Jacobian (relative step 1e-7) resolves eigenvalues to about this."""
 MAX_ITER = 60
 """Bound on the λ values the search tries (walk plus bisection)."""
+MAX_WALL_SAMPLE = 300.0
+"""Default wall-time budget of one sample of the pole-free closed loop, s."""
 EQ_TOL = 1e-9
 """Settling tolerance of the refined equilibrium (problem units)."""
 
@@ -334,8 +337,9 @@ class DesignResult:
     lambda_s : float or None — designed λ = (1 + margin)·lambda_c, s
     lambda_c : float or None — smallest λ found stable at every sample, s
     margin : float; rtol : float; lambda_range : (float, float), s
-    limited_by : str — ``"stability"``, ``"range"`` (stable down to ``lambda_min``) or
-        ``"no_lags"`` (no parasitic poles: stable at every λ)
+    limited_by : str — ``"stability"``, ``"range"`` (stable down to ``lambda_min``, or
+        nothing stable up to ``lambda_max``), ``"no_lags"`` (no parasitic poles: stable at
+        every λ) or ``"samples"`` (the closed loop gave no samples to design for)
     least_stable : dict — sample index, t, rate (1/λ, 1/s) and frequency of the
         least-stable mode at ``lambda_s``
     limit_rate : dict — the least-stable sample of the board without parasitic poles
@@ -584,13 +588,20 @@ def _cross_check(model, lin) -> dict:
 
 
 # ------------------------------------------------------------------ a scenario
-def collect_samples(sc, spec, *, seed=0, tol=1e-6, progress=False):
+class DesignFailed(Exception):
+    """The closed loop gives no samples to design for (the reason is the message)."""
+
+
+def collect_samples(sc, spec, *, seed=0, tol=1e-6, max_wall=MAX_WALL_SAMPLE, progress=False):
     """Run a scenario's closed loop on the board without parasitic poles (the emulator)
     and return ``(samples, netlist, cosim_result)``: every sample as the circuit was
     programmed with it, its equilibrium refined to 1e-9.
 
-    Raises ``ValueError`` naming the first sample that board does not solve (not settled,
-    or at rest with nets at the rails): no λ can make the board with poles solve it.
+    ``max_wall`` is each sample's wall-time budget, s (a sample can take thousands of λ
+    on a board with large offsets). Raises :class:`DesignFailed` naming the first sample
+    that board does not solve (not settled within the budget, or at rest with nets at
+    the rails): the board with poles has the same equilibria, so the design cannot vouch
+    for it.
     """
     from pdnn_circuit.circuit.emulator import prepare, program
     from pdnn_circuit.circuit.realization import realize
@@ -598,24 +609,29 @@ def collect_samples(sc, spec, *, seed=0, tol=1e-6, progress=False):
     from pdnn_circuit.loop.cosim import run_closed_loop
 
     free = lag_free(spec)
-    rec = _Recorder(make_backend("emulator", circuit=free, seed=seed, tol=tol, record=True))
+    rec = _Recorder(make_backend("emulator", circuit=free, seed=seed, tol=tol, record=True, max_wall=max_wall))
     _emit(progress, f"closed loop of {sc.name} on the board without parasitic poles "
                     f"({round(sc.duration / sc.mpc.tau)} samples)")
     res = run_closed_loop(sc.make_trajectory(), duration=sc.duration, config=sc.mpc, pose0=sc.pose0,
                           backend=rec, progress=progress, keep_transients=1)
     rec.close()
-    for k, (prog, status) in enumerate(rec.taken):
+    for k, (prog, status, _) in enumerate(rec.taken):
         if status != "solved" or prog is None:
-            raise ValueError(f"sample {k} (t = {k * sc.mpc.tau:g} s): the board without parasitic poles "
-                             f"gives {status!r}, so no λ makes this board solve it")
+            why = (f"does not settle within the {max_wall:g} s wall-time budget of a sample"
+                   if status == "not_settled" else f"gives {status!r}")
+            raise DesignFailed(f"sample {k} (t = {k * sc.mpc.tau:g} s): the board without parasitic poles {why}, "
+                               f"so the design cannot vouch for it at any λ")
     first = rec.taken[0][0]
     net = prepare(first.lvi, free.with_(scale=1.0), seed=seed).netlist
     free_real = realize(net, free, seed=seed)
     if not (np.array_equal(free_real.maskA, first.real.maskA) and np.array_equal(free_real.maskB, first.real.maskB)):
         raise ValueError("the closed loop's board has another structure than the first sample's netlist")
     samples = []
-    for k, (prog, _) in enumerate(rec.taken):
-        d_eq = equilibrium(program(free_real, prog.lvi, prog.kappa), prog.d0)
+    for k, (prog, _, d_end) in enumerate(rec.taken):
+        try:
+            d_eq = equilibrium(program(free_real, prog.lvi, prog.kappa), d_end, max_wall=max_wall)
+        except ValueError as exc:
+            raise DesignFailed(f"sample {k} (t = {k * sc.mpc.tau:g} s): {exc}") from None
         samples.append(DesignSample(index=k, t=k * sc.mpc.tau, lvi=prog.lvi, kappa=prog.kappa, d_eq=d_eq))
         if progress and (k % 50 == 49 or k == len(rec.taken) - 1):
             _emit(progress, f"equilibria refined: {k + 1}/{len(rec.taken)}")
@@ -632,7 +648,9 @@ class _Recorder:
 
     def solve(self, problem, record=None):
         res = self.inner.solve(problem, record=True)
-        self.taken.append((res.programmed, res.status))
+        end = res.d[-1].copy() if res.d is not None and len(res.d) else None  # where the sample came to rest
+        self.taken.append((res.programmed, res.status, end if end is not None else
+                           (None if res.programmed is None else res.programmed.d0)))
         if not record:
             res.t = res.d = res.programmed = None
         return res
@@ -659,7 +677,8 @@ def verify_closed_loop(sc, spec, lam, *, backend="emulator", seed=0, tol=1e-6, p
 
 
 def design_scenario(sc, circuit=None, *, margin=DEFAULT_MARGIN, lambda_range=LAMBDA_RANGE, rtol=DEFAULT_RTOL,
-                    seed=None, backend=None, verify=True, check_lambdas=(), progress=False) -> DesignResult:
+                    seed=None, backend=None, verify=True, check_lambdas=(), max_wall=None,
+                    progress=False) -> DesignResult:
     """Design λ for a :class:`~pdnn_circuit.loop.scenario.Scenario` (module docstring).
 
     Parameters
@@ -672,13 +691,21 @@ def design_scenario(sc, circuit=None, *, margin=DEFAULT_MARGIN, lambda_range=LAM
         the scenario's circuit backend, else the emulator)
     verify : bool — run that closed loop (settle times, real-time margin)
     check_lambdas : sequence of float — further λ values to report on (e.g. the paper's 1e-6 s)
+    max_wall : float — wall-time budget of one sample on the board without poles, s
+        (default :data:`MAX_WALL_SAMPLE`)
     """
     from pdnn_circuit.circuit.spec import get_spec
 
+    max_wall = MAX_WALL_SAMPLE if max_wall is None else float(max_wall)
     t0 = time.perf_counter()
     spec = sc.circuit if circuit is None else get_spec(circuit)
     seed = sc.seed if seed is None else int(seed)
-    samples, net, _ = collect_samples(sc, spec, seed=seed, tol=sc.tol, progress=progress)
+    try:
+        samples, net, _ = collect_samples(sc, spec, seed=seed, tol=sc.tol, max_wall=max_wall, progress=progress)
+    except DesignFailed as exc:
+        return DesignResult(ok=False, reason=str(exc), lambda_s=None, lambda_c=None, margin=float(margin),
+                            rtol=float(rtol), lambda_range=tuple(lambda_range), limited_by="samples", samples=0,
+                            spec_lambda=float(spec.lam), wall_time=time.perf_counter() - t0)
     res = design_lambda(samples, net, spec, seed=seed, margin=margin, lambda_range=lambda_range, rtol=rtol,
                         progress=progress, check_lambdas=check_lambdas)
     if res.ok and verify:

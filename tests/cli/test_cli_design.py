@@ -190,3 +190,11 @@ def test_reproduce_adds_the_designed_runs(solve_cli, tmp_path, monkeypatch):
     assert "designed λ = 2.5e-05 s" in (tmp_path / "summary.md").read_text()
     r = solve_cli(["reproduce", "--out", tmp_path, "--no-analog-multiplier", "--json"])
     assert not [row for row in json.loads(r.out)["rows"] if "analog-multiplier" in row["experiment"]]
+
+
+def test_design_exit_3_when_the_loop_gives_no_samples(solve_cli, scenario):
+    r = solve_cli(["design", "--circuit", "analog-multiplier", "--scenario", scenario, "--no-verify",
+                   "--max-wall", "1e-6", "--json"])
+    assert r.code == 3, r.err
+    d = json.loads(r.out)
+    assert not d["ok"] and d["limited_by"] == "samples" and "wall-time budget" in d["reason"]
