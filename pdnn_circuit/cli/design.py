@@ -90,7 +90,7 @@ def _cmd_design(args) -> int:
     for c in res.checks:
         verdict = ("stable with the margin" if c["with_margin"] else "stable, without the margin" if c["stable"]
                    else f"unstable (sample {c['sample']})")
-        print(f"λ = {c['lambda_s']:g} s  {verdict}")
+        print(f"λ = {c['lambda']:g} s  {verdict}")
     v = res.verify
     if v is not None:
         margin = f"{v['realtime_margin']:.4g}×" if math.isfinite(v["realtime_margin"] or math.nan) else "not established"

@@ -233,7 +233,7 @@ class StabilityCheck:
                 f"`pdnn-circuit design` chooses a stable λ")
 
     def to_dict(self) -> dict:
-        return {"checked": self.checked, "stable": self.stable, "lambda_s": self.lam, "reason": self.reason,
+        return {"checked": self.checked, "stable": self.stable, "lambda": self.lam, "reason": self.reason,
                 "mode": self.lin.to_dict() if self.lin is not None else None}
 
 
@@ -385,7 +385,7 @@ class DesignResult:
         """Whether the specification's own λ was found stable at every sample (None: not
         tried)."""
         for t in self.tried:
-            if self.spec_lambda is not None and math.isclose(t["lambda_s"], self.spec_lambda, rel_tol=1e-12):
+            if self.spec_lambda is not None and math.isclose(t["lambda"], self.spec_lambda, rel_tol=1e-12):
                 return t["stable"]
         return None
 
@@ -431,11 +431,11 @@ def design_lambda(samples, netlist, spec, *, seed=0, margin=DEFAULT_MARGIN, lamb
                           lam_start=lam_start, progress=progress, cross_check=cross_check)
     for lam in check_lambdas:
         if lin_at is None:  # no parasitic poles, or the limit itself is unstable
-            res.checks.append({"lambda_s": lam, "stable": res.ok, "with_margin": res.ok, "sample": None})
+            res.checks.append({"lambda": lam, "stable": res.ok, "with_margin": res.ok, "sample": None})
             continue
         lins = [lin_at(i, lam) for i in range(len(samples))]
         j = int(np.argmax([lin.rate for lin in lins]))
-        res.checks.append({"lambda_s": lam, "stable": lins[j].stable,
+        res.checks.append({"lambda": lam, "stable": lins[j].stable,
                            "with_margin": bool(lins[j].stable and res.ok and lam >= res.lambda_s * (1 - 1e-12)),
                            "sample": samples[j].index, "t_s": samples[j].t, **lins[j].to_dict()})
         _emit(progress, f"λ = {lam:.4g} s asked: {'stable' if lins[j].stable else 'unstable'} "
@@ -500,14 +500,14 @@ def _search(samples, netlist, spec, *, seed, margin, lambda_range, rtol, lam_sta
             lin = lin_at(i, lam)
             if not lin.stable:
                 order.insert(0, order.pop(pos))  # the next λ tries it first
-                tried.append({"lambda_s": lam, "stable": False, **sample_info(samples[i], lin)})
+                tried.append({"lambda": lam, "stable": False, **sample_info(samples[i], lin)})
                 _emit(progress, f"λ = {lam:.4g} s: unstable at sample {samples[i].index} "
                                 f"(a {lin.freq / 1e6:.3g} MHz mode grows at {lin.rate:.3g}/λ)")
                 return False
         rates = [cache[(i, lam)].rate for i in range(len(samples))]
         order.sort(key=lambda i: -cache[(i, lam)].rate)
         j = int(np.argmax(rates))
-        tried.append({"lambda_s": lam, "stable": True, **sample_info(samples[j], cache[(j, lam)])})
+        tried.append({"lambda": lam, "stable": True, **sample_info(samples[j], cache[(j, lam)])})
         _emit(progress, f"λ = {lam:.4g} s: stable at all {len(samples)} samples "
                         f"(least stable {rates[j]:.3g}/λ at sample {samples[j].index})")
         return True
@@ -673,7 +673,7 @@ def verify_closed_loop(sc, spec, lam, *, backend="emulator", seed=0, tol=1e-6, p
     worst = int(np.nanargmax(st)) if np.any(np.isfinite(st)) else None
     keys = ("steps", "sample_time_s", "max_settle_time_s", "realtime_margin", "failed_steps", "saturated_steps",
             "rms_position_error_m", "max_position_error_m", "final_position_error_m", "wall_time_s")
-    return {"backend": backend, "lambda_s": float(lam), "worst_settle_sample": worst, **{k: s[k] for k in keys}}
+    return {"backend": backend, "lambda": float(lam), "worst_settle_sample": worst, **{k: s[k] for k in keys}}
 
 
 def design_scenario(sc, circuit=None, *, margin=DEFAULT_MARGIN, lambda_range=LAMBDA_RANGE, rtol=DEFAULT_RTOL,

@@ -61,7 +61,7 @@ def test_design_json_shape(solve_cli, scenario):
     assert d["lambda_s"] == pytest.approx(2 * d["lambda_c"])
     assert 1e-6 < d["lambda_c"] < 1e-4
     assert {"sample", "t_s", "rate_per_lambda", "rate_per_s", "frequency_Hz", "stable"} <= set(d["least_stable"])
-    assert d["checks"][0]["lambda_s"] == 1e-6 and d["checks"][0]["stable"] is False  # the paper's λ
+    assert d["checks"][0]["lambda"] == 1e-6 and d["checks"][0]["stable"] is False  # the paper's λ
     assert d["closed_loop"] is None
     assert d["cross_check"]["agrees"]
 
