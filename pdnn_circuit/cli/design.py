@@ -84,6 +84,11 @@ def _cmd_design(args) -> int:
         mode = "a real mode" if ls["frequency_Hz"] == 0 else f"a {ls['frequency_Hz'] / 1e6:.4g} MHz mode"
         print(f"least stable sample {ls['sample']} (t = {ls['t_s']:g} s): {mode} at {ls['rate_per_lambda']:.4g}/λ "
               f"({ls['rate_per_s']:.4g}/s) at lambda_s")
+        cr = res.critical
+        if cr is not None:
+            mode = "a real mode" if cr["frequency_Hz"] == 0 else f"a {cr['frequency_Hz'] / 1e6:.4g} MHz mode"
+            print(f"critical     sample {cr['sample']} (t = {cr['t_s']:g} s): {mode} at {cr['rate_per_lambda']:.4g}/λ "
+                  f"at lambda_c (the mode that limits λ)")
     if res.spec_lambda_stable is not None:
         verdict = "stable at every sample" if res.spec_lambda_stable else "unstable at some sample"
         print(f"circuit λ    {res.spec_lambda:g} s (the specification's): {verdict}")

@@ -342,6 +342,7 @@ class DesignResult:
         every λ) or ``"samples"`` (the closed loop gave no samples to design for)
     least_stable : dict — sample index, t, rate (1/λ, 1/s) and frequency of the
         least-stable mode at ``lambda_s``
+    critical : dict — the same at ``lambda_c``: the mode that limits λ
     limit_rate : dict — the least-stable sample of the board without parasitic poles
         (the λ → ∞ limit)
     tried : list of dict — every λ tried: stable or the sample that failed
@@ -367,6 +368,7 @@ class DesignResult:
     verify: dict | None = None
     cross_check: dict | None = None
     checks: list = field(default_factory=list)
+    critical: dict | None = None
     spec_lambda: float | None = None
     wall_time: float = 0.0
 
@@ -376,7 +378,7 @@ class DesignResult:
                 "lambda_range_s": list(self.lambda_range), "limited_by": self.limited_by,
                 "spec_lambda_s": self.spec_lambda,
                 "spec_lambda_stable": self.spec_lambda_stable,
-                "samples": self.samples, "least_stable": self.least_stable, "limit": self.limit_rate,
+                "samples": self.samples, "least_stable": self.least_stable, "critical": self.critical, "limit": self.limit_rate,
                 "tried": self.tried, "checks": self.checks, "closed_loop": self.verify, "cross_check": self.cross_check,
                 "wall_time_s": self.wall_time}
 
@@ -569,8 +571,11 @@ def _search(samples, netlist, spec, *, seed, margin, lambda_range, rtol, lam_sta
     if cross is not None and cross["ran"] and not cross["agrees"]:
         return fail(f"cannot tell: at lambda_s = {lam_s:.4g} s sample {samples[j].index} is stable by the "
                     f"linearisation ({lins[j].rate:.3g}/λ) but pole_stability finds {cross['rate_per_lambda']:.3g}/λ")
+    crit = next((dict(t) for t in reversed(tried) if t["stable"] and t["lambda"] == lam_c), None)
+    if crit is not None:
+        crit.pop("lambda")
     return DesignResult(ok=True, reason="", lambda_s=lam_s, lambda_c=lam_c, limited_by=limited,
-                        least_stable=least, limit_rate=limit, tried=tried, cross_check=cross,
+                        least_stable=least, critical=crit, limit_rate=limit, tried=tried, cross_check=cross,
                         wall_time=time.perf_counter() - t0, **base), lin_at
 
 

@@ -54,7 +54,7 @@ def test_design_json_shape(solve_cli, scenario):
     assert r.code == 0, r.err
     d = json.loads(r.out)
     for key in ("ok", "reason", "lambda_s", "lambda_c", "margin", "margin_definition", "rtol", "lambda_range_s",
-                "limited_by", "samples", "least_stable", "limit", "tried", "checks", "closed_loop",
+                "limited_by", "samples", "least_stable", "critical", "limit", "tried", "checks", "closed_loop",
                 "cross_check", "spec_lambda_s", "spec_lambda_stable", "scenario", "circuit", "seed"):
         assert key in d, key
     assert d["ok"] and d["samples"] == 2 and d["limited_by"] == "stability"
@@ -63,6 +63,7 @@ def test_design_json_shape(solve_cli, scenario):
     assert {"sample", "t_s", "rate_per_lambda", "rate_per_s", "frequency_Hz", "stable"} <= set(d["least_stable"])
     assert d["checks"][0]["lambda"] == 1e-6 and d["checks"][0]["stable"] is False  # the paper's λ
     assert d["closed_loop"] is None
+    assert d["critical"]["stable"] and d["critical"]["frequency_Hz"] > 0  # an oscillatory mode limits λ
     assert d["cross_check"]["agrees"]
 
 

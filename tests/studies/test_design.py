@@ -88,6 +88,7 @@ def test_designed_lambda_is_the_closed_form(board, closed_form, margin):
     assert res.lambda_s == pytest.approx((1 + margin) * res.lambda_c, rel=1e-12)
     assert res.least_stable["sample"] == 0 and res.least_stable["stable"]
     assert res.cross_check["ran"] and res.cross_check["agrees"]
+    assert res.critical["sample"] == 0 and -1e-2 < res.critical["rate_per_lambda"] < 0  # just stable at lambda_c
 
 
 def test_margin_means_slower_parts(board, closed_form):
