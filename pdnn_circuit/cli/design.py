@@ -71,8 +71,12 @@ def _cmd_design(args) -> int:
         return code
     steps = max(1, int(round(sc.duration / sc.mpc.tau)))
     print(f"scenario     {sc.name} ({steps} samples of {sc.mpc.tau:g} s), circuit {spec.name} (seed {seed})")
-    if not res.ok:
+    if res.lambda_s is None:
         print(f"no design    {res.reason}")
+    elif not res.ok:
+        print(f"not met      {res.reason}")
+    if res.lambda_s is None:
+        pass
     elif res.limited_by == "no_lags":
         print(f"lambda_s     any λ: {res.reason}")
     else:

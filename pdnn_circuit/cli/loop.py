@@ -372,7 +372,8 @@ def _designed(sc, label, show):
                                           "max_abs_heading_error_rad", "median_settle_time_s", "max_settle_time_s",
                                           "realtime_margin", "wall_per_qp_s")},
                       "failed_steps": None, "lambda_s": None}
-    return out, f"{label} at designed λ = {res.lambda_s:.3g} s"
+    fails = f" ({len(res.unsolved)} sample(s) fail at any λ)" if res.unsolved else ""
+    return out, f"{label} at designed λ = {res.lambda_s:.3g} s{fails}"
 
 
 def register(sub, circuit_args=common.circuit_args) -> None:

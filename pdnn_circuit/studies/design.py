@@ -343,6 +343,8 @@ class DesignResult:
     least_stable : dict — sample index, t, rate (1/λ, 1/s) and frequency of the
         least-stable mode at ``lambda_s``
     critical : dict — the same at ``lambda_c``: the mode that limits λ
+    unsolved : list of dict — samples the board fails at any λ (then ``ok`` is False, but
+        ``lambda_s`` is still designed over the others)
     limit_rate : dict — the least-stable sample of the board without parasitic poles
         (the λ → ∞ limit)
     tried : list of dict — every λ tried: stable or the sample that failed
@@ -369,6 +371,7 @@ class DesignResult:
     cross_check: dict | None = None
     checks: list = field(default_factory=list)
     critical: dict | None = None
+    unsolved: list = field(default_factory=list)
     spec_lambda: float | None = None
     wall_time: float = 0.0
 
@@ -379,7 +382,7 @@ class DesignResult:
                 "spec_lambda_s": self.spec_lambda,
                 "spec_lambda_stable": self.spec_lambda_stable,
                 "samples": self.samples, "least_stable": self.least_stable, "critical": self.critical, "limit": self.limit_rate,
-                "tried": self.tried, "checks": self.checks, "closed_loop": self.verify, "cross_check": self.cross_check,
+                "tried": self.tried, "checks": self.checks, "unsolved": self.unsolved, "closed_loop": self.verify, "cross_check": self.cross_check,
                 "wall_time_s": self.wall_time}
 
     @property
@@ -599,14 +602,14 @@ class DesignFailed(Exception):
 
 def collect_samples(sc, spec, *, seed=0, tol=1e-6, max_wall=MAX_WALL_SAMPLE, progress=False):
     """Run a scenario's closed loop on the board without parasitic poles (the emulator)
-    and return ``(samples, netlist, cosim_result)``: every sample as the circuit was
-    programmed with it, its equilibrium refined to 1e-9.
+    and return ``(samples, netlist, cosim_result, unsolved)``: every sample that board
+    solves, as the circuit was programmed with it, its equilibrium refined to 1e-9, and
+    the samples it does not solve (index, time, status, why).
 
     ``max_wall`` is each sample's wall-time budget, s (a sample can take thousands of λ
-    on a board with large offsets). Raises :class:`DesignFailed` naming the first sample
-    that board does not solve (not settled within the budget, or at rest with nets at
-    the rails): the board with poles has the same equilibria, so the design cannot vouch
-    for it.
+    on a board with large offsets). A sample that board does not solve (not settled within
+    the budget, or at rest with nets at the rails) is one no λ can mend: the board with
+    poles has the same equilibria. Raises :class:`DesignFailed` when it solves none.
     """
     from pdnn_circuit.circuit.emulator import prepare, program
     from pdnn_circuit.circuit.realization import realize
@@ -620,19 +623,25 @@ def collect_samples(sc, spec, *, seed=0, tol=1e-6, max_wall=MAX_WALL_SAMPLE, pro
     res = run_closed_loop(sc.make_trajectory(), duration=sc.duration, config=sc.mpc, pose0=sc.pose0,
                           backend=rec, progress=progress, keep_transients=1)
     rec.close()
+    unsolved = []
     for k, (prog, status, _) in enumerate(rec.taken):
         if status != "solved" or prog is None:
             why = (f"does not settle within the {max_wall:g} s wall-time budget of a sample"
-                   if status == "not_settled" else f"gives {status!r}")
-            raise DesignFailed(f"sample {k} (t = {k * sc.mpc.tau:g} s): the board without parasitic poles {why}, "
-                               f"so the design cannot vouch for it at any λ")
-    first = rec.taken[0][0]
+                   if status == "not_settled" else "comes to rest with nets at the rails" if status == "saturated"
+                   else f"gives {status!r}")
+            unsolved.append({"sample": k, "t_s": k * sc.mpc.tau, "status": status, "why": why})
+    if len(unsolved) == len(rec.taken):
+        raise DesignFailed(f"the board without parasitic poles solves none of the {len(unsolved)} samples "
+                           f"(sample 0 {unsolved[0]['why']})")
+    first = next(p for p, status, _ in rec.taken if status == "solved")
     net = prepare(first.lvi, free.with_(scale=1.0), seed=seed).netlist
     free_real = realize(net, free, seed=seed)
     if not (np.array_equal(free_real.maskA, first.real.maskA) and np.array_equal(free_real.maskB, first.real.maskB)):
         raise ValueError("the closed loop's board has another structure than the first sample's netlist")
     samples = []
-    for k, (prog, _, d_end) in enumerate(rec.taken):
+    for k, (prog, status, d_end) in enumerate(rec.taken):
+        if status != "solved" or prog is None:
+            continue
         try:
             d_eq = equilibrium(program(free_real, prog.lvi, prog.kappa), d_end, max_wall=max_wall)
         except ValueError as exc:
@@ -640,7 +649,7 @@ def collect_samples(sc, spec, *, seed=0, tol=1e-6, max_wall=MAX_WALL_SAMPLE, pro
         samples.append(DesignSample(index=k, t=k * sc.mpc.tau, lvi=prog.lvi, kappa=prog.kappa, d_eq=d_eq))
         if progress and (k % 50 == 49 or k == len(rec.taken) - 1):
             _emit(progress, f"equilibria refined: {k + 1}/{len(rec.taken)}")
-    return samples, net, res
+    return samples, net, res, unsolved
 
 
 class _Recorder:
@@ -706,18 +715,26 @@ def design_scenario(sc, circuit=None, *, margin=DEFAULT_MARGIN, lambda_range=LAM
     spec = sc.circuit if circuit is None else get_spec(circuit)
     seed = sc.seed if seed is None else int(seed)
     try:
-        samples, net, _ = collect_samples(sc, spec, seed=seed, tol=sc.tol, max_wall=max_wall, progress=progress)
+        samples, net, _, unsolved = collect_samples(sc, spec, seed=seed, tol=sc.tol, max_wall=max_wall,
+                                                    progress=progress)
     except DesignFailed as exc:
         return DesignResult(ok=False, reason=str(exc), lambda_s=None, lambda_c=None, margin=float(margin),
                             rtol=float(rtol), lambda_range=tuple(lambda_range), limited_by="samples", samples=0,
                             spec_lambda=float(spec.lam), wall_time=time.perf_counter() - t0)
     res = design_lambda(samples, net, spec, seed=seed, margin=margin, lambda_range=lambda_range, rtol=rtol,
                         progress=progress, check_lambdas=check_lambdas)
-    if res.ok and verify:
+    res.unsolved = unsolved
+    if unsolved and res.ok:
+        u = unsolved[0]
+        res.ok = False
+        res.reason = (f"lambda_s = {res.lambda_s:.4g} s is designed over the {len(samples)} samples the board "
+                      f"solves; at {len(unsolved)} sample(s) the board without parasitic poles fails at any λ "
+                      f"(sample {u['sample']}, t = {u['t_s']:g} s, {u['why']})")
+    if res.lambda_s is not None and verify:
         name = backend or (sc.solver if sc.solver in ("fmu", "emulator") else "emulator")
         res.verify = verify_closed_loop(sc, spec, res.lambda_s, backend=name, seed=seed, tol=sc.tol,
                                         progress=progress)
-        if res.verify["failed_steps"]:
+        if res.verify["failed_steps"] and not unsolved:
             res.ok = False
             res.reason = (f"at lambda_s = {res.lambda_s:.4g} s the linearisation is stable at every sample, but "
                           f"{res.verify['failed_steps']} sample(s) of the closed loop did not settle cleanly "
@@ -728,15 +745,16 @@ def design_scenario(sc, circuit=None, *, margin=DEFAULT_MARGIN, lambda_range=LAM
 
 def designed_scenario(sc, circuit, *, margin=DEFAULT_MARGIN, progress=False):
     """``(scenario, result)``: the scenario on ``circuit`` at its designed λ (named
-    ``<name>_<circuit>``), or ``(None, result)`` when no λ was designed
-    (``result.reason``). The closed loop at ``lambda_s`` is left to the caller."""
+    ``<name>_<circuit>``; also when some samples fail at any λ, ``result.unsolved``), or
+    ``(None, result)`` when no λ was designed (``result.reason``). The closed loop at
+    ``lambda_s`` is left to the caller."""
     from dataclasses import replace
 
     from pdnn_circuit.circuit.spec import get_spec
 
     spec = get_spec(circuit)
     res = design_scenario(sc, spec, margin=margin, verify=False, progress=progress)
-    if not res.ok:
+    if res.lambda_s is None:
         return None, res
     tag = spec.name.replace("-", "_")
     return replace(sc, name=f"{sc.name}_{tag}", circuit=spec.with_(lam=res.lambda_s),

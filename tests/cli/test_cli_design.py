@@ -170,7 +170,7 @@ def test_reproduce_adds_the_designed_runs(solve_cli, tmp_path, monkeypatch):
         return res
 
     class Fake:
-        ok, lambda_s, reason = True, 2.5e-5, ""
+        ok, lambda_s, reason, unsolved = True, 2.5e-5, "", []
 
     def fake_design(sc, circuit, progress=False):
         if sc.name == "paper_lane_change":

@@ -184,3 +184,18 @@ def test_unsettled_equilibrium_is_not_a_verdict():
     assert not chk.checked and chk.stable is None
     assert "could not check" in chk.warning()
     assert math.isfinite(chk.lam)
+
+
+def test_a_sample_failing_at_any_lambda_is_not_a_design(board, monkeypatch):
+    """A sample the pole-free board does not solve: λ is still designed over the others,
+    but the result is not ok (exit 3) and names the sample."""
+    import pdnn_circuit.studies.design as design
+    from pdnn_circuit.loop.scenario import default_scenario_path, load_scenario
+
+    bad = {"sample": 7, "t_s": 0.7, "status": "saturated", "why": "comes to rest with nets at the rails"}
+    monkeypatch.setattr(design, "collect_samples",
+                        lambda sc, spec, **k: ([sample(board)], board.netlist, None, [bad]))
+    sc = load_scenario(default_scenario_path("paper_circle"))
+    res = design.design_scenario(sc, SPEC, verify=False)
+    assert not res.ok and res.lambda_s is not None and res.unsolved == [bad]
+    assert "sample 7" in res.reason and "at any λ" in res.reason
