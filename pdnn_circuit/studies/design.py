@@ -318,6 +318,8 @@ class DesignSample:
     index : int — sample number; t : float — its time, s
     lvi : LVI — the programmed problem; kappa : float — signal scale, V/unit
     d_eq : ndarray (k,) — the board's equilibrium (problem units, refined to 1e-9)
+    netlist : Netlist or None — the board's structure for this sample's size (None: the
+        design's netlist; a softened MPC sample has fewer constraints, so another board)
     """
 
     index: int
@@ -325,6 +327,7 @@ class DesignSample:
     lvi: object
     kappa: float
     d_eq: np.ndarray = field(repr=False)
+    netlist: object = field(default=None, repr=False)
 
 
 @dataclass
@@ -471,8 +474,9 @@ def _search(samples, netlist, spec, *, seed, margin, lambda_range, rtol, lam_sta
         return {"sample": s.index, "t_s": s.t, **lin.to_dict()}
 
     # the λ → ∞ limit: the board without parasitic poles, at every sample
-    free_real = realize(netlist, lag_free(spec), seed=seed)
-    lims = [linearise(program(free_real, s.lvi, s.kappa), s.d_eq) for s in samples]
+    free = lag_free(spec)
+    lims = [linearise(program(realize(s.netlist or netlist, free, seed=seed), s.lvi, s.kappa), s.d_eq)
+            for s in samples]
     worst = int(np.argmax([lin.rate for lin in lims]))
     limit = sample_info(samples[worst], lims[worst])
     if not lims[worst].stable:
@@ -490,13 +494,17 @@ def _search(samples, netlist, spec, *, seed, margin, lambda_range, rtol, lam_sta
     reals, cache, tried = {}, {}, []
     order = list(range(len(samples)))
 
+    def real_at(s, lam):
+        net = s.netlist or netlist
+        if (id(net), lam) not in reals:
+            reals[(id(net), lam)] = realize(net, spec.with_(lam=lam), seed=seed)
+        return reals[(id(net), lam)]
+
     def lin_at(i, lam):
         key = (i, lam)
         if key not in cache:
-            if lam not in reals:
-                reals[lam] = realize(netlist, spec.with_(lam=lam), seed=seed)
             s = samples[i]
-            cache[key] = linearise(program(reals[lam], s.lvi, s.kappa), s.d_eq)
+            cache[key] = linearise(program(real_at(s, lam), s.lvi, s.kappa), s.d_eq)
         return cache[key]
 
     def stable_at(lam):
@@ -570,7 +578,8 @@ def _search(samples, netlist, spec, *, seed, margin, lambda_range, rtol, lam_sta
         return fail(f"stable at lambda_c = {lam_c:.4g} s but not at lambda_s = {lam_s:.4g} s (sample "
                     f"{samples[j].index}): the stability is not monotonic in λ here; no margin can be claimed")
     _emit(progress, f"lambda_c = {lam_c:.4g} s, lambda_s = {lam_s:.4g} s (margin {margin:g})")
-    cross = _cross_check(program(reals[lam_s], samples[j].lvi, samples[j].kappa), lins[j]) if cross_check else None
+    cross = (_cross_check(program(real_at(samples[j], lam_s), samples[j].lvi, samples[j].kappa), lins[j])
+             if cross_check else None)
     if cross is not None and cross["ran"] and not cross["agrees"]:
         return fail(f"cannot tell: at lambda_s = {lam_s:.4g} s sample {samples[j].index} is stable by the "
                     f"linearisation ({lins[j].rate:.3g}/λ) but pole_stability finds {cross['rate_per_lambda']:.3g}/λ")
@@ -633,20 +642,27 @@ def collect_samples(sc, spec, *, seed=0, tol=1e-6, max_wall=MAX_WALL_SAMPLE, pro
     if len(unsolved) == len(rec.taken):
         raise DesignFailed(f"the board without parasitic poles solves none of the {len(unsolved)} samples "
                            f"(sample 0 {unsolved[0]['why']})")
+    nets = {}  # one board per problem size: a softened sample has fewer constraints
+    for prog, status, _ in rec.taken:
+        if status == "solved" and prog.lvi.k not in nets:
+            net = prepare(prog.lvi, free.with_(scale=1.0), seed=seed).netlist
+            real = realize(net, free, seed=seed)
+            if not (np.array_equal(real.maskA, prog.real.maskA) and np.array_equal(real.maskB, prog.real.maskB)):
+                raise DesignFailed("the closed loop's board has another structure than its first sample's netlist")
+            nets[prog.lvi.k] = (net, real)
     first = next(p for p, status, _ in rec.taken if status == "solved")
-    net = prepare(first.lvi, free.with_(scale=1.0), seed=seed).netlist
-    free_real = realize(net, free, seed=seed)
-    if not (np.array_equal(free_real.maskA, first.real.maskA) and np.array_equal(free_real.maskB, first.real.maskB)):
-        raise ValueError("the closed loop's board has another structure than the first sample's netlist")
+    net = nets[first.lvi.k][0]
     samples = []
     for k, (prog, status, d_end) in enumerate(rec.taken):
         if status != "solved" or prog is None:
             continue
+        own, free_real = nets[prog.lvi.k]
         try:
             d_eq = equilibrium(program(free_real, prog.lvi, prog.kappa), d_end, max_wall=max_wall)
         except ValueError as exc:
             raise DesignFailed(f"sample {k} (t = {k * sc.mpc.tau:g} s): {exc}") from None
-        samples.append(DesignSample(index=k, t=k * sc.mpc.tau, lvi=prog.lvi, kappa=prog.kappa, d_eq=d_eq))
+        samples.append(DesignSample(index=k, t=k * sc.mpc.tau, lvi=prog.lvi, kappa=prog.kappa, d_eq=d_eq,
+                                    netlist=None if own is net else own))
         if progress and (k % 50 == 49 or k == len(rec.taken) - 1):
             _emit(progress, f"equilibria refined: {k + 1}/{len(rec.taken)}")
     return samples, net, res, unsolved
