@@ -135,6 +135,19 @@ class CircuitModel:
         return self._lags
 
     @property
+    def per_product(self) -> bool:
+        """Whether every multiplier output is its own state (a finite multiplier slew rate);
+        otherwise each bank's poles are held as its k row sums (exact without slew)."""
+        return self._per_product
+
+    def without_slew(self) -> "CircuitModel":
+        """The same board without the multipliers' slew limit (its small-signal model: at an
+        equilibrium no slew limit binds), whose multiplier poles are row sums."""
+        if not self._per_product:
+            return self
+        return CircuitModel(self.board.with_boards(realize_like(self.real, mul_slew_rate=np.inf)))
+
+    @property
     def error_weights(self):
         """Weights of the states in the integrator's error norm, or None (all 1): with one
         state per multiplier, each of a bank's k² products weighs 1/k, so that the bank
@@ -670,12 +683,12 @@ def pole_stability(model: CircuitModel, t_max: float = 1e5, eps: float = 1e-7,
             raise ValueError(f"model: the board without lags does not settle either ({run.message})")
         d_eq = run.d[0]
     d_eq = np.asarray(d_eq, dtype=float).reshape(model.k)
-    per_product = model._per_product
+    per_product = model.per_product
     if per_product:
         # at rest no slew limit binds, so the linearisation is the board without one, whose
         # multipliers are held as row sums (exact, see CircuitModel); the product
         # combinations no summer sees decay alone at −1/τ_m
-        model = CircuitModel(model.board.with_boards(realize_like(real, mul_slew_rate=np.inf)))
+        model = model.without_slew()
     y0 = model.initial_state(d_eq)
     f0 = model.rhs(y0)[0]
     moving = np.concatenate([np.ones(model.k, dtype=bool), model.lag_taus[0] > 0])

@@ -181,6 +181,9 @@ def linearise(model, d_eq, *, eps=1e-7) -> Linearisation:
     """
     if model.B != 1:
         raise ValueError(f"model: expected one board, got {model.B}")
+    # at rest no slew limit binds: the small-signal model holds the multiplier poles as row
+    # sums (exact; the product combinations no summer sees decay alone at −1/τ_m, stable)
+    model = model.without_slew()
     y0 = model.initial_state(np.asarray(d_eq, dtype=float))
     J = _jacobian(model, y0, eps)
     moving = np.any(J != 0, axis=1)  # frozen states (zero rows) carry no mode
