@@ -50,6 +50,7 @@ import numpy as np
 from pdnn_circuit.circuit.roles import BANKS, BANK_INPUT, SUMMER_ROLES
 from pdnn_circuit.core.atomic import atomic_write
 from pdnn_circuit.core.infinity import MODELICA_BIG, render_number
+from pdnn_circuit.export.parts import ANALOG_SCALE_V, board_parts, initial_lags
 
 __all__ = ["modelica_model", "export_modelica", "ModelicaExport", "package_dir", "copy_package", "default_t_end",
            "default_name", "render_model", "board_model", "saturable", "BIG"]
@@ -143,18 +144,25 @@ def _render(board, name: str, t_end: float | None) -> str:
     fin_rail = math.isfinite(rail)
     bw = board.has_bandwidth
     b = 0
+    parts = board_parts(board)
+    model = program(board)
+    y0 = initial_lags(board, model)
+    clip_in = parts.input_range is not None
+    mpole = parts.mul_tau is not None
 
     def sat(expr):
         return f"noEvent(min(max({expr}, -rail), rail))" if fin_rail else expr
 
-    # multipliers: linear part (provably unsaturated) and the saturable ones
+    # multipliers: linear part (provably unsaturated) and the saturable ones; with an
+    # output pole every product is a state (each multiplier a part)
     mult = {}
     for tag in BANKS:
         MA, om, gs, o = board.bank(tag, b)
         sm = saturable(MA, om, rail)
         G = np.where(sm, 0.0, gs * MA)
         c = np.sum(np.where(sm, 0.0, gs * om), axis=1) + o
-        mult[tag] = (sm, G, c, MA, om, gs, BANK_INPUT[tag])
+        x = f"x{tag}" if clip_in else BANK_INPUT[tag]
+        mult[tag] = (sm, G, c, MA, om, gs, x)
 
     L = []
     a = L.append
@@ -176,10 +184,33 @@ def _render(board, name: str, t_end: float | None) -> str:
     a("  // ---- the board: sampled component values (Realization, instance 0 of the seed)")
     for tag, sigma, role in (("A", "Sigma1", "M[i,j] d[j]"), ("B", "Sigma4", "M[j,i] e[j]")):
         sm, G, c, MA, om, gs, x = mult[tag]
+        if mpole:
+            R_o = R.o1[b] if tag == "A" else R.o4[b]
+            if parts.analog:
+                gain, weight = parts.bank(tag)
+                a(f"  parameter Real gm{tag}[k, k] = {_mat(gain)} \"multiplier gain factors 1 + eps ({role})\";")
+                a(f"  parameter Real Y{tag}[k, k](each unit = \"V\") = {_mat(ANALOG_SCALE_V * weight)} "
+                  f"\"weight voltages Y = {_num(ANALOG_SCALE_V)} V * w (programmed weights)\";")
+            else:
+                a(f"  parameter Real W{tag}[k, k] = {_mat(MA)} \"multiplier gain x programmed weight ({role})\";")
+            a(f"  parameter Real om{tag}[k, k](each unit = \"V\") = {_mat(om)} \"multiplier output offsets\";")
+            a(f"  parameter Real gs{tag}[k, k] = {_mat(gs)} \"{sigma} input gains\";")
+            a(f"  parameter Real o{tag}[k](each unit = \"V\") = {_vec(R_o)} \"{sigma} output offsets\";")
+            continue
         a(f"  parameter Real G{tag}[k, k] = {_mat(G)} \"{sigma} input gain x multiplier gain x weight "
           f"({role}); 0 for the {int(sm.sum())} saturable multipliers\";")
         a(f"  parameter Real c{tag}[k](each unit = \"V\") = {_vec(c)} \"{sigma} output offset + its "
           f"gains x the unsaturable multipliers' offsets\";")
+    if clip_in:
+        a(f"  parameter Real inRange(unit = \"V\") = {_num(parts.input_range)} \"multiplier input range\";")
+    if mpole:
+        a(f"  parameter Real Tmul(unit = \"s\") = {_num(parts.mul_tau)} \"multiplier output pole 1/(2 pi bandwidth)\";")
+        if parts.mul_slew is not None:
+            a(f"  parameter Real SRmul(unit = \"V/s\") = {_num(parts.mul_slew)} \"multiplier output slew rate\";")
+    if parts.int_tau is not None:
+        a(f"  parameter Real Tri(unit = \"s\") = {_num(parts.int_tau)} \"integrator op-amp pole 1/(2 pi GBW)\";")
+    if parts.lim_tau is not None:
+        a(f"  parameter Real Trec(unit = \"s\") = {_num(parts.lim_tau)} \"limiter overdrive recovery time\";")
     a(f"  parameter Real hasMd[k] = {_vec(R.hasMd.astype(float))} \"1 where neuron i has Sigma1\";")
     a(f"  parameter Real hasMTe[k] = {_vec(R.hasMTe.astype(float))} \"1 where neuron i has Sigma4\";")
     g2, g3, g5 = R.g2[b], R.g3[b], R.g5[b]
@@ -203,13 +234,12 @@ def _render(board, name: str, t_end: float | None) -> str:
     a(f"  {_PKG}.Integrator integ[k](T = Tint, offset = oI, each A0 = {_num(s.int_dc_gain)}, "
       f"each slewRate = {_num(s.slew_rate)}, each yMax = {_num(rail)}, each y_start = 0);")
     a("  Real d[k](each unit = \"V\") \"integrator outputs\";")
-    y0 = program(board).initial_state()[b]
     for i, role in enumerate(roles):
         desc = {"Md": "Sigma1 output (M d)_i", "s": "Sigma2 output, the limiter input",
                 "e": "Sigma3 output P(s) - d", "MTe": "Sigma4 output (M^T e)_i",
                 "r": "Sigma5 output, the integrator input"}[role]
         if bw:
-            a(f"  Real {role}[k](each unit = \"V\", start = {_vec(y0[k * (i + 1):k * (i + 2)])}, "
+            a(f"  Real {role}[k](each unit = \"V\", start = {_vec(y0[role])}, "
               f"each fixed = true) \"{desc}\";")
         else:
             a(f"  Real {role}[k](each unit = \"V\") \"{desc}\";")
@@ -218,13 +248,47 @@ def _render(board, name: str, t_end: float | None) -> str:
     a("  Real MdSum[k](each unit = \"V\") \"Sigma1 before its saturation\";")
     a("  Real MTeSum[k](each unit = \"V\") \"Sigma4 before its saturation\";")
     for tag in BANKS:
-        if mult[tag][0].any():
+        if clip_in:
+            a(f"  Real x{tag}[k](each unit = \"V\") \"inputs of the {tag} multipliers, clipped to the input range\";")
+        if mpole:
+            a(f"  Real m{tag}[k, k](each unit = \"V\", start = {_mat(y0['m' + tag])}, each fixed = true) "
+              f"\"{tag} multiplier outputs (output pole)\";")
+            a(f"  Real P{tag}[k, k](each unit = \"V\") \"{tag} multiplier products (the outputs' targets)\";")
+        elif mult[tag][0].any():
             a(f"  Real lin{tag}[k](each unit = \"V\") \"{'Sigma1' if tag == 'A' else 'Sigma4'}: "
               f"the linear (unsaturable) part\";")
+    if parts.int_tau is not None:
+        a(f"  Real ri[k](each unit = \"V\", start = {_vec(y0['ri'])}, each fixed = true) "
+          f"\"integrator op-amp outputs: r through the op-amp pole\";")
+    if parts.lim_tau is not None:
+        a(f"  Real q[k](each unit = \"V\", start = {_vec(y0['q'])}, each fixed = true) "
+          f"\"stored limiter overdrive\";")
+        a("  Real ov[k](each unit = \"V\") \"limiter overdrive s - clip(s, loV, hiV)\";")
     a("equation")
     a("  d = integ.y;")
+    if clip_in:
+        a("  for i in 1:k loop")
+        for tag in BANKS:
+            a(f"    x{tag}[i] = noEvent(min(max({BANK_INPUT[tag]}[i], -inRange), inRange));")
+        a("  end for;")
     for tag, out in (("A", "MdSum"), ("B", "MTeSum")):
         sm, G, c, MA, om, gs, x = mult[tag]
+        if mpole:
+            if parts.analog:
+                prod = f"gm{tag}[i, j]*{x}[j]*Y{tag}[i, j]/{_num(ANALOG_SCALE_V)} + om{tag}[i, j]"
+            else:
+                prod = f"W{tag}[i, j]*{x}[j] + om{tag}[i, j]"
+            rate = f"(P{tag}[i, j] - m{tag}[i, j])/Tmul"
+            if parts.mul_slew is not None:
+                rate = f"noEvent(min(max({rate}, -SRmul), SRmul))"
+            a("  for i in 1:k loop")
+            a("    for j in 1:k loop")
+            a(f"      P{tag}[i, j] = {sat(prod)};")
+            a(f"      der(m{tag}[i, j]) = {rate};")
+            a("    end for;")
+            a("  end for;")
+            a(f"  {out} = (gs{tag} .* m{tag})*ones(k) + o{tag};")
+            continue
         if not sm.any():
             a(f"  {out} = G{tag}*{x} + c{tag};")
             continue
@@ -253,9 +317,20 @@ def _render(board, name: str, t_end: float | None) -> str:
             a(f"  der({role}) = ({role}_t - {role}) ./ (lam*tau{role});")
         else:
             a(f"  {role} = {role}_t;")
-    a("  lim.u = s;")
+    if parts.lim_tau is not None:
+        a("  for i in 1:k loop")
+        a("    ov[i] = s[i] - noEvent(min(max(s[i], loV[i]), hiV[i]));")
+        a("  end for;")
+        a("  der(q) = (ov - q)/Trec;")
+        a("  lim.u = s + q;")
+    else:
+        a("  lim.u = s;")
     a("  g = lim.y;")
-    a("  integ.u = r;")
+    if parts.int_tau is not None:
+        a("  der(ri) = (r - ri)/Tri;")
+        a("  integ.u = ri;")
+    else:
+        a("  integ.u = r;")
     if t_end is not None:
         a(f"  annotation(experiment(StartTime = 0, StopTime = {_num(t_end)}, Tolerance = 1e-10, "
           f"Interval = {_num(t_end / 1000)}));")

@@ -37,10 +37,10 @@ import re
 
 from pdnn_circuit.circuit import emulator
 from pdnn_circuit.circuit.board import Board
-from pdnn_circuit.circuit.roles import SUMMER_ROLES
 from pdnn_circuit.core.infinity import is_infinite, render_number
+from pdnn_circuit.export.parts import ANALOG_SCALE_V, board_parts, initial_lags
 
-__all__ = ["spice_deck", "export_deck", "board_model", "SpiceDeck", "build_deck",
+__all__ = ["spice_deck", "export_deck", "board_model", "SpiceDeck", "build_deck", "multiplier_part",
            "default_t_end", "stop_time", "OUTPUT_FILE", "T_END_FACTOR", "MAX_STEP_LAMBDA"]
 
 OUTPUT_FILE = "pdnn_spice.out"
@@ -132,6 +132,69 @@ def _wrap(line: str, width: int = 100) -> list:
             cur = f"{cur} {tok}" if cur else tok
     out.append(cur)
     return out
+
+
+def _clip(expr: str, bound) -> str:
+    """``min(max(expr, -bound), bound)``; ``expr`` when ``bound`` is None."""
+    if bound is None:
+        return expr
+    b = _num(bound)
+    return f"min(max({expr}, -{b}), {b})"
+
+
+def _lag(out: str, tgt: str, tau: float, ic: float, slew=None) -> list:
+    """A first-order lag ``dv/dt = clip((tgt − v)/τ, ±slew)`` (V/s) on node ``out``: a ``B``
+    current source into a 1 F capacitor started at ``ic`` (V)."""
+    rate = f"(({tgt}) - v({out}))/{_num(tau)}"
+    return [*_wrap(f"B{out} 0 {out} I = {_clip(rate, slew)}"), f"C{out} {out} 0 1 IC={_num(ic)}"]
+
+
+def multiplier_part(out: str, x: str, *, offset: float, rail: float, weight: float, gain: float = 1.0,
+                    kind: str = "mdac", input_range=None, tau=None, slew=None, ic: float = 0.0) -> list:
+    """The element lines of one multiplier on output node ``out`` with input node ``x``.
+
+    Parameters
+    ----------
+    out, x : str — SPICE nodes of its output and signal input
+    offset : float — output offset, V
+    rail : float — output saturation ±rail, V (infinite: none)
+    weight, gain : float — programmed weight ``w`` and gain factor ``1 + ε``; a
+        multiplying DAC (``kind = "mdac"``) is drawn as the gain ``(gain·w)·x`` with
+        ``gain·w`` as one number (the board's realised gain × weight: pass ``gain = 1``);
+        an analog multiplier (``"analog"``) as ``gain·x·Y/10 V`` with its weight voltage
+        ``Y = 10 V·w`` a DC source on node ``y<out>``
+    kind : str — ``"mdac"`` or ``"analog"``
+    input_range : float, optional — the input clips at ``±input_range``, V
+    tau : float, optional — output pole, s: the output is then a lag of the product
+        ``dv/dt = clip((P − v)/τ, ±slew)`` started at ``ic`` (V)
+    slew : float, optional — output slew-rate limit, V/s (with ``tau``)
+
+    Returns
+    -------
+    list of str — deck lines
+    """
+    xin = _clip(f"v({x})", input_range)
+    lines = []
+    if kind == "analog":
+        y = f"y{out}"
+        lines.append(f"V{y} {y} 0 DC {_num(ANALOG_SCALE_V * weight)}")
+        prod = f"{_num(gain)}*{xin}*v({y})/{_num(ANALOG_SCALE_V)}"
+        prod += f" + {_num(offset)}" if offset >= 0 else f" - {_num(-offset)}"
+        prod = _sat(prod, rail)
+    elif kind == "mdac":
+        w = float(gain * weight)
+        if input_range is None:
+            prod = _lin([(w, x)], offset)  # today's text: w·v(x) + o, signs folded
+        else:
+            prod = (f"{_num(w)}*{xin}" if w >= 0 else f"-{_num(-w)}*{xin}") + (
+                f" + {_num(offset)}" if offset > 0 else f" - {_num(-offset)}" if offset < 0 else "")
+        prod = _sat(prod, rail)
+    else:
+        raise ValueError(f"kind: expected 'mdac' or 'analog', got {kind!r}")
+    if tau is None:
+        return lines + _wrap(f"B{out} {out} 0 V = {prod}")
+    return lines + [f"* output pole tau = {_num(tau)} s" + (f", slew {_num(slew)} V/s" if slew else "")] + \
+        _lag(out, prod, tau, ic, slew)
 
 
 # ----------------------------------------------------------------------- the deck
@@ -226,7 +289,8 @@ def build_deck(board, *, t_end: float, max_step: float | None = None,
         raise ValueError(f"max_step: must be a finite time > 0 s, got {max_step!r}")
     model = emulator.program(board)
     bw = board.has_bandwidth
-    y0 = model.initial_state()[0]
+    parts = board_parts(board)
+    y0 = initial_lags(board, model)
     has_rail = _finite(rail)
     knee = board.knee
     A0 = board.int_dc_gain
@@ -257,7 +321,13 @@ def build_deck(board, *, t_end: float, max_step: float | None = None,
         L.append(f"* {comp.name}: {kind} {comp.output} <- {', '.join(comp.inputs)}")
         if kind == "multiplier":
             w, o = board.multiplier(comp)
-            L += _wrap(f"B{out} {out} 0 V = {_sat(_lin([(w, comp.inputs[0])], o), rail)}")
+            gain, weight = (a[comp.index] for a in parts.bank(comp.bank))
+            if not parts.analog:
+                gain, weight = 1.0, w  # the realised gain × weight, one number (as the emulator)
+            L += multiplier_part(out, _node(comp.inputs[0]), offset=o, rail=rail, weight=weight, gain=gain,
+                                 kind=parts.kind, input_range=parts.input_range, tau=parts.mul_tau,
+                                 slew=parts.mul_slew,
+                                 ic=y0["m" + comp.bank][comp.index] if parts.mul_tau is not None else 0.0)
         elif kind == "summer":
             # Σ (1 + ε_j) σ_j x_j + V_os, saturated: the summer's (target) output
             tgt = _sat(_lin(*board.summer(comp)), rail)
@@ -267,7 +337,7 @@ def build_deck(board, *, t_end: float, max_step: float | None = None,
                 tau_s = tau * lam
                 L.append(f"* first-order lag, tau = {_num(tau)} lambda = {_num(tau_s)} s")
                 L += _wrap(f"B{out} 0 {out} I = (({tgt}) - v({out}))/{_num(tau_s)}")
-                L.append(f"C{out} {out} 0 1 IC={_num(y0[k * (SUMMER_ROLES.index(comp.role) + 1) + i])}")
+                L.append(f"C{out} {out} 0 1 IC={_num(y0[comp.role][i])}")
             else:
                 L += _wrap(f"B{out} {out} 0 V = {tgt}")
         elif kind == "limiter":
@@ -275,6 +345,18 @@ def build_deck(board, *, t_end: float, max_step: float | None = None,
             x = _v(comp.inputs[0])
             lo = f"v(lo_{i + 1})" if _finite(lo_v[i]) else None
             hi = f"v(hi_{i + 1})" if _finite(hi_v[i]) else None
+            if parts.lim_tau is not None:
+                # overdrive recovery: q_i stores the overdrive s - clip(s) with time constant
+                # tau_R; the limiter acts on s + q_i
+                q = f"q_{i + 1}"
+                ov = x
+                if lo:
+                    ov = f"max({ov}, {lo})"
+                if hi:
+                    ov = f"min({ov}, {hi})"
+                L.append(f"* overdrive recovery, tau = {_num(parts.lim_tau)} s")
+                L += _lag(q, f"{x} - {ov}", parts.lim_tau, y0["q"][i])
+                x = f"({x} + v({q}))"
             if knee <= 0:
                 expr = x
                 if lo:
@@ -291,6 +373,11 @@ def build_deck(board, *, t_end: float, max_step: float | None = None,
             i = comp.index[0]
             I = i + 1
             rate = f"{_v(comp.inputs[0])}"
+            if parts.int_tau is not None:
+                # the op-amp's pole: the integrator integrates ri_i, a lag of its input
+                L.append(f"* op-amp pole, tau = {_num(parts.int_tau)} s")
+                L += _lag(f"ri_{I}", rate, parts.int_tau, y0["ri"][i])
+                rate = f"v(ri_{I})"
             if R.oI[0, i] != 0.0:
                 rate += (f" + {_num(R.oI[0, i])}" if R.oI[0, i] > 0 else f" - {_num(-R.oI[0, i])}")
             if _finite(A0):
