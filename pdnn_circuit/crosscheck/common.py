@@ -18,7 +18,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 __all__ = ["Crosscheck", "tube_violations", "require_tool", "ToolMissing", "Unfinished", "check_finished",
-           "DEFAULT_MAX_WALL"]
+           "DEFAULT_MAX_WALL", "Oscillation", "oscillation"]
 
 DEFAULT_MAX_WALL = 600.0
 """Default wall-time budget, s, of each of a cross-check's two simulations (the tool's and the emulator's)."""
@@ -74,6 +74,60 @@ def tube_violations(t_ref, y_ref, t, y, *, value_tol: float, time_tol: float) ->
         hi = band.max(axis=0) + value_tol
         bad += int(np.count_nonzero((y[i] < lo) | (y[i] > hi)))
     return bad
+
+
+@dataclass
+class Oscillation:
+    """An oscillation read off a waveform (:func:`oscillation`).
+
+    Attributes
+    ----------
+    rate : float — exponential growth rate of its amplitude, 1/s (< 0: it decays)
+    freq : float — frequency, Hz
+    half_periods : int — half periods the fit used
+    """
+
+    rate: float
+    freq: float
+    half_periods: int
+
+    def to_dict(self) -> dict:
+        return {"growth_rate_per_s": self.rate, "frequency_Hz": self.freq, "half_periods": self.half_periods}
+
+
+def oscillation(t, y, ref: float, *, t_from: float = 0.0) -> Oscillation:
+    """Growth rate and frequency of the oscillation of ``y`` about ``ref`` after ``t_from``.
+
+    The crossings of ``ref`` (linear interpolation between samples) give the half periods
+    (frequency = 1 / (2 × their mean)); the largest ``|y − ref|`` within each half period
+    gives the amplitude, whose logarithm, fitted by least squares against the time of
+    each peak, gives the growth rate. For a mode ``e^(σt) cos(ωt)`` this is σ and ω/2π.
+
+    Parameters
+    ----------
+    t : (T,) — time, s; y : (T,) — the waveform (any unit); ref : float — the level it
+        oscillates about (an equilibrium); t_from : float — start of the fit, s
+
+    Raises ``ValueError`` when fewer than 3 half periods lie after ``t_from``.
+    """
+    t = np.asarray(t, float)
+    x = np.asarray(y, float) - float(ref)
+    sel = t >= t_from
+    t, x = t[sel], x[sel]
+    sgn = np.signbit(x)
+    cross = np.flatnonzero(sgn[1:] != sgn[:-1])
+    tc = t[cross] - x[cross] * (t[cross + 1] - t[cross]) / (x[cross + 1] - x[cross])
+    if tc.size < 4:
+        raise ValueError(f"y: {max(tc.size - 1, 0)} half periods after t_from = {t_from:g} s; need ≥ 3")
+    peaks, tp = [], []
+    for a, b in zip(cross[:-1], cross[1:]):
+        seg = np.abs(x[a + 1:b + 1])
+        m = int(np.argmax(seg))
+        peaks.append(seg[m])
+        tp.append(t[a + 1 + m])
+    rate = float(np.polyfit(np.asarray(tp), np.log(np.asarray(peaks)), 1)[0])
+    freq = float((tc.size - 1) / (2.0 * (tc[-1] - tc[0])))
+    return Oscillation(rate=rate, freq=freq, half_periods=int(tc.size - 1))
 
 
 @dataclass

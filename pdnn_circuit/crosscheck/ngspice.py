@@ -94,15 +94,24 @@ def run_ngspice(deck, workdir=None, *, timeout: float = 600.0):
         raise RuntimeError(f"ngspice: wrote no time points to {out}")
     if t[0] > 0:
         t = np.concatenate([[0.0], t])
-        V = np.vstack([np.zeros((1, k)), V])
+        V = np.vstack([_start(text, k), V])
     return t, V
+
+
+def _start(text: str, k: int) -> np.ndarray:
+    """The integrator outputs at t = 0 (V): the deck's ``.ic`` values (0 when discharged)."""
+    at = {}
+    for line in re.findall(r"^(?:\.ic|\+) .*$", text, flags=re.M):
+        for node, val in re.findall(r"v\((?:d|c)_(\d+)\)=(\S+)", line):
+            at[int(node)] = float(val)
+    return np.array([[at.get(i + 1, 0.0) for i in range(k)]])
 
 
 # --------------------------------------------------------------------- crosscheck
 def crosscheck_ngspice(qp, *, circuit="ideal", seed=0, sparse=False, tol=1e-9, value_tol=None,
                        time_tol=None, final_tol=1e-6, t_end=None, max_step=None, workdir=None,
                        keep_deck=None, stop_on_settle=False,
-                       max_wall: float = _cc.DEFAULT_MAX_WALL) -> "_cc.Crosscheck":
+                       max_wall: float = _cc.DEFAULT_MAX_WALL, d0=None) -> "_cc.Crosscheck":
     """Export the circuit, run it in ngspice and in the emulator, and compare.
 
     Parameters
@@ -125,6 +134,8 @@ def crosscheck_ngspice(qp, *, circuit="ideal", seed=0, sparse=False, tol=1e-9, v
     max_wall : float — wall-time budget, s, of each simulation (ngspice's run, the
         emulator's run); one that does not reach ``t_end`` within it raises
         :class:`crosscheck.Unfinished` (an oscillating board: give a shorter ``t_end``)
+    d0 : array (k,), optional — where both simulations start, problem units (default 0:
+        discharged integrators; every lag at its value for that start)
 
     Returns
     -------
@@ -159,14 +170,14 @@ def crosscheck_ngspice(qp, *, circuit="ideal", seed=0, sparse=False, tol=1e-9, v
 
         t0 = time.perf_counter()
         probe = emulator.run_model(model, tol=tol, t_max=DEFAULT_T_MAX_LAMBDA * lam, record=stop_on_settle,
-                                   max_wall=max_wall)
+                                   max_wall=max_wall, d0=d0)
         if probe.status != "settled":
             raise _cc.Unfinished(f"t_end: the emulator did not settle to tol = {tol:g} ({probe.message}); "
                                  "give t_end (--t-end) explicitly")
         t_end = stop_time(float(probe.settle_time[0]), lam)
         if stop_on_settle:
             run, emu_wall = probe, time.perf_counter() - t0
-    deck = build_deck(board, t_end=float(t_end), max_step=max_step)
+    deck = build_deck(board, t_end=float(t_end), max_step=max_step, d0=d0)
     deck_path = None
     if keep_deck is not None:
         deck_path = os.fspath(keep_deck)
@@ -178,7 +189,7 @@ def crosscheck_ngspice(qp, *, circuit="ideal", seed=0, sparse=False, tol=1e-9, v
     if run is None:
         t0 = time.perf_counter()
         run = emulator.run_model(model, tol=tol, t_max=deck.t_end, record=True,
-                                 stop_on_settle=stop_on_settle, max_wall=max_wall)
+                                 stop_on_settle=stop_on_settle, max_wall=max_wall, d0=d0)
         emu_wall = time.perf_counter() - t0
         _cc.check_finished(run, deck.t_end)
     kap = model.kappa

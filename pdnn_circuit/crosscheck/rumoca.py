@@ -16,6 +16,7 @@ from pathlib import Path
 
 import numpy as np
 
+from pdnn_circuit.core.atomic import atomic_write
 from pdnn_circuit.core.qp import QP
 from pdnn_circuit.crosscheck.common import (DEFAULT_MAX_WALL, Crosscheck, ToolMissing, Unfinished, check_finished,
                                            tube_violations)
@@ -139,10 +140,11 @@ def run_rumoca(model_text_or_dir, t_end: float, *, n_out: int = 1000, rtol: floa
 
 def crosscheck_rumoca(qp, *, circuit="ideal", seed=0, sparse=False, tol=1e-9, value_tol=None, time_tol=None,
                       final_tol=1e-6, t_end=None, rtol=1e-10, solver="rk-like", out_step=0.02,
-                      max_points=20_000, keep_dir=None, max_wall: float = DEFAULT_MAX_WALL) -> Crosscheck:
+                      max_points=20_000, keep_dir=None, max_wall: float = DEFAULT_MAX_WALL, d0=None) -> Crosscheck:
     """Export the circuit, simulate it with rumoca and with the emulator, compare.
 
-    Both run from discharged integrators to ``t_end`` circuit seconds (default
+    Both run from discharged integrators (or from ``d0``, problem units, every lag at its
+    value for that start) to ``t_end`` circuit seconds (default
     :func:`default_t_end`), each within ``max_wall`` seconds of wall time (else
     :class:`~pdnn_circuit.crosscheck.common.Unfinished`: no verdict); the emulator with ``run_model(model, tol=tol, t_max=t_end,
     record=True, stop_on_settle=False)``. Compared in problem units (V/κ):
@@ -195,12 +197,15 @@ def crosscheck_rumoca(qp, *, circuit="ideal", seed=0, sparse=False, tol=1e-9, va
     t_end = float(t_end)
     value_tol = 1e-7 if value_tol is None else float(value_tol)
     name = default_name(spec.name, model.k, seed, sparse)
-    text = render_model(board, name, t_end)
+    text = render_model(board, name, t_end, d0=d0)
     if keep_dir is not None:
-        export_modelica(qp, keep_dir, circuit=circuit, seed=seed, sparse=sparse, t_end=t_end)
+        res = export_modelica(qp, keep_dir, circuit=circuit, seed=seed, sparse=sparse, t_end=t_end)
+        if d0 is not None:  # the model that ran: it starts at d0
+            with atomic_write(res.model_path) as fh:
+                fh.write(text)
     w0 = time.perf_counter()
     run = run_model(model, tol=tol, t_max=t_end, record=True, stop_on_settle=False, max_steps=1_000_000,
-                    max_wall=max_wall)
+                    max_wall=max_wall, d0=d0)
     emu_wall = time.perf_counter() - w0
     check_finished(run, t_end)
     n_out = min(max(100, int(math.ceil(t_end / (out_step * lam)))), max_points)

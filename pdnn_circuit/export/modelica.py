@@ -132,7 +132,7 @@ def saturable(MA, om, rail) -> np.ndarray:
     return np.abs(MA) * rail * (1.0 + _SAT_MARGIN) + np.abs(om) >= rail
 
 
-def _render(board, name: str, t_end: float | None) -> str:
+def _render(board, name: str, t_end: float | None, d0=None) -> str:
     from pdnn_circuit.circuit.emulator import program
 
     net = board.structure()
@@ -146,7 +146,7 @@ def _render(board, name: str, t_end: float | None) -> str:
     b = 0
     parts = board_parts(board)
     model = program(board)
-    y0 = initial_lags(board, model)
+    y0 = initial_lags(board, model, d0)
     clip_in = parts.input_range is not None
     mpole = parts.mul_tau is not None
 
@@ -231,8 +231,11 @@ def _render(board, name: str, t_end: float | None) -> str:
             a(f"  parameter Real tau{role}[k] = {_vec(tau)} \"pole of the {role} summers, units of lambda\";")
     a("  // ---- components and nets")
     a(f"  {_PKG}.Limiter lim[k](uMin = loV, uMax = hiV, each knee = {_num(s.lim_knee)});")
+    if d0 is not None:
+        a(f"  parameter Real d0V[k](each unit = \"V\") = {_vec(y0['d'])} \"integrator outputs at release\";")
+    start = "y_start = d0V" if d0 is not None else "each y_start = 0"
     a(f"  {_PKG}.Integrator integ[k](T = Tint, offset = oI, each A0 = {_num(s.int_dc_gain)}, "
-      f"each slewRate = {_num(s.slew_rate)}, each yMax = {_num(rail)}, each y_start = 0);")
+      f"each slewRate = {_num(s.slew_rate)}, each yMax = {_num(rail)}, {start});")
     a("  Real d[k](each unit = \"V\") \"integrator outputs\";")
     for i, role in enumerate(roles):
         desc = {"Md": "Sigma1 output (M d)_i", "s": "Sigma2 output, the limiter input",
@@ -342,7 +345,7 @@ def default_name(spec_name, k, seed, sparse):
     return _ident(f"PDNN_k{k}_{spec_name}_seed{seed}" + ("_sparse" if sparse else ""))
 
 
-def render_model(board, name=None, t_end=None) -> str:
+def render_model(board, name=None, t_end=None, d0=None) -> str:
     """Modelica source of board 0 of a lowered :class:`~pdnn_circuit.circuit.board.Board`.
 
     Parameters
@@ -350,6 +353,9 @@ def render_model(board, name=None, t_end=None) -> str:
     board : Board — from :func:`pdnn_circuit.circuit.board.lower` (it needs its netlist)
     name : str, optional — model name (default ``PDNN_k<k>_<circuit>_seed<seed>``)
     t_end : float, optional — circuit seconds for the ``experiment`` annotation
+    d0 : array (k,), optional — the integrators' start, problem units (default 0:
+        discharged); every lag starts at its value for it (the emulator's
+        ``initial_state(d0)``)
 
     Returns
     -------
@@ -357,7 +363,7 @@ def render_model(board, name=None, t_end=None) -> str:
     """
     board = board.instance(0)
     name = _ident(name) if name else default_name(board.spec.name, board.k, board.seed, board.sparse)
-    return _render(board, name, t_end)
+    return _render(board, name, t_end, d0)
 
 
 def modelica_model(qp_or_lvi, *, circuit="ideal", seed=0, sparse=False, name=None, t_end=None) -> str:

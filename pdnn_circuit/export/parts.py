@@ -98,12 +98,13 @@ def board_parts(board) -> Parts:
         lim_tau=float(s.lim_recovery) if s.lim_recovery > 0 else None)
 
 
-def initial_lags(board, model) -> dict:
+def initial_lags(board, model, d0=None) -> dict:
     """The numpy model's initial state of board 0, V, by net: ``d`` (k,), the summer outputs
     ``Md, s, e, MTe, r`` (k,) with summer poles, ``ri`` (k,) with an integrator op-amp pole,
     ``q`` (k,) with limiter recovery, ``mA, mB`` (k, k) with a multiplier pole — the lags
-    at their targets for discharged integrators (:meth:`CircuitModel.initial_state`, whose
-    state layout is ``[d | Md s e MTe r | ri | q | mA mB]``, blocks present when on).
+    at their targets for integrators held at ``d0`` (problem units, default 0:
+    discharged) — :meth:`CircuitModel.initial_state`, whose state layout is
+    ``[d | Md s e MTe r | ri | q | mA mB]``, blocks present when on.
 
     Raises ``ValueError`` when the model's state does not have that layout.
     """
@@ -118,7 +119,7 @@ def initial_lags(board, model) -> dict:
         blocks.append(("q", (k,)))
     if parts.mul_tau is not None:
         blocks += [("mA", (k, k)), ("mB", (k, k))]
-    y0 = np.asarray(model.initial_state()[0], dtype=float)
+    y0 = np.asarray(model.initial_state(d0)[0], dtype=float)
     size = sum(int(np.prod(shape)) for _, shape in blocks)
     if y0.size != size:
         raise ValueError(f"model: its state has {y0.size} values, the board's lags "

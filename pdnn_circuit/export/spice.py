@@ -263,7 +263,7 @@ def default_t_end(board, tol: float = 1e-6) -> float:
 
 
 def build_deck(board, *, t_end: float, max_step: float | None = None,
-               title: str = "pdnn-circuit LVI-PDNN") -> SpiceDeck:
+               title: str = "pdnn-circuit LVI-PDNN", d0=None) -> SpiceDeck:
     """Render a lowered board (its board 0) as an ngspice deck.
 
     Parameters
@@ -272,6 +272,9 @@ def build_deck(board, *, t_end: float, max_step: float | None = None,
         of each), their drawn values and the programmed sources, volts
     t_end : float — ``.tran`` stop time, s
     max_step : float, optional — maximum time step, s (default ``MAX_STEP_LAMBDA`` λ)
+    d0 : array (k,), optional — the integrators' start, problem units (default 0:
+        discharged); every lag starts at its value for it, as the emulator's
+        ``initial_state(d0)``
     """
     if not isinstance(board, Board):
         raise TypeError(f"board: expected a Board, got {type(board).__name__}")
@@ -290,7 +293,8 @@ def build_deck(board, *, t_end: float, max_step: float | None = None,
     model = emulator.program(board)
     bw = board.has_bandwidth
     parts = board_parts(board)
-    y0 = initial_lags(board, model)
+    y0 = initial_lags(board, model, d0)
+    ic = [_num(x) for x in y0["d"]]
     has_rail = _finite(rail)
     knee = board.knee
     A0 = board.int_dc_gain
@@ -391,18 +395,18 @@ def build_deck(board, *, t_end: float, max_step: float | None = None,
                 L += _wrap(f"Bdr_{I} dr_{I} 0 V = {rate}")
                 L.append(f"Bi{out} 0 c_{I} I = ((v({out}) >= {r} && v(dr_{I}) > 0) || "
                          f"(v({out}) <= -{r} && v(dr_{I}) < 0)) ? 0 : v(dr_{I})")
-                L.append(f"Cc_{I} c_{I} 0 1 IC=0")
+                L.append(f"Cc_{I} c_{I} 0 1 IC={ic[i]}")
                 L.append(f"B{out} {out} 0 V = min(max(v(c_{I}), -{r}), {r})")
             else:
                 L += _wrap(f"Bi{out} 0 {out} I = {rate}")
-                L.append(f"C{out} {out} 0 1 IC=0")
+                L.append(f"C{out} {out} 0 1 IC={ic[i]}")
         else:  # pragma: no cover - the netlist has only these kinds
             raise ValueError(f"netlist: unknown component kind {kind!r}")
 
     nodes = [f"d_{i + 1}" for i in range(k)]
     state_nodes = [f"c_{i + 1}" for i in range(k)] if has_rail else nodes
-    L += ["", "* ---- initial conditions: integrators discharged",
-          *_wrap(".ic " + " ".join(f"v({n})=0" for n in state_nodes)),
+    L += ["", "* ---- initial conditions: integrators " + ("discharged" if d0 is None else "charged to d0"),
+          *_wrap(".ic " + " ".join(f"v({n})={x}" for n, x in zip(state_nodes, ic))),
           _OPTIONS,
           *_wrap(".save " + " ".join(f"v({n})" for n in nodes)),
           f".tran {_num(max_step)} {_num(t_end)} 0 {_num(max_step)} uic",
