@@ -223,3 +223,80 @@ def test_cli_export_spice(tmp_path, capsys):
     assert _main_with_spice(["export-spice", "--t-end", "-1", "-o", out]) == 2
     assert _main_with_spice(["export-spice", "--qp", "x.npz", "--N", "2", "-o", out]) == 2
     assert "--" in capsys.readouterr().err
+
+
+# ----------------------------------------------------------- the parts of a board
+def _lag_step(t, P, tau, slew=None):
+    """Closed form of ``v' = clip((P − v)/τ, ±slew)`` from v(0) = 0: a ramp at the slew rate
+    until ``|P − v| = slew·τ``, then the exponential."""
+    if slew is None or abs(P) / tau <= slew:
+        return P * (1.0 - np.exp(-t / tau))
+    sg = np.sign(P)
+    t1 = (abs(P) - slew * tau) / slew
+    return np.where(t < t1, sg * slew * t, P - sg * slew * tau * np.exp(-(t - t1) / tau))
+
+
+@pytest.mark.parametrize("kind, x, w, gain, offset, in_range, slew", [
+    ("mdac", 0.8, -0.75, 1.0, 1e-3, None, None),          # a gain with an output pole
+    ("analog", 0.8, -0.75, 1.02, 0.05, None, None),       # X·Y/10 V with its weight voltage
+    ("analog", 3.0, 0.5, 0.98, -0.02, 2.0, None),         # the input clips at ±2 V
+    ("mdac", 2.0, 1.0, 1.0, 0.0, None, 2e5),              # slew-limited, then the exponential
+    ("analog", -2.0, 0.9, 1.0, 0.0, 10.0, 2e5),
+])
+def test_multiplier_part_step_is_first_order(ngspice, tmp_path, kind, x, w, gain, offset, in_range, slew):
+    """The multiplier as drawn in a deck, driven by a DC input from a discharged output:
+    the output is the closed-form first-order (slew-limited) step to its product."""
+    tau = 1e-6
+    lines = spice.multiplier_part("ma_1_1", "d_1", offset=offset, rail=10.0, weight=w, gain=gain, kind=kind,
+                                  input_range=in_range, tau=tau, slew=slew, ic=0.0)
+    assert (kind == "analog") == any(ln.startswith("Vyma_1_1 yma_1_1 0 DC ") for ln in lines)
+    deck = "\n".join(["* multiplier step", "Vp_1 p_1 0 DC 0", f"Vd_1 d_1 0 DC {x!r}", *lines,
+                      ".options reltol=1e-7 abstol=1e-12 vntol=1e-10", ".tran 2e-8 8e-6 0 2e-8 uic",
+                      ".control", "set wr_singlescale", "set wr_vecnames", "option numdgt=17", "run",
+                      "wrdata pdnn_spice.out v(ma_1_1)", "quit", ".endc", ".end", ""])
+    t, V = run_ngspice(deck, tmp_path)
+    xin = x if in_range is None else float(np.clip(x, -in_range, in_range))
+    P = gain * w * xin + offset
+    # the trapezoidal rule at steps ≤ τ/50 is exact to ~1e-5 of the step; a pole 1 % off
+    # would miss the closed form by ~4e-3 of it
+    np.testing.assert_allclose(V[:, 0], _lag_step(t, P, tau, slew), atol=5e-5 * max(1.0, abs(P)))
+
+
+def _parts_spec(**on):
+    return PRESETS["ideal"].with_(name="parts", **on)
+
+
+@pytest.mark.parametrize("on, present, absent", [
+    ({}, [], [r"^Vyma_", r"^Cma_", r"^Bri_", r"^Bq_"]),
+    ({"mul_bandwidth": 1e6}, [r"^Bma_1_1 0 ma_1_1 I = ", r"^Cma_1_1 ma_1_1 0 1 IC="], [r"^Vyma_", r"^Bri_", r"^Bq_"]),
+    ({"mul_kind": "analog", "mul_range": 1.0, "mul_input_range": 10.0},
+     [r"^Vyma_1_1 yma_1_1 0 DC ", r"\*v\(yma_1_1\)/10"], [r"^Cma_", r"^Bri_", r"^Bq_"]),
+    ({"int_gbw": 8e6}, [r"^Bri_1 0 ri_1 I = \(\(v\(r_1\)\) - v\(ri_1\)\)/", r"^Bid_1 0 d_1 I = \(v\(ri_1\)"],
+     [r"^Cma_", r"^Bq_"]),
+    ({"lim_recovery": 1e-6, "rail": 10.0}, [r"^Bq_1 0 q_1 I = \(\(v\(s_1\) - min\(max\(v\(s_1\), v\(lo_1\)\)",
+                                            r"^Bg_1 g_1 0 V = .*\(v\(s_1\) \+ v\(q_1\)\)"], [r"^Cma_", r"^Bri_"]),
+])
+def test_each_part_is_drawn_only_when_on(paper_qp, on, present, absent):
+    text = spice.spice_deck(paper_qp, circuit=_parts_spec(**on), sparse=True, t_end=5e-5)
+    for pat in present:
+        assert re.search(pat, text, flags=re.M), pat
+    for pat in absent:
+        assert not re.search(pat, text, flags=re.M), pat
+
+
+def test_deck_draws_quantised_weights_and_input_clip(paper_qp):
+    spec = _parts_spec(mul_range=4.0, mul_bits=6, mul_input_range=0.5)
+    board = emulator.prepare(paper_qp, spec, sparse=True)
+    text = spice.spice_deck(paper_qp, circuit=spec, sparse=True, t_end=5e-5)
+    q = 4.0 / 32
+    M = paper_qp.to_lvi().M
+    i, j = np.argwhere((np.abs(M) > 0) & (np.abs(M / q - np.rint(M / q)) > 0.1))[0]
+    w = float(q * np.rint(M[i, j] / q))
+    line = next(ln for ln in text.splitlines() if ln.startswith(f"Bma_{i + 1}_{j + 1} "))
+    assert f"{abs(w)!r}*min(max(v(d_{j + 1}), -0.5), 0.5)" in line, line
+    assert board.MA[0, i, j] in (w, M[i, j])  # the model quantises once it reads mul_bits
+
+
+def test_deck_with_every_part_is_deterministic(paper_qp):
+    a = spice.spice_deck(paper_qp, circuit="analog-multiplier", seed=2, sparse=True, t_end=5e-4)
+    assert a == spice.spice_deck(paper_qp, circuit="analog-multiplier", seed=2, sparse=True, t_end=5e-4)

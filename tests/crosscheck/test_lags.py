@@ -1,0 +1,127 @@
+"""The new lags of a board reproduced by ngspice and rumoca.
+
+* (a) a multiplier pole: a small linear board (limiters never active, no rails) whose only
+  non-ideality is the multipliers' bandwidth has the closed-form solution
+  ``x(t) = e^{At} x0 + ...`` of its linear ODE, written here from the circuit's equations
+  (not from the emulator); both tools follow it, and on a QP board both agree with the
+  emulator inside the cross-check's tube;
+* (b) the onset of oscillation: a board at a λ just below its stability limit (found with
+  ``pole_stability``) started next to its equilibrium oscillates in both tools and in the
+  emulator with the growth rate and frequency of the linearisation; just above the limit
+  the same start decays in all three.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from scipy.linalg import expm
+
+from helpers import random_qp, require, require_tool
+from pdnn_circuit.circuit import emulator
+from pdnn_circuit.circuit.spec import PRESETS
+from pdnn_circuit.core.lvi import LVI
+
+LAM = 1e-6
+TAU = 0.25  # the multipliers' pole, units of λ
+
+
+def _linear_board():
+    """A k = 2 LVI with box bounds far outside its trajectory (the limiters pass ``s``)."""
+    M = np.array([[1.0, 0.6], [-0.6, 0.8]])
+    lvi = LVI(M=M, p=np.array([0.3, -0.2]), lo=np.full(2, -50.0), hi=np.full(2, 50.0), n=2)
+    spec = PRESETS["ideal"].with_(name="mul-pole", mul_bandwidth=1.0 / (2 * math.pi * TAU * LAM))
+    return lvi, spec
+
+
+def _closed_form(lvi, t):
+    """d(t) of the ideal circuit with a first-order pole τ at every multiplier, from d = 0
+    with every multiplier output at its product: states d (k), a = mA (k×k), b = mB (k×k),
+
+        τ ȧ_ij = M_ij d_j − a_ij,        Md = Σ_j a_ij,  e = (d − Md − p) − d = −Md − p
+        τ ḃ_ij = M_ji e_j − b_ij,        λ ḋ = e + Σ_j b_ij      (time in λ)
+
+    solved exactly with the matrix exponential of the augmented linear system."""
+    M, p, k = lvi.M, lvi.p, lvi.k
+    n = k + 2 * k * k
+    A = np.zeros((n + 1, n + 1))
+    ia = lambda i, j: k + i * k + j  # noqa: E731
+    ib = lambda i, j: k + k * k + i * k + j  # noqa: E731
+    # e_i as a row over the states (+ constant in the last column)
+    e = np.zeros((k, n + 1))
+    for i in range(k):
+        for j in range(k):
+            e[i, ia(i, j)] = -1.0
+        e[i, n] = -p[i]
+    for i in range(k):
+        A[i] = e[i]
+        for j in range(k):
+            A[i, ib(i, j)] += 1.0
+            A[ia(i, j), j] += M[i, j] / TAU
+            A[ia(i, j), ia(i, j)] -= 1.0 / TAU
+            A[ib(i, j)] += M[j, i] * e[j] / TAU
+            A[ib(i, j), ib(i, j)] -= 1.0 / TAU
+    x0 = np.zeros(n + 1)
+    x0[n] = 1.0
+    for i in range(k):
+        for j in range(k):
+            x0[ib(i, j)] = -M[j, i] * p[j]  # b at its product for d = 0
+    assert np.max(np.linalg.eigvals(A[:n, :n]).real) < 0  # a stable, oscillatory board
+    return np.array([(expm(A * (ti / LAM)) @ x0)[:k] for ti in t])
+
+
+@pytest.mark.parametrize("tool", ["ngspice", "rumoca"])
+def test_multiplier_pole_follows_the_closed_form(tool):
+    lvi, spec = _linear_board()
+    board = emulator.prepare(lvi, spec)
+    assert board.kappa == 1.0
+    t_end = 15 * LAM
+    if tool == "ngspice":
+        require_tool("ngspice")
+        from pdnn_circuit.crosscheck.ngspice import run_ngspice
+        from pdnn_circuit.export.spice import build_deck
+
+        t, D = run_ngspice(build_deck(board, t_end=t_end, max_step=0.002 * LAM))
+        tol = 2e-6  # the trapezoidal rule's error ∝ step²: 3e-6 at λ/200, 1.4e-7 at λ/1000 (measured)
+    else:
+        require("rumoca")
+        from pdnn_circuit.crosscheck.rumoca import run_rumoca
+        from pdnn_circuit.export.modelica import render_model
+
+        t, D, _ = run_rumoca(render_model(board, "Pole", t_end), t_end, n_out=300)
+        tol = 1e-8  # measured 7e-11
+    ref = _closed_form(lvi, t)
+    assert np.max(np.abs(ref)) > 0.1
+    np.testing.assert_allclose(D, ref, atol=tol)
+    # the pole matters: the same board without it is far off the closed form
+    flat = emulator.prepare(lvi, "ideal")
+    run = emulator.run_model(emulator.program(flat), tol=1e-12, t_max=t_end, record=True, stop_on_settle=False)
+    ideal = np.column_stack([np.interp(t, run.t, run.ys[:, 0, j]) for j in range(lvi.k)])
+    assert np.max(np.abs(ideal - ref)) > 100 * tol
+
+
+def _small_qp(seed):
+    rng = np.random.default_rng([7, seed])
+    return random_qp(rng, 3, 4).qp
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("tool", ["ngspice", "rumoca"])
+@pytest.mark.parametrize("circuit", [
+    PRESETS["ideal"].with_(name="mul-pole", mul_bandwidth=1e6, scale=1.0),
+    PRESETS["ideal"].with_(name="mul-pole-slew", mul_bandwidth=1e6, mul_slew_rate=2e5, rail=10.0),
+    "analog-multiplier",
+], ids=["pole", "pole-slew", "analog-multiplier"])
+def test_multiplier_pole_board_agrees_with_emulator(tool, circuit):
+    qp = _small_qp(3)
+    if tool == "ngspice":
+        require_tool("ngspice")
+        from pdnn_circuit.crosscheck.ngspice import crosscheck_ngspice as check
+    else:
+        require("rumoca")
+        from pdnn_circuit.crosscheck.rumoca import crosscheck_rumoca as check
+    lam = PRESETS["analog-multiplier"].lam if circuit == "analog-multiplier" else LAM
+    res = check(qp, circuit=circuit, seed=1, sparse=True, t_end=60 * lam)
+    assert res.agrees, res.to_dict()
