@@ -69,8 +69,9 @@ def test_model_holds_the_emulator_values(paper):
     """Numbers are repr-exact: the rendered board parses back to the emulator's arrays."""
     from pdnn_circuit.circuit.emulator import prepare, program
 
-    text = modelica_model(paper, circuit="typical", seed=1)
-    board = prepare(paper, "typical", seed=1)
+    spec = PRESETS["typical"].with_(mul_bandwidth=math.inf)  # the multipliers without their pole
+    text = modelica_model(paper, circuit=spec, seed=1)
+    board = prepare(paper, spec, seed=1)
     net, real, kappa = board.netlist, board.real, board.kappa
     model = program(real, net.lvi, kappa)
 
@@ -136,6 +137,47 @@ end H;
     np.testing.assert_allclose(y["mul.y"], np.clip(2.02 * t / 4 + 0.001, -1.5, 1.5), atol=1e-12)
     np.testing.assert_allclose(y["sp.y"], 0.01 - np.exp(-t / 0.5), atol=1e-8)  # pole from y_start
     np.testing.assert_allclose(y["st.y"], t - 1.0, atol=1e-12)
+
+
+def _lag_step(t, P, tau, slew=None):
+    """``v' = clip((P − v)/τ, ±slew)`` from 0: a ramp at the slew rate, then the exponential."""
+    if slew is None or abs(P) / tau <= slew:
+        return P * (1.0 - np.exp(-t / tau))
+    sg = np.sign(P)
+    t1 = (abs(P) - slew * tau) / slew
+    return np.where(t < t1, sg * slew * t, P - sg * slew * tau * np.exp(-(t - t1) / tau))
+
+
+def test_multiplier_parts_step(rumoca, tmp_path):
+    """The package's multipliers with an output pole: a first-order (slew-limited) step to
+    their product, the input clipped to its range."""
+    src = """
+model S
+  PDNNCircuit.Multiplier dac(k = -0.75, gainError = 0.01, offset = 0.001, T = 0.5);
+  PDNNCircuit.Multiplier clip(k = 0.5, uMax = 2, T = 0.5);
+  PDNNCircuit.AnalogMultiplier am(gainError = -0.02, offset = 0.05, T = 0.5, uMax = 10);
+  PDNNCircuit.AnalogMultiplier slew(T = 0.5, slewRate = 0.5, uMax = 10);
+  PDNNCircuit.AnalogMultiplier flat(uMax = 10);
+equation
+  dac.u = 0.8;
+  clip.u = 3;
+  am.x = 0.8; am.w = -7.5;
+  slew.x = -2; slew.w = 9;
+  flat.x = 12; flat.w = 5;
+end S;
+"""
+    (tmp_path / "S.mo").write_text(src)
+    import shutil
+
+    shutil.copytree(package_dir(), tmp_path / "PDNNCircuit")
+    m = rumoca.Session(roots=[str(tmp_path)]).load(str(tmp_path / "S.mo"), model="S")
+    r = m.simulate(t=(0.0, 4.0), config=rumoca.SimConfig(rtol=1e-10, atol=1e-12, dt=0.05))
+    t = np.asarray(r.time)
+    np.testing.assert_allclose(r["dac.y"], _lag_step(t, 1.01 * -0.75 * 0.8 + 0.001, 0.5), atol=1e-8)
+    np.testing.assert_allclose(r["clip.y"], _lag_step(t, 0.5 * 2.0, 0.5), atol=1e-8)
+    np.testing.assert_allclose(r["am.y"], _lag_step(t, 0.98 * 0.8 * -7.5 / 10 + 0.05, 0.5), atol=1e-8)
+    np.testing.assert_allclose(r["slew.y"], _lag_step(t, -2 * 9 / 10, 0.5, 0.5), atol=1e-6)
+    np.testing.assert_allclose(r["flat.y"], np.full(t.shape, 10 * 5 / 10), atol=1e-12)
 
 
 def test_generated_model_validates(rumoca, tmp_path, paper):
@@ -269,3 +311,53 @@ def test_cli_export_modelica(tmp_path, capsys):
     assert code == 0 and "Small" in out
     code, _, err = _cli(["export-modelica", "--qp", "x.npz", "--N", "2", "-o", str(tmp_path)], capsys)
     assert code == 2 and "--qp" in err
+
+
+# ------------------------------------------------------------------ the parts of a board
+def _parts_spec(**on):
+    return PRESETS["ideal"].with_(name="parts", **on)
+
+
+@pytest.mark.parametrize("on, present, absent", [
+    ({}, [], ["mA[k, k]", "inRange", "Tri", "Trec", "YA"]),
+    ({"mul_bandwidth": 1e6}, ["Real mA[k, k](each unit = \"V\", start = [", "der(mA[i, j]) = (PA[i, j] - mA[i, j])/Tmul;",
+                              "PA[i, j] = WA[i, j]*d[j] + omA[i, j];", "MdSum = (gsA .* mA)*ones(k) + oA;",
+                              "MTeSum = (gsB .* mB)*ones(k) + oB;"], ["SRmul", "YA", "Tri", "Trec", "GA*d"]),
+    ({"mul_bandwidth": 1e6, "mul_slew_rate": 2e7, "mul_kind": "analog", "mul_range": 1.0, "mul_input_range": 10.0},
+     ["noEvent(min(max((PA[i, j] - mA[i, j])/Tmul, -SRmul), SRmul))", "parameter Real YA[k, k]",
+      "PA[i, j] = gmA[i, j]*xA[j]*YA[i, j]/10 + omA[i, j];", "xB[i] = noEvent(min(max(e[i], -inRange), inRange));"],
+     ["WA[k, k]", "Tri", "Trec"]),
+    ({"mul_input_range": 0.5}, ["xA[i] = noEvent(min(max(d[i], -inRange), inRange));", "MdSum = GA*xA + cA;",
+                                "MTeSum = GB*xB + cB;"], ["mA[k, k]", "Tri", "Trec"]),
+    ({"int_gbw": 8e6}, ["der(ri) = (r - ri)/Tri;", "integ.u = ri;"], ["integ.u = r;", "Trec", "mA[k, k]"]),
+    ({"lim_recovery": 1e-6}, ["ov[i] = s[i] - noEvent(min(max(s[i], loV[i]), hiV[i]));", "der(q) = (ov - q)/Trec;",
+                              "lim.u = s + q;"], ["lim.u = s;", "Tri", "mA[k, k]"]),
+])
+def test_each_part_is_rendered_only_when_on(paper, on, present, absent):
+    text = modelica_model(paper, circuit=_parts_spec(**on), sparse=True)
+    for frag in present:
+        assert frag in text, frag
+    for frag in absent:
+        assert frag not in text, frag
+
+
+def test_model_starts_the_lags_at_the_emulator_state(paper):
+    """Every lag's start value is the emulator's initial state (inputs applied with the
+    integrators held in reset), here the multiplier outputs of bank B."""
+    from pdnn_circuit.circuit.emulator import prepare, program
+    from pdnn_circuit.export.parts import initial_lags
+
+    spec = PRESETS["analog-multiplier"]
+    board = prepare(paper, spec, sparse=True)
+    text = modelica_model(paper, circuit=spec, sparse=True)
+    y0 = initial_lags(board, program(board))
+    line = next(ln for ln in text.splitlines() if ln.strip().startswith("Real mB[k, k]"))
+    start = line.split("start = [", 1)[1]
+    i, j = np.unravel_index(np.argmax(np.abs(y0["mB"])), y0["mB"].shape)
+    assert abs(y0["mB"][i, j]) > 0 and repr(float(y0["mB"][i, j])) in start
+
+
+def test_model_with_every_part_validates(rumoca, tmp_path, paper):
+    res = export_modelica(paper, tmp_path, circuit="analog-multiplier", sparse=True, t_end=2e-4)
+    diags = rumoca.validate(res.model_path, model=res.name)
+    assert [d.message for d in diags if d.level == "error"] == []
