@@ -15,6 +15,14 @@ out when the rail is infinite; ``.*`` elementwise; all per-neuron vectors of len
   (a matrix product, not ``sum``); with an infinite rail the multipliers cannot
   saturate and the exact linear form ``Md* = (GA·d + cA) .* hasMd`` is rendered
   (``GA = gsA .* MA``, ``cA = Σ_j gsA·omA + o1``, the emulator's own arrays);
+* with a finite multiplier input range the inputs are ``xA = clip(d, ±inRange)``,
+  ``xB = clip(e, ±inRange)`` (scalar equations) in place of ``d`` and ``e``;
+* with a finite multiplier bandwidth every multiplier is a part with its own state
+  ``mA[i,j]`` (full k×k arrays, nested ``for`` loops): its product
+  ``PA[i,j] = sat(WA[i,j]·xA[j] + omA[i,j])`` (a gain: ``WA`` = gain × programmed
+  weight), or for an analog multiplier ``sat(gmA[i,j]·xA[j]·YA[i,j]/10 + omA[i,j])`` with
+  the weight voltages ``YA = 10 V·w``, and ``der(mA) = clip((PA − mA)/Tmul, ±SRmul)``;
+  ``MdSum = (gsA .* mA)·1 + oA`` (and bank B likewise on ``xB``);
 * Σ2 ``s* = sat(g2d .* d − g2Md .* Md − g2p .* p + o2)``;
 * the limiters: an array of :mod:`PDNNCircuit.Limiter` (hard clip, or the soft knee
   ``lo + w·softplus((x−lo)/w) − w·softplus((x−hi)/w)``, ``softplus`` in numpy's
@@ -23,11 +31,15 @@ out when the rail is infinite; ``.*`` elementwise; all per-neuron vectors of len
   Σ5 ``r* = sat(g5e .* e + g5MTe .* MTe + o5)``;
 * the integrators: an array of :mod:`PDNNCircuit.Integrator`,
   ``T der(d) = r + V_os − d/A₀`` with ``T = λ·lam_ratio``, the rate clipped to the
-  slew rate and held at zero while the output sits at a rail pushing outwards;
+  slew rate and held at zero while the output sits at a rail pushing outwards; with a
+  finite op-amp GBW they integrate ``ri``, ``Tri der(ri) = r − ri`` (``Tri = 1/(2π GBW)``);
+* limiter overdrive recovery: ``ov = s − clip(s, loV, hiV)``, ``Trec der(q) = ov − q``,
+  the limiters act on ``s + q``;
 * each summer's net is its target ``X = X*`` when the op-amps are ideal, and with a
   finite GBW a state with the pole ``λτ der(X) = X* − X`` (τ in units of λ, the
   realization's), started at the emulator's initial state (the summers' outputs for
-  discharged integrators). A pole of a summer that a sparse netlist does not have is
+  discharged integrators); so are the multiplier, op-amp and recovery lags. Every part
+  is rendered only when its effect is on. A pole of a summer that a sparse netlist does not have is
   rendered as 1 (its target is identically 0 and so is its state).
 
 A sparse netlist is rendered with the full k×k arrays: its pruned multipliers have

@@ -11,20 +11,35 @@ out). Elements (node names are the net names in lower case, ``d[3]`` → ``d_3``
 * programmable sources ``p[i]``, ``lo[i]``, ``hi[i]``: DC voltage sources (the
   thresholds carry the realised value ``κ·lo + δ_lo``; an infinite threshold of an
   ideal, rail-less circuit has no source and no limiter side);
-* multiplier: ``B`` voltage source ``V = sat((1 + ε) w·v(x) + o)``;
+* multiplier: ``B`` voltage source ``V = sat((1 + ε) w·v(x) + o)`` (``w`` the programmed,
+  quantised weight; a multiplying DAC is this gain, ``(1 + ε) w`` one number); with a
+  finite input range the input is ``clip(v(x), ±X)``; an analog multiplier
+  (``multiplier.kind = "analog"``) is drawn as ``sat((1 + ε) v(x)·v(y)/10 V + o)`` with
+  its weight voltage a DC source ``y = 10 V·w`` on node ``y<out>``; with a finite
+  bandwidth the output is a lag of that product — a 1 F capacitor charged by a ``B``
+  current source ``I = clip((P − v)/τ_m, ±SR_m)``, ``τ_m = 1/(2π·bandwidth)`` s,
+  ``SR_m`` the multiplier's slew rate (V/s; no clip when infinite);
 * summer: ``B`` voltage source ``V = sat(Σ (1 + ε_j) σ_j v(x_j) + V_os)``; with a finite
   GBW a behavioural first-order lag instead — a 1 F capacitor charged by a ``B`` current
   source ``I = (sat(...) − v)/(τ λ)``;
 * limiter: ``B`` voltage source, ``min(max(x, lo), hi)`` or the soft knee
   ``lo + w·softplus((x − lo)/w) − w·softplus((x − hi)/w)`` with the overflow-free
-  ``softplus(z) = max(z, 0) + ln(1 + exp(−|z|))`` (the emulator's ``logaddexp``);
+  ``softplus(z) = max(z, 0) + ln(1 + exp(−|z|))`` (the emulator's ``logaddexp``); with
+  overdrive recovery a lag ``q_i`` (1 F, ``I = (v(s) − clip(v(s), lo, hi) − v(q))/τ_R``)
+  stores the overdrive and the limiter acts on ``x = v(s) + v(q)``;
 * integrator: a 1 F capacitor charged by a ``B`` current source,
   ``I = clip((v(r) + V_os − v(d)/A₀)/(λ_i), ±SR)`` (V/s); with finite rails the current is
   gated to 0 while the output is at a rail and pushing outward, and the output net is
-  the capacitor voltage clamped to ``±rail`` (the emulator's post-step clamp).
+  the capacitor voltage clamped to ``±rail`` (the emulator's post-step clamp); with a
+  finite op-amp GBW it integrates ``v(ri_i)`` instead of ``v(r)``, a lag
+  ``I = (v(r) − v(ri))/τ_I``, ``τ_I = 1/(2π·GBW)``.
+
+Each of these parts is drawn only when its effect is on (no input clip, weight source,
+multiplier lag, op-amp lag or recovery lag otherwise).
 
 ``sat`` is ``min(max(·, −rail), rail)``. The integrators start discharged (``IC=0`` with
-``uic``), the band-limited summers at their algebraic values for ``d = 0`` (as
+``uic``; or charged to a given ``d0``), every lag (band-limited summers, multipliers,
+op-amp poles, recovery) at its value for that start (as
 :meth:`CircuitModel.initial_state`). A ``.control`` block runs the ``.tran`` and writes
 the integrator outputs with ``wrdata`` to ``pdnn_spice.out`` in the working directory.
 
