@@ -125,3 +125,81 @@ def test_multiplier_pole_board_agrees_with_emulator(tool, circuit):
     lam = PRESETS["analog-multiplier"].lam if circuit == "analog-multiplier" else LAM
     res = check(qp, circuit=circuit, seed=1, sparse=True, t_end=60 * lam)
     assert res.agrees, res.to_dict()
+
+
+# ------------------------------------------------------------ (b) onset of oscillation
+LANE_UNSTABLE = 1e-6   # λ, s: pole_stability finds a growing mode (checked below)
+LANE_STABLE = 1e-5     # λ, s: every mode decays
+DELTA = 1e-3           # start: the equilibrium plus this (problem units) on every integrator
+ONSET_T_END = 40       # λ simulated
+
+
+def _lane_board(lam):
+    """The paper's lane-change QP, Ruiz-scaled so that its weights fit |w| ≤ 1, on
+    AD633-class multipliers (the ``analog-multiplier`` preset) at ``lam``, sparse."""
+    from pdnn_circuit.core.precondition import precondition
+    from pdnn_circuit.loop.examples import example_problem
+
+    qp = precondition(example_problem("paper-lane-change")).scaled
+    spec = PRESETS["analog-multiplier"].with_(lam=lam)
+    return qp, spec, emulator.prepare(qp, spec, sparse=True)
+
+
+@pytest.fixture(scope="module")
+def onset():
+    """Per λ: the board, its linearisation, the start and the emulator's run from it."""
+    out = {}
+    for lam in (LANE_UNSTABLE, LANE_STABLE):
+        qp, spec, board = _lane_board(lam)
+        model = emulator.program(board)
+        stab = emulator.pole_stability(model)
+        d0 = stab.d_eq + DELTA
+        run = emulator.run_model(model, tol=1e-12, t_max=ONSET_T_END * lam, d0=d0, record=True,
+                                 stop_on_settle=False, max_wall=300.0)
+        assert run.status == "t_end", run.message
+        d = run.ys[:, 0, :board.k] / board.kappa
+        j = int(np.argmax(np.max(np.abs(d[-len(d) // 4:] - stab.d_eq), axis=0)))  # the mode's largest swing
+        out[lam] = dict(board=board, stab=stab, d0=d0, t=run.t, d=d, j=j)
+    return out
+
+
+def _tool_run(tool, case, lam):
+    board, t_end = case["board"], ONSET_T_END * lam
+    if tool == "ngspice":
+        require_tool("ngspice")
+        from pdnn_circuit.crosscheck.ngspice import run_ngspice
+        from pdnn_circuit.export.spice import build_deck
+
+        t, V = run_ngspice(build_deck(board, t_end=t_end, d0=case["d0"]), timeout=600)
+    else:
+        require("rumoca")
+        from pdnn_circuit.crosscheck.rumoca import run_rumoca
+        from pdnn_circuit.export.modelica import render_model
+
+        t, V, _ = run_rumoca(render_model(board, "Onset", t_end, d0=case["d0"]), t_end, n_out=50 * ONSET_T_END,
+                             max_wall=600)
+    return t, V / board.kappa
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("tool", ["ngspice", "rumoca"])
+def test_onset_of_oscillation(tool, onset):
+    from pdnn_circuit.crosscheck.common import oscillation
+
+    for lam, case in onset.items():
+        stab, j, eq = case["stab"], case["j"], case["stab"].d_eq
+        t_tool, d_tool = _tool_run(tool, case, lam)
+        emu = oscillation(case["t"], case["d"][:, j], eq[j], t_from=5 * lam)
+        got = oscillation(t_tool, d_tool[:, j], eq[j], t_from=5 * lam)
+        if lam == LANE_UNSTABLE:
+            assert not stab.stable
+            assert emu.rate > 0 and got.rate > 0
+            # the linearisation's growing mode, in the emulator and in the tool
+            assert emu.rate * lam == pytest.approx(stab.rate, rel=0.1), (emu, stab)
+            assert emu.freq == pytest.approx(stab.freq, rel=0.05), (emu, stab)
+        else:
+            assert stab.stable
+            assert emu.rate < 0 and got.rate < 0
+            assert abs(d_tool[-1, j] - eq[j]) < 0.1 * DELTA
+        assert got.rate == pytest.approx(emu.rate, rel=0.05), (got, emu)
+        assert got.freq == pytest.approx(emu.freq, rel=0.02), (got, emu)
