@@ -68,65 +68,64 @@ def _finite(x) -> float | None:
     return float(x) if math.isfinite(x) else None
 
 
-def _quantised(M, spec) -> np.ndarray:
-    """The programmed weights ``q·rint(M/q)``, ``q = range·2^(1 − bits)`` (M when bits is inf)."""
-    if not math.isfinite(spec.mul_bits):
-        return np.asarray(M, dtype=float)
-    q = math.ldexp(spec.mul_range, 1 - int(spec.mul_bits))
-    return q * np.rint(np.asarray(M, dtype=float) / q)
-
-
 def board_parts(board) -> Parts:
     """The parts of board 0 of ``board`` (a lowered Board), see :class:`Parts`.
 
-    The nominal values (kind, bits, range, input range, bandwidth, slew rate, GBW,
-    recovery) are the same on every board; the gain factors are board 0's draws.
+    The nominal values (kind, quantised weights, input range, poles, slew rate,
+    recovery) are the same on every board; the gain factors are board 0's draws. Time
+    constants are the board's (units of λ) times λ.
     """
-    s = board.spec
     R = board.real
-    W = _quantised(board.lvi.M, s)
-    bw = _finite(s.mul_bandwidth)
-    gbw = _finite(s.int_gbw)
+    lam = board.lam
+    W = np.asarray(board.W, dtype=float)
+    t_mul, t_int, t_rec = board.tau_mul, board.tau_int, board.tau_rec
     return Parts(
-        kind=s.mul_kind,
+        kind=board.spec.mul_kind,
         gainA=np.asarray(R.gmA[0]), gainB=np.asarray(R.gmB[0]),
         weightA=W * R.maskA, weightB=W.T * R.maskB,
-        input_range=_finite(s.mul_input_range),
-        mul_tau=None if bw is None else 1.0 / (2.0 * math.pi * bw),
-        mul_slew=None if bw is None else _finite(s.mul_slew_rate),
-        int_tau=None if gbw is None else 1.0 / (2.0 * math.pi * gbw),
-        lim_tau=float(s.lim_recovery) if s.lim_recovery > 0 else None)
+        input_range=_finite(board.input_range),
+        mul_tau=t_mul * lam if t_mul > 0 else None,
+        mul_slew=_finite(board.mul_slew_per_lambda / lam) if t_mul > 0 else None,
+        int_tau=t_int * lam if t_int > 0 else None,
+        lim_tau=t_rec * lam if t_rec > 0 else None)
 
 
 def initial_lags(board, model, d0=None) -> dict:
     """The numpy model's initial state of board 0, V, by net: ``d`` (k,), the summer outputs
     ``Md, s, e, MTe, r`` (k,) with summer poles, ``ri`` (k,) with an integrator op-amp pole,
-    ``q`` (k,) with limiter recovery, ``mA, mB`` (k, k) with a multiplier pole — the lags
-    at their targets for integrators held at ``d0`` (problem units, default 0:
-    discharged) — :meth:`CircuitModel.initial_state`, whose state layout is
-    ``[d | Md s e MTe r | ri | q | mA mB]``, blocks present when on.
+    ``q`` (k,) with limiter recovery, ``mA, mB`` (k, k) — each multiplier's output — with a
+    multiplier pole: every lag at its target for integrators held at ``d0`` (problem
+    units, default 0: discharged), :meth:`CircuitModel.initial_state`.
 
-    Raises ``ValueError`` when the model's state does not have that layout.
+    The model holds a bank's multiplier poles either per product or (without a slew
+    limit, exactly) as the row sums its summer sees; at rest each product is its target
+    ``sat((1 + ε) w·clip(x) + o)``, evaluated here on the model's nets.
     """
-    parts = board_parts(board)
     k = board.k
-    blocks = [("d", (k,))]
-    if board.has_bandwidth:
-        blocks += [(role, (k,)) for role in SUMMER_ROLES]
-    if parts.int_tau is not None:
-        blocks.append(("ri", (k,)))
-    if parts.lim_tau is not None:
-        blocks.append(("q", (k,)))
-    if parts.mul_tau is not None:
-        blocks += [("mA", (k, k)), ("mB", (k, k))]
-    y0 = np.asarray(model.initial_state(d0)[0], dtype=float)
-    size = sum(int(np.prod(shape)) for _, shape in blocks)
-    if y0.size != size:
-        raise ValueError(f"model: its state has {y0.size} values, the board's lags "
-                         f"({', '.join(n for n, _ in blocks)}) need {size}")
-    out, at = {}, 0
-    for name, shape in blocks:
-        n = int(np.prod(shape))
-        out[name] = y0[at:at + n].reshape(shape)
-        at += n
+    y0 = np.asarray(model.initial_state(d0), dtype=float)[:1]
+    out = {"d": y0[0, :k]}
+
+    def blk(name):
+        sl = model.block(name)
+        return None if sl is None else y0[0, sl]
+
+    summers = blk("sum")
+    if summers is not None:
+        for i, role in enumerate(SUMMER_ROLES):
+            out[role] = summers[i * k:(i + 1) * k]
+    for name in ("ri", "q"):
+        x = blk(name)
+        if x is not None:
+            out[name] = x
+    if model.block("mA") is not None:
+        nets = model.nets(y0)
+        xr, rail = board.input_range, board.rail
+        for bank, x in (("A", nets["d"][0]), ("B", nets["e"][0])):
+            m = blk("m" + bank)
+            if m.size == k * k:
+                out["m" + bank] = m.reshape(k, k)
+                continue
+            w, om, _, _ = board.bank(bank, 0)
+            P = w * np.clip(x, -xr, xr)[None, :] + om
+            out["m" + bank] = np.clip(P, -rail, rail)
     return out

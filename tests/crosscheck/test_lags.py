@@ -43,7 +43,8 @@ def _closed_form(lvi, t):
         τ ȧ_ij = M_ij d_j − a_ij,        Md = Σ_j a_ij,  e = (d − Md − p) − d = −Md − p
         τ ḃ_ij = M_ji e_j − b_ij,        λ ḋ = e + Σ_j b_ij      (time in λ)
 
-    solved exactly with the matrix exponential of the augmented linear system."""
+    solved exactly by the eigendecomposition of the linear system (checked at the end
+    against its matrix exponential)."""
     M, p, k = lvi.M, lvi.p, lvi.k
     n = k + 2 * k * k
     A = np.zeros((n + 1, n + 1))
@@ -68,8 +69,14 @@ def _closed_form(lvi, t):
     for i in range(k):
         for j in range(k):
             x0[ib(i, j)] = -M[j, i] * p[j]  # b at its product for d = 0
-    assert np.max(np.linalg.eigvals(A[:n, :n]).real) < 0  # a stable, oscillatory board
-    return np.array([(expm(A * (ti / LAM)) @ x0)[:k] for ti in t])
+    A, c, x0 = A[:n, :n], A[:n, n], x0[:n]
+    lam, V = np.linalg.eig(A)
+    assert np.max(lam.real) < 0 and np.max(np.abs(lam.imag)) > 0  # a stable, oscillatory board
+    x_eq = -np.linalg.solve(A, c)
+    z0 = np.linalg.solve(V, x0 - x_eq)
+    x = x_eq[None, :] + ((V[None, :, :] * np.exp(np.outer(np.asarray(t) / LAM, lam))[:, None, :]) @ z0).real
+    assert np.allclose(x[-1], x_eq + (expm(A * t[-1] / LAM) @ (x0 - x_eq)), atol=1e-12, rtol=0)
+    return x[:, :k]
 
 
 @pytest.mark.parametrize("tool", ["ngspice", "rumoca"])

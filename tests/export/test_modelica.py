@@ -351,8 +351,7 @@ def test_model_starts_the_lags_at_the_emulator_state(paper):
     board = prepare(paper, spec, sparse=True)
     text = modelica_model(paper, circuit=spec, sparse=True)
     y0 = initial_lags(board, program(board))
-    line = next(ln for ln in text.splitlines() if ln.strip().startswith("Real mB[k, k]"))
-    start = line.split("start = [", 1)[1]
+    start = text.split("Real mB[k, k](", 1)[1].split("each fixed", 1)[0]
     i, j = np.unravel_index(np.argmax(np.abs(y0["mB"])), y0["mB"].shape)
     assert abs(y0["mB"][i, j]) > 0 and repr(float(y0["mB"][i, j])) in start
 
