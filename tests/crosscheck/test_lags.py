@@ -118,7 +118,8 @@ def _small_qp(seed):
 @pytest.mark.parametrize("tool", ["ngspice", "rumoca"])
 @pytest.mark.parametrize("circuit", [
     PRESETS["ideal"].with_(name="mul-pole", mul_bandwidth=1e6, scale=1.0),
-    PRESETS["ideal"].with_(name="mul-pole-slew", mul_bandwidth=1e6, mul_slew_rate=2e5, rail=10.0),
+    # 2 V/µs binds in the first λ (the run differs from the one without it by 0.04 units)
+    PRESETS["ideal"].with_(name="mul-pole-slew", mul_bandwidth=1e6, mul_slew_rate=2e6, rail=10.0),
     "analog-multiplier",
 ], ids=["pole", "pole-slew", "analog-multiplier"])
 def test_multiplier_pole_board_agrees_with_emulator(tool, circuit):
@@ -130,39 +131,47 @@ def test_multiplier_pole_board_agrees_with_emulator(tool, circuit):
         require("rumoca")
         from pdnn_circuit.crosscheck.rumoca import crosscheck_rumoca as check
     lam = PRESETS["analog-multiplier"].lam if circuit == "analog-multiplier" else LAM
-    res = check(qp, circuit=circuit, seed=1, sparse=True, t_end=60 * lam)
+    res = check(qp, circuit=circuit, seed=1, sparse=True, t_end=40 * lam)
     assert res.agrees, res.to_dict()
+    if not isinstance(circuit, str) and np.isfinite(circuit.mul_slew_rate):  # the slew limit binds
+        runs = [emulator.run_model(emulator.program(emulator.prepare(qp, c, seed=1, sparse=True)), tol=1e-9,
+                                   t_max=20 * LAM, record=True, stop_on_settle=False)
+                for c in (circuit, circuit.with_(mul_slew_rate=math.inf))]
+        at = [np.interp(runs[0].t, r.t, r.ys[:, 0, 0]) for r in runs]
+        assert np.max(np.abs(at[0] - at[1])) / res.extra["kappa_V_per_unit"] > 10 * res.value_tol
 
 
 # ------------------------------------------------------------ (b) onset of oscillation
-LANE_UNSTABLE = 1e-6   # λ, s: pole_stability finds a growing mode (checked below)
-LANE_STABLE = 1e-5     # λ, s: every mode decays
-DELTA = 1e-3           # start: the equilibrium plus this (problem units) on every integrator
-ONSET_T_END = 40       # λ simulated
+# A random QP (n = 4, m = 6, k = 10, Ruiz-scaled so that |w| ≤ 1) on AD633-class
+# multipliers: the ``analog-multiplier`` preset at λ = 2.5 µs and 3 µs, either side of its
+# stability limit (pole_stability: +0.162/λ at 329 kHz, −0.135/λ at 309 kHz). The lane-change
+# board behaves alike (unstable at λ = 1 µs) but costs ngspice minutes per run.
+LAM_UNSTABLE = 2.5e-6
+LAM_STABLE = 3e-6
+DELTA = 1e-5           # start: the equilibrium plus this on every integrator (problem units),
+#                        small against the limiters' 5 mV knee so the board stays linear
+ONSET_T_END = 20       # λ simulated: 16 periods
 
 
-def _lane_board(lam):
-    """The paper's lane-change QP, Ruiz-scaled so that its weights fit |w| ≤ 1, on
-    AD633-class multipliers (the ``analog-multiplier`` preset) at ``lam``, sparse."""
+def _onset_qp():
     from pdnn_circuit.core.precondition import precondition
-    from pdnn_circuit.loop.examples import example_problem
 
-    qp = precondition(example_problem("paper-lane-change")).scaled
-    spec = PRESETS["analog-multiplier"].with_(lam=lam)
-    return qp, spec, emulator.prepare(qp, spec, sparse=True)
+    rng = np.random.default_rng([7, 3])
+    return precondition(random_qp(rng, 4, 6).qp).scaled
 
 
 @pytest.fixture(scope="module")
 def onset():
     """Per λ: the board, its linearisation, the start and the emulator's run from it."""
+    qp = _onset_qp()
     out = {}
-    for lam in (LANE_UNSTABLE, LANE_STABLE):
-        qp, spec, board = _lane_board(lam)
+    for lam in (LAM_UNSTABLE, LAM_STABLE):
+        board = emulator.prepare(qp, PRESETS["analog-multiplier"].with_(lam=lam), sparse=True)
         model = emulator.program(board)
         stab = emulator.pole_stability(model)
         d0 = stab.d_eq + DELTA
-        run = emulator.run_model(model, tol=1e-12, t_max=ONSET_T_END * lam, d0=d0, record=True,
-                                 stop_on_settle=False, max_wall=300.0)
+        run = emulator.run_model(model, tol=1e-10, t_max=ONSET_T_END * lam, d0=d0, record=True,
+                                 stop_on_settle=False, max_wall=600.0)
         assert run.status == "t_end", run.message
         d = run.ys[:, 0, :board.k] / board.kappa
         j = int(np.argmax(np.max(np.abs(d[-len(d) // 4:] - stab.d_eq), axis=0)))  # the mode's largest swing
@@ -177,7 +186,8 @@ def _tool_run(tool, case, lam):
         from pdnn_circuit.crosscheck.ngspice import run_ngspice
         from pdnn_circuit.export.spice import build_deck
 
-        t, V = run_ngspice(build_deck(board, t_end=t_end, d0=case["d0"]), timeout=600)
+        # 60 steps a period: the trapezoidal rule's phase error is then ~0.1 %
+        t, V = run_ngspice(build_deck(board, t_end=t_end, max_step=0.02 * lam, d0=case["d0"]), timeout=600)
     else:
         require("rumoca")
         from pdnn_circuit.crosscheck.rumoca import run_rumoca
@@ -191,6 +201,8 @@ def _tool_run(tool, case, lam):
 @pytest.mark.slow
 @pytest.mark.parametrize("tool", ["ngspice", "rumoca"])
 def test_onset_of_oscillation(tool, onset):
+    """Measured: the emulator and rumoca within 1e-4 of the linearisation's rate and
+    frequency, ngspice within 0.3 % (its trapezoidal rule at λ/50)."""
     from pdnn_circuit.crosscheck.common import oscillation
 
     for lam, case in onset.items():
@@ -198,15 +210,12 @@ def test_onset_of_oscillation(tool, onset):
         t_tool, d_tool = _tool_run(tool, case, lam)
         emu = oscillation(case["t"], case["d"][:, j], eq[j], t_from=5 * lam)
         got = oscillation(t_tool, d_tool[:, j], eq[j], t_from=5 * lam)
-        if lam == LANE_UNSTABLE:
-            assert not stab.stable
-            assert emu.rate > 0 and got.rate > 0
-            # the linearisation's growing mode, in the emulator and in the tool
-            assert emu.rate * lam == pytest.approx(stab.rate, rel=0.1), (emu, stab)
-            assert emu.freq == pytest.approx(stab.freq, rel=0.05), (emu, stab)
-        else:
-            assert stab.stable
-            assert emu.rate < 0 and got.rate < 0
-            assert abs(d_tool[-1, j] - eq[j]) < 0.1 * DELTA
-        assert got.rate == pytest.approx(emu.rate, rel=0.05), (got, emu)
-        assert got.freq == pytest.approx(emu.freq, rel=0.02), (got, emu)
+        assert stab.stable == (lam == LAM_STABLE)
+        assert emu.half_periods >= 20 and got.half_periods == emu.half_periods
+        # the linearisation's mode in the emulator, and the tool's run reproduces it
+        assert emu.rate * lam == pytest.approx(stab.rate, rel=0.01), (emu, stab)
+        assert emu.freq == pytest.approx(stab.freq, rel=0.01), (emu, stab)
+        assert got.rate == pytest.approx(emu.rate, rel=0.02), (got, emu)
+        assert got.freq == pytest.approx(emu.freq, rel=0.01), (got, emu)
+        grew = abs(d_tool[-1, j] - eq[j]) / DELTA
+        assert grew > 3 if lam == LAM_UNSTABLE else grew < 0.3, grew
