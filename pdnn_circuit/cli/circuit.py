@@ -8,7 +8,8 @@ Registered into ``pdnn-circuit`` by :func:`register` (called from
   it is not (``--t-end`` too short, budget spent, diverged).
 * ``montecarlo``: 0 when the run completed — the fraction of instances that settled is
   a *result* (``settled_fraction``), not a failure of the command; 3 only when no
-  instance settled at all.
+  instance settled at all. The closed-loop mode (``--scenario``,
+  :mod:`pdnn_circuit.cli.loop_montecarlo`): 3 when some board could not be judged.
 
 Invalid input (bad circuit TOML, unknown nets, bad ranges) gives exit 2 with one line
 naming the offending key.
@@ -33,6 +34,7 @@ examples:
   pdnn-circuit report --N 3 --Nu 2
   pdnn-circuit report --N 3 --Nu 2 --json
   pdnn-circuit report --Nu 2 --sweep 3:30 --plot counts.png
+  pdnn-circuit report --circuit analog-multiplier      (the parts and values of a spec)
 """
 
 _EPILOG_SIMULATE = """\
@@ -96,6 +98,14 @@ def _cmd_report(args) -> int:
         listing = _netlist_listing(args.N, args.Nu, args.list, args.sparse)
     elif args.sparse:
         raise cli.UsageError("report: --sparse needs --list NEURONS")
+    spec = None
+    if args.circuit is not None:
+        from pdnn_circuit.circuit.spec import get_spec
+
+        try:
+            spec = get_spec(args.circuit)
+        except ValueError as exc:
+            raise cli.UsageError(f"--circuit: {exc}") from None
     rep = complexity_report(args.N, args.Nu)
     sweep = complexity_sweep(*sweep_range, args.Nu) if sweep_range else None
     if sweep is not None and args.plot:
@@ -106,6 +116,8 @@ def _cmd_report(args) -> int:
             out.update(sweep.to_dict())
         if listing is not None:
             out["listing"] = listing
+        if spec is not None:
+            out["parts"] = {"circuit": spec.name, "rows": spec.parts()}
         if args.plot:
             out["plot"] = args.plot
         cli.emit_json(out)
@@ -116,6 +128,11 @@ def _cmd_report(args) -> int:
             parts.append("```\n" + listing + "\n```")
         if sweep is not None:
             parts.append(sweep.to_markdown())
+        if spec is not None:
+            rows = ["| part | key | value | unit | |", "|---|---|---|---|---|"]
+            rows += [f"| {r['part']} | `{r['key']}` | {r['value']} | {r['unit']} | {'off' if r['ideal'] else ''} |"
+                     for r in spec.parts()]
+            parts.append(f"Parts of `{spec.name}`:\n\n" + "\n".join(rows))
         if args.plot:
             parts.append(f"![component and operation counts]({args.plot})")
         print("\n\n".join(parts))
@@ -127,6 +144,9 @@ def _cmd_report(args) -> int:
     if sweep is not None:
         print()
         print(sweep.to_text())
+    if spec is not None:
+        print()
+        print(spec.parts_text())
     if args.plot:
         print(f"plot         {args.plot}")
     return cli.EXIT_OK
@@ -197,9 +217,13 @@ def _cmd_simulate(args) -> int:
 
 # ------------------------------------------------------------------ montecarlo
 def _cmd_montecarlo(args) -> int:
+    from pdnn_circuit.cli import loop_montecarlo
     from pdnn_circuit.core import limits
     from pdnn_circuit.studies.montecarlo import monte_carlo
 
+    if args.scenario is not None:  # the closed-loop mode
+        return loop_montecarlo.run(args)
+    loop_montecarlo.resolve_qp_defaults(args)
     _check_outputs(args, "plot")
     limits.check("MAX_SAMPLES", args.samples, f"--samples {args.samples}")
     limits.check("MAX_CHUNK", args.chunk, f"--chunk {args.chunk}")
@@ -226,6 +250,8 @@ def _cmd_montecarlo(args) -> int:
 # -------------------------------------------------------------------- register
 def register(sub, circuit_args=cli.circuit_args) -> None:
     """Add ``report``, ``simulate`` and ``montecarlo`` to the subparsers ``sub``."""
+    from pdnn_circuit.cli import loop_montecarlo
+
     fmt = argparse.RawDescriptionHelpFormatter
     p = sub.add_parser("report", help="component and operation counts: paper vs netlist (dense/sparse)",
                        epilog=_EPILOG_REPORT, formatter_class=fmt)
@@ -237,6 +263,8 @@ def register(sub, circuit_args=cli.circuit_args) -> None:
     p.add_argument("--list", metavar="NEURONS", help="also list the netlist's components of these neurons "
                    "(e.g. 1,5 or all), per kind with their nets")
     p.add_argument("--sparse", action="store_true", help="list the sparse netlist (with --list)")
+    p.add_argument("--circuit", default=None, metavar="ideal|typical|analog-multiplier|FILE.toml",
+                   help="also list the parts and values of this circuit specification")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     cli.output_args(p, progress=False)
     p.set_defaults(func=_cmd_report)
@@ -260,8 +288,9 @@ def register(sub, circuit_args=cli.circuit_args) -> None:
     cli.output_args(p)
     p.set_defaults(func=_cmd_simulate)
 
-    p = sub.add_parser("montecarlo", help="Monte Carlo over circuit instances: solution error, settling time",
-                       epilog=_EPILOG_MC, formatter_class=fmt)
+    p = sub.add_parser("montecarlo", help="Monte Carlo over circuit instances: solution error, settling time; "
+                       "closed-loop tracking-error yield (--scenario)",
+                       epilog=_EPILOG_MC + "\n" + loop_montecarlo.EPILOG, formatter_class=fmt)
     cli.problem_args(p, default="paper-circle", show_horizons=False)
     circuit_args(p, default="typical")
     p.add_argument("--samples", type=cli.pos_int, default=1000, help="circuit instances (default 1000)")
@@ -274,4 +303,7 @@ def register(sub, circuit_args=cli.circuit_args) -> None:
     p.add_argument("--plot", metavar="FILE.png", help="histograms of error and settling time")
     p.add_argument("--json", action="store_true", help="print one JSON object (no progress bar)")
     cli.output_args(p)
-    p.set_defaults(func=_cmd_montecarlo)
+    loop_montecarlo.add_args(p)
+    # None: the QP mode's defaults are filled in later (loop_montecarlo.QP_DEFAULTS), the
+    # closed-loop mode takes the scenario's
+    p.set_defaults(func=_cmd_montecarlo, **{k: None for k in loop_montecarlo.QP_DEFAULTS})
