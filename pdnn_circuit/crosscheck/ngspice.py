@@ -94,15 +94,24 @@ def run_ngspice(deck, workdir=None, *, timeout: float = 600.0):
         raise RuntimeError(f"ngspice: wrote no time points to {out}")
     if t[0] > 0:
         t = np.concatenate([[0.0], t])
-        V = np.vstack([np.zeros((1, k)), V])
+        V = np.vstack([_start(text, k), V])
     return t, V
+
+
+def _start(text: str, k: int) -> np.ndarray:
+    """The integrator outputs at t = 0 (V): the deck's ``.ic`` values (0 when discharged)."""
+    at = {}
+    for line in re.findall(r"^(?:\.ic|\+) .*$", text, flags=re.M):
+        for node, val in re.findall(r"v\((?:d|c)_(\d+)\)=(\S+)", line):
+            at[int(node)] = float(val)
+    return np.array([[at.get(i + 1, 0.0) for i in range(k)]])
 
 
 # --------------------------------------------------------------------- crosscheck
 def crosscheck_ngspice(qp, *, circuit="ideal", seed=0, sparse=False, tol=1e-9, value_tol=None,
                        time_tol=None, final_tol=1e-6, t_end=None, max_step=None, workdir=None,
                        keep_deck=None, stop_on_settle=False,
-                       max_wall: float = _cc.DEFAULT_MAX_WALL, programming="scaled") -> "_cc.Crosscheck":
+                       max_wall: float = _cc.DEFAULT_MAX_WALL, programming="scaled", d0=None) -> "_cc.Crosscheck":
     """Export the circuit, run it in ngspice and in the emulator, and compare.
 
     Parameters
@@ -128,6 +137,8 @@ def crosscheck_ngspice(qp, *, circuit="ideal", seed=0, sparse=False, tol=1e-9, v
     programming : {"scaled", "raw"} — how the problem is programmed
         (:func:`pdnn_circuit.circuit.board.lower`); both simulators run that board and are
         compared on its programmed state
+    d0 : array (k,), optional — where both simulations start, problem units (default 0:
+        discharged integrators; every lag at its value for that start)
 
     Returns
     -------
@@ -155,6 +166,8 @@ def crosscheck_ngspice(qp, *, circuit="ideal", seed=0, sparse=False, tol=1e-9, v
     tw0 = time.perf_counter()
     board = board_model(qp, circuit, seed, sparse, programming)  # both tools run the programmed board
     net, model = board.netlist, emulator.program(board)
+    if d0 is not None:  # the start in the programmed board's units
+        d0 = board.scale(d0)
     lam = board.lam
     run = emu_wall = None
     if t_end is None:  # the emulator's settling time sets the stop time (and, with stop_on_settle, is the reference)
@@ -162,14 +175,14 @@ def crosscheck_ngspice(qp, *, circuit="ideal", seed=0, sparse=False, tol=1e-9, v
 
         t0 = time.perf_counter()
         probe = emulator.run_model(model, tol=tol, t_max=DEFAULT_T_MAX_LAMBDA * lam, record=stop_on_settle,
-                                   max_wall=max_wall)
+                                   max_wall=max_wall, d0=d0)
         if probe.status != "settled":
             raise _cc.Unfinished(f"t_end: the emulator did not settle to tol = {tol:g} ({probe.message}); "
                                  "give t_end (--t-end) explicitly")
         t_end = stop_time(float(probe.settle_time[0]), lam)
         if stop_on_settle:
             run, emu_wall = probe, time.perf_counter() - t0
-    deck = build_deck(board, t_end=float(t_end), max_step=max_step)
+    deck = build_deck(board, t_end=float(t_end), max_step=max_step, d0=d0)
     deck_path = None
     if keep_deck is not None:
         deck_path = os.fspath(keep_deck)
@@ -181,7 +194,7 @@ def crosscheck_ngspice(qp, *, circuit="ideal", seed=0, sparse=False, tol=1e-9, v
     if run is None:
         t0 = time.perf_counter()
         run = emulator.run_model(model, tol=tol, t_max=deck.t_end, record=True,
-                                 stop_on_settle=stop_on_settle, max_wall=max_wall)
+                                 stop_on_settle=stop_on_settle, max_wall=max_wall, d0=d0)
         emu_wall = time.perf_counter() - t0
         _cc.check_finished(run, deck.t_end)
     kap = model.kappa

@@ -11,20 +11,35 @@ out). Elements (node names are the net names in lower case, ``d[3]`` → ``d_3``
 * programmable sources ``p[i]``, ``lo[i]``, ``hi[i]``: DC voltage sources (the
   thresholds carry the realised value ``κ·lo + δ_lo``; an infinite threshold of an
   ideal, rail-less circuit has no source and no limiter side);
-* multiplier: ``B`` voltage source ``V = sat((1 + ε) w·v(x) + o)``;
+* multiplier: ``B`` voltage source ``V = sat((1 + ε) w·v(x) + o)`` (``w`` the programmed,
+  quantised weight; a multiplying DAC is this gain, ``(1 + ε) w`` one number); with a
+  finite input range the input is ``clip(v(x), ±X)``; an analog multiplier
+  (``multiplier.kind = "analog"``) is drawn as ``sat((1 + ε) v(x)·v(y)/10 V + o)`` with
+  its weight voltage a DC source ``y = 10 V·w`` on node ``y<out>``; with a finite
+  bandwidth the output is a lag of that product — a 1 F capacitor charged by a ``B``
+  current source ``I = clip((P − v)/τ_m, ±SR_m)``, ``τ_m = 1/(2π·bandwidth)`` s,
+  ``SR_m`` the multiplier's slew rate (V/s; no clip when infinite);
 * summer: ``B`` voltage source ``V = sat(Σ (1 + ε_j) σ_j v(x_j) + V_os)``; with a finite
   GBW a behavioural first-order lag instead — a 1 F capacitor charged by a ``B`` current
   source ``I = (sat(...) − v)/(τ λ)``;
 * limiter: ``B`` voltage source, ``min(max(x, lo), hi)`` or the soft knee
   ``lo + w·softplus((x − lo)/w) − w·softplus((x − hi)/w)`` with the overflow-free
-  ``softplus(z) = max(z, 0) + ln(1 + exp(−|z|))`` (the emulator's ``logaddexp``);
+  ``softplus(z) = max(z, 0) + ln(1 + exp(−|z|))`` (the emulator's ``logaddexp``); with
+  overdrive recovery a lag ``q_i`` (1 F, ``I = (v(s) − clip(v(s), lo, hi) − v(q))/τ_R``)
+  stores the overdrive and the limiter acts on ``x = v(s) + v(q)``;
 * integrator: a 1 F capacitor charged by a ``B`` current source,
   ``I = clip((v(r) + V_os − v(d)/A₀)/(λ_i), ±SR)`` (V/s); with finite rails the current is
   gated to 0 while the output is at a rail and pushing outward, and the output net is
-  the capacitor voltage clamped to ``±rail`` (the emulator's post-step clamp).
+  the capacitor voltage clamped to ``±rail`` (the emulator's post-step clamp); with a
+  finite op-amp GBW it integrates ``v(ri_i)`` instead of ``v(r)``, a lag
+  ``I = (v(r) − v(ri))/τ_I``, ``τ_I = 1/(2π·GBW)``.
+
+Each of these parts is drawn only when its effect is on (no input clip, weight source,
+multiplier lag, op-amp lag or recovery lag otherwise).
 
 ``sat`` is ``min(max(·, −rail), rail)``. The integrators start discharged (``IC=0`` with
-``uic``), the band-limited summers at their algebraic values for ``d = 0`` (as
+``uic``; or charged to a given ``d0``), every lag (band-limited summers, multipliers,
+op-amp poles, recovery) at its value for that start (as
 :meth:`CircuitModel.initial_state`). A ``.control`` block runs the ``.tran`` and writes
 the integrator outputs with ``wrdata`` to ``pdnn_spice.out`` in the working directory.
 
@@ -37,10 +52,10 @@ import re
 
 from pdnn_circuit.circuit import emulator
 from pdnn_circuit.circuit.board import Board
-from pdnn_circuit.circuit.roles import SUMMER_ROLES
 from pdnn_circuit.core.infinity import is_infinite, render_number
+from pdnn_circuit.export.parts import ANALOG_SCALE_V, board_parts, initial_lags
 
-__all__ = ["spice_deck", "export_deck", "board_model", "SpiceDeck", "build_deck",
+__all__ = ["spice_deck", "export_deck", "board_model", "SpiceDeck", "build_deck", "multiplier_part",
            "default_t_end", "stop_time", "OUTPUT_FILE", "T_END_FACTOR", "MAX_STEP_LAMBDA"]
 
 OUTPUT_FILE = "pdnn_spice.out"
@@ -134,6 +149,69 @@ def _wrap(line: str, width: int = 100) -> list:
     return out
 
 
+def _clip(expr: str, bound) -> str:
+    """``min(max(expr, -bound), bound)``; ``expr`` when ``bound`` is None."""
+    if bound is None:
+        return expr
+    b = _num(bound)
+    return f"min(max({expr}, -{b}), {b})"
+
+
+def _lag(out: str, tgt: str, tau: float, ic: float, slew=None) -> list:
+    """A first-order lag ``dv/dt = clip((tgt − v)/τ, ±slew)`` (V/s) on node ``out``: a ``B``
+    current source into a 1 F capacitor started at ``ic`` (V)."""
+    rate = f"(({tgt}) - v({out}))/{_num(tau)}"
+    return [*_wrap(f"B{out} 0 {out} I = {_clip(rate, slew)}"), f"C{out} {out} 0 1 IC={_num(ic)}"]
+
+
+def multiplier_part(out: str, x: str, *, offset: float, rail: float, weight: float, gain: float = 1.0,
+                    kind: str = "mdac", input_range=None, tau=None, slew=None, ic: float = 0.0) -> list:
+    """The element lines of one multiplier on output node ``out`` with input node ``x``.
+
+    Parameters
+    ----------
+    out, x : str — SPICE nodes of its output and signal input
+    offset : float — output offset, V
+    rail : float — output saturation ±rail, V (infinite: none)
+    weight, gain : float — programmed weight ``w`` and gain factor ``1 + ε``; a
+        multiplying DAC (``kind = "mdac"``) is drawn as the gain ``(gain·w)·x`` with
+        ``gain·w`` as one number (the board's realised gain × weight: pass ``gain = 1``);
+        an analog multiplier (``"analog"``) as ``gain·x·Y/10 V`` with its weight voltage
+        ``Y = 10 V·w`` a DC source on node ``y<out>``
+    kind : str — ``"mdac"`` or ``"analog"``
+    input_range : float, optional — the input clips at ``±input_range``, V
+    tau : float, optional — output pole, s: the output is then a lag of the product
+        ``dv/dt = clip((P − v)/τ, ±slew)`` started at ``ic`` (V)
+    slew : float, optional — output slew-rate limit, V/s (with ``tau``)
+
+    Returns
+    -------
+    list of str — deck lines
+    """
+    xin = _clip(f"v({x})", input_range)
+    lines = []
+    if kind == "analog":
+        y = f"y{out}"
+        lines.append(f"V{y} {y} 0 DC {_num(ANALOG_SCALE_V * weight)}")
+        prod = f"{_num(gain)}*{xin}*v({y})/{_num(ANALOG_SCALE_V)}"
+        prod += f" + {_num(offset)}" if offset >= 0 else f" - {_num(-offset)}"
+        prod = _sat(prod, rail)
+    elif kind == "mdac":
+        w = float(gain * weight)
+        if input_range is None:
+            prod = _lin([(w, x)], offset)  # today's text: w·v(x) + o, signs folded
+        else:
+            prod = (f"{_num(w)}*{xin}" if w >= 0 else f"-{_num(-w)}*{xin}") + (
+                f" + {_num(offset)}" if offset > 0 else f" - {_num(-offset)}" if offset < 0 else "")
+        prod = _sat(prod, rail)
+    else:
+        raise ValueError(f"kind: expected 'mdac' or 'analog', got {kind!r}")
+    if tau is None:
+        return lines + _wrap(f"B{out} {out} 0 V = {prod}")
+    return lines + [f"* output pole tau = {_num(tau)} s" + (f", slew {_num(slew)} V/s" if slew else "")] + \
+        _lag(out, prod, tau, ic, slew)
+
+
 # ----------------------------------------------------------------------- the deck
 class SpiceDeck:
     """A rendered deck and what it was made from.
@@ -201,7 +279,7 @@ def default_t_end(board, tol: float = 1e-6) -> float:
 
 
 def build_deck(board, *, t_end: float, max_step: float | None = None,
-               title: str = "pdnn-circuit LVI-PDNN") -> SpiceDeck:
+               title: str = "pdnn-circuit LVI-PDNN", d0=None) -> SpiceDeck:
     """Render a lowered board (its board 0) as an ngspice deck.
 
     Parameters
@@ -210,6 +288,9 @@ def build_deck(board, *, t_end: float, max_step: float | None = None,
         of each), their drawn values and the programmed sources, volts
     t_end : float — ``.tran`` stop time, s
     max_step : float, optional — maximum time step, s (default ``MAX_STEP_LAMBDA`` λ)
+    d0 : array (k,), optional — the integrators' start, problem units (default 0:
+        discharged); every lag starts at its value for it, as the emulator's
+        ``initial_state(d0)``
     """
     if not isinstance(board, Board):
         raise TypeError(f"board: expected a Board, got {type(board).__name__}")
@@ -227,7 +308,9 @@ def build_deck(board, *, t_end: float, max_step: float | None = None,
         raise ValueError(f"max_step: must be a finite time > 0 s, got {max_step!r}")
     model = emulator.program(board)
     bw = board.has_bandwidth
-    y0 = model.initial_state()[0]
+    parts = board_parts(board)
+    y0 = initial_lags(board, model, d0)
+    ic = [_num(x) for x in y0["d"]]
     has_rail = _finite(rail)
     knee = board.knee
     A0 = board.int_dc_gain
@@ -258,7 +341,13 @@ def build_deck(board, *, t_end: float, max_step: float | None = None,
         L.append(f"* {comp.name}: {kind} {comp.output} <- {', '.join(comp.inputs)}")
         if kind == "multiplier":
             w, o = board.multiplier(comp)
-            L += _wrap(f"B{out} {out} 0 V = {_sat(_lin([(w, comp.inputs[0])], o), rail)}")
+            gain, weight = (a[comp.index] for a in parts.bank(comp.bank))
+            if not parts.analog:
+                gain, weight = 1.0, w  # the realised gain × weight, one number (as the emulator)
+            L += multiplier_part(out, _node(comp.inputs[0]), offset=o, rail=rail, weight=weight, gain=gain,
+                                 kind=parts.kind, input_range=parts.input_range, tau=parts.mul_tau,
+                                 slew=parts.mul_slew,
+                                 ic=y0["m" + comp.bank][comp.index] if parts.mul_tau is not None else 0.0)
         elif kind == "summer":
             # Σ (1 + ε_j) σ_j x_j + V_os, saturated: the summer's (target) output
             tgt = _sat(_lin(*board.summer(comp)), rail)
@@ -268,7 +357,7 @@ def build_deck(board, *, t_end: float, max_step: float | None = None,
                 tau_s = tau * lam
                 L.append(f"* first-order lag, tau = {_num(tau)} lambda = {_num(tau_s)} s")
                 L += _wrap(f"B{out} 0 {out} I = (({tgt}) - v({out}))/{_num(tau_s)}")
-                L.append(f"C{out} {out} 0 1 IC={_num(y0[k * (SUMMER_ROLES.index(comp.role) + 1) + i])}")
+                L.append(f"C{out} {out} 0 1 IC={_num(y0[comp.role][i])}")
             else:
                 L += _wrap(f"B{out} {out} 0 V = {tgt}")
         elif kind == "limiter":
@@ -276,6 +365,18 @@ def build_deck(board, *, t_end: float, max_step: float | None = None,
             x = _v(comp.inputs[0])
             lo = f"v(lo_{i + 1})" if _finite(lo_v[i]) else None
             hi = f"v(hi_{i + 1})" if _finite(hi_v[i]) else None
+            if parts.lim_tau is not None:
+                # overdrive recovery: q_i stores the overdrive s - clip(s) with time constant
+                # tau_R; the limiter acts on s + q_i
+                q = f"q_{i + 1}"
+                ov = x
+                if lo:
+                    ov = f"max({ov}, {lo})"
+                if hi:
+                    ov = f"min({ov}, {hi})"
+                L.append(f"* overdrive recovery, tau = {_num(parts.lim_tau)} s")
+                L += _lag(q, f"{x} - {ov}", parts.lim_tau, y0["q"][i])
+                x = f"({x} + v({q}))"
             if knee <= 0:
                 expr = x
                 if lo:
@@ -292,6 +393,11 @@ def build_deck(board, *, t_end: float, max_step: float | None = None,
             i = comp.index[0]
             I = i + 1
             rate = f"{_v(comp.inputs[0])}"
+            if parts.int_tau is not None:
+                # the op-amp's pole: the integrator integrates ri_i, a lag of its input
+                L.append(f"* op-amp pole, tau = {_num(parts.int_tau)} s")
+                L += _lag(f"ri_{I}", rate, parts.int_tau, y0["ri"][i])
+                rate = f"v(ri_{I})"
             if R.oI[0, i] != 0.0:
                 rate += (f" + {_num(R.oI[0, i])}" if R.oI[0, i] > 0 else f" - {_num(-R.oI[0, i])}")
             if _finite(A0):
@@ -305,18 +411,18 @@ def build_deck(board, *, t_end: float, max_step: float | None = None,
                 L += _wrap(f"Bdr_{I} dr_{I} 0 V = {rate}")
                 L.append(f"Bi{out} 0 c_{I} I = ((v({out}) >= {r} && v(dr_{I}) > 0) || "
                          f"(v({out}) <= -{r} && v(dr_{I}) < 0)) ? 0 : v(dr_{I})")
-                L.append(f"Cc_{I} c_{I} 0 1 IC=0")
+                L.append(f"Cc_{I} c_{I} 0 1 IC={ic[i]}")
                 L.append(f"B{out} {out} 0 V = min(max(v(c_{I}), -{r}), {r})")
             else:
                 L += _wrap(f"Bi{out} 0 {out} I = {rate}")
-                L.append(f"C{out} {out} 0 1 IC=0")
+                L.append(f"C{out} {out} 0 1 IC={ic[i]}")
         else:  # pragma: no cover - the netlist has only these kinds
             raise ValueError(f"netlist: unknown component kind {kind!r}")
 
     nodes = [f"d_{i + 1}" for i in range(k)]
     state_nodes = [f"c_{i + 1}" for i in range(k)] if has_rail else nodes
-    L += ["", "* ---- initial conditions: integrators discharged",
-          *_wrap(".ic " + " ".join(f"v({n})=0" for n in state_nodes)),
+    L += ["", "* ---- initial conditions: integrators " + ("discharged" if d0 is None else "charged to d0"),
+          *_wrap(".ic " + " ".join(f"v({n})={x}" for n, x in zip(state_nodes, ic))),
           _OPTIONS,
           *_wrap(".save " + " ".join(f"v({n})" for n in nodes)),
           f".tran {_num(max_step)} {_num(t_end)} 0 {_num(max_step)} uic",
