@@ -3099,7 +3099,7 @@
     <ScalarVariable name="settle_time" valueReference="1021" causality="output" variability="continuous" description="circuit time since the inputs last changed, frozen once settled">
       <Real unit="s"/>
     </ScalarVariable>
-    <ScalarVariable name="convergence_rate" valueReference="1043" causality="output" variability="continuous" description="fitted exponential decay rate of the quiescence ||lambda dd/dt||_2 since the inputs last changed (least squares of its log over the points between 10 % of its peak and tol); NaN with fewer than 4 such points">
+    <ScalarVariable name="convergence_rate" valueReference="1050" causality="output" variability="continuous" description="fitted exponential decay rate of the quiescence ||lambda dd/dt||_2 since the inputs last changed (least squares of its log over the points between 10 % of its peak and tol); NaN with fewer than 4 such points">
       <Real unit="1/s"/>
     </ScalarVariable>
     <ScalarVariable name="lambda" valueReference="1022" causality="parameter" variability="fixed" initial="exact" description="integrator time constant lambda = RC (gamma = 1/lambda)">
@@ -3117,52 +3117,73 @@
     <ScalarVariable name="slew_rate" valueReference="1026" causality="parameter" variability="fixed" initial="exact" description="integrator slew-rate limit; &gt;= 1e30: ideal">
       <Real unit="V/s" start="1e+30"/>
     </ScalarVariable>
-    <ScalarVariable name="sum_gain_tol" valueReference="1027" causality="parameter" variability="fixed" initial="exact" description="relative error bound of each summer input weight">
-      <Real start="0.0"/>
-    </ScalarVariable>
-    <ScalarVariable name="sum_offset" valueReference="1028" causality="parameter" variability="fixed" initial="exact" description="summer input offset bound (times the noise gain)">
-      <Real unit="V" start="0.0"/>
-    </ScalarVariable>
-    <ScalarVariable name="gbw" valueReference="1029" causality="parameter" variability="fixed" initial="exact" description="summer op-amp gain-bandwidth product (output pole); &gt;= 1e30: ideal">
+    <ScalarVariable name="int_gbw" valueReference="1027" causality="parameter" variability="fixed" initial="exact" description="integrator op-amp gain-bandwidth product (a pole in series with each integrator); &gt;= 1e30: ideal">
       <Real unit="Hz" start="1e+30"/>
     </ScalarVariable>
-    <ScalarVariable name="mul_gain_tol" valueReference="1030" causality="parameter" variability="fixed" initial="exact" description="relative gain error bound of each multiplier">
+    <ScalarVariable name="sum_gain_tol" valueReference="1028" causality="parameter" variability="fixed" initial="exact" description="relative error bound of each summer input weight">
       <Real start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="mul_offset" valueReference="1031" causality="parameter" variability="fixed" initial="exact" description="multiplier output offset bound">
+    <ScalarVariable name="sum_offset" valueReference="1029" causality="parameter" variability="fixed" initial="exact" description="summer input offset bound (times the noise gain)">
       <Real unit="V" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="lim_threshold_tol" valueReference="1032" causality="parameter" variability="fixed" initial="exact" description="limiter threshold error bound">
+    <ScalarVariable name="gbw" valueReference="1030" causality="parameter" variability="fixed" initial="exact" description="summer op-amp gain-bandwidth product (output pole); &gt;= 1e30: ideal">
+      <Real unit="Hz" start="1e+30"/>
+    </ScalarVariable>
+    <ScalarVariable name="mul_gain_tol" valueReference="1031" causality="parameter" variability="fixed" initial="exact" description="relative gain error bound of each multiplier">
+      <Real start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="mul_offset" valueReference="1032" causality="parameter" variability="fixed" initial="exact" description="multiplier output offset bound">
       <Real unit="V" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="lim_knee" valueReference="1033" causality="parameter" variability="fixed" initial="exact" description="limiter soft-knee width; 0: hard clip">
-      <Real unit="V" start="0.0"/>
+    <ScalarVariable name="mul_range" valueReference="1033" causality="parameter" variability="fixed" initial="exact" description="largest |M[i,j]| a multiplier realises (an input beyond it is an error); &gt;= 1e30: unbounded">
+      <Real start="1e+30"/>
     </ScalarVariable>
-    <ScalarVariable name="rail" valueReference="1034" causality="parameter" variability="fixed" initial="exact" description="op-amp output saturation +-rail; &gt;= 1e30: none">
+    <ScalarVariable name="mul_bits" valueReference="1034" causality="parameter" variability="fixed" initial="exact" description="resolution of the weights, bits with the sign: M realised as q*rint(M/q), q = mul_range/2^(bits-1); &gt;= 1e30: exact">
+      <Real start="1e+30"/>
+    </ScalarVariable>
+    <ScalarVariable name="mul_input_range" valueReference="1035" causality="parameter" variability="fixed" initial="exact" description="multiplier signal input range (the input clips beyond it); &gt;= 1e30: unbounded">
       <Real unit="V" start="1e+30"/>
     </ScalarVariable>
-    <ScalarVariable name="kappa" valueReference="1035" causality="parameter" variability="fixed" initial="exact" description="signal scale, volts per problem unit">
+    <ScalarVariable name="mul_bandwidth" valueReference="1036" causality="parameter" variability="fixed" initial="exact" description="multiplier bandwidth (a first-order pole at each multiplier output); &gt;= 1e30: ideal">
+      <Real unit="Hz" start="1e+30"/>
+    </ScalarVariable>
+    <ScalarVariable name="mul_slew_rate" valueReference="1037" causality="parameter" variability="fixed" initial="exact" description="multiplier output slew-rate limit (needs a finite mul_bandwidth); &gt;= 1e30: ideal">
+      <Real unit="V/s" start="1e+30"/>
+    </ScalarVariable>
+    <ScalarVariable name="lim_threshold_tol" valueReference="1038" causality="parameter" variability="fixed" initial="exact" description="limiter threshold error bound">
+      <Real unit="V" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="lim_knee" valueReference="1039" causality="parameter" variability="fixed" initial="exact" description="limiter soft-knee width; 0: hard clip">
+      <Real unit="V" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="lim_recovery" valueReference="1040" causality="parameter" variability="fixed" initial="exact" description="limiter overdrive recovery time constant; 0: instant recovery">
+      <Real unit="s" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="rail" valueReference="1041" causality="parameter" variability="fixed" initial="exact" description="op-amp output saturation +-rail; &gt;= 1e30: none">
+      <Real unit="V" start="1e+30"/>
+    </ScalarVariable>
+    <ScalarVariable name="kappa" valueReference="1042" causality="parameter" variability="fixed" initial="exact" description="signal scale, volts per problem unit">
       <Real unit="V/unit" start="1.0"/>
     </ScalarVariable>
-    <ScalarVariable name="tol" valueReference="1036" causality="parameter" variability="fixed" initial="exact" description="settling tolerance: quiescent when ||lambda dd/dt||_2 &lt;= tol*kappa (problem units)">
+    <ScalarVariable name="tol" valueReference="1043" causality="parameter" variability="fixed" initial="exact" description="settling tolerance: quiescent when ||lambda dd/dt||_2 &lt;= tol*kappa (problem units)">
       <Real start="1e-06"/>
     </ScalarVariable>
-    <ScalarVariable name="settled" valueReference="1037" causality="output" variability="discrete" description="integrators quiescent since the inputs last changed">
+    <ScalarVariable name="settled" valueReference="1044" causality="output" variability="discrete" description="integrators quiescent since the inputs last changed">
       <Boolean/>
     </ScalarVariable>
-    <ScalarVariable name="max_steps" valueReference="1038" causality="parameter" variability="fixed" initial="exact" description="ODE step budget of one doStep">
+    <ScalarVariable name="max_steps" valueReference="1045" causality="parameter" variability="fixed" initial="exact" description="ODE step budget of one doStep">
       <Integer start="1000000"/>
     </ScalarVariable>
-    <ScalarVariable name="seed" valueReference="1039" causality="local" variability="constant" initial="exact" description="seed of the sampled component values (fixed at export)">
+    <ScalarVariable name="seed" valueReference="1046" causality="local" variability="constant" initial="exact" description="seed of the sampled component values (fixed at export)">
       <Integer start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="k" valueReference="1040" causality="local" variability="constant" initial="exact" description="neurons">
+    <ScalarVariable name="k" valueReference="1047" causality="local" variability="constant" initial="exact" description="neurons">
       <Integer start="30"/>
     </ScalarVariable>
-    <ScalarVariable name="n" valueReference="1041" causality="local" variability="constant" initial="exact" description="primal variables">
+    <ScalarVariable name="n" valueReference="1048" causality="local" variability="constant" initial="exact" description="primal variables">
       <Integer start="4"/>
     </ScalarVariable>
-    <ScalarVariable name="steps" valueReference="1042" causality="local" variability="discrete" initial="calculated" description="ODE steps taken since instantiation">
+    <ScalarVariable name="steps" valueReference="1049" causality="local" variability="discrete" initial="calculated" description="ODE steps taken since instantiation">
       <Integer/>
     </ScalarVariable>
   </ModelVariables>
@@ -3201,7 +3222,7 @@
       <Unknown index="1021"/>
       <Unknown index="1022"/>
       <Unknown index="1023"/>
-      <Unknown index="1039"/>
+      <Unknown index="1046"/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="991"/>
@@ -3237,7 +3258,7 @@
       <Unknown index="1021"/>
       <Unknown index="1022"/>
       <Unknown index="1023"/>
-      <Unknown index="1039"/>
+      <Unknown index="1046"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

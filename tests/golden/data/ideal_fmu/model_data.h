@@ -6,7 +6,7 @@
 #define PDNN_K 30
 #define PDNN_N 4
 #define PDNN_SEED 0
-#define PDNN_NPAR 15
+#define PDNN_NPAR 22
 #define PDNN_MAX_STEPS0 1000000
 
 #ifdef PDNN_MODEL_TABLES
@@ -1214,9 +1214,10 @@ static const double pdnn_hi0[30] = {
     1e+30, 1e+30, 1e+30, 1e+30, 1e+30, 1e+30,
 };
 
-static const double pdnn_par0[15] = {
-    1e-06, 0.0, 1e+30, 0.0, 1e+30, 0.0, 0.0, 1e+30,
-    0.0, 0.0, 0.0, 0.0, 1e+30, 1.0, 1e-06,
+static const double pdnn_par0[22] = {
+    1e-06, 0.0, 1e+30, 0.0, 1e+30, 1e+30, 0.0, 0.0,
+    1e+30, 0.0, 0.0, 1e+30, 1e+30, 1e+30, 1e+30, 1e+30,
+    0.0, 0.0, 0.0, 1e+30, 1.0, 1e-06,
 };
 
 #endif /* PDNN_MODEL_TABLES */

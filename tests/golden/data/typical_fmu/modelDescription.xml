@@ -47,39 +47,46 @@
     </Float64>
     <Float64 name="residual" valueReference="6" causality="output" variability="continuous" description="projection residual ||P(d - (M d + p)) - d||_inf of the programmed LVI"/>
     <Float64 name="settle_time" valueReference="7" causality="output" variability="continuous" unit="s" description="circuit time since the inputs last changed, frozen once settled"/>
-    <Float64 name="convergence_rate" valueReference="29" causality="output" variability="continuous" unit="1/s" description="fitted exponential decay rate of the quiescence ||lambda dd/dt||_2 since the inputs last changed (least squares of its log over the points between 10 % of its peak and tol); NaN with fewer than 4 such points"/>
+    <Float64 name="convergence_rate" valueReference="36" causality="output" variability="continuous" unit="1/s" description="fitted exponential decay rate of the quiescence ||lambda dd/dt||_2 since the inputs last changed (least squares of its log over the points between 10 % of its peak and tol); NaN with fewer than 4 such points"/>
     <Float64 name="lambda" valueReference="8" causality="parameter" variability="fixed" initial="exact" unit="s" description="integrator time constant lambda = RC (gamma = 1/lambda)" start="1e-06"/>
     <Float64 name="lam_tol" valueReference="9" causality="parameter" variability="fixed" initial="exact" description="relative tolerance of each integrator's lambda, [0, 1)" start="0.01"/>
     <Float64 name="int_dc_gain" valueReference="10" causality="parameter" variability="fixed" initial="exact" description="integrator op-amp DC gain A0 (leak -d/A0); &gt;= 1e30: ideal" start="100000.0"/>
     <Float64 name="int_offset" valueReference="11" causality="parameter" variability="fixed" initial="exact" unit="V" description="integrator input offset bound" start="0.0001"/>
     <Float64 name="slew_rate" valueReference="12" causality="parameter" variability="fixed" initial="exact" unit="V/s" description="integrator slew-rate limit; &gt;= 1e30: ideal" start="55000000.0"/>
-    <Float64 name="sum_gain_tol" valueReference="13" causality="parameter" variability="fixed" initial="exact" description="relative error bound of each summer input weight" start="0.001"/>
-    <Float64 name="sum_offset" valueReference="14" causality="parameter" variability="fixed" initial="exact" unit="V" description="summer input offset bound (times the noise gain)" start="0.0001"/>
-    <Float64 name="gbw" valueReference="15" causality="parameter" variability="fixed" initial="exact" unit="Hz" description="summer op-amp gain-bandwidth product (output pole); &gt;= 1e30: ideal" start="65000000.0"/>
-    <Float64 name="mul_gain_tol" valueReference="16" causality="parameter" variability="fixed" initial="exact" description="relative gain error bound of each multiplier" start="0.0005"/>
-    <Float64 name="mul_offset" valueReference="17" causality="parameter" variability="fixed" initial="exact" unit="V" description="multiplier output offset bound" start="0.0005"/>
-    <Float64 name="lim_threshold_tol" valueReference="18" causality="parameter" variability="fixed" initial="exact" unit="V" description="limiter threshold error bound" start="0.001"/>
-    <Float64 name="lim_knee" valueReference="19" causality="parameter" variability="fixed" initial="exact" unit="V" description="limiter soft-knee width; 0: hard clip" start="0.005"/>
-    <Float64 name="rail" valueReference="20" causality="parameter" variability="fixed" initial="exact" unit="V" description="op-amp output saturation +-rail; &gt;= 1e30: none" start="10.0"/>
-    <Float64 name="kappa" valueReference="21" causality="parameter" variability="fixed" initial="exact" unit="V/unit" description="signal scale, volts per problem unit" start="4.200891723905677"/>
-    <Float64 name="tol" valueReference="22" causality="parameter" variability="fixed" initial="exact" description="settling tolerance: quiescent when ||lambda dd/dt||_2 &lt;= tol*kappa (problem units)" start="1e-06"/>
-    <Boolean name="settled" valueReference="23" causality="output" variability="discrete" description="integrators quiescent since the inputs last changed"/>
-    <Int32 name="max_steps" valueReference="24" causality="parameter" variability="fixed" initial="exact" description="ODE step budget of one doStep" start="1000000"/>
-    <Int32 name="seed" valueReference="25" causality="local" variability="constant" initial="exact" description="seed of the sampled component values (fixed at export)" start="2"/>
-    <Int32 name="k" valueReference="26" causality="local" variability="constant" initial="exact" description="neurons" start="30"/>
-    <Int32 name="n" valueReference="27" causality="local" variability="constant" initial="exact" description="primal variables" start="4"/>
-    <Int64 name="steps" valueReference="28" causality="local" variability="discrete" initial="calculated" description="ODE steps taken since instantiation"/>
+    <Float64 name="int_gbw" valueReference="13" causality="parameter" variability="fixed" initial="exact" unit="Hz" description="integrator op-amp gain-bandwidth product (a pole in series with each integrator); &gt;= 1e30: ideal" start="65000000.0"/>
+    <Float64 name="sum_gain_tol" valueReference="14" causality="parameter" variability="fixed" initial="exact" description="relative error bound of each summer input weight" start="0.001"/>
+    <Float64 name="sum_offset" valueReference="15" causality="parameter" variability="fixed" initial="exact" unit="V" description="summer input offset bound (times the noise gain)" start="0.0001"/>
+    <Float64 name="gbw" valueReference="16" causality="parameter" variability="fixed" initial="exact" unit="Hz" description="summer op-amp gain-bandwidth product (output pole); &gt;= 1e30: ideal" start="65000000.0"/>
+    <Float64 name="mul_gain_tol" valueReference="17" causality="parameter" variability="fixed" initial="exact" description="relative gain error bound of each multiplier" start="0.0005"/>
+    <Float64 name="mul_offset" valueReference="18" causality="parameter" variability="fixed" initial="exact" unit="V" description="multiplier output offset bound" start="0.0005"/>
+    <Float64 name="mul_range" valueReference="19" causality="parameter" variability="fixed" initial="exact" description="largest |M[i,j]| a multiplier realises (an input beyond it is an error); &gt;= 1e30: unbounded" start="1.0"/>
+    <Float64 name="mul_bits" valueReference="20" causality="parameter" variability="fixed" initial="exact" description="resolution of the weights, bits with the sign: M realised as q*rint(M/q), q = mul_range/2^(bits-1); &gt;= 1e30: exact" start="14.0"/>
+    <Float64 name="mul_input_range" valueReference="21" causality="parameter" variability="fixed" initial="exact" unit="V" description="multiplier signal input range (the input clips beyond it); &gt;= 1e30: unbounded" start="1e+30"/>
+    <Float64 name="mul_bandwidth" valueReference="22" causality="parameter" variability="fixed" initial="exact" unit="Hz" description="multiplier bandwidth (a first-order pole at each multiplier output); &gt;= 1e30: ideal" start="10000000.0"/>
+    <Float64 name="mul_slew_rate" valueReference="23" causality="parameter" variability="fixed" initial="exact" unit="V/s" description="multiplier output slew-rate limit (needs a finite mul_bandwidth); &gt;= 1e30: ideal" start="1e+30"/>
+    <Float64 name="lim_threshold_tol" valueReference="24" causality="parameter" variability="fixed" initial="exact" unit="V" description="limiter threshold error bound" start="0.001"/>
+    <Float64 name="lim_knee" valueReference="25" causality="parameter" variability="fixed" initial="exact" unit="V" description="limiter soft-knee width; 0: hard clip" start="0.005"/>
+    <Float64 name="lim_recovery" valueReference="26" causality="parameter" variability="fixed" initial="exact" unit="s" description="limiter overdrive recovery time constant; 0: instant recovery" start="0.0"/>
+    <Float64 name="rail" valueReference="27" causality="parameter" variability="fixed" initial="exact" unit="V" description="op-amp output saturation +-rail; &gt;= 1e30: none" start="10.0"/>
+    <Float64 name="kappa" valueReference="28" causality="parameter" variability="fixed" initial="exact" unit="V/unit" description="signal scale, volts per problem unit" start="4.200891723905677"/>
+    <Float64 name="tol" valueReference="29" causality="parameter" variability="fixed" initial="exact" description="settling tolerance: quiescent when ||lambda dd/dt||_2 &lt;= tol*kappa (problem units)" start="1e-06"/>
+    <Boolean name="settled" valueReference="30" causality="output" variability="discrete" description="integrators quiescent since the inputs last changed"/>
+    <Int32 name="max_steps" valueReference="31" causality="parameter" variability="fixed" initial="exact" description="ODE step budget of one doStep" start="1000000"/>
+    <Int32 name="seed" valueReference="32" causality="local" variability="constant" initial="exact" description="seed of the sampled component values (fixed at export)" start="2"/>
+    <Int32 name="k" valueReference="33" causality="local" variability="constant" initial="exact" description="neurons" start="30"/>
+    <Int32 name="n" valueReference="34" causality="local" variability="constant" initial="exact" description="primal variables" start="4"/>
+    <Int64 name="steps" valueReference="35" causality="local" variability="discrete" initial="calculated" description="ODE steps taken since instantiation"/>
   </ModelVariables>
   <ModelStructure>
     <Output valueReference="5"/>
     <Output valueReference="6"/>
     <Output valueReference="7"/>
-    <Output valueReference="29"/>
-    <Output valueReference="23"/>
+    <Output valueReference="36"/>
+    <Output valueReference="30"/>
     <InitialUnknown valueReference="5"/>
     <InitialUnknown valueReference="6"/>
     <InitialUnknown valueReference="7"/>
-    <InitialUnknown valueReference="29"/>
-    <InitialUnknown valueReference="23"/>
+    <InitialUnknown valueReference="36"/>
+    <InitialUnknown valueReference="30"/>
   </ModelStructure>
 </fmiModelDescription>

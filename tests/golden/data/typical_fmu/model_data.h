@@ -6,7 +6,7 @@
 #define PDNN_K 30
 #define PDNN_N 4
 #define PDNN_SEED 2
-#define PDNN_NPAR 15
+#define PDNN_NPAR 22
 #define PDNN_MAX_STEPS0 1000000
 
 #ifdef PDNN_MODEL_TABLES
@@ -1214,9 +1214,10 @@ static const double pdnn_hi0[30] = {
     1e+30, 1e+30, 1e+30, 1e+30, 1e+30, 1e+30,
 };
 
-static const double pdnn_par0[15] = {
-    1e-06, 0.01, 100000.0, 0.0001, 55000000.0, 0.001, 0.0001, 65000000.0,
-    0.0005, 0.0005, 0.001, 0.005, 10.0, 4.200891723905677, 1e-06,
+static const double pdnn_par0[22] = {
+    1e-06, 0.01, 100000.0, 0.0001, 55000000.0, 65000000.0, 0.001, 0.0001,
+    65000000.0, 0.0005, 0.0005, 1.0, 14.0, 1e+30, 10000000.0, 1e+30,
+    0.001, 0.005, 0.0, 10.0, 4.200891723905677, 1e-06,
 };
 
 #endif /* PDNN_MODEL_TABLES */

@@ -2,7 +2,7 @@ within ;
 package PDNNCircuit "Analog circuit of the LVI-PDNN (Fig. 1 of the paper): integrators, limiters, multipliers and summers with their non-idealities"
   annotation(Documentation(info = "<html>
 <p>Component models of the circuit that <code>pdnn_circuit</code> emulates, with every
-Stage-2 non-ideality as a parameter. Their defaults are the ideal components. Parameter
+non-ideality as a parameter. Their defaults are the ideal components. Parameter
 names follow the Modelica Standard Library: <code>k</code> (gain or weight),
 <code>T</code> (time constant), <code>y_start</code>, <code>uMax</code>/<code>uMin</code>
 (limits of the input range), <code>yMax</code> (symmetric output saturation: the op-amp
