@@ -1,7 +1,7 @@
 """``pdnn-circuit design`` and the stability warnings of solve, export-fmu and cosim.
 
 The scenario is a 0.2 s lane change with N = N_u = 1 (k = 12: quick); on the
-analog-multiplier board its lambda_c is about 1.66 µs.
+analog-multiplier board (scaled programming) its lambda_c is about 0.78 µs.
 """
 
 import json
@@ -59,17 +59,19 @@ def test_design_json_shape(solve_cli, scenario):
         assert key in d, key
     assert d["ok"] and d["samples"] == 2 and d["limited_by"] == "stability"
     assert d["lambda_s"] == pytest.approx(2 * d["lambda_c"])
-    assert 1e-6 < d["lambda_c"] < 1e-4
+    assert 3e-7 < d["lambda_c"] < 1e-4
     assert {"sample", "t_s", "rate_per_lambda", "rate_per_s", "frequency_Hz", "stable"} <= set(d["least_stable"])
-    assert d["checks"][0]["lambda"] == 1e-6 and d["checks"][0]["stable"] is False  # the paper's λ
+    # the paper's λ: between lambda_c and lambda_s, stable without the margin
+    assert d["checks"][0]["lambda"] == 1e-6 and d["checks"][0]["stable"] is True
+    assert d["checks"][0]["with_margin"] is False
     assert d["closed_loop"] is None
     assert d["critical"]["stable"] and d["critical"]["frequency_Hz"] > 0  # an oscillatory mode limits λ
     assert d["cross_check"]["agrees"]
 
 
 @pytest.mark.parametrize("flags, why", [
-    (["--lambda-max", "1.2e-6"], "no λ up to lambda_max"),  # lambda_c ≈ 1.66e-6 s
-    (["--lambda-max", "2.5e-6"], "exceeds lambda_max"),
+    (["--lambda-max", "6e-7"], "no λ up to lambda_max"),  # lambda_c ≈ 0.78e-6 s
+    (["--lambda-max", "1.2e-6"], "exceeds lambda_max"),
 ])
 def test_design_exit_3_with_the_reason(solve_cli, scenario, flags, why):
     r = solve_cli(["design", "--circuit", "analog-multiplier", "--scenario", scenario, "--no-verify", *flags])
