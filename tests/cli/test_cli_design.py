@@ -144,8 +144,8 @@ def test_cosim_digital_has_no_warnings(solve_cli, tmp_path):
 
 @pytest.mark.slow
 def test_cosim_warns_at_an_unstable_lambda(solve_cli, tmp_path, scenario):
-    spec = tmp_path / "am1us.toml"
-    spec.write_text('preset = "analog-multiplier"\nname = "am1us"\n[integrator]\nlam = 1e-6\n')
+    spec = tmp_path / "am05us.toml"
+    spec.write_text('preset = "analog-multiplier"\nname = "am05us"\n[integrator]\nlam = 5e-7\n')
     r = solve_cli(["cosim", str(scenario), "--circuit", spec, "--duration", "0.1", "--no-figures",
                    "--out", tmp_path / "o", "--json"])
     d = json.loads(r.out)
