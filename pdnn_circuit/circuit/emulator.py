@@ -328,15 +328,15 @@ class CircuitModel:
             a = sumsl.start + i * k
             return lag(slice(a, a + k), tgt)
 
-        def products(bank, x):
+        def bank_target(bank, x):
+            """Σ1's / Σ4's target: the bank's products of ``x``, through their poles if any."""
+            if "m" + bank not in bl:
+                return self._multA(x) if bank == "A" else self._multB(x)
             P = self._products(bank, x)
-            return P if self._per_product else self._row_sums(bank, P)
+            m = lag(bl["m" + bank], P if self._per_product else self._row_sums(bank, P), self._srM)
+            return self._bank_sum(bank, m)
 
-        if "mA" in bl:
-            mA = lag(bl["mA"], products("A", v), self._srM)
-            Md = summer(0, self._bank_sum("A", mA))
-        else:
-            Md = summer(0, self._multA(v))
+        Md = summer(0, bank_target("A", v))
         s = summer(1, self._s(v, Md))
         if "q" in bl:
             q = lag(bl["q"], self._overdrive(s))
@@ -344,11 +344,7 @@ class CircuitModel:
         else:
             g = self._g(s)
         e = summer(2, self._e(g, v))
-        if "mB" in bl:
-            mB = lag(bl["mB"], products("B", e), self._srM)
-            MTe = summer(3, self._bank_sum("B", mB))
-        else:
-            MTe = summer(3, self._multB(e))
+        MTe = summer(3, bank_target("B", e))
         r = summer(4, self._r(e, MTe))
         ri = lag(bl["ri"], r) if "ri" in bl else r
         nets = {"d": v, "Md": Md, "s": s, "g": g, "e": e, "MTe": MTe, "r": r}
