@@ -2,10 +2,10 @@
 reach its stop time gives no verdict (exit 3 with the reason), never a comparison of a
 truncated trajectory.
 
-The board is the dense ``typical`` board on the lane-change QP, which oscillates (its
-summer poles are too slow for the loop gain, see docs/circuit-model.md): 1000 λ of it
-take ngspice, rumoca and the emulator far longer than the 2 s budgets given here (each
-needs more than 2 s for 3–30 λ of it on this machine), so the budgets end the runs.
+The board is the ``analog-multiplier`` board at the paper's λ = 1 µs on the lane-change QP,
+which oscillates (its 1 MHz multipliers and 8 MHz op-amps are too slow for the loop gain at
+that λ, see docs/design.md): 1000 λ of it take ngspice, rumoca and the emulator far longer
+than the 2 s budgets given here, so the budgets end the runs.
 """
 
 from __future__ import annotations
@@ -17,21 +17,37 @@ import pytest
 from helpers import require, require_tool
 from pdnn_circuit.crosscheck.common import Unfinished, check_finished
 
-LANE = ["--example", "paper-lane-change", "--circuit", "typical", "--t-end", "1e-3", "--max-wall", "2"]
+OSCILLATING = {"preset": "analog-multiplier", "integrator": {"lam": 1e-6}}
+
+
+@pytest.fixture(scope="module")
+def lane(tmp_path_factory):
+    """The crosscheck flags of the oscillating board (a TOML file) on the lane-change QP."""
+    path = tmp_path_factory.mktemp("budgets") / "am1us.toml"
+    path.write_text('preset = "analog-multiplier"\n[integrator]\nlam = 1e-6\n')
+    return ["--example", "paper-lane-change", "--circuit", str(path), "--t-end", "1e-3", "--max-wall", "2"]
+
+
+def test_the_board_oscillates():
+    from pdnn_circuit.circuit.emulator import CircuitModel, pole_stability, prepare
+    from pdnn_circuit.loop.examples import example_problem
+
+    st = pole_stability(CircuitModel(prepare(example_problem("paper-lane-change"), OSCILLATING)))
+    assert not st.stable and st.freq > 1e4
 
 
 @pytest.mark.slow
-def test_ngspice_budget_ends_the_run_with_no_verdict(solve_cli):
+def test_ngspice_budget_ends_the_run_with_no_verdict(solve_cli, lane):
     require_tool("ngspice")
-    res = solve_cli(["crosscheck", "--tool", "ngspice", *LANE])
+    res = solve_cli(["crosscheck", "--tool", "ngspice", *lane])
     assert res.code == 3
     assert "no verdict" in res.err and "ngspice: wall-time budget of 2 s" in res.err
 
 
 @pytest.mark.slow
-def test_emulator_budget_ends_the_rumoca_crosscheck(solve_cli):
+def test_emulator_budget_ends_the_rumoca_crosscheck(solve_cli, lane):
     require("rumoca")
-    res = solve_cli(["crosscheck", "--tool", "rumoca", *LANE, "--json"])
+    res = solve_cli(["crosscheck", "--tool", "rumoca", *lane, "--json"])
     assert res.code == 3
     doc = json.loads(res.out)
     assert doc["finished"] is False and doc["agrees"] is None
@@ -45,7 +61,7 @@ def test_rumoca_budget_raises_unfinished():
     from pdnn_circuit.export.modelica import modelica_model
     from pdnn_circuit.loop.examples import example_problem
 
-    text = modelica_model(example_problem("paper-lane-change"), circuit="typical")
+    text = modelica_model(example_problem("paper-lane-change"), circuit=OSCILLATING)
     with pytest.raises(Unfinished, match="rumoca: wall-time budget of 1 s"):
         run_rumoca(text, 1e-3, max_wall=1.0)
 
@@ -74,10 +90,10 @@ def test_crosscheck_flags_are_validated(solve_cli):
 
 
 @pytest.mark.slow
-def test_ngspice_default_stop_time_needs_a_settling_board(solve_cli):
+def test_ngspice_default_stop_time_needs_a_settling_board(solve_cli, lane):
     """Without --t-end the stop time comes from the emulator's settling time; a board that
     does not settle within the budget gives no verdict and asks for --t-end."""
     require_tool("ngspice")
-    res = solve_cli(["crosscheck", "--tool", "ngspice", *LANE[:4], "--max-wall", "2"])
+    res = solve_cli(["crosscheck", "--tool", "ngspice", *lane[:4], "--max-wall", "2"])
     assert res.code == 3
     assert "did not settle" in res.err and "--t-end" in res.err
