@@ -185,6 +185,7 @@ def test_weight_beyond_range_is_an_error_naming_it(gcc):
         ker.close()
     from pdnn_circuit.circuit.emulator import prepare
 
-    board = prepare(ok, sp).programmed(lvi)
+    # a raw board refuses the weight before it reaches the kernel (scaled programming fits it)
+    board = prepare(ok, sp, programming="raw")
     with pytest.raises(ValueError, match=r"M\[2,1\]"):
-        run_boards(board, tol=TOL)
+        run_boards(board.programmed(lvi), tol=TOL)
