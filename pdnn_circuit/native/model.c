@@ -559,6 +559,18 @@ static inline void mult_lagged(const PdnnModel *m, const Chain *c, const int mod
     }
 }
 
+/* Sigma1's (bank 0, out = Md) or Sigma4's (bank 1, out = MTe) output: the bank's products of x
+ * (through their poles when the multipliers have bandwidth), then the summer's lag if any. */
+static inline void bank_net(PdnnModel *m, const Chain *c, const int mode, int which_b, const double *x,
+                            int role, double *out)
+{
+    double *tg = m->w_tg;
+    int i;
+    if (m->mbw) mult_lagged(m, c, mode, which_b, clip_inputs(m, x, m->w_xin), tg);
+    else mult(m, which_b, clip_inputs(m, x, m->w_xin), tg);
+    for (i = 0; i < K; i++) out[i] = m->bw ? lag(m, c, mode, POLE(role) + i, tg[i], INFINITY) : tg[i];
+}
+
 /* The board at integrator outputs v = Z[0, K), with lags: every net in signal order along
  * the feed-forward chain mA -> Md -> s -> q -> (g) -> e -> mB -> MTe -> r -> ri -> integrator,
  * each lag as mode says (lag), the other nets algebraic; F[0, K) gets the integrators'
@@ -567,13 +579,11 @@ static inline void chain(PdnnModel *m, const Chain *c, const int mode)
 {
     const double *v = c->Z;
     double *Md = m->w_nets + NET(PDNN_ROLE_MD), *s = m->w_nets + NET(PDNN_ROLE_S), *e = m->w_nets + NET(PDNN_ROLE_E);
-    double *MTe = m->w_nets + NET(PDNN_ROLE_MTE), *r = m->w_nets + NET(PDNN_ROLE_R), *tg = m->w_tg;
+    double *MTe = m->w_nets + NET(PDNN_ROLE_MTE), *r = m->w_nets + NET(PDNN_ROLE_R);
     const int bw = m->bw;
     int i;
     if (mode != MODE_RHS && c->Y != c->Z) memcpy(c->Y, c->Z, sizeof(double) * K);
-    if (m->mbw) mult_lagged(m, c, mode, 0, clip_inputs(m, v, m->w_xin), tg);
-    else mult(m, 0, clip_inputs(m, v, m->w_xin), tg);
-    for (i = 0; i < K; i++) Md[i] = bw ? lag(m, c, mode, POLE(PDNN_ROLE_MD) + i, tg[i], INFINITY) : tg[i];
+    bank_net(m, c, mode, 0, v, PDNN_ROLE_MD, Md);
     for (i = 0; i < K; i++) {
         const double si = net_s(m, i, v[i], Md[i]);
         s[i] = bw ? lag(m, c, mode, POLE(PDNN_ROLE_S) + i, si, INFINITY) : si;
@@ -584,9 +594,7 @@ static inline void chain(PdnnModel *m, const Chain *c, const int mode)
         const double ei = net_e(m, i, g, v[i]);
         e[i] = bw ? lag(m, c, mode, POLE(PDNN_ROLE_E) + i, ei, INFINITY) : ei;
     }
-    if (m->mbw) mult_lagged(m, c, mode, 1, clip_inputs(m, e, m->w_xin), tg);
-    else mult(m, 1, clip_inputs(m, e, m->w_xin), tg);
-    for (i = 0; i < K; i++) MTe[i] = bw ? lag(m, c, mode, POLE(PDNN_ROLE_MTE) + i, tg[i], INFINITY) : tg[i];
+    bank_net(m, c, mode, 1, e, PDNN_ROLE_MTE, MTe);
     for (i = 0; i < K; i++) {
         const double ri = net_r(m, i, e[i], MTe[i]);
         r[i] = bw ? lag(m, c, mode, POLE(PDNN_ROLE_R) + i, ri, INFINITY) : ri;
