@@ -18,14 +18,18 @@ from pdnn_circuit.core.lvi import LVI
 from pdnn_circuit.core.ode import integrate
 from pdnn_circuit.core.qp import QP
 from pdnn_circuit.core.solution import Solution
+from pdnn_circuit.core.budgets import DOPRI5_STABILITY, horizon, region_outlook, relative_residual, step_budget
 from pdnn_circuit.core.ideal import (AUTO_PWL_MAX_K, DEFAULT_LAMBDA, DEFAULT_T_MAX_LAMBDA, DEFAULT_TOL, METHODS,
                                      check_positive, check_tol, empty_solution, finish_solution, local_error_tol,
-                                     pdnn_rhs, rounding_bound)
+                                     pdnn_rhs, rounding_bound, stiffness)
 
-__all__ = ["solve"]
+__all__ = ["solve", "BOARD_MAX_STEPS"]
+
+BOARD_MAX_STEPS = 200_000
+"""Default step budget of a board's (netlist emulator's) run."""
 
 def solve(qp: QP, *, lam: float | None = None, tol: float = DEFAULT_TOL, circuit=None,
-          seed=0, d0=None, t_max=None, max_steps: int = 200_000, max_wall: float = 60.0,
+          seed=0, d0=None, t_max=None, max_steps: int | None = None, max_wall: float = 60.0,
           check: bool = True, record: bool = False, sparse: bool = False,
           method: str = "auto", precondition=False, programming: str = "scaled", _weights=None) -> Solution:
     """Solve a QP with the LVI-PDNN circuit.
@@ -50,9 +54,14 @@ def solve(qp: QP, *, lam: float | None = None, tol: float = DEFAULT_TOL, circuit
         Initial integrator outputs (default 0: discharged capacitors). Passing the
         previous solution is the circuit's physical warm start.
     t_max : float, optional
-        Circuit-time budget, s (default 1e5 λ).
-    max_steps : int
-        Integrator step budget.
+        Circuit-time budget, s. Default on the ideal circuit: scaled to the programmed
+        problem, :data:`~pdnn_circuit.core.budgets.HORIZON_SAFETY` times the settle time
+        estimated from its slowest rate, within [1e5 λ, ``MAX_T_LAMBDA``]
+        (:func:`pdnn_circuit.core.budgets.horizon`); on a board 1e5 λ.
+    max_steps : int, optional
+        Integrator step budget. Default on the ideal circuit: 10⁶ for ``"pwl"``, for
+        ``"dopri5"`` twice the stability-bound steps over the horizon
+        (:func:`pdnn_circuit.core.budgets.step_budget`); on a board 200 000.
     max_wall : float
         Wall-time budget, s.
     check : bool, default True
@@ -73,9 +82,14 @@ def solve(qp: QP, *, lam: float | None = None, tol: float = DEFAULT_TOL, circuit
         Program the circuit with the Ruiz/cost-scaled problem
         (:func:`pdnn_circuit.core.precondition.precondition`) and unscale its output;
         ``"auto"`` does so when the KKT imbalance exceeds
-        :data:`pdnn_circuit.core.precondition.AUTO_THRESHOLD`. Quiescence is then observed on
-        the unscaled read-out ``‖T ⊙ λḋ̃‖₂ ≤ tol`` (``d = T d̃``), so ``tol`` keeps its
-        meaning in problem units. The report lands in ``extra["precondition"]``.
+        :data:`pdnn_circuit.core.precondition.AUTO_THRESHOLD`, or (ideal circuit) when
+        ``tol`` is below what double precision certifies for the problem as posed but not
+        for the scaled one. On the ideal circuit quiescence is then observed as
+        ``‖max(T, 1) ⊙ λḋ̃‖₂ ≤ tol·ς̃`` (``d = T d̃``): the unscaled read-out moves by at most
+        ``tol`` and the programmed problem's residual is ``≤ tol``; ``solved`` is then
+        checked on the problem as posed (``extra["residual_rel"]`` ≤ ``tol``, see
+        :func:`pdnn_circuit.core.budgets.relative_residual`). The report lands in
+        ``extra["precondition"]``, the choice and its reason in ``extra["choices"]``.
     programming : {"scaled", "raw"}, default "scaled"
         How a board is programmed (:func:`pdnn_circuit.circuit.board.lower`): the
         equilibrated LVI, every weight within ``multiplier.range``, its output unscaled;
@@ -86,6 +100,11 @@ def solve(qp: QP, *, lam: float | None = None, tol: float = DEFAULT_TOL, circuit
     Returns
     -------
     Solution
+        ``extra`` states what the run chose and why (``choices``: ``precondition``,
+        ``method``), the budgets it had (``budgets``: ``t_max_lambda``, ``max_steps``,
+        ``max_wall_s``, each with its ``basis``) and why it stopped (``stop``: ``reason``
+        ``settled``, ``t_max``, ``max_steps``, ``max_wall``, ``diverged`` or ``check``, and
+        ``advice`` — what to try).
 
     Notes
     -----
@@ -107,12 +126,13 @@ def solve(qp: QP, *, lam: float | None = None, tol: float = DEFAULT_TOL, circuit
 
     if programming not in PROGRAMMINGS:
         raise ValueError(f"programming: expected one of {', '.join(PROGRAMMINGS)}, got {programming!r}")
-    if should_precondition(qp, precondition):
+    is_ideal = _is_ideal(circuit)
+    use_pre, pre_why = _precondition_choice(qp, precondition, tol, is_ideal and not sparse)
+    if use_pre:
         return _solve_preconditioned(qp, lam=lam, tol=tol, circuit=circuit, seed=seed,
                                      d0=d0, t_max=t_max, max_steps=max_steps, max_wall=max_wall,
                                      check=check, record=record, sparse=sparse, method=method,
-                                     programming=programming)
-    is_ideal = _is_ideal(circuit)
+                                     programming=programming, why=pre_why)
     if lam is None:
         from pdnn_circuit.circuit.spec import get_spec
 
@@ -120,9 +140,30 @@ def solve(qp: QP, *, lam: float | None = None, tol: float = DEFAULT_TOL, circuit
     lam = check_positive("lam", lam)
     lvi = qp.to_lvi()
     tol = check_tol(tol, lvi)
-    t_max = DEFAULT_T_MAX_LAMBDA * lam if t_max is None else check_positive("t_max", t_max)
     if not (isinstance(max_wall, (int, float)) and max_wall >= 0):  # NaN fails this too
         raise ValueError(f"max_wall: must be a number ≥ 0 (s), got {max_wall!r}")
+    if max_steps is not None and (isinstance(max_steps, bool) or not isinstance(max_steps, (int, np.integer))
+                                  or max_steps < 1):
+        raise ValueError(f"max_steps: must be an integer ≥ 1, got {max_steps!r}")
+    budgets = {}
+    if t_max is not None:
+        t_max = check_positive("t_max", t_max)
+        budgets.update(t_max_lambda=t_max / lam, t_max_basis="as given")
+    elif is_ideal and not sparse:
+        hz = horizon(lvi, tol)
+        t_max = hz["t_max_lambda"] * lam
+        budgets.update(t_max_lambda=hz["t_max_lambda"], t_max_basis=hz["basis"],
+                       expected_settle_lambda=hz["expected_lambda"], slow_rate_per_lambda=hz["rate"])
+    else:
+        t_max = DEFAULT_T_MAX_LAMBDA * lam
+        budgets.update(t_max_lambda=DEFAULT_T_MAX_LAMBDA, t_max_basis="fixed (a board's default)")
+    budgets.update(max_wall_s=float(max_wall))
+    if max_steps is not None:
+        budgets.update(max_steps=int(max_steps), max_steps_basis="as given")
+    elif not is_ideal or sparse:
+        max_steps = BOARD_MAX_STEPS
+        budgets.update(max_steps=max_steps, max_steps_basis="fixed (a board's default)")
+    choices = {"precondition": {"applied": False, "reason": pre_why}}
     pre_check = _pre_check(qp, check, lam, circuit, is_ideal)
     if isinstance(pre_check, Solution):
         return pre_check
@@ -134,6 +175,7 @@ def solve(qp: QP, *, lam: float | None = None, tol: float = DEFAULT_TOL, circuit
                             max_steps=max_steps, max_wall=max_wall, record=record,
                             sparse=sparse, wall0=wall0, programming=programming)
         sol.extra.update(pre_check)
+        sol.extra.update(choices=choices, budgets=budgets, stop=_board_stop(sol, budgets))
         return sol
     k = lvi.k
     if d0 is None:
@@ -144,6 +186,16 @@ def solve(qp: QP, *, lam: float | None = None, tol: float = DEFAULT_TOL, circuit
             raise ValueError(f"d0: expected {k} finite values, got shape {np.shape(d0)}")
     if method == "auto":
         method = _auto_method(lvi)
+        choices["method"] = {"name": method, "reason": (
+            f"k = {k} ≤ {AUTO_PWL_MAX_K}: exact between limiter switchings, whatever the stiffness"
+            if method == "pwl" else
+            f"k = {k} > {AUTO_PWL_MAX_K}: the exact integrator costs O(k³) per limiter pattern")}
+    else:
+        choices["method"] = {"name": method, "reason": "as asked"}
+    stiff = stiffness(lvi)
+    if max_steps is None:
+        max_steps, basis = step_budget(method, lvi, t_max / lam, stiff)
+        budgets.update(max_steps=max_steps, max_steps_basis=basis)
     extra = dict(pre_check)
     extra.update(programming=programming, max_abs_weight=float(np.max(np.abs(lvi.M))) if k else 0.0)
     settle_tol = tol * lvi.settle_scale
@@ -168,16 +220,19 @@ def solve(qp: QP, *, lam: float | None = None, tol: float = DEFAULT_TOL, circuit
     extra.update(method=method, t_reached_s=run.t * lam, settle_threshold=settle_tol)
     status = "solved" if run.status == "settled" else "not_settled"
     settle = float(run.settle_time[0]) * lam if status == "solved" else np.nan
+    stop = _ideal_stop(run, method, budgets, lvi, settle_tol, stiff)
     if status == "solved":
         message = f"quiescent (‖λ ḋ‖₂ ≤ {_threshold_text(tol, lvi)}) at t/λ = {run.t:.6g}"
     else:
-        message = f"{run.status}: {run.message.replace('t = ', 't/λ = ')}"
+        message = f"{run.status}: {run.message.replace('t = ', 't/λ = ')}; {stop['advice']}"
+    extra.update(choices=choices, budgets=budgets, stop=stop)
     t = np.asarray(run.ts) * lam if record else None
     traj = np.asarray(run.ys)[:, 0, :] if record else None
     sol = finish_solution(qp, run.y[0], status, message, settle, lam, wall0, steps=run.steps,
                           nfev=run.nfev, t=t, trajectory=traj, extra=extra)
-    if sol.status == "solved" and _weights is None:
-        # the guarantee "solved ⇒ residual ≤ tol" is checked, not assumed
+    if sol.status == "solved" and (_weights is None or np.min(_weights) >= 1.0):
+        # the guarantee "solved ⇒ residual ≤ tol" is checked, not assumed (weights ≥ 1
+        # only tighten the test, so it holds for a preconditioned run's programmed problem)
         noise = rounding_bound(lvi, sol.d)
         why = None
         if not sol.residual <= tol:
@@ -186,10 +241,139 @@ def solve(qp: QP, *, lam: float | None = None, tol: float = DEFAULT_TOL, circuit
             why = (f"rounding at the settled state (up to {noise:.3g}) exceeds the threshold "
                    f"{settle_tol:.3g}")
         if why:
-            sol.status = "not_settled"
-            sol.settle_time = np.nan
-            sol.message = f"quiescent, but {why}: not certified in double precision; raise tol"
+            _refuse(sol, f"quiescent, but {why}: not certified in double precision", "raise tol")
+    if _weights is None:
+        _certify(sol, qp, tol)
     return sol
+
+
+def _refuse(sol: Solution, why: str, advice: str) -> None:
+    """Turn a ``solved`` verdict that failed its check into ``not_settled`` (reason ``check``)."""
+    sol.status = "not_settled"
+    sol.settle_time = np.nan
+    sol.message = f"{why}; {advice}"
+    sol.extra["stop"] = {"reason": "check", "text": why, "advice": advice}
+
+
+def _certify(sol: Solution, qp: QP, tol: float) -> None:
+    """Check a ``solved`` answer against the problem as posed: its block-relative residual
+    (:func:`~pdnn_circuit.core.budgets.relative_residual`) must be ``≤ tol``."""
+    rel = relative_residual(qp.to_lvi(), sol.d, qp.n, qp.m)
+    sol.extra["residual_rel"] = rel
+    if sol.status == "solved" and not rel <= tol:
+        _refuse(sol, f"quiescent, but the answer's relative residual on the problem as posed, {rel:.3g}, "
+                     f"exceeds tol = {tol:g}", "raise tol, or run with --precondition on")
+
+
+AUTO_STIFFNESS = 1e6
+"""``precondition="auto"`` on the ideal circuit scales a problem whose stiffness as posed
+(:func:`~pdnn_circuit.core.ideal.stiffness`) exceeds this, when scaling lowers it at least
+:data:`AUTO_STIFFNESS_GAIN`-fold."""
+
+AUTO_STIFFNESS_GAIN = 10.0
+
+
+def _precondition_choice(qp: QP, precondition, tol, exact: bool) -> tuple[bool, str]:
+    """``(apply, reason)`` for ``precondition`` (True/False/None/"auto") on ``qp``.
+
+    ``"auto"`` on a board (``exact`` false): the KKT imbalance rule of
+    :func:`~pdnn_circuit.core.precondition.should_precondition`. On the ideal circuit
+    (``exact``), which runs the LVI itself: scale when ``tol`` is below what double
+    precision certifies for the problem as posed but not for the scaled one, or when the
+    problem as posed is stiff (:data:`AUTO_STIFFNESS`) and scaling removes most of it;
+    otherwise run it as posed (scaling can also slow a well-posed problem down)."""
+    from pdnn_circuit.core.precondition import AUTO_THRESHOLD, imbalance, should_precondition
+
+    if not isinstance(precondition, str):
+        on = should_precondition(qp, precondition)
+        return on, "asked" if on else "not asked"
+    should_precondition(qp, precondition)  # validates the string
+    if not exact:
+        imb = imbalance(qp)
+        if imb > AUTO_THRESHOLD:
+            return True, f"auto: KKT imbalance {imb:.3g} > {AUTO_THRESHOLD:g}"
+        return False, f"auto: KKT imbalance {imb:.3g} ≤ {AUTO_THRESHOLD:g}"
+    from pdnn_circuit.core.ideal import min_tol
+    from pdnn_circuit.core.precondition import precondition as _scaled
+
+    lvi = qp.to_lvi()
+    scaled = _scaled(qp, report=False).scaled.to_lvi()
+    try:
+        t = float(tol)
+    except (TypeError, ValueError):
+        t = float("nan")
+    floor = min_tol(lvi)
+    if t < floor and min_tol(scaled) <= t:
+        return True, (f"auto: tol = {t:g} is below what double precision certifies for the problem "
+                      f"as posed ({floor:.3g}), not for the scaled one")
+    s0, s1 = stiffness(lvi), stiffness(scaled)
+    if s0 > AUTO_STIFFNESS and AUTO_STIFFNESS_GAIN * s1 <= s0:
+        return True, f"auto: stiffness {s0:.3g} as posed > {AUTO_STIFFNESS:g}, {s1:.3g} scaled"
+    return False, f"auto: stiffness {s0:.3g} as posed, tol certifiable as posed"
+
+
+_STATUS_REASON = {"settled": "settled", "t_end": "t_max", "max_steps": "max_steps", "wall_time": "max_wall",
+                  "diverged": "diverged"}
+
+
+def _ideal_stop(run, method: str, budgets: dict, lvi: LVI, settle_tol: float, stiff: float) -> dict:
+    """Why an ideal run stopped: ``{"reason", "text", "advice"}`` (``advice``: what to try)."""
+    from pdnn_circuit.core import limits
+
+    reason = _STATUS_REASON.get(run.status, run.status)
+    at = f"at t/λ = {run.t:.6g}"
+    if reason == "settled":
+        return {"reason": "settled", "text": f"quiescent {at}", "advice": ""}
+    if reason == "t_max":
+        T = budgets["t_max_lambda"]
+        text = f"the circuit-time budget t_max = {T:.3g} λ ended it ({budgets['t_max_basis']})"
+        q = float(np.ravel(run.quiet)[0]) if np.size(run.quiet) else np.inf
+        look = region_outlook(lvi, np.ravel(run.y), q, settle_tol) if np.isfinite(q) else None
+        cap = float(limits.get("MAX_T_LAMBDA"))
+        if look is None:
+            advice = f"raise t_max (--t-max, up to {cap:g} λ)"
+        elif look["more_lambda"] is None:
+            advice = ("its present limiter region has no decaying mode (a degenerate direction): "
+                      "try --precondition on, or check the problem")
+        else:
+            want = 2.0 * (run.t + look["more_lambda"])
+            text += (f"; in its present limiter region it decays at {look['rate']:.3g}/λ and needs about "
+                     f"{look['more_lambda']:.3g} λ more")
+            advice = (f"try --t-max {want:.2g}" if want <= cap else
+                      f"that is beyond the limit MAX_T_LAMBDA = {cap:g} λ: try --precondition on, or raise "
+                      f"the limit ({limits.env_name('MAX_T_LAMBDA')}) and --t-max {want:.2g}")
+        return {"reason": reason, "text": text, "advice": advice}
+    if reason == "max_steps":
+        N = budgets["max_steps"]
+        text = f"the step budget of {N} steps ended it {at}"
+        advice = f"try --max-steps {10 * N}"
+        if method == "dopri5":
+            advice += (f", or --method pwl (DOPRI5's steps are bound by stability, h ≤ "
+                       f"{DOPRI5_STABILITY:g}/{stiff:.3g} λ)")
+        return {"reason": reason, "text": text, "advice": advice}
+    if reason == "max_wall":
+        W = budgets["max_wall_s"]
+        text = f"the wall-time budget of {W:g} s ended it {at}"
+        advice = f"try --max-wall {max(4 * W, 1):g}"
+        if method == "dopri5":
+            advice += f", or --method pwl (stiffness {stiff:.3g} bounds DOPRI5's steps)"
+        return {"reason": reason, "text": text, "advice": advice}
+    return {"reason": reason, "text": f"the state diverged {at}",
+            "advice": "check the problem (W must be positive semidefinite for the circuit to converge)"}
+
+
+def _board_stop(sol: Solution, budgets: dict) -> dict:
+    """Why a board's run stopped, from its status and message (its own integrator)."""
+    if sol.status == "solved":
+        return {"reason": "settled", "text": sol.message, "advice": ""}
+    msg = sol.message
+    for key, reason, advice in (("t_end", "t_max", "try --t-max with a longer horizon"),
+                                ("step budget", "max_steps", "try --max-steps ×10"),
+                                ("wall-time", "max_wall", "try a larger --max-wall"),
+                                ("diverged", "diverged", "check the board's stability (pdnn-circuit design)")):
+        if key in msg:
+            return {"reason": reason, "text": msg, "advice": advice}
+    return {"reason": sol.status, "text": msg, "advice": ""}
 
 
 def _is_ideal(circuit) -> bool:
@@ -226,7 +410,7 @@ def _auto_method(lvi: LVI) -> str:
 
 
 def _solve_preconditioned(qp: QP, *, lam, tol, circuit, seed, d0, t_max, max_steps,
-                          max_wall, check, record, sparse, method, programming) -> Solution:
+                          max_wall, check, record, sparse, method, programming, why="asked") -> Solution:
     """Program the circuit with the scaled QP, run it, and unscale its output."""
     from pdnn_circuit.core.precondition import precondition as _precondition
 
@@ -239,23 +423,94 @@ def _solve_preconditioned(qp: QP, *, lam, tol, circuit, seed, d0, t_max, max_ste
     pre = _precondition(qp)
     T = pre.T
     d0s = None if d0 is None else pre.scale(np.asarray(d0, dtype=float).reshape(-1))
-    if is_ideal and not sparse:
-        sub = solve(pre.scaled, lam=lam, tol=tol, d0=d0s, t_max=t_max, max_steps=max_steps,
-                    max_wall=max_wall, check=False, record=record, method=method,
-                    precondition=False, programming=programming, _weights=T)
-    else:
+    if not (is_ideal and not sparse):
         # the netlist emulator observes quiescence on its own nets: tighten tol so that
         # the unscaled read-out moves by at most tol
         sub = solve(pre.scaled, lam=lam, tol=tol / max(1.0, float(np.max(T))), circuit=circuit,
                     seed=seed, d0=d0s, t_max=t_max, max_steps=max_steps, max_wall=max_wall,
                     check=False, record=record, sparse=sparse, precondition=False, programming=programming)
+        extra = _pre_extra(sub, pre_check, pre, why)
+        sub.message += (f" on the scaled board's integrators, chosen so that the unscaled read-out "
+                        f"moves by at most tol = {tol:g}")
+        traj = pre.unscale(sub.trajectory) if sub.trajectory is not None else None
+        return finish_solution(qp, pre.unscale(sub.d), sub.status, sub.message, sub.settle_time,
+                               sub.lam, wall0, circuit=sub.circuit, steps=sub.steps, nfev=sub.nfev,
+                               t=sub.t, trajectory=traj, extra=extra)
+    # quiescence on the unscaled read-out: ‖T ⊙ λḋ̃‖₂ ≤ tol (d = T d̃ moves by at most tol)
+    sub = solve(pre.scaled, lam=lam, tol=tol, d0=d0s, t_max=t_max, max_steps=max_steps,
+                max_wall=max_wall, check=False, record=record, method=method,
+                precondition=False, programming=programming, _weights=T)
+    lam = sub.lam
+    extra = _pre_extra(sub, pre_check, pre, why)
+    runs, t_done, rounds = [sub], 0.0, []
+    cur, tol_r = sub, tol
+    from pdnn_circuit.core.ideal import min_tol
+
+    floor = min_tol(pre.scaled.to_lvi())
+    for _ in range(REFINE_ROUNDS):
+        rel = _rel(qp, pre.unscale(cur.d))
+        if cur.status != "solved" or rel <= tol:
+            break
+        # the read-out is quiet but the answer does not meet tol on the problem as posed
+        # (a row whose scaling attenuates it is observed too weakly): go on from there with
+        # quiescence weights max(T, 1) and a threshold tightened by the shortfall
+        tol_r *= min(0.5, max(0.5 * tol / rel, 1e-3))
+        if tol_r < floor:
+            break
+        t_done += cur.extra["t_reached_s"]
+        b = sub.extra["budgets"]
+        left_t = max(b["t_max_lambda"] - t_done / lam, 1.0)
+        left_wall = max(float(max_wall) - (time.perf_counter() - wall0), 0.0)
+        left_steps = max(int(b["max_steps"]) - sum(r.steps for r in runs), 1)
+        cur = solve(pre.scaled, lam=lam, tol=tol_r, d0=cur.d, t_max=left_t * lam, max_steps=left_steps,
+                    max_wall=left_wall, check=False, record=record, method=sub.extra.get("method", method),
+                    precondition=False, programming=programming, _weights=np.maximum(T, 1.0))
+        rounds.append({"from_lambda": t_done / lam, "tol": tol_r, "after": rel, "status": cur.status})
+        runs.append(cur)
+    status, message = cur.status, cur.message
+    settle = t_done + cur.settle_time if status == "solved" else np.nan
+    if rounds:
+        for key in ("stop", "settle_threshold"):
+            if key in cur.extra:
+                extra[key] = cur.extra[key]
+        extra["t_reached_s"] = t_done + cur.extra.get("t_reached_s", 0.0)
+        extra["refinements"] = rounds
+        if status == "solved":
+            message = (f"quiescent (‖λ ḋ‖₂ ≤ {tol:g} on the read-out, then ≤ {tol_r:.3g} on the programmed "
+                       f"problem) at t/λ = {settle / lam:.6g}")
+        else:
+            first = rounds[0]
+            message = (f"the read-out was quiet at t/λ = {first['from_lambda']:.6g}, but the answer's relative "
+                       f"residual on the problem as posed, {first['after']:.3g}, exceeded tol = {tol:g}; "
+                       f"continued with the threshold down to {tol_r:.3g}: {cur.message}")
+            if "stop" in cur.extra:
+                extra["stop"] = dict(cur.extra["stop"], text=message)
+    t_rec, traj = sub.t, sub.trajectory
+    if record and t_rec is not None:
+        offset = 0.0
+        for prev, r in zip(runs, runs[1:]):
+            offset += prev.extra["t_reached_s"]
+            t_rec = np.concatenate([t_rec, offset + r.t[1:]])
+            traj = np.concatenate([traj, r.trajectory[1:]])
+    sol = finish_solution(qp, pre.unscale(cur.d), status, message, settle, lam, wall0, circuit=sub.circuit,
+                          steps=sum(r.steps for r in runs), nfev=sum(r.nfev for r in runs),
+                          t=t_rec, trajectory=pre.unscale(traj) if traj is not None else None, extra=extra)
+    _certify(sol, qp, tol)  # the verdict is checked on the problem as posed
+    return sol
+
+
+REFINE_ROUNDS = 3
+"""Continuations of a preconditioned ideal run whose quiet read-out does not yet meet ``tol``
+on the problem as posed (each with a threshold tightened by the shortfall)."""
+
+
+def _pre_extra(sub: Solution, pre_check: dict, pre, why: str) -> dict:
     extra = dict(sub.extra)
     extra.update(pre_check)
     extra["precondition"] = pre.to_dict()
-    if not (is_ideal and not sparse):
-        sub.message += (f" on the scaled board's integrators, chosen so that the unscaled read-out "
-                        f"moves by at most tol = {tol:g}")
-    traj = pre.unscale(sub.trajectory) if sub.trajectory is not None else None
-    return finish_solution(qp, pre.unscale(sub.d), sub.status, sub.message, sub.settle_time,
-                           sub.lam, wall0, circuit=sub.circuit, steps=sub.steps, nfev=sub.nfev,
-                           t=sub.t, trajectory=traj, extra=extra)
+    extra["choices"] = dict(extra.get("choices", {}), precondition={"applied": True, "reason": why})
+    return extra
+
+
+def _rel(qp: QP, d) -> float:
+    return relative_residual(qp.to_lvi(), d, qp.n, qp.m)

@@ -128,7 +128,8 @@ def _cmd_peer(args) -> int:
     from pdnn_circuit.cli.common import EXIT_OK, EXIT_TOLERANCE, emit_json, log, want_progress
     from pdnn_circuit.studies.peer import load_peer, run_problem, summary
 
-    limits.check("MAX_T_LAMBDA", args.t_max, f"--t-max {args.t_max:g} λ", unit=" λ")
+    if args.t_max is not None:
+        limits.check("MAX_T_LAMBDA", args.t_max, f"--t-max {args.t_max:g} λ", unit=" λ")
     if args.plot:
         from pdnn_circuit.core.atomic import out_file
 
@@ -178,7 +179,8 @@ def _cmd_peer(args) -> int:
               f"{_settle(r.settle_lambda, r.t_reached_lambda):>13s} {_fmt(r.peak_net_plain, '10.3g'):>10s} "
               f"{_fmt(r.peak_net, '9.3g'):>9s} {r.wall_s:6.2f}{flag}")
     print(f"summary: {summ['correct']}/{summ['total']} settled and correct "
-          f"({summ['settled']} settled; tol {args.tol:g}, budget {args.t_max:g} λ)")
+          f"({summ['settled']} settled; tol {args.tol:g}, budget "
+          f"{'scaled to each problem' if args.t_max is None else format(args.t_max, 'g') + ' λ'})")
     return code
 
 
@@ -197,8 +199,9 @@ def register(sub, circuit_args=common.circuit_args) -> None:
                    help="turn pairs of opposite rows into native equalities (free multipliers)")
     pos_float = common.pos_float
     p.add_argument("--tol", type=pos_float, default=1e-9, help="settling tolerance (default 1e-9)")
-    p.add_argument("--t-max", type=pos_float, default=1e6, metavar="LAMBDAS",
-                   help="circuit-time budget per problem, in λ (default 1e6; at most MAX_T_LAMBDA)")
+    p.add_argument("--t-max", type=pos_float, default=None, metavar="LAMBDAS",
+                   help="circuit-time budget per problem, in λ (default: scaled to each problem as "
+                        "solve does, see pdnn-circuit solve --help; at most MAX_T_LAMBDA)")
     p.add_argument("--max-wall", type=pos_float, default=60.0, metavar="S",
                    help="wall-time budget of the reported run per problem (default 60 s)")
     p.add_argument("--max-wall-plain", type=pos_float, default=10.0, metavar="S",

@@ -152,12 +152,14 @@ def _lam(sol, key="settle"):
 
 def run_problem(prob: PeerProblem | str | os.PathLike, *, precondition: bool = True,
                 compare: bool = True, native_equalities: bool = False, tol: float = 1e-9,
-                t_max_lambda: float = 1e6, max_wall: float = 30.0, max_wall_plain: float = 10.0,
+                t_max_lambda: float | None = None, max_wall: float = 30.0, max_wall_plain: float = 10.0,
                 method: str = "pwl", lam: float = 1e-6) -> tuple[PeerRow, object]:
     """Solve one peer problem on the ideal circuit; returns ``(row, solution)``.
 
     ``precondition=False`` makes the plain circuit the reported solve; ``compare`` runs
     the other variant as well (budget ``max_wall_plain``) for the before/after columns.
+    ``t_max_lambda`` ``None`` (default) gives each run the circuit-time budget ``solve``
+    scales to the programmed problem (:func:`pdnn_circuit.core.budgets.horizon`).
     """
     from pdnn_circuit.circuit.solve import solve
     from pdnn_circuit.core.precondition import precondition as _precondition
@@ -167,7 +169,8 @@ def run_problem(prob: PeerProblem | str | os.PathLike, *, precondition: bool = T
     qp = split_equalities(prob.qp) if native_equalities else prob.qp
     wall0 = time.perf_counter()
     feas = qp.check_feasibility()
-    kw = dict(lam=lam, tol=tol, t_max=t_max_lambda * lam, method=method, check=False,
+    kw = dict(lam=lam, tol=tol, t_max=None if t_max_lambda is None else t_max_lambda * lam, method=method,
+              check=False,
               record=True, max_steps=10 ** 7)
     pre = _precondition(qp)
     plain_lvi, scaled_lvi = qp.to_lvi(), pre.scaled.to_lvi()
