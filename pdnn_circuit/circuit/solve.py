@@ -18,7 +18,8 @@ from pdnn_circuit.core.lvi import LVI
 from pdnn_circuit.core.ode import integrate
 from pdnn_circuit.core.qp import QP
 from pdnn_circuit.core.solution import Solution
-from pdnn_circuit.core.budgets import DOPRI5_STABILITY, horizon, region_outlook, relative_residual, step_budget
+from pdnn_circuit.core.budgets import (DOPRI5_STABILITY, HORIZON_FLOOR_LAMBDA, horizon, region_outlook,
+                                       relative_residual, step_budget)
 from pdnn_circuit.core.ideal import (AUTO_PWL_MAX_K, DEFAULT_LAMBDA, DEFAULT_T_MAX_LAMBDA, DEFAULT_TOL, METHODS,
                                      check_positive, check_tol, empty_solution, finish_solution, local_error_tol,
                                      pdnn_rhs, rounding_bound, stiffness)
@@ -57,7 +58,8 @@ def solve(qp: QP, *, lam: float | None = None, tol: float = DEFAULT_TOL, circuit
         Circuit-time budget, s. Default on the ideal circuit: scaled to the programmed
         problem, :data:`~pdnn_circuit.core.budgets.HORIZON_SAFETY` times the settle time
         estimated from its slowest rate, within [1e5 λ, ``MAX_T_LAMBDA``]
-        (:func:`pdnn_circuit.core.budgets.horizon`); on a board 1e5 λ.
+        (:func:`pdnn_circuit.core.budgets.horizon`; with ``"pwl"`` estimated only once the
+        run reaches 1e5 λ); on a board 1e5 λ.
     max_steps : int, optional
         Integrator step budget. Default on the ideal circuit: 10⁶ for ``"pwl"``, for
         ``"dopri5"`` twice the stability-bound steps over the horizon
@@ -150,10 +152,7 @@ def solve(qp: QP, *, lam: float | None = None, tol: float = DEFAULT_TOL, circuit
         t_max = check_positive("t_max", t_max)
         budgets.update(t_max_lambda=t_max / lam, t_max_basis="as given")
     elif is_ideal and not sparse:
-        hz = horizon(lvi, tol)
-        t_max = hz["t_max_lambda"] * lam
-        budgets.update(t_max_lambda=hz["t_max_lambda"], t_max_basis=hz["basis"],
-                       expected_settle_lambda=hz["expected_lambda"], slow_rate_per_lambda=hz["rate"])
+        pass  # scaled to the problem, once the integrator is chosen (below)
     else:
         t_max = DEFAULT_T_MAX_LAMBDA * lam
         budgets.update(t_max_lambda=DEFAULT_T_MAX_LAMBDA, t_max_basis="fixed (a board's default)")
@@ -192,7 +191,17 @@ def solve(qp: QP, *, lam: float | None = None, tol: float = DEFAULT_TOL, circuit
             f"k = {k} > {AUTO_PWL_MAX_K}: the exact integrator costs O(k³) per limiter pattern")}
     else:
         choices["method"] = {"name": method, "reason": "as asked"}
-    stiff = stiffness(lvi)
+    lazy = t_max is None and method == "pwl"
+    if t_max is None and not lazy:
+        t_max = _scaled_horizon(lvi, tol, budgets) * lam
+    elif lazy:
+        # pwl's cost hardly grows with the horizon, and most problems settle well within the
+        # floor: run to the floor first, and estimate the problem's horizon only if it is reached
+        t_max = HORIZON_FLOOR_LAMBDA * lam
+        budgets.update(t_max_lambda=HORIZON_FLOOR_LAMBDA,
+                       t_max_basis=(f"the floor {HORIZON_FLOOR_LAMBDA:g} λ; a longer horizon, scaled to the "
+                                    "problem, is estimated only if the run reaches it"))
+    stiff = stiffness(lvi) if method == "dopri5" else None
     if max_steps is None:
         max_steps, basis = step_budget(method, lvi, t_max / lam, stiff)
         budgets.update(max_steps=max_steps, max_steps_basis=basis)
@@ -204,6 +213,13 @@ def solve(qp: QP, *, lam: float | None = None, tol: float = DEFAULT_TOL, circuit
 
         run = integrate_pwl(lvi, y0[0], t_end=t_max / lam, settle_tol=settle_tol, weights=_weights,
                             max_steps=max_steps, max_wall=max_wall, record=record)
+        if lazy and run.status == "t_end":
+            t_full = _scaled_horizon(lvi, tol, budgets)
+            if t_full > run.t:
+                more = integrate_pwl(lvi, run.y[0], t_end=t_full - run.t, settle_tol=settle_tol,
+                                     weights=_weights, max_steps=max(max_steps - run.steps, 1),
+                                     max_wall=max(max_wall - (time.perf_counter() - wall0), 0.0), record=record)
+                run = _chain(run, more, max_steps=max_steps, max_wall=max_wall)
         extra.update(switches=run.switches, regions=run.regions, expms=run.expms,
                      settle_tol=run.settle_tol)
     else:
@@ -247,6 +263,38 @@ def solve(qp: QP, *, lam: float | None = None, tol: float = DEFAULT_TOL, circuit
     return sol
 
 
+def _scaled_horizon(lvi: LVI, tol: float, budgets: dict) -> float:
+    """:func:`~pdnn_circuit.core.budgets.horizon` of ``lvi`` in λ, recorded in ``budgets``."""
+    hz = horizon(lvi, tol)
+    budgets.update(t_max_lambda=hz["t_max_lambda"], t_max_basis=hz["basis"],
+                   expected_settle_lambda=hz["expected_lambda"], slow_rate_per_lambda=hz["rate"])
+    return hz["t_max_lambda"]
+
+
+def _chain(first, more, *, max_steps, max_wall):
+    """One :class:`~pdnn_circuit.core.pwl.PwlRun` of ``first`` continued by ``more`` (which
+    started where ``first`` ended, its times counted from there)."""
+    t1 = first.t
+    more.t = t1 + more.t
+    more.settle_time = t1 + np.asarray(more.settle_time, dtype=float)
+    more.steps += first.steps
+    more.nfev += first.nfev
+    more.switches += first.switches
+    more.regions += first.regions
+    more.expms += first.expms
+    if first.ts is not None and more.ts is not None and len(first.ts):
+        more.ts = list(first.ts) + [t1 + x for x in list(more.ts)[1:]]
+        more.ys = list(first.ys) + list(more.ys)[1:]
+        more.qs = list(first.qs) + list(more.qs)[1:]
+    at = f"at t = {more.t:.6g}"
+    more.message = {"settled": f"quiescent (≤ {more.settle_tol:g}) {at}",
+                    "t_end": f"reached t_end = {more.t:g}",
+                    "max_steps": f"step budget of {max_steps} spent {at}",
+                    "wall_time": f"wall-time budget of {max_wall:g} s spent {at}"}.get(
+                        more.status, f"{more.message} (after t = {t1:.6g})")
+    return more
+
+
 def _refuse(sol: Solution, why: str, advice: str) -> None:
     """Turn a ``solved`` verdict that failed its check into ``not_settled`` (reason ``check``)."""
     sol.status = "not_settled"
@@ -286,7 +334,9 @@ def _precondition_choice(qp: QP, precondition, tol, exact: bool) -> tuple[bool, 
 
     if not isinstance(precondition, str):
         on = should_precondition(qp, precondition)
-        return on, "asked" if on else "not asked"
+        if on:
+            return True, "asked"
+        return False, "not asked" if exact else "not asked (a board's programming equilibrates what it programs)"
     should_precondition(qp, precondition)  # validates the string
     if not exact:
         imb = imbalance(qp)
@@ -316,7 +366,7 @@ _STATUS_REASON = {"settled": "settled", "t_end": "t_max", "max_steps": "max_step
                   "diverged": "diverged"}
 
 
-def _ideal_stop(run, method: str, budgets: dict, lvi: LVI, settle_tol: float, stiff: float) -> dict:
+def _ideal_stop(run, method: str, budgets: dict, lvi: LVI, settle_tol: float, stiff) -> dict:
     """Why an ideal run stopped: ``{"reason", "text", "advice"}`` (``advice``: what to try)."""
     from pdnn_circuit.core import limits
 
@@ -343,6 +393,8 @@ def _ideal_stop(run, method: str, budgets: dict, lvi: LVI, settle_tol: float, st
                       f"that is beyond the limit MAX_T_LAMBDA = {cap:g} λ: try --precondition on, or raise "
                       f"the limit ({limits.env_name('MAX_T_LAMBDA')}) and --t-max {want:.2g}")
         return {"reason": reason, "text": text, "advice": advice}
+    if stiff is None:
+        stiff = stiffness(lvi)
     if reason == "max_steps":
         N = budgets["max_steps"]
         text = f"the step budget of {N} steps ended it {at}"
@@ -357,6 +409,8 @@ def _ideal_stop(run, method: str, budgets: dict, lvi: LVI, settle_tol: float, st
         advice = f"try --max-wall {max(4 * W, 1):g}"
         if method == "dopri5":
             advice += f", or --method pwl (stiffness {stiff:.3g} bounds DOPRI5's steps)"
+        elif stiff > AUTO_STIFFNESS:
+            advice += f", or --precondition on (stiffness {stiff:.3g}: limiter switchings are located slowly)"
         return {"reason": reason, "text": text, "advice": advice}
     return {"reason": reason, "text": f"the state diverged {at}",
             "advice": "check the problem (W must be positive semidefinite for the circuit to converge)"}

@@ -123,5 +123,6 @@ def test_board_keeps_its_defaults(solve_cli):
     res = solve_cli(["solve", "--example", "paper-circle", "--circuit", "typical", "--seed", "3", "--json"])
     assert res.code == 0
     obj = json.loads(res.out)
-    assert obj["choices"]["precondition"] == {"applied": False, "reason": "not asked"}
+    assert obj["choices"]["precondition"]["applied"] is False
+    assert "programming" in obj["choices"]["precondition"]["reason"]
     assert obj["budgets"]["t_max_lambda"] == 1e5 and obj["budgets"]["max_steps"] == 200_000
