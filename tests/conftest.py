@@ -11,6 +11,7 @@ This folder is put on ``sys.path`` here, so that a test module in any sub-folder
 
 from __future__ import annotations
 
+import json
 import os
 import sys
 from dataclasses import dataclass
@@ -69,6 +70,21 @@ def solve_cli(capsys):
 @pytest.fixture
 def rng():
     return np.random.default_rng(20160601)
+
+
+def pytest_sessionfinish(session):
+    """Under pytest-xdist a worker hands its accuracy figures to the controller."""
+    workeroutput = getattr(session.config, "workeroutput", None)
+    if workeroutput is not None:
+        workeroutput["pdnn_stats"] = json.dumps(STATS)
+
+
+@pytest.hookimpl(optionalhook=True)
+def pytest_testnodedown(node, error):
+    """pytest-xdist, on the controller: merge a finished worker's accuracy figures."""
+    data = getattr(node, "workeroutput", {}).get("pdnn_stats")
+    for category, errs in (json.loads(data) if data else {}).items():
+        STATS.setdefault(category, []).extend(errs)
 
 
 def pytest_terminal_summary(terminalreporter):
