@@ -27,7 +27,8 @@ __all__ = ["solve"]
 def solve(qp: QP, *, lam: float | None = None, tol: float = DEFAULT_TOL, circuit=None,
           seed=0, d0=None, t_max=None, max_steps: int = 200_000, max_wall: float = 60.0,
           check: bool = True, record: bool = False, sparse: bool = False,
-          method: str = "auto", precondition=False, programming: str = "scaled", _weights=None) -> Solution:
+          method: str = "auto", precondition=False, programming: str = "scaled", atol: float | None = None,
+          rtol: float | None = None, _weights=None) -> Solution:
     """Solve a QP with the LVI-PDNN circuit.
 
     Parameters
@@ -82,6 +83,13 @@ def solve(qp: QP, *, lam: float | None = None, tol: float = DEFAULT_TOL, circuit
         or the LVI as posed (a weight beyond the range is a ``ValueError`` naming it). The
         ideal circuit has no range, so both program it as posed. ``extra`` reports the
         ``programming`` and the largest programmed weight ``max_abs_weight``.
+    atol, rtol : float, optional
+        The settling criterion in scipy's terms (either given: they replace ``tol``, the
+        other defaults to 0): quiescent when ``‖λ ḋ‖₂ ≤ atol + rtol·S``, ``S`` the data's
+        magnitude ``max(max|M_ij|, max|p_i|)`` of the problem's LVI — an absolute part in
+        the problem's units and a part relative to the data (as OSQP's ``eps_abs``,
+        ``eps_rel``). That is ``tol = (atol + rtol·S)/ς`` in the terms above; the result's
+        ``extra["tol"]`` says which ``tol`` was used.
 
     Returns
     -------
@@ -100,6 +108,13 @@ def solve(qp: QP, *, lam: float | None = None, tol: float = DEFAULT_TOL, circuit
     """
     if not isinstance(qp, QP):
         raise TypeError(f"qp: expected a QP, got {type(qp).__name__}")
+    if atol is not None or rtol is not None:
+        tol = _tol_from_atol_rtol(qp.to_lvi(), atol, rtol)
+        sol = solve(qp, lam=lam, tol=tol, circuit=circuit, seed=seed, d0=d0, t_max=t_max, max_steps=max_steps,
+                    max_wall=max_wall, check=check, record=record, sparse=sparse, method=method,
+                    precondition=precondition, programming=programming)
+        sol.extra["tol_from"] = {"atol": atol or 0.0, "rtol": rtol or 0.0, "tol": tol}
+        return sol
     if method not in METHODS:
         raise ValueError(f"method: expected one of {', '.join(METHODS)}, got {method!r}")
     from pdnn_circuit.circuit.board import PROGRAMMINGS
@@ -190,6 +205,23 @@ def solve(qp: QP, *, lam: float | None = None, tol: float = DEFAULT_TOL, circuit
             sol.settle_time = np.nan
             sol.message = f"quiescent, but {why}: not certified in double precision; raise tol"
     return sol
+
+
+def _tol_from_atol_rtol(lvi: LVI, atol, rtol) -> float:
+    """``tol`` of the criterion ``‖λḋ‖₂ ≤ tol·ς`` equivalent to ``‖λḋ‖₂ ≤ atol + rtol·S``."""
+    vals = []
+    for name, v in (("atol", atol), ("rtol", rtol)):
+        if v is None:
+            vals.append(0.0)
+            continue
+        if isinstance(v, bool) or not isinstance(v, (int, float, np.floating)) or not (np.isfinite(v) and v >= 0):
+            raise ValueError(f"{name}: must be a finite number ≥ 0, got {v!r}")
+        vals.append(float(v))
+    a, r = vals
+    if a + r * lvi.data_scale <= 0:
+        raise ValueError(f"atol: atol + rtol·S must be > 0 (atol = {a:g}, rtol = {r:g}, data scale S = "
+                         f"{lvi.data_scale:g})")
+    return (a + r * lvi.data_scale) / lvi.settle_scale
 
 
 def _is_ideal(circuit) -> bool:

@@ -12,7 +12,8 @@ __all__ = ["register"]
 _EPILOG = """\
 The problem is a .npz file (QP.npz, or --qp FILE.npz) holding W, c and optionally E
 with b, lb, ub (missing bounds are ±inf), Aeq with beq, and constant (added to the
-objective); or a built-in MPC problem (--example NAME, horizons --N, --Nu). The
+objective) — or qpsolvers' keys P, q, G, h, A, b, lb, ub, or OSQP's P, q, A, l, u;
+or a built-in MPC problem (--example NAME, horizons --N, --Nu). The
 circuit starts discharged (d = 0) and runs until its integrators are quiescent:
 
     ‖λ ḋ‖₂ ≤ tol·ς,   ς = min(1, max(max|M_ij|, max|p_i|))
@@ -34,6 +35,7 @@ time (not the pre-check's, reported as pre_check_time_s).
 examples:
   pdnn-circuit solve --example paper-circle
   pdnn-circuit solve qp.npz --lambda 1e-7 --tol 1e-9 --json
+  pdnn-circuit solve qp.npz --atol 1e-9 --rtol 1e-7
   pdnn-circuit solve --example paper-lane-change --N 5 --Nu 3
 """
 
@@ -45,7 +47,10 @@ def _cmd_solve(args) -> int:
     pre = {"off": False, "on": True, "auto": "auto"}[args.precondition]
     sol = solve(qp, lam=args.lam, tol=args.tol, circuit=args.circuit, seed=args.seed,
                 check=not args.no_check, max_wall=args.max_wall, sparse=args.sparse,
-                method=args.method, precondition=pre, programming=args.programming)
+                method=args.method, precondition=pre, programming=args.programming,
+                atol=args.atol, rtol=args.rtol)
+    if "tol_from" in sol.extra:  # --atol/--rtol replaced --tol
+        args.tol = sol.extra["tol_from"]["tol"]
     code = EXIT_OK if sol.status == "solved" else EXIT_TOLERANCE
     from pdnn_circuit.cli.design import stability_warnings
 
@@ -81,6 +86,10 @@ def register(sub, circuit_args=common.circuit_args) -> None:
                    help="integrator time constant λ = RC (default: the circuit's, 1e-6 s for the presets)")
     p.add_argument("--tol", type=pos_float, default=1e-6,
                    help="settling tolerance: quiescent when ‖λḋ‖₂ ≤ tol·ς (see below; default 1e-6)")
+    p.add_argument("--atol", type=pos_float, default=None,
+                   help="with --rtol, scipy's form of the criterion: quiescent when ‖λḋ‖₂ ≤ atol + rtol·S, "
+                        "S = max(max|M_ij|, max|p_i|); either replaces --tol (the other defaults to 0)")
+    p.add_argument("--rtol", type=pos_float, default=None, help="see --atol")
     p.add_argument("--max-wall", type=pos_float, default=60.0, metavar="SECONDS",
                    help="wall-time budget of the emulation (default 60 s)")
     p.add_argument("--no-check", action="store_true",

@@ -189,6 +189,85 @@ class QP:
             val.setflags(write=False)
             object.__setattr__(self, name, val)
 
+    # ------------------------------------------------------- other conventions
+    @classmethod
+    def from_qpsolvers(cls, P, q, G=None, h=None, A=None, b=None, lb=None, ub=None) -> "QP":
+        """The QP in the convention of `qpsolvers <https://qpsolvers.github.io/qpsolvers/>`_:
+
+            min ½xᵀPx + qᵀx   s.t.  Gx ≤ h,  Ax = b,  lb ≤ x ≤ ub.
+
+        Parameters
+        ----------
+        P : array_like or scipy.sparse matrix, shape (n, n) — symmetric PSD Hessian
+        q : array_like, shape (n,) — linear cost
+        G, h : optional — inequalities ``Gx ≤ h`` (a 1-D ``G`` is one row)
+        A, b : optional — equalities ``Ax = b``
+        lb, ub : optional — bounds (``±inf`` where absent)
+
+        Sparse matrices (anything with ``toarray()``) are accepted and densified: the circuit
+        has one multiplier per matrix entry. Errors name the qpsolvers argument (``P``, ``h``,
+        …). Note that this ``b`` is the *equality* right-hand side (the QP's ``beq``).
+
+        Examples
+        --------
+        >>> qp = QP.from_qpsolvers(P=[[2.0]], q=[-2.0], G=[[1.0]], h=[0.5])
+        >>> qp.E.tolist(), qp.b.tolist()
+        ([[1.0]], [0.5])
+        """
+        names = {"W": "P", "c": "q", "E": "G", "b": "h", "Aeq": "A", "beq": "b"}
+        return _renamed(names, lambda: cls(W=_dense("P", P), c=_dense("q", q), E=_dense("G", G),
+                                           b=_dense("h", h), Aeq=_dense("A", A), beq=_dense("b", b),
+                                           lb=_dense("lb", lb), ub=_dense("ub", ub)))
+
+    @classmethod
+    def from_osqp(cls, P, q, A=None, l=None, u=None) -> "QP":  # noqa: E741 (OSQP's name)
+        """The QP in the convention of `OSQP <https://osqp.org>`_:
+
+            min ½xᵀPx + qᵀx   s.t.  l ≤ Ax ≤ u.
+
+        Rows with ``l_i = u_i`` become equalities (``Aeq``); every other row gives ``E``
+        rows for its finite sides (``A_i x ≤ u_i`` and ``−A_i x ≤ −l_i``); a row with both
+        sides infinite (``±inf``, or OSQP's ``±1e30`` and beyond) is dropped. As OSQP does,
+        only the upper triangle of ``P`` is read (a full symmetric ``P`` gives the same
+        problem). Sparse matrices are accepted and densified.
+
+        Examples
+        --------
+        >>> qp = QP.from_osqp(P=[[2.0, 0.0], [0.0, 2.0]], q=[0.0, 0.0], A=[[1.0, 1.0], [1.0, 0.0]],
+        ...                   l=[1.0, -float("inf")], u=[1.0, 0.25])
+        >>> qp.meq, qp.m, qp.E.tolist(), qp.b.tolist()
+        (1, 1, [[1.0, 0.0]], [0.25])
+        """
+        P = _dense("P", P)
+        Pm = _matrix("P", P)
+        if Pm.shape[0] != Pm.shape[1]:
+            raise ValueError(f"P: must be square, got shape {Pm.shape}")
+        W = np.triu(Pm) + np.triu(Pm, 1).T
+        n = W.shape[0]
+        if A is None:
+            if l is not None or u is not None:
+                raise ValueError("A: l or u given without A")
+            return _renamed({"W": "P", "c": "q"}, lambda: cls(W=W, c=_dense("q", q)))
+        A = _matrix("A", _dense("A", A), cols=n)
+        r = A.shape[0]
+        lo = np.full(r, -np.inf) if l is None else _vector("l", _dense("l", l), r, allow_inf="-")
+        hi = np.full(r, np.inf) if u is None else _vector("u", _dense("u", u), r, allow_inf="+")
+        lo = np.where(lo <= -_OSQP_INF, -np.inf, lo)
+        hi = np.where(hi >= _OSQP_INF, np.inf, hi)
+        bad = np.flatnonzero(lo > hi)
+        if bad.size:
+            i = int(bad[0])
+            raise ValueError(f"l: l[{i}] = {lo[i]:g} exceeds u[{i}] = {hi[i]:g}")
+        eq = lo == hi
+        up = ~eq & np.isfinite(hi)
+        down = ~eq & np.isfinite(lo)
+        E = np.vstack([A[up], -A[down]])
+        bb = np.concatenate([hi[up], -lo[down]])
+        kw = {"E": E, "b": bb} if E.shape[0] else {}
+        if eq.any():
+            kw.update(Aeq=A[eq], beq=hi[eq])
+        return _renamed({"W": "P", "c": "q"}, lambda: cls(W=W, c=_dense("q", q), **kw))
+
     @staticmethod
     def _pair(mname, M, vname, v, n):
         if M is None and v is None:
@@ -357,7 +436,44 @@ class QP:
             np.savez(fh, **arrays)
 
 
+_OSQP_INF = 1e30
+"""OSQP's infinity: a bound at or beyond it is absent."""
+
+
+def _dense(name, value):
+    """``value`` as a dense array (a scipy.sparse matrix is densified after a size check)."""
+    if value is None or not hasattr(value, "toarray"):
+        return value
+    from pdnn_circuit.core import limits
+
+    shape = tuple(int(x) for x in getattr(value, "shape", ()))
+    if len(shape) == 2:
+        limits.check("MAX_K", max(shape), f"{name}: a sparse matrix of shape {shape}")
+    return value.toarray()
+
+
+def _renamed(names: dict, build):
+    """Run ``build()``; a ``ValueError`` naming one of our arguments is re-raised naming the
+    caller's (``names``: ours -> theirs), so that errors speak the convention used."""
+    try:
+        return build()
+    except ValueError as exc:
+        msg = str(exc)
+        head, sep, rest = msg.partition(":")
+        base = head.split("[", 1)[0]
+        if sep and base in names:
+            import re
+
+            rest = re.sub(r"given without (\w+)", lambda mt: f"given without {names.get(mt[1], mt[1])}", rest)
+            if base == "W":
+                rest = rest.replace("W - Wᵀ", f"{names['W']} - {names['W']}ᵀ")
+            raise ValueError(names[base] + head[len(base):] + sep + rest) from None
+        raise
+
+
 _NPZ_KEYS = ("W", "c", "E", "b", "lb", "ub", "Aeq", "beq", "constant")
+_QPSOLVERS_KEYS = ("P", "q", "G", "h", "A", "b", "lb", "ub")
+_OSQP_KEYS = ("P", "q", "A", "l", "u")
 
 
 def _check_npz_sizes(path: str) -> None:
@@ -374,7 +490,7 @@ def _check_npz_sizes(path: str) -> None:
         return  # not a zip: np.load says what it is
     shapes = {}
     with zf:
-        for key in _NPZ_KEYS:
+        for key in dict.fromkeys(_NPZ_KEYS + _QPSOLVERS_KEYS + _OSQP_KEYS):
             name = key + ".npy"
             if name not in zf.namelist():
                 continue
@@ -392,32 +508,43 @@ def _check_npz_sizes(path: str) -> None:
         size = int(np.prod(shape, dtype=object)) if shape else 1
         if size > kmax * kmax:
             limits.check("MAX_K", max(shape) if shape else 1, f"{path}: {key} of shape {shape}")
-    n = shapes.get("W", (0,))[0] if shapes.get("W") else 0
-    m = shapes.get("E", (0,))[0] if shapes.get("E") else 0
-    p = shapes.get("Aeq", (0,))[0] if shapes.get("Aeq") else 0
+    def rows(*keys):
+        return next((shapes[key][0] for key in keys if shapes.get(key)), 0)
+
+    n, m, p = rows("W", "P"), rows("E", "G"), rows("Aeq", "A")
     limits.check("MAX_K", n + m + p, f"{path}: n = {n}, m = {m}, meq = {p}: k = {n + m + p} neurons")
 
 
 def load_qp(path) -> QP:
-    """Read a :class:`QP` from an ``.npz`` with keys ``W, c`` and optionally
-    ``E, b, lb, ub, Aeq, beq`` (missing bounds are ±inf) and ``constant`` (the objective's
-    constant term); other keys are ignored.
+    """Read a :class:`QP` from an ``.npz`` file, in one of three key conventions:
+
+    * this package's (:meth:`QP.to_npz`): ``W, c`` and optionally ``E, b`` (``E u ≤ b``),
+      ``lb, ub`` (missing bounds are ±inf), ``Aeq, beq`` and ``constant`` (the objective's
+      constant term);
+    * qpsolvers' (:meth:`QP.from_qpsolvers`): ``P, q`` and optionally ``G, h`` (``Gx ≤ h``),
+      ``A, b`` (``Ax = b``), ``lb, ub``;
+    * OSQP's (:meth:`QP.from_osqp`): ``P, q, A, l, u`` (``l ≤ Ax ≤ u``).
+
+    A file with ``W`` is read in the first convention; one with ``P`` and ``l`` or ``u`` in
+    OSQP's, any other with ``P`` in qpsolvers'. Other keys are ignored.
 
     Raises
     ------
     ValueError
-        If the file is missing, is not an ``.npz`` archive, lacks ``W`` or ``c``, or
-        holds an invalid problem (message names the key).
+        If the file is missing, is not an ``.npz`` archive, lacks ``W, c`` (or ``P, q``),
+        mixes the conventions (``W`` with ``P``), or holds an invalid problem (the message
+        names the key).
     """
     path = os.fspath(path)
     if not os.path.isfile(path):
         raise ValueError(f"{path}: no such file")
     _check_npz_sizes(path)
+    keys = set(_NPZ_KEYS) | set(_QPSOLVERS_KEYS) | set(_OSQP_KEYS)
     try:
         with np.load(path, allow_pickle=False) as z:
             if not hasattr(z, "files"):
                 raise ValueError(f"{path}: not an .npz archive")
-            data = {key: z[key] for key in _NPZ_KEYS if key in z.files}
+            data = {key: z[key] for key in keys if key in z.files}
     except ValueError as exc:
         if str(exc).startswith(path):
             raise
@@ -426,7 +553,15 @@ def load_qp(path) -> QP:
         raise ValueError(f"{path}: not an .npz archive ({exc})") from None
     except Exception as exc:  # zipfile.BadZipFile and friends
         raise ValueError(f"{path}: not a readable .npz archive ({exc})") from None
+    if "W" in data and "P" in data:
+        raise ValueError(f"P: {path} holds both W (this package's keys) and P (qpsolvers' or OSQP's); keep one")
+    if "P" in data:
+        if "q" not in data:
+            raise ValueError(f"q: missing from {path} (P is there: qpsolvers' or OSQP's keys)")
+        if "l" in data or "u" in data:
+            return QP.from_osqp(**{k: data[k] for k in _OSQP_KEYS if k in data})
+        return QP.from_qpsolvers(**{k: data[k] for k in _QPSOLVERS_KEYS if k in data})
     for key in ("W", "c"):
         if key not in data:
-            raise ValueError(f"{key}: missing from {path}")
-    return QP(**data)
+            raise ValueError(f"{key}: missing from {path} (or P, q in qpsolvers' or OSQP's keys)")
+    return QP(**{k: data[k] for k in _NPZ_KEYS if k in data})

@@ -63,6 +63,11 @@ class Solution:
     circuit : str — name of the circuit specification used
     steps, nfev : int — integrator work counters
     t, trajectory : ndarray — recorded circuit times (s) and states ``d(t)`` (if asked)
+
+    The names of :class:`scipy.optimize.OptimizeResult` are there too: ``x`` (``u``),
+    ``success`` (``status == "solved"``), ``fun`` (``objective``) and ``nit`` (``steps``,
+    the integrator's accepted steps: the work counter of a circuit run); ``message`` and
+    ``nfev`` are the same in both.
     """
 
     status: str
@@ -87,6 +92,27 @@ class Solution:
     @property
     def solved(self) -> bool:
         return self.status == "solved"
+
+    # the names of scipy.optimize.OptimizeResult
+    @property
+    def x(self) -> np.ndarray:
+        """The primal solution ``u`` (scipy's name)."""
+        return self.u
+
+    @property
+    def success(self) -> bool:
+        """``status == "solved"`` (scipy's name)."""
+        return self.status == "solved"
+
+    @property
+    def fun(self) -> float:
+        """The objective at ``u`` (scipy's name)."""
+        return self.objective
+
+    @property
+    def nit(self) -> int:
+        """Accepted integrator steps, the work counter (scipy's name for iterations)."""
+        return self.steps
 
     @property
     def settle_time_lambda(self) -> float:
