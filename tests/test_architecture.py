@@ -2,7 +2,7 @@
 
 * The import graph of ``pdnn_circuit`` — counting imports inside functions — has no cycle.
 * Layers import only downward: core < circuit < native < export < crosscheck < loop <
-  studies < bench < cli (a module may import its own layer or a lower one;
+  studies < testing < bench < cli (a module may import its own layer or a lower one;
   ``pdnn_circuit/__init__.py`` and ``__main__.py`` are outside the layers, ``_version.py`` is
   in core).
 * No module reaches a private name (``_name``) of another module: neither
@@ -22,7 +22,7 @@ from helpers import package_modules
 
 ROOT = next(p for p in Path(__file__).resolve().parents if (p / "pdnn_circuit" / "__init__.py").is_file())
 PKG = ROOT / "pdnn_circuit"
-LAYERS = ("core", "circuit", "native", "export", "crosscheck", "loop", "studies", "bench", "cli")
+LAYERS = ("core", "circuit", "native", "export", "crosscheck", "loop", "studies", "testing", "bench", "cli")
 OUTSIDE_LAYERS = {"pdnn_circuit", "pdnn_circuit.__main__"}  # the package's face: they may import any layer
 TOP_LEVEL = {"pdnn_circuit._version": "core"}  # top-level modules that sit in a layer
 

@@ -30,7 +30,7 @@ from helpers import package_modules
 TESTS = Path(__file__).resolve().parent
 ROOT = TESTS.parent
 PKG = ROOT / "pdnn_circuit"
-LAYERS = ("core", "circuit", "native", "export", "crosscheck", "loop", "studies", "bench", "cli")
+LAYERS = ("core", "circuit", "native", "export", "crosscheck", "loop", "studies", "testing", "bench", "cli")
 DATA_FOLDERS = ("golden",)  # tests/golden/: the golden outputs and their generator, no test module
 
 # Test files whose name does not say which module they unit-test (path below tests/ ->

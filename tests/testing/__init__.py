@@ -1,0 +1,1 @@
+"""Tests of pdnn_circuit.testing (the assertion helpers and the pytest plugin)."""
