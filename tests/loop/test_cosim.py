@@ -8,6 +8,7 @@ import pytest
 from pdnn_circuit.loop.cosim import run_closed_loop
 from pdnn_circuit.loop.plant import Unicycle
 from pdnn_circuit.loop.trajectory import Circle
+from pdnn_circuit.testing import assert_agrees, assert_realtime, assert_tracks
 
 POSE0 = (2.3, -0.2, 1.5)
 
@@ -19,11 +20,9 @@ def loops():
 
 
 def test_ideal_circuit_loop_equals_exact_mpc(loops):
-    a, b = loops["emulator"].log, loops["osqp"].log
     # Each QP is settled to quiescence 1e-10 (error ~1e-9 in Δu) and solved by OSQP at
-    # eps 1e-10 with polishing; over 80 samples the poses then agree to ~1e-8 m.
-    for c in ("x", "y", "theta"):
-        assert np.max(np.abs(a[c] - b[c])) < 1e-6
+    # eps 1e-10 with polishing; over 80 samples the poses (x, y, θ) then agree to ~1e-8 m.
+    assert assert_agrees(loops["emulator"], loops["osqp"], tube=1e-6) == 80
 
 
 def test_loop_summary_contract(loops):
@@ -34,7 +33,8 @@ def test_loop_summary_contract(loops):
                 "min_convergence_rate_per_s", "wall_time_s", "wall_per_step_s"):
         assert key in s
     assert s["steps"] == 80
-    assert s["realtime_margin"] > 100  # λ = 1 µs settles in tens of µs against τ = 0.1 s
+    # λ = 1 µs settles in tens of µs against τ = 0.1 s
+    assert assert_realtime(loops["emulator"], margin=100) == pytest.approx(s["realtime_margin"])
     assert s["min_convergence_rate_per_s"] > 0
     assert s["max_constraint_violation"] < 1e-6
 
@@ -42,6 +42,7 @@ def test_loop_summary_contract(loops):
 def test_tracking_error_decreases_from_offset_start(loops):
     pe = loops["osqp"].position_error()
     assert pe[-1] < 0.7 * pe[0]
+    assert_tracks(loops["emulator"], final_max=0.7 * pe[0])
 
 
 def test_infeasible_start_is_softened_and_counted():
