@@ -238,3 +238,90 @@ def test_load_qp_errors(tmp_path):
     np.savez(only_c, c=C2)
     with pytest.raises(ValueError, match="^W: missing"):
         load_qp(only_c)
+
+
+# ------------------------------------------------------------ qpsolvers' and OSQP's forms
+def _same(a: QP, b: QP):
+    for name in ("W", "c", "E", "b", "lb", "ub", "Aeq", "beq"):
+        np.testing.assert_array_equal(getattr(a, name), getattr(b, name), err_msg=name)
+
+
+def test_from_qpsolvers_maps_the_names_and_accepts_sparse():
+    import scipy.sparse as sp
+
+    P, q = np.array([[4.0, 1.0], [1.0, 2.0]]), np.array([1.0, 1.0])
+    G, h, A, b = np.array([[1.0, 1.0]]), np.array([1.0]), np.array([[1.0, -1.0]]), np.array([0.2])
+    ours = QP(P, q, E=G, b=h, Aeq=A, beq=b, lb=[0.0, -1.0], ub=[1.0, np.inf])
+    _same(QP.from_qpsolvers(P, q, G, h, A, b, lb=[0.0, -1.0], ub=[1.0, np.inf]), ours)
+    _same(QP.from_qpsolvers(sp.csc_matrix(P), q, sp.csr_matrix(G), h, sp.csc_matrix(A), b,
+                            lb=[0.0, -1.0], ub=[1.0, np.inf]), ours)
+    _same(QP.from_qpsolvers(P, q, G=[1.0, 1.0], h=[1.0]), QP(P, q, E=G, b=h))  # a 1-D G is one row
+
+
+@pytest.mark.parametrize("kw, message", [
+    (dict(P=[[1.0, 2.0], [0.0, 1.0]], q=[0.0, 0.0]), r"^P: not symmetric \(max \|P - Pᵀ\|"),
+    (dict(P=[[1.0]], q=[0.0, 1.0]), "^q: expected a vector of length 1"),
+    (dict(P=[[1.0]], q=[0.0], A=[[1.0]]), "^A: given without b$"),
+    (dict(P=[[1.0]], q=[0.0], G=[[1.0]]), "^G: given without h$"),
+    (dict(P=[[1.0]], q=[0.0], b=[1.0]), "^b: given without A$"),
+])
+def test_from_qpsolvers_errors_name_its_arguments(kw, message):
+    with pytest.raises(ValueError, match=message):
+        QP.from_qpsolvers(**kw)
+
+
+def test_from_osqp_two_sided_rows_equalities_and_the_upper_triangle():
+    import scipy.sparse as sp
+
+    P = np.array([[4.0, 1.0], [1.0, 2.0]])
+    A = np.array([[1.0, 1.0], [1.0, 0.0], [0.0, 1.0], [1.0, -1.0]])
+    l = np.array([1.0, -np.inf, -0.5, -1e30])  # noqa: E741 (OSQP's name)
+    u = np.array([1.0, 0.7, 0.5, 1e30])        # row 0 equality, row 3 free (OSQP's infinity)
+    qp = QP.from_osqp(sp.triu(sp.csc_matrix(P)), [1.0, -1.0], sp.csc_matrix(A), l, u)
+    _same(qp, QP(P, [1.0, -1.0], E=[[1.0, 0.0], [0.0, 1.0], [0.0, -1.0]], b=[0.7, 0.5, 0.5],
+                 Aeq=[[1.0, 1.0]], beq=[1.0]))
+    _same(QP.from_osqp(P, [1.0, -1.0], A, l, u), qp)  # a full symmetric P is the same problem
+    with pytest.raises(ValueError, match=r"^l: l\[0\] = 2 exceeds u\[0\] = 1"):
+        QP.from_osqp(P, [0.0, 0.0], A[:1], [2.0], [1.0])
+
+
+def test_from_osqp_solution_matches_osqp():
+    osqp = require("osqp")
+    import scipy.sparse as sp
+
+    from pdnn_circuit import solve
+
+    P = sp.csc_matrix([[4.0, 1.0], [1.0, 2.0]])
+    q, A = np.array([1.0, 1.0]), sp.csc_matrix([[1.0, 1.0], [1.0, 0.0], [0.0, 1.0]])
+    l, u = np.array([1.0, 0.0, 0.0]), np.array([1.0, 0.7, 0.7])  # noqa: E741
+    m = osqp.OSQP()
+    m.setup(P=sp.triu(P, format="csc"), q=q, A=A, l=l, u=u, eps_abs=1e-10, eps_rel=1e-10, polishing=True,
+            verbose=False)
+    ref = m.solve().x
+    sol = solve(QP.from_osqp(P, q, A, l, u), tol=1e-10)
+    assert sol.success and np.max(np.abs(sol.x - ref)) < 1e-7
+
+
+@pytest.mark.parametrize("convention", ["ours", "qpsolvers", "osqp"])
+def test_load_qp_reads_each_key_convention(tmp_path, convention):
+    P, q, G, h = np.array([[2.0, 0.0], [0.0, 2.0]]), np.array([-2.0, -5.0]), np.array([[1.0, 1.0]]), np.array([1.0])
+    want = QP(P, q, E=G, b=h, lb=[0.0, 0.0], ub=[10.0, 10.0])
+    path = tmp_path / "p.npz"
+    if convention == "ours":
+        want.to_npz(path)
+    elif convention == "qpsolvers":
+        np.savez(path, P=P, q=q, G=G, h=h, lb=[0.0, 0.0], ub=[10.0, 10.0])
+    else:
+        np.savez(path, P=P, q=q, A=np.vstack([G, np.eye(2)]), l=[-1e30, 0.0, 0.0], u=[1.0, 10.0, 10.0])
+        want = QP(P, q, E=np.vstack([G, np.eye(2), -np.eye(2)]), b=[1.0, 10.0, 10.0, 0.0, 0.0])
+    _same(load_qp(path), want)
+
+
+def test_load_qp_refuses_mixed_conventions(tmp_path):
+    path = tmp_path / "mixed.npz"
+    np.savez(path, W=np.eye(1), c=[0.0], P=np.eye(1), q=[0.0])
+    with pytest.raises(ValueError, match="^P: .* holds both W"):
+        load_qp(path)
+    np.savez(path, P=np.eye(1))
+    with pytest.raises(ValueError, match="^q: missing"):
+        load_qp(path)
