@@ -122,6 +122,10 @@ class FMUInstance:
     def real(self, name: str) -> float:
         return float(self._slave.getReal([self.vr[name]])[0])
 
+    def integer(self, name: str) -> int:
+        """An Integer variable (``steps``, ``k`` …) by name."""
+        return int(self._call(self._slave.getInteger, [self.vr[name]])[0])
+
     @property
     def settled(self) -> bool:
         return bool(self._slave.getBoolean([self.vr["settled"]])[0])
