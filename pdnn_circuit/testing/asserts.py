@@ -145,6 +145,8 @@ def assert_converges(problem, circuit=None, lam=None, rate_min=None, within=None
     programming = defaults.get("programming", "scaled") if programming is None else programming
     spec = get_spec(circuit)
     name = spec.name
+    if spec == get_spec("ideal"):  # exactly eq. (32): solve it so (the exact piecewise-linear path)
+        circuit = "ideal"
     sol = solve(qp, lam=lam, tol=tol, circuit=circuit, seed=seed, programming=programming, t_max=t_max,
                 max_wall=max_wall)
     lam_used = sol.lam

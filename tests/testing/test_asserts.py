@@ -52,6 +52,24 @@ def test_converges_names_a_board_that_does_not_settle():
     assert "did not settle (not_settled) on circuit 'ideal', λ = 1e-06 s" in msg and "hint:" in msg, msg
 
 
+def test_converges_says_when_the_boards_poles_make_it_unstable(monkeypatch):
+    """The hint of a board whose equilibrium its poles destabilise (solve's pole_stability)."""
+    import pdnn_circuit.circuit.solve as solve_module
+
+    real = solve_module.solve
+
+    def unstable(qp, **kw):
+        sol = real(qp, **dict(kw, t_max=2e-6))  # stops early, not_settled
+        sol.extra["pole_stability"] = {"max_real_part_per_lambda": 0.02, "frequency_Hz": 2.5e6, "stable": False}
+        return sol
+
+    monkeypatch.setattr(solve_module, "solve", unstable)
+    with pytest.raises(AssertionError) as exc:
+        assert_converges(SMALL, circuit="ideal")
+    msg = str(exc.value)
+    assert "unstable with its poles (a mode grows at 0.02/λ, 2.5 MHz): choose a larger λ" in msg, msg
+
+
 def test_converges_takes_an_mpc_problem_and_a_scenario():
     from pdnn_circuit.loop.examples import mpc_example
     from pdnn_circuit.loop.scenario import default_scenario_path, load_scenario
