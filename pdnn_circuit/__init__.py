@@ -12,6 +12,10 @@ run_closed_loop, load_scenario : the closed-loop co-simulation
 loop_monte_carlo : the closed loop over sampled boards: tracking-error distribution and yield
 export_fmu (in ``pdnn_circuit.export.fmu``), spice_deck, modelica_model : the exporters
 precondition : Ruiz preconditioning of a QP before it is programmed
+
+Also: ``QP.from_qpsolvers`` / ``QP.from_osqp`` (other QP conventions), ``pdnn_circuit.testing``
+(assertions for your own test suite, and the pytest plugin), ``FMUSolver`` / ``solve_fmu`` in
+``pdnn_circuit.export.fmu`` (your QPs on an exported FMU, through fmpy).
 """
 
 from pdnn_circuit._version import __version__
