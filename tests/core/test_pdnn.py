@@ -207,6 +207,19 @@ def test_convergence_rate_scales_as_one_over_lambda():
     assert a10 == pytest.approx(a1 / 10, rel=0.05)
 
 
+@pytest.mark.slow  # two re-runs on the emulator with dense output, d* 10⁴ times tighter
+def test_users_convergence_check_measures_the_same_rate():
+    """pdnn_circuit.testing.assert_converges (the convergence figure's fit, on the emulator)
+    reads the rate this file fits from the ideal dynamics, and holds it to rate_min."""
+    from pdnn_circuit.testing import assert_converges
+
+    qp = example_problem("paper-circle")
+    res = assert_converges(qp, rate_min=0.2, within=60e-6)
+    assert res.rate_per_lambda == pytest.approx(0.26, rel=0.2)
+    with pytest.raises(AssertionError, match="below rate_min = 0.5/λ"):
+        assert_converges(qp, rate_min=0.5)
+
+
 def test_lambda_scales_circuit_time_only():
     qp = example_problem("paper-circle")
     s1, s2 = solve(qp, lam=1e-6, tol=TOL), solve(qp, lam=1e-4, tol=TOL)
