@@ -297,7 +297,7 @@ def test_from_osqp_solution_matches_osqp():
     m = osqp.OSQP()
     m.setup(P=sp.triu(P, format="csc"), q=q, A=A, l=l, u=u, eps_abs=1e-10, eps_rel=1e-10, polishing=True,
             verbose=False)
-    ref = m.solve().x
+    ref = m.solve(raise_error=True).x
     sol = solve(QP.from_osqp(P, q, A, l, u), tol=1e-10)
     assert sol.success and np.max(np.abs(sol.x - ref)) < 1e-7
 

@@ -74,6 +74,7 @@ def test_a_converging_board_passes_and_an_unattainable_rate_fails_readably(user_
     assert "fitted ‖d(t) − d*‖" in out and "hint:" in out, out
 
 
+@pytest.mark.slow
 def test_the_option_runs_each_scenario_test_once_per_board(user_suite):
     r = _run(user_suite, "-p", "pdnn_circuit.testing.plugin", "-k", "scenario_board",
              "--pdnn-circuit", "ideal", "--pdnn-circuit", "board.toml", env={"EXPECT_BOARD": "ideal"})
