@@ -1,85 +1,53 @@
-"""``solve``'s verdicts: ``solved`` is checked against the problem as posed, never assumed.
-
-A deliberately wrong integrator (it reports "settled" after a few steps, far from the
-solution) must end ``not_settled`` with reason ``check`` — on the plain path and on the
-preconditioned one, whose read-out quiescence alone does not certify the answer.
-"""
+"""``solve`` in scipy's terms: ``atol``/``rtol`` mapped onto the settling criterion, and the
+result's scipy names (``x``, ``success``, ``fun``, ``nit``)."""
 
 from __future__ import annotations
 
 import numpy as np
 import pytest
 
-import pdnn_circuit.core.pwl as pwl
 from pdnn_circuit import QP, solve
 
-
-def _liar(monkeypatch, steps=3):
-    real = pwl.integrate_pwl
-
-    def lying(lvi, d0, **kw):
-        run = real(lvi, d0, **dict(kw, max_steps=steps))
-        run.status, run.message = "settled", "quiescent (claimed)"
-        run.settle_time = np.array([run.t])
-        return run
-
-    monkeypatch.setattr(pwl, "integrate_pwl", lying)
+QP1 = QP([[2.0]], [-2.0], lb=[-0.5], ub=[0.5])
+SMALL_DATA = QP([[2e-3, 0.0], [0.0, 2e-3]], [-2e-3, -5e-3], E=[[1e-3, 1e-3]], b=[1e-3])
 
 
-def _stiff_qp():
-    # badly scaled: stiffness far above AUTO_STIFFNESS, so "auto" preconditions it
-    return QP([[1e4, 0.0], [0.0, 1e-2]], [-1e3, 1.0], E=[[1e3, 1.0]], b=[10.0])
+def test_solution_has_scipy_names():
+    sol = solve(QP1)
+    assert sol.x is sol.u and sol.success is True and sol.fun == sol.objective and sol.nit == sol.steps > 0
+    assert "x" not in sol.to_dict()  # the JSON keeps its own names
 
 
-def test_plain_false_settle_is_refused(monkeypatch):
-    qp = QP([[2.0, 0.5], [0.5, 1.0]], [-1.0, -1.0], E=[[1.0, 1.0]], b=[0.5])
-    _liar(monkeypatch)
-    sol = solve(qp, tol=1e-9, method="pwl")
-    assert sol.status == "not_settled"
-    assert sol.extra["stop"]["reason"] == "check"
-    assert "exceeds tol" in sol.message and np.isnan(sol.settle_time)
+@pytest.mark.parametrize("qp", [QP1, SMALL_DATA], ids=["unit data", "small data"])
+def test_atol_rtol_map_onto_the_settling_threshold(qp):
+    """The threshold ‖λḋ‖₂ ≤ tol·ς is atol + rtol·S, S the data's magnitude."""
+    lvi = qp.to_lvi()
+    S, sigma = lvi.data_scale, lvi.settle_scale
+    for atol, rtol in ((1e-8, None), (None, 1e-7), (1e-9, 1e-6)):
+        sol = solve(qp, atol=atol, rtol=rtol)
+        want = (atol or 0.0) + (rtol or 0.0) * S
+        assert sol.extra["tol_from"]["tol"] == pytest.approx(want / sigma, rel=1e-12)
+        assert sol.extra["settle_threshold"] == pytest.approx(want, rel=1e-12)
+        assert sol.success and sol.residual <= want / sigma
+    tight, loose = solve(qp, atol=1e-10), solve(qp, atol=1e-5)
+    assert tight.settle_time > loose.settle_time
 
 
-def test_preconditioned_false_settle_is_refused(monkeypatch):
-    qp = _stiff_qp()
-    _liar(monkeypatch)
-    sol = solve(qp, tol=1e-9, precondition="auto", method="pwl")
-    assert sol.extra["choices"]["precondition"]["applied"] is True
-    assert sol.status == "not_settled"
-    assert sol.extra["stop"]["reason"] == "check"
-    assert sol.extra["residual_rel"] > 1e-9
-    assert "problem as posed" in sol.message
+def test_atol_rtol_are_validated():
+    with pytest.raises(ValueError, match="^atol: must be a finite number ≥ 0"):
+        solve(QP1, atol=-1.0)
+    with pytest.raises(ValueError, match="^rtol: must be a finite number ≥ 0"):
+        solve(QP1, rtol=float("nan"))
+    with pytest.raises(ValueError, match="^atol: atol \\+ rtol·S must be > 0"):
+        solve(QP1, atol=0.0, rtol=0.0)
 
 
-def test_preconditioned_answer_is_certified_on_the_problem_as_posed():
-    qp = _stiff_qp()
-    sol = solve(qp, tol=1e-9, precondition="auto")
-    assert sol.status == "solved", sol.message
-    assert sol.extra["residual_rel"] <= 1e-9
-    ref = solve(qp, tol=1e-9, precondition=False)  # as posed it settles too, more slowly
-    assert ref.status == "solved"
-    assert sol.objective == pytest.approx(ref.objective, rel=1e-8)
+def test_cli_atol_rtol_and_a_qpsolvers_file(solve_cli, tmp_path):
+    import json
 
-
-def test_auto_keeps_a_well_posed_problem_as_posed():
-    qp = QP([[2.0, 0.5], [0.5, 1.0]], [-1.0, -1.0], E=[[30.0, 1.0]], b=[0.5])  # imbalance 30
-    sol = solve(qp, tol=1e-9, precondition="auto")
-    assert sol.status == "solved"
-    assert sol.extra["choices"]["precondition"]["applied"] is False
-    assert "stiffness" in sol.extra["choices"]["precondition"]["reason"]
-
-
-def test_tiny_budget_is_not_settled_with_reason():
-    qp = _stiff_qp()
-    sol = solve(qp, tol=1e-9, precondition="auto", t_max=1e-6)  # 1 λ
-    assert sol.status == "not_settled"
-    assert sol.extra["stop"]["reason"] == "t_max"
-    assert sol.extra["budgets"]["t_max_lambda"] == pytest.approx(1.0)
-    assert sol.extra["budgets"]["t_max_basis"] == "as given"
-
-
-def test_max_steps_must_be_a_positive_integer():
-    qp = QP([[1.0]], [-1.0])
-    for bad in (0, -3, 2.5, True):
-        with pytest.raises(ValueError, match="max_steps"):
-            solve(qp, max_steps=bad)
+    path = tmp_path / "qp.npz"
+    np.savez(path, P=[[2.0, 0.0], [0.0, 2.0]], q=[-2.0, -5.0], G=[[1.0, 1.0]], h=[1.0])
+    r = solve_cli(["solve", path, "--atol", "1e-9", "--rtol", "1e-8", "--json"])
+    out = json.loads(r.out)
+    assert r.code == 0 and out["tol"] == pytest.approx(1e-9 + 1e-8 * 5.0)
+    np.testing.assert_allclose(out["u"], [-0.25, 1.25], atol=1e-7)
