@@ -77,8 +77,9 @@ def _cmd_solve(args) -> int:
     code = EXIT_OK if sol.status == "solved" else EXIT_TOLERANCE
     from pdnn_circuit.cli.design import stability_warnings
 
+    applied = sol.extra.get("choices", {}).get("precondition", {}).get("applied")  # what solve ran
     warnings = stability_warnings(qp, args.circuit, lam=args.lam, seed=args.seed, sparse=args.sparse,
-                                         precondition=pre)
+                                         precondition=pre if applied is None else applied)
     if args.json:
         out = sol.to_dict()
         out.update(source=source, n=qp.n, m=qp.m, meq=qp.meq, k=qp.n + qp.m + qp.meq, tol=args.tol,
