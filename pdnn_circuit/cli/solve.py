@@ -24,13 +24,16 @@ small), which implies a projection residual ≤ tol·ς on the ideal circuit. A 
 
 defaults on the ideal circuit (each choice and budget is stated in the output, text and
 --json "choices", "budgets", and the reason a run stopped in "stop"):
-  equilibration  Ruiz when the KKT imbalance (max/min row norm) exceeds 100, or when
-                 tol is below what double precision certifies for the problem as posed
+  equilibration  Ruiz when tol is below what double precision certifies for the
+                 problem as posed (but not scaled), or when its stiffness ‖M‖(1 + ‖M‖)
+                 exceeds 1e6 and scaling lowers it 10-fold; else the problem as posed
+                 (on a board: off, --programming scaled equilibrates it)
   integrator     pwl (exact between limiter switchings, any stiffness) up to k = 400,
                  dopri5 beyond
   t_max          4 × the settle time ln(R/(tol·ς))/ρ estimated from the programmed
                  problem's slowest rate ρ (W's smallest positive eigenvalue, M's smallest
-                 singular value), within [1e5 λ, MAX_T_LAMBDA]
+                 singular value), within [1e5 λ, MAX_T_LAMBDA]; pwl runs to 1e5 λ first
+                 and estimates it only if it gets there
   steps          1e6 for pwl; for dopri5 twice horizon × stiffness / 3.3 (its steps are
                  stability-bound), within [2e5, 1e7]
 A preconditioned answer is "solved" only when its block-relative residual on the
