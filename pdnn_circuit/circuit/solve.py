@@ -84,14 +84,17 @@ def solve(qp: QP, *, lam: float | None = None, tol: float = DEFAULT_TOL, circuit
     precondition : bool or "auto", default False
         Program the circuit with the Ruiz/cost-scaled problem
         (:func:`pdnn_circuit.core.precondition.precondition`) and unscale its output;
-        ``"auto"`` does so when the KKT imbalance exceeds
-        :data:`pdnn_circuit.core.precondition.AUTO_THRESHOLD`, or (ideal circuit) when
+        ``"auto"``: on a board, when the KKT imbalance exceeds
+        :data:`pdnn_circuit.core.precondition.AUTO_THRESHOLD`; on the ideal circuit, when
         ``tol`` is below what double precision certifies for the problem as posed but not
-        for the scaled one. On the ideal circuit quiescence is then observed as
-        ``‖max(T, 1) ⊙ λḋ̃‖₂ ≤ tol·ς̃`` (``d = T d̃``): the unscaled read-out moves by at most
-        ``tol`` and the programmed problem's residual is ``≤ tol``; ``solved`` is then
-        checked on the problem as posed (``extra["residual_rel"]`` ≤ ``tol``, see
-        :func:`pdnn_circuit.core.budgets.relative_residual`). The report lands in
+        for the scaled one, or when the problem as posed is stiff (:data:`AUTO_STIFFNESS`)
+        and scaling lowers that :data:`AUTO_STIFFNESS_GAIN`-fold. On the ideal circuit
+        quiescence is then observed on the unscaled read-out, ``‖T ⊙ λḋ̃‖₂ ≤ tol·ς̃``
+        (``d = T d̃``), and ``solved`` is checked on the problem as posed:
+        ``extra["residual_rel"] ≤ tol``
+        (:func:`pdnn_circuit.core.budgets.relative_residual`); where it is not yet met, the
+        run goes on with weights ``max(T, 1)`` and a tightened threshold (at most
+        :data:`REFINE_ROUNDS` times, ``extra["refinements"]``). The report lands in
         ``extra["precondition"]``, the choice and its reason in ``extra["choices"]``.
     programming : {"scaled", "raw"}, default "scaled"
         How a board is programmed (:func:`pdnn_circuit.circuit.board.lower`): the
@@ -139,7 +142,6 @@ def solve(qp: QP, *, lam: float | None = None, tol: float = DEFAULT_TOL, circuit
     if method not in METHODS:
         raise ValueError(f"method: expected one of {', '.join(METHODS)}, got {method!r}")
     from pdnn_circuit.circuit.board import PROGRAMMINGS
-    from pdnn_circuit.core.precondition import should_precondition
 
     if programming not in PROGRAMMINGS:
         raise ValueError(f"programming: expected one of {', '.join(PROGRAMMINGS)}, got {programming!r}")

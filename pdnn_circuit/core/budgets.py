@@ -9,9 +9,11 @@ uses estimates from the programmed LVI (:func:`horizon`):
 * ``ρ`` ≈ ``min(μ(1 + μ), s(1 + s))`` with ``μ`` the smallest positive eigenvalue of the
   Hessian block ``W`` and ``s`` the smallest nonzero singular value of ``M`` — the rates
   of the unconstrained region, ``λḋ = −(I + Mᵀ)M d + …``, along ``W``'s flattest
-  direction and ``M``'s weakest one. On the Maros–Mészáros peer set it is below the
-  measured rate of the final region on 17 problems of 18 and 1.6× above it on the
-  other (QAFIRO), which the safety factor covers;
+  direction and ``M``'s weakest one. It is an estimate, not a bound: on the
+  Maros–Mészáros peer set it is at most 1.6× above the slowest rate of the region each
+  problem settles in (QAFIRO 1.6×, HS51/HS52/HS53/ZECEVIC2 ≤ 1.1×; TAME, whose solution
+  is the start d = 0, aside) and below it on the other twelve, up to 10³× (DUALC1) — the
+  safety factor covers the first, the second only lengthens the budget;
 * ``R`` ≈ ``√k · max(1, ‖p‖∞, the finite bounds)``;
 
 and the horizon is :data:`HORIZON_SAFETY` times that settle time, at least
