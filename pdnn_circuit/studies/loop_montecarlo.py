@@ -34,8 +34,8 @@ import numpy as np
 
 from pdnn_circuit.studies.montecarlo import summary_stats
 
-__all__ = ["LoopMonteCarloResult", "loop_monte_carlo", "yield_interval", "METRICS", "INTERVALS", "ROW_COLUMNS",
-           "STATUSES"]
+__all__ = ["LoopMonteCarloResult", "loop_monte_carlo", "yield_interval", "run_outcome", "error_outcome", "meets",
+           "METRICS", "INTERVALS", "ROW_COLUMNS", "STATUSES"]
 
 METRICS = {"rms": "rms_position_error_m", "max": "max_position_error_m", "final": "final_position_error_m"}
 """Tracking-error metric name → the per-board column it reads (metres)."""
@@ -280,14 +280,21 @@ class LoopMonteCarloResult:
         plt.close(fig)
 
 
-def _board_row(b, seed, res, metric, target) -> dict:
-    """The per-board row of a completed closed-loop run."""
+def run_outcome(res) -> dict:
+    """The figures of a completed closed-loop run and its status (``ok``, ``failed`` or
+    ``error``, see the module docstring), as one row: the columns of :data:`ROW_COLUMNS`
+    but ``board``, ``seed`` and ``meets_target`` (metres, seconds).
+
+    Parameters
+    ----------
+    res : CosimResult — :func:`~pdnn_circuit.loop.cosim.run_closed_loop`'s result
+    """
     s = res.summary()
     status_col = res.log["status"]
     saturated = int(s["saturated_steps"])
     not_settled = int(sum(1 for x in status_col if x == "not_settled"))
     row = {
-        "board": b, "seed": seed, "status": "ok", "meets_target": False,
+        "status": "ok",
         "rms_position_error_m": s["rms_position_error_m"], "max_position_error_m": s["max_position_error_m"],
         "final_position_error_m": s["final_position_error_m"],
         "max_abs_heading_error_rad": s["max_abs_heading_error_rad"],
@@ -305,17 +312,35 @@ def _board_row(b, seed, res, metric, target) -> dict:
                  f"{other} failed otherwise" if other else ""]
         row.update(status="failed", reason=f"{row['failed_steps']} of {row['steps']} samples failed: "
                                            + ", ".join(p for p in parts if p))
-    row["meets_target"] = bool(row["status"] == "ok" and target is not None and row[METRICS[metric]] <= target)
     return row
+
+
+def error_outcome(exc, wall) -> dict:
+    """The row of a run that raised ``exc`` after ``wall`` seconds: status ``error``, the
+    reason ``"Type: first line of the message"``, NaN figures (columns as :func:`run_outcome`)."""
+    row = {c: math.nan for c in ROW_COLUMNS if c not in ("board", "seed", "meets_target")}
+    text = str(exc).strip().splitlines()[0] if str(exc).strip() else ""
+    row.update(status="error", steps=0, failed_steps=0, not_settled_steps=0, saturated_steps=0,
+               infeasible_steps=0, wall_time_s=wall,
+               reason=f"{type(exc).__name__}: {text}" if text else type(exc).__name__)
+    return row
+
+
+def meets(row, metric, target) -> bool:
+    """Is a row ``ok`` and its ``metric`` error (:data:`METRICS`) within ``target`` (m; None: never)?"""
+    return bool(row["status"] == "ok" and target is not None and row[METRICS[metric]] <= target)
+
+
+def _board_row(b, seed, res, metric, target) -> dict:
+    """The per-board row of a completed closed-loop run."""
+    row = dict(run_outcome(res), board=b, seed=seed)
+    row["meets_target"] = meets(row, metric, target)
+    return {c: row[c] for c in ROW_COLUMNS}
 
 
 def _error_row(b, seed, exc, wall) -> dict:
-    row = {c: math.nan for c in ROW_COLUMNS}
-    text = str(exc).strip().splitlines()[0] if str(exc).strip() else ""
-    row.update(board=b, seed=seed, status="error", meets_target=False, steps=0, failed_steps=0,
-               not_settled_steps=0, saturated_steps=0, infeasible_steps=0, wall_time_s=wall,
-               reason=f"{type(exc).__name__}: {text}" if text else type(exc).__name__)
-    return row
+    row = dict(error_outcome(exc, wall), board=b, seed=seed, meets_target=False)
+    return {c: row[c] for c in ROW_COLUMNS}
 
 
 def _progress_line(row, done, total) -> str:
