@@ -35,7 +35,71 @@ import numpy as np
 from pdnn_circuit.loop.backends.base import Backend, Programmed, SampleResult, closed_loop_kappa, rest_status
 from pdnn_circuit.loop.mpc import MPCProblem
 
-__all__ = ["FMUBackend"]
+__all__ = ["FMUBackend", "FMUCache"]
+
+
+class FMUCache:
+    """Exported FMUs kept for reuse by every :class:`FMUBackend` given it (one per process).
+
+    An FMU compiles in its board's structure (the netlist: k, n, which multipliers and
+    summers exist) and the unit draws ξ of its seed; every component value is computed
+    from ξ and the FMU's parameters (tolerances, λ, bandwidths, rails, κ, tol). So one
+    compiled FMU serves every circuit spec of that structure and seed, with all its
+    parameters set at instantiation: a backend given this cache exports (runs gcc) only
+    for a (structure, seed) it has not seen, and its results are those of a freshly
+    exported FMU, bit for bit.
+
+    Parameters
+    ----------
+    folder : str, optional — where the FMUs are kept (default: a fresh temporary folder,
+        removed by :meth:`close`)
+
+    Attributes
+    ----------
+    builds, hits : int — exports done, and instances served from a kept FMU
+    """
+
+    def __init__(self, folder=None):
+        self._own = folder is None
+        self.folder = tempfile.mkdtemp(prefix="pdnn_fmu_cache_") if folder is None else os.fspath(folder)
+        self._paths = {}
+        self.builds = 0
+        self.hits = 0
+
+    @staticmethod
+    def key(board) -> str:
+        """What the FMU of a lowered board compiles in besides its parameters: the
+        structure-only header (:func:`~pdnn_circuit.native.header.model_data_header` with
+        ``runtime_board=True``), the seed and the programming (SHA-256, hex)."""
+        import hashlib
+
+        from pdnn_circuit.native.header import model_data_header
+
+        h = hashlib.sha256(model_data_header(board, 1.0, runtime_board=True).encode())
+        h.update(f"\0seed={int(board.seed)}\0programming={board.programming}\0fmi=2".encode())
+        return h.hexdigest()
+
+    def fmu(self, lvi, board, tol) -> str:
+        """The path of the FMU of ``board`` (lowered from ``lvi`` with its spec, seed and
+        programming), exported on first use."""
+        from pdnn_circuit.export.fmu.writer import export_fmu
+
+        key = self.key(board)
+        path = self._paths.get(key)
+        if path is not None and os.path.isfile(path):
+            self.hits += 1
+            return path
+        path = os.path.join(self.folder, f"pdnn_{key[:24]}.fmu")
+        export_fmu(lvi, path, circuit=board.spec, seed=int(board.seed), tol=tol, programming=board.programming)
+        self._paths[key] = path
+        self.builds += 1
+        return path
+
+    def close(self) -> None:
+        """Forget the kept FMUs (and remove the folder if this cache made it)."""
+        self._paths.clear()
+        if self._own:
+            shutil.rmtree(self.folder, ignore_errors=True)
 
 
 class FMUBackend(Backend):
@@ -50,13 +114,15 @@ class FMUBackend(Backend):
     sub_step : float — communication sub-step of a recorded transient, in units of λ
     max_sub_steps : int — sub-steps per recorded sample before one large step finishes it
     programming : {"scaled", "raw"} — how each sample's QP is programmed into the FMU's inputs
+    cache : FMUCache, optional — take the FMU from this cache (exported once per structure
+        and seed, every parameter set at instantiation) instead of exporting one per backend
     """
 
     name = "fmu"
     is_circuit = True
 
     def __init__(self, circuit="ideal", *, seed=0, tol=1e-6, record=True, lam=None, sub_step=2.0,
-                 max_sub_steps=100, programming="scaled"):
+                 max_sub_steps=100, programming="scaled", cache=None):
         from pdnn_circuit.circuit.board import PROGRAMMINGS
         from pdnn_circuit.circuit.spec import get_spec
 
@@ -69,6 +135,9 @@ class FMUBackend(Backend):
             self.spec = self.spec.with_(lam=float(lam))
         self.seed, self.tol, self.record = int(seed), float(tol), record
         self.sub_step, self.max_sub = float(sub_step), int(max_sub_steps)
+        if cache is not None and not isinstance(cache, FMUCache):
+            raise TypeError(f"cache: expected an FMUCache, got {type(cache).__name__}")
+        self.cache = cache
         self._tmp = tempfile.mkdtemp(prefix="pdnn_fmu_backend_")
         self._inst = {}
         self._boards = {}  # (k, n) -> [the export's Board, kappa, the FMU's tol, LVI programmed last]
@@ -81,15 +150,25 @@ class FMUBackend(Backend):
 
         key = (lvi.k, lvi.n)
         if key not in self._inst:
-            path = os.path.join(self._tmp, f"pdnn_k{lvi.k}.fmu")
-            exp = export_fmu(lvi, path, circuit=self.spec, seed=self.seed, tol=self.tol,
-                             programming=self.programming)
-            kappa = closed_loop_kappa(self.spec, exp.board.lvi)
+            if self.cache is None:
+                path = os.path.join(self._tmp, f"pdnn_k{lvi.k}.fmu")
+                board = export_fmu(lvi, path, circuit=self.spec, seed=self.seed, tol=self.tol,
+                                   programming=self.programming).board
+            else:
+                from pdnn_circuit.circuit.emulator import prepare
+
+                board = prepare(lvi, self.spec, seed=self.seed, programming=self.programming)
+                path = self.cache.fmu(lvi, board, self.tol)
+            kappa = closed_loop_kappa(self.spec, board.lvi)
             # the FMU's quiescence test is on its programmed state (fixed at instantiation)
-            tol = exp.board.quiescence_tol(self.tol)
-            self._boards[key] = [exp.board, kappa, tol, None]
-            self._inst[key] = FMUInstance(path, params={"tol": tol, "kappa": kappa},
-                                          name=f"pdnn_k{lvi.k}")
+            tol = board.quiescence_tol(self.tol)
+            self._boards[key] = [board, kappa, tol, None]
+            params = {"tol": tol, "kappa": kappa}
+            if self.cache is not None:  # a kept FMU: every parameter from this backend's spec
+                from pdnn_circuit.native.header import PARAMETERS, parameter_values
+
+                params = {p[0]: v for p, v in zip(PARAMETERS, parameter_values(board.spec, kappa, tol))}
+            self._inst[key] = FMUInstance(path, params=params, name=f"pdnn_k{lvi.k}")
         return self._inst[key]
 
     def programmed(self, lvi):
