@@ -2,7 +2,7 @@
 the dispatch.
 
 Every command lives in a module of its group (:mod:`~pdnn_circuit.cli.solve`,
-:mod:`~pdnn_circuit.cli.circuit`, :mod:`~pdnn_circuit.cli.loop`, :mod:`~pdnn_circuit.cli.design`, :mod:`~pdnn_circuit.cli.crosscheck`,
+:mod:`~pdnn_circuit.cli.circuit`, :mod:`~pdnn_circuit.cli.loop`, :mod:`~pdnn_circuit.cli.design`, :mod:`~pdnn_circuit.cli.sweep`, :mod:`~pdnn_circuit.cli.crosscheck`,
 :mod:`~pdnn_circuit.cli.modelica`, :mod:`~pdnn_circuit.cli.spice`, :mod:`~pdnn_circuit.cli.fmu`,
 :mod:`~pdnn_circuit.cli.peer`, :mod:`~pdnn_circuit.cli.bench`) that adds it through its
 ``register(sub)``; what they share is in :mod:`pdnn_circuit.cli.common`.
@@ -29,12 +29,13 @@ from pdnn_circuit.cli import modelica as cli_modelica
 from pdnn_circuit.cli import peer as cli_peer
 from pdnn_circuit.cli import solve as cli_solve
 from pdnn_circuit.cli import spice as cli_spice
+from pdnn_circuit.cli import sweep as cli_sweep
 from pdnn_circuit.cli.common import EXIT_INPUT, EXIT_OK, JsonStdout, Parser, UsageError, log
 
 __all__ = ["main", "build_parser"]
 
-COMMAND_GROUPS = (cli_solve, cli_circuit, cli_loop, cli_design, cli_crosscheck, cli_bench, cli_fmu, cli_peer, cli_spice,
-                  cli_modelica)
+COMMAND_GROUPS = (cli_solve, cli_circuit, cli_loop, cli_design, cli_sweep, cli_crosscheck, cli_bench, cli_fmu, cli_peer,
+                  cli_spice, cli_modelica)
 """The command modules, in the order their commands appear in ``--help``."""
 
 
