@@ -43,7 +43,7 @@ results/sweep_<name>/): sweep.parquet and sweep.csv (one row per cell, sorted by
 every column but wall_time_s is the same on any number of workers), yield.png (yield
 curve over [yield] x), heatmap.png (over two axes), summary.md (written last).
 
-  pdnn-circuit sweep docs/examples/yield.toml --workers 2
+  pdnn-circuit sweep docs/sweeps/yield_presets.toml --workers 2 --out results/yield_presets
   pdnn-circuit sweep my_sweep.toml --scheduler tcp://10.0.0.5:8786 --out results/big --json
 
 exit codes: 0 every cell judged, 2 invalid input, 3 some cell could not be judged

@@ -76,7 +76,7 @@ import numpy as np
 from pdnn_circuit.studies.loop_montecarlo import INTERVALS, METRICS, meets, yield_interval
 
 __all__ = ["SweepPlan", "Cell", "SweepResult", "load_sweep", "sweep_from_mapping", "run_sweep", "run_cell",
-           "run_cells", "cell_hash", "DISTRIBUTIONS", "FIGURE_COLUMNS", "ENGINE_COLUMNS", "SWEEP_KEYS",
+           "run_cells", "worker_info", "cell_hash", "DISTRIBUTIONS", "FIGURE_COLUMNS", "ENGINE_COLUMNS", "SWEEP_KEYS",
            "SCENARIO_KEYS", "MAX_CELLS"]
 
 SWEEP_KEYS = ("scenario", "axes", "random", "yield")
@@ -524,10 +524,15 @@ def run_cells(scenarios: list) -> list:
 
 
 def worker_info() -> dict:
-    """What a worker runs: the package version and Python (checked against the client's)."""
+    """What a worker runs — the package version and Python (the version is checked against
+    the client's) — and its FMU cache's counters: ``fmu_builds`` exports, ``fmu_hits``
+    instances served from a kept FMU."""
     from pdnn_circuit._version import __version__
 
-    return {"pdnn_circuit": __version__, "python": sys.version.split()[0]}
+    cache = _CACHE["fmu"]
+    return {"pdnn_circuit": __version__, "python": sys.version.split()[0],
+            "fmu_builds": cache.builds if cache is not None else 0,
+            "fmu_hits": cache.hits if cache is not None else 0}
 
 
 # ---------------------------------------------------------------------------------- storage

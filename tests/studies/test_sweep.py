@@ -289,3 +289,37 @@ def test_a_dask_scheduler_and_worker_started_apart_give_the_same_table(stored, t
 def test_an_unreachable_scheduler_is_an_input_error():
     with pytest.raises(ValueError, match="scheduler"):
         run_sweep(plan(), scheduler=f"tcp://127.0.0.1:{_free_port()}")
+
+
+# ------------------------------------------------------------------ the FMU backend
+@pytest.mark.slow
+def test_fmu_cells_of_one_board_share_an_export_and_equal_fresh_fmus(client2):
+    """Two cells of one board (tolerances differ) in one task: one export serves both, every
+    parameter set at instantiation, and each equals a closed loop on its own fresh FMU."""
+    import numpy as np
+
+    from pdnn_circuit.loop.backends.fmu import FMUBackend
+    from pdnn_circuit.loop.cosim import run_closed_loop
+    from pdnn_circuit.studies.loop_montecarlo import run_outcome
+
+    p = sweep_from_mapping({"scenario": "paper_circle_typical", "duration": 0.3,
+                            "axes": {"circuit.multiplier.gain_tol": [0.0005, 0.02],
+                                     "circuit.integrator.lam": [1e-6]}})
+    from pdnn_circuit.loop.scenario import scenario_from_mapping
+    from pdnn_circuit.studies.sweep import worker_info
+
+    res = run_sweep(p, client=client2)
+    assert res.count("ok") == 2
+    info = client2.run(worker_info).values()
+    assert sum(i["fmu_builds"] for i in info) == 1 and sum(i["fmu_hits"] for i in info) == 1
+    for row, cell in zip(res.rows, p.cells()):
+        sc = scenario_from_mapping(copy.deepcopy(cell.scenario), source="test")
+        b = FMUBackend(sc.circuit, seed=sc.seed, tol=sc.tol, record=False)
+        try:
+            fresh = run_outcome(run_closed_loop(sc.make_trajectory(), duration=sc.duration, config=sc.mpc,
+                                                pose0=sc.pose0, backend=b, tol=sc.tol, keep_transients=1))
+        finally:
+            b.close()
+        for k, v in fresh.items():
+            if k != "wall_time_s":
+                assert row[k] == v or (isinstance(v, float) and np.isnan(v) and np.isnan(row[k])), k

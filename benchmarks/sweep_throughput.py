@@ -1,0 +1,109 @@
+"""Sweep throughput: cells per minute on 1 and 2 Dask workers, and the engine's per-cell overhead.
+
+The same cells — closed loops of the paper's circle on the typical board through the FMU,
+over a grid of multiplier and summer tolerances on one board (so each worker exports its
+FMU once, in a warm-up that is not timed) — are run three ways, interleaved ``--repeats``
+times so that a change of the machine's load hits all three alike:
+
+* a plain loop in this process (``run_cell`` one after the other, no Dask);
+* ``run_sweep`` on a LocalCluster of 1 worker process (one thread);
+* ``run_sweep`` on a LocalCluster of 2 worker processes.
+
+It prints the medians: cells per minute, the speed-up of 2 workers over 1, and the
+overhead of the engine per cell, ``wall(1 worker) / wall(plain loop) − 1`` (scheduling,
+serialisation, the storage of each cell). The figures depend on the machine and its load:
+say what else ran when you quote them.
+
+    python benchmarks/sweep_throughput.py [--cells 24] [--duration 2] [--repeats 2] [--json out.json]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import statistics
+import sys
+import tempfile
+import time
+
+
+def _plan(cells: int, duration: float):
+    from pdnn_circuit.studies.sweep import sweep_from_mapping
+
+    half = max(1, cells // 2)
+    return sweep_from_mapping({
+        "scenario": "paper_circle_typical", "duration": duration,
+        "solver": {"backend": "fmu"},
+        "axes": {"circuit.multiplier.gain_tol": [round(0.001 * (i + 1), 6) for i in range(half)],
+                 "circuit.summer.gain_tol": [0.001, 0.002] if cells > 1 else [0.001]},
+    })
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--cells", type=int, default=24, help="cells per run (even)")
+    ap.add_argument("--duration", type=float, default=2.0, help="closed-loop duration of a cell, s")
+    ap.add_argument("--repeats", type=int, default=2, help="interleaved repetitions of the three runs")
+    ap.add_argument("--json", metavar="FILE", help="also write the figures as JSON")
+    args = ap.parse_args(argv)
+
+    from distributed import Client, LocalCluster
+
+    from pdnn_circuit.studies.sweep import run_cell, run_sweep
+
+    plan = _plan(args.cells, args.duration)
+    cells = list(plan.cells())
+    warm = cells[0].scenario
+    print(f"{len(cells)} cells: {plan.base['name']}, {args.duration:g} s closed loops, FMU backend, one board; "
+          f"load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} CPUs", flush=True)
+    run_cell(warm)  # this process's FMU, exported once
+    clusters = {}
+    for n in (1, 2):
+        cl = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None)
+        c = Client(cl)
+        c.run(run_cell, warm)  # every worker exports its FMU before the timed runs
+        clusters[n] = (cl, c)
+    times = {"plain": [], 1: [], 2: []}
+    try:
+        for r in range(args.repeats):
+            t0 = time.perf_counter()
+            for cell in cells:
+                row = run_cell(cell.scenario)
+                if row["status"] == "error":
+                    raise RuntimeError(f"cell {cell.index}: {row['reason']}")
+            times["plain"].append(time.perf_counter() - t0)
+            for n in (1, 2):
+                with tempfile.TemporaryDirectory() as out:  # stored as the command stores them
+                    t0 = time.perf_counter()
+                    res = run_sweep(plan, client=clusters[n][1], out=out)
+                    times[n].append(time.perf_counter() - t0)
+                    assert res.computed == len(cells) and not res.errors()
+            print(f"repeat {r + 1}: plain {times['plain'][-1]:.2f} s, 1 worker {times[1][-1]:.2f} s, "
+                  f"2 workers {times[2][-1]:.2f} s (load {os.getloadavg()[0]:.1f})", flush=True)
+    finally:
+        for cl, c in clusters.values():
+            c.close()
+            cl.close()
+    med = {k: statistics.median(v) for k, v in times.items()}
+    per_min = {k: 60.0 * len(cells) / v for k, v in med.items()}
+    out = {"cells": len(cells), "duration_s": args.duration, "repeats": args.repeats,
+           "median_wall_s": {str(k): v for k, v in med.items()},
+           "cells_per_minute": {str(k): v for k, v in per_min.items()},
+           "speedup_2_over_1": med[1] / med[2],
+           "engine_overhead_per_cell": med[1] / med["plain"] - 1.0,
+           "plain_s_per_cell": med["plain"] / len(cells),
+           "load_average_1min": os.getloadavg()[0], "cpus": os.cpu_count()}
+    print(f"cells per minute: plain loop {per_min['plain']:.1f}, 1 worker {per_min[1]:.1f}, "
+          f"2 workers {per_min[2]:.1f}")
+    print(f"speed-up 2 workers / 1 worker: {out['speedup_2_over_1']:.2f} (target ≥ 1.8 on 2 free cores)")
+    print(f"engine overhead per cell (1 worker vs plain loop): {100 * out['engine_overhead_per_cell']:+.1f} % "
+          f"(target ≤ 5 %), plain loop {out['plain_s_per_cell']:.3f} s per cell")
+    if args.json:
+        with open(args.json, "w") as fh:
+            json.dump(out, fh, indent=1)
+    return 0
+
+
+if __name__ == "__main__":  # the guard the worker processes (spawned) need
+    sys.exit(main())
