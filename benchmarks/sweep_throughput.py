@@ -10,9 +10,13 @@ times so that a change of the machine's load hits all three alike:
 * ``run_sweep`` on a LocalCluster of 2 worker processes.
 
 It prints the medians: cells per minute, the speed-up of 2 workers over 1, and the
-overhead of the engine per cell, ``wall(1 worker) / wall(plain loop) − 1`` (scheduling,
-serialisation, the storage of each cell). The figures depend on the machine and its load:
-say what else ran when you quote them.
+overhead of the engine per cell, ``wall(1 worker) / wall(plain loop) − 1``. On a machine
+shared with other jobs a worker process's closed loops themselves may run slower or faster
+than the plain loop's (the CPU share of a process); so it also prints the time per cell
+spent *outside* the closed loops (``wall − Σ wall_time_s`` of the rows: the backend's
+set-up, scheduling, serialisation, the cell file) in both, and the engine's own overhead
+as their difference relative to a plain cell. The figures depend on the machine and its
+load: say what else ran when you quote them.
 
     python benchmarks/sweep_throughput.py [--cells 24] [--duration 2] [--repeats 2] [--json out.json]
 """
@@ -65,20 +69,25 @@ def main(argv=None) -> int:
         c.run(run_cell, warm)  # every worker exports its FMU before the timed runs
         clusters[n] = (cl, c)
     times = {"plain": [], 1: [], 2: []}
+    inside = {"plain": [], 1: [], 2: []}  # Σ of the rows' wall_time_s (the closed loops themselves)
     try:
         for r in range(args.repeats):
             t0 = time.perf_counter()
+            loops = 0.0
             for cell in cells:
                 row = run_cell(cell.scenario)
                 if row["status"] == "error":
                     raise RuntimeError(f"cell {cell.index}: {row['reason']}")
+                loops += row["wall_time_s"]
             times["plain"].append(time.perf_counter() - t0)
+            inside["plain"].append(loops)
             for n in (1, 2):
                 with tempfile.TemporaryDirectory() as out:  # stored as the command stores them
                     t0 = time.perf_counter()
                     res = run_sweep(plan, client=clusters[n][1], out=out)
                     times[n].append(time.perf_counter() - t0)
                     assert res.computed == len(cells) and not res.errors()
+                    inside[n].append(sum(r["wall_time_s"] for r in res.rows))
             print(f"repeat {r + 1}: plain {times['plain'][-1]:.2f} s, 1 worker {times[1][-1]:.2f} s, "
                   f"2 workers {times[2][-1]:.2f} s (load {os.getloadavg()[0]:.1f})", flush=True)
     finally:
@@ -86,6 +95,8 @@ def main(argv=None) -> int:
             c.close()
             cl.close()
     med = {k: statistics.median(v) for k, v in times.items()}
+    loops = {k: statistics.median(v) for k, v in inside.items()}
+    outside = {"plain": (med["plain"] - loops["plain"]) / len(cells), 1: (med[1] - loops[1]) / len(cells)}
     per_min = {k: 60.0 * len(cells) / v for k, v in med.items()}
     out = {"cells": len(cells), "duration_s": args.duration, "repeats": args.repeats,
            "median_wall_s": {str(k): v for k, v in med.items()},
@@ -93,12 +104,19 @@ def main(argv=None) -> int:
            "speedup_2_over_1": med[1] / med[2],
            "engine_overhead_per_cell": med[1] / med["plain"] - 1.0,
            "plain_s_per_cell": med["plain"] / len(cells),
+           "closed_loop_s_per_cell": {str(k): v / len(cells) for k, v in loops.items()},
+           "outside_loop_s_per_cell": {str(k): v for k, v in outside.items()},
+           "engine_own_overhead_per_cell": (outside[1] - outside["plain"]) / (med["plain"] / len(cells)),
+           "times": {str(k): v for k, v in times.items()},
            "load_average_1min": os.getloadavg()[0], "cpus": os.cpu_count()}
     print(f"cells per minute: plain loop {per_min['plain']:.1f}, 1 worker {per_min[1]:.1f}, "
           f"2 workers {per_min[2]:.1f}")
     print(f"speed-up 2 workers / 1 worker: {out['speedup_2_over_1']:.2f} (target ≥ 1.8 on 2 free cores)")
     print(f"engine overhead per cell (1 worker vs plain loop): {100 * out['engine_overhead_per_cell']:+.1f} % "
           f"(target ≤ 5 %), plain loop {out['plain_s_per_cell']:.3f} s per cell")
+    print(f"closed loops per cell: plain {loops['plain'] / len(cells):.3f} s, 1 worker {loops[1] / len(cells):.3f} s; "
+          f"outside them per cell: plain {outside['plain']:.4f} s, 1 worker {outside[1]:.4f} s: the engine's own "
+          f"overhead {100 * out['engine_own_overhead_per_cell']:+.1f} % of a plain cell")
     if args.json:
         with open(args.json, "w") as fh:
             json.dump(out, fh, indent=1)

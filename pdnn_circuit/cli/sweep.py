@@ -80,6 +80,7 @@ def _cmd_sweep(args) -> int:
     if not os.path.isfile(args.sweep):
         raise UsageError(f"SWEEP.toml: {args.sweep}: no such file")
     plan = load_sweep(args.sweep)  # a ValueError names the key; main() prints it (exit 2)
+    plan.validate()  # the combinations too (the first 10 000 cells; later ones that are not valid are errors)
     out = (out_dir(args.out, "--out") if args.out is not None
            else os.path.join("results", f"sweep_{plan.name}"))
     os.makedirs(out, exist_ok=True)

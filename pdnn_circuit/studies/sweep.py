@@ -328,6 +328,25 @@ class SweepPlan:
         for index in range(self.n_cells):
             yield self.cell(index)
 
+    def validate(self, limit: int = 10_000) -> int:
+        """Validate the whole scenario of each of the first ``limit`` cells (each axis value
+        and draw was validated alone on loading; this finds the combinations that are not
+        valid, e.g. ``multiplier.bits`` with an unbounded range). Returns the cells checked.
+
+        Raises
+        ------
+        ValueError — naming the cell, its swept values and the key
+        """
+        n = min(self.n_cells, int(limit))
+        for index in range(n):
+            c = self.cell(index)
+            try:
+                _scenario(c.scenario, "sweep cell")
+            except ValueError as exc:
+                vals = ", ".join(f"{k} = {v!r}" for k, v in c.values.items())
+                raise ValueError(f"cell {index} ({vals}): {exc}") from None
+        return n
+
     def to_dict(self) -> dict:
         return {"source": self.source, "name": self.name, "scenario": self.scenario_source,
                 "axes": self.axes, "random": {k: {d: a} for k, (d, a) in self.random.items()},

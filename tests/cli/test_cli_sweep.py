@@ -50,6 +50,9 @@ def write(tmp_path, text=SWEEP, name="s.toml") -> str:
     (('scenario = "paper_circle"', 'scenario = "nowhere.toml"'), "scenario"),
     (('duration = 0.1', 'duration = -1.0'), "duration"),
     (("[yield]", "[yield\n"), "not valid TOML"),
+    (('[axes]\n"mpc.r" = [0.1, 0.2]\n"circuit.multiplier.range" = [1.0, 0.05]',  # valid alone, not together
+      '[circuit.multiplier]\nrange = 1.0\n[axes]\n"mpc.r" = [0.1, 0.2]\n"circuit.multiplier.range" = [1.0, inf]\n'
+      '"circuit.multiplier.bits" = [12]'), "cell 1 ("),
 ])
 def test_bad_sweep_files_exit_2_naming_the_key(tmp_path, capsys, edit, key):
     path = write(tmp_path, SWEEP.replace(*edit))
