@@ -996,7 +996,11 @@ def _compute(plan, todo, rows, res, *, workers, scheduler, out, progress, chunk,
     bar = None
     try:
         if scheduler is not None:
-            client.wait_for_workers(1, timeout=60)
+            try:
+                client.wait_for_workers(1, timeout=60)
+            except TimeoutError:
+                raise ValueError(f"scheduler: no worker joined {scheduler} within 60 s (start one with "
+                                 f"`dask worker {scheduler}`)") from None
         threads = sum(client.nthreads().values()) or 1
         res.workers = threads
         _check_workers(client)

@@ -308,7 +308,7 @@ def test_fmu_cells_of_one_board_share_an_export_and_equal_fresh_fmus(client2):
     from pdnn_circuit.loop.scenario import scenario_from_mapping
     from pdnn_circuit.studies.sweep import worker_info
 
-    res = run_sweep(p, client=client2)
+    res = run_sweep(p, client=client2, chunk=2)  # the two cells of the board in one task
     assert res.count("ok") == 2
     info = client2.run(worker_info).values()
     assert sum(i["fmu_builds"] for i in info) == 1 and sum(i["fmu_hits"] for i in info) == 1
