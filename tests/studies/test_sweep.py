@@ -151,6 +151,7 @@ def test_a_sweep_file_resolves_its_scenario_beside_it(tmp_path):
 
 
 # ------------------------------------------------------------------ the engine
+@pytest.mark.slow  # a second cluster of its own
 def test_two_workers_equal_one_worker_and_a_plain_loop_bit_for_bit(stored, serial):
     from distributed import Client, LocalCluster
 
