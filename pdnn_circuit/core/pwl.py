@@ -34,6 +34,7 @@ input that rides exactly on a threshold (a weakly active constraint) cannot chat
 
 from __future__ import annotations
 
+import math
 import time
 from collections import OrderedDict
 from dataclasses import dataclass
@@ -97,6 +98,7 @@ class _Region:
         Z[:k, k] = self.J @ self.d_eq + self.c
         self.Z = Z
         self.ladder = []
+        self.lb = self.ub = None  # the limiter inputs' band in which the pattern holds (set by the integrator)
 
     def P(self, j):
         """``expm(2^j h₀ Z)`` as ``(A, a)``: ``d ↦ A d + a``."""
@@ -169,8 +171,13 @@ def integrate_pwl(lvi: LVI, d0, *, t_end: float, settle_tol: float, weights=None
         e = np.minimum(np.maximum(x - M @ x - p, lo), hi) - x
         return IpMT @ e
 
-    def quiet(f):
-        return float(np.linalg.norm(w * f))
+    if weights is None:
+        def quiet(f):  # = np.linalg.norm(f) for a real vector, with less overhead
+            return math.sqrt(f.dot(f))
+    else:
+        def quiet(f):
+            wf = w * f
+            return math.sqrt(wf.dot(wf))
 
     def classify(x, prev=None):
         s = ImM @ x - p
@@ -202,6 +209,10 @@ def integrate_pwl(lvi: LVI, d0, *, t_end: float, settle_tol: float, weights=None
             cache.move_to_end(key)
             return cache[key]
         r = _Region(lvi, IpMT, pat, h0_floor=1e-300, d_scale=scale)
+        # the band of classify(·, pat): passing [lo − δ, hi + δ], clipped low (−∞, lo + δ],
+        # clipped high [hi − δ, ∞)
+        r.lb = np.where(pat == 0, lo_ - delta, np.where(pat < 0, -np.inf, hi_ - delta))
+        r.ub = np.where(pat == 0, hi_ + delta, np.where(pat < 0, lo_ + delta, np.inf))
         counters["expms"] += 1
         cache[key] = r
         while len(cache) > 1 and sum(v.nbytes for v in cache.values()) > _CACHE_BYTES:
@@ -209,8 +220,18 @@ def integrate_pwl(lvi: LVI, d0, *, t_end: float, settle_tol: float, weights=None
         return r
 
     def step(r, j, x):
-        E = r.P(j)
+        lad = r.ladder
+        E = lad[j] if j < len(lad) else r.P(j)
         return r.d_eq + (E[:k, :k] @ (x - r.d_eq) + E[:k, k])
+
+    def changed(x, r):
+        # classify(x, r.pattern) != r.pattern, without building the pattern: the
+        # pattern holds while every limiter input lies in its band [lb, ub]
+        s = ImM @ x - p
+        return bool((s < r.lb).any() or (s > r.ub).any())
+
+    def diverged(x):  # not finite, or beyond diverge_at (NaN fails the comparison)
+        return not (np.abs(x).max() <= diverge_at)
 
     wall0 = time.perf_counter()
     t = 0.0
@@ -260,11 +281,10 @@ def integrate_pwl(lvi: LVI, d0, *, t_end: float, settle_tol: float, weights=None
         for _ in range(4):
             xn = step(r, jq, x)
             work += 1
-            if not np.all(np.isfinite(xn)) or np.max(np.abs(xn)) > diverge_at:
+            if diverged(xn):
                 event = ("diverged", tt, x)
                 break
-            pn = classify(xn, pat)
-            if np.any(pn != pat):
+            if changed(xn, r):
                 event = ("switch", tt, x)
                 flagged = (xn, tt + hq)
                 break
@@ -293,7 +313,7 @@ def integrate_pwl(lvi: LVI, d0, *, t_end: float, settle_tol: float, weights=None
             xm = step(r, jb, xa)
             work += 1
             if kind == "switch":
-                passed = np.any(classify(xm, pat) != pat)
+                passed = changed(xm, r)
             else:
                 passed = quiet(r.J @ xm + r.c) <= settle_tol
             if not passed:
@@ -306,7 +326,7 @@ def integrate_pwl(lvi: LVI, d0, *, t_end: float, settle_tol: float, weights=None
         xb = step(r, jb, xa)
         work += 1
         d, t = xb, ta + hb
-        if kind == "switch" and not np.any(classify(xb, pat) != pat):
+        if kind == "switch" and not changed(xb, r):
             # the crossing was not bracketed (an excursion, or rounding of the ladder):
             # move on to the checkpoint that saw it rather than creep in steps of h₀
             d, t = flagged
@@ -321,8 +341,8 @@ def integrate_pwl(lvi: LVI, d0, *, t_end: float, settle_tol: float, weights=None
                 if settle_tol > tol_asked:
                     message += f" (tol {tol_asked:g} raised to the rounding floor)"
                 break
-        newpat = classify(d, pat)
-        if np.any(newpat != pat):
+        if changed(d, r):
+            newpat = classify(d, pat)
             switches += 1
             pat = newpat
             seen.add(pat.tobytes())
