@@ -460,6 +460,35 @@ class CircuitModel:
             out += [f"{role}[{i + 1},{j + 1}]" for i, j in np.argwhere((np.abs(P) >= top) & mask)]
         return out
 
+    def saturated_at_rest(self, y, boards=None) -> np.ndarray:
+        """``(B,)`` bool: board ``b`` has a net held at the rails in state ``y`` (B, n_states),
+        i.e. :meth:`clipped_at_rest` ``(y, b)`` is not empty — for all boards in one batched
+        evaluation. ``boards`` (bool (B,), optional) limits the check to those boards (the
+        others are False)."""
+        B = self.B
+        out = np.zeros(B, dtype=bool)
+        rail = self.real.spec.rail
+        sel = np.ones(B, dtype=bool) if boards is None else np.asarray(boards, dtype=bool).reshape(B)
+        if not np.isfinite(rail) or not sel.any():
+            return out
+        top = rail * (1.0 - 1e-9)
+        y = np.asarray(y, dtype=float)
+        nets = self.nets(y)
+        knee = 10.0 * self.real.spec.lim_knee
+        for role in STATE_ROLES:
+            x = nets[role]
+            hit = np.abs(x) >= top
+            if role == "s":
+                inside_hi = self.hi_v < top - knee
+                inside_lo = self.lo_v > -top + knee
+                hit &= ~(((x > 0) & inside_hi) | ((x < 0) & inside_lo))
+            out |= hit.any(axis=1)
+        R = self.real
+        for G, off, mask, x in ((self._MA, R.omA, R.maskA, nets["d"]), (self._MB, R.omB, R.maskB, nets["e"])):
+            P = G * self._clip_in(x)[:, None, :] + off
+            out |= ((np.abs(P) >= top) & mask[None]).any(axis=(1, 2))
+        return out & sel
+
     def clamp(self, y) -> np.ndarray:
         """Keep integrator outputs within the rails (applied after each step)."""
         rail = self.real.spec.rail

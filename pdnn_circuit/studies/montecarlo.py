@@ -295,7 +295,7 @@ def monte_carlo(qp, circuit="typical", samples: int = 1000, seed: int = 0, tol: 
                 u, st, status = board.unscale(run.d)[:, :n], np.asarray(run.settle_time, dtype=float), run.status
                 d = run.d
             rest = model.initial_state(np.where(np.isfinite(d), d, 0.0))
-            sats.append(np.array([bool(np.isfinite(st[b]) and model.clipped_at_rest(rest, b)) for b in range(B)]))
+            sats.append(model.saturated_at_rest(rest, boards=np.isfinite(st)))  # all boards in one batch
             errors.append(np.max(np.abs(u - u_ref[None, :]), axis=1) if n else np.zeros(B))
             settles.append(st)
             us.append(u)

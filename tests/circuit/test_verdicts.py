@@ -309,3 +309,20 @@ def test_realtime_margin_is_not_claimed_when_a_sample_failed():
     assert np.isnan(s["realtime_margin"])
     ok = run_closed_loop(Circle(), duration=0.2, pose0=(2.05, -0.02, 1.5), solver="emulator").summary()
     assert ok["failed_steps"] == 0 and ok["realtime_margin"] > 1
+
+
+def test_saturated_at_rest_agrees_with_clipped_at_rest_board_by_board():
+    from pdnn_circuit.circuit.emulator import prepare, program
+
+    qp = QP(W=[[2.0, 0.5], [0.5, 1.0]], c=[-1.0, 0.5], E=[[1.0, 1.0]], b=[0.5], lb=[-1, -1], ub=[1, 1])
+    model = program(prepare(qp, "typical", seed=3, batch=6))
+    rail = model.real.spec.rail
+    rng = np.random.default_rng(0)
+    y = model.initial_state(rng.uniform(-0.3, 0.3, size=(6, model.k)))
+    y[1, 0] = rail            # an integrator at the rail
+    y[3, :model.k] *= 200.0   # nets far beyond the rails (clipped)
+    per_board = [bool(model.clipped_at_rest(y, b)) for b in range(6)]
+    assert per_board[1] and per_board[3] and not all(per_board)
+    np.testing.assert_array_equal(model.saturated_at_rest(y), per_board)
+    only = np.array([True, False, True, False, False, False])
+    np.testing.assert_array_equal(model.saturated_at_rest(y, boards=only), np.array(per_board) & only)
