@@ -38,20 +38,68 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-__all__ = ["run_bench", "BenchResult", "TARGETS", "paper_states", "fmu_runner", "kernel_runner", "sequence_time"]
+__all__ = ["run_bench", "BenchResult", "TARGETS", "Target", "SECTIONS", "paper_states", "fmu_runner", "kernel_runner", "sequence_time"]
+
+SECTIONS = ("paper", "scaling", "loop", "mc")
+"""The suite's sections, in the order they run."""
+
+
+@dataclass(frozen=True)
+class Target:
+    """One speed target: ``key`` (divided by ``base`` when given) ≤ ``limit``, and every
+    ``also`` condition ``(key, base, limit)`` too; ``unit`` ``"x"`` (a ratio) or ``"s"``."""
+
+    name: str
+    description: str
+    key: str
+    base: str | None
+    limit: float
+    unit: str
+    section: str
+    also: tuple = ()
+
 
 TARGETS = (
-    # (name, measured key, baseline key or None, limit, description)
-    ("fmu_vs_osqp_warm", "paper.compiled_ideal", "paper.osqp_warm", 1.0, "compiled circuit ≤ 1.0 × OSQP warm solve"),
-    ("fmu_vs_slsqp", "paper.compiled_ideal", "paper.slsqp", 0.1, "compiled circuit ≤ 0.1 × SLSQP"),
-    ("emulator_ideal_vs_slsqp", "paper.emulator_ideal", "paper.slsqp", 1.0, "Python emulator (ideal) ≤ 1.0 × SLSQP"),
-    ("emulator_typical_vs_slsqp", "paper.emulator_typical", "paper.slsqp", 3.0,
-     "Python emulator (typical) ≤ 3 × SLSQP"),
-    ("loop_40s_wall", "loop.wall_40s", None, 0.5, "40 s of the circle through the FMU in ≤ 0.5 s wall"),
-    ("k360_compiled", "scaling.kernel_ideal@360", None, 0.010, "k = 360 in ≤ 10 ms per QP, compiled"),
-    ("k_exponent", "scaling.kernel_ideal.exponent", None, 2.2, "growth exponent in k ≤ 2.2, compiled"),
-    ("mc_1000_wall", "mc.wall_1000", None, 1.0, "1000 Monte Carlo instances (typical) in ≤ 1 s"),
+    Target("compiled_ideal_vs_osqp_warm", "compiled, paper QP ideal, along the closed loop's sequence "
+           "≤ 1.0 × OSQP warm on the same sequence", "paper.compiled_ideal", "paper.osqp_warm_seq", 1.0, "x",
+           "paper"),
+    Target("compiled_typical_vs_slsqp", "compiled, paper QP typical ≤ 1.0 × SLSQP", "paper.compiled_typical",
+           "paper.slsqp", 1.0, "x", "paper"),
+    Target("k360_compiled", "compiled, k = 360 ideal ≤ 10 ms per QP and ≤ 1.0 × OSQP cold",
+           "scaling.kernel_ideal@360", None, 0.010, "s", "scaling",
+           also=(("scaling.kernel_ideal@360", "scaling.osqp_cold@360", 1.0),)),
+    Target("k_exponent", "growth exponent of the compiled path over k = 30…360 ≤ 2.2",
+           "scaling.kernel_ideal.exponent_full", None, 2.2, "exp", "scaling"),
+    Target("loop_n20_40s", "40 s closed loop at N = 20, Nu = 10 through the FMU ≤ 2 s", "loop.n20_wall_40s",
+           None, 2.0, "s", "loop"),
+    Target("mc_1000_wall", "1000 Monte Carlo boards (typical, paper QP) ≤ 0.5 s", "mc.wall_1000", None, 0.5, "s",
+           "mc"),
+    Target("emulator_ideal_vs_slsqp", "Python emulator, ideal, paper QP ≤ 1.0 × SLSQP", "paper.emulator_ideal",
+           "paper.slsqp", 1.0, "x", "paper"),
 )
+"""The speed targets, in the order of the table (docs/performance.md)."""
+
+
+def _profile(fn, top=4):
+    """Run ``fn()`` under cProfile; ``"name share %, …"`` of the ``top`` functions by own time
+    (a C function called through ctypes counts in its Python caller)."""
+    import cProfile
+    import pstats
+
+    pr = cProfile.Profile()
+    pr.enable()
+    try:
+        fn()
+    finally:
+        pr.disable()
+    st = pstats.Stats(pr)
+    total = st.total_tt or float("nan")
+    own = {}
+    for (fname, _, func), (_, _, tt, _, _) in st.stats.items():
+        name = func if fname == "~" else f"{os.path.basename(fname)}:{func}"
+        own[name] = own.get(name, 0.0) + tt
+    rows = sorted(own.items(), key=lambda kv: kv[1], reverse=True)[:top]
+    return ", ".join(f"{name} {100.0 * tt / total:.0f} %" for name, tt in rows)
 
 
 def _median_time(fn, repeat):
@@ -193,6 +241,8 @@ class BenchResult:
     targets: list = field(default_factory=list)
     notes: list = field(default_factory=list)
     machine: dict = field(default_factory=dict)
+    sections: tuple = SECTIONS
+    bounds: dict = field(default_factory=dict)  # target name → what bounds it (a measured profile)
 
     def value(self, key):
         sec, _, name = key.partition(".")
@@ -200,18 +250,29 @@ class BenchResult:
         if "@" in name:
             fam, k = name.split("@")
             return d.get(fam, {}).get(int(k), float("nan"))
-        if name.endswith(".exponent"):
-            return d.get("exponents", {}).get(name[:-len(".exponent")], float("nan"))
-        return d.get(name, float("nan"))
+        for suffix, where in ((".exponent_full", "exponents_full"), (".exponent", "exponents")):
+            if name.endswith(suffix):
+                return d.get(where, {}).get(name[:-len(suffix)], float("nan"))
+        v = d.get(name, float("nan"))
+        return v if isinstance(v, (int, float)) else float("nan")
 
     def evaluate(self):
+        """Judge every target (``met`` None in a quick run or for a section not run)."""
         self.targets = []
-        for name, key, base, limit, desc in TARGETS:
-            v = self.value(key)
-            ratio = v / self.value(base) if base else v
-            ok = bool(np.isfinite(ratio) and ratio <= limit)
-            self.targets.append({"target": name, "description": desc, "value": ratio, "limit": limit,
-                                 "met": ok if not self.quick else None})
+        for t in TARGETS:
+            v = self.value(t.key)
+            ratio = v / self.value(t.base) if t.base else v
+            ok = bool(np.isfinite(ratio) and ratio <= t.limit)
+            also = []
+            for key, base, limit in t.also:
+                a = self.value(key) / self.value(base) if base else self.value(key)
+                also.append({"value": a, "limit": limit, "versus": base})
+                ok = ok and bool(np.isfinite(a) and a <= limit)
+            ran = t.section in self.sections
+            self.targets.append({"target": t.name, "description": t.description, "value": ratio, "unit": t.unit,
+                                 "limit": t.limit, "also": also, "time_s": v if t.base else None,
+                                 "met": ok if (ran and not self.quick) else None,
+                                 "bound": self.bounds.get(t.name, "") if ran else "section not run"})
         return self
 
     def to_dict(self):
@@ -219,9 +280,9 @@ class BenchResult:
 
         scal = {fam: {str(k): v for k, v in d.items()} if isinstance(d, dict) else d
                 for fam, d in self.scaling.items()}
-        return jsonable({"quick": self.quick, "machine": self.machine, "paper": self.paper,
-                          "scaling": scal, "loop": self.loop, "mc": self.mc, "targets": self.targets,
-                          "notes": self.notes})
+        return jsonable({"quick": self.quick, "sections": list(self.sections), "machine": self.machine,
+                          "paper": self.paper, "scaling": scal, "loop": self.loop, "mc": self.mc,
+                          "targets": self.targets, "notes": self.notes})
 
     def table(self) -> str:
         def f(v, unit="ms"):
@@ -254,7 +315,7 @@ class BenchResult:
                          "in reasonable time)")
         lines += ["", "Closed loop and Monte Carlo:"]
         for k, v in self.loop.items():
-            lines.append(f"  loop.{k} = {v:.4g}")
+            lines.append(f"  loop.{k} = {v:.4g}" if isinstance(v, (int, float)) else f"  loop.{k} = {v}")
         for k, v in self.mc.items():
             lines.append(f"  mc.{k} = {v:.4g}" if isinstance(v, (int, float)) else f"  mc.{k} = {v}")
         if "compiled_ideal_path" in self.paper:
@@ -262,10 +323,22 @@ class BenchResult:
         lines += ["", "Targets" + (" (quick run: not judged)" if self.quick else "") + ":"]
         for t in self.targets:
             met = "" if t["met"] is None else ("  met" if t["met"] else "  MISSED")
-            lines.append(f"  {t['description']:<52} measured {f(t['value'], 'x'):>9} (limit {t['limit']:g}){met}")
+            lines.append(f"  {t['description']}")
+            lines.append(f"      measured {measured_text(t)} (limit {limit_text(t)}){met}")
+            if t["bound"] and t["met"] is not True:
+                lines.append(f"      bound: {t['bound']}")
         for n in self.notes:
             lines.append(f"note: {n}")
         return "\n".join(lines)
+
+    def markdown_targets(self) -> str:
+        """The targets as a Markdown table: target, measured, limit, verdict, what bounds a miss."""
+        rows = ["| target | measured (this run) | limit | | what bounds it |", "|---|---|---|---|---|"]
+        for t in self.targets:
+            verdict = {True: "**met**", False: "missed", None: "not judged"}[t["met"]]
+            bound = "" if t["met"] else t["bound"].replace("|", "\\|")
+            rows.append(f"| {t['description']} | {measured_text(t)} | {limit_text(t)} | {verdict} | {bound} |")
+        return "\n".join(rows)
 
     def plot(self, path):
         import matplotlib
@@ -295,6 +368,36 @@ class BenchResult:
         plt.close(fig)
 
 
+def _fmt_s(v):
+    return f"{v * 1e3:.3g} ms" if v < 1.0 else f"{v:.3g} s"
+
+
+def measured_text(t) -> str:
+    """A target's measured value as text (``t``: an entry of :attr:`BenchResult.targets`)."""
+    v = t["value"]
+    if not (isinstance(v, (int, float)) and math.isfinite(v)):
+        return "—"
+    if t["unit"] == "x":
+        out = f"{v:.3g} ×" + (f" ({_fmt_s(t['time_s'])})" if t.get("time_s") else "")
+    elif t["unit"] == "s":
+        out = _fmt_s(v)
+    else:
+        out = f"{v:.3g}"
+    for a in t.get("also", ()):
+        if isinstance(a["value"], (int, float)) and math.isfinite(a["value"]):
+            out += f", {a['value']:.3g} × {a['versus'].split('.')[-1].split('@')[0]}"
+    return out
+
+
+def limit_text(t) -> str:
+    """A target's limit as text."""
+    lim = {"x": f"{t['limit']:g} ×", "s": _fmt_s(t["limit"]) if t["unit"] == "s" else "",
+           "exp": f"{t['limit']:g}"}[t["unit"]]
+    for a in t.get("also", ()):
+        lim += f", {a['limit']:g} ×"
+    return lim
+
+
 def _fit_exponent(d):
     ks = sorted(k for k, v in d.items() if isinstance(k, int) and math.isfinite(v) and v > 0)
     if len(ks) < 2:
@@ -302,15 +405,27 @@ def _fit_exponent(d):
     return float(np.polyfit(np.log(ks), np.log([d[k] for k in ks]), 1)[0])
 
 
-def run_bench(quick: bool = False, progress=None, fmu: bool = True) -> BenchResult:
-    """Run the benchmark suite (``quick``: a small version that only checks it runs)."""
+def run_bench(quick: bool = False, progress=None, fmu: bool = True, sections=SECTIONS) -> BenchResult:
+    """Run the benchmark suite (``quick``: a small version that only checks it runs).
+
+    Parameters
+    ----------
+    quick : bool — small sizes and repeats; no target is judged
+    progress : bool, optional — progress lines on stderr (default: on a terminal)
+    fmu : bool — run the compiled measurements (FMU, ctypes kernel; need gcc)
+    sections : iterable of str — the sections to run, a subset of :data:`SECTIONS`
+    """
     import platform
 
-    from pdnn_circuit.core.baselines import solve_daqp, solve_osqp, solve_slsqp
-    from pdnn_circuit.loop.mpc import MPCConfig
-    from pdnn_circuit.loop.examples import mpc_example
-    from pdnn_circuit.circuit.solve import solve
+    from pdnn_circuit.core.baselines import solve_daqp
 
+    if isinstance(sections, str):
+        sections = (sections,)
+    sections = tuple(sections)
+    bad = [x for x in sections if x not in SECTIONS]
+    if bad or not sections:
+        raise ValueError(f"sections: expected some of {', '.join(SECTIONS)}, got {', '.join(bad) or 'none'}")
+    sections = tuple(x for x in SECTIONS if x in sections)
     show = sys.stderr.isatty() if progress is None else progress
 
     def say(msg):
@@ -319,7 +434,7 @@ def run_bench(quick: bool = False, progress=None, fmu: bool = True) -> BenchResu
             sys.stderr.flush()
 
     res = BenchResult(quick=quick, machine={"python": platform.python_version(), "cpu_count": os.cpu_count(),
-                                            "platform": platform.platform()})
+                                            "platform": platform.platform()}, sections=sections)
     tmp = tempfile.mkdtemp(prefix="pdnn_bench_")
     repeat = 3 if quick else 7
     probs = paper_states(2 if quick else 6)
@@ -339,6 +454,24 @@ def run_bench(quick: bool = False, progress=None, fmu: bool = True) -> BenchResu
         u = u[0] if isinstance(u, tuple) else getattr(u, "u", u)
         return np.max(np.abs(np.asarray(u) - ref[i])) <= 1e-5
 
+    if "paper" in sections:
+        _paper_section(res, qps, per_qp, close, say, tmp, quick, repeat, fmu)
+    if "scaling" in sections:
+        _scaling_section(res, say, quick, repeat, fmu, tmp)
+    if "loop" in sections:
+        if fmu:
+            _loop_section(res, say, quick)
+        else:
+            res.bounds["loop_n20_40s"] = "not run (--no-fmu)"
+    if "mc" in sections:
+        _mc_section(res, qps, say, quick, fmu)
+    return res.evaluate()
+
+
+def _paper_section(res, qps, per_qp, close, say, tmp, quick, repeat, fmu):
+    from pdnn_circuit.core.baselines import solve_daqp, solve_osqp, solve_slsqp
+    from pdnn_circuit.circuit.solve import solve
+
     say("paper QP: digital solvers")
     res.paper["daqp"] = per_qp(solve_daqp, check=lambda i, r: close(i, r.u))
     res.paper["osqp_cold"] = per_qp(lambda q: solve_osqp(q, eps=1e-8), check=lambda i, r: close(i, r.u))
@@ -347,6 +480,16 @@ def run_bench(quick: bool = False, progress=None, fmu: bool = True) -> BenchResu
     res.paper["slsqp"] = per_qp(solve_slsqp, check=lambda i, r: close(i, r.u))
     say("paper QP: Python emulator")
     res.paper["emulator_ideal"] = per_qp(lambda q: solve(q, check=False), check=lambda i, r: close(i, r.u))
+    sols = [solve(q, check=False) for q in qps]
+    probes = statistics.median(s.steps for s in sols)
+    expms = statistics.median(s.extra.get("expms", 0) for s in sols)
+    res.paper["emulator_ideal_probes"] = probes
+    res.paper["emulator_ideal_expms"] = expms
+    prof = _profile(lambda: [solve(q, check=False) for q in qps])
+    res.bounds["emulator_ideal_vs_slsqp"] = (
+        f"exact piecewise-linear integration in numpy: per QP {probes:.0f} propagator probes and {expms:.0f} "
+        f"matrix exponentials (one per limiter region): {res.paper['emulator_ideal'] / max(probes, 1) * 1e6:.0f} µs "
+        f"per probe, the regions' exponentials included — numpy calls on 31-vectors; profile: {prof}")
     typ_qs = qps[:1] if quick else qps[:2]
     res.paper["emulator_typical"] = statistics.median(
         _median_time(lambda: solve(q, circuit="typical", check=False), 1)[0] for q in typ_qs)
@@ -356,41 +499,71 @@ def run_bench(quick: bool = False, progress=None, fmu: bool = True) -> BenchResu
     res.paper["osqp_warm_seq"], outs = sequence_time(seq_warm.solve, qps, rounds)
     if not all(close(i, u) for i, u in enumerate(outs)):
         res.notes.append("osqp_warm_seq did not meet tolerance")
-    if fmu:
-        say("paper QP: compiled circuit (FMU, one doStep per QP)")
-        for circ in ("ideal", "typical"):
-            inst, run, export_s = fmu_runner(qps[0], circ, tmp)
+    if not fmu:
+        for name in ("compiled_ideal_vs_osqp_warm", "compiled_typical_vs_slsqp"):
+            res.bounds[name] = "not run (--no-fmu)"
+        return
+    profiles = {}
+    say("paper QP: compiled circuit (FMU, one doStep per QP)")
+    for circ in ("ideal", "typical"):
+        inst, run, export_s = fmu_runner(qps[0], circ, tmp)
+        try:
+            res.paper[f"fmu_{circ}"], outs = sequence_time(run, qps, rounds)
+            res.paper[f"fmu_{circ}_export_s"] = export_s
+            if circ == "ideal" and not all(s and close(i, u) for i, (u, s) in enumerate(outs)):
+                res.notes.append("fmu_ideal did not meet tolerance")
+            profiles[f"fmu_{circ}"] = _profile(lambda: [run(q) for q in qps])
+        finally:
+            inst.close()
+    say("paper QP: compiled circuit (ctypes kernel)")
+    for circ in ("ideal", "typical"):
+        for cold in (False, True):
+            ker, run, build_s = kernel_runner(qps[0], circ, cold=cold)
+            name = f"kernel_{circ}" + ("_cold" if cold else "")
             try:
-                res.paper[f"fmu_{circ}"], outs = sequence_time(run, qps, rounds)
-                res.paper[f"fmu_{circ}_export_s"] = export_s
+                res.paper[name], outs = sequence_time(run, qps, rounds if circ == "ideal" else 1)
+                res.paper[name + "_build_s"] = build_s
                 if circ == "ideal" and not all(s and close(i, u) for i, (u, s) in enumerate(outs)):
-                    res.notes.append("fmu_ideal did not meet tolerance")
+                    res.notes.append(f"{name} did not meet tolerance")
+                s0 = ker.outputs().steps
+                for q in qps:
+                    run(q)
+                res.paper[name + "_steps_per_qp"] = (ker.outputs().steps - s0) / len(qps)
+                if not cold:
+                    profiles[name] = _profile(lambda: [run(q) for q in qps])
             finally:
-                inst.close()
-        say("paper QP: compiled circuit (ctypes kernel)")
-        for circ in ("ideal", "typical"):
-            for cold in (False, True):
-                ker, run, build_s = kernel_runner(qps[0], circ, cold=cold)
-                name = f"kernel_{circ}" + ("_cold" if cold else "")
-                try:
-                    res.paper[name], outs = sequence_time(run, qps, rounds if circ == "ideal" else 1)
-                    res.paper[name + "_build_s"] = build_s
-                    if circ == "ideal" and not all(s and close(i, u) for i, (u, s) in enumerate(outs)):
-                        res.notes.append(f"{name} did not meet tolerance")
-                finally:
-                    ker.close()
-        paths = {name: res.paper[name] for name in ("fmu_ideal", "kernel_ideal") if name in res.paper}
+                ker.close()
+    for circ, target, base in (("ideal", "compiled_ideal_vs_osqp_warm", "osqp_warm_seq"),
+                               ("typical", "compiled_typical_vs_slsqp", "slsqp")):
+        paths = {name: res.paper[name] for name in (f"fmu_{circ}", f"kernel_{circ}") if name in res.paper}
         best = min(paths, key=paths.get)
-        res.paper["compiled_ideal"] = paths[best]
-        res.paper["compiled_ideal_path"] = best
-        res.notes.append(f"compiled circuit targets use {best} (fastest compiled path; QPs in sequence, each "
-                         "warm from the previous QP's solution); OSQP warm on the same sequence: "
-                         f"{res.paper['osqp_warm_seq'] * 1e3:.3g} ms")
+        res.paper[f"compiled_{circ}"] = paths[best]
+        res.paper[f"compiled_{circ}_path"] = best
+        steps = res.paper.get(f"kernel_{circ}_steps_per_qp", float("nan"))
+        per_step = res.paper[f"kernel_{circ}"] / steps if steps else float("nan")
+        res.bounds[target] = (
+            f"{best} {res.paper[best] * 1e3:.3g} ms vs {base} {res.paper[base] * 1e3:.3g} ms; the C core takes "
+            f"{steps:.0f} explicit steps per QP ({'DOPRI5' if circ == 'ideal' else 'IMEX'}, "
+            f"{per_step * 1e6:.2g} µs per step in the kernel) to follow the transient at its local "
+            f"tolerance; profile ({best}): {profiles.get(best, '')}"
+            + ("" if best == f"kernel_{circ}" else f"; profile (kernel_{circ}): {profiles.get(f'kernel_{circ}', '')}"))
+    res.notes.append(f"compiled circuit targets use {res.paper['compiled_ideal_path']} (ideal) and "
+                     f"{res.paper['compiled_typical_path']} (typical): the fastest compiled path, QPs in sequence, "
+                     f"each warm from the previous QP's solution; OSQP warm on the same sequence: "
+                     f"{res.paper['osqp_warm_seq'] * 1e3:.3g} ms")
+
+
+def _scaling_section(res, say, quick, repeat, fmu, tmp):
+    from pdnn_circuit.core.baselines import solve_daqp, solve_osqp, solve_slsqp
+    from pdnn_circuit.loop.mpc import MPCConfig
+    from pdnn_circuit.loop.examples import mpc_example
+    from pdnn_circuit.circuit.solve import solve
 
     sizes = [(3, 2), (5, 3)] if quick else [(3, 2), (5, 3), (8, 4), (10, 5), (15, 8), (20, 10), (30, 30)]
     fmu_k_max = 48 if quick else 72  # the FMU's ξ tables compile in minutes beyond (k = 138: ~1 min)
     for fam in ("osqp_cold", "daqp", "slsqp", "emulator_ideal") + (("fmu_ideal", "kernel_ideal") if fmu else ()):
         res.scaling[fam] = {}
+    why = {}
     for N, Nu in sizes:
         q = mpc_example("paper-circle", MPCConfig(N=N, Nu=Nu)).qp
         k = q.to_lvi().k
@@ -410,11 +583,14 @@ def run_bench(quick: bool = False, progress=None, fmu: bool = True) -> BenchResu
             try:
                 t, (u, settled) = _median_time(lambda: run(q), repeat)
                 res.scaling["kernel_ideal"][k] = t if settled else float("nan")
+                if not settled:
+                    why[k] = "not settled within 0.1 s of circuit time"
             finally:
                 ker.close()
         except RuntimeError as exc:
             res.scaling["kernel_ideal"][k] = float("nan")
-            res.notes.append(f"kernel at k = {k}: {str(exc)[:200]}")
+            why[k] = str(exc)[:200]
+            res.notes.append(f"kernel at k = {k}: {why[k]}")
         if k > fmu_k_max:
             continue
         try:
@@ -432,30 +608,102 @@ def run_bench(quick: bool = False, progress=None, fmu: bool = True) -> BenchResu
         finally:
             inst.close()
     res.scaling["exponents"] = {fam: _fit_exponent(d) for fam, d in res.scaling.items() if fam != "exponents"}
+    # the exponent over the whole range only when every size settled
+    res.scaling["exponents_full"] = {
+        fam: (res.scaling["exponents"][fam] if all(math.isfinite(v) for v in d.values()) else float("nan"))
+        for fam, d in res.scaling.items() if fam not in ("exponents", "exponents_full")}
+    if not fmu:
+        for name in ("k360_compiled", "k_exponent"):
+            res.bounds[name] = "not run (--no-fmu)"
+        return
+    kd = res.scaling["kernel_ideal"]
+    ks = sorted(kd)
+    settled = [k for k in ks if math.isfinite(kd[k])]
+    failed = [k for k in ks if not math.isfinite(kd[k])]
+    kmax = ks[-1]
+    if kmax in why:
+        res.bounds["k360_compiled"] = (f"does not settle at k = {kmax}: {why[kmax]} — explicit steps are "
+                                       "stability-bound (the LVI's fastest rate grows with ‖M‖₂)")
+    elif math.isfinite(kd.get(kmax, float("nan"))):
+        res.bounds["k360_compiled"] = (f"kernel {kd[kmax] * 1e3:.3g} ms vs OSQP cold "
+                                       f"{res.scaling['osqp_cold'][kmax] * 1e3:.3g} ms at k = {kmax}")
+    if failed:
+        ex = res.scaling["exponents"].get("kernel_ideal", float("nan"))
+        res.bounds["k_exponent"] = (f"does not settle at k = {', '.join(map(str, failed))}; over the settled "
+                                    f"k = {', '.join(map(str, settled))} the exponent is {ex:.3g}")
+    else:
+        res.bounds["k_exponent"] = "fitted over k = " + ", ".join(map(str, ks))
 
-    if fmu:
-        from pdnn_circuit.loop.cosim import run_closed_loop
-        from pdnn_circuit.loop.backends.fmu import FMUBackend
-        from pdnn_circuit.loop.mpc import PAPER_CIRCLE, build_qp
-        from pdnn_circuit.loop.trajectory import Circle
 
-        dur = 4.0 if quick else 40.0
-        say(f"closed loop: {dur:g} s of the circle through the FMU")
-        backend = FMUBackend("ideal")
+def _loop_section(res, say, quick):
+    from pdnn_circuit.loop.cosim import run_closed_loop
+    from pdnn_circuit.loop.backends.fmu import FMUBackend
+    from pdnn_circuit.loop.mpc import PAPER_CIRCLE, MPCConfig, build_qp
+    from pdnn_circuit.loop.trajectory import Circle
+
+    dur = 4.0 if quick else 40.0
+    say(f"closed loop: {dur:g} s of the circle through the FMU (N = 3)")
+    backend = FMUBackend("ideal")
+    try:
+        t0 = time.perf_counter()
+        backend.instance(build_qp(np.zeros(3), np.zeros(2), 0.5, 0.25, PAPER_CIRCLE).qp.to_lvi())
+        res.loop["export_s"] = time.perf_counter() - t0  # one-time build, not part of the loop
+        r = run_closed_loop(Circle(), duration=dur, pose0=(2.3, -0.2, 1.5), backend=backend)
+    finally:
+        backend.close()
+    res.loop["wall_s"] = r.wall_time
+    res.loop["simulated_s"] = dur
+    res.loop["wall_40s"] = r.wall_time * 40.0 / dur
+    res.loop["wall_per_sample_s"] = r.summary()["wall_per_step_s"]
+    res.loop["faster_than_real_time"] = dur / r.wall_time
+    res.loop["failed_steps"] = r.failed_steps
+
+    # N = 20, N_u = 10 (k = 180): first one QP of the loop through the compiled core with a step
+    # budget — a board that cannot settle one sample would spend minutes failing 400
+    cfg = MPCConfig(N=20, Nu=10)
+    q20 = build_qp(np.array([0.25, -0.2, 0.05]), np.zeros(2), 0.5, 0.25, cfg).qp
+    k20 = q20.to_lvi().k
+    say(f"closed loop: N = 20, Nu = 10 (k = {k20}), probe of one QP through the compiled core")
+    why = None
+    try:
+        ker, run, _ = kernel_runner(q20, "ideal", cold=True, max_steps=20_000)
         try:
-            t0 = time.perf_counter()
-            backend.instance(build_qp(np.zeros(3), np.zeros(2), 0.5, 0.25, PAPER_CIRCLE).qp.to_lvi())
-            res.loop["export_s"] = time.perf_counter() - t0  # one-time build, not part of the loop
-            r = run_closed_loop(Circle(), duration=dur, pose0=(2.3, -0.2, 1.5), backend=backend)
+            t_probe, (_, settled) = _median_time(lambda: run(q20), 1)
+            res.loop["n20_probe_qp_s"] = t_probe
+            if not settled:
+                why = "one QP does not settle within 0.1 s of circuit time"
         finally:
-            backend.close()
-        res.loop["wall_s"] = r.wall_time
-        res.loop["simulated_s"] = dur
-        res.loop["wall_40s"] = r.wall_time * 40.0 / dur
-        res.loop["wall_per_sample_s"] = r.summary()["wall_per_step_s"]
-        res.loop["faster_than_real_time"] = dur / r.wall_time
-        res.loop["failed_steps"] = r.failed_steps
+            ker.close()
+    except RuntimeError as exc:
+        why = f"one QP of the loop does not settle: {str(exc)[:160]}"
+    if why:
+        res.loop["n20_wall_40s"] = float("nan")
+        res.bounds["loop_n20_40s"] = (f"not run: {why} (k = {k20}; explicit steps of the compiled core are "
+                                      "stability-bound)")
+        return
+    say(f"closed loop: {dur:g} s of the circle through the FMU (N = 20, Nu = 10)")
+    backend = FMUBackend("ideal")
+    try:
+        t0 = time.perf_counter()
+        backend.instance(build_qp(np.zeros(3), np.zeros(2), 0.5, 0.25, cfg).qp.to_lvi())
+        res.loop["n20_export_s"] = time.perf_counter() - t0
+        holder = {}
 
+        def go():
+            holder["r"] = run_closed_loop(Circle(), duration=dur, config=cfg, pose0=(2.3, -0.2, 1.5),
+                                          backend=backend)
+        prof = _profile(go)  # the loop's wall time is the loop's own clock (profiled: an upper bound)
+        r = holder["r"]
+    finally:
+        backend.close()
+    res.loop["n20_wall_s"] = r.wall_time
+    res.loop["n20_wall_40s"] = r.wall_time * 40.0 / dur
+    res.loop["n20_failed_steps"] = r.failed_steps
+    res.bounds["loop_n20_40s"] = (f"{r.wall_time / max(r.steps, 1) * 1e3:.3g} ms per sample ({r.failed_steps} "
+                                  f"failed), measured under cProfile; profile: {prof}")
+
+
+def _mc_section(res, qps, say, quick, fmu):
     from pdnn_circuit.studies.montecarlo import monte_carlo
 
     n_emu = 10 if quick else 50
@@ -470,22 +718,41 @@ def run_bench(quick: bool = False, progress=None, fmu: bool = True) -> BenchResu
     res.mc["settled_fraction"] = res.mc["emulator_settled_fraction"]
     res.mc["wall_1000"] = res.mc["emulator_wall_1000"]
     res.mc["engine"] = "emulator"
-    if fmu:
-        n_mc = 20 if quick else 1000
-        say(f"Monte Carlo: {n_mc} typical boards, compiled kernel")
-        monte_carlo(qps[0], circuit="typical", samples=2, seed=0, engine="kernel", progress=False)  # build once
-        t0 = time.perf_counter()
-        mk = monte_carlo(qps[0], circuit="typical", samples=n_mc, seed=0, chunk=min(250, n_mc), progress=False,
-                         engine="kernel")
-        wall = time.perf_counter() - t0
-        res.mc["kernel_samples"] = n_mc
-        res.mc["kernel_wall_s"] = wall
-        res.mc["kernel_wall_1000"] = wall * 1000.0 / n_mc
-        res.mc["kernel_settled_fraction"] = float(np.mean(mk.settled))
-        n_cmp = min(n_emu, n_mc)
-        res.mc["kernel_vs_emulator_max_abs_du"] = float(np.max(np.abs(mk.u[:n_cmp] - mc.u[:n_cmp])))
-        if res.mc["kernel_wall_1000"] < res.mc["wall_1000"]:
-            res.mc["wall_1000"] = res.mc["kernel_wall_1000"]
-            res.mc["settled_fraction"] = res.mc["kernel_settled_fraction"]
-            res.mc["engine"] = "kernel"
-    return res.evaluate()
+    if not fmu:
+        res.bounds["mc_1000_wall"] = "the Python emulator only (--no-fmu)"
+        return
+    n_mc = 20 if quick else 1000
+    say(f"Monte Carlo: {n_mc} typical boards, compiled kernel")
+    monte_carlo(qps[0], circuit="typical", samples=2, seed=0, engine="kernel", progress=False)  # build once
+    t0 = time.perf_counter()
+    mk = monte_carlo(qps[0], circuit="typical", samples=n_mc, seed=0, chunk=min(250, n_mc), progress=False,
+                     engine="kernel")
+    wall = time.perf_counter() - t0
+    res.mc["kernel_samples"] = n_mc
+    res.mc["kernel_wall_s"] = wall
+    res.mc["kernel_wall_1000"] = wall * 1000.0 / n_mc
+    res.mc["kernel_settled_fraction"] = float(np.mean(mk.settled))
+    n_cmp = min(n_emu, n_mc)
+    res.mc["kernel_vs_emulator_max_abs_du"] = float(np.max(np.abs(mk.u[:n_cmp] - mc.u[:n_cmp])))
+    if res.mc["kernel_wall_1000"] < res.mc["wall_1000"]:
+        res.mc["wall_1000"] = res.mc["kernel_wall_1000"]
+        res.mc["settled_fraction"] = res.mc["kernel_settled_fraction"]
+        res.mc["engine"] = "kernel"
+    # where the time goes: the C batch (its CPU time, all threads) against the run's
+    from pdnn_circuit.circuit.emulator import prepare
+    from pdnn_circuit.native.kernel import run_boards
+
+    n_probe = min(100, n_mc)
+    board = prepare(qps[0], "typical", seed=0, batch=n_probe)
+    tol_c = board.quiescence_tol(1e-6) * board.netlist.lvi.settle_scale
+    c0 = time.process_time()
+    _, _, steps, _, _ = run_boards(board, tol=tol_c, threads=1)
+    c_board = (time.process_time() - c0) / n_probe
+    res.mc["kernel_steps_per_board"] = float(np.mean(steps))
+    res.mc["kernel_cpu_per_board_s"] = c_board
+    threads = min(4, os.cpu_count() or 1)
+    res.mc["kernel_threads"] = threads
+    res.bounds["mc_1000_wall"] = (
+        f"the C integration: {np.mean(steps):.0f} IMEX steps per board × {c_board / np.mean(steps) * 1e6:.2g} µs "
+        f"(the board's summer, op-amp and multiplier poles are states) = {c_board * 1e3:.2g} ms CPU "
+        f"per board, {threads} threads: {1000 * c_board / threads:.2g} s of the {res.mc['kernel_wall_1000']:.2g} s")

@@ -18,7 +18,7 @@ def test_quick_benchmark_runs_and_reports_every_target(tmp_path):
     res = run_bench(quick=True, progress=False, fmu=fmu)
     d = json.loads(json.dumps(res.to_dict()))
     assert d["quick"] is True
-    assert [t["target"] for t in d["targets"]] == [t[0] for t in TARGETS]
+    assert [t["target"] for t in d["targets"]] == [t.name for t in TARGETS]
     assert all(t["met"] is None for t in d["targets"])  # a quick run judges nothing
     for key in ("daqp", "osqp_cold", "osqp_warm", "slsqp", "emulator_ideal", "emulator_typical"):
         assert math.isfinite(d["paper"][key]) and d["paper"][key] > 0, key
