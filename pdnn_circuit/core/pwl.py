@@ -68,14 +68,15 @@ class PwlRun(OdeRun):
 class _Region:
     """One limiter pattern: its affine field and its propagator ladder."""
 
-    def __init__(self, lvi: LVI, IpMT, pattern, h0_floor, d_scale=1.0):
+    def __init__(self, lvi: LVI, IpMT, pattern, h0_floor, d_scale=1.0, ImM=None):
         k = lvi.k
         M, p = lvi.M, lvi.p
+        ImM = np.eye(k) - M if ImM is None else ImM
         pas = pattern == 0
         b = np.where(pattern < 0, lvi.lo, np.where(pattern > 0, lvi.hi, 0.0))
         b = np.where(pas, 0.0, b)
         inner = -np.eye(k)
-        inner[pas] += (np.eye(k) - M)[pas]
+        inner[pas] += ImM[pas]
         self.J = IpMT @ inner
         self.c = IpMT @ np.where(pas, -p, b)
         self.pattern = pattern
@@ -98,6 +99,7 @@ class _Region:
         Z[:k, k] = self.J @ self.d_eq + self.c
         self.Z = Z
         self.ladder = []
+        self.views = []  # (A, a) views of the ladder (the integrator's step)
         self.lb = self.ub = None  # the limiter inputs' band in which the pattern holds (set by the integrator)
 
     def P(self, j):
@@ -208,7 +210,7 @@ def integrate_pwl(lvi: LVI, d0, *, t_end: float, settle_tol: float, weights=None
         if key in cache:
             cache.move_to_end(key)
             return cache[key]
-        r = _Region(lvi, IpMT, pat, h0_floor=1e-300, d_scale=scale)
+        r = _Region(lvi, IpMT, pat, h0_floor=1e-300, d_scale=scale, ImM=ImM)
         # the band of classify(·, pat): passing [lo − δ, hi + δ], clipped low (−∞, lo + δ],
         # clipped high [hi − δ, ∞)
         r.lb = np.where(pat == 0, lo_ - delta, np.where(pat < 0, -np.inf, hi_ - delta))
@@ -219,19 +221,24 @@ def integrate_pwl(lvi: LVI, d0, *, t_end: float, settle_tol: float, weights=None
             cache.popitem(last=False)
         return r
 
+    any_of, max_of = np.logical_or.reduce, np.maximum.reduce  # the ufuncs behind .any(), .max()
+
     def step(r, j, x):
-        lad = r.ladder
-        E = lad[j] if j < len(lad) else r.P(j)
-        return r.d_eq + (E[:k, :k] @ (x - r.d_eq) + E[:k, k])
+        views = r.views
+        while len(views) <= j:  # (A, a) of the ladder's d ↦ A d + a, as views
+            E = r.P(len(views))
+            views.append((E[:k, :k], E[:k, k]))
+        A, a = views[j]
+        return r.d_eq + (A @ (x - r.d_eq) + a)
 
     def changed(x, r):
         # classify(x, r.pattern) != r.pattern, without building the pattern: the
         # pattern holds while every limiter input lies in its band [lb, ub]
         s = ImM @ x - p
-        return bool((s < r.lb).any() or (s > r.ub).any())
+        return bool(any_of(s < r.lb) or any_of(s > r.ub))
 
     def diverged(x):  # not finite, or beyond diverge_at (NaN fails the comparison)
-        return not (np.abs(x).max() <= diverge_at)
+        return not (max_of(np.abs(x)) <= diverge_at)
 
     wall0 = time.perf_counter()
     t = 0.0
