@@ -589,7 +589,7 @@ def _scaling_section(res, say, quick, repeat, fmu, tmp):
                 ker.close()
         except RuntimeError as exc:
             res.scaling["kernel_ideal"][k] = float("nan")
-            why[k] = str(exc)[:200]
+            why[k] = " ".join(str(exc).split())[:200]
             res.notes.append(f"kernel at k = {k}: {why[k]}")
         if k > fmu_k_max:
             continue
@@ -623,7 +623,8 @@ def _scaling_section(res, say, quick, repeat, fmu, tmp):
     kmax = ks[-1]
     if kmax in why:
         res.bounds["k360_compiled"] = (f"does not settle at k = {kmax}: {why[kmax]} — explicit steps are "
-                                       "stability-bound (the LVI's fastest rate grows with ‖M‖₂)")
+                                       "stability-bound (the LVI's fastest rate grows with ‖M‖₂)"
+                                       if "not settled" in why[kmax] else f"fails at k = {kmax}: {why[kmax]}")
     elif math.isfinite(kd.get(kmax, float("nan"))):
         res.bounds["k360_compiled"] = (f"kernel {kd[kmax] * 1e3:.3g} ms vs OSQP cold "
                                        f"{res.scaling['osqp_cold'][kmax] * 1e3:.3g} ms at k = {kmax}")
@@ -675,11 +676,12 @@ def _loop_section(res, say, quick):
         finally:
             ker.close()
     except RuntimeError as exc:
-        why = f"one QP of the loop does not settle: {str(exc)[:160]}"
+        msg = " ".join(str(exc).split())[:160]
+        why = (f"one QP of the loop does not settle: {msg}" if "not settled" in msg
+               else f"the compiled core failed on one QP of the loop: {msg}")
     if why:
         res.loop["n20_wall_40s"] = float("nan")
-        res.bounds["loop_n20_40s"] = (f"not run: {why} (k = {k20}; explicit steps of the compiled core are "
-                                      "stability-bound)")
+        res.bounds["loop_n20_40s"] = f"not run: {why} (k = {k20})"
         return
     say(f"closed loop: {dur:g} s of the circle through the FMU (N = 20, Nu = 10)")
     backend = FMUBackend("ideal")
@@ -755,4 +757,5 @@ def _mc_section(res, qps, say, quick, fmu):
     res.bounds["mc_1000_wall"] = (
         f"the C integration: {np.mean(steps):.0f} IMEX steps per board × {c_board / np.mean(steps) * 1e6:.2g} µs "
         f"(the board's summer, op-amp and multiplier poles are states) = {c_board * 1e3:.2g} ms CPU "
-        f"per board, {threads} threads: {1000 * c_board / threads:.2g} s of the {res.mc['kernel_wall_1000']:.2g} s")
+        f"per board, {threads} threads: {1000 * c_board / threads:.2g} s of the {res.mc['kernel_wall_1000']:.2g} s "
+        "(the rest: the machine's other load, the reference solve, the netlist and the draws)")
