@@ -345,6 +345,11 @@ def equilibrate(lvi, target: float = 1.0, *, iterations: int = 25) -> Equilibrat
     k = lvi.k
     if not np.isfinite(target):  # no range to fit: the problem as posed
         return Equilibrated(problem=lvi, lvi=lvi, T=np.ones(k), c=1.0, target=target, sweeps=0)
+    hit = _EQ_LAST.get("last")  # one tuple, so that threads see a consistent entry
+    if (hit is not None and hit[1] == target and hit[2] == iterations and hit[0].shape == lvi.M.shape
+            and np.array_equal(hit[0], lvi.M)):
+        # the same weights as the previous call (a closed loop's samples): the same scaling
+        return _equilibrated(lvi, hit[3].copy(), hit[4], target, hit[5])
     A = np.abs(np.asarray(lvi.M, dtype=float))
     T = np.ones(k)
     sweeps = 0
@@ -365,6 +370,20 @@ def equilibrate(lvi, target: float = 1.0, *, iterations: int = 25) -> Equilibrat
     while k and np.max(np.abs(M)) > target:  # rounding: at most an ulp or two above
         c = float(np.nextafter(c, 0.0))
         M = c * (T[:, None] * lvi.M * T[None, :])
+    c = 1.0 if M is lvi.M else float(c)
+    _EQ_LAST["last"] = (np.array(lvi.M, dtype=float, copy=True), target, iterations, T.copy(), c, sweeps)
+    return _equilibrated(lvi, T, c, target, sweeps)
+
+
+_EQ_LAST: dict = {}
+"""The last scaling :func:`equilibrate` computed, by its weights (one entry)."""
+
+
+def _equilibrated(lvi, T, c, target, sweeps):
+    """The :class:`Equilibrated` of ``lvi`` with the scaling ``(T, c)`` (as :func:`equilibrate` forms it)."""
+    from pdnn_circuit.core.lvi import LVI
+
+    M = c * (T[:, None] * lvi.M * T[None, :]) if c != 1.0 or np.any(T != 1.0) else lvi.M
     if M is lvi.M:
         return Equilibrated(problem=lvi, lvi=lvi, T=T, c=1.0, target=target, sweeps=sweeps)
     scaled = LVI(M=M, p=c * T * lvi.p, lo=lvi.lo / T, hi=lvi.hi / T, n=lvi.n)
