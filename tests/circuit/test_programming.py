@@ -151,4 +151,3 @@ def test_solve_scales_d0_and_tol_in_problem_units():
     sol = solve(qp, circuit=IDEAL_MDAC, tol=1e-6, d0=ref.d)
     assert sol.status == "solved" and sol.settle_time_lambda < 1.0
     np.testing.assert_allclose(sol.d, ref.d, atol=1e-6)
-
