@@ -62,3 +62,16 @@ __all__ = [
     "modelica_model",
     "precondition",
 ]
+
+
+def pytest_addoption(parser, pluginmanager):
+    """``pytest -p pdnn_circuit`` loads the pytest plugin :mod:`pdnn_circuit.testing.plugin`.
+
+    Registered once, under the name of its ``pytest11`` entry point, so that the installed
+    package's automatic loading and an explicit ``-p`` do not register it twice.
+    """
+    from pdnn_circuit.testing import plugin
+
+    if not pluginmanager.is_registered(plugin) and pluginmanager.get_plugin(plugin.__name__) is None:
+        pluginmanager.register(plugin, plugin.__name__)
+

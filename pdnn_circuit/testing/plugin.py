@@ -1,5 +1,5 @@
 """The pytest plugin of pdnn-circuit (entry point ``pytest11``: loaded by pytest whenever the
-package is installed; ``-p pdnn_circuit.testing.plugin`` loads it explicitly).
+package is installed; ``-p pdnn_circuit`` or ``-p pdnn_circuit.testing.plugin`` loads it explicitly).
 
 Fixtures
 --------

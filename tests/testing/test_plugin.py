@@ -64,10 +64,10 @@ def user_suite(tmp_path_factory):
 
 
 def test_a_converging_board_passes_and_an_unattainable_rate_fails_readably(user_suite):
-    r = _run(user_suite, "-p", "pdnn_circuit.testing.plugin")
+    r = _run(user_suite, "-p", "pdnn_circuit", "-k", "not scenario_board")
     out = r.stdout + r.stderr
     assert r.returncode == 1, out
-    assert "2 passed" in out and "1 failed" in out, out
+    assert "1 passed" in out and "1 failed" in out, out
     assert "test_unattainable_rate" in out and "test_converges PASSED" not in out
     # the diagnosis: the numbers, the fitted window and a hint
     assert "below rate_min = 50/λ" in out, out
@@ -82,6 +82,13 @@ def test_the_option_runs_each_scenario_test_once_per_board(user_suite):
     assert "1 failed, 1 passed" in out, out
     # the ideal run passed; the board file (relative to where pytest runs) replaced the circuit
     assert "FAILED test_board.py::test_scenario_board[board]" in out and "+ myboard" in out, out
+
+
+@pytest.mark.slow
+def test_p_pdnn_circuit_loads_the_fixtures_and_the_option(user_suite):
+    r = _run(user_suite, "-p", "pdnn_circuit", "-k", "scenario_board", "--pdnn-circuit", "ideal",
+             env={"EXPECT_BOARD": "ideal"})
+    assert r.returncode == 0 and "1 passed" in r.stdout, r.stdout + r.stderr
 
 
 @pytest.mark.slow
@@ -107,6 +114,6 @@ def test_the_entry_point_loads_the_plugin_and_tolerates_p(user_suite, tmp_path):
     (dist / "METADATA").write_text("Metadata-Version: 2.1\nName: pdnn-circuit-plugin-probe\nVersion: 0\n")
     (dist / "entry_points.txt").write_text("[pytest11]\n" + "".join(f"{k} = {v}\n" for k, v in eps.items()))
     env = {"PYTHONPATH": os.pathsep.join([REPO, str(site)])}
-    for extra in ([], ["-p", "pdnn_circuit.testing.plugin"]):
+    for extra in ([], ["-p", "pdnn_circuit.testing.plugin"], ["-p", "pdnn_circuit"]):
         r = _run(user_suite, *extra, "-k", "scenario_board", env=env)
         assert r.returncode == 0, (extra, r.stdout + r.stderr)
