@@ -80,7 +80,10 @@ def test_preconditioning_reduces_settling_time(peer, name, plain_wall):
     print(f"\n{name}: settle {plain:.4g} λ{'' if row.settle_lambda_plain else ' (not settled)'} → "
           f"{row.settle_lambda:.4g} λ (factor {plain / row.settle_lambda:.3g}); peak |net| "
           f"{row.peak_net_plain:.3g} → {row.peak_net:.3g}")
-    assert row.settle_lambda < plain
+    if row.settle_lambda_plain is not None:
+        assert row.settle_lambda < row.settle_lambda_plain
+    else:  # the plain circuit did not settle in its wall budget (where it got to depends on the machine's load)
+        assert row.settle_lambda is not None
     assert row.peak_net <= row.peak_net_plain
 
 
