@@ -29,7 +29,7 @@ from pdnn_circuit.core.solution import Solution
 
 __all__ = ["pdnn_rhs", "ideal_transient", "stiffness", "local_error_tol", "rounding_bound", "min_tol", "check_tol",
            "check_positive", "empty_solution", "finish_solution", "DEFAULT_LAMBDA", "DEFAULT_TOL",
-           "DEFAULT_T_MAX_LAMBDA", "METHODS", "AUTO_PWL_MAX_K", "ERR_FACTOR", "STIFFNESS_ITERATIONS",
+           "DEFAULT_T_MAX_LAMBDA", "METHODS", "AUTO_PWL_MAX_K", "ERR_FACTOR", "STIFF_ERR_FACTOR", "STIFFNESS_ITERATIONS",
            "STIFFNESS_MARGIN", "TOL_ULPS"]
 
 METHODS = ("dopri5", "pwl", "auto")
@@ -60,6 +60,12 @@ error-controlled explicit method wanders by about its local tolerance per step; 
 noise must stay well below ``tol`` or quiescence is never observed (measured on the
 paper QP: rtol = atol = tol stalls for 2·10⁴ steps, 0.01·tol settles in ~100)."""
 
+
+STIFF_ERR_FACTOR = 0.01
+"""Local error tolerance of the compiled stiff integrator (RODAS4), relative to the settling
+tolerance. Unlike :data:`ERR_FACTOR` it is not divided by the stiffness: an L-stable step
+damps the fast modes to their equilibrium at any step size, so the state does not wander
+along them and the step follows the slow modes only."""
 
 STIFFNESS_ITERATIONS = 20
 """Power iterations behind :func:`stiffness`."""

@@ -33,7 +33,8 @@ import numpy as np
 __all__ = ["OdeRun", "integrate", "SplitODE", "DP_A", "DP_E", "ARK_GAMMA", "ARK_AE", "ARK_AI", "ARK_B", "ARK_E",
            "ARK_C", "STEP_SAFETY", "STEP_MAX_FACTOR", "STEP_MIN_FACTOR", "STEP_REJECT_MIN_FACTOR", "STEP_EXPONENT",
            "H0_FRACTION", "H0_NORM_FLOOR", "H0_DEFAULT", "H0_MAX", "T_END_RTOL", "H_UNDERFLOW", "ERR_NONFINITE",
-           "DIVERGE_AT"]
+           "DIVERGE_AT", "ROS_GAMMA", "ROS_A", "ROS_C", "ROS_M", "ROS_E", "ROS_STEP_EXPONENT", "STIFF_FD_STEP", "STIFF_HOLD",
+           "STIFF_MAX_STATES", "STIFF_AUTO_STIFFNESS", "INTEGRATORS", "rosenbrock_step"]
 
 # Dormand-Prince 5(4) tableau (Hairer, Nørsett & Wanner, Table 5.2).
 _C = np.array([0.0, 1 / 5, 3 / 10, 4 / 5, 8 / 9, 1.0, 1.0])
@@ -92,6 +93,55 @@ ARK_C = np.array([0.0, 41 / 100, 2935347310677 / 11292855782101, 1426016391358 /
 _AE_ROWS = [np.array(a, dtype=float) for a in ARK_AE]
 _AI_ROWS = [np.array(a, dtype=float) for a in ARK_AI]
 
+# RODAS4 (Hairer & Wanner, *Solving ODEs II*, 2nd ed., §IV.7, the coefficients of their
+# code RODAS), in the transformed form of Rosenbrock methods: for an autonomous ODE
+# ``ẏ = f(y)`` with Jacobian ``J``, stage ``s`` solves
+# ``(I/(h·ROS_GAMMA) − J)·K_s = f(y + Σ_j ROS_A[s][j]·K_j) + Σ_j ROS_C[s][j]/h·K_j``
+# (``j < s``), and ``y_new = y + Σ ROS_M[s]·K_s``, error ``Σ ROS_E[s]·K_s`` (= ``K_6``).
+# Order 4 with an embedded order 3, L-stable and stiffly accurate: the stiff modes are damped
+# to their equilibrium in one step at any step size, so the step follows the slow modes
+# only. The compiled circuit core's stiff integrator (``pdnn_circuit/native/stiff.c``)
+# reads these tables through ``pdnn_constants.h``.
+ROS_GAMMA = 0.25
+ROS_A = [
+    [],
+    [1.544],
+    [0.9466785280815826, 0.2557011698983284],
+    [3.314825187068521, 2.896124015972201, 0.9986419139977817],
+    [1.221224509226641, 6.019134481288629, 12.53708332932087, -0.687886036105895],
+    [1.221224509226641, 6.019134481288629, 12.53708332932087, -0.687886036105895, 1.0],
+]
+ROS_C = [
+    [],
+    [-5.6688],
+    [-2.430093356833875, -0.2063599157091915],
+    [-0.1073529058151375, -9.594562251023355, -20.47028614809616],
+    [7.496443313967647, -10.24680431464352, -33.99990352819905, 11.7089089320616],
+    [8.083246795921522, -7.981132988064893, -31.52159432874371, 16.31930543123136, -6.058818238834054],
+]
+ROS_M = np.array([1.221224509226641, 6.019134481288629, 12.53708332932087, -0.687886036105895, 1.0, 1.0])
+ROS_E = np.array([0.0, 0.0, 0.0, 0.0, 0.0, 1.0])
+ROS_STEP_EXPONENT = -0.25
+"""``-1/(q + 1)`` with ``q = 3``, the order of RODAS4's embedded solution."""
+STIFF_FD_STEP = 1.4901161193847656e-08
+"""Forward-difference increment of the stiff integrator's Jacobian, relative to
+``max(|y_j|, κ)`` (``√ε``, ε the double's machine epsilon)."""
+STIFF_HOLD = 2.0
+"""The stiff integrator keeps its step (and its factorisation) while the controller would
+grow it by no more than this factor: one factorisation per doubling instead of one per step."""
+STIFF_MAX_STATES = 1600
+"""Largest number of states the compiled stiff integrator takes (its dense ``n × n``
+factorisation: 20 MB of work arrays and about ``n³/3`` multiply-adds per factorisation)."""
+STIFF_AUTO_STIFFNESS = 200.0
+"""``integrator = auto`` takes the stiff integrator when the stiffness bound
+``σ(1 + σ)`` (:func:`pdnn_circuit.core.ideal.stiffness`, per λ) exceeds this: the explicit
+step is then held to ``h ≲ 3.3/σ(1 + σ)`` by stability, not by accuracy."""
+INTEGRATORS = ("auto", "explicit", "stiff")
+"""The compiled core's integrator choices (its parameter ``integrator`` is the index):
+``auto`` — stiff where :data:`STIFF_AUTO_STIFFNESS` says so and the board fits
+(:data:`STIFF_MAX_STATES`, no per-product multiplier lags), else explicit; ``explicit`` —
+DOPRI5, or ARK5(4)8L[2]SA with lags; ``stiff`` — RODAS4."""
+
 # The step-size controller and the first-step estimate of :func:`integrate`. The compiled
 # circuit core (``pdnn_circuit/native/model.c``) uses the same numbers through the generated
 # header ``pdnn_constants.h`` (:mod:`pdnn_circuit.native.constants`), as it uses the tableaus
@@ -148,6 +198,21 @@ def _dopri5_step(fun, y, f, h):
         ys = y + h * _combine(_A_ROWS[s], K)
         K.append(fun(ys))
     return ys, K[6], h * _combine(DP_E, K), 6  # stage 7 is the 5th-order solution (FSAL)
+
+
+def rosenbrock_step(fun, jac_solve, y, f, h):
+    """One RODAS4 step of ``ẏ = fun(y)`` from ``y`` with ``f = fun(y)``.
+
+    ``jac_solve(b)`` solves ``(I/(h·ROS_GAMMA) − J)·x = b`` (``J``: the Jacobian at or near
+    ``y``; the caller factorises it). Returns ``(y_new, error vector)``."""
+    K = []
+    for s in range(6):
+        Y = y if s == 0 else y + _combine(ROS_A[s], K)
+        F = f if s == 0 else fun(Y)
+        if s:
+            F = F + _combine([c / h for c in ROS_C[s]], K)
+        K.append(jac_solve(F))
+    return y + _combine(ROS_M, K), _combine(ROS_E, K)
 
 
 def _ark_step(split, y, parts, h):

@@ -41,7 +41,7 @@ from pdnn_circuit.circuit import emulator, netlist, realization, spec
 from pdnn_circuit.core import ideal, ode
 from pdnn_circuit.native import header
 
-__all__ = ["HEADER_NAME", "Constant", "SCALARS", "TABLES", "FMI_VARIABLES", "KERNEL_OUTPUTS", "constants_header",
+__all__ = ["HEADER_NAME", "Constant", "SCALARS", "TABLES", "STIFF_TABLES", "FMI_VARIABLES", "KERNEL_OUTPUTS", "constants_header",
            "shared_values"]
 
 HEADER_NAME = "pdnn_constants.h"
@@ -100,6 +100,14 @@ SCALARS = (
     Constant("PDNN_ERR_NONFINITE", ode, "ERR_NONFINITE", "error norm of a step whose error is not finite"),
     Constant("PDNN_DIVERGE_AT", ode, "DIVERGE_AT", "a state entry beyond this magnitude (V) is divergence"),
     Constant("PDNN_ARK_GAMMA", ode, "ARK_GAMMA", "ARK5(4)8L[2]SA: the diagonal of the implicit table"),
+    Constant("PDNN_ROS_GAMMA", ode, "ROS_GAMMA", "RODAS4: the diagonal gamma"),
+    Constant("PDNN_ROS_STEP_EXPONENT", ode, "ROS_STEP_EXPONENT", "RODAS4 step-size controller: -1/(3 + 1)"),
+    Constant("PDNN_STIFF_FD_STEP", ode, "STIFF_FD_STEP", "stiff Jacobian: forward-difference increment / max(|y|, kappa)"),
+    Constant("PDNN_STIFF_HOLD", ode, "STIFF_HOLD", "stiff integrator: keep the step while it would grow by <= this"),
+    Constant("PDNN_STIFF_MAX_STATES", ode, "STIFF_MAX_STATES", "the stiff integrator takes at most this many states"),
+    Constant("PDNN_STIFF_AUTO_STIFFNESS", ode, "STIFF_AUTO_STIFFNESS",
+             "integrator auto: stiff above this stiffness bound (per lambda)"),
+    Constant("PDNN_STIFF_ERR_FACTOR", ideal, "STIFF_ERR_FACTOR", "stiff integrator: local error tolerance / tol"),
     Constant("PDNN_MUL_MAX_BITS", spec, "MAX_BITS", "largest finite mul_bits (weight resolution, bits)"),
 )
 """The scalar constants, in the order of the header."""
@@ -113,6 +121,14 @@ TABLES = (
     Constant("PDNN_ARK_E", ode, "ARK_E", "ARK5(4)8L[2]SA: error weights b - b_hat"),
 )
 """The tables (Butcher tableaus), rendered inside ``#ifdef PDNN_MODEL_TABLES`` (``model.c``)."""
+
+STIFF_TABLES = (
+    Constant("PDNN_ROS_A", ode, "ROS_A", "RODAS4: stage arguments y + sum_j a_sj K_j"),
+    Constant("PDNN_ROS_C", ode, "ROS_C", "RODAS4: stage right-hand sides f + sum_j c_sj / h K_j"),
+    Constant("PDNN_ROS_M", ode, "ROS_M", "RODAS4: y_new = y + sum_s m_s K_s"),
+    Constant("PDNN_ROS_E", ode, "ROS_E", "RODAS4: error estimate sum_s e_s K_s"),
+)
+"""The stiff integrator's tables, rendered inside ``#ifdef PDNN_STIFF_TABLES`` (``stiff.c``)."""
 
 
 FMI_VARIABLES = (("M", "kk"), ("p", "k"), ("lo", "k"), ("hi", "k"), ("d", "k"), ("residual", 1),
@@ -256,6 +272,21 @@ static inline double pdnn_step_grow(double err)
     return fmin(PDNN_STEP_MAX_FACTOR, fmax(PDNN_STEP_MIN_FACTOR, fac));
 }
 
+/* the stiff integrator's (RODAS4) step factors after an accepted (err <= 1) or rejected step:
+ * the same controller with the exponent of its order-3 embedding */
+static inline double pdnn_stiff_grow(double err)
+{
+    double fac = err > 0 ? PDNN_STEP_SAFETY * pow(err, PDNN_ROS_STEP_EXPONENT) : PDNN_STEP_MAX_FACTOR;
+    return fmin(PDNN_STEP_MAX_FACTOR, fmax(PDNN_STEP_MIN_FACTOR, fac));
+}
+static inline double pdnn_stiff_shrink(double err)
+{
+    return fmax(PDNN_STEP_REJECT_MIN_FACTOR, PDNN_STEP_SAFETY * pow(err, PDNN_ROS_STEP_EXPONENT));
+}
+
+/* relative local error tolerance of the stiff integrator (pdnn_circuit.core.ideal.STIFF_ERR_FACTOR) */
+static inline double pdnn_stiff_error_tol(double tol) { return PDNN_STIFF_ERR_FACTOR * tol; }
+
 /* step factor after a rejected step of error norm err > 1 (pdnn_circuit.core.ode.integrate) */
 static inline double pdnn_step_shrink(double err)
 {
@@ -302,12 +333,15 @@ def constants_header() -> str:
     out.append("/* numpy.pi: pi of the summer poles */")
     out.append(f"#define PDNN_PI {_c_double(np.pi)}")
     out.append("")
-    for c in TABLES:  # the sizes of the tables, for loops and buffers
+    for c in TABLES + STIFF_TABLES:  # the sizes of the tables, for loops and buffers
         rows = _rows(c.value)
         if _is_vector(c.value):
             out.append(f"#define {c.c_name}_LEN {len(rows[0])} /* {c.owner}: number of weights */")
     out.append(f"#define PDNN_DP_STAGES {len(ode.DP_A)} /* pdnn_circuit.core.ode.DP_A: stages of DOPRI5 */")
     out.append(f"#define PDNN_ARK_STAGES {len(ode.ARK_AE)} /* pdnn_circuit.core.ode.ARK_AE: stages of ARK5(4)8L */")
+    out.append(f"#define PDNN_ROS_STAGES {len(ode.ROS_A)} /* pdnn_circuit.core.ode.ROS_A: stages of RODAS4 */")
+    out.append("/* the values of the parameter integrator (pdnn_circuit.core.ode.INTEGRATORS) */")
+    out.append(_enum("PDNN_INTEGRATOR_", ode.INTEGRATORS))
     out.append("")
     names = [p[0] for p in header.PARAMETERS]
     out.append("/* parameters, in the order of pdnn_circuit.native.header.PARAMETERS */")
@@ -356,6 +390,10 @@ def constants_header() -> str:
     for c in TABLES:
         out += _table(c)
     out.append("#endif /* PDNN_MODEL_TABLES */")
+    out.append("#ifdef PDNN_STIFF_TABLES /* the stiff integrator's tables only in stiff.c */")
+    for c in STIFF_TABLES:
+        out += _table(c)
+    out.append("#endif /* PDNN_STIFF_TABLES */")
     out.append("#endif")
     return "\n".join(out) + "\n"
 
@@ -365,7 +403,7 @@ def shared_values() -> dict:
     check that no C source repeats one as a literal."""
     vals = {c.owner: float(c.value) for c in SCALARS}
     vals["numpy.pi"] = float(np.pi)
-    for c in TABLES:
+    for c in TABLES + STIFF_TABLES:
         for i, row in enumerate(_rows(c.value)):
             for j, x in enumerate(row):
                 vals[f"{c.owner}[{i}][{j}]"] = x

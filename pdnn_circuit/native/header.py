@@ -50,6 +50,9 @@ PARAMETERS = (
     ("rail", "rail", "V", "op-amp output saturation +-rail; >= 1e30: none"),
     ("kappa", None, "V/unit", "signal scale, volts per problem unit"),
     ("tol", None, None, "settling tolerance: quiescent when ||lambda dd/dt||_2 <= tol*kappa (problem units)"),
+    ("integrator", None, None, "ODE integrator, an index without unit: 0 auto (stiff where the stiffness bound "
+     "makes explicit steps stability-bound), 1 explicit (DOPRI5; IMEX ARK5(4)8L with lags), 2 stiff (RODAS4, "
+     "dense LU)"),
 )
 DEFAULT_MAX_STEPS = 1_000_000
 """Start value of the step budget of one ``doStep`` (FMU parameter ``max_steps``)."""
@@ -76,15 +79,21 @@ def c_array(ctype, name, values) -> str:
     return f"static const {ctype} {name}[{len(items)}] = {{\n" + "\n".join(lines) + "\n};\n"
 
 
-def parameter_values(spec, kappa, tol):
+def parameter_values(spec, kappa, tol, integrator="auto"):
     """The parameter vector of the C core in :data:`PARAMETERS` order (infinite values as
-    ``±BIG``)."""
+    ``±BIG``); ``integrator`` is one of :data:`pdnn_circuit.core.ode.INTEGRATORS`."""
+    from pdnn_circuit.core.ode import INTEGRATORS
+
+    if integrator not in INTEGRATORS:
+        raise ValueError(f"integrator: {integrator!r} is not one of {', '.join(INTEGRATORS)}")
     vals = []
     for name, field, _, _ in PARAMETERS:
         if name == "kappa":
             vals.append(kappa)
         elif name == "tol":
             vals.append(tol)
+        elif name == "integrator":
+            vals.append(float(INTEGRATORS.index(integrator)))
         else:
             vals.append(getattr(spec, field))
     return [clip_big(v) for v in vals]

@@ -50,7 +50,7 @@ from pdnn_circuit.native.header import CFLAGS, model_data_header, pack_inputs, p
 __all__ = ["CircuitKernel", "KernelOutputs", "KernelLibrary", "load_kernel", "board_draws", "run_boards",
            "kernel_cache_dir", "user_cache_dir", "UnsafeCache", "CACHE_ENV"]
 
-_SOURCES = ("model.h", "model.c", "kernel_api.c")
+_SOURCES = ("model.h", "stiff.h", "model.c", "stiff.c", "kernel_api.c")
 _NATIVE_FLAGS = ("-march=native", "-ffp-contract=off")
 
 
@@ -325,7 +325,7 @@ def _build(sources: dict, flags: tuple, d: str, so: str, cc=None) -> None:
                 fh.write(text)
         out = os.path.join(tmp, "kernel.so")
         cmd = [exe, *flags, "-I", tmp, "-o", out, os.path.join(tmp, "model.c"),
-               os.path.join(tmp, "kernel_api.c"), "-lm"]
+               os.path.join(tmp, "stiff.c"), os.path.join(tmp, "kernel_api.c"), "-lm"]
         res = subprocess.run(cmd, capture_output=True, text=True)
         if res.returncode != 0 and _NATIVE_FLAGS[0] in flags:  # a compiler without -march=native
             cmd = [c for c in cmd if c not in _NATIVE_FLAGS]
@@ -350,8 +350,8 @@ def _inputs(lvi) -> np.ndarray:
     return pack_inputs(lvi)
 
 
-def _parameters(spec, kappa, tol) -> np.ndarray:
-    return np.ascontiguousarray(parameter_values(spec, kappa, tol), dtype=float)
+def _parameters(spec, kappa, tol, integrator="auto") -> np.ndarray:
+    return np.ascontiguousarray(parameter_values(spec, kappa, tol, integrator), dtype=float)
 
 
 @dataclass
@@ -392,10 +392,16 @@ class CircuitKernel:
         ``lowered.programmed(lvi).lvi`` are another problem's inputs for :meth:`program`,
         ``lowered.unscale`` maps the kernel's ``d`` back. ``tol`` is in the problem's units
         (the kernel's parameter is its equivalent on the programmed state).
+    integrator : {"auto", "explicit", "stiff"} — the ODE integrator (the FMU parameter
+        ``integrator``): ``explicit`` is DOPRI5 (IMEX ARK5(4)8L[2]SA with lags), ``stiff``
+        the L-stable Rosenbrock pair RODAS4 with a dense LU, ``auto`` stiff where the
+        stiffness bound holds explicit steps to stability
+        (:data:`pdnn_circuit.core.ode.STIFF_AUTO_STIFFNESS`) and the board fits
+        (:data:`pdnn_circuit.core.ode.STIFF_MAX_STATES` states, no per-product multiplier lags)
     """
 
     def __init__(self, qp_or_lvi, circuit="ideal", *, seed=0, tol=1e-6, kappa=None, sparse=False, lam=None,
-                 max_steps=1_000_000, board=0, programming="scaled"):
+                 max_steps=1_000_000, board=0, programming="scaled", integrator="auto"):
         from pdnn_circuit.circuit.emulator import prepare
         from pdnn_circuit.circuit.realization import realize
 
@@ -414,7 +420,9 @@ class CircuitKernel:
             raise MemoryError("pdnn_k_new: out of memory")
         self._msg = ctypes.create_string_buffer(512)
         self._xi = board_draws(real)[0].copy()
-        self._call(L.pdnn_k_set_parameters, _ptr(_parameters(self.spec, self.kappa, self.tol)), int(max_steps),
+        self.integrator = integrator
+        self._call(L.pdnn_k_set_parameters, _ptr(_parameters(self.spec, self.kappa, self.tol, integrator)),
+                   int(max_steps),
                    error=ValueError)
         L.pdnn_k_set_board(self._h, _ptr(self._xi))
         k = net.k
@@ -480,7 +488,7 @@ class CircuitKernel:
         self.close()
 
 
-def run_boards(board, *, tol=1e-6, t_max=None, max_steps=200_000, threads=None):
+def run_boards(board, *, tol=1e-6, t_max=None, max_steps=200_000, threads=None, integrator="auto"):
     """Run every board of a lowered board batch from ``d = 0`` until quiescent (or ``t_max``).
 
     Parameters
@@ -491,6 +499,7 @@ def run_boards(board, *, tol=1e-6, t_max=None, max_steps=200_000, threads=None):
     t_max : float — circuit-time budget per board, s (default 1e5 λ, as ``solve``)
     max_steps : int — ODE step budget per board
     threads : int — C calls run in parallel (ctypes releases the GIL); default: the CPU count, ≤ 4
+    integrator : {"auto", "explicit", "stiff"} — the ODE integrator (see :class:`CircuitKernel`)
 
     Returns
     -------
@@ -509,7 +518,7 @@ def run_boards(board, *, tol=1e-6, t_max=None, max_steps=200_000, threads=None):
     B, k = board.B, board.k
     t_max = DEFAULT_T_MAX_LAMBDA * spec.lam if t_max is None else float(t_max)
     xi = board_draws(real)
-    par = _parameters(spec, board.kappa, float(tol))
+    par = _parameters(spec, board.kappa, float(tol), integrator)
     inp = _inputs(board.lvi)
     d = np.empty((B, k))
     settle = np.empty(B)

@@ -11,6 +11,7 @@
 
 #define PDNN_MODEL_TABLES /* model_data.h: the tables (structure, draws, start values) too */
 #include "model.h"
+#include "stiff.h"
 
 #define K PDNN_K
 #define KK PDNN_KK
@@ -69,6 +70,10 @@ int pdnn_check_parameters(const PdnnModel *m, char *msg, int len)
                 why = whybuf;
             } else if (v < PDNN_BIG && !(m->par[P_MUL_RANGE] < PDNN_BIG))
                 why = "quantised weights need a finite mul_range (the full scale the bits divide)";
+            break;
+        case P_INTEGRATOR:
+            if (!(v == PDNN_INTEGRATOR_AUTO || v == PDNN_INTEGRATOR_EXPLICIT || v == PDNN_INTEGRATOR_STIFF))
+                why = "must be 0 (auto), 1 (explicit) or 2 (stiff)";
             break;
         case P_LAM_TOL: case P_SUM_GAIN_TOL: case P_MUL_GAIN_TOL:
             if (!(v >= 0 && v < 1)) why = "a relative tolerance must be in [0, 1)";
@@ -751,8 +756,30 @@ static const PdnnXi board = {PDNN_XI_FIELDS(PDNN_XI_TABLE)};
 int pdnn_do_step(PdnnModel *m, double H, char *msg, int len) { return pdnn_do_step_board(m, &board, H, msg, len); }
 #endif
 
+/* whether this transient takes the stiff integrator (parameter integrator; auto: where the
+ * stiffness bound holds explicit steps to stability and the board fits, stiff.h) */
+static int use_stiff(const PdnnModel *m)
+{
+    const int how = (int)m->par[P_INTEGRATOR];
+    if (how == PDNN_INTEGRATOR_EXPLICIT) return 0;
+    if (how == PDNN_INTEGRATOR_STIFF) return 1;
+    return m->stiff > PDNN_STIFF_AUTO_STIFFNESS && pdnn_stiff_fits(m);
+}
+
+static int do_step(PdnnModel *m, const PdnnXi *xi, double H, char *msg, int len, PdnnStiff **swp);
+
 int pdnn_do_step_board(PdnnModel *m, const PdnnXi *xi, double H, char *msg, int len)
 {
+    PdnnStiff *sw = NULL;
+    int r = do_step(m, xi, H, msg, len, &sw);
+    pdnn_stiff_free(sw);
+    return r;
+}
+
+/* pdnn_do_step_board; *swp: the stiff integrator's work arrays, allocated here when it runs */
+static int do_step(PdnnModel *m, const PdnnXi *xi, double H, char *msg, int len, PdnnStiff **swp)
+{
+    PdnnStiff *sw = NULL;
     const double lam = m->par[P_LAMBDA], tol = m->par[P_TOL];
     const double settle_v = tol * m->par[P_KAPPA];
     double T, s = 0.0, rtol, atol;
@@ -784,9 +811,24 @@ int pdnn_do_step_board(PdnnModel *m, const PdnnXi *xi, double H, char *msg, int 
         return PDNN_OK;
     }
     /* local error tolerance PDNN_ERR_FACTOR tol over the stiffness bound (ideal.local_error_tol) */
-    rtol = pdnn_local_error_tol(tol, m->stiff);
-    atol = rtol * m->par[P_KAPPA];
     n = m->ns;
+    if (use_stiff(m)) {
+        if (!pdnn_stiff_fits(m)) {
+            snprintf(msg, (size_t)len, "parameter integrator = 2 (stiff): the stiff integrator takes at most %d "
+                     "states without per-product multiplier lags (this board: %d states%s); use 0 (auto) or 1",
+                     PDNN_STIFF_MAX_STATES, n, m->mpp ? ", per-product lags" : "");
+            return PDNN_ERROR;
+        }
+        sw = *swp = pdnn_stiff_new(n);
+        if (!sw) {
+            snprintf(msg, (size_t)len, "out of memory for the stiff integrator (%d states)", n);
+            return PDNN_ERROR;
+        }
+        rtol = pdnn_stiff_error_tol(tol);
+    } else {
+        rtol = pdnn_local_error_tol(tol, m->stiff);
+    }
+    atol = rtol * m->par[P_KAPPA];
     T = H / lam;
     if (m->h <= 0) { /* first step of a transient (ode.integrate) */
         double d0 = 0.0, d1 = 0.0;
@@ -808,7 +850,9 @@ int pdnn_do_step_board(PdnnModel *m, const PdnnXi *xi, double H, char *msg, int 
             return PDNN_ERROR;
         }
         memcpy(m->stage[0], m->f, sizeof(double) * (size_t)n);
-        if (!m->lags) { /* Dormand-Prince 5(4) */
+        if (sw) { /* RODAS4 (stiff.c); lag states held as in the ARK steps below */
+            err = pdnn_stiff_step(m, sw, rhs, hh, rtol, atol, pdnn_pole_atol(settle_v, m->q_last));
+        } else if (!m->lags) { /* Dormand-Prince 5(4) */
             for (st = 1; st < PDNN_DP_STAGES; st++) {
                 int q;
                 for (i = 0; i < n; i++) {
@@ -888,9 +932,10 @@ int pdnn_do_step_board(PdnnModel *m, const PdnnXi *xi, double H, char *msg, int 
         if (err <= 1.0) {
             double hnew, q;
             s += hh;
-            if (clamp(m, m->ytmp) || m->lags) rhs(m, m->ytmp, m->f);
+            if (clamp(m, m->ytmp) || m->lags || sw) rhs(m, m->ytmp, m->f);
             else memcpy(m->f, m->stage[PDNN_DP_STAGES - 1], sizeof(double) * (size_t)n); /* FSAL */
             memcpy(m->y, m->ytmp, sizeof(double) * (size_t)n);
+            if (sw) pdnn_stiff_moved(sw);
             for (i = 0; i < n; i++)
                 if (!isfinite(m->y[i]) || fabs(m->y[i]) > PDNN_DIVERGE_AT) {
                     snprintf(msg, (size_t)len, "the circuit state diverged at t = %.6g s", m->t + s * lam);
@@ -905,10 +950,10 @@ int pdnn_do_step_board(PdnnModel *m, const PdnnXi *xi, double H, char *msg, int 
                 break;
             }
             m->q_last = q;
-            hnew = hh * pdnn_step_grow(err);
+            hnew = sw ? pdnn_stiff_hold(sw, hh, hh * pdnn_stiff_grow(err)) : hh * pdnn_step_grow(err);
             m->h = truncated ? fmax(m->h, hnew) : hnew;
         } else {
-            m->h = hh * pdnn_step_shrink(err);
+            m->h = hh * (sw ? pdnn_stiff_shrink(err) : pdnn_step_shrink(err));
             if (m->h < PDNN_H_UNDERFLOW * fmax(1.0, (m->t - m->t_change) / lam + s)) {
                 snprintf(msg, (size_t)len, "step size underflow at t = %.6g s", m->t + s * lam);
                 return PDNN_ERROR;

@@ -23,10 +23,11 @@ from helpers import require_tool
 from pdnn_circuit.circuit import emulator, netlist, realization
 from pdnn_circuit.core import ideal, ode
 from pdnn_circuit.native import constants, header
-from pdnn_circuit.native.constants import (FMI_VARIABLES, HEADER_NAME, KERNEL_OUTPUTS, SCALARS, TABLES,
+from pdnn_circuit.native.constants import (FMI_VARIABLES, HEADER_NAME, KERNEL_OUTPUTS, SCALARS, STIFF_TABLES, TABLES,
                                            constants_header, shared_values)
 
 C_SOURCES = (("pdnn_circuit.native", "model.c"), ("pdnn_circuit.native", "model.h"),
+             ("pdnn_circuit.native", "stiff.c"), ("pdnn_circuit.native", "stiff.h"),
              ("pdnn_circuit.native", "kernel_api.c"), ("pdnn_circuit.export.fmu", "fmi2.c"),
              ("pdnn_circuit.export.fmu", "fmi3.c"))
 """The hand-written C sources of the core and its FMI layers."""
@@ -131,7 +132,7 @@ def test_header_renders_every_scalar_exactly():
 
 def test_header_tables_are_the_python_tableaus():
     text = constants_header()
-    for c in TABLES:
+    for c in TABLES + STIFF_TABLES:
         m = re.search(rf"static const double {c.c_name}((?:\[\d+\])+) = \{{(.*?)\}};", text, re.S)
         assert m, c.c_name
         got = [float(x) for x in re.findall(r"[-+0-9.e]+", m.group(2))]
@@ -144,7 +145,7 @@ def test_header_tables_are_the_python_tableaus():
 
 
 def test_the_owning_modules_define_what_the_header_names():
-    owners = {c.owner for c in SCALARS + TABLES}
+    owners = {c.owner for c in SCALARS + TABLES + STIFF_TABLES}
     # the numbers the C core used to carry as copies
     for must in ("pdnn_circuit.core.ideal.STIFFNESS_ITERATIONS", "pdnn_circuit.core.ideal.STIFFNESS_MARGIN",
                  "pdnn_circuit.core.ideal.ERR_FACTOR", "pdnn_circuit.circuit.emulator.POLE_ATOL_FRACTION",
@@ -155,9 +156,9 @@ def test_the_owning_modules_define_what_the_header_names():
                  "pdnn_circuit.core.ode.STEP_EXPONENT", "pdnn_circuit.core.ode.DIVERGE_AT",
                  "pdnn_circuit.core.ode.DP_A", "pdnn_circuit.core.ode.ARK_AE", "pdnn_circuit.core.ode.ARK_E"):
         assert must in owners, must
-    for c in SCALARS + TABLES:
+    for c in SCALARS + TABLES + STIFF_TABLES:
         assert c.value is getattr(c.module, c.name)  # read from the owner, not copied
-    assert len({c.c_name for c in SCALARS + TABLES}) == len(SCALARS + TABLES)
+    assert len({c.c_name for c in SCALARS + TABLES + STIFF_TABLES}) == len(SCALARS + TABLES + STIFF_TABLES)
 
 
 def test_python_reads_its_own_definitions(monkeypatch):
@@ -191,7 +192,7 @@ def test_shared_values_cover_scalars_and_tables():
     vals = shared_values()
     assert vals["pdnn_circuit.core.ideal.STIFFNESS_MARGIN"] == 1.05
     assert vals["pdnn_circuit.core.ode.ARK_E[0][0]"] == float(ode.ARK_E[0])
-    assert len(vals) == len(SCALARS) + 1 + sum(np.size(constants._rows(c.value)) for c in TABLES)
+    assert len(vals) == len(SCALARS) + 1 + sum(np.size(constants._rows(c.value)) for c in TABLES + STIFF_TABLES)
 
 
 # ------------------------------------------------------------- (b) no copies in C
@@ -214,7 +215,7 @@ def test_c_sources_carry_only_trivial_or_justified_literals():
 
 
 def test_c_sources_define_no_generated_name():
-    generated = set(_defines(constants_header())) | {c.c_name for c in TABLES}
+    generated = set(_defines(constants_header())) | {c.c_name for c in TABLES + STIFF_TABLES}
     generated |= set(re.findall(r"\b(P_[A-Z_]+|PDNN_ROLE_[A-Z]+|PDNN_KOUT_[A-Z_]+)\b", constants_header()))
     for name, text in _sources():
         code = strip_c(text)
@@ -230,7 +231,7 @@ def _run_c(tmp_path, body: str, k: int = 3) -> list:
     (tmp_path / HEADER_NAME).write_text(constants_header())
     (tmp_path / "probe.c").write_text(
         "#include <stdio.h>\n"
-        f"#define PDNN_K {k}\n#define PDNN_KK (PDNN_K * PDNN_K)\n#define PDNN_MODEL_TABLES\n"
+        f"#define PDNN_K {k}\n#define PDNN_KK (PDNN_K * PDNN_K)\n#define PDNN_MODEL_TABLES\n#define PDNN_STIFF_TABLES\n"
         f'#include "{HEADER_NAME}"\n'
         "int main(void)\n{\n" + body + "    return 0;\n}\n")
     exe = tmp_path / "probe"
@@ -300,7 +301,7 @@ def test_c_tables_and_layouts_are_the_python_ones(tmp_path):
 
     k = 3
     body = []
-    for c in TABLES:
+    for c in TABLES + STIFF_TABLES:
         rows = constants._rows(c.value)
         for i in range(len(rows)):
             for j in range(len(rows[0])):
@@ -315,9 +316,9 @@ def test_c_tables_and_layouts_are_the_python_ones(tmp_path):
     body.append("    {\n        int at = 0;\n#define X(name, count) printf(\"%d\\n\", at); at += (count);\n"
                 "        PDNN_XI_FIELDS(X)\n#undef X\n    }")
     out = _run_c(tmp_path, "\n".join(body) + "\n", k=k)
-    ntab = sum(np.size(constants._rows(c.value)) for c in TABLES)
+    ntab = sum(np.size(constants._rows(c.value)) for c in TABLES + STIFF_TABLES)
     tables, ints = [float.fromhex(x) for x in out[:ntab]], [int(x) for x in out[ntab:]]
-    want_tables = [x for c in TABLES for r in constants._rows(c.value) for x in r]
+    want_tables = [x for c in TABLES + STIFF_TABLES for r in constants._rows(c.value) for x in r]
     assert [x.hex() for x in tables] == [x.hex() for x in want_tables]
 
     first = {2: lambda v, size: f"{v}[1,1]" if size == "kk" else f"{v}[1]" if size == "k" else v,
