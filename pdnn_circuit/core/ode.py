@@ -33,7 +33,7 @@ import numpy as np
 __all__ = ["OdeRun", "integrate", "SplitODE", "DP_A", "DP_E", "ARK_GAMMA", "ARK_AE", "ARK_AI", "ARK_B", "ARK_E",
            "ARK_C", "STEP_SAFETY", "STEP_MAX_FACTOR", "STEP_MIN_FACTOR", "STEP_REJECT_MIN_FACTOR", "STEP_EXPONENT",
            "H0_FRACTION", "H0_NORM_FLOOR", "H0_DEFAULT", "H0_MAX", "T_END_RTOL", "H_UNDERFLOW", "ERR_NONFINITE",
-           "DIVERGE_AT", "ROS_GAMMA", "ROS_A", "ROS_C", "ROS_M", "ROS_E", "ROS_STEP_EXPONENT", "STIFF_FD_STEP", "STIFF_HOLD",
+           "DIVERGE_AT", "ROS_GAMMA", "ROS_A", "ROS_C", "ROS_M", "ROS_E", "ROS_STEP_EXPONENT", "STIFF_FD_STEP", "STIFF_HOLD", "STIFF_KNEE_BAND",
            "STIFF_MAX_STATES", "STIFF_AUTO_STIFFNESS", "INTEGRATORS", "rosenbrock_step"]
 
 # Dormand-Prince 5(4) tableau (Hairer, Nørsett & Wanner, Table 5.2).
@@ -126,6 +126,10 @@ ROS_STEP_EXPONENT = -0.25
 STIFF_FD_STEP = 1.4901161193847656e-08
 """Forward-difference increment of the stiff integrator's Jacobian, relative to
 ``max(|y_j|, κ)`` (``√ε``, ε the double's machine epsilon)."""
+STIFF_KNEE_BAND = 40.0
+"""A soft limiter input within this many knee widths of a threshold bends the limiter's
+slope (by more than ``e^-40``): the stiff integrator then renews its Jacobian every step,
+elsewhere once per linear region."""
 STIFF_HOLD = 2.0
 """The stiff integrator keeps its step (and its factorisation) while the controller would
 grow it by no more than this factor: one factorisation per doubling instead of one per step."""

@@ -104,6 +104,8 @@ SCALARS = (
     Constant("PDNN_ROS_STEP_EXPONENT", ode, "ROS_STEP_EXPONENT", "RODAS4 step-size controller: -1/(3 + 1)"),
     Constant("PDNN_STIFF_FD_STEP", ode, "STIFF_FD_STEP", "stiff Jacobian: forward-difference increment / max(|y|, kappa)"),
     Constant("PDNN_STIFF_HOLD", ode, "STIFF_HOLD", "stiff integrator: keep the step while it would grow by <= this"),
+    Constant("PDNN_STIFF_KNEE_BAND", ode, "STIFF_KNEE_BAND",
+             "stiff integrator: a limiter input within this many knees of a threshold: no linear region"),
     Constant("PDNN_STIFF_MAX_STATES", ode, "STIFF_MAX_STATES", "the stiff integrator takes at most this many states"),
     Constant("PDNN_STIFF_AUTO_STIFFNESS", ode, "STIFF_AUTO_STIFFNESS",
              "integrator auto: stiff above this stiffness bound (per lambda)"),

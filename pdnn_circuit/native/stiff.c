@@ -12,9 +12,11 @@ struct PdnnStiff {
     int n;
     int jac_ok;      /* J is the Jacobian at the present m->y, or of its linear region (pwl) */
     int moved;       /* m->y moved since the last step */
-    int pwl;         /* the board is piecewise linear with its regions in sig (track_regions) */
+    int here;        /* J was computed at the present m->y */
+    int pwl;         /* J's state is in a linear region, named in sig (regions) */
     long njac;       /* Jacobians */
-    unsigned char *sig, *sig_y; /* the regions of J's state and of the present state (5k nets, k limiters) */
+    size_t nsig;     /* bytes of a region's name */
+    unsigned char *sig, *sig_y; /* the regions of J's state and of the present state */
     double lu_h;     /* the step size of the factorisation in LU (0: none) */
     long nfact;      /* factorisations */
     double *J;       /* n x n row-major, J[i n + j] = d f_i / d y_j */
@@ -37,12 +39,13 @@ PdnnStiff *pdnn_stiff_new(int n)
     w->piv = (int *)malloc(sizeof(int) * (size_t)n);
     w->K = (double *)malloc(sizeof(double) * (size_t)n * PDNN_ROS_STAGES);
     w->Y = (double *)malloc(sizeof(double) * (size_t)n * 3);
-    w->sig = (unsigned char *)malloc(2 * (size_t)PDNN_NROLES * PDNN_K + 2 * (size_t)PDNN_K);
+    w->nsig = (size_t)(PDNN_NROLES + 3) * PDNN_K;
+    w->sig = (unsigned char *)malloc(2 * w->nsig);
     if (!w->J || !w->LU || !w->piv || !w->K || !w->Y || !w->sig) {
         pdnn_stiff_free(w);
         return NULL;
     }
-    w->sig_y = w->sig + PDNN_NROLES * PDNN_K + PDNN_K;
+    w->sig_y = w->sig + w->nsig;
     w->moved = 1;
     w->F = w->Y + n;
     w->b = w->Y + 2 * n;
@@ -61,7 +64,11 @@ void pdnn_stiff_free(PdnnStiff *w)
     free(w);
 }
 
-void pdnn_stiff_moved(PdnnStiff *w) { w->moved = 1; }
+void pdnn_stiff_moved(PdnnStiff *w)
+{
+    w->moved = 1;
+    w->here = 0;
+}
 
 long pdnn_stiff_factorisations(const PdnnStiff *w) { return w->nfact; }
 
@@ -89,26 +96,46 @@ static void jacobian(PdnnModel *m, PdnnStiff *w, PdnnRhsFn rhs)
         Y[j] = yj;
     }
     w->jac_ok = 1;
+    w->here = 1;
     w->lu_h = 0.0;
     w->njac++;
 }
 
-/* A board whose right-hand side is linear between the limiters' hard thresholds: no soft
- * knee, no rails, slew limits or input clips.  Its Jacobian is that of the present linear
- * region, named by which side of its thresholds each limiter input is (and, with lags, by
- * nothing else: lags, gains, offsets and leaks are linear). */
-static int piecewise_linear(const PdnnModel *m)
-{
-    return m->knee <= 0 && !isfinite(m->rail) && !isfinite(m->sr) && !isfinite(m->srm) && !isfinite(m->xr);
-}
+/* Whether the linear regions of the board can be told from its nets (regions): its
+ * right-hand side is then linear between its switchings (limiter thresholds, rails, slew
+ * limits) and smooth enough near a soft knee's thresholds only.  Not with limiter recovery
+ * (the limiter's input is s + q, not a net) or multiplier input clips. */
+static int tracked(const PdnnModel *m) { return !m->rec && !isfinite(m->xr) && !isfinite(m->srm); }
 
-/* the limiters' regions at the nets of the last rhs (m->w_nets): 0 inside, 1 below, 2 above */
-static void regions(const PdnnModel *m, unsigned char *sig)
+/* The region of the state whose rhs was the last one computed (nets in m->w_nets, rates
+ * f): per limiter 0 inside, 1 below, 2 above its thresholds (3: within PDNN_STIFF_KNEE_BAND
+ * knees of one, where a soft knee bends: no linear region); per net and integrator output
+ * whether it is at a rail, per integrator whether its rate is at the slew limit.  Returns
+ * 0 when some limiter is in a knee's band (the Jacobian then changes with the state). */
+static int regions(const PdnnModel *m, const double *y, const double *f, unsigned char *sig)
 {
     const int K = PDNN_K;
-    const double *s = m->w_nets + PDNN_ROLE_S * K;
-    int i;
-    for (i = 0; i < K; i++) sig[i] = s[i] < m->lo_v[i] ? 1 : (s[i] > m->hi_v[i] ? 2 : 0);
+    const double *sn = m->w_nets + PDNN_ROLE_S * K, band = PDNN_STIFF_KNEE_BAND * m->knee, rail = m->rail;
+    int i, linear = 1;
+    for (i = 0; i < K; i++) {
+        const double si = sn[i], lo = m->lo_v[i], hi = m->hi_v[i];
+        unsigned char r = si < lo ? 1 : (si > hi ? 2 : 0);
+        if (band > 0 && (fabs(si - lo) < band || fabs(si - hi) < band)) {
+            r = 3;
+            linear = 0;
+        }
+        sig[i] = r;
+    }
+    sig += K;
+    if (isfinite(rail)) {
+        for (i = 0; i < PDNN_NROLES * K; i++) sig[i] = fabs(m->w_nets[i]) >= rail;
+        for (i = 0; i < K; i++) sig[PDNN_NROLES * K + i] = fabs(y[i]) >= rail;
+    } else {
+        memset(sig, 0, (size_t)(PDNN_NROLES + 1) * K);
+    }
+    sig += (PDNN_NROLES + 1) * K;
+    for (i = 0; i < K; i++) sig[i] = isfinite(m->sr) && fabs(f[i]) >= m->sr;
+    return linear;
 }
 
 /* LU with partial pivoting of I/(h gamma) - J (row operations skip zero multipliers: the
@@ -186,20 +213,20 @@ double pdnn_stiff_step(PdnnModel *m, PdnnStiff *w, PdnnRhsFn rhs, double h, doub
     int s, q, i;
     if (w->moved) { /* a new state: a new Jacobian, unless in the same linear region */
         w->moved = 0;
-        w->pwl = piecewise_linear(m);
-        if (w->pwl && w->jac_ok) {
+        if (w->jac_ok && w->pwl) {
             rhs(m, y0, F); /* its nets */
-            regions(m, w->sig_y);
-            if (memcmp(w->sig_y, w->sig, PDNN_K) != 0) w->jac_ok = 0;
+            if (!regions(m, y0, F, w->sig_y) || memcmp(w->sig_y, w->sig, w->nsig) != 0) w->jac_ok = 0;
         } else {
             w->jac_ok = 0;
         }
-        if (!w->jac_ok && w->pwl) {
-            rhs(m, y0, F);
-            regions(m, w->sig);
-        }
+    } else if (!w->here) { /* a retry after a rejected step, with the Jacobian of another state */
+        w->jac_ok = 0;
     }
-    if (!w->jac_ok) jacobian(m, w, rhs);
+    if (!w->jac_ok) {
+        rhs(m, y0, F); /* the region of the new Jacobian */
+        w->pwl = tracked(m) && regions(m, y0, F, w->sig);
+        jacobian(m, w, rhs);
+    }
     if (w->lu_h != h) factorise(w, h);
     for (s = 0; s < PDNN_ROS_STAGES; s++) {
         const double *Fs = m->f;
