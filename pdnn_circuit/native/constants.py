@@ -39,7 +39,7 @@ import numpy as np
 
 from pdnn_circuit.circuit import emulator, netlist, realization, spec
 from pdnn_circuit.core import ideal, ode
-from pdnn_circuit.native import header
+from pdnn_circuit.native import formats, header
 
 __all__ = ["HEADER_NAME", "Constant", "SCALARS", "TABLES", "FMI_VARIABLES", "KERNEL_OUTPUTS", "constants_header",
            "shared_values"]
@@ -76,6 +76,13 @@ class Constant:
 
 
 SCALARS = (
+    Constant("PDNN_STATE_MAGIC", formats, "STATE_MAGIC", "first word of an FMU state (\"PDNS\")"),
+    Constant("PDNN_STATE_VERSION", formats, "STATE_VERSION", "version of the FMU state's layout"),
+    Constant("PDNN_BOARD_MAGIC", formats, "BOARD_MAGIC", "first word of the board resource (\"PDNB\")"),
+    Constant("PDNN_BOARD_VERSION", formats, "BOARD_VERSION", "version of the board resource's layout"),
+    Constant("PDNN_BOARD_HEADER_BYTES", formats, "BOARD_HEADER_BYTES", "bytes of the board resource's header"),
+    Constant("PDNN_CRC32_POLY", formats, "CRC32_POLY", "reflected CRC-32 polynomial of the board resource"),
+    Constant("PDNN_MAX_STEPS0", header, "DEFAULT_MAX_STEPS", "start value of the step budget of one doStep"),
     Constant("PDNN_BIG", header, "BIG", "|x| >= PDNN_BIG means infinite (thresholds, ideal parameters)"),
     Constant("PDNN_STIFFNESS_ITERATIONS", ideal, "STIFFNESS_ITERATIONS", "power iterations of the stiffness bound"),
     Constant("PDNN_STIFFNESS_MARGIN", ideal, "STIFFNESS_MARGIN", "factor on the power-iteration estimate of ||M||_2"),
@@ -184,11 +191,11 @@ def _xi_size(name: str) -> str:
     """The C expression of one board's number of draws ``name`` (``XI_SHAPES``)."""
     dims = realization.XI_SHAPES.get(name, ("k",))
     if tuple(dims) == ("k", "k"):
-        return "PDNN_KK"
+        return "(k) * (k)"
     if tuple(dims) == ("k",):
-        return "PDNN_K"
+        return "(k)"
     if len(dims) == 2 and dims[0] == "k" and isinstance(dims[1], int):
-        return f"({dims[1]} * PDNN_K)"
+        return f"({dims[1]} * (k))"
     raise ValueError(f"XI_SHAPES[{name!r}] = {dims!r}: not k, k x k or k x c")
 
 
@@ -266,15 +273,15 @@ static inline double pdnn_step_shrink(double err)
 
 def _value_references() -> list:
     """``VR_*`` (FMI 2, one per element) and ``VR3_*`` (FMI 3, one per array) of :data:`FMI_VARIABLES`."""
-    size2 = {"kk": "(unsigned)PDNN_KK", "k": "PDNN_K", "npar": "P_NPAR", 1: "1u"}
+    size2 = {"kk": "(unsigned)(k) * (unsigned)(k)", "k": "(unsigned)(k)", "npar": "P_NPAR", 1: "1u"}
     size3 = {"kk": "1u", "k": "1u", "npar": "P_NPAR", 1: "1u"}
     out = ["/* FMI 2 value references (pdnn_circuit.native.constants.FMI_VARIABLES, the layout of",
-           " * modelDescription.xml): one per element.  The inputs' references VR_M ... VR_D - 1 double",
-           " * as the core's flat input index (M row-major, then p, lo, hi) */"]
+           " * modelDescription.xml): one per element, so each a function of k.  The inputs' references",
+           " * VR_M(k) ... VR_D(k) - 1 double as the core's flat input index (M row-major, then p, lo, hi) */"]
     prev = None
     for name, size in FMI_VARIABLES + (("count", None),):
         c = "VR_" + _VR_NAMES.get(name, name.upper())
-        out.append(f"#define {c} " + ("0u" if prev is None else f"({prev[0]} + {size2[prev[1]]})"))
+        out.append(f"#define {c}(k) " + ("0u" if prev is None else f"({prev[0]}(k) + {size2[prev[1]]})"))
         prev = (c, size)
     out.append("/* FMI 3 value references: time, then one per variable (arrays: M k x k row-major; p, lo,")
     out.append(" * hi, d: k), one per parameter */")
@@ -288,11 +295,33 @@ def _value_references() -> list:
     return out
 
 
+_CTYPES = {"I": "uint32_t", "i": "int32_t", "Q": "uint64_t", "f8": "double", "u1": "unsigned char"}
+
+
+def _board_format() -> list:
+    """The board resource's layout (:mod:`pdnn_circuit.native.formats`) as X-macros."""
+    out = ["/* the board resource (pdnn_circuit.native.formats): its header's fields in file order,",
+           " * X(name, C type), little-endian, then its arrays X(name, C type, count) in file order, the",
+           " * counts from k and the header's nroles, npar, nxi; then the CRC-32 (uint32, 4 zero bytes) */",
+           f'#define PDNN_BOARD_NAME "{formats.BOARD_NAME}"',
+           "#define PDNN_BOARD_HEADER_FIELDS(X) \\"]
+    out += [f"    X({name}, {_CTYPES[code]}) \\" for name, code in formats.BOARD_HEADER]
+    out.append("    /* end */")
+    out.append("#define PDNN_BOARD_FIELDS(X, k, nroles, npar, nxi) \\")
+    for name, dtype, expr in formats.BOARD_FIELDS:
+        count = " * ".join(f"(size_t)({f})" for f in expr.split("*"))
+        out.append(f"    X({name}, {_CTYPES[dtype]}, {count}) \\")
+    out.append("    /* end */")
+    out.append("")
+    return out
+
+
 def constants_header() -> str:
     """The text of ``pdnn_constants.h``: the shared constants, enums, tables and formulas.
 
-    It does not depend on the board or the problem (``PDNN_K``, ``PDNN_KK`` in its macros
-    come from ``model_data.h`` and ``model.h`` where they are expanded)."""
+    It does not depend on the board or the problem: the macros whose value depends on the
+    number of neurons take it as an argument (``VR_P(k)``, ``PDNN_XI_FIELDS(X, k)``,
+    ``PDNN_NXI(k)``), the C core passing its run-time ``k``."""
     out = ["/* Generated by pdnn-circuit (pdnn_circuit.native.constants) from the Python definitions",
            " * named beside each constant.  Do not edit: change the Python definition. */",
            "#ifndef PDNN_CONSTANTS_H", "#define PDNN_CONSTANTS_H", "", "#include <math.h>", ""]
@@ -334,8 +363,8 @@ def constants_header() -> str:
     out.append(f"#define PDNN_NROLES {len(netlist.SUMMER_ROLES)}")
     out.append("")
     out.append("/* the unit draws xi of a board, in the order of pdnn_circuit.circuit.realization.XI_ORDER, with")
-    out.append(" * their number per board (XI_SHAPES): X(name, count) for each */")
-    out.append("#define PDNN_XI_FIELDS(X) \\")
+    out.append(" * their number per board of k neurons (XI_SHAPES): X(name, count) for each */")
+    out.append("#define PDNN_XI_FIELDS(X, k) \\")
     out += [f"    X({n}, {_xi_size(n)}) \\" for n in realization.XI_ORDER]
     out.append("    /* end */")
     for n in realization.XI_ORDER:
@@ -349,8 +378,9 @@ def constants_header() -> str:
             n_kk += 1
         else:
             n_k += 1 if dims == ("k",) else dims[1]
-    out.append(f"#define PDNN_NXI ({n_kk} * PDNN_KK + {n_k} * PDNN_K) /* draws per board */")
+    out.append(f"#define PDNN_NXI(k) ({n_kk} * (k) * (k) + {n_k} * (k)) /* draws per board of k neurons */")
     out.append("")
+    out += _board_format()
     out.append(_FORMULAS)
     out.append("#ifdef PDNN_MODEL_TABLES /* the tables only in model.c */")
     for c in TABLES:

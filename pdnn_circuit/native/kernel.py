@@ -45,7 +45,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from pdnn_circuit.native.constants import HEADER_NAME, KERNEL_OUTPUTS, constants_header
-from pdnn_circuit.native.header import CFLAGS, model_data_header, pack_inputs, parameter_values, source
+from pdnn_circuit.native.header import CFLAGS, pack_inputs, parameter_values, source, structure_arrays
 
 __all__ = ["CircuitKernel", "KernelOutputs", "KernelLibrary", "load_kernel", "board_draws", "run_boards",
            "kernel_cache_dir", "user_cache_dir", "UnsafeCache", "CACHE_ENV"]
@@ -239,10 +239,11 @@ class KernelLibrary:
         lib = ctypes.CDLL(path)
         vp, ci, cd, cc = ctypes.c_void_p, ctypes.c_int, ctypes.c_double, ctypes.c_char_p
         ip = ctypes.POINTER(ctypes.c_int)
-        lib.pdnn_k_info.argtypes = [ip, ip, ip, ip]
+        up = ctypes.c_char_p
+        lib.pdnn_k_info.argtypes = [ip, ip, ip]
         lib.pdnn_k_info.restype = ci
         lib.pdnn_k_new.restype = vp
-        lib.pdnn_k_new.argtypes = []
+        lib.pdnn_k_new.argtypes = [ci, ci, up, up, up, up, _DP, cc, ci]
         lib.pdnn_k_free.argtypes = [vp]
         lib.pdnn_k_free.restype = None
         lib.pdnn_k_set_parameters.argtypes = [vp, _DP, ci, cc, ci]
@@ -257,31 +258,48 @@ class KernelLibrary:
         lib.pdnn_k_step.restype = ci
         lib.pdnn_k_outputs.argtypes = [vp, _DP, _DP]
         lib.pdnn_k_outputs.restype = None
-        lib.pdnn_k_batch.argtypes = [_DP, ci, _DP, _DP, ci, ci, cd, _DP, _DP, _DP, ip, cc, ci]
+        lib.pdnn_k_batch.argtypes = [vp, _DP, ci, _DP, _DP, ci, ci, cd, _DP, _DP, _DP, ip, cc, ci]
         lib.pdnn_k_batch.restype = ci
-        kk, nn, nxi, npar = ci(), ci(), ci(), ci()
-        lib.pdnn_k_info(ctypes.byref(kk), ctypes.byref(nn), ctypes.byref(nxi), ctypes.byref(npar))
-        if (kk.value, nn.value) != (k, n):
-            raise RuntimeError(f"{path}: built for k = {kk.value}, n = {nn.value}, expected {k}, {n}")
-        self.lib, self.path, self.k, self.n, self.nxi, self.npar = lib, path, k, n, nxi.value, npar.value
+        a, b, npar = ci(), ci(), ci()
+        lib.pdnn_k_info(ctypes.byref(a), ctypes.byref(b), ctypes.byref(npar))
+        nxi = a.value * k * k + b.value * k
+        self.nxi_coefficients = (a.value, b.value)
+        self.lib, self.path, self.k, self.n, self.nxi, self.npar = lib, path, k, n, nxi, npar.value
+
+    def sized(self, k: int, n: int) -> "KernelLibrary":
+        """This library with the sizes ``k``, ``n`` of a structure (the same shared library)."""
+        if (k, n) == (self.k, self.n):
+            return self
+        out = object.__new__(KernelLibrary)
+        out.__dict__.update(self.__dict__)
+        a, b = self.nxi_coefficients
+        out.k, out.n, out.nxi = k, n, a * k * k + b * k
+        return out
+
+    def new(self, board):
+        """A C kernel handle of the board's structure (free it with ``lib.pdnn_k_free``)."""
+        st = structure_arrays(board)
+        msg = ctypes.create_string_buffer(512)
+        h = self.lib.pdnn_k_new(int(st["k"]), int(st["n"]), st["maskA"].tobytes(), st["maskB"].tobytes(),
+                                st["hasMd"].tobytes(), st["hasMTe"].tobytes(), _ptr(st["n_inputs"]), msg, 512)
+        if not h:
+            raise MemoryError(f"pdnn_k_new: {msg.value.decode(errors='replace')}")
+        return h
 
 
 def load_kernel(board, cc=None) -> KernelLibrary:
-    """The compiled kernel of a board's structure (a lowered
-    :class:`~pdnn_circuit.circuit.board.Board`: its netlist and the realisation's structure
-    tables — any of its boards, any spec: the parameters are set at run time), built on
+    """The compiled kernel, for a board's sizes (a lowered
+    :class:`~pdnn_circuit.circuit.board.Board`; the library itself serves every structure,
+    board and spec: they are passed at run time, :meth:`KernelLibrary.new`), built on
     first use and cached on
-    disk (content hash of ``model_data.h``, ``pdnn_constants.h``, the C sources and the
-    flags) and in memory.
+    disk (content hash of ``pdnn_constants.h``, the C sources and the flags) and in memory.
 
     The disk cache is :func:`kernel_cache_dir` (checked as described there). A cached
     library is loaded only when it is a regular file of this user, not writable by group
     or others, and its SHA-256 equals the one written beside it (``.so.sha256``) when it
     was built; otherwise it is rebuilt, with a warning."""
     net = board.structure()
-    data_h = model_data_header(board, 1e-6, runtime_board=True)
     sources = {name: source(name) for name in _SOURCES}
-    sources["model_data.h"] = data_h
     sources[HEADER_NAME] = constants_header()
     flags = _kernel_flags()
     digest = hashlib.sha256(" ".join(flags).encode())
@@ -292,7 +310,7 @@ def load_kernel(board, cc=None) -> KernelLibrary:
     key = digest.hexdigest()[:24]
     with _LOCK:
         if key in _LIBS:
-            return _LIBS[key]
+            return _LIBS[key].sized(net.k, net.n)
         d = _private_cache_dir()
         so = os.path.join(d, f"pdnn_kernel_{key}.so")
         for _ in range(3):  # a concurrent builder may replace the pair between our write and our check
@@ -303,7 +321,7 @@ def load_kernel(board, cc=None) -> KernelLibrary:
             # the folder is private (checked above), so the checked file is the one dlopen maps
             lib = KernelLibrary(so, net.k, net.n)
             _LIBS[key] = lib
-            return lib
+            return lib.sized(net.k, net.n)
         raise RuntimeError(f"{so}: the compiled kernel failed its content check after rebuilding")
 
 
@@ -409,9 +427,7 @@ class CircuitKernel:
         self.tol = lowered.quiescence_tol(float(tol))
         self._lib = load_kernel(lowered)
         L = self._lib.lib
-        self._h = L.pdnn_k_new()
-        if not self._h:
-            raise MemoryError("pdnn_k_new: out of memory")
+        self._h = self._lib.new(lowered)
         self._msg = ctypes.create_string_buffer(512)
         self._xi = board_draws(real)[0].copy()
         self._call(L.pdnn_k_set_parameters, _ptr(_parameters(self.spec, self.kappa, self.tol)), int(max_steps),
@@ -521,18 +537,23 @@ def run_boards(board, *, tol=1e-6, t_max=None, max_steps=200_000, threads=None):
     msgs = [ctypes.create_string_buffer(512) for _ in range(threads)]
     ip = status.ctypes.data_as(ctypes.POINTER(ctypes.c_int))
 
+    handle = lib.new(board)
+
     def work(i):
         lo, hi = int(bounds[i]), int(bounds[i + 1])
-        r = lib.lib.pdnn_k_batch(_ptr(par), int(max_steps), _ptr(inp), _ptr(xi), lo, hi - lo, t_max * 1.0,
+        r = lib.lib.pdnn_k_batch(handle, _ptr(par), int(max_steps), _ptr(inp), _ptr(xi), lo, hi - lo, t_max * 1.0,
                                  _ptr(d), _ptr(settle), _ptr(steps), ip, msgs[i], 512)
         if r < 0:  # -2: parameters or inputs refused (invalid), -1: out of memory
             raise (ValueError if r == -2 else RuntimeError)(f"pdnn_k_batch: {msgs[i].value.decode(errors='replace')}")
         return r
 
-    if threads == 1:
-        work(0)
-    else:
-        with ThreadPoolExecutor(threads) as ex:
-            list(ex.map(work, range(threads)))
+    try:
+        if threads == 1:
+            work(0)
+        else:
+            with ThreadPoolExecutor(threads) as ex:
+                list(ex.map(work, range(threads)))
+    finally:
+        lib.lib.pdnn_k_free(handle)
     message = next((m.value.decode(errors="replace") for m in msgs if m.value), "")
     return d, settle, steps, status, message

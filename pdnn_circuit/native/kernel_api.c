@@ -1,35 +1,67 @@
 /* ctypes API of the PDNN circuit core (pdnn_circuit.native.kernel): the model.c of the FMUs,
- * compiled with a model_data.h that holds only the structure (PDNN_RUNTIME_BOARD), so that
- * the boards' unit draws xi and the inputs come from the caller.  No FMI state machine:
+ * compiled once for every board: the structure (sizes, masks), the boards' unit draws xi,
+ * the parameters and the inputs come from the caller.  No FMI state machine:
  * Python checks the call order; every computation is in model.c. */
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "model.h"
 
 typedef struct {
+    PdnnBoard b;
     PdnnModel m;
     PdnnXi xi;
 } Kernel;
 
-int pdnn_k_info(int *k, int *n, int *nxi, int *npar)
+int pdnn_k_info(int *nxi_per_kk, int *nxi_per_k, int *npar)
 {
-    *k = PDNN_K;
-    *n = PDNN_N;
-    *nxi = PDNN_NXI;
+    *nxi_per_kk = (PDNN_NXI(2) - 2 * PDNN_NXI(1)) / 2; /* PDNN_NXI(k) = a k^2 + b k */
+    *nxi_per_k = PDNN_NXI(1) - *nxi_per_kk;
     *npar = P_NPAR;
     return (int)sizeof(PdnnModel);
 }
 
-void *pdnn_k_new(void)
+/* A kernel of the structure given: k neurons, n primal variables, the multiplier masks
+ * (k x k, row-major, 0/1), which neurons have Sigma1 / Sigma4 (k), the summer input counts
+ * (PDNN_NROLES x k).  NULL when out of memory or a size is out of range (message in msg). */
+void *pdnn_k_new(int k, int n, const unsigned char *maskA, const unsigned char *maskB, const unsigned char *hasMd,
+                 const unsigned char *hasMTe, const double *n_inputs, char *msg, int len)
 {
     Kernel *h = (Kernel *)calloc(1, sizeof(Kernel));
-    if (h) pdnn_defaults(&h->m);
+    size_t kk;
+    if (!h) {
+        snprintf(msg, (size_t)len, "out of memory");
+        return NULL;
+    }
+    if (pdnn_board_alloc(&h->b, k, n, msg, len) != PDNN_OK) {
+        free(h);
+        return NULL;
+    }
+    kk = (size_t)k * (size_t)k;
+    memcpy(h->b.maskA, maskA, kk);
+    memcpy(h->b.maskB, maskB, kk);
+    memcpy(h->b.hasMd, hasMd, (size_t)k);
+    memcpy(h->b.hasMTe, hasMTe, (size_t)k);
+    memcpy(h->b.n_inputs, n_inputs, sizeof(double) * PDNN_NROLES * (size_t)k);
+    pdnn_board_finish(&h->b);
+    if (pdnn_model_init(&h->m, &h->b, msg, len) != PDNN_OK) {
+        pdnn_board_free(&h->b);
+        free(h);
+        return NULL;
+    }
     return h;
 }
 
-void pdnn_k_free(void *h) { free(h); }
+void pdnn_k_free(void *hv)
+{
+    Kernel *h = (Kernel *)hv;
+    if (!h) return;
+    pdnn_model_free(&h->m);
+    pdnn_board_free(&h->b);
+    free(h);
+}
 
 /* parameters (P_NPAR, model.h order) and the step budget; checked */
 int pdnn_k_set_parameters(void *hv, const double *par, int max_steps, char *msg, int len)
@@ -42,11 +74,11 @@ int pdnn_k_set_parameters(void *hv, const double *par, int max_steps, char *msg,
     return pdnn_check_parameters(&h->m, msg, len);
 }
 
-/* the board: PDNN_NXI unit draws (PdnnXi order); the caller keeps the array alive */
+/* the board: PDNN_NXI(k) unit draws (PdnnXi order); the caller keeps the array alive */
 void pdnn_k_set_board(void *hv, const double *xi)
 {
     Kernel *h = (Kernel *)hv;
-    pdnn_xi_from_flat(&h->xi, xi);
+    pdnn_xi_from_flat(&h->xi, xi, h->m.k);
     h->m.inputs_changed = 1; /* reprogram the component values at the next step */
 }
 
@@ -55,7 +87,7 @@ int pdnn_k_set_inputs(void *hv, const double *in, char *msg, int len)
 {
     Kernel *h = (Kernel *)hv;
     unsigned i;
-    for (i = 0; i < PDNN_NIN; i++)
+    for (i = 0; i < PDNN_NIN(h->m.k); i++)
         if (pdnn_set_input(&h->m, i, in[i], msg, len) != PDNN_OK) return PDNN_ERROR;
     return PDNN_OK;
 }
@@ -80,7 +112,7 @@ void pdnn_k_outputs(const void *hv, double *d, double *out)
 {
     const Kernel *h = (const Kernel *)hv;
     int i;
-    for (i = 0; i < PDNN_K; i++) d[i] = pdnn_output_d(&h->m, i);
+    for (i = 0; i < h->m.k; i++) d[i] = pdnn_output_d(&h->m, i);
     out[PDNN_KOUT_RESIDUAL] = pdnn_residual(&h->m);
     out[PDNN_KOUT_SETTLE_TIME] = pdnn_settle_time(&h->m);
     out[PDNN_KOUT_SETTLED] = (h->m.started && h->m.settled) ? 1.0 : 0.0;
@@ -89,35 +121,43 @@ void pdnn_k_outputs(const void *hv, double *d, double *out)
     out[PDNN_KOUT_T] = h->m.t;
 }
 
-/* B boards (xi: B x PDNN_NXI), each discharged, programmed with the same inputs and run for
- * H seconds (it stops integrating once quiescent).  Per board: d (B x k), settle time
- * (NaN: not settled), steps and status (0 ok, 1 error: its message is in msg).  Boards
- * first .. first + count - 1 only, so that callers can split a batch between threads.
- * Returns the number of boards in error, -1 when out of memory, -2 when the parameters or
- * the inputs are refused (message in msg). */
-int pdnn_k_batch(const double *par, int max_steps, const double *in, const double *xi, int first, int count,
-                 double H, double *d, double *settle, double *steps, int *status, char *msg, int len)
+/* B boards (xi: B x PDNN_NXI(k)), each discharged, programmed with the same inputs and run for
+ * H seconds (it stops integrating once quiescent), on the structure of kernel hv (whose
+ * own state is not touched).  Per board: d (B x k), settle time (NaN: not settled), steps and
+ * status (0 ok, 1 error: its message is in msg).  Boards first .. first + count - 1 only, so
+ * that callers can split a batch between threads.  Returns the number of boards in error, -1
+ * when out of memory, -2 when the parameters or the inputs are refused (message in msg). */
+int pdnn_k_batch(const void *hv, const double *par, int max_steps, const double *in, const double *xi, int first,
+                 int count, double H, double *d, double *settle, double *steps, int *status, char *msg, int len)
 {
-    Kernel *h = (Kernel *)pdnn_k_new();
+    const Kernel *base = (const Kernel *)hv;
+    Kernel *h = (Kernel *)calloc(1, sizeof(Kernel));
     int b, i, bad = 0;
+    const int k = base->m.k;
     if (!h) return -1;
+    if (pdnn_model_init(&h->m, &base->b, msg, len) != PDNN_OK) {
+        free(h);
+        return -1;
+    }
     for (b = first; b < first + count; b++) {
         pdnn_defaults(&h->m);
         status[b] = 0;
         if (pdnn_k_set_parameters(h, par, max_steps, msg, len) != PDNN_OK
             || pdnn_k_set_inputs(h, in, msg, len) != PDNN_OK) {
+            pdnn_model_free(&h->m);
             free(h);
             return -2;
         }
-        pdnn_xi_from_flat(&h->xi, xi + (size_t)b * PDNN_NXI);
+        pdnn_xi_from_flat(&h->xi, xi + (size_t)b * PDNN_NXI((size_t)k), k);
         if (pdnn_do_step_board(&h->m, &h->xi, H, msg, len) != PDNN_OK) {
             status[b] = 1;
             bad++;
         }
-        for (i = 0; i < PDNN_K; i++) d[(size_t)b * PDNN_K + i] = pdnn_output_d(&h->m, i);
+        for (i = 0; i < k; i++) d[(size_t)b * k + i] = pdnn_output_d(&h->m, i);
         settle[b] = (h->m.started && h->m.settled) ? h->m.settle_time : NAN;
         steps[b] = (double)h->m.steps;
     }
+    pdnn_model_free(&h->m);
     free(h);
     return bad;
 }

@@ -7,39 +7,179 @@
 #include <math.h>
 #include <stddef.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
-#define PDNN_MODEL_TABLES /* model_data.h: the tables (structure, draws, start values) too */
+#define PDNN_MODEL_TABLES /* pdnn_constants.h: the tableaus too */
 #include "model.h"
 
-#define K PDNN_K
-#define KK PDNN_KK
-#define NET(role) ((role) * K)        /* offset of a role's k nets (w_nets, tau, pdnn_n_inputs) */
+#define K (m->k)
+#define KK (m->k * m->k)
+#define NET(role) ((role) * K)        /* offset of a role's k nets (w_nets, tau, n_inputs) */
 #define POLE(role) ((1 + (role)) * K) /* offset of a role's k pole states (after the integrators) */
 
 static double inf_if_big(double x) { return fabs(x) >= PDNN_BIG ? (x > 0 ? INFINITY : -INFINITY) : x; }
 static double sat(double x, double rail) { return x > rail ? rail : (x < -rail ? -rail : x); }
 static double softplus(double z) { return (z > 0 ? z : 0.0) + log1p(exp(-fabs(z))); }
 
+/* ---------------------------------------------------------------- the board */
+int pdnn_board_alloc(PdnnBoard *b, int k, int n, char *msg, int len)
+{
+    size_t kk, nd, ni, nc, i;
+    double *d;
+    int *ip;
+    unsigned char *c;
+    memset(b, 0, sizeof(*b));
+    if (k < 1 || k > PDNN_K_MAX || n < 0 || n > k) {
+        snprintf(msg, (size_t)len, "board size k = %d, n = %d out of range (1 <= k <= %d, 0 <= n <= k)", k, n,
+                 PDNN_K_MAX);
+        return PDNN_ERROR;
+    }
+    kk = (size_t)k * (size_t)k;
+    nd = (size_t)PDNN_NROLES * k + PDNN_NXI((size_t)k) + kk + 3 * (size_t)k; /* n_inputs, xi, M0, p0, lo0, hi0 */
+    ni = 2 * ((size_t)k + 1 + kk);
+    nc = 2 * kk + 2 * (size_t)k;
+    b->block = calloc(1, nd * sizeof(double) + ni * sizeof(int) + nc);
+    if (!b->block) {
+        snprintf(msg, (size_t)len, "out of memory (the board of k = %d)", k);
+        return PDNN_ERROR;
+    }
+    d = (double *)b->block;
+    b->n_inputs = d; d += (size_t)PDNN_NROLES * k;
+    b->xi = d; d += PDNN_NXI((size_t)k);
+    b->M0 = d; d += kk;
+    b->p0 = d; d += k;
+    b->lo0 = d; d += k;
+    b->hi0 = d; d += k;
+    ip = (int *)d;
+    b->maskA_ptr = ip; ip += k + 1;
+    b->maskA_col = ip; ip += kk;
+    b->maskB_ptr = ip; ip += k + 1;
+    b->maskB_col = ip; ip += kk;
+    c = (unsigned char *)ip;
+    b->maskA = c; c += kk;
+    b->maskB = c; c += kk;
+    b->hasMd = c; c += k;
+    b->hasMTe = c;
+    for (i = 0; i < (size_t)k; i++) {
+        b->lo0[i] = -PDNN_BIG;
+        b->hi0[i] = PDNN_BIG;
+    }
+    b->k = k;
+    b->n = n;
+    b->seed = -1;
+    pdnn_board_finish(b);
+    return PDNN_OK;
+}
+
+void pdnn_board_finish(PdnnBoard *b)
+{
+    int i, j, which, k = b->k;
+    for (which = 0; which < 2; which++) {
+        const unsigned char *mask = which ? b->maskB : b->maskA;
+        int *ptr = which ? b->maskB_ptr : b->maskA_ptr, *col = which ? b->maskB_col : b->maskA_col;
+        ptr[0] = 0;
+        for (i = 0; i < k; i++) {
+            ptr[i + 1] = ptr[i];
+            for (j = 0; j < k; j++)
+                if (mask[i * k + j]) col[ptr[i + 1]++] = j;
+        }
+        if (which) b->nnzB = ptr[k];
+        else b->nnzA = ptr[k];
+    }
+}
+
+void pdnn_board_free(PdnnBoard *b)
+{
+    free(b->block);
+    memset(b, 0, sizeof(*b));
+}
+
+/* ---------------------------------------------------------------- the model's arrays */
+/* Point the arrays into d (doubles) and ip (ints) where given, and count them: the saved
+ * doubles (M ... f) and ints (nzA_ptr ... nzB_col) first, then the scratch. */
+static void layout(PdnnModel *m, double *d, int *ip)
+{
+    const size_t k = (size_t)m->k, kk = k * k, ns = (size_t)m->ns_max, nl = ns - k;
+    size_t od = 0, oi = 0;
+    int st;
+#define TAKE_D(field, count) { if (d) m->field = d + od; od += (count); }
+#define TAKE_I(field, count) { if (ip) m->field = ip + oi; oi += (count); }
+    TAKE_D(M, kk) TAKE_D(p, k) TAKE_D(lo, k) TAKE_D(hi, k)
+    TAKE_D(MA, kk) TAKE_D(GA, kk) TAKE_D(gsA, kk) TAKE_D(omA, kk) TAKE_D(cA, k) TAKE_D(maxMA, k)
+    TAKE_D(MB, kk) TAKE_D(GB, kk) TAKE_D(gsB, kk) TAKE_D(omB, kk) TAKE_D(cB, k) TAKE_D(maxMB, k)
+    TAKE_D(nzA_G, kk) TAKE_D(nzB_G, kk)
+    TAKE_D(o1, k) TAKE_D(g2, PDNN_XI_COLS_G2 * k) TAKE_D(o2, k) TAKE_D(g3, PDNN_XI_COLS_G3 * k) TAKE_D(o3, k)
+    TAKE_D(o4, k) TAKE_D(g5, PDNN_XI_COLS_G5 * k) TAKE_D(o5, k)
+    TAKE_D(p_v, k) TAKE_D(lo_v, k) TAKE_D(hi_v, k) TAKE_D(lam_ratio, k) TAKE_D(oI, k)
+    TAKE_D(tau, nl) TAKE_D(y, ns) TAKE_D(f, ns)
+    m->n_saved_doubles = od;
+    TAKE_I(nzA_ptr, k + 1) TAKE_I(nzA_col, kk) TAKE_I(nzB_ptr, k + 1) TAKE_I(nzB_col, kk)
+    m->n_saved_ints = oi;
+    for (st = 0; st < PDNN_ARK_STAGES; st++) TAKE_D(stage[st], ns)
+    TAKE_D(ytmp, ns) TAKE_D(w_Y, ns) TAKE_D(w_ev, ns) TAKE_D(w_lag, nl) TAKE_D(w_nets, (size_t)PDNN_NROLES * k)
+    TAKE_D(w_tg, k) TAKE_D(w_xin, k) TAKE_D(w_pow, 3 * k) TAKE_D(w_Mval, kk)
+    TAKE_I(w_Mptr, k + 1) TAKE_I(w_Mcol, kk)
+    m->n_doubles = od;
+    m->n_ints = oi;
+#undef TAKE_D
+#undef TAKE_I
+}
+
+/* the largest state of a board: the integrators, every lag, per-product multiplier lags */
+static int ns_max_of(const PdnnBoard *b)
+{
+    int k = b->k;
+    return (1 + PDNN_NROLES + 2) * k + (b->nnzA > k ? b->nnzA : k) + (b->nnzB > k ? b->nnzB : k);
+}
+
+int pdnn_model_init(PdnnModel *m, const PdnnBoard *b, char *msg, int len)
+{
+    memset(m, 0, sizeof(*m));
+    m->bd = b;
+    m->k = b->k;
+    m->n = b->n;
+    m->ns_max = ns_max_of(b);
+    layout(m, NULL, NULL);
+    m->block = calloc(1, m->n_doubles * sizeof(double) + m->n_ints * sizeof(int));
+    if (!m->block) {
+        snprintf(msg, (size_t)len, "out of memory (%lu bytes for the model of k = %d)",
+                 (unsigned long)(m->n_doubles * sizeof(double) + m->n_ints * sizeof(int)), m->k);
+        return PDNN_ERROR;
+    }
+    layout(m, (double *)m->block, (int *)((double *)m->block + m->n_doubles));
+    pdnn_defaults(m);
+    return PDNN_OK;
+}
+
+void pdnn_model_free(PdnnModel *m)
+{
+    free(m->block);
+    m->block = NULL;
+}
+
+#define SCALARS_AT offsetof(PdnnModel, k)
+#define SCALARS_SIZE (sizeof(PdnnModel) - SCALARS_AT)
+
 void pdnn_defaults(PdnnModel *m)
 {
-    int i;
-    /* everything but the scratch arrays (from stage on: each is written before it is read,
-     * and they are most of the model's bytes at large k) */
-    memset(m, 0, offsetof(PdnnModel, stage));
-    for (i = 0; i < P_NPAR; i++) m->par[i] = pdnn_par0[i];
+    const PdnnBoard *b = m->bd;
+    int i, k = m->k, n = m->n, ns_max = m->ns_max;
+    /* the scalars and the saved arrays (the scratch arrays are written before they are
+     * read, and they are most of the model's bytes) */
+    memset((char *)m + SCALARS_AT, 0, SCALARS_SIZE);
+    m->k = k;
+    m->n = n;
+    m->ns_max = ns_max;
+    memset(m->M, 0, m->n_saved_doubles * sizeof(double));
+    memset(m->nzA_ptr, 0, m->n_saved_ints * sizeof(int));
+    for (i = 0; i < P_NPAR; i++) m->par[i] = b->par0[i];
     m->max_steps = PDNN_MAX_STEPS0;
-#ifndef PDNN_RUNTIME_BOARD
-    memcpy(m->M, pdnn_M0, sizeof(m->M));
-    memcpy(m->p, pdnn_p0, sizeof(m->p));
-    memcpy(m->lo, pdnn_lo0, sizeof(m->lo));
-    memcpy(m->hi, pdnn_hi0, sizeof(m->hi));
-#else /* the inputs come at run time: start from the empty problem, d = 0 on R^k */
-    for (i = 0; i < K; i++) {
-        m->lo[i] = -PDNN_BIG;
-        m->hi[i] = PDNN_BIG;
-    }
-#endif
+    /* the board's start values (the kernel's board: the empty problem, d = 0 on R^k) */
+    memcpy(m->M, b->M0, sizeof(double) * (size_t)KK);
+    memcpy(m->p, b->p0, sizeof(double) * (size_t)K);
+    memcpy(m->lo, b->lo0, sizeof(double) * (size_t)K);
+    memcpy(m->hi, b->hi0, sizeof(double) * (size_t)K);
     m->rate_stride = 1;
     m->inputs_changed = 1;
 }
@@ -96,32 +236,32 @@ int pdnn_check_parameters(const PdnnModel *m, char *msg, int len)
 }
 
 /* "M[i,j]", "p[i]", "lo[i]" or "hi[i]" of a flat input index (1-based, as in the FMUs) */
-static void input_name(unsigned idx, char *buf, size_t len)
+static void input_name(int k, unsigned idx, char *buf, size_t len)
 {
-    if (idx < VR_P) snprintf(buf, len, "M[%u,%u]", idx / K + 1, idx % K + 1);
-    else if (idx < VR_LO) snprintf(buf, len, "p[%u]", idx - VR_P + 1);
-    else if (idx < VR_HI) snprintf(buf, len, "lo[%u]", idx - VR_LO + 1);
-    else snprintf(buf, len, "hi[%u]", idx - VR_HI + 1);
+    if (idx < VR_P(k)) snprintf(buf, len, "M[%u,%u]", idx / (unsigned)k + 1, idx % (unsigned)k + 1);
+    else if (idx < VR_LO(k)) snprintf(buf, len, "p[%u]", idx - VR_P(k) + 1);
+    else if (idx < VR_HI(k)) snprintf(buf, len, "lo[%u]", idx - VR_LO(k) + 1);
+    else snprintf(buf, len, "hi[%u]", idx - VR_HI(k) + 1);
 }
 
-int pdnn_check_input(unsigned idx, double v, char *msg, int len)
+int pdnn_check_input(int k, unsigned idx, double v, char *msg, int len)
 {
     char name[48];
     const char *why = NULL;
-    if (idx >= PDNN_NIN) {
+    if (idx >= PDNN_NIN(k)) {
         snprintf(msg, (size_t)len, "input index %u out of range", idx);
         return PDNN_ERROR;
     }
     if (isnan(v)) why = "is NaN";
-    else if (idx < VR_LO) { /* M, p: finite */
+    else if (idx < VR_LO(k)) { /* M, p: finite */
         if (!(fabs(v) < PDNN_BIG)) why = "must be finite (|x| < 1e30)";
-    } else if (idx < VR_HI) { /* lo: finite or -inf (<= -1e30) */
+    } else if (idx < VR_HI(k)) { /* lo: finite or -inf (<= -1e30) */
         if (isinf(v) || v >= PDNN_BIG) why = "must be finite or <= -1e30 (= -inf)";
     } else { /* hi: finite or +inf (>= 1e30) */
         if (isinf(v) || v <= -PDNN_BIG) why = "must be finite or >= 1e30 (= +inf)";
     }
     if (why) { /* the name only when needed: this check runs for every input of every sample */
-        input_name(idx, name, sizeof(name));
+        input_name(k, idx, name, sizeof(name));
         snprintf(msg, (size_t)len, "input %s = %g: %s", name, v, why);
         return PDNN_ERROR;
     }
@@ -131,9 +271,9 @@ int pdnn_check_input(unsigned idx, double v, char *msg, int len)
 int pdnn_check_input_range(const PdnnModel *m, unsigned idx, double v, char *msg, int len)
 {
     char name[48];
-    if (pdnn_check_input(idx, v, msg, len) != PDNN_OK) return PDNN_ERROR;
-    if (idx < VR_P && fabs(v) > m->par[P_MUL_RANGE]) {
-        input_name(idx, name, sizeof(name));
+    if (pdnn_check_input(K, idx, v, msg, len) != PDNN_OK) return PDNN_ERROR;
+    if (idx < VR_P(K) && fabs(v) > m->par[P_MUL_RANGE]) {
+        input_name(K, idx, name, sizeof(name));
         snprintf(msg, (size_t)len, "input %s = %g: beyond the multiplier range mul_range = %g (|M[i,j]| <= "
                  "mul_range; program the circuit with scaled weights)", name, v, m->par[P_MUL_RANGE]);
         return PDNN_ERROR;
@@ -143,8 +283,8 @@ int pdnn_check_input_range(const PdnnModel *m, unsigned idx, double v, char *msg
 
 static double *input_slot(PdnnModel *m, unsigned idx)
 {
-    return idx < VR_P ? &m->M[idx] : idx < VR_LO ? &m->p[idx - VR_P]
-         : idx < VR_HI ? &m->lo[idx - VR_LO] : &m->hi[idx - VR_HI];
+    return idx < VR_P(K) ? &m->M[idx] : idx < VR_LO(K) ? &m->p[idx - VR_P(K)]
+         : idx < VR_HI(K) ? &m->lo[idx - VR_LO(K)] : &m->hi[idx - VR_HI(K)];
 }
 
 int pdnn_set_input(PdnnModel *m, unsigned idx, double v, char *msg, int len)
@@ -161,7 +301,7 @@ int pdnn_set_input(PdnnModel *m, unsigned idx, double v, char *msg, int len)
 
 double pdnn_get_input(const PdnnModel *m, unsigned idx)
 {
-    return input_slot((PdnnModel *)m, idx < PDNN_NIN ? idx : 0u)[0];
+    return input_slot((PdnnModel *)m, idx < PDNN_NIN(K) ? idx : 0u)[0];
 }
 
 int pdnn_set_parameter(PdnnModel *m, int i, double v, char *msg, int len)
@@ -198,25 +338,27 @@ int pdnn_check_step(const PdnnModel *m, double tc, double H, char *msg, int len)
     return PDNN_OK;
 }
 
-void pdnn_xi_from_flat(PdnnXi *xi, const double *f)
+void pdnn_xi_from_flat(PdnnXi *xi, const double *f, int k)
 {
 #define PDNN_XI_TAKE(name, count) xi->name = f; f += (count);
-    PDNN_XI_FIELDS(PDNN_XI_TAKE)
+    PDNN_XI_FIELDS(PDNN_XI_TAKE, (size_t)k)
 #undef PDNN_XI_TAKE
 }
 
 /* the state layout of a board with these lags (model.h): the offsets of the ri, q, mA and mB
  * blocks (where they would start when absent) and the number of states */
-static void state_layout(int bw, int ibw, int rec, int mbw, int mpp, int *ri, int *q, int *ma, int *mb, int *ns)
+static void state_layout(const PdnnModel *m, int bw, int ibw, int rec, int mbw, int mpp, int *ri, int *q, int *ma,
+                         int *mb, int *ns)
 {
-    int at = K + (bw ? PDNN_NROLES * K : 0), msize = mpp ? KK : K;
+    int at = K + (bw ? PDNN_NROLES * K : 0);
+    const int sa = mpp ? m->bd->nnzA : K, sb = mpp ? m->bd->nnzB : K; /* per product: those present */
     *ri = at;
     at += ibw ? K : 0;
     *q = at;
     at += rec ? K : 0;
     *ma = at;
-    *mb = at + msize;
-    *ns = at + (mbw ? 2 * msize : 0);
+    *mb = at + sa;
+    *ns = at + (mbw ? sa + sb : 0);
 }
 
 /* Component values from the unit draws and the tolerance parameters (realization.realize)
@@ -242,19 +384,30 @@ static int program(PdnnModel *m, const PdnnXi *xi, char *msg, int len)
          * iterations on M^T M from the all-ones vector, times PDNN_STIFFNESS_MARGIN
          * (ideal.stiffness, the same arithmetic) */
         double *x = m->w_pow, *w = m->w_pow + K, *y = m->w_pow + 2 * K, sig2 = 0.0, nrm;
-        int it;
+        double *val = m->w_Mval;
+        int *ptr = m->w_Mptr, *col = m->w_Mcol, it, q_;
+        /* M's nonzero entries by rows: a zero entry adds exactly 0.0 to a sum of finite
+         * products, so the sparse sums are the dense ones, in the same order */
+        ptr[0] = 0;
+        for (i = 0; i < K; i++) {
+            ptr[i + 1] = ptr[i];
+            for (j = 0; j < K; j++)
+                if (m->M[i * K + j] != 0.0) {
+                    col[ptr[i + 1]] = j;
+                    val[ptr[i + 1]++] = m->M[i * K + j];
+                }
+        }
         for (i = 0; i < K; i++) x[i] = 1.0 / sqrt((double)K);
         for (it = 0; it < PDNN_STIFFNESS_ITERATIONS; it++) {
             for (i = 0; i < K; i++) {
                 double a = 0.0;
-                for (j = 0; j < K; j++) a += m->M[i * K + j] * x[j];
+                for (q_ = ptr[i]; q_ < ptr[i + 1]; q_++) a += val[q_] * x[col[q_]];
                 w[i] = a;
             }
-            for (j = 0; j < K; j++) {
-                double a = 0.0;
-                for (i = 0; i < K; i++) a += m->M[i * K + j] * w[i];
-                y[j] = a;
-            }
+            /* y = M^T w: each y[j] sums over i in ascending order, as the dense column loop */
+            for (j = 0; j < K; j++) y[j] = 0.0;
+            for (i = 0; i < K; i++)
+                for (q_ = ptr[i]; q_ < ptr[i + 1]; q_++) y[col[q_]] += val[q_] * w[i];
             nrm = 0.0;
             for (i = 0; i < K; i++) nrm += y[i] * y[i];
             sig2 = sqrt(nrm);
@@ -275,7 +428,7 @@ static int program(PdnnModel *m, const PdnnXi *xi, char *msg, int len)
     m->mbw = isfinite(mbw);
     m->mpp = m->mbw && isfinite(m->srm);
     m->lags = m->bw || m->ibw || m->rec || m->mbw;
-    state_layout(m->bw, m->ibw, m->rec, m->mbw, m->mpp, &m->off_ri, &m->off_q, &m->off_ma, &m->off_mb, &m->ns);
+    state_layout(m, m->bw, m->ibw, m->rec, m->mbw, m->mpp, &m->off_ri, &m->off_q, &m->off_ma, &m->off_mb, &m->ns);
     for (i = 0; i < m->ns - K; i++) m->tau[i] = 0.0;
     if (m->ibw)
         for (i = 0; i < K; i++) m->tau[m->off_ri - K + i] = pdnn_lag_pole(igbw, P[P_LAMBDA]);
@@ -291,13 +444,13 @@ static int program(PdnnModel *m, const PdnnXi *xi, char *msg, int len)
             int ij = i * K + j, ji = j * K + i;
             double gmA = 1.0 + P[P_MUL_GAIN_TOL] * xi->gmA[ij];
             double gmB = 1.0 + P[P_MUL_GAIN_TOL] * xi->gmB[ij];
-            m->omA[ij] = P[P_MUL_OFFSET] * xi->omA[ij] * pdnn_maskA[ij];
-            m->omB[ij] = P[P_MUL_OFFSET] * xi->omB[ij] * pdnn_maskB[ij];
+            m->omA[ij] = P[P_MUL_OFFSET] * xi->omA[ij] * m->bd->maskA[ij];
+            m->omB[ij] = P[P_MUL_OFFSET] * xi->omB[ij] * m->bd->maskB[ij];
             m->gsA[ij] = 1.0 + P[P_SUM_GAIN_TOL] * xi->gsA[ij];
             m->gsB[ij] = 1.0 + P[P_SUM_GAIN_TOL] * xi->gsB[ij];
             double wij = q > 0 ? q * rint(m->M[ij] / q) : m->M[ij], wji = q > 0 ? q * rint(m->M[ji] / q) : m->M[ji];
-            m->MA[ij] = gmA * (pdnn_maskA[ij] ? wij : 0.0);
-            m->MB[ij] = gmB * (pdnn_maskB[ij] ? wji : 0.0);
+            m->MA[ij] = gmA * (m->bd->maskA[ij] ? wij : 0.0);
+            m->MB[ij] = gmB * (m->bd->maskB[ij] ? wji : 0.0);
             m->GA[ij] = m->gsA[ij] * m->MA[ij];
             m->GB[ij] = m->gsB[ij] * m->MB[ij];
             cA += m->gsA[ij] * m->omA[ij];
@@ -307,12 +460,12 @@ static int program(PdnnModel *m, const PdnnXi *xi, char *msg, int len)
             if (fabs(m->omA[ij]) > m->maxomA) m->maxomA = fabs(m->omA[ij]);
             if (fabs(m->omB[ij]) > m->maxomB) m->maxomB = fabs(m->omB[ij]);
         }
-        m->o1[i] = P[P_SUM_OFFSET] * xi->o1[i] * pdnn_noise_gain(pdnn_n_inputs[NET(PDNN_ROLE_MD) + i]) * pdnn_hasMd[i];
-        m->o2[i] = P[P_SUM_OFFSET] * xi->o2[i] * pdnn_noise_gain(pdnn_n_inputs[NET(PDNN_ROLE_S) + i]);
-        m->o3[i] = P[P_SUM_OFFSET] * xi->o3[i] * pdnn_noise_gain(pdnn_n_inputs[NET(PDNN_ROLE_E) + i]);
-        m->o4[i] = P[P_SUM_OFFSET] * xi->o4[i] * pdnn_noise_gain(pdnn_n_inputs[NET(PDNN_ROLE_MTE) + i])
-                   * pdnn_hasMTe[i];
-        m->o5[i] = P[P_SUM_OFFSET] * xi->o5[i] * pdnn_noise_gain(pdnn_n_inputs[NET(PDNN_ROLE_R) + i]);
+        m->o1[i] = P[P_SUM_OFFSET] * xi->o1[i] * pdnn_noise_gain(m->bd->n_inputs[NET(PDNN_ROLE_MD) + i]) * m->bd->hasMd[i];
+        m->o2[i] = P[P_SUM_OFFSET] * xi->o2[i] * pdnn_noise_gain(m->bd->n_inputs[NET(PDNN_ROLE_S) + i]);
+        m->o3[i] = P[P_SUM_OFFSET] * xi->o3[i] * pdnn_noise_gain(m->bd->n_inputs[NET(PDNN_ROLE_E) + i]);
+        m->o4[i] = P[P_SUM_OFFSET] * xi->o4[i] * pdnn_noise_gain(m->bd->n_inputs[NET(PDNN_ROLE_MTE) + i])
+                   * m->bd->hasMTe[i];
+        m->o5[i] = P[P_SUM_OFFSET] * xi->o5[i] * pdnn_noise_gain(m->bd->n_inputs[NET(PDNN_ROLE_R) + i]);
         m->cA[i] = cA + m->o1[i];
         m->cB[i] = cB + m->o4[i];
         m->maxMA[i] = mxA;
@@ -339,8 +492,8 @@ static int program(PdnnModel *m, const PdnnXi *xi, char *msg, int len)
         m->lam_ratio[i] = 1.0 + P[P_LAM_TOL] * xi->lam_ratio[i];
         m->oI[i] = P[P_INT_OFFSET] * xi->oI[i];
         for (j = 0; m->bw && j < PDNN_NROLES; j++) { /* the summer block: the first 5k lags */
-            double ng = pdnn_noise_gain(pdnn_n_inputs[NET(j) + i]);
-            m->tau[NET(j) + i] = pdnn_n_inputs[NET(j) + i] > 0 ? pdnn_summer_pole(ng, gbw, P[P_LAMBDA]) : 0.0;
+            double ng = pdnn_noise_gain(m->bd->n_inputs[NET(j) + i]);
+            m->tau[NET(j) + i] = m->bd->n_inputs[NET(j) + i] > 0 ? pdnn_summer_pole(ng, gbw, P[P_LAMBDA]) : 0.0;
         }
         /* sources: kappa * value; infinite thresholds -> the rails when they are finite */
         m->p_v[i] = kap * m->p[i];
@@ -374,16 +527,21 @@ static void mult(const PdnnModel *m, int which_b, const double *restrict x, doub
     const double *gs = which_b ? m->gsB : m->gsA, *om = which_b ? m->omB : m->omA;
     const double *c = which_b ? m->cB : m->cA, *o = which_b ? m->o4 : m->o1;
     const double *mx = which_b ? m->maxMB : m->maxMA;
-    const unsigned char *has = which_b ? pdnn_hasMTe : pdnn_hasMd;
-    double rail = m->rail, xmax = max_abs(x, K), ommax = which_b ? m->maxomB : m->maxomA;
+    const unsigned char *has = which_b ? m->bd->hasMTe : m->bd->hasMd;
+    const int *mptr = which_b ? m->bd->maskB_ptr : m->bd->maskA_ptr, *mcol = which_b ? m->bd->maskB_col : m->bd->maskA_col;
+    const int k = K;
+    double rail = m->rail, xmax = max_abs(x, k), ommax = which_b ? m->maxomB : m->maxomA;
     int i, j, slow = 0;
     if (isfinite(rail))
-        for (i = 0; i < K; i++)
+        for (i = 0; i < k; i++)
             if (mx[i] * xmax + ommax >= rail) slow = 1;
-    for (i = 0; i < K; i++) {
+    for (i = 0; i < k; i++) {
         double s = 0.0;
-        if (slow) {
-            for (j = 0; j < K; j++) s += gs[i * K + j] * sat(Mg[i * K + j] * x[j] + om[i * K + j], rail);
+        if (slow) { /* the multipliers present (an absent one adds sat(0 x_j + 0) = 0 exactly) */
+            for (j = mptr[i]; j < mptr[i + 1]; j++) {
+                const int ij = i * k + mcol[j];
+                s += gs[ij] * sat(Mg[ij] * x[mcol[j]] + om[ij], rail);
+            }
             s += o[i];
         } else { /* no multiplier can saturate: the nonzero weights in column order (the zero
                   * ones add exactly 0.0, and their offsets are in c), so this is the dense sum */
@@ -539,18 +697,22 @@ static inline void mult_lagged(const PdnnModel *m, const Chain *c, const int mod
 {
     const double *Mg = which_b ? m->MB : m->MA, *gs = which_b ? m->gsB : m->gsA, *om = which_b ? m->omB : m->omA;
     const double *o = which_b ? m->o4 : m->o1, rail = m->rail, sr = m->srm;
-    const unsigned char *has = which_b ? pdnn_hasMTe : pdnn_hasMd;
-    const int off = which_b ? m->off_mb : m->off_ma, mpp = m->mpp;
+    const unsigned char *has = which_b ? m->bd->hasMTe : m->bd->hasMd;
+    const int *mptr = which_b ? m->bd->maskB_ptr : m->bd->maskA_ptr, *mcol = which_b ? m->bd->maskB_col : m->bd->maskA_col;
+    const int off = which_b ? m->off_mb : m->off_ma, mpp = m->mpp, k = K;
     int i, j;
-    for (i = 0; i < K; i++) {
+    for (i = 0; i < k; i++) {
         double s = 0.0;
-        if (mpp)
-            for (j = 0; j < K; j++) {
-                const int ij = i * K + j;
-                s += gs[ij] * lag(m, c, mode, off + ij, sat(Mg[ij] * x[j] + om[ij], rail), sr);
+        if (mpp) /* one lag per multiplier present, in the order of the mask's row lists */
+            for (j = mptr[i]; j < mptr[i + 1]; j++) {
+                const int ij = i * k + mcol[j];
+                s += gs[ij] * lag(m, c, mode, off + j, sat(Mg[ij] * x[mcol[j]] + om[ij], rail), sr);
             }
-        else {
-            for (j = 0; j < K; j++) s += gs[i * K + j] * sat(Mg[i * K + j] * x[j] + om[i * K + j], rail);
+        else { /* an absent multiplier adds sat(0 x_j + 0) = 0 exactly */
+            for (j = mptr[i]; j < mptr[i + 1]; j++) {
+                const int ij = i * k + mcol[j];
+                s += gs[ij] * sat(Mg[ij] * x[mcol[j]] + om[ij], rail);
+            }
             s = lag(m, c, mode, off + i, s, INFINITY);
         }
         s += o[i];
@@ -635,9 +797,10 @@ static double quiet(const PdnnModel *m, const double *f)
     for (which = 0; m->mpp && which < 2; which++) {
         const double *gs = which ? m->gsB : m->gsA;
         const int off = which ? m->off_mb : m->off_ma;
+        const int *mptr = which ? m->bd->maskB_ptr : m->bd->maskA_ptr, *mcol = which ? m->bd->maskB_col : m->bd->maskA_col;
         for (i = 0; i < K; i++) {
             double lg = 0.0;
-            for (j = 0; j < K; j++) lg += gs[i * K + j] * (m->tau[off - K + i * K + j] * f[off + i * K + j]);
+            for (j = mptr[i]; j < mptr[i + 1]; j++) lg += gs[i * K + mcol[j]] * (m->tau[off - K + j] * f[off + j]);
             s += lg * lg;
         }
     }
@@ -743,13 +906,12 @@ double pdnn_convergence_rate(const PdnnModel *m)
     return stt > 0 ? -stl / stt : NAN;
 }
 
-#ifndef PDNN_RUNTIME_BOARD
-#define PDNN_XI_TABLE(name, count) pdnn_xi_##name,
-static const PdnnXi board = {PDNN_XI_FIELDS(PDNN_XI_TABLE)};
-#undef PDNN_XI_TABLE
-
-int pdnn_do_step(PdnnModel *m, double H, char *msg, int len) { return pdnn_do_step_board(m, &board, H, msg, len); }
-#endif
+int pdnn_do_step(PdnnModel *m, double H, char *msg, int len)
+{
+    PdnnXi xi;
+    pdnn_xi_from_flat(&xi, m->bd->xi, K);
+    return pdnn_do_step_board(m, &xi, H, msg, len);
+}
 
 int pdnn_do_step_board(PdnnModel *m, const PdnnXi *xi, double H, char *msg, int len)
 {
@@ -955,7 +1117,24 @@ uint64_t pdnn_fnv1a64(const void *p, size_t n)
     return h;
 }
 
-static void state_header(PdnnStateHeader *h, const char *token, int fmi_version, int fmi_state)
+/* the parts of a state in memory: header, scalars (padded to 8 bytes), doubles, ints */
+#define PAD_DOUBLE(n) (((n) + sizeof(double) - 1) / sizeof(double) * sizeof(double))
+#define STATE_SCALARS_BYTES PAD_DOUBLE(SCALARS_SIZE)
+#define STATE_HEADER_BYTES PAD_DOUBLE(sizeof(PdnnStateHeader))
+
+size_t pdnn_state_size(const PdnnModel *m)
+{
+    return STATE_HEADER_BYTES + STATE_SCALARS_BYTES + m->n_saved_doubles * sizeof(double)
+           + m->n_saved_ints * sizeof(int);
+}
+
+size_t pdnn_state_bytes(const PdnnModel *m) { return pdnn_state_size(m) + sizeof(uint64_t); }
+
+static unsigned char *state_scalars(const PdnnState *s) { return (unsigned char *)s + STATE_HEADER_BYTES; }
+static double *state_doubles(const PdnnState *s) { return (double *)(state_scalars(s) + STATE_SCALARS_BYTES); }
+static int *state_ints(const PdnnState *s, size_t n_doubles) { return (int *)(state_doubles(s) + n_doubles); }
+
+static void state_header(PdnnStateHeader *h, const PdnnModel *m, const char *token, int fmi_version, int fmi_state)
 {
     memset(h, 0, sizeof(*h));
     h->magic = PDNN_STATE_MAGIC;
@@ -963,31 +1142,44 @@ static void state_header(PdnnStateHeader *h, const char *token, int fmi_version,
     h->fmi_version = (uint32_t)fmi_version;
     h->fmi_state = (int32_t)fmi_state;
     strncpy(h->token, token, PDNN_TOKEN_MAX - 1);
-    h->k = PDNN_K;
-    h->n = PDNN_N;
-    h->nin = PDNN_NIN;
+    h->k = (uint64_t)m->k;
+    h->n = (uint64_t)m->n;
+    h->nin = PDNN_NIN(m->k);
     h->npar = P_NPAR;
-    h->model_size = sizeof(PdnnModel);
-    h->state_size = sizeof(PdnnState);
+    h->model_size = STATE_SCALARS_BYTES;
+    h->state_size = pdnn_state_size(m);
+    h->n_doubles = m->n_saved_doubles;
+    h->n_ints = m->n_saved_ints;
 }
 
 void pdnn_state_save(PdnnState *s, const PdnnModel *m, const char *token, int fmi_version, int fmi_state)
 {
-    state_header(&s->h, token, fmi_version, fmi_state);
-    memcpy(&s->m, m, sizeof(PdnnModel));
+    memset(s, 0, STATE_HEADER_BYTES + STATE_SCALARS_BYTES);
+    state_header(&s->h, m, token, fmi_version, fmi_state);
+    memcpy(state_scalars(s), (const char *)m + SCALARS_AT, SCALARS_SIZE);
+    memcpy(state_doubles(s), m->M, m->n_saved_doubles * sizeof(double));
+    memcpy(state_ints(s, m->n_saved_doubles), m->nzA_ptr, m->n_saved_ints * sizeof(int));
 }
 
-int pdnn_state_check_header(const PdnnState *s, const char *token, int fmi_version, int n_fmi_states, char *msg,
-                            int len)
+void pdnn_state_restore(PdnnModel *m, const PdnnState *s)
+{
+    memcpy((char *)m + SCALARS_AT, state_scalars(s), SCALARS_SIZE);
+    memcpy(m->M, state_doubles(s), m->n_saved_doubles * sizeof(double));
+    memcpy(m->nzA_ptr, state_ints(s, m->n_saved_doubles), m->n_saved_ints * sizeof(int));
+}
+
+int pdnn_state_check_header(const PdnnState *s, const PdnnModel *m, const char *token, int fmi_version,
+                            int n_fmi_states, char *msg, int len)
 {
     PdnnStateHeader want;
     const PdnnStateHeader *h = &s->h;
+    int sk, sn, sns;
     if (h->magic != PDNN_STATE_MAGIC || h->version != PDNN_STATE_VERSION) {
         snprintf(msg, (size_t)len, "not an FMU state of this model (magic %#x, version %u; expected %#x, %u)",
                  (unsigned)h->magic, (unsigned)h->version, PDNN_STATE_MAGIC, PDNN_STATE_VERSION);
         return PDNN_ERROR;
     }
-    state_header(&want, token, fmi_version, 0);
+    state_header(&want, m, token, fmi_version, 0);
     if (memcmp(h->token, want.token, PDNN_TOKEN_MAX) != 0) {
         snprintf(msg, (size_t)len, "the state is of another FMU (token %.*s; this FMU: %s)", PDNN_TOKEN_MAX,
                  h->token, want.token);
@@ -999,17 +1191,30 @@ int pdnn_state_check_header(const PdnnState *s, const char *token, int fmi_versi
         return PDNN_ERROR;
     }
     if (h->k != want.k || h->n != want.n || h->nin != want.nin || h->npar != want.npar
-        || h->model_size != want.model_size || h->state_size != want.state_size) {
+        || h->model_size != want.model_size || h->state_size != want.state_size || h->n_doubles != want.n_doubles
+        || h->n_ints != want.n_ints) {
         snprintf(msg, (size_t)len, "the state's sizes (k = %llu, n = %llu, %llu inputs, %llu parameters, "
-                 "%llu + %llu bytes) are not this FMU's (k = %d, n = %d, %u, %d, %llu + %llu)",
+                 "%llu + %llu bytes, %llu + %llu values) are not this FMU's (k = %d, n = %d, %u, %d, %llu + %llu, "
+                 "%llu + %llu)",
                  (unsigned long long)h->k, (unsigned long long)h->n, (unsigned long long)h->nin,
                  (unsigned long long)h->npar, (unsigned long long)h->model_size, (unsigned long long)h->state_size,
-                 PDNN_K, PDNN_N, (unsigned)PDNN_NIN, P_NPAR, (unsigned long long)want.model_size,
-                 (unsigned long long)want.state_size);
+                 (unsigned long long)h->n_doubles, (unsigned long long)h->n_ints,
+                 m->k, m->n, (unsigned)want.nin, P_NPAR, (unsigned long long)want.model_size,
+                 (unsigned long long)want.state_size, (unsigned long long)want.n_doubles,
+                 (unsigned long long)want.n_ints);
         return PDNN_ERROR;
     }
     if (h->fmi_state < 0 || h->fmi_state >= n_fmi_states) {
         snprintf(msg, (size_t)len, "the state's instance state %d is out of range", (int)h->fmi_state);
+        return PDNN_ERROR;
+    }
+    /* the sizes among the scalars are the model's (they fix where the arrays are) */
+    memcpy(&sk, state_scalars(s) + (offsetof(PdnnModel, k) - SCALARS_AT), sizeof(int));
+    memcpy(&sn, state_scalars(s) + (offsetof(PdnnModel, n) - SCALARS_AT), sizeof(int));
+    memcpy(&sns, state_scalars(s) + (offsetof(PdnnModel, ns_max) - SCALARS_AT), sizeof(int));
+    if (sk != m->k || sn != m->n || sns != m->ns_max) {
+        snprintf(msg, (size_t)len, "the state is invalid: its model's sizes (k = %d, n = %d, %d states at most) "
+                 "are not this FMU's (%d, %d, %d)", sk, sn, sns, m->k, m->n, m->ns_max);
         return PDNN_ERROR;
     }
     return PDNN_OK;
@@ -1018,28 +1223,35 @@ int pdnn_state_check_header(const PdnnState *s, const char *token, int fmi_versi
 void pdnn_state_serialize(const PdnnState *s, unsigned char *bytes)
 {
     uint64_t h;
-    memcpy(bytes, s, sizeof(PdnnState));
-    h = pdnn_fnv1a64(bytes, sizeof(PdnnState));
-    memcpy(bytes + sizeof(PdnnState), &h, sizeof(h));
+    size_t n = (size_t)s->h.state_size;
+    memcpy(bytes, s, n);
+    h = pdnn_fnv1a64(bytes, n);
+    memcpy(bytes + n, &h, sizeof(h));
 }
 
-int pdnn_state_deserialize(const unsigned char *bytes, size_t size, PdnnState *s, const char *token,
-                           int fmi_version, int n_fmi_states, char *msg, int len)
+int pdnn_state_deserialize(const unsigned char *bytes, size_t size, PdnnState *s, const PdnnModel *m,
+                           const char *token, int fmi_version, int n_fmi_states, char *msg, int len)
 {
     uint64_t h;
-    if (size != PDNN_STATE_BYTES) {
+    const size_t want = pdnn_state_bytes(m), n = pdnn_state_size(m);
+    PdnnModel view;
+    if (size != want) {
         snprintf(msg, (size_t)len, "size %lu bytes is not that of a state of this FMU (%lu)", (unsigned long)size,
-                 (unsigned long)PDNN_STATE_BYTES);
+                 (unsigned long)want);
         return PDNN_ERROR;
     }
-    memcpy(&h, bytes + sizeof(PdnnState), sizeof(h));
-    if (pdnn_fnv1a64(bytes, sizeof(PdnnState)) != h) {
+    memcpy(&h, bytes + n, sizeof(h));
+    if (pdnn_fnv1a64(bytes, n) != h) {
         snprintf(msg, (size_t)len, "the state is corrupted (its FNV-1a checksum does not match)");
         return PDNN_ERROR;
     }
-    memcpy(s, bytes, sizeof(PdnnState));
-    if (pdnn_state_check_header(s, token, fmi_version, n_fmi_states, msg, len) != PDNN_OK) return PDNN_ERROR;
-    return pdnn_check_model_state(&s->m, msg, len);
+    memcpy(s, bytes, n);
+    if (pdnn_state_check_header(s, m, token, fmi_version, n_fmi_states, msg, len) != PDNN_OK) return PDNN_ERROR;
+    /* the state's model, read in place: m's pointers, the state's scalars, its arrays */
+    memcpy(&view, m, sizeof(view));
+    memcpy((char *)&view + SCALARS_AT, state_scalars(s), SCALARS_SIZE);
+    layout(&view, state_doubles(s), state_ints(s, m->n_saved_doubles));
+    return pdnn_check_model_state(&view, msg, len);
 }
 
 static int is_flag(int v) { return v == 0 || v == 1; }
@@ -1048,7 +1260,7 @@ int pdnn_check_model_state(const PdnnModel *m, char *msg, int len)
 {
     int i, j, which, ri, q, ma, mb, ns;
     const char *why = NULL;
-    state_layout(m->bw, m->ibw, m->rec, m->mbw, m->mpp, &ri, &q, &ma, &mb, &ns);
+    state_layout(m, m->bw, m->ibw, m->rec, m->mbw, m->mpp, &ri, &q, &ma, &mb, &ns);
     if (!is_flag(m->inputs_changed) || !is_flag(m->bw) || !is_flag(m->ibw) || !is_flag(m->rec)
         || !is_flag(m->mbw) || !is_flag(m->mpp) || !is_flag(m->lags) || !is_flag(m->started)
         || !is_flag(m->settled) || (m->mpp && !m->mbw))
@@ -1074,7 +1286,7 @@ int pdnn_check_model_state(const PdnnModel *m, char *msg, int len)
     }
     for (i = 0; !why && i < P_NPAR; i++)
         if (isnan(m->par[i])) why = "a parameter is NaN";
-    for (i = 0; !why && i < (int)PDNN_NIN; i++) {
+    for (i = 0; !why && i < (int)PDNN_NIN(K); i++) {
         char in_msg[160];
         if (pdnn_check_input_range(m, (unsigned)i, pdnn_get_input(m, (unsigned)i), in_msg, (int)sizeof(in_msg))
             != PDNN_OK) {

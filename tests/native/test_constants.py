@@ -22,7 +22,7 @@ import pytest
 from helpers import require_tool
 from pdnn_circuit.circuit import emulator, netlist, realization
 from pdnn_circuit.core import ideal, ode
-from pdnn_circuit.native import constants, header
+from pdnn_circuit.native import constants, formats, header
 from pdnn_circuit.native.constants import (FMI_VARIABLES, HEADER_NAME, KERNEL_OUTPUTS, SCALARS, TABLES,
                                            constants_header, shared_values)
 
@@ -181,7 +181,12 @@ def test_enums_and_layouts_follow_the_python_tuples():
     roles = re.search(r"enum \{([^}]*PDNN_ROLE_MD[^}]*)\}", text).group(1)
     assert [e.split("=")[0].strip() for e in roles.split(",")] == [f"PDNN_ROLE_{r.upper()}"
                                                                   for r in netlist.SUMMER_ROLES]
-    assert re.findall(r"^    X\((\w+), ", text, re.M) == list(realization.XI_ORDER)
+    xi = text[text.index("#define PDNN_XI_FIELDS"):]
+    xi = xi[:xi.index("/* end */")]
+    assert re.findall(r"^    X\((\w+), ", xi, re.M) == list(realization.XI_ORDER)
+    board = text[text.index("#define PDNN_BOARD_FIELDS"):]
+    board = board[:board.index("/* end */")]
+    assert re.findall(r"^    X\((\w+), ", board, re.M) == [f[0] for f in formats.BOARD_FIELDS]
     kout = re.search(r"enum \{([^}]*PDNN_KOUT_RESIDUAL[^}]*)\}", text).group(1)
     assert [e.split("=")[0].strip() for e in kout.split(",")] == [f"PDNN_KOUT_{o.upper()}" for o in KERNEL_OUTPUTS]
     assert [v for v, _ in FMI_VARIABLES][:5] == ["M", "p", "lo", "hi", "d"]
@@ -230,7 +235,7 @@ def _run_c(tmp_path, body: str, k: int = 3) -> list:
     (tmp_path / HEADER_NAME).write_text(constants_header())
     (tmp_path / "probe.c").write_text(
         "#include <stdio.h>\n"
-        f"#define PDNN_K {k}\n#define PDNN_KK (PDNN_K * PDNN_K)\n#define PDNN_MODEL_TABLES\n"
+        f"#define PDNN_K {k}\n#define PDNN_MODEL_TABLES\n"
         f'#include "{HEADER_NAME}"\n'
         "int main(void)\n{\n" + body + "    return 0;\n}\n")
     exe = tmp_path / "probe"
@@ -310,10 +315,11 @@ def test_c_tables_and_layouts_are_the_python_ones(tmp_path):
     vr3 = ["VR3_TIME"] + ["VR3_" + constants._VR_NAMES[v] for v, _ in FMI_VARIABLES] + ["VR3_COUNT"]
     enums = [f"P_{p[0].upper()}" for p in header.PARAMETERS] + ["P_NPAR"]
     enums += [f"PDNN_ROLE_{r.upper()}" for r in netlist.SUMMER_ROLES] + ["PDNN_NROLES"]
-    enums += [f"PDNN_KOUT_{o.upper()}" for o in KERNEL_OUTPUTS] + ["PDNN_KOUT_COUNT", "PDNN_NXI"]
-    body += [f'    printf("%d\\n", (int)({n}));' for n in vr2 + vr3 + enums]
-    body.append("    {\n        int at = 0;\n#define X(name, count) printf(\"%d\\n\", at); at += (count);\n"
-                "        PDNN_XI_FIELDS(X)\n#undef X\n    }")
+    enums += [f"PDNN_KOUT_{o.upper()}" for o in KERNEL_OUTPUTS] + ["PDNN_KOUT_COUNT", "PDNN_NXI(PDNN_K)"]
+    body += [f'    printf("%d\\n", (int)({n}(PDNN_K)));' for n in vr2]  # FMI 2: functions of k
+    body += [f'    printf("%d\\n", (int)({n}));' for n in vr3 + enums]
+    body.append("    {\n        int at = 0;\n#define X(name, count) printf(\"%d\\n\", at); at += (int)(count);\n"
+                "        PDNN_XI_FIELDS(X, PDNN_K)\n#undef X\n    }")
     out = _run_c(tmp_path, "\n".join(body) + "\n", k=k)
     ntab = sum(np.size(constants._rows(c.value)) for c in TABLES)
     tables, ints = [float.fromhex(x) for x in out[:ntab]], [int(x) for x in out[ntab:]]

@@ -9,10 +9,12 @@
 #include "fmi2Functions.h"
 #include "guid.h"
 #include "model.h"
+#include "board.h"
 
 typedef enum { S_INSTANTIATED, S_INIT, S_STEP, S_TERMINATED, S_ERROR } InstState;
 
 typedef struct {
+    PdnnBoard b;
     PdnnModel m;
     InstState state;
     fmi2CallbackFunctions cb;
@@ -21,7 +23,8 @@ typedef struct {
     double start_time;
 } Instance;
 
-typedef PdnnState SavedState; /* model.h: header (token, sizes), model; serialized with a checksum */
+typedef PdnnState SavedState; /* model.h: header (token, sizes), the model's scalars and arrays; serialized
+                               * with a checksum */
 
 #define N_STATES ((int)S_ERROR + 1)
 #define MSG_LEN 512
@@ -91,13 +94,13 @@ static void *mem_alloc(Instance *c, size_t n)
 
 /* this FMU's state (a pointer handed out by fmi2GetFMUstate / fmi2DeSerializeFMUstate);
  * PDNN_OK or PDNN_ERROR with a message */
-static int own_state(const SavedState *s, char *msg)
+static int own_state(const Instance *c, const SavedState *s, char *msg)
 {
     if (!s) {
         snprintf(msg, MSG_LEN, "NULL FMU state");
         return PDNN_ERROR;
     }
-    return pdnn_state_check_header(s, PDNN_GUID, 2, N_STATES, msg, MSG_LEN);
+    return pdnn_state_check_header(s, &c->m, PDNN_GUID, 2, N_STATES, msg, MSG_LEN);
 }
 
 static void mem_free(Instance *c, void *p)
@@ -126,9 +129,9 @@ fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2Str
                               fmi2String fmuResourceLocation, const fmi2CallbackFunctions *functions,
                               fmi2Boolean visible, fmi2Boolean loggingOn)
 {
-    Instance *c; /* on the heap only: it holds the k x k arrays (megabytes at large k) */
+    Instance *c;
     const char *name = instanceName ? instanceName : "pdnn";
-    (void)fmuResourceLocation;
+    char msg[MSG_LEN];
     (void)visible;
     if (fmuType != fmi2CoSimulation) {
         log_to(functions, name, fmi2Error, "fmi2Instantiate: only co-simulation is supported");
@@ -150,7 +153,15 @@ fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2Str
     if (functions) c->cb = *functions;
     snprintf(c->name, sizeof(c->name), "%s", name);
     c->log_all = loggingOn ? 1 : 0;
-    pdnn_defaults(&c->m);
+    /* the board (sizes, structure, draws, start values), then the model's arrays on the heap */
+    if (pdnn_board_load(&c->b, fmuResourceLocation, 1, msg, MSG_LEN) != PDNN_OK
+        || pdnn_model_init(&c->m, &c->b, msg, MSG_LEN) != PDNN_OK) {
+        log_to(functions, name, fmi2Error, "fmi2Instantiate: %s", msg);
+        pdnn_board_free(&c->b);
+        if (functions && functions->freeMemory) functions->freeMemory(c);
+        else free(c);
+        return NULL;
+    }
     c->state = S_INSTANTIATED;
     return c;
 }
@@ -160,6 +171,8 @@ void fmi2FreeInstance(fmi2Component comp)
     Instance *c = (Instance *)comp;
     fmi2CallbackFunctions cb;
     if (!c) return;
+    pdnn_model_free(&c->m);
+    pdnn_board_free(&c->b);
     cb = c->cb;
     if (cb.freeMemory) cb.freeMemory(c);
     else free(c);
@@ -216,12 +229,13 @@ fmi2Status fmi2Reset(fmi2Component comp)
 static int get_real(const Instance *c, fmi2ValueReference vr, double *v)
 {
     const PdnnModel *m = &c->m;
-    if (vr < VR_D) *v = pdnn_get_input(m, vr);
-    else if (vr < VR_RESIDUAL) *v = pdnn_output_d(m, (int)(vr - VR_D));
-    else if (vr == VR_RESIDUAL) *v = pdnn_residual(m);
-    else if (vr == VR_SETTLE_TIME) *v = pdnn_settle_time(m);
-    else if (vr < VR_SETTLED) *v = m->par[vr - VR_PAR];
-    else if (vr == VR_RATE) *v = pdnn_convergence_rate(m);
+    const int k = m->k;
+    if (vr < VR_D(k)) *v = pdnn_get_input(m, vr);
+    else if (vr < VR_RESIDUAL(k)) *v = pdnn_output_d(m, (int)(vr - VR_D(k)));
+    else if (vr == VR_RESIDUAL(k)) *v = pdnn_residual(m);
+    else if (vr == VR_SETTLE_TIME(k)) *v = pdnn_settle_time(m);
+    else if (vr < VR_SETTLED(k)) *v = m->par[vr - VR_PAR(k)];
+    else if (vr == VR_RATE(k)) *v = pdnn_convergence_rate(m);
     else return 0;
     return 1;
 }
@@ -242,14 +256,14 @@ fmi2Status fmi2GetInteger(fmi2Component comp, const fmi2ValueReference vr[], siz
     CHECK_INST("fmi2GetInteger");
     if (nvr && (!vr || !value)) return refuse(c, "fmi2GetInteger", "NULL argument");
     for (i = 0; i < nvr; i++) {
-        switch (vr[i]) {
-        case VR_MAX_STEPS: value[i] = c->m.max_steps; break;
-        case VR_SEED: value[i] = PDNN_SEED; break;
-        case VR_KCONST: value[i] = PDNN_K; break;
-        case VR_NCONST: value[i] = PDNN_N; break;
-        case VR_STEPS: value[i] = c->m.steps > 2147483647L ? 2147483647 : (fmi2Integer)c->m.steps; break;
-        default: return refuse(c, "fmi2GetInteger", "unknown Integer value reference");
-        }
+        const fmi2ValueReference r = vr[i];
+        const int k = c->m.k;
+        if (r == VR_MAX_STEPS(k)) value[i] = c->m.max_steps;
+        else if (r == VR_SEED(k)) value[i] = c->b.seed;
+        else if (r == VR_KCONST(k)) value[i] = c->m.k;
+        else if (r == VR_NCONST(k)) value[i] = c->m.n;
+        else if (r == VR_STEPS(k)) value[i] = c->m.steps > 2147483647L ? 2147483647 : (fmi2Integer)c->m.steps;
+        else return refuse(c, "fmi2GetInteger", "unknown Integer value reference");
     }
     return fmi2OK;
 }
@@ -260,7 +274,7 @@ fmi2Status fmi2GetBoolean(fmi2Component comp, const fmi2ValueReference vr[], siz
     CHECK_INST("fmi2GetBoolean");
     if (nvr && (!vr || !value)) return refuse(c, "fmi2GetBoolean", "NULL argument");
     for (i = 0; i < nvr; i++) {
-        if (vr[i] != VR_SETTLED) return refuse(c, "fmi2GetBoolean", "unknown Boolean value reference");
+        if (vr[i] != VR_SETTLED(c->m.k)) return refuse(c, "fmi2GetBoolean", "unknown Boolean value reference");
         value[i] = (c->m.started && c->m.settled) ? fmi2True : fmi2False;
     }
     return fmi2OK;
@@ -285,12 +299,12 @@ fmi2Status fmi2SetReal(fmi2Component comp, const fmi2ValueReference vr[], size_t
     for (i = 0; i < nvr; i++) {
         fmi2ValueReference r = vr[i];
         double v = value[i];
-        if (r < VR_D) { /* inputs M, p, lo, hi */
+        if (r < VR_D(c->m.k)) { /* inputs M, p, lo, hi */
             if (pdnn_set_input(&c->m, r, v, msg, MSG_LEN) != PDNN_OK) return fail(c, "fmi2SetReal", msg);
-        } else if (r >= VR_PAR && r < VR_SETTLED) {
+        } else if (r >= VR_PAR(c->m.k) && r < VR_SETTLED(c->m.k)) {
             if (c->state != S_INSTANTIATED && c->state != S_INIT)
                 return refuse(c, "fmi2SetReal", "parameters are fixed: set them before fmi2ExitInitializationMode");
-            if (pdnn_set_parameter(&c->m, (int)(r - VR_PAR), v, msg, MSG_LEN) != PDNN_OK)
+            if (pdnn_set_parameter(&c->m, (int)(r - VR_PAR(c->m.k)), v, msg, MSG_LEN) != PDNN_OK)
                 return fail(c, "fmi2SetReal", msg);
         } else {
             return refuse(c, "fmi2SetReal", "value reference is not an input or parameter");
@@ -305,7 +319,7 @@ fmi2Status fmi2SetInteger(fmi2Component comp, const fmi2ValueReference vr[], siz
     CHECK_INST("fmi2SetInteger");
     if (nvr && (!vr || !value)) return refuse(c, "fmi2SetInteger", "NULL argument");
     for (i = 0; i < nvr; i++) {
-        if (vr[i] != VR_MAX_STEPS) return refuse(c, "fmi2SetInteger", "only max_steps can be set");
+        if (vr[i] != VR_MAX_STEPS(c->m.k)) return refuse(c, "fmi2SetInteger", "only max_steps can be set");
         if (c->state != S_INSTANTIATED && c->state != S_INIT)
             return refuse(c, "fmi2SetInteger", "max_steps is fixed: set it before fmi2ExitInitializationMode");
         c->m.max_steps = value[i];
@@ -338,9 +352,9 @@ fmi2Status fmi2GetFMUstate(fmi2Component comp, fmi2FMUstate *FMUstate)
     if (!FMUstate) return refuse(c, "fmi2GetFMUstate", "NULL argument");
     s = (SavedState *)*FMUstate;
     if (!s) {
-        s = (SavedState *)mem_alloc(c, sizeof(SavedState));
+        s = (SavedState *)mem_alloc(c, pdnn_state_size(&c->m));
         if (!s) return refuse(c, "fmi2GetFMUstate", "out of memory");
-    } else if (own_state(s, msg) != PDNN_OK) { /* overwritten only if it is one of ours */
+    } else if (own_state(c, s, msg) != PDNN_OK) { /* overwritten only if it is one of ours */
         return refuse(c, "fmi2GetFMUstate", msg);
     }
     pdnn_state_save(s, &c->m, PDNN_GUID, 2, (int)c->state);
@@ -353,8 +367,8 @@ fmi2Status fmi2SetFMUstate(fmi2Component comp, fmi2FMUstate FMUstate)
     const SavedState *s = (const SavedState *)FMUstate;
     char msg[MSG_LEN];
     CHECK_INST("fmi2SetFMUstate");
-    if (own_state(s, msg) != PDNN_OK) return refuse(c, "fmi2SetFMUstate", msg);
-    memcpy(&c->m, &s->m, sizeof(PdnnModel));
+    if (own_state(c, s, msg) != PDNN_OK) return refuse(c, "fmi2SetFMUstate", msg);
+    pdnn_state_restore(&c->m, s);
     c->state = (InstState)s->h.fmi_state;
     return fmi2OK;
 }
@@ -373,7 +387,7 @@ fmi2Status fmi2SerializedFMUstateSize(fmi2Component comp, fmi2FMUstate FMUstate,
     CHECK_INST("fmi2SerializedFMUstateSize");
     (void)FMUstate;
     if (!size) return refuse(c, "fmi2SerializedFMUstateSize", "NULL argument");
-    *size = PDNN_STATE_BYTES;
+    *size = pdnn_state_bytes(&c->m);
     return fmi2OK;
 }
 
@@ -381,8 +395,8 @@ fmi2Status fmi2SerializeFMUstate(fmi2Component comp, fmi2FMUstate FMUstate, fmi2
 {
     char msg[MSG_LEN];
     CHECK_INST("fmi2SerializeFMUstate");
-    if (!bytes || size < PDNN_STATE_BYTES) return refuse(c, "fmi2SerializeFMUstate", "bad argument");
-    if (own_state((const SavedState *)FMUstate, msg) != PDNN_OK) return refuse(c, "fmi2SerializeFMUstate", msg);
+    if (!bytes || size < pdnn_state_bytes(&c->m)) return refuse(c, "fmi2SerializeFMUstate", "bad argument");
+    if (own_state(c, (const SavedState *)FMUstate, msg) != PDNN_OK) return refuse(c, "fmi2SerializeFMUstate", msg);
     pdnn_state_serialize((const SavedState *)FMUstate, (unsigned char *)bytes);
     return fmi2OK;
 }
@@ -396,21 +410,21 @@ fmi2Status fmi2DeSerializeFMUstate(fmi2Component comp, const fmi2Byte bytes[], s
     CHECK_INST("fmi2DeSerializeFMUstate");
     if (!bytes || !FMUstate) return refuse(c, "fmi2DeSerializeFMUstate", "NULL argument");
     into = (SavedState *)*FMUstate; /* reuse a previous state, as fmi2GetFMUstate does */
-    if (into && own_state(into, msg) != PDNN_OK) return refuse(c, "fmi2DeSerializeFMUstate", msg);
-    if (size != PDNN_STATE_BYTES) { /* before allocating: the size may be anything */
+    if (into && own_state(c, into, msg) != PDNN_OK) return refuse(c, "fmi2DeSerializeFMUstate", msg);
+    if (size != pdnn_state_bytes(&c->m)) { /* before allocating: the size may be anything */
         snprintf(msg, MSG_LEN, "size %lu bytes is not that of a state of this FMU (%lu)", (unsigned long)size,
-                 (unsigned long)PDNN_STATE_BYTES);
+                 (unsigned long)pdnn_state_bytes(&c->m));
         return refuse(c, "fmi2DeSerializeFMUstate", msg);
     }
-    s = (SavedState *)mem_alloc(c, sizeof(SavedState));
+    s = (SavedState *)mem_alloc(c, pdnn_state_size(&c->m));
     if (!s) return refuse(c, "fmi2DeSerializeFMUstate", "out of memory");
-    if (pdnn_state_deserialize((const unsigned char *)bytes, size, s, PDNN_GUID, 2, N_STATES, msg, MSG_LEN)
+    if (pdnn_state_deserialize((const unsigned char *)bytes, size, s, &c->m, PDNN_GUID, 2, N_STATES, msg, MSG_LEN)
         != PDNN_OK) {
         mem_free(c, s);
         return refuse(c, "fmi2DeSerializeFMUstate", msg);
     }
     if (into) {
-        memcpy(into, s, sizeof(SavedState));
+        memcpy(into, s, pdnn_state_size(&c->m));
         mem_free(c, s);
         s = into;
     }

@@ -13,10 +13,12 @@
 #include "fmi3Functions.h"
 #include "guid.h"
 #include "model.h"
+#include "board.h"
 
 typedef enum { S_INSTANTIATED, S_INIT, S_STEP, S_TERMINATED, S_ERROR } InstState;
 
 typedef struct {
+    PdnnBoard b;
     PdnnModel m;
     InstState state;
     fmi3InstanceEnvironment env;
@@ -24,7 +26,8 @@ typedef struct {
     int log_all;
 } Instance;
 
-typedef PdnnState SavedState; /* model.h: header (token, sizes), model; serialized with a checksum */
+typedef PdnnState SavedState; /* model.h: header (token, sizes), the model's scalars and arrays; serialized
+                               * with a checksum */
 
 #define N_STATES ((int)S_ERROR + 1)
 #define MSG_LEN 512
@@ -63,13 +66,13 @@ static fmi3Status refuse(const Instance *c, const char *fn, const char *msg)
 
 /* this FMU's state (a pointer handed out by fmi3GetFMUState / fmi3DeserializeFMUState);
  * PDNN_OK or PDNN_ERROR with a message */
-static int own_state(const SavedState *s, char *msg)
+static int own_state(const Instance *c, const SavedState *s, char *msg)
 {
     if (!s) {
         snprintf(msg, MSG_LEN, "NULL FMU state");
         return PDNN_ERROR;
     }
-    return pdnn_state_check_header(s, PDNN_GUID, 3, N_STATES, msg, MSG_LEN);
+    return pdnn_state_check_header(s, &c->m, PDNN_GUID, 3, N_STATES, msg, MSG_LEN);
 }
 
 /* ------------------------------------------------------------------ common */
@@ -109,8 +112,9 @@ fmi3Instance fmi3InstantiateCoSimulation(fmi3String instanceName, fmi3String ins
                                          fmi3LogMessageCallback logMessage,
                                          fmi3IntermediateUpdateCallback intermediateUpdate)
 {
-    Instance *c = (Instance *)calloc(1, sizeof(Instance)); /* on the heap only: megabytes at large k */
-    (void)instanceName; (void)resourcePath; (void)visible; (void)earlyReturnAllowed;
+    Instance *c = (Instance *)calloc(1, sizeof(Instance));
+    char msg[MSG_LEN];
+    (void)instanceName; (void)visible; (void)earlyReturnAllowed;
     (void)requiredIntermediateVariables; (void)intermediateUpdate;
     if (!c) {
         if (logMessage)
@@ -140,8 +144,15 @@ fmi3Instance fmi3InstantiateCoSimulation(fmi3String instanceName, fmi3String ins
         free(c);
         return NULL;
     }
+    /* the board (sizes, structure, draws, start values), then the model's arrays on the heap */
+    if (pdnn_board_load(&c->b, resourcePath, 0, msg, MSG_LEN) != PDNN_OK
+        || pdnn_model_init(&c->m, &c->b, msg, MSG_LEN) != PDNN_OK) {
+        logmsg(c, fmi3Error, "logStatusError", "fmi3InstantiateCoSimulation: %s", msg);
+        pdnn_board_free(&c->b);
+        free(c);
+        return NULL;
+    }
     c->log_all = loggingOn ? 1 : 0;
-    pdnn_defaults(&c->m);
     c->state = S_INSTANTIATED;
     return c;
 }
@@ -163,7 +174,11 @@ fmi3Instance fmi3InstantiateScheduledExecution(fmi3String instanceName, fmi3Stri
 
 void fmi3FreeInstance(fmi3Instance instance)
 {
-    free(instance);
+    Instance *c = (Instance *)instance;
+    if (!c) return;
+    pdnn_model_free(&c->m);
+    pdnn_board_free(&c->b);
+    free(c);
 }
 
 fmi3Status fmi3EnterInitializationMode(fmi3Instance instance, fmi3Boolean toleranceDefined, fmi3Float64 tolerance,
@@ -212,32 +227,34 @@ fmi3Status fmi3Reset(fmi3Instance instance)
 
 /* ------------------------------------------------------------- get and set */
 /* number of scalar values of a Float64 variable, 0 if vr is not one */
-static size_t float64_size(fmi3ValueReference vr)
+static size_t float64_size(const Instance *c, fmi3ValueReference vr)
 {
-    if (vr == VR3_M) return (size_t)PDNN_KK;
-    if (vr >= VR3_P && vr <= VR3_D) return (size_t)PDNN_K;
+    if (vr == VR3_M) return (size_t)c->m.k * (size_t)c->m.k;
+    if (vr >= VR3_P && vr <= VR3_D) return (size_t)c->m.k;
     if (vr == VR3_TIME || vr == VR3_RESIDUAL || vr == VR3_SETTLE_TIME || vr == VR3_RATE) return 1;
     if (vr >= VR3_PAR && vr < VR3_PAR + P_NPAR) return 1;
     return 0;
 }
 
 /* flat input index (model.h) of element j of the input array vr */
-static unsigned input_index(fmi3ValueReference vr, size_t j)
+static unsigned input_index(const Instance *c, fmi3ValueReference vr, size_t j)
 {
+    const int k = c->m.k;
     switch (vr) {
-    case VR3_M: return VR_M + (unsigned)j;
-    case VR3_P: return VR_P + (unsigned)j;
-    case VR3_LO: return VR_LO + (unsigned)j;
-    default: return VR_HI + (unsigned)j;
+    case VR3_M: return VR_M(k) + (unsigned)j;
+    case VR3_P: return VR_P(k) + (unsigned)j;
+    case VR3_LO: return VR_LO(k) + (unsigned)j;
+    default: return VR_HI(k) + (unsigned)j;
     }
 }
 
 /* sum of the sizes of the references, or 0 with a message for an unknown one */
-static size_t total_size(const fmi3ValueReference vr[], size_t nvr, size_t (*size)(fmi3ValueReference))
+static size_t total_size(const Instance *c, const fmi3ValueReference vr[], size_t nvr,
+                         size_t (*size)(const Instance *, fmi3ValueReference))
 {
     size_t i, n = 0, s;
     for (i = 0; i < nvr; i++) {
-        s = size(vr[i]);
+        s = size(c, vr[i]);
         if (!s) return 0;
         n += s;
     }
@@ -250,8 +267,8 @@ fmi3Status fmi3GetFloat64(fmi3Instance instance, const fmi3ValueReference vr[], 
     size_t i, j, pos = 0;
     CHECK_INST("fmi3GetFloat64");
     if (nvr && (!vr || !values)) return refuse(c, "fmi3GetFloat64", "NULL argument");
-    if (nvr && !total_size(vr, nvr, float64_size)) return refuse(c, "fmi3GetFloat64", "unknown Float64 value reference");
-    if (total_size(vr, nvr, float64_size) != nValues)
+    if (nvr && !total_size(c, vr, nvr, float64_size)) return refuse(c, "fmi3GetFloat64", "unknown Float64 value reference");
+    if (total_size(c, vr, nvr, float64_size) != nValues)
         return refuse(c, "fmi3GetFloat64", "nValues does not match the sizes of the variables");
     for (i = 0; i < nvr; i++) {
         const PdnnModel *m = &c->m;
@@ -259,10 +276,10 @@ fmi3Status fmi3GetFloat64(fmi3Instance instance, const fmi3ValueReference vr[], 
         switch (r) {
         case VR3_TIME: values[pos++] = m->t; break;
         case VR3_M: case VR3_P: case VR3_LO: case VR3_HI:
-            for (j = 0; j < float64_size(r); j++) values[pos++] = pdnn_get_input(m, input_index(r, j));
+            for (j = 0; j < float64_size(c, r); j++) values[pos++] = pdnn_get_input(m, input_index(c, r, j));
             break;
         case VR3_D:
-            for (j = 0; j < (size_t)PDNN_K; j++) values[pos++] = pdnn_output_d(m, (int)j);
+            for (j = 0; j < (size_t)m->k; j++) values[pos++] = pdnn_output_d(m, (int)j);
             break;
         case VR3_RESIDUAL: values[pos++] = pdnn_residual(m); break;
         case VR3_SETTLE_TIME: values[pos++] = pdnn_settle_time(m); break;
@@ -289,13 +306,13 @@ fmi3Status fmi3SetFloat64(fmi3Instance instance, const fmi3ValueReference vr[], 
         if (par && c->state != S_INSTANTIATED && c->state != S_INIT)
             return refuse(c, "fmi3SetFloat64", "parameters are fixed: set them before fmi3ExitInitializationMode");
     }
-    if (total_size(vr, nvr, float64_size) != nValues)
+    if (total_size(c, vr, nvr, float64_size) != nValues)
         return refuse(c, "fmi3SetFloat64", "nValues does not match the sizes of the variables");
     for (i = 0; i < nvr; i++) {
         fmi3ValueReference r = vr[i];
         if (r <= VR3_HI) {
-            for (j = 0; j < float64_size(r); j++)
-                if (pdnn_set_input(&c->m, input_index(r, j), values[pos++], msg, MSG_LEN) != PDNN_OK)
+            for (j = 0; j < float64_size(c, r); j++)
+                if (pdnn_set_input(&c->m, input_index(c, r, j), values[pos++], msg, MSG_LEN) != PDNN_OK)
                     return fail(c, "fmi3SetFloat64", msg);
         } else if (pdnn_set_parameter(&c->m, (int)(r - VR3_PAR), values[pos++], msg, MSG_LEN) != PDNN_OK) {
             return fail(c, "fmi3SetFloat64", msg);
@@ -304,8 +321,9 @@ fmi3Status fmi3SetFloat64(fmi3Instance instance, const fmi3ValueReference vr[], 
     return fmi3OK;
 }
 
-static size_t int32_size(fmi3ValueReference vr)
+static size_t int32_size(const Instance *c, fmi3ValueReference vr)
 {
+    (void)c;
     return (vr == VR3_MAX_STEPS || vr == VR3_SEED || vr == VR3_KCONST || vr == VR3_NCONST) ? 1 : 0;
 }
 
@@ -319,9 +337,9 @@ fmi3Status fmi3GetInt32(fmi3Instance instance, const fmi3ValueReference vr[], si
     for (i = 0; i < nvr; i++) {
         switch (vr[i]) {
         case VR3_MAX_STEPS: values[i] = c->m.max_steps; break;
-        case VR3_SEED: values[i] = PDNN_SEED; break;
-        case VR3_KCONST: values[i] = PDNN_K; break;
-        case VR3_NCONST: values[i] = PDNN_N; break;
+        case VR3_SEED: values[i] = c->b.seed; break;
+        case VR3_KCONST: values[i] = c->m.k; break;
+        case VR3_NCONST: values[i] = c->m.n; break;
         default: return refuse(c, "fmi3GetInt32", "unknown Int32 value reference");
         }
     }
@@ -334,7 +352,7 @@ fmi3Status fmi3SetInt32(fmi3Instance instance, const fmi3ValueReference vr[], si
     size_t i;
     CHECK_INST("fmi3SetInt32");
     if (nvr && (!vr || !values)) return refuse(c, "fmi3SetInt32", "NULL argument");
-    if (nValues != nvr || total_size(vr, nvr, int32_size) != nvr)
+    if (nValues != nvr || total_size(c, vr, nvr, int32_size) != nvr)
         return refuse(c, "fmi3SetInt32", "unknown Int32 value reference or wrong nValues");
     for (i = 0; i < nvr; i++) {
         if (vr[i] != VR3_MAX_STEPS) return refuse(c, "fmi3SetInt32", "only max_steps can be set");
@@ -473,9 +491,9 @@ fmi3Status fmi3GetFMUState(fmi3Instance instance, fmi3FMUState *FMUState)
     if (!FMUState) return refuse(c, "fmi3GetFMUState", "NULL argument");
     s = (SavedState *)*FMUState;
     if (!s) {
-        s = (SavedState *)calloc(1, sizeof(SavedState));
+        s = (SavedState *)calloc(1, pdnn_state_size(&c->m));
         if (!s) return refuse(c, "fmi3GetFMUState", "out of memory");
-    } else if (own_state(s, msg) != PDNN_OK) { /* overwritten only if it is one of ours */
+    } else if (own_state(c, s, msg) != PDNN_OK) { /* overwritten only if it is one of ours */
         return refuse(c, "fmi3GetFMUState", msg);
     }
     pdnn_state_save(s, &c->m, PDNN_GUID, 3, (int)c->state);
@@ -488,8 +506,8 @@ fmi3Status fmi3SetFMUState(fmi3Instance instance, fmi3FMUState FMUState)
     const SavedState *s = (const SavedState *)FMUState;
     char msg[MSG_LEN];
     CHECK_INST("fmi3SetFMUState");
-    if (own_state(s, msg) != PDNN_OK) return refuse(c, "fmi3SetFMUState", msg);
-    memcpy(&c->m, &s->m, sizeof(PdnnModel));
+    if (own_state(c, s, msg) != PDNN_OK) return refuse(c, "fmi3SetFMUState", msg);
+    pdnn_state_restore(&c->m, s);
     c->state = (InstState)s->h.fmi_state;
     return fmi3OK;
 }
@@ -508,7 +526,7 @@ fmi3Status fmi3SerializedFMUStateSize(fmi3Instance instance, fmi3FMUState FMUSta
     CHECK_INST("fmi3SerializedFMUStateSize");
     (void)FMUState;
     if (!size) return refuse(c, "fmi3SerializedFMUStateSize", "NULL argument");
-    *size = PDNN_STATE_BYTES;
+    *size = pdnn_state_bytes(&c->m);
     return fmi3OK;
 }
 
@@ -517,8 +535,8 @@ fmi3Status fmi3SerializeFMUState(fmi3Instance instance, fmi3FMUState FMUState, f
 {
     char msg[MSG_LEN];
     CHECK_INST("fmi3SerializeFMUState");
-    if (!serializedState || size < PDNN_STATE_BYTES) return refuse(c, "fmi3SerializeFMUState", "bad argument");
-    if (own_state((const SavedState *)FMUState, msg) != PDNN_OK) return refuse(c, "fmi3SerializeFMUState", msg);
+    if (!serializedState || size < pdnn_state_bytes(&c->m)) return refuse(c, "fmi3SerializeFMUState", "bad argument");
+    if (own_state(c, (const SavedState *)FMUState, msg) != PDNN_OK) return refuse(c, "fmi3SerializeFMUState", msg);
     pdnn_state_serialize((const SavedState *)FMUState, (unsigned char *)serializedState);
     return fmi3OK;
 }
@@ -533,21 +551,21 @@ fmi3Status fmi3DeserializeFMUState(fmi3Instance instance, const fmi3Byte seriali
     CHECK_INST("fmi3DeserializeFMUState");
     if (!serializedState || !FMUState) return refuse(c, "fmi3DeserializeFMUState", "NULL argument");
     into = (SavedState *)*FMUState; /* reuse a previous state, as fmi3GetFMUState does */
-    if (into && own_state(into, msg) != PDNN_OK) return refuse(c, "fmi3DeserializeFMUState", msg);
-    if (size != PDNN_STATE_BYTES) { /* before allocating: the size may be anything */
+    if (into && own_state(c, into, msg) != PDNN_OK) return refuse(c, "fmi3DeserializeFMUState", msg);
+    if (size != pdnn_state_bytes(&c->m)) { /* before allocating: the size may be anything */
         snprintf(msg, MSG_LEN, "size %lu bytes is not that of a state of this FMU (%lu)", (unsigned long)size,
-                 (unsigned long)PDNN_STATE_BYTES);
+                 (unsigned long)pdnn_state_bytes(&c->m));
         return refuse(c, "fmi3DeserializeFMUState", msg);
     }
-    s = (SavedState *)calloc(1, sizeof(SavedState));
+    s = (SavedState *)calloc(1, pdnn_state_size(&c->m));
     if (!s) return refuse(c, "fmi3DeserializeFMUState", "out of memory");
-    if (pdnn_state_deserialize((const unsigned char *)serializedState, size, s, PDNN_GUID, 3, N_STATES, msg,
+    if (pdnn_state_deserialize((const unsigned char *)serializedState, size, s, &c->m, PDNN_GUID, 3, N_STATES, msg,
                                MSG_LEN) != PDNN_OK) {
         free(s);
         return refuse(c, "fmi3DeserializeFMUState", msg);
     }
     if (into) {
-        memcpy(into, s, sizeof(SavedState));
+        memcpy(into, s, pdnn_state_size(&c->m));
         free(s);
         s = into;
     }

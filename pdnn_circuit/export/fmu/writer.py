@@ -41,8 +41,8 @@ from pdnn_circuit.native.header import (BIG, CFLAGS, DEFAULT_MAX_STEPS, PARAMETE
 __all__ = ["export_fmu", "FmuExport", "PARAMETERS", "variable_names", "BIG"]
 
 FMI_VERSIONS = (2, 3)
-_C_FILES = {2: ("model.c", "fmi2.c"), 3: ("model.c", "fmi3.c")}
-_STATIC_SOURCES = {v: ("model.h",) + files for v, files in _C_FILES.items()}
+_C_FILES = {2: ("model.c", "board.c", "fmi2.c"), 3: ("model.c", "board.c", "fmi3.c")}
+_STATIC_SOURCES = {v: ("model.h", "board.h") + files for v, files in _C_FILES.items()}
 _FMI_HEADERS = {2: ("fmi2Functions.h", "fmi2FunctionTypes.h", "fmi2TypesPlatform.h"),
                 3: ("fmi3Functions.h", "fmi3FunctionTypes.h", "fmi3PlatformTypes.h")}
 BINARY_DIRS = {2: "linux64", 3: "x86_64-linux"}

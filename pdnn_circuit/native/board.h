@@ -1,0 +1,12 @@
+/* The FMU's board: read at instantiation (board.c).  See model.h (PdnnBoard). */
+#ifndef PDNN_BOARD_H
+#define PDNN_BOARD_H
+
+#include "model.h"
+
+/* Fill b with the FMU's board: sizes, structure, board 0's unit draws and the start values.
+ * location: the FMU's resources folder (FMI 2: a file:// URI, is_uri = 1; FMI 3: a path).
+ * PDNN_OK, or PDNN_ERROR with a message (b then holds nothing to free). */
+int pdnn_board_load(PdnnBoard *b, const char *location, int is_uri, char *msg, int len);
+
+#endif
