@@ -28,7 +28,7 @@ struct PdnnStiff {
 
 int pdnn_stiff_fits(const PdnnModel *m) { return !m->mpp && m->ns <= PDNN_STIFF_MAX_STATES; }
 
-PdnnStiff *pdnn_stiff_new(int n)
+PdnnStiff *pdnn_stiff_new(int n, int k)
 {
     PdnnStiff *w = (PdnnStiff *)calloc(1, sizeof(PdnnStiff));
     size_t nn = (size_t)n * (size_t)n;
@@ -39,7 +39,7 @@ PdnnStiff *pdnn_stiff_new(int n)
     w->piv = (int *)malloc(sizeof(int) * (size_t)n);
     w->K = (double *)malloc(sizeof(double) * (size_t)n * PDNN_ROS_STAGES);
     w->Y = (double *)malloc(sizeof(double) * (size_t)n * 3);
-    w->nsig = (size_t)(PDNN_NROLES + 3) * PDNN_K;
+    w->nsig = (size_t)(PDNN_NROLES + 3) * (size_t)k;
     w->sig = (unsigned char *)malloc(2 * w->nsig);
     if (!w->J || !w->LU || !w->piv || !w->K || !w->Y || !w->sig) {
         pdnn_stiff_free(w);
@@ -114,7 +114,7 @@ static int tracked(const PdnnModel *m) { return !m->rec && !isfinite(m->xr) && !
  * 0 when some limiter is in a knee's band (the Jacobian then changes with the state). */
 static int regions(const PdnnModel *m, const double *y, const double *f, unsigned char *sig)
 {
-    const int K = PDNN_K;
+    const int K = m->k;
     const double *sn = m->w_nets + PDNN_ROLE_S * K, band = PDNN_STIFF_KNEE_BAND * m->knee, rail = m->rail;
     int i, linear = 1;
     for (i = 0; i < K; i++) {
@@ -207,7 +207,7 @@ static void solve(const PdnnStiff *w, const double *restrict b, double *restrict
 double pdnn_stiff_step(PdnnModel *m, PdnnStiff *w, PdnnRhsFn rhs, double h, double rtol, double atol,
                        double lag_sc)
 {
-    const int n = w->n, K = PDNN_K;
+    const int n = w->n, K = m->k;
     const double *restrict y0 = m->y;
     double *restrict Y = w->Y, *restrict F = w->F, *restrict b = w->b, *restrict yn = m->ytmp, err = 0.0;
     int s, q, i;

@@ -19,8 +19,8 @@ typedef void (*PdnnRhsFn)(PdnnModel *m, const double *y, double *f);
 /* whether the stiff integrator can take this board: no per-product multiplier lags and
  * at most PDNN_STIFF_MAX_STATES states (a dense n x n factorisation) */
 int pdnn_stiff_fits(const PdnnModel *m);
-/* work arrays for n states; NULL when out of memory */
-PdnnStiff *pdnn_stiff_new(int n);
+/* work arrays for n states of a board of k neurons; NULL when out of memory */
+PdnnStiff *pdnn_stiff_new(int n, int k);
 void pdnn_stiff_free(PdnnStiff *w);
 /* the state m->y moved (an accepted step, a new transient): the Jacobian is out of date */
 void pdnn_stiff_moved(PdnnStiff *w);
