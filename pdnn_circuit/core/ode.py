@@ -18,6 +18,10 @@ instances share one step size (the error norm is the worst instance's). The run 
 when every instance is *quiescent* — ``q(y, f(y)) ≤ settle_tol`` — or at ``t_end``, or
 when a work budget (steps, wall time) is spent, or when the state diverges.
 
+The tables of RODAS4 (an L-stable Rosenbrock pair) and :func:`rosenbrock_step`, one step
+of it, are here too: the compiled circuit core's stiff integrator
+(``pdnn_circuit/native/stiff.c``) reads them through the generated ``pdnn_constants.h``.
+
 Explicit Runge-Kutta steps keep equilibria exactly (all stages vanish where
 ``f = 0``), so the settled state's accuracy is set by ``settle_tol``, not by the local
 error tolerances, which only shape the transient.
