@@ -10,10 +10,12 @@ For each size ``k = 6N + 6N_u`` (the paper-circle MPC at horizons ``(N, N_u)``: 
 circuit with the default (scaled) programming is solved from ``d = 0`` by
 :class:`pdnn_circuit.native.kernel.CircuitKernel` with ``integrator="explicit"`` (DOPRI5)
 and ``integrator="stiff"`` (RODAS4), one doStep of at most ``--max-steps`` ODE steps.
-Prints a Markdown table: the stiffness bound, wall time per QP (median of ``--repeat``
-runs; the kernel call only), ODE steps, settling time in λ, and ``max |d_stiff − d_explicit|``
+Prints a Markdown table: the stiffness bound, CPU time per QP (median of ``--repeat``
+runs; the kernel call only, ``time.process_time``: on a loaded machine the wall time is
+longer, by the share of the CPU the process gets), ODE steps, settling time in λ, and ``max |d_stiff − d_explicit|``
 where both settled; then the growth exponent of the stiff path's time over the sizes that
 settled (least squares of log time on log k).
+Time per ODE step: ``steps`` counts step attempts (rejected ones too).
 """
 
 from __future__ import annotations
@@ -42,15 +44,15 @@ def run(qp, integrator: str, tol: float, max_steps: int, repeat: int):
     ker = CircuitKernel(qp, "ideal", tol=tol, max_steps=max_steps, integrator=integrator)
     times, out = [], None
     for _ in range(repeat):
-        t0 = time.perf_counter()
+        t0 = time.process_time()
         steps0 = ker.outputs().steps
         try:
             out = ker.solve(ker.lowered.lvi, h=1e5 * ker.spec.lam, cold=True)
         except RuntimeError as exc:
-            dt = time.perf_counter() - t0
+            dt = time.process_time() - t0
             return {"time": dt, "steps": ker.outputs().steps - steps0, "settled": False, "settle": float("nan"),
                     "d": None, "why": "step budget" if "budget" in str(exc) else str(exc)[:40]}
-        times.append(time.perf_counter() - t0)
+        times.append(time.process_time() - t0)
         steps = out.steps - steps0
     return {"time": float(np.median(times)), "steps": steps, "settled": out.settled,
             "settle": out.settle_time / ker.spec.lam, "d": out.d, "why": ""}
@@ -66,7 +68,7 @@ def main(argv=None) -> None:
     for k in args.k:
         if k not in HORIZONS:
             ap.error(f"--k {k}: not one of {', '.join(map(str, HORIZONS))}")
-    print("| k | (N, Nu) | stiffness | tol | explicit ms | steps | t/λ | stiff ms | steps | t/λ "
+    print("| k | (N, Nu) | stiffness | tol | explicit CPU ms | steps | t/λ | stiff CPU ms | steps | t/λ "
           "| max\\|Δd\\| |")
     print("|---|---|---|---|---|---|---|---|---|---|---|")
     fits = {tol: [] for tol in args.tol}

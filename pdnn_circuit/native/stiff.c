@@ -219,7 +219,9 @@ double pdnn_stiff_step(PdnnModel *m, PdnnStiff *w, PdnnRhsFn rhs, double h, doub
         } else {
             w->jac_ok = 0;
         }
-    } else if (!w->here) { /* a retry after a rejected step, with the Jacobian of another state */
+    } else if (!w->here && (isfinite(m->rail) || isfinite(m->sr))) {
+        /* a retry after a rejected step with the Jacobian of another state: renewed where the
+         * region's name may miss a switching (a lag's saturated target is not a net) */
         w->jac_ok = 0;
     }
     if (!w->jac_ok) {
