@@ -1,7 +1,7 @@
 """The compiled core's stiff integrator against ngspice on a k = 138 board.
 
 The MPC QP of the paper's circle at N = 20, N_u = 3 (k = 138; stiffness bound 3·10⁴ per λ,
-where the explicit core spends its step budget in the first few λ) on the ideal board:
+where the explicit core spends its step budget in the first few λ) on the ideal board with the sparse netlist (the 1176 multipliers of the nonzero weights):
 the deck of :mod:`pdnn_circuit.export.spice` run in ngspice, and the ctypes kernel with
 ``integrator="stiff"`` stepped to the same stop time in 40 communication steps.
 Tolerances as :func:`pdnn_circuit.crosscheck.ngspice.crosscheck_ngspice` argues them:
@@ -32,8 +32,8 @@ def test_stiff_kernel_follows_ngspice_at_k138():
     from pdnn_circuit.native.kernel import CircuitKernel
 
     qp = mpc_example("paper-circle", replace(PAPER_CIRCLE, N=20, Nu=3)).qp
-    board = board_model(qp, "ideal")
-    ker = CircuitKernel(qp, "ideal", tol=1e-9, integrator="stiff")
+    board = board_model(qp, "ideal", sparse=True)
+    ker = CircuitKernel(qp, "ideal", tol=1e-9, integrator="stiff", sparse=True)
     try:
         lam, kap = ker.spec.lam, ker.kappa
         assert kap == pytest.approx(board.kappa, rel=1e-15)
@@ -49,7 +49,7 @@ def test_stiff_kernel_follows_ngspice_at_k138():
         d_ker = np.array(ds)
     finally:
         ker.close()
-    t_sp, V_sp = run_ngspice(build_deck(board, t_end=float(t_end)))
+    t_sp, V_sp = run_ngspice(build_deck(board, t_end=float(t_end)), timeout=1800.0)
     d_sp = V_sp / kap
     peak = float(np.max(np.abs(d_sp)))
     assert tube_violations(t_sp, d_sp, ts, d_ker, value_tol=1e-3 * peak, time_tol=0.5 * lam) == 0

@@ -363,7 +363,7 @@ def test_valgrind_1000_cycles(fmu_dir):
     exe = src / "driver"
     flags = [f for f in CFLAGS if f not in ("-shared", "-fPIC") and not f.startswith("-O")]
     subprocess.run(["gcc", *flags, "-g", "-O1", "-I", str(src / "sources"), "-o", str(exe), str(src / "driver.c"),
-                    str(src / "sources" / "model.c"), str(src / "sources" / "fmi2.c"), "-lm"],
+                    *[str(src / "sources" / f) for f in ("model.c", "board.c", "stiff.c", "fmi2.c")], "-lm"],
                    check=True, capture_output=True, text=True)
     out = subprocess.run([vg, "--error-exitcode=1", "--leak-check=full", "--errors-for-leak-kinds=definite",
                           "-q", str(exe)], capture_output=True, text=True, timeout=600)

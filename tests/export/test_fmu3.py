@@ -163,7 +163,7 @@ def test_sources_rebuild_from_build_description(fmu3_dir, paper_fmus3, paper_qp)
     (cfg,) = read_build_description(res.path)
     assert cfg.modelIdentifier == res.model_identifier
     (fs,) = cfg.sourceFileSets
-    assert fs.language == "C99" and fs.sourceFiles == ["model.c", "board.c", "fmi3.c"] and fs.includeDirectories == ["."]
+    assert fs.language == "C99" and fs.sourceFiles == ["model.c", "board.c", "stiff.c", "fmi3.c"] and fs.includeDirectories == ["."]
     root = fmu3_dir / "rebuild"
     with zipfile.ZipFile(res.path) as zf:
         zf.extractall(root)
