@@ -6,7 +6,7 @@ component with its role, bank and index as fields), the sampled component values
 LVI the board is programmed with (``M, p, lo, hi``, problem units), the signal scale κ
 and what the scale was chosen from. From these it derives, once, the programmed values
 in volts that the numpy model (:class:`~pdnn_circuit.circuit.emulator.CircuitModel`), the
-C header (:func:`pdnn_circuit.native.header.model_data_header`), the Modelica writer and
+FMU's board resource (:func:`pdnn_circuit.native.header.board_resource`), the Modelica writer and
 the SPICE writer all use: sources ``κ p``, thresholds ``κ lo + δ``, the multipliers'
 ``(1 + ε) M`` and the summers' folded gains and offsets.
 

@@ -1,11 +1,10 @@
 """The compiled circuit core through ctypes: the FMUs' ``model.c``, without FMI.
 
-The FMUs compile the circuit core (``pdnn_circuit/native/model.c``) with a ``model_data.h``
-that holds one board's unit draws ξ. Here the same ``model.c`` is compiled with a
-``model_data.h`` of the structure only (``PDNN_RUNTIME_BOARD``) and a small C API
-(``native/kernel_api.c``), and the boards' ξ, the parameters and the inputs are passed at
-run time. So one shared library per netlist structure serves every circuit spec, every
-seed and every QP of that structure; it is cached on disk under the content hash of its sources (in the
+The FMUs compile the circuit core (``pdnn_circuit/native/model.c``) and read one board's
+structure and unit draws ξ from their binary resource. Here the same ``model.c`` is compiled
+with a small C API (``native/kernel_api.c``), and the structure (sizes, multiplier masks),
+the boards' ξ, the parameters and the inputs are passed at run time. So one shared library
+serves every netlist structure, circuit spec, seed and QP; it is cached on disk under the content hash of its sources (in the
 per-user cache folder, see :func:`kernel_cache_dir`; loaded only after its owner,
 permissions and SHA-256 are checked) and built with the
 FMUs' flags (``-O3 -Wall -Wextra -Werror -std=c99``) plus ``-march=native

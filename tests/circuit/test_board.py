@@ -149,19 +149,20 @@ def test_modelica_reads_the_board(paper_board):
     assert render_model(paper_board) != text
 
 
-def test_c_header_reads_the_board(paper_board):
-    from pdnn_circuit.native.header import model_data_header
+def test_board_resource_reads_the_board(paper_board):
+    from pdnn_circuit.native.formats import read_board
+    from pdnn_circuit.native.header import board_resource
 
     lvi = paper_board.lvi
-    base = model_data_header(paper_board, 1e-6)
+    base = board_resource(paper_board, 1e-6)
     other = dataclasses.replace(paper_board, lvi=dataclasses.replace(lvi, p=lvi.p + 1.5), kappa=0.75)
-    text = model_data_header(other, 1e-6)
-    p0 = re.search(r"pdnn_p0\[\d+\] = \{\n    ([^,]+),", text).group(1)
-    assert float(p0) == lvi.p[0] + 1.5
-    assert "0.75" in re.search(r"pdnn_par0\[\d+\] = \{([^}]*)\}", text).group(1)
-    assert text != base
-    runtime = model_data_header(other, 1e-6, runtime_board=True)
-    assert "pdnn_p0" not in runtime and "PDNN_RUNTIME_BOARD 1" in runtime
+    data = board_resource(other, 1e-6)
+    got = read_board(data)
+    assert got["p0"][0] == lvi.p[0] + 1.5
+    assert 0.75 in got["par0"].tolist()
+    assert got["k"] == paper_board.k and np.array_equal(got["maskA"].reshape(got["k"], -1),
+                                                        paper_board.real.maskA.astype(np.uint8))
+    assert data != base
 
 
 # ----------------------------------------------------- one vocabulary, no parsing

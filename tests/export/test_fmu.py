@@ -51,7 +51,9 @@ def test_validate_fmu_reports_no_problems(paper_fmus, circuit):
     with zipfile.ZipFile(res.path) as zf:
         names = set(zf.namelist())
     assert {"modelDescription.xml", "binaries/linux64/PDNNCircuit.so", "sources/model.c", "sources/fmi2.c",
-            "sources/model.h", "sources/model_data.h", "sources/guid.h", "sources/fmi2Functions.h"} <= names
+            "sources/model.h", "sources/board.c", "sources/board.h", "sources/guid.h", "sources/fmi2Functions.h",
+            "resources/board.bin"} <= names
+    assert "sources/model_data.h" not in names  # the board is data, not a generated header
 
 
 def test_guid_is_derived_from_content(fmu_dir, paper_qp, paper_fmus):
@@ -322,10 +324,10 @@ int main(void)
     fmi2CallbackFunctions cb = {logger, calloc, free, NULL, NULL};
     int i, bad = 0;
     for (i = 0; i < 1000; i++) {
-        fmi2ValueReference vp = VR_P, vd = VR_D;
+        fmi2ValueReference vp = VR_P(K), vd = VR_D(K);
         fmi2Real v = 0.1 * (i % 7), d = 0.0, nan = NAN;
         fmi2FMUstate st = NULL;
-        fmi2Component c = fmi2Instantiate("v", fmi2CoSimulation, PDNN_GUID, "", &cb, fmi2False, fmi2False);
+        fmi2Component c = fmi2Instantiate("v", fmi2CoSimulation, PDNN_GUID, RESOURCES, &cb, fmi2False, fmi2False);
         if (!c) return 2;
         fmi2SetupExperiment(c, fmi2False, 0.0, 0.0, fmi2False, 0.0);
         fmi2EnterInitializationMode(c);
@@ -362,9 +364,10 @@ def test_valgrind_1000_cycles(fmu_dir):
     (src / "driver.c").write_text(_DRIVER)
     exe = src / "driver"
     flags = [f for f in CFLAGS if f not in ("-shared", "-fPIC") and not f.startswith("-O")]
-    subprocess.run(["gcc", *flags, "-g", "-O1", "-I", str(src / "sources"), "-o", str(exe), str(src / "driver.c"),
-                    str(src / "sources" / "model.c"), str(src / "sources" / "fmi2.c"), "-lm"],
-                   check=True, capture_output=True, text=True)
+    subprocess.run(["gcc", *flags, "-g", "-O1", f"-DK={res.k}", f'-DRESOURCES="{(src / "resources").as_uri()}"',
+                    "-I", str(src / "sources"), "-o", str(exe), str(src / "driver.c"),
+                    str(src / "sources" / "model.c"), str(src / "sources" / "board.c"), str(src / "sources" / "fmi2.c"),
+                    "-lm"], check=True, capture_output=True, text=True)
     out = subprocess.run([vg, "--error-exitcode=1", "--leak-check=full", "--errors-for-leak-kinds=definite",
                           "-q", str(exe)], capture_output=True, text=True, timeout=600)
     assert out.returncode == 0, out.stderr[-3000:]

@@ -125,7 +125,8 @@ def test_validate_fmu3_reports_no_problems(paper_fmus3, circuit):
     with zipfile.ZipFile(res.path) as zf:
         names = set(zf.namelist())
     assert {"modelDescription.xml", "binaries/x86_64-linux/PDNNCircuit.so", "sources/buildDescription.xml",
-            "sources/model.c", "sources/fmi3.c", "sources/model.h", "sources/model_data.h", "sources/guid.h",
+            "sources/model.c", "sources/fmi3.c", "sources/model.h", "sources/board.c", "resources/board.bin",
+            "sources/guid.h",
             "sources/fmi3Functions.h", "sources/fmi3FunctionTypes.h", "sources/fmi3PlatformTypes.h"} <= names
     assert not any(n.startswith("binaries/linux64") or "fmi2" in n for n in names)
     md = read_model_description(res.path)
@@ -138,8 +139,8 @@ def test_validate_fmu3_reports_no_problems(paper_fmus3, circuit):
     assert types["settled"] == "Boolean" and types["max_steps"] == "Int32" and types["d"] == "Float64"
 
 
-def test_model_data_is_shared_and_token_is_derived_from_content(fmu3_dir, paper_qp, paper_fmus3):
-    """One renderer of model_data.h for both versions; the token is a content hash."""
+def test_board_resource_is_shared_and_token_is_derived_from_content(fmu3_dir, paper_qp, paper_fmus3):
+    """One writer of the board resource for both versions; the token is a content hash."""
     from pdnn_circuit.export.fmu import export_fmu
 
     again = export_fmu(paper_qp, fmu3_dir / "again3.fmu", fmi_version=3, circuit="ideal", seed=0)
@@ -148,7 +149,7 @@ def test_model_data_is_shared_and_token_is_derived_from_content(fmu3_dir, paper_
     assert paper_fmus3["typical"].guid != paper_fmus3["ideal"].guid
     assert v2.guid != again.guid  # the API layer is part of the hashed content
     with zipfile.ZipFile(again.path) as z3, zipfile.ZipFile(v2.path) as z2:
-        assert z3.read("sources/model_data.h") == z2.read("sources/model_data.h")
+        assert z3.read("resources/board.bin") == z2.read("resources/board.bin")
         assert z3.read("sources/model.c") == z2.read("sources/model.c")
         assert again.guid.encode() in z3.read("sources/guid.h")
 
@@ -446,20 +447,20 @@ int main(void)
     int i, bad = 0;
     for (i = 0; i < CYCLES; i++) {
         fmi3ValueReference vp = VR3_P, vd = VR3_D;
-        fmi3Float64 p[PDNN_K], d[PDNN_K];
+        fmi3Float64 p[K], d[K];
         fmi3Boolean ev, term, early;
         fmi3Float64 last;
         fmi3FMUState st = NULL, st2 = NULL;
         size_t size = 0;
         fmi3Byte *buf;
-        fmi3Instance c = fmi3InstantiateCoSimulation("v", PDNN_GUID, "", fmi3False, fmi3False, fmi3False, fmi3False,
+        fmi3Instance c = fmi3InstantiateCoSimulation("v", PDNN_GUID, RESOURCES, fmi3False, fmi3False, fmi3False, fmi3False,
                                                      NULL, 0, NULL, logger, NULL);
         if (!c) return 2;
         fmi3EnterInitializationMode(c, fmi3False, 0.0, 0.0, fmi3False, 0.0);
         fmi3ExitInitializationMode(c);
-        fmi3GetFloat64(c, &vp, 1, p, PDNN_K);
+        fmi3GetFloat64(c, &vp, 1, p, K);
         p[0] = 0.1 * (i % 7);
-        if (fmi3SetFloat64(c, &vp, 1, p, PDNN_K) != fmi3OK) bad++;
+        if (fmi3SetFloat64(c, &vp, 1, p, K) != fmi3OK) bad++;
         if (fmi3DoStep(c, 0.0, 1e-6, fmi3True, &ev, &term, &early, &last) != fmi3OK) bad++;
         fmi3GetFMUState(c, &st);
         if (fmi3DoStep(c, 1e-6, i % 100 == 0 ? 1e-3 : 2e-6, fmi3True, &ev, &term, &early, &last) != fmi3OK) bad++;
@@ -472,10 +473,10 @@ int main(void)
         if (fmi3SetFMUState(c, st2) != fmi3OK) bad++;
         fmi3FreeFMUState(c, &st);
         fmi3FreeFMUState(c, &st2);
-        fmi3GetFloat64(c, &vd, 1, d, PDNN_K);
+        fmi3GetFloat64(c, &vd, 1, d, K);
         if (i % 10 == 0) {
             p[0] = NAN;
-            if (fmi3SetFloat64(c, &vp, 1, p, PDNN_K) != fmi3Error) bad++;
+            if (fmi3SetFloat64(c, &vp, 1, p, K) != fmi3Error) bad++;
             fmi3Reset(c);
         }
         fmi3FreeInstance(c);
@@ -504,9 +505,10 @@ def test_valgrind_fmi3_cycles(fmu3_dir):
     (src / "driver.c").write_text(_DRIVER3)
     exe = src / "driver"
     flags = [f for f in CFLAGS if f not in ("-shared", "-fPIC") and not f.startswith("-O")]
-    subprocess.run(["gcc", *flags, "-g", "-O1", "-DCYCLES=200", "-I", str(src / "sources"), "-o", str(exe),
-                    str(src / "driver.c"), str(src / "sources" / "model.c"), str(src / "sources" / "fmi3.c"), "-lm"],
-                   check=True, capture_output=True, text=True)
+    subprocess.run(["gcc", *flags, "-g", "-O1", "-DCYCLES=200", f"-DK={res.k}",
+                    f'-DRESOURCES="{src / "resources"}/"', "-I", str(src / "sources"), "-o", str(exe),
+                    str(src / "driver.c"), str(src / "sources" / "model.c"), str(src / "sources" / "board.c"),
+                    str(src / "sources" / "fmi3.c"), "-lm"], check=True, capture_output=True, text=True)
     out = subprocess.run([vg, "--error-exitcode=1", "--leak-check=full", "--errors-for-leak-kinds=definite",
                           "-q", str(exe)], capture_output=True, text=True, timeout=600)
     assert out.returncode == 0, out.stderr[-3000:]

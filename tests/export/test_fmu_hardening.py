@@ -151,24 +151,27 @@ def test_fmu_at_k_300_instantiates_and_steps_with_the_default_stack(tmp_path):
 _OFFSETS_C = r"""
 #include <stdio.h>
 #include "model.h"
-#define O(f) printf("\"" #f "\": %lu,\n", (unsigned long)offsetof(PdnnState, f))
+#define H(f) printf("\"h." #f "\": %lu,\n", (unsigned long)offsetof(PdnnStateHeader, f))
+#define S(f) printf("\"m." #f "\": %lu,\n", (unsigned long)(offsetof(PdnnModel, f) - offsetof(PdnnModel, k)))
 int main(void)
 {
     printf("{\n");
-    O(h.version); O(h.fmi_version); O(h.fmi_state); O(h.token); O(h.k); O(h.n); O(h.nin); O(h.npar);
-    O(h.model_size); O(h.state_size); O(m.par); O(m.M); O(m.inputs_changed); O(m.bw); O(m.ns);
-    O(m.ibw); O(m.rec); O(m.mbw); O(m.mpp); O(m.lags); O(m.off_ri); O(m.off_q); O(m.off_ma); O(m.off_mb);
-    O(m.started); O(m.settled); O(m.rate_n); O(m.rate_stride); O(m.nzA_ptr); O(m.nzA_col); O(m.nzB_ptr);
-    O(m.nzB_col); O(m.steps);
-    printf("\"K\": %d, \"KK\": %d, \"RATE_BUF\": %d, \"state\": %lu}\n", PDNN_K, PDNN_KK, PDNN_RATE_BUF,
-           (unsigned long)sizeof(PdnnState));
+    H(version); H(fmi_version); H(fmi_state); H(token); H(k); H(n); H(nin); H(npar);
+    H(model_size); H(state_size); H(n_doubles); H(n_ints);
+    S(k); S(n); S(ns_max); S(par); S(inputs_changed); S(bw); S(ns);
+    S(ibw); S(rec); S(mbw); S(mpp); S(lags); S(off_ri); S(off_q); S(off_ma); S(off_mb);
+    S(started); S(settled); S(rate_n); S(rate_stride); S(steps);
+    printf("\"header_bytes\": %lu, \"RATE_BUF\": %d}\n",
+           (unsigned long)((sizeof(PdnnStateHeader) + sizeof(double) - 1) / sizeof(double) * sizeof(double)),
+           PDNN_RATE_BUF);
     return 0;
 }
 """
 
 
 def _state_offsets(fmu_path, work):
-    """Byte offsets of the state's fields, from the C compiler (the layout is model.h's)."""
+    """Byte offsets of the state's header fields and of the model's scalars within their part,
+    from the C compiler (the layout is model.h's; the child places the parts)."""
     src = work / "src"
     with zipfile.ZipFile(fmu_path) as zf:
         zf.extractall(src)
@@ -279,7 +282,20 @@ def check_good():
     return bool(np.array_equal(fmu.d(), d_ref))
 
 
-assert len(good) == off["state"] + 8, (len(good), off["state"])
+# the parts of a state: header, scalars (model_size bytes), doubles, ints (model.h)
+HB, K = off["header_bytes"], fmu.k
+KK = K * K
+model_size, state_size, n_doubles = (struct.unpack_from("<Q", good, off[f])[0]
+                                     for f in ("h.model_size", "h.state_size", "h.n_doubles"))
+assert len(good) == state_size + 8, (len(good), state_size)
+for key in [key for key in off if key.startswith("m.")]:
+    off[key] += HB
+off["m.M"] = HB + model_size  # the first saved double
+off["m.nzA_ptr"] = off["m.M"] + 8 * n_doubles  # the first saved int
+off["m.nzA_col"] = off["m.nzA_ptr"] + 4 * (K + 1)
+off["m.nzB_ptr"] = off["m.nzA_col"] + 4 * KK
+off["m.nzB_col"] = off["m.nzB_ptr"] + 4 * (K + 1)
+off["state"] = state_size
 rng = random.Random(arg["seed"])
 n = len(good)
 hdr = off["m.par"]  # the header's bytes
@@ -320,7 +336,7 @@ for _ in range(100):  # truncated
     case("truncated", good[:rng.randrange(n)])
 for _ in range(50):  # extended
     case("extended", good + bytes(rng.randrange(256) for _ in range(rng.randrange(1, 64))))
-sizes = ["h.k", "h.n", "h.nin", "h.npar", "h.model_size", "h.state_size"]
+sizes = ["h.k", "h.n", "h.nin", "h.npar", "h.model_size", "h.state_size", "h.n_doubles", "h.n_ints"]
 for _ in range(60):  # a size field of the header changed (checksum left as it was)
     b = bytearray(good)
     o = off[rng.choice(sizes)]
@@ -331,14 +347,15 @@ for _ in range(60):  # a size field of the header changed (checksum left as it w
 # forged: the checksum recomputed over invalid contents (what no corruption can reach)
 fnv = fnv_c(fmu.dir)
 assert fnv(good[:-8]) == fnv1a64(good[:-8]) == struct.unpack("<Q", good[-8:])[0]
-K, KK, BUF = off["K"], off["KK"], off["RATE_BUF"]
+BUF = off["RATE_BUF"]
 ns = struct.unpack_from("<i", good, off["m.ns"])[0]
 bw, ibw, rec, mbw, mpp = (struct.unpack_from("<i", good, off[f])[0]
                           for f in ("m.bw", "m.ibw", "m.rec", "m.mbw", "m.mpp"))
 nnz = struct.unpack_from("<i", good, off["m.nzA_ptr"] + 4 * K)[0]
-# the layout of model.h: d, the summers (5k), ri (k), q (k), mA and mB (k x k each per
-# product, k each as row sums), where present
-assert ns == K * (1 + 5 * bw + ibw + rec) + 2 * (KK if mpp else K) * mbw and 0 < nnz <= KK, \
+# the layout of model.h: d, the summers (5k), ri (k), q (k), mA and mB (one per multiplier
+# present each per product, k each as row sums), where present
+assert 0 < nnz <= KK and (ns == K * (1 + 5 * bw + ibw + rec) + 2 * K * mbw if not mpp
+                          else K * (1 + 5 * bw + ibw + rec) < ns <= K * (1 + 5 * bw + ibw + rec) + 2 * KK), \
     (ns, bw, ibw, rec, mbw, mpp, nnz)
 off_ma = struct.unpack_from("<i", good, off["m.off_ma"])[0]
 forged = [("h.fmi_state", "<i", v) for v in (-1, 5, 99)] + [("h.fmi_version", "<I", v) for v in (1, 5)]
@@ -349,6 +366,8 @@ forged += [("m.bw", "<i", v) for v in (1 - bw, 2)] + [("m.mbw", "<i", v) for v i
 forged += [("m.ibw", "<i", 1 - ibw), ("m.rec", "<i", 1 - rec), ("m.lags", "<i", 2), ("m.mpp", "<i", 1 - mpp)]
 forged += [("m.off_ma", "<i", v) for v in (off_ma + 1, -1, 2 ** 31 - 1)] + [("m.off_mb", "<i", off_ma)]
 forged += [(f, "<i", v) for f in ("m.started", "m.settled", "m.inputs_changed") for v in (2, -1)]
+forged += [("m.k", "<i", K + 1), ("m.k", "<i", -1), ("m.n", "<i", K + 1), ("m.ns_max", "<i", 2 ** 31 - 1)]
+forged += [("h.n_doubles", "<Q", n_doubles + 1), ("h.n_ints", "<Q", 0)]
 forged += [("m.rate_n", "<i", v) for v in (BUF + 1, -1, 2 ** 31 - 1)]
 forged += [("m.rate_stride", "<i", v) for v in (0, -2, 3)]
 forged += [("m.nzA_ptr", "<i", 1), ("m.nzB_ptr", "<i", -1), ("m.steps", "<q", -5)]

@@ -27,7 +27,8 @@ from pdnn_circuit.native.constants import (FMI_VARIABLES, HEADER_NAME, KERNEL_OU
                                            constants_header, shared_values)
 
 C_SOURCES = (("pdnn_circuit.native", "model.c"), ("pdnn_circuit.native", "model.h"),
-             ("pdnn_circuit.native", "kernel_api.c"), ("pdnn_circuit.export.fmu", "fmi2.c"),
+             ("pdnn_circuit.native", "kernel_api.c"), ("pdnn_circuit.native", "board.c"),
+             ("pdnn_circuit.native", "board.h"), ("pdnn_circuit.export.fmu", "fmi2.c"),
              ("pdnn_circuit.export.fmu", "fmi3.c"))
 """The hand-written C sources of the core and its FMI layers."""
 

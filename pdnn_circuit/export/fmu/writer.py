@@ -2,19 +2,22 @@
 
 One source of truth: the FMU is rendered from the same lowered
 :class:`~pdnn_circuit.circuit.board.Board` that :mod:`pdnn_circuit.circuit.emulator` runs
-(:func:`pdnn_circuit.circuit.emulator.prepare`). The generated header ``model_data.h`` holds
-the structure (``k, n``, multiplier masks, which neurons have Σ1/Σ4, summer input
-counts) and the *unit draws* ξ ∈ [−1, 1] of every sampled component; the static C core
+(:func:`pdnn_circuit.circuit.emulator.prepare`). The binary resource ``resources/board.bin``
+(:mod:`pdnn_circuit.native.formats`, read at instantiation) holds the structure (``k, n``,
+multiplier masks, which neurons have Σ1/Σ4, summer input counts), the *unit draws*
+ξ ∈ [−1, 1] of every sampled component and the start values; the static C core
 ``model.c`` computes each component value from ξ and the tolerance parameters exactly
 as :func:`~pdnn_circuit.circuit.realization.realize` does, so tolerances, rails, λ, … are FMU
-parameters (start values: the spec's) while the seed — the board — is fixed.
+parameters (start values: the spec's) while the seed — the board — is fixed. The C
+sources are the same for every board, so the compile time does not grow with k.
 
 Conventions of the FMU (see docs/fmu.md): inputs ``M[i,j]``, ``p[i]``,
 ``lo[i]``, ``hi[i]`` (FMI 3: the arrays ``M``, ``p``, ``lo``, ``hi``) in problem units,
 ``|x| ≥ 1e30`` meaning ±∞ for the thresholds and the ideal (infinite) parameters; outputs
 ``d[i]`` (FMI 3: ``d``), ``residual``, ``settled``, ``settle_time``. Both versions share
-the model core ``model.c``, the rendered ``model_data.h`` and the constants it shares with
-the Python code, ``pdnn_constants.h`` (:mod:`pdnn_circuit.native.constants`); only the thin API layer
+the model core ``model.c``, its board reader ``board.c``, the board resource and the
+constants it shares with the Python code, ``pdnn_constants.h``
+(:mod:`pdnn_circuit.native.constants`); only the thin API layer
 (``fmi2.c`` or ``fmi3.c``), the headers and the package layout differ.
 """
 
@@ -35,8 +38,9 @@ import numpy as np
 
 from pdnn_circuit._version import __version__
 from pdnn_circuit.native.constants import FMI_VARIABLES, HEADER_NAME, constants_header
-from pdnn_circuit.native.header import (BIG, CFLAGS, DEFAULT_MAX_STEPS, PARAMETERS, c_number,
-                                        model_data_header, parameter_values, source)
+from pdnn_circuit.native.formats import BOARD_NAME
+from pdnn_circuit.native.header import (BIG, CFLAGS, DEFAULT_MAX_STEPS, PARAMETERS, board_resource, c_number,
+                                        parameter_values, source)
 
 __all__ = ["export_fmu", "FmuExport", "PARAMETERS", "variable_names", "BIG"]
 
@@ -426,13 +430,13 @@ def export_fmu(lvi_or_qp, path, *, fmi_version: int = 2, circuit="ideal", seed: 
     board = prepare(lvi_or_qp, circuit, seed=int(seed), sparse=sparse, lam=lam, programming=programming)
     net, spec, lvi, kappa = board.netlist, board.spec, board.lvi, board.kappa
     tol = board.quiescence_tol(tol)  # the FMU's quiescence test is on its programmed state
-    data_h = model_data_header(board, tol)
+    board_bin = board_resource(board, tol)
     sources = {name: _api_source(name) for name in _STATIC_SOURCES[fmi_version]}
-    sources["model_data.h"] = data_h
     sources[HEADER_NAME] = constants_header()
     digest = hashlib.sha256()
     for name in sorted(sources):
         digest.update(name.encode() + b"\0" + sources[name].encode() + b"\0")
+    digest.update(BOARD_NAME.encode() + b"\0" + board_bin + b"\0")
     digest.update(model_identifier.encode())
     guid = "{" + str(uuid.UUID(bytes=digest.digest()[:16], version=4)) + "}"
     sources["guid.h"] = (f'/* Generated: the content hash of the sources, the FMI {fmi_version} '
@@ -461,6 +465,7 @@ def export_fmu(lvi_or_qp, path, *, fmi_version: int = 2, circuit="ideal", seed: 
         with atomic_write(path, "wb") as fh, zipfile.ZipFile(fh, "w", zipfile.ZIP_DEFLATED) as zf:
             zf.writestr("modelDescription.xml", xml)  # a complete FMU replaces the old one, or nothing does
             zf.write(so, f"binaries/{BINARY_DIRS[fmi_version]}/{model_identifier}.so")
+            zf.writestr(f"resources/{BOARD_NAME}", board_bin)
             for name in sorted(sources):
                 zf.write(os.path.join(src_dir, name), f"sources/{name}")
     return FmuExport(path=path, guid=guid, model_identifier=model_identifier, k=net.k, n=net.n,
