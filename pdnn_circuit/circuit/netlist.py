@@ -185,20 +185,36 @@ def _idx(*ij):
     return ",".join(str(a + 1) for a in ij)
 
 
-def _weighted_sum(comps, i, mask_row, bank, weight_of) -> bool:
+_FIELDS = ("kind", "name", "inputs", "output", "neuron", "params", "index", "role", "bank", "input_roles")
+
+
+def _multiplier(*values) -> Component:
+    """A multiplier's :class:`Component` without the frozen dataclass's per-field
+    ``object.__setattr__`` (the same object: its fields in ``__dict__``): there are 2k² of them."""
+    c = object.__new__(Component)
+    c.__dict__.update(zip(_FIELDS, values))
+    return c
+
+
+def _weighted_sum(comps, i, mask_row, bank, transpose, labels) -> bool:
     """Append neuron i's multiplier bank ``bank`` (inputs ``BANK_INPUT[bank][j]``, weights
-    ``weight_of(j)``) and the summer ``BANK_SUMMER[bank]`` that adds their outputs; False
-    when the bank is empty (then there is no summer either)."""
+    ``M[i,j]``, or ``M[j,i]`` when ``transpose``) and the summer ``BANK_SUMMER[bank]`` that adds
+    their outputs; False when the bank is empty (then there is no summer either).
+    ``labels[j]`` is ``str(j + 1)``."""
     src, role, mrole = BANK_INPUT[bank], BANK_SUMMER[bank], BANK_NET[bank]
     nets = []
-    for j in np.flatnonzero(mask_row):
-        j = int(j)
-        net = f"{mrole}[{_idx(i, j)}]"
-        comps.append(Component("multiplier", f"mul{bank}[{_idx(i, j)}]", (f"{src}[{_idx(j)}]",), net, i + 1,
-                               (("weight", weight_of(j)),), (i, j), mrole, bank, (src,)))
+    I = labels[i]
+    name, srcs, nb = f"mul{bank}[", (src,), i + 1
+    for j in np.flatnonzero(mask_row).tolist():
+        J = labels[j]
+        ij = f"{I},{J}"
+        net = f"{mrole}[{ij}]"
+        comps.append(_multiplier("multiplier", f"{name}{ij}]", (f"{src}[{J}]",), net, nb,
+                                 (("weight", f"M[{J},{I}]" if transpose else f"M[{ij}]"),), (i, j), mrole, bank,
+                                 srcs))
         nets.append(net)
     if nets:
-        comps.append(Component("summer", f"sum{role}[{_idx(i)}]", tuple(nets), f"{role}[{_idx(i)}]", i + 1,
+        comps.append(Component("summer", f"sum{role}[{I}]", tuple(nets), f"{role}[{I}]", nb,
                                (("role", role), ("signs", (1,) * len(nets))), (i,), role, "",
                                (mrole,) * len(nets)))
     return bool(nets)
@@ -264,12 +280,13 @@ def _cached_components(k, mask_bytes):
 def _components(k, maskA, maskB) -> tuple:
     comps = []
     s_roles, e_roles, r_roles = SUMMER_INPUTS["s"], SUMMER_INPUTS["e"], SUMMER_INPUTS["r"]
+    labels = [str(a + 1) for a in range(k)]
     for i in range(k):
         I = _idx(i)
         nb = i + 1
         # 1. Σ1: (M d)_i from the A multipliers
         s_inputs, s_signs, s_in_roles = [f"d[{I}]"], [1], [s_roles[0]]
-        if _weighted_sum(comps, i, maskA[i], "A", lambda j: f"M[{_idx(i, j)}]"):
+        if _weighted_sum(comps, i, maskA[i], "A", False, labels):
             s_inputs.append(f"Md[{I}]")
             s_signs.append(-1)
             s_in_roles.append(s_roles[1])
@@ -287,7 +304,7 @@ def _components(k, maskA, maskB) -> tuple:
                                (("role", "e"), ("signs", (1, -1))), (i,), "e", "", e_roles))
         # 5. Σ4: (Mᵀ e)_i from the B multipliers, Σ5: r_i = e_i + (Mᵀe)_i
         r_inputs, r_signs, r_in_roles = [f"e[{I}]"], [1], [r_roles[0]]
-        if _weighted_sum(comps, i, maskB[i], "B", lambda j: f"M[{_idx(j, i)}]"):
+        if _weighted_sum(comps, i, maskB[i], "B", True, labels):
             r_inputs.append(f"MTe[{I}]")
             r_signs.append(1)
             r_in_roles.append(r_roles[1])

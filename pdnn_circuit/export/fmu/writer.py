@@ -37,6 +37,7 @@ from xml.sax.saxutils import escape
 import numpy as np
 
 from pdnn_circuit._version import __version__
+from pdnn_circuit.core.infinity import render_numbers_c
 from pdnn_circuit.native.constants import FMI_VARIABLES, HEADER_NAME, constants_header
 from pdnn_circuit.native.formats import BOARD_NAME
 from pdnn_circuit.native.header import (BIG, CFLAGS, DEFAULT_MAX_STEPS, PARAMETERS, board_resource, c_number,
@@ -180,10 +181,14 @@ def _model_description(k, n, lvi, spec, kappa, tol, seed, guid, ident, sparse) -
             inner += f' start="{c_number(start)}"'
         return f"    <ScalarVariable {attrs}>\n      {inner}/>\n    </ScalarVariable>"
 
-    for i in range(k):
-        for j in range(k):
-            add(real(f"M[{i + 1},{j + 1}]", "input", "continuous", "LVI matrix entry (multiplier weight)",
-                     lvi.M[i, j]))
+    # the k^2 weights: the rows real() would give, built in one pass (160 000 of them at k = 400)
+    starts = iter(render_numbers_c(lvi.M))
+    vr_m = vrs["M[1,1]"]
+    labels = [str(a + 1) for a in range(k)]
+    rows.extend(f'    <ScalarVariable name="M[{a},{b}]" valueReference="{vr_m + ij}" causality="input" '
+                f'variability="continuous" description="LVI matrix entry (multiplier weight)">\n'
+                f'      <Real start="{next(starts)}"/>\n    </ScalarVariable>'
+                for ij, (a, b) in enumerate((a, b) for a in labels for b in labels))
     for i in range(k):
         add(real(f"p[{i + 1}]", "input", "continuous", "LVI vector entry (source)", lvi.p[i]))
     for i in range(k):
