@@ -28,7 +28,8 @@ from pdnn_circuit.native.constants import (FMI_VARIABLES, HEADER_NAME, KERNEL_OU
 
 C_SOURCES = (("pdnn_circuit.native", "model.c"), ("pdnn_circuit.native", "model.h"),
              ("pdnn_circuit.native", "stiff.c"), ("pdnn_circuit.native", "stiff.h"),
-             ("pdnn_circuit.native", "kernel_api.c"), ("pdnn_circuit.export.fmu", "fmi2.c"),
+             ("pdnn_circuit.native", "kernel_api.c"), ("pdnn_circuit.native", "board.c"),
+             ("pdnn_circuit.native", "board.h"), ("pdnn_circuit.export.fmu", "fmi2.c"),
              ("pdnn_circuit.export.fmu", "fmi3.c"))
 """The hand-written C sources of the core and its FMI layers."""
 
