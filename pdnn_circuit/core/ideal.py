@@ -61,11 +61,13 @@ noise must stay well below ``tol`` or quiescence is never observed (measured on 
 paper QP: rtol = atol = tol stalls for 2·10⁴ steps, 0.01·tol settles in ~100)."""
 
 
-STIFF_ERR_FACTOR = 0.01
+STIFF_ERR_FACTOR = 0.1
 """Local error tolerance of the compiled stiff integrator (RODAS4), relative to the settling
 tolerance. Unlike :data:`ERR_FACTOR` it is not divided by the stiffness: an L-stable step
 damps the fast modes to their equilibrium at any step size, so the state does not wander
-along them and the step follows the slow modes only."""
+along them and the step follows the slow modes only. (Measured on the MPC QPs k = 30 … 138
+and the paper QPs: settle times within 0.11 % of DOPRI5's at 0.1, within 0.08 % at 0.01,
+with 40 % fewer steps at 0.1; the settled state is set by the quiescence test, not by it.)"""
 
 STIFFNESS_ITERATIONS = 20
 """Power iterations behind :func:`stiffness`."""
