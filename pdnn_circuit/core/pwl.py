@@ -34,6 +34,7 @@ input that rides exactly on a threshold (a weakly active constraint) cannot chat
 
 from __future__ import annotations
 
+import math
 import time
 from collections import OrderedDict
 from dataclasses import dataclass
@@ -67,14 +68,15 @@ class PwlRun(OdeRun):
 class _Region:
     """One limiter pattern: its affine field and its propagator ladder."""
 
-    def __init__(self, lvi: LVI, IpMT, pattern, h0_floor, d_scale=1.0):
+    def __init__(self, lvi: LVI, IpMT, pattern, h0_floor, d_scale=1.0, ImM=None):
         k = lvi.k
         M, p = lvi.M, lvi.p
+        ImM = np.eye(k) - M if ImM is None else ImM
         pas = pattern == 0
         b = np.where(pattern < 0, lvi.lo, np.where(pattern > 0, lvi.hi, 0.0))
         b = np.where(pas, 0.0, b)
         inner = -np.eye(k)
-        inner[pas] += (np.eye(k) - M)[pas]
+        inner[pas] += ImM[pas]
         self.J = IpMT @ inner
         self.c = IpMT @ np.where(pas, -p, b)
         self.pattern = pattern
@@ -97,6 +99,8 @@ class _Region:
         Z[:k, k] = self.J @ self.d_eq + self.c
         self.Z = Z
         self.ladder = []
+        self.views = []  # (A, a) views of the ladder (the integrator's step)
+        self.lb = self.ub = None  # the limiter inputs' band in which the pattern holds (set by the integrator)
 
     def P(self, j):
         """``expm(2^j h₀ Z)`` as ``(A, a)``: ``d ↦ A d + a``."""
@@ -169,8 +173,13 @@ def integrate_pwl(lvi: LVI, d0, *, t_end: float, settle_tol: float, weights=None
         e = np.minimum(np.maximum(x - M @ x - p, lo), hi) - x
         return IpMT @ e
 
-    def quiet(f):
-        return float(np.linalg.norm(w * f))
+    if weights is None:
+        def quiet(f):  # = np.linalg.norm(f) for a real vector, with less overhead
+            return math.sqrt(f.dot(f))
+    else:
+        def quiet(f):
+            wf = w * f
+            return math.sqrt(wf.dot(wf))
 
     def classify(x, prev=None):
         s = ImM @ x - p
@@ -201,16 +210,35 @@ def integrate_pwl(lvi: LVI, d0, *, t_end: float, settle_tol: float, weights=None
         if key in cache:
             cache.move_to_end(key)
             return cache[key]
-        r = _Region(lvi, IpMT, pat, h0_floor=1e-300, d_scale=scale)
+        r = _Region(lvi, IpMT, pat, h0_floor=1e-300, d_scale=scale, ImM=ImM)
+        # the band of classify(·, pat): passing [lo − δ, hi + δ], clipped low (−∞, lo + δ],
+        # clipped high [hi − δ, ∞)
+        r.lb = np.where(pat == 0, lo_ - delta, np.where(pat < 0, -np.inf, hi_ - delta))
+        r.ub = np.where(pat == 0, hi_ + delta, np.where(pat < 0, lo_ + delta, np.inf))
         counters["expms"] += 1
         cache[key] = r
         while len(cache) > 1 and sum(v.nbytes for v in cache.values()) > _CACHE_BYTES:
             cache.popitem(last=False)
         return r
 
+    any_of, max_of = np.logical_or.reduce, np.maximum.reduce  # the ufuncs behind .any(), .max()
+
     def step(r, j, x):
-        E = r.P(j)
-        return r.d_eq + (E[:k, :k] @ (x - r.d_eq) + E[:k, k])
+        views = r.views
+        while len(views) <= j:  # (A, a) of the ladder's d ↦ A d + a, as views
+            E = r.P(len(views))
+            views.append((E[:k, :k], E[:k, k]))
+        A, a = views[j]
+        return r.d_eq + (A @ (x - r.d_eq) + a)
+
+    def changed(x, r):
+        # classify(x, r.pattern) != r.pattern, without building the pattern: the
+        # pattern holds while every limiter input lies in its band [lb, ub]
+        s = ImM @ x - p
+        return bool(any_of(s < r.lb) or any_of(s > r.ub))
+
+    def diverged(x):  # not finite, or beyond diverge_at (NaN fails the comparison)
+        return not (max_of(np.abs(x)) <= diverge_at)
 
     wall0 = time.perf_counter()
     t = 0.0
@@ -260,11 +288,10 @@ def integrate_pwl(lvi: LVI, d0, *, t_end: float, settle_tol: float, weights=None
         for _ in range(4):
             xn = step(r, jq, x)
             work += 1
-            if not np.all(np.isfinite(xn)) or np.max(np.abs(xn)) > diverge_at:
+            if diverged(xn):
                 event = ("diverged", tt, x)
                 break
-            pn = classify(xn, pat)
-            if np.any(pn != pat):
+            if changed(xn, r):
                 event = ("switch", tt, x)
                 flagged = (xn, tt + hq)
                 break
@@ -293,7 +320,7 @@ def integrate_pwl(lvi: LVI, d0, *, t_end: float, settle_tol: float, weights=None
             xm = step(r, jb, xa)
             work += 1
             if kind == "switch":
-                passed = np.any(classify(xm, pat) != pat)
+                passed = changed(xm, r)
             else:
                 passed = quiet(r.J @ xm + r.c) <= settle_tol
             if not passed:
@@ -306,7 +333,7 @@ def integrate_pwl(lvi: LVI, d0, *, t_end: float, settle_tol: float, weights=None
         xb = step(r, jb, xa)
         work += 1
         d, t = xb, ta + hb
-        if kind == "switch" and not np.any(classify(xb, pat) != pat):
+        if kind == "switch" and not changed(xb, r):
             # the crossing was not bracketed (an excursion, or rounding of the ladder):
             # move on to the checkpoint that saw it rather than creep in steps of h₀
             d, t = flagged
@@ -321,8 +348,8 @@ def integrate_pwl(lvi: LVI, d0, *, t_end: float, settle_tol: float, weights=None
                 if settle_tol > tol_asked:
                     message += f" (tol {tol_asked:g} raised to the rounding floor)"
                 break
-        newpat = classify(d, pat)
-        if np.any(newpat != pat):
+        if changed(d, r):
+            newpat = classify(d, pat)
             switches += 1
             pat = newpat
             seen.add(pat.tobytes())
