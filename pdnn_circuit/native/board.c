@@ -147,7 +147,8 @@ typedef struct {
 #undef PDNN_HEADER_MEMBER
 
 /* Check the bytes of a board resource and fill b; PDNN_OK or PDNN_ERROR with a message. */
-static int parse(PdnnBoard *b, const unsigned char *p, size_t size, const char *path, char *msg, int len)
+static int parse(PdnnBoard *b, const unsigned char *p, size_t size, const char *path, uint32_t want, char *msg,
+                 int len)
 {
     BoardHeader h;
     size_t at = 0, body, i;
@@ -193,6 +194,11 @@ static int parse(PdnnBoard *b, const unsigned char *p, size_t size, const char *
         snprintf(msg, (size_t)len, "the board resource %s is corrupted (its CRC-32 does not match)", path);
         return PDNN_ERROR;
     }
+    if (crc != want) {
+        snprintf(msg, (size_t)len, "the board resource %s is not this FMU's (CRC-32 %#lx; exported with %#lx)", path,
+                 (unsigned long)crc, (unsigned long)want);
+        return PDNN_ERROR;
+    }
     if (pdnn_board_alloc(b, (int)h.k, (int)h.n, msg, len) != PDNN_OK) return PDNN_ERROR;
 #define PDNN_FIELD_READ(name, ctype, count) \
     rd_array(b->name, p + at, (count), sizeof(ctype)); \
@@ -211,7 +217,7 @@ static int parse(PdnnBoard *b, const unsigned char *p, size_t size, const char *
     return PDNN_OK;
 }
 
-int pdnn_board_load(PdnnBoard *b, const char *location, int is_uri, char *msg, int len)
+int pdnn_board_load(PdnnBoard *b, const char *location, int is_uri, uint32_t crc, char *msg, int len)
 {
     char *path;
     unsigned char *bytes;
@@ -229,7 +235,7 @@ int pdnn_board_load(PdnnBoard *b, const char *location, int is_uri, char *msg, i
         free(path);
         return PDNN_ERROR;
     }
-    st = parse(b, bytes, size, path, msg, len);
+    st = parse(b, bytes, size, path, crc, msg, len);
     free(bytes);
     free(path);
     return st;

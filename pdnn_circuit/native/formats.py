@@ -28,7 +28,8 @@ import zlib
 import numpy as np
 
 __all__ = ["BOARD_NAME", "BOARD_MAGIC", "BOARD_VERSION", "BOARD_HEADER", "BOARD_HEADER_BYTES", "BOARD_FIELDS",
-           "CRC32_POLY", "STATE_MAGIC", "STATE_VERSION", "board_bytes", "read_board", "field_count"]
+           "CRC32_POLY", "STATE_MAGIC", "STATE_VERSION", "board_bytes", "board_crc", "read_board",
+           "field_count"]
 
 BOARD_NAME = "board.bin"
 """File name of the board resource in the FMU's ``resources/``."""
@@ -98,6 +99,11 @@ def board_bytes(*, k, n, seed, xi, M0, p0, lo0, hi0, par0, maskA, maskB, hasMd, 
         parts.append(a.tobytes())
     body = b"".join(parts)
     return body + struct.pack("<II", zlib.crc32(body) & 0xFFFFFFFF, 0)
+
+
+def board_crc(data: bytes) -> int:
+    """The CRC-32 a board resource carries (that of its bytes before it)."""
+    return struct.unpack_from("<I", data, len(data) - 8)[0]
 
 
 def read_board(data: bytes) -> dict:

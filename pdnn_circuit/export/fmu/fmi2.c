@@ -154,7 +154,7 @@ fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2Str
     snprintf(c->name, sizeof(c->name), "%s", name);
     c->log_all = loggingOn ? 1 : 0;
     /* the board (sizes, structure, draws, start values), then the model's arrays on the heap */
-    if (pdnn_board_load(&c->b, fmuResourceLocation, 1, msg, MSG_LEN) != PDNN_OK
+    if (pdnn_board_load(&c->b, fmuResourceLocation, 1, (uint32_t)PDNN_BOARD_CRC, msg, MSG_LEN) != PDNN_OK
         || pdnn_model_init(&c->m, &c->b, msg, MSG_LEN) != PDNN_OK) {
         log_to(functions, name, fmi2Error, "fmi2Instantiate: %s", msg);
         pdnn_board_free(&c->b);

@@ -145,7 +145,7 @@ fmi3Instance fmi3InstantiateCoSimulation(fmi3String instanceName, fmi3String ins
         return NULL;
     }
     /* the board (sizes, structure, draws, start values), then the model's arrays on the heap */
-    if (pdnn_board_load(&c->b, resourcePath, 0, msg, MSG_LEN) != PDNN_OK
+    if (pdnn_board_load(&c->b, resourcePath, 0, (uint32_t)PDNN_BOARD_CRC, msg, MSG_LEN) != PDNN_OK
         || pdnn_model_init(&c->m, &c->b, msg, MSG_LEN) != PDNN_OK) {
         logmsg(c, fmi3Error, "logStatusError", "fmi3InstantiateCoSimulation: %s", msg);
         pdnn_board_free(&c->b);

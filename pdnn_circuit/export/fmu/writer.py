@@ -39,7 +39,7 @@ import numpy as np
 from pdnn_circuit._version import __version__
 from pdnn_circuit.core.infinity import render_numbers_c
 from pdnn_circuit.native.constants import FMI_VARIABLES, HEADER_NAME, constants_header
-from pdnn_circuit.native.formats import BOARD_NAME
+from pdnn_circuit.native.formats import BOARD_NAME, board_crc
 from pdnn_circuit.native.header import (BIG, CFLAGS, DEFAULT_MAX_STEPS, PARAMETERS, board_resource, c_number,
                                         parameter_values, source)
 
@@ -444,9 +444,11 @@ def export_fmu(lvi_or_qp, path, *, fmi_version: int = 2, circuit="ideal", seed: 
     digest.update(BOARD_NAME.encode() + b"\0" + board_bin + b"\0")
     digest.update(model_identifier.encode())
     guid = "{" + str(uuid.UUID(bytes=digest.digest()[:16], version=4)) + "}"
-    sources["guid.h"] = (f'/* Generated: the content hash of the sources, the FMI {fmi_version} '
-                         f'{"GUID" if fmi_version == 2 else "instantiation token"}. */\n'
-                         f'#define PDNN_GUID "{guid}"\n')
+    crc = board_crc(board_bin)
+    sources["guid.h"] = (f'/* Generated: the content hash of the sources and the board resource, the FMI {fmi_version} '
+                         f'{"GUID" if fmi_version == 2 else "instantiation token"}, and the CRC-32 of the board '
+                         f'resource resources/{BOARD_NAME}. */\n'
+                         f'#define PDNN_GUID "{guid}"\n#define PDNN_BOARD_CRC 0x{crc:08x}u\n')
     sources.update(fmi_headers(fmi_version))
     md = _model_description if fmi_version == 2 else _model_description3
     xml = md(net.k, net.n, lvi, spec, kappa, tol, seed, guid, model_identifier, sparse)
