@@ -37,9 +37,12 @@ _EPILOG_REPRO = """\
 Runs the paper's two experiments (circle, lane change) with the PDNN circuit and with
 SQP (scipy SLSQP), and OSQP as the exact digital reference, plus the circle with the
 typical non-ideal circuit, and the circle and lane change on the analog-multiplier
-board at the λ that `pdnn-circuit design` chooses for each; writes every figure (the
-paper's Figs. 4-15 equivalents) and summary.md with tracking errors, worst settling
-time, real-time margin and cost per QP.
+board at the λ that `pdnn-circuit design` chooses for each; then the circle at the
+longer horizons N = 10 (N_u = 5) and N = 20 (N_u = 10) beside the paper's N = 3, with
+the circuit and OSQP (--no-horizons skips them). Writes every figure (the paper's
+Figs. 4-15 equivalents, and horizons.png: the three horizons' paths and position
+errors) and summary.md with tracking errors, worst settling time, real-time margin,
+cost per QP and, per horizon, how far the circuit's loop drove from OSQP's.
 
 example:
   pdnn-circuit reproduce --out results/reproduce
@@ -282,6 +285,7 @@ def _cmd_reproduce(args) -> int:
     show = want_progress(args)
     out = _out_folder(args.out, os.path.join("results", "reproduce"))
     rows, all_paths, code = [], {}, EXIT_OK
+    results = {}  # (scenario, backend) -> (Scenario, CosimResult), for the horizons' table
     from pdnn_circuit.core.baselines import available
 
     cb = args.circuit_backend
@@ -289,6 +293,8 @@ def _cmd_reproduce(args) -> int:
     skipped = [] if available("osqp") else ["osqp (not installed: pip install 'pdnn-circuit[test]')"]
     runs = [("paper_circle", "circle", [cb] + digital),
             ("paper_lane_change", "lane change", [cb] + digital)]
+    if not args.no_horizons:  # the circle at longer horizons, beside the paper's N = 3
+        runs += [(scen, HORIZON_LABEL.format(N=N, Nu=Nu), [cb] + digital[1:]) for scen, N, Nu in HORIZONS[1:]]
     if not args.no_typical:
         runs.append(("paper_circle_typical", "circle, typical circuit", [cb]))
     if not (args.no_typical or args.no_analog_multiplier):  # at the λ that `design` chooses
@@ -314,6 +320,7 @@ def _cmd_reproduce(args) -> int:
                 sys.stderr.write(f"[{done + 1}/{total}] {label} with {backend}\n")
             log.info("reproduce: %s with %s", label, backend)
             res = run_scenario(sc, solver=backend, progress=show)
+            results[(scen, backend)] = (sc, res)
             done += 1
             d = os.path.join(out, f"{scen}_{backend}")
             discard(os.path.join(out, "summary.md"))  # it would describe the runs now being replaced
@@ -355,6 +362,13 @@ def _cmd_reproduce(args) -> int:
                   f"{f(r['max_abs_heading_error_rad'])} | {f(r['median_settle_time_s'])} | "
                   f"{f(r['max_settle_time_s'])} | {f(r['realtime_margin'])} | {f(r['wall_per_qp_s'])} |")
     md.append("")
+    horizons = [] if args.no_horizons else _horizon_rows(results, cb)
+    if len(horizons) > 1:
+        md += horizon_table(horizons, cb)
+        from pdnn_circuit.loop.figures import horizon_figure
+
+        runs_by_label = {f"N = {h['N']}": results[(h["scenario"], cb)][1] for h in horizons}
+        all_paths["horizons"] = {"horizons": horizon_figure(runs_by_label, os.path.join(out, "horizons.png"))}
     if skipped:
         md += [f"Not run: {', '.join(skipped)}.", ""]
     for key, paths in all_paths.items():
@@ -364,11 +378,66 @@ def _cmd_reproduce(args) -> int:
     with atomic_write(os.path.join(out, "summary.md")) as fh:  # last: the folder is complete
         fh.write("\n".join(md) + "\n")
     if args.json:
-        emit_json({"rows": rows, "summary": os.path.join(out, "summary.md")})
+        emit_json({"rows": rows, "horizons": horizons, "summary": os.path.join(out, "summary.md")})
     else:
         print("\n".join(md[:6 + len(rows)]))
+        if len(horizons) > 1:
+            print("\n" + "\n".join(horizon_table(horizons, cb)[:-1]))
         print(f"\nfigures and summary in {out}/")
     return code
+
+
+HORIZONS = (("paper_circle", 3, 2), ("circle_N10", 10, 5), ("circle_N20", 20, 10))
+"""The circle at the paper's horizon and two longer ones: (built-in scenario, N, N_u)."""
+
+HORIZON_LABEL = "circle, N = {N}, N_u = {Nu}"
+"""Label of the reproduction's runs of the circle at a longer horizon."""
+
+
+def _horizon_rows(results, cb) -> list:
+    """One row per horizon of :data:`HORIZONS` whose circuit run is in ``results``: the
+    circuit's tracking, failed samples, worst settle and real-time margin, and
+    ``max_k ‖p_circuit(k) − p_OSQP(k)‖₂`` where OSQP ran it too (else None)."""
+    from pdnn_circuit.loop.cosim import position_difference
+
+    rows = []
+    for scen, _, _ in HORIZONS:
+        if (scen, cb) not in results:
+            continue
+        sc, res = results[(scen, cb)]
+        s = res.summary()
+        ref = results.get((scen, "osqp"))
+        rows.append({
+            "scenario": scen, "N": sc.mpc.N, "Nu": sc.mpc.Nu, "k": 6 * sc.mpc.N + 6 * sc.mpc.Nu,
+            "solver": cb, "rms_position_error_m": s["rms_position_error_m"],
+            "max_position_error_m": s["max_position_error_m"],
+            "final_position_error_m": s["final_position_error_m"],
+            "failed_steps": s["failed_steps"], "max_settle_time_s": s["max_settle_time_s"],
+            "realtime_margin": s["realtime_margin"], "wall_per_qp_s": s["wall_per_step_s"],
+            "max_position_difference_to_osqp_m": (position_difference(res, ref[1]) if ref is not None
+                                                  else None),
+        })
+    return rows
+
+
+def horizon_table(horizons, cb) -> list:
+    """The markdown lines of the horizons' table (a trailing empty line)."""
+    def f(v):
+        return "—" if not (isinstance(v, float) and math.isfinite(v)) else f"{v:.4g}"
+
+    md = [f"Horizons (circle, ideal circuit through `{cb}`; the last column is "
+          "max over samples of |p_circuit − p_OSQP|, the robot's positions driven by the circuit "
+          "and by OSQP):", "",
+          "| N | N_u | k | rms pos. err (m) | max pos. err (m) | final pos. err (m) | failed samples "
+          "| max settle (s) | real-time margin | max \\|p − p_OSQP\\| (m) | wall per sample (s) |",
+          "|---|---|---|---|---|---|---|---|---|---|---|"]
+    for h in horizons:
+        diff = h["max_position_difference_to_osqp_m"]
+        md.append(f"| {h['N']} | {h['Nu']} | {h['k']} | {f(h['rms_position_error_m'])} | "
+                  f"{f(h['max_position_error_m'])} | {f(h['final_position_error_m'])} | {h['failed_steps']} | "
+                  f"{f(h['max_settle_time_s'])} | {f(h['realtime_margin'])} | "
+                  f"{'—' if diff is None else f(diff)} | {f(h['wall_per_qp_s'])} |")
+    return md + [""]
 
 
 DESIGNED_LABEL = "{}, analog-multiplier"
@@ -442,6 +511,8 @@ def register(sub, circuit_args=common.circuit_args) -> None:
     p.add_argument("--no-typical", action="store_true",
                    help="skip the runs on non-ideal boards: the circle with the typical circuit and the "
                         "analog-multiplier runs (the slowest)")
+    p.add_argument("--no-horizons", action="store_true",
+                   help="skip the circle at the longer horizons N = 10 and N = 20 (with the circuit and OSQP)")
     p.add_argument("--no-analog-multiplier", action="store_true",
                    help="skip the circle and lane change on the analog-multiplier board at its designed λ "
                         "(each needs a `design` run first)")

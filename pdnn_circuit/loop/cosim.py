@@ -24,7 +24,7 @@ from pdnn_circuit.loop.backends.base import Backend
 from pdnn_circuit.loop.mpc import MPCConfig, build_qp
 from pdnn_circuit.loop.plant import Unicycle, inputs_from_error_inputs, tracking_error
 
-__all__ = ["CosimResult", "RecordedSample", "run_closed_loop"]
+__all__ = ["CosimResult", "RecordedSample", "run_closed_loop", "position_difference"]
 
 LOG_COLUMNS = ("t", "x", "y", "theta", "x_r", "y_r", "theta_r", "x_e", "y_e", "theta_e",
                "u1", "u2", "du1", "du2", "v", "omega", "settle_time_s", "residual", "rate_per_s",
@@ -126,6 +126,21 @@ class CosimResult:
             w.writerow(LOG_COLUMNS)
             for i in range(self.steps):
                 w.writerow([self.log[c][i] if c == "status" else f"{self.log[c][i]:.10g}" for c in LOG_COLUMNS])
+
+
+def position_difference(a: CosimResult, b: CosimResult) -> float:
+    """How far two runs of one scenario drove apart: ``max_k ‖p_a(k) − p_b(k)‖₂``, m.
+
+    ``p(k) = (x, y)`` is the robot's position at sample ``k``. The runs must have the same
+    number of samples (the same scenario, e.g. with the circuit and with OSQP).
+
+    Raises
+    ------
+    ValueError — ``b``: the runs have different numbers of samples
+    """
+    if a.steps != b.steps:
+        raise ValueError(f"b: {b.steps} samples, but a has {a.steps} (runs of one scenario are compared)")
+    return float(np.max(np.hypot(a.log["x"] - b.log["x"], a.log["y"] - b.log["y"])))
 
 
 def _fmt3(v) -> str:

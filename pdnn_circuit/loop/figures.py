@@ -6,7 +6,7 @@ import os
 
 import numpy as np
 
-__all__ = ["closed_loop_figures", "convergence_figure"]
+__all__ = ["closed_loop_figures", "convergence_figure", "horizon_figure"]
 
 
 def _plt():
@@ -84,6 +84,40 @@ def closed_loop_figures(result, out_dir, prefix="", title="") -> dict:
         fig, _ = convergence_figure(result)
         save(fig, "convergence", layout=False)  # laid out around its legend and caption
     return paths
+
+
+def horizon_figure(runs: dict, path) -> str:
+    """One scenario at several horizons: the robot's paths on the reference (left) and
+    the position errors on a log scale (right). ``runs`` maps a label (e.g. ``"N = 10"``)
+    to a :class:`~pdnn_circuit.loop.cosim.CosimResult`; returns ``path`` (a PNG)."""
+    from pdnn_circuit.core.atomic import atomic_savefig
+
+    plt = _plt()
+    fig, (ax, bx) = plt.subplots(1, 2, figsize=(11, 4.6))
+    first = next(iter(runs.values())).log
+    ax.plot(first["x_r"], first["y_r"], "k--", lw=1.2, label="reference")
+    for i, (label, res) in enumerate(runs.items()):
+        L = res.log
+        ax.plot(L["x"], L["y"], f"C{i}", lw=1.3, label=label)
+        ax.plot(L["x"][0], L["y"][0], f"C{i}o", ms=4)
+        # an error below 1e-12 m is drawn there (the log scale has no zero)
+        bx.semilogy(L["t"], np.maximum(res.position_error(), 1e-12), f"C{i}", lw=1.3, label=label)
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.grid(alpha=0.3)
+    ax.legend(loc="best")
+    ax.set_title("Tracking path per horizon")
+    bx.set_xlabel("t (s)")
+    bx.set_ylabel("position error (m)")
+    bx.grid(alpha=0.3, which="both")
+    bx.legend(loc="best")
+    bx.set_title("Position error per horizon")
+    fig.tight_layout()
+    path = os.fspath(path)
+    atomic_savefig(fig, path, dpi=110)
+    plt.close(fig)
+    return path
 
 
 def _du_labels(n):

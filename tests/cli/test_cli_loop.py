@@ -116,3 +116,44 @@ def test_trajectory_flag_starts_on_the_new_reference(capsys, tmp_path):
                                  "--theta0", "0", "--duration", "1", "--solver", "osqp", "--out",
                                  str(tmp_path), "--no-figures", "--json"])
     assert json.loads(out)["scenario"]["pose0"] == [0.0, -0.3, 0.0]
+
+
+# ------------------------------------------------------------------ reproduce: the horizons
+def test_reproduce_shows_the_paper_horizon_beside_n10_and_n20(solve_cli, tmp_path, monkeypatch):
+    """reproduce runs the circle at N = 10 and N = 20 with the circuit and OSQP beside the
+    paper's N = 3 and tabulates one row per horizon (the runs are short stand-ins: OSQP for
+    every backend, 0.3 s, so the circuit rows equal OSQP's and the difference is 0)."""
+    import pdnn_circuit.cli.loop as cl
+
+    ran = []
+
+    def run(sc, *, solver=None, progress=False):
+        ran.append((sc.name, solver))
+        return run_closed_loop(sc.make_trajectory(), duration=0.3, config=sc.mpc, pose0=sc.pose0, solver="osqp")
+
+    monkeypatch.setattr(cl, "run_scenario", run)
+    monkeypatch.setattr(cl, "write_outputs", lambda *a, **k: {})
+    from helpers import require
+
+    require("osqp")
+    r = solve_cli(["reproduce", "--no-typical", "--out", tmp_path, "--json"])
+    assert r.code == 0, r.err
+    d = json.loads(r.out)
+    assert ("circle_N10", "fmu") in ran and ("circle_N10", "osqp") in ran and ("circle_N20", "fmu") in ran
+    hs = d["horizons"]
+    assert [(h["N"], h["Nu"], h["k"]) for h in hs] == [(3, 2, 30), (10, 5, 90), (20, 10, 180)]
+    for h in hs:
+        assert h["failed_steps"] == 0 and h["max_position_difference_to_osqp_m"] == 0.0
+        assert h["rms_position_error_m"] > 0
+    labels = [row["experiment"] for row in d["rows"]]
+    assert "circle, N = 10, N_u = 5" in labels and "circle, N = 20, N_u = 10" in labels
+    md = (tmp_path / "summary.md").read_text()
+    assert "| N | N_u | k |" in md and "| 20 | 10 | 180 |" in md and "![horizons](horizons.png)" in md
+    assert (tmp_path / "horizons.png").read_bytes().startswith(b"\x89PNG")
+    ran.clear()
+    r = solve_cli(["reproduce", "--no-typical", "--no-horizons", "--out", tmp_path / "short", "--json"])
+    assert r.code == 0 and json.loads(r.out)["horizons"] == []
+    assert not {name for name, _ in ran} & {"circle_N10", "circle_N20"}
+    assert "| N | N_u | k |" not in (tmp_path / "short" / "summary.md").read_text()
+    r = solve_cli(["reproduce", "--no-typical", "--out", tmp_path / "text"])
+    assert r.code == 0 and "| 10 | 5 | 90 |" in r.out  # the printed summary has the horizons too
