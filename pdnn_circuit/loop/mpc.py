@@ -230,12 +230,15 @@ def prediction(A, B, x_e, u_prev, N: int, Nu: int, kind: str = "condensed") -> P
     for j in range(N):
         acc = acc + powers[j] @ B
         S[j] = acc
-    G = np.zeros((nx * N, nu * Nu))
-    for j in range(N):           # block row: x(k+j+1)
-        for i in range(min(j + 1, Nu)):  # Δu(k+i) acts on u(k+i) ... u(k+j)
-            G[nx * j:nx * (j + 1), nu * i:nu * (i + 1)] = S[j - i] if kind == "condensed" else B
-    f = np.concatenate([powers[j + 1] @ x_e for j in range(N)])
-    g = np.concatenate([S[j] @ u_prev for j in range(N)])
+    # block (j, i) — x(k+j+1) from Δu(k+i), which acts on u(k+i) ... u(k+j) — is S[j − i]
+    # (paper: B) for i ≤ j and zero above the diagonal; gathered in one indexing step
+    lag = np.arange(N)[:, None] - np.arange(Nu)[None, :]
+    blocks = (S[np.maximum(lag, 0)] if kind == "condensed" else np.broadcast_to(B, (N, Nu, nx, nu))) \
+        * (lag >= 0)[:, :, None, None]
+    G = np.ascontiguousarray(blocks.transpose(0, 2, 1, 3)).reshape(nx * N, nu * Nu)
+    P = np.stack(powers[1:])
+    f = (P @ x_e).reshape(nx * N)
+    g = (S @ u_prev).reshape(nx * N)
     return Prediction(G=G, f=f, g=g, kind=kind)
 
 
