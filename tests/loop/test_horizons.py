@@ -45,8 +45,10 @@ def _circuit_vs_osqp(name, duration=None):
     return a, b
 
 
+@pytest.mark.slow
 def test_fmu_n10_circle_tracks_as_osqp_short():
-    """The first second of the circle at N = 10 (k = 90), the cold start included."""
+    """The first second of the circle at N = 10 (k = 90), the cold start included. Slow for
+    its one FMU build (a gcc run), not for its 10 samples."""
     from helpers import require
 
     _gcc()
