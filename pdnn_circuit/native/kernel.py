@@ -4,7 +4,7 @@ The FMUs compile the circuit core (``pdnn_circuit/native/model.c``) and read one
 structure and unit draws ξ from their binary resource. Here the same ``model.c`` is compiled
 with a small C API (``native/kernel_api.c``), and the structure (sizes, multiplier masks),
 the boards' ξ, the parameters and the inputs are passed at run time. So one shared library
-serves every netlist structure, circuit spec, seed and QP; it is cached on disk under the content hash of its sources (in the
+serves every netlist structure of a size k, circuit spec, seed and QP; it is cached on disk under the content hash of its sources (in the
 per-user cache folder, see :func:`kernel_cache_dir`; loaded only after its owner,
 permissions and SHA-256 are checked) and built with the
 FMUs' flags (``-O3 -Wall -Wextra -Werror -std=c99``) plus ``-march=native
@@ -287,10 +287,11 @@ class KernelLibrary:
 
 
 def load_kernel(board, cc=None) -> KernelLibrary:
-    """The compiled kernel, for a board's sizes (a lowered
-    :class:`~pdnn_circuit.circuit.board.Board`; the library itself serves every structure,
-    board and spec: they are passed at run time, :meth:`KernelLibrary.new`), built on
-    first use and cached on
+    """The compiled kernel for a board's number of neurons k (a lowered
+    :class:`~pdnn_circuit.circuit.board.Board`; the library serves every structure, board
+    and spec of that k: they are passed at run time, :meth:`KernelLibrary.new`; it is
+    specialised for k, ``-DPDNN_FIXED_K``, so that the compiler knows the loops' trip
+    counts), built on first use and cached on
     disk (content hash of ``pdnn_constants.h``, the C sources and the flags) and in memory.
 
     The disk cache is :func:`kernel_cache_dir` (checked as described there). A cached
@@ -300,7 +301,7 @@ def load_kernel(board, cc=None) -> KernelLibrary:
     net = board.structure()
     sources = {name: source(name) for name in _SOURCES}
     sources[HEADER_NAME] = constants_header()
-    flags = _kernel_flags()
+    flags = _kernel_flags() + (f"-DPDNN_FIXED_K={net.k}",)  # a build per size: constant trip counts
     digest = hashlib.sha256(" ".join(flags).encode())
     if _NATIVE_FLAGS[0] in flags:
         digest.update(_cpu_identity().encode())

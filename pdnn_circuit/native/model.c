@@ -13,8 +13,17 @@
 #define PDNN_MODEL_TABLES /* pdnn_constants.h: the tableaus too */
 #include "model.h"
 
-#define K (m->k)
-#define KK (m->k * m->k)
+/* the number of neurons in the functions below: the model's m->k, read once per function
+ * (K_LOCAL); or, in a build specialised for one size (-DPDNN_FIXED_K=k: the ctypes kernel,
+ * the FMU binaries), that constant, which lets the compiler unroll and vectorise the short
+ * loops of a small board (pdnn_model_init refuses a board of another k) */
+#ifdef PDNN_FIXED_K
+#define K PDNN_FIXED_K
+#else
+#define K k_
+#endif
+#define K_LOCAL const int k_ = m->k; (void)k_
+#define KK (K * K)
 #define NET(role) ((role) * K)        /* offset of a role's k nets (w_nets, tau, n_inputs) */
 #define POLE(role) ((1 + (role)) * K) /* offset of a role's k pole states (after the integrators) */
 
@@ -136,6 +145,13 @@ static int ns_max_of(const PdnnBoard *b)
 int pdnn_model_init(PdnnModel *m, const PdnnBoard *b, char *msg, int len)
 {
     memset(m, 0, sizeof(*m));
+#ifdef PDNN_FIXED_K
+    if (b->k != PDNN_FIXED_K) {
+        snprintf(msg, (size_t)len, "the board has k = %d neurons; this binary is built for k = %d", b->k,
+                 PDNN_FIXED_K);
+        return PDNN_ERROR;
+    }
+#endif
     m->bd = b;
     m->k = b->k;
     m->n = b->n;
@@ -163,6 +179,7 @@ void pdnn_model_free(PdnnModel *m)
 
 void pdnn_defaults(PdnnModel *m)
 {
+    K_LOCAL;
     const PdnnBoard *b = m->bd;
     int i, k = m->k, n = m->n, ns_max = m->ns_max;
     /* the scalars and the saved arrays (the scratch arrays are written before they are
@@ -186,6 +203,7 @@ void pdnn_defaults(PdnnModel *m)
 
 int pdnn_check_parameters(const PdnnModel *m, char *msg, int len)
 {
+    K_LOCAL;
     static const char *names[P_NPAR] = PDNN_PARAMETER_NAMES;
     char whybuf[96];
     int i;
@@ -270,6 +288,7 @@ int pdnn_check_input(int k, unsigned idx, double v, char *msg, int len)
 
 int pdnn_check_input_range(const PdnnModel *m, unsigned idx, double v, char *msg, int len)
 {
+    K_LOCAL;
     char name[48];
     if (pdnn_check_input(K, idx, v, msg, len) != PDNN_OK) return PDNN_ERROR;
     if (idx < VR_P(K) && fabs(v) > m->par[P_MUL_RANGE]) {
@@ -283,6 +302,7 @@ int pdnn_check_input_range(const PdnnModel *m, unsigned idx, double v, char *msg
 
 static double *input_slot(PdnnModel *m, unsigned idx)
 {
+    K_LOCAL;
     return idx < VR_P(K) ? &m->M[idx] : idx < VR_LO(K) ? &m->p[idx - VR_P(K)]
          : idx < VR_HI(K) ? &m->lo[idx - VR_LO(K)] : &m->hi[idx - VR_HI(K)];
 }
@@ -301,6 +321,7 @@ int pdnn_set_input(PdnnModel *m, unsigned idx, double v, char *msg, int len)
 
 double pdnn_get_input(const PdnnModel *m, unsigned idx)
 {
+    K_LOCAL;
     return input_slot((PdnnModel *)m, idx < PDNN_NIN(K) ? idx : 0u)[0];
 }
 
@@ -350,6 +371,7 @@ void pdnn_xi_from_flat(PdnnXi *xi, const double *f, int k)
 static void state_layout(const PdnnModel *m, int bw, int ibw, int rec, int mbw, int mpp, int *ri, int *q, int *ma,
                          int *mb, int *ns)
 {
+    K_LOCAL;
     int at = K + (bw ? PDNN_NROLES * K : 0);
     const int sa = mpp ? m->bd->nnzA : K, sb = mpp ? m->bd->nnzB : K; /* per product: those present */
     *ri = at;
@@ -365,6 +387,7 @@ static void state_layout(const PdnnModel *m, int bw, int ibw, int rec, int mbw, 
  * and the programmed inputs (emulator.CircuitModel.__post_init__). */
 static int program(PdnnModel *m, const PdnnXi *xi, char *msg, int len)
 {
+    K_LOCAL;
     const double *P = m->par;
     double kap = P[P_KAPPA], rail = inf_if_big(P[P_RAIL]), gbw = inf_if_big(P[P_GBW]);
     double igbw = inf_if_big(P[P_INT_GBW]), mbw = inf_if_big(P[P_MUL_BANDWIDTH]);
@@ -522,6 +545,7 @@ static double max_abs(const double *v, int n)
 /* Sigma1 (A multipliers) or Sigma4 (B multipliers): out = sat(sum_j gs_ij sat(Mg_ij x_j + om_ij) + o) */
 static void mult(const PdnnModel *m, int which_b, const double *restrict x, double *restrict out)
 {
+    K_LOCAL;
     const double *Mg = which_b ? m->MB : m->MA, *G = which_b ? m->nzB_G : m->nzA_G;
     const int *ptr = which_b ? m->nzB_ptr : m->nzA_ptr, *col = which_b ? m->nzB_col : m->nzA_col;
     const double *gs = which_b ? m->gsB : m->gsA, *om = which_b ? m->omB : m->omA;
@@ -537,11 +561,15 @@ static void mult(const PdnnModel *m, int which_b, const double *restrict x, doub
             if (mx[i] * xmax + ommax >= rail) slow = 1;
     for (i = 0; i < k; i++) {
         double s = 0.0;
-        if (slow) { /* the multipliers present (an absent one adds sat(0 x_j + 0) = 0 exactly) */
-            for (j = mptr[i]; j < mptr[i + 1]; j++) {
-                const int ij = i * k + mcol[j];
-                s += gs[ij] * sat(Mg[ij] * x[mcol[j]] + om[ij], rail);
-            }
+        if (slow) { /* the multipliers present (an absent one adds sat(0 x_j + 0) = 0 exactly);
+                     * a full row contiguously (the same sum, vectorised) */
+            if (mptr[i + 1] - mptr[i] == k)
+                for (j = 0; j < k; j++) s += gs[i * k + j] * sat(Mg[i * k + j] * x[j] + om[i * k + j], rail);
+            else
+                for (j = mptr[i]; j < mptr[i + 1]; j++) {
+                    const int ij = i * k + mcol[j];
+                    s += gs[ij] * sat(Mg[ij] * x[mcol[j]] + om[ij], rail);
+                }
             s += o[i];
         } else { /* no multiplier can saturate: the nonzero weights in column order (the zero
                   * ones add exactly 0.0, and their offsets are in c), so this is the dense sum */
@@ -613,6 +641,7 @@ static double integrator(const PdnnModel *m, int i, double v, double r)
  * (x itself without an input range) */
 static const double *clip_inputs(const PdnnModel *m, const double *restrict x, double *restrict buf)
 {
+    K_LOCAL;
     const double xr = m->xr;
     int j;
     if (!isfinite(xr)) return x;
@@ -626,6 +655,7 @@ static double overdrive(const PdnnModel *m, int i, double s) { return s - fmin(f
 /* all nets of a board without lags at integrator outputs v: Md, s, e, MTe, r (k each) */
 static void nets_algebraic(PdnnModel *m, const double *restrict v, double *restrict nets)
 {
+    K_LOCAL;
     double *Md = nets + NET(PDNN_ROLE_MD), *s = nets + NET(PDNN_ROLE_S), *e = nets + NET(PDNN_ROLE_E);
     double *MTe = nets + NET(PDNN_ROLE_MTE), *r = nets + NET(PDNN_ROLE_R);
     int i;
@@ -659,6 +689,7 @@ typedef struct {
  * (inline with a constant mode: each mode gets its own copy of the chain, without branches) */
 static inline double lag(const PdnnModel *m, const Chain *c, const int mode, int idx, double tgt, double sr)
 {
+    K_LOCAL;
     const double z = c->Z[idx], tau = m->tau[idx - K];
     double x;
     if (mode == MODE_RHS) {
@@ -695,6 +726,7 @@ static inline double lag(const PdnnModel *m, const Chain *c, const int mode, int
 static inline void mult_lagged(const PdnnModel *m, const Chain *c, const int mode, int which_b,
                                const double *restrict x, double *restrict out)
 {
+    K_LOCAL;
     const double *Mg = which_b ? m->MB : m->MA, *gs = which_b ? m->gsB : m->gsA, *om = which_b ? m->omB : m->omA;
     const double *o = which_b ? m->o4 : m->o1, rail = m->rail, sr = m->srm;
     const unsigned char *has = which_b ? m->bd->hasMTe : m->bd->hasMd;
@@ -703,16 +735,20 @@ static inline void mult_lagged(const PdnnModel *m, const Chain *c, const int mod
     int i, j;
     for (i = 0; i < k; i++) {
         double s = 0.0;
+        const int full = mptr[i + 1] - mptr[i] == k; /* a full row: contiguously (the same sums) */
         if (mpp) /* one lag per multiplier present, in the order of the mask's row lists */
             for (j = mptr[i]; j < mptr[i + 1]; j++) {
-                const int ij = i * k + mcol[j];
-                s += gs[ij] * lag(m, c, mode, off + j, sat(Mg[ij] * x[mcol[j]] + om[ij], rail), sr);
+                const int jj = full ? j - mptr[i] : mcol[j], ij = i * k + jj;
+                s += gs[ij] * lag(m, c, mode, off + j, sat(Mg[ij] * x[jj] + om[ij], rail), sr);
             }
         else { /* an absent multiplier adds sat(0 x_j + 0) = 0 exactly */
-            for (j = mptr[i]; j < mptr[i + 1]; j++) {
-                const int ij = i * k + mcol[j];
-                s += gs[ij] * sat(Mg[ij] * x[mcol[j]] + om[ij], rail);
-            }
+            if (full)
+                for (j = 0; j < k; j++) s += gs[i * k + j] * sat(Mg[i * k + j] * x[j] + om[i * k + j], rail);
+            else
+                for (j = mptr[i]; j < mptr[i + 1]; j++) {
+                    const int ij = i * k + mcol[j];
+                    s += gs[ij] * sat(Mg[ij] * x[mcol[j]] + om[ij], rail);
+                }
             s = lag(m, c, mode, off + i, s, INFINITY);
         }
         s += o[i];
@@ -726,6 +762,7 @@ static inline void mult_lagged(const PdnnModel *m, const Chain *c, const int mod
 static inline void bank_net(PdnnModel *m, const Chain *c, const int mode, int which_b, const double *x,
                             int role, double *out)
 {
+    K_LOCAL;
     double *tg = m->w_tg;
     int i;
     if (m->mbw) mult_lagged(m, c, mode, which_b, clip_inputs(m, x, m->w_xin), tg);
@@ -739,6 +776,7 @@ static inline void bank_net(PdnnModel *m, const Chain *c, const int mode, int wh
  * rates (f_E) and, but in MODE_RHS, Y[0, K) = v. */
 static inline void chain(PdnnModel *m, const Chain *c, const int mode)
 {
+    K_LOCAL;
     const double *v = c->Z;
     double *Md = m->w_nets + NET(PDNN_ROLE_MD), *s = m->w_nets + NET(PDNN_ROLE_S), *e = m->w_nets + NET(PDNN_ROLE_E);
     double *MTe = m->w_nets + NET(PDNN_ROLE_MTE), *r = m->w_nets + NET(PDNN_ROLE_R);
@@ -768,6 +806,7 @@ static inline void chain(PdnnModel *m, const Chain *c, const int mode)
 /* lambda * dy/dt at state y (emulator.CircuitModel.rhs) */
 static void rhs(PdnnModel *m, const double *y, double *f)
 {
+    K_LOCAL;
     Chain c = {y, NULL, f, NULL, 0.0, 0.0};
     int i;
     if (!m->lags) {
@@ -783,6 +822,7 @@ static void rhs(PdnnModel *m, const double *y, double *f)
  * back by a lag is not mistaken for rest */
 static double quiet(const PdnnModel *m, const double *f)
 {
+    K_LOCAL;
     double s = 0.0;
     int i;
     const int nl = m->mpp ? m->off_ma - K : m->ns - K; /* the lags counted one by one */
@@ -810,6 +850,7 @@ static double quiet(const PdnnModel *m, const double *f)
 /* keep integrator outputs within the rails; returns 1 if anything moved */
 static int clamp(const PdnnModel *m, double *y)
 {
+    K_LOCAL;
     int i, moved = 0;
     if (!isfinite(m->rail)) return 0;
     for (i = 0; i < K; i++) {
@@ -843,6 +884,7 @@ static void ark_stage(PdnnModel *m, const double *Z, const double *w, double ha,
 /* the lag weights of one step: w = 1/(1 + ha/tau), -1 where tau = 0 */
 static void ark_weights(const PdnnModel *m, double ha, double *w)
 {
+    K_LOCAL;
     int i;
     for (i = 0; i < m->ns - K; i++) w[i] = m->tau[i] > 0 ? 1.0 / (1.0 + ha / m->tau[i]) : -1.0;
 }
@@ -908,6 +950,7 @@ double pdnn_convergence_rate(const PdnnModel *m)
 
 int pdnn_do_step(PdnnModel *m, double H, char *msg, int len)
 {
+    K_LOCAL;
     PdnnXi xi;
     pdnn_xi_from_flat(&xi, m->bd->xi, K);
     return pdnn_do_step_board(m, &xi, H, msg, len);
@@ -915,6 +958,7 @@ int pdnn_do_step(PdnnModel *m, double H, char *msg, int len)
 
 int pdnn_do_step_board(PdnnModel *m, const PdnnXi *xi, double H, char *msg, int len)
 {
+    K_LOCAL;
     const double lam = m->par[P_LAMBDA], tol = m->par[P_TOL];
     const double settle_v = tol * m->par[P_KAPPA];
     double T, s = 0.0, rtol, atol;
@@ -971,20 +1015,30 @@ int pdnn_do_step_board(PdnnModel *m, const PdnnXi *xi, double H, char *msg, int 
         }
         memcpy(m->stage[0], m->f, sizeof(double) * (size_t)n);
         if (!m->lags) { /* Dormand-Prince 5(4) */
+            double *restrict yt = m->ytmp;
+            const double *restrict y0 = m->y;
+            const double *kst[PDNN_ARK_STAGES]; /* the stage arrays, held in registers */
+            for (st = 0; st < PDNN_DP_STAGES; st++) kst[st] = m->stage[st];
+            double *restrict acc = m->w_ev;
+            /* the stage sums column by column (q outer: contiguous, vectorisable); per state the
+             * same additions in the same order as a sum from 0.0 over q */
             for (st = 1; st < PDNN_DP_STAGES; st++) {
                 int q;
-                for (i = 0; i < n; i++) {
-                    double acc = 0.0;
-                    for (q = 0; q < st; q++) acc += PDNN_DP_A[st][q] * m->stage[q][i];
-                    m->ytmp[i] = m->y[i] + hh * acc;
+                for (i = 0; i < n; i++) acc[i] = 0.0;
+                for (q = 0; q < st; q++) {
+                    const double a = PDNN_DP_A[st][q], *restrict kq = kst[q];
+                    for (i = 0; i < n; i++) acc[i] += a * kq[i];
                 }
-                rhs(m, m->ytmp, m->stage[st]);
+                for (i = 0; i < n; i++) yt[i] = y0[i] + hh * acc[i];
+                rhs(m, yt, m->stage[st]);
+            }
+            for (i = 0; i < n; i++) acc[i] = 0.0;
+            for (st = 0; st < PDNN_DP_STAGES; st++) {
+                const double e = PDNN_DP_E[st], *restrict ks = kst[st];
+                for (i = 0; i < n; i++) acc[i] += e * ks[i];
             }
             for (i = 0; i < n; i++) {
-                double ev = 0.0, sc;
-                for (st = 0; st < PDNN_DP_STAGES; st++) ev += PDNN_DP_E[st] * m->stage[st][i];
-                ev *= hh;
-                sc = atol + rtol * fmax(fabs(m->y[i]), fabs(m->ytmp[i]));
+                double ev = acc[i] * hh, sc = atol + rtol * fmax(fabs(y0[i]), fabs(yt[i]));
                 err += (ev / sc) * (ev / sc);
             }
             err = sqrt(err / n);
@@ -1092,6 +1146,7 @@ double pdnn_settle_time(const PdnnModel *m)
 /* projection residual of the nominal LVI at d: || P(d - (M d + p)) - d ||_inf (lvi.LVI.residual) */
 double pdnn_residual(const PdnnModel *m)
 {
+    K_LOCAL;
     double r = 0.0;
     int i, j;
     for (i = 0; i < K; i++) {
@@ -1258,6 +1313,7 @@ static int is_flag(int v) { return v == 0 || v == 1; }
 
 int pdnn_check_model_state(const PdnnModel *m, char *msg, int len)
 {
+    K_LOCAL;
     int i, j, which, ri, q, ma, mb, ns;
     const char *why = NULL;
     state_layout(m, m->bw, m->ibw, m->rec, m->mbw, m->mpp, &ri, &q, &ma, &mb, &ns);
@@ -1287,7 +1343,7 @@ int pdnn_check_model_state(const PdnnModel *m, char *msg, int len)
     for (i = 0; !why && i < P_NPAR; i++)
         if (isnan(m->par[i])) why = "a parameter is NaN";
     for (i = 0; !why && i < (int)PDNN_NIN(K); i++) {
-        char in_msg[160];
+        char in_msg[512]; /* a message about an input, as long as the FMI layers' */
         if (pdnn_check_input_range(m, (unsigned)i, pdnn_get_input(m, (unsigned)i), in_msg, (int)sizeof(in_msg))
             != PDNN_OK) {
             snprintf(msg, (size_t)len, "the state is invalid: %s", in_msg);

@@ -368,13 +368,16 @@ def fmi_headers(version: int = 2) -> dict:
     return out
 
 
-def compile_sources(src_dir, out_so, c_files=_C_FILES[2], cc=None):
-    """Compile the FMU sources into a shared library with ``-Wall -Wextra -Werror``."""
+def compile_sources(src_dir, out_so, c_files=_C_FILES[2], cc=None, k=None):
+    """Compile the FMU sources into a shared library with ``-Wall -Wextra -Werror``; with
+    ``k``, specialised for boards of k neurons (``-DPDNN_FIXED_K=k``: the loops' trip counts
+    known to the compiler; the sources build without it too, for any k)."""
     cc = cc or os.environ.get("CC", "gcc")
     exe = shutil.which(cc)
     if exe is None:
         raise RuntimeError(f"{cc}: C compiler not found (install gcc to export FMUs)")
-    cmd = [exe, *CFLAGS, "-I", str(src_dir), "-o", str(out_so),
+    defines = [f"-DPDNN_FIXED_K={int(k)}"] if k is not None else []
+    cmd = [exe, *CFLAGS, *defines, "-I", str(src_dir), "-o", str(out_so),
            *[os.path.join(src_dir, f) for f in c_files], "-lm"]
     res = subprocess.run(cmd, capture_output=True, text=True)
     if res.returncode != 0:
@@ -464,7 +467,7 @@ def export_fmu(lvi_or_qp, path, *, fmi_version: int = 2, circuit="ideal", seed: 
         bin_dir = os.path.join(tmp, "binaries", BINARY_DIRS[fmi_version])
         os.makedirs(bin_dir)
         so = compile_sources(src_dir, os.path.join(bin_dir, model_identifier + ".so"),
-                             c_files=_C_FILES[fmi_version], cc=cc)
+                             c_files=_C_FILES[fmi_version], cc=cc, k=net.k)
         parent = os.path.dirname(os.path.abspath(path))
         os.makedirs(parent, exist_ok=True)
         from pdnn_circuit.core.atomic import atomic_write
