@@ -12,6 +12,10 @@ run_closed_loop, load_scenario : the closed-loop co-simulation
 loop_monte_carlo : the closed loop over sampled boards: tracking-error distribution and yield
 export_fmu (in ``pdnn_circuit.export.fmu``), spice_deck, modelica_model : the exporters
 precondition : Ruiz preconditioning of a QP before it is programmed
+
+Also: ``QP.from_qpsolvers`` / ``QP.from_osqp`` (other QP conventions), ``pdnn_circuit.testing``
+(assertions for your own test suite, and the pytest plugin), ``FMUSolver`` / ``solve_fmu`` in
+``pdnn_circuit.export.fmu`` (your QPs on an exported FMU, through fmpy).
 """
 
 from pdnn_circuit._version import __version__
@@ -58,3 +62,16 @@ __all__ = [
     "modelica_model",
     "precondition",
 ]
+
+
+def pytest_addoption(parser, pluginmanager):
+    """``pytest -p pdnn_circuit`` loads the pytest plugin :mod:`pdnn_circuit.testing.plugin`.
+
+    Registered once, under the name of its ``pytest11`` entry point, so that the installed
+    package's automatic loading and an explicit ``-p`` do not register it twice.
+    """
+    from pdnn_circuit.testing import plugin
+
+    if not pluginmanager.is_registered(plugin) and pluginmanager.get_plugin(plugin.__name__) is None:
+        pluginmanager.register(plugin, plugin.__name__)
+
