@@ -203,9 +203,12 @@ def test_batch_instances_match_single_instances(paper_qp):
     spec = PRESETS["typical"].with_(gbw=INF)
     board = prepare(paper_qp, spec, seed=7, batch=3)
     net, real, kappa = board.netlist, board.real, board.kappa
-    run = run_model(program(real, net.lvi, kappa), tol=1e-9, t_max=1e-3)
+    # circuit time and steps bound the runs, not the wall clock (a loaded machine must not change the test)
+    run = run_model(program(real, net.lvi, kappa), tol=1e-9, t_max=1e-3, max_wall=np.inf)
+    assert run.status == "settled"
     for b in range(3):
-        single = run_model(program(real.instance(b), net.lvi, kappa), tol=1e-9, t_max=1e-3)
+        single = run_model(program(real.instance(b), net.lvi, kappa), tol=1e-9, t_max=1e-3, max_wall=np.inf)
+        assert single.status == "settled"
         # both settled to quiescence 1e-9: equal to ~1e-8
         np.testing.assert_allclose(run.d[b], single.d[0], atol=1e-7)
 

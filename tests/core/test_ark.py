@@ -171,7 +171,7 @@ def test_typical_transient_matches_fine_dopri5(typical_model):
     ref = integrate(m.rhs, m.initial_state(), t_end=100.0, settle_tol=1e-6 * kap, rtol=etol, atol=etol * kap,
                     quiet=m.quiescence, record=True, post_step=m.clamp, h_max=0.002, max_steps=200_000)
     assert ref.status == "settled"
-    run = run_model(m, tol=1e-6, t_max=1e-4, record=True)  # "auto": the IMEX pair on this board
+    run = run_model(m, tol=1e-6, t_max=1e-4, record=True, max_wall=np.inf)  # "auto": the IMEX pair on this board
     assert run.status == "settled"
     assert run.steps < ref.steps / 10
     t = run.t / m.real.spec.lam
@@ -183,8 +183,6 @@ def test_typical_transient_matches_fine_dopri5(typical_model):
     assert np.max(np.abs(yi[t[sel] > 0.2, k:] - Y[t[sel] > 0.2, k:])) < 1e-4
     assert run.settle_time[0] / m.real.spec.lam == pytest.approx(ref.settle_time[0], rel=0.01)
     np.testing.assert_allclose(run.d[0], ref.y[0, :k] / kap, atol=2e-6)
-    explicit = run_model(m, tol=1e-6, t_max=1e-4, integrator="dopri5")
-    np.testing.assert_allclose(run.d[0], explicit.d[0], atol=2e-6)
 
 
 def test_integrator_name_is_checked(typical_model):

@@ -33,6 +33,8 @@ import zipfile
 
 import numpy as np
 
+from pdnn_circuit.native.formats import BOARD_NAME, read_board
+
 DATA = pathlib.Path(__file__).with_name("data")
 VOLATILE = ("wall_time_s", "pre_check_time_s", "wall_per_step_s")
 GUID = re.compile(r"\{[0-9a-f]{8}-[0-9a-f]{4}-[0-9a-f]{4}-[0-9a-f]{4}-[0-9a-f]{12}\}")
@@ -139,7 +141,9 @@ def generate(out: pathlib.Path, repo: pathlib.Path) -> list[str]:
             md = GUID.sub("{GUID}", z.read("modelDescription.xml").decode())
             folder = fmu.replace(".", "_")  # not "*.fmu": that pattern is git-ignored
             put(f"{folder}/modelDescription.xml", md.encode())
-            put(f"{folder}/model_data.h", z.read("sources/model_data.h"))
+            board = read_board(z.read(f"resources/{BOARD_NAME}"))  # the board's data, as text to compare
+            board = {key: (val.tolist() if hasattr(val, "tolist") else val) for key, val in board.items()}
+            put(f"{folder}/board.json", (json.dumps(board, indent=0, sort_keys=True) + "\n").encode())
     return names
 
 

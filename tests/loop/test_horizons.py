@@ -2,6 +2,7 @@
 circuit through the FMU against OSQP, max over samples of ‖p_circuit − p_OSQP‖₂."""
 
 import math
+import os
 import shutil
 
 import numpy as np
@@ -46,14 +47,15 @@ def _circuit_vs_osqp(name, duration=None):
 
 
 @pytest.mark.slow
-def test_fmu_n10_circle_tracks_as_osqp_short():
-    """The first second of the circle at N = 10 (k = 90), the cold start included. Slow for
-    its one FMU build (a gcc run), not for its 10 samples."""
+@pytest.mark.parametrize("kind", list(KINDS))
+def test_fmu_n10_tracks_as_osqp_short(kind):
+    """The first second of each reference at N = 10 (k = 90), the cold start included. Slow
+    for its one FMU build (a gcc run), not for its 10 samples."""
     from helpers import require
 
     _gcc()
     require("osqp")
-    a, b = _circuit_vs_osqp("circle_N10", duration=1.0)
+    a, b = _circuit_vs_osqp(f"{kind}_N10", duration=1.0)
     assert a.failed_steps == 0 and a.steps == 10
     assert position_difference(a, b) < 1e-6
 
@@ -62,9 +64,12 @@ def test_fmu_n10_circle_tracks_as_osqp_short():
 @pytest.mark.parametrize("name", NAMES)
 def test_fmu_long_horizon_loops_track_as_osqp(name):
     """Every scenario, its whole duration: the ideal circuit at settling tolerance 1e-8
-    drives the robot within 1e-6 m of OSQP's loop, and no sample fails."""
+    drives the robot within 1e-6 m of OSQP's loop, and no sample fails. Minutes to hours
+    each (N = 30: k = 360 through the FMU), so run on request: ``PDNN_LONG_LOOPS=1``."""
     from helpers import require
 
+    if not os.environ.get("PDNN_LONG_LOOPS"):
+        pytest.skip("the whole-duration long-horizon loops run with PDNN_LONG_LOOPS=1 (minutes to hours each)")
     _gcc()
     require("osqp")
     a, b = _circuit_vs_osqp(name)

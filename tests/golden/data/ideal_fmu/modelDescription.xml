@@ -16,6 +16,8 @@
     providesDirectionalDerivative="false">
     <SourceFiles>
         <File name="model.c"/>
+        <File name="board.c"/>
+        <File name="stiff.c"/>
         <File name="fmi2.c"/>
     </SourceFiles>
   </CoSimulation>
@@ -3099,7 +3101,7 @@
     <ScalarVariable name="settle_time" valueReference="1021" causality="output" variability="continuous" description="circuit time since the inputs last changed, frozen once settled">
       <Real unit="s"/>
     </ScalarVariable>
-    <ScalarVariable name="convergence_rate" valueReference="1050" causality="output" variability="continuous" description="fitted exponential decay rate of the quiescence ||lambda dd/dt||_2 since the inputs last changed (least squares of its log over the points between 10 % of its peak and tol); NaN with fewer than 4 such points">
+    <ScalarVariable name="convergence_rate" valueReference="1051" causality="output" variability="continuous" description="fitted exponential decay rate of the quiescence ||lambda dd/dt||_2 since the inputs last changed (least squares of its log over the points between 10 % of its peak and tol); NaN with fewer than 4 such points">
       <Real unit="1/s"/>
     </ScalarVariable>
     <ScalarVariable name="lambda" valueReference="1022" causality="parameter" variability="fixed" initial="exact" description="integrator time constant lambda = RC (gamma = 1/lambda)">
@@ -3168,22 +3170,25 @@
     <ScalarVariable name="tol" valueReference="1043" causality="parameter" variability="fixed" initial="exact" description="settling tolerance: quiescent when ||lambda dd/dt||_2 &lt;= tol*kappa (problem units)">
       <Real start="1e-06"/>
     </ScalarVariable>
-    <ScalarVariable name="settled" valueReference="1044" causality="output" variability="discrete" description="integrators quiescent since the inputs last changed">
+    <ScalarVariable name="integrator" valueReference="1044" causality="parameter" variability="fixed" initial="exact" description="ODE integrator, an index without unit: 0 auto (stiff where the stiffness bound makes explicit steps stability-bound), 1 explicit (DOPRI5; IMEX ARK5(4)8L with lags), 2 stiff (RODAS4, dense LU)">
+      <Real start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="settled" valueReference="1045" causality="output" variability="discrete" description="integrators quiescent since the inputs last changed">
       <Boolean/>
     </ScalarVariable>
-    <ScalarVariable name="max_steps" valueReference="1045" causality="parameter" variability="fixed" initial="exact" description="ODE step budget of one doStep">
+    <ScalarVariable name="max_steps" valueReference="1046" causality="parameter" variability="fixed" initial="exact" description="ODE step budget of one doStep">
       <Integer start="1000000"/>
     </ScalarVariable>
-    <ScalarVariable name="seed" valueReference="1046" causality="local" variability="constant" initial="exact" description="seed of the sampled component values (fixed at export)">
+    <ScalarVariable name="seed" valueReference="1047" causality="local" variability="constant" initial="exact" description="seed of the sampled component values (fixed at export)">
       <Integer start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="k" valueReference="1047" causality="local" variability="constant" initial="exact" description="neurons">
+    <ScalarVariable name="k" valueReference="1048" causality="local" variability="constant" initial="exact" description="neurons">
       <Integer start="30"/>
     </ScalarVariable>
-    <ScalarVariable name="n" valueReference="1048" causality="local" variability="constant" initial="exact" description="primal variables">
+    <ScalarVariable name="n" valueReference="1049" causality="local" variability="constant" initial="exact" description="primal variables">
       <Integer start="4"/>
     </ScalarVariable>
-    <ScalarVariable name="steps" valueReference="1049" causality="local" variability="discrete" initial="calculated" description="ODE steps taken since instantiation">
+    <ScalarVariable name="steps" valueReference="1050" causality="local" variability="discrete" initial="calculated" description="ODE steps taken since instantiation">
       <Integer/>
     </ScalarVariable>
   </ModelVariables>
@@ -3222,7 +3227,7 @@
       <Unknown index="1021"/>
       <Unknown index="1022"/>
       <Unknown index="1023"/>
-      <Unknown index="1046"/>
+      <Unknown index="1047"/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="991"/>
@@ -3258,7 +3263,7 @@
       <Unknown index="1021"/>
       <Unknown index="1022"/>
       <Unknown index="1023"/>
-      <Unknown index="1046"/>
+      <Unknown index="1047"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

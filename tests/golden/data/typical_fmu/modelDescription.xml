@@ -47,7 +47,7 @@
     </Float64>
     <Float64 name="residual" valueReference="6" causality="output" variability="continuous" description="projection residual ||P(d - (M d + p)) - d||_inf of the programmed LVI"/>
     <Float64 name="settle_time" valueReference="7" causality="output" variability="continuous" unit="s" description="circuit time since the inputs last changed, frozen once settled"/>
-    <Float64 name="convergence_rate" valueReference="36" causality="output" variability="continuous" unit="1/s" description="fitted exponential decay rate of the quiescence ||lambda dd/dt||_2 since the inputs last changed (least squares of its log over the points between 10 % of its peak and tol); NaN with fewer than 4 such points"/>
+    <Float64 name="convergence_rate" valueReference="37" causality="output" variability="continuous" unit="1/s" description="fitted exponential decay rate of the quiescence ||lambda dd/dt||_2 since the inputs last changed (least squares of its log over the points between 10 % of its peak and tol); NaN with fewer than 4 such points"/>
     <Float64 name="lambda" valueReference="8" causality="parameter" variability="fixed" initial="exact" unit="s" description="integrator time constant lambda = RC (gamma = 1/lambda)" start="1e-06"/>
     <Float64 name="lam_tol" valueReference="9" causality="parameter" variability="fixed" initial="exact" description="relative tolerance of each integrator's lambda, [0, 1)" start="0.01"/>
     <Float64 name="int_dc_gain" valueReference="10" causality="parameter" variability="fixed" initial="exact" description="integrator op-amp DC gain A0 (leak -d/A0); &gt;= 1e30: ideal" start="100000.0"/>
@@ -70,23 +70,24 @@
     <Float64 name="rail" valueReference="27" causality="parameter" variability="fixed" initial="exact" unit="V" description="op-amp output saturation +-rail; &gt;= 1e30: none" start="10.0"/>
     <Float64 name="kappa" valueReference="28" causality="parameter" variability="fixed" initial="exact" unit="V/unit" description="signal scale, volts per problem unit" start="4.200891723905677"/>
     <Float64 name="tol" valueReference="29" causality="parameter" variability="fixed" initial="exact" description="settling tolerance: quiescent when ||lambda dd/dt||_2 &lt;= tol*kappa (problem units)" start="1e-06"/>
-    <Boolean name="settled" valueReference="30" causality="output" variability="discrete" description="integrators quiescent since the inputs last changed"/>
-    <Int32 name="max_steps" valueReference="31" causality="parameter" variability="fixed" initial="exact" description="ODE step budget of one doStep" start="1000000"/>
-    <Int32 name="seed" valueReference="32" causality="local" variability="constant" initial="exact" description="seed of the sampled component values (fixed at export)" start="2"/>
-    <Int32 name="k" valueReference="33" causality="local" variability="constant" initial="exact" description="neurons" start="30"/>
-    <Int32 name="n" valueReference="34" causality="local" variability="constant" initial="exact" description="primal variables" start="4"/>
-    <Int64 name="steps" valueReference="35" causality="local" variability="discrete" initial="calculated" description="ODE steps taken since instantiation"/>
+    <Float64 name="integrator" valueReference="30" causality="parameter" variability="fixed" initial="exact" description="ODE integrator, an index without unit: 0 auto (stiff where the stiffness bound makes explicit steps stability-bound), 1 explicit (DOPRI5; IMEX ARK5(4)8L with lags), 2 stiff (RODAS4, dense LU)" start="0.0"/>
+    <Boolean name="settled" valueReference="31" causality="output" variability="discrete" description="integrators quiescent since the inputs last changed"/>
+    <Int32 name="max_steps" valueReference="32" causality="parameter" variability="fixed" initial="exact" description="ODE step budget of one doStep" start="1000000"/>
+    <Int32 name="seed" valueReference="33" causality="local" variability="constant" initial="exact" description="seed of the sampled component values (fixed at export)" start="2"/>
+    <Int32 name="k" valueReference="34" causality="local" variability="constant" initial="exact" description="neurons" start="30"/>
+    <Int32 name="n" valueReference="35" causality="local" variability="constant" initial="exact" description="primal variables" start="4"/>
+    <Int64 name="steps" valueReference="36" causality="local" variability="discrete" initial="calculated" description="ODE steps taken since instantiation"/>
   </ModelVariables>
   <ModelStructure>
     <Output valueReference="5"/>
     <Output valueReference="6"/>
     <Output valueReference="7"/>
-    <Output valueReference="36"/>
-    <Output valueReference="30"/>
+    <Output valueReference="37"/>
+    <Output valueReference="31"/>
     <InitialUnknown valueReference="5"/>
     <InitialUnknown valueReference="6"/>
     <InitialUnknown valueReference="7"/>
-    <InitialUnknown valueReference="36"/>
-    <InitialUnknown valueReference="30"/>
+    <InitialUnknown valueReference="37"/>
+    <InitialUnknown valueReference="31"/>
   </ModelStructure>
 </fmiModelDescription>
