@@ -58,12 +58,14 @@ def test_emulator_budget_ends_the_rumoca_crosscheck(solve_cli, lane):
 def test_rumoca_budget_raises_unfinished():
     require("rumoca")
     from pdnn_circuit.crosscheck.rumoca import run_rumoca
+    from pdnn_circuit import QP
     from pdnn_circuit.export.modelica import modelica_model
-    from pdnn_circuit.loop.examples import example_problem
 
-    text = modelica_model(example_problem("paper-lane-change"), circuit=OSCILLATING)
+    # a k = 4 board (compiled in a second) over 10⁶ λ at rtol 1e-10: far more than the 1 s budget
+    qp = QP([[2.0, 0.0], [0.0, 2.0]], [-2.0, -5.0], lb=[0.0, 0.0], ub=[10.0, 10.0])
+    text = modelica_model(qp, circuit=OSCILLATING)
     with pytest.raises(Unfinished, match="rumoca: wall-time budget of 1 s"):
-        run_rumoca(text, 1e-3, max_wall=1.0)
+        run_rumoca(text, 1.0, max_wall=1.0)
 
 
 class _Run:
