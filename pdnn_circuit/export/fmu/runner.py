@@ -115,6 +115,26 @@ class FMUInstance:
         self._call(self._slave.doStep, self.t, h)
         self.t += h
 
+    def step_recording(self, h: float, horizon: float, max_steps: int):
+        """Communication steps of ``h`` seconds, recording ``d`` at each point, until settled,
+        until the next step would reach ``horizon`` seconds, or ``max_steps`` steps.
+
+        Returns ``(ts, ds, used)``: the times (s, from the start of this call, 0 first), the
+        outputs ``d`` there (problem units) and the time used (s).
+        """
+        ts, ds, used = [0.0], [self.d], 0.0
+        for _ in range(int(max_steps)):
+            if used + h >= horizon:
+                break
+            self.step(h)
+            used += h
+            d, _, _, _, settled = self.outputs()
+            ts.append(used)
+            ds.append(d)
+            if settled:
+                break
+        return ts, ds, used
+
     @property
     def d(self) -> np.ndarray:
         return self.outputs()[0]

@@ -180,18 +180,7 @@ class FMUSolver:
         fmu.program(prog)
         ts, ds, used = None, None, 0.0
         if record:
-            h = float(sub_step) * self.lam
-            ts, ds = [0.0], [fmu.d]
-            for _ in range(int(max_sub_steps)):
-                if used + h >= self.t_max:
-                    break
-                fmu.step(h)
-                used += h
-                d, _, _, _, settled = fmu.outputs()
-                ts.append(used)
-                ds.append(d)
-                if settled:
-                    break
+            ts, ds, used = fmu.step_recording(float(sub_step) * self.lam, self.t_max, max_sub_steps)
         if not (record and fmu.settled):
             fmu.step(self.t_max - used)
         dt, fmu_res, settle, rate, settled = fmu.outputs()

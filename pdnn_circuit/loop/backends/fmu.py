@@ -191,19 +191,8 @@ class FMUBackend(Backend):
         ts = ds = programmed = None
         used = 0.0
         if rec:  # sub-steps for the figure: d at every communication point until settled
-            h = self.sub_step * self.spec.lam
-            ts, ds = [0.0], [fmu.d]
-            programmed = self._programmed(board, ds[0])
-            for _ in range(self.max_sub):
-                if used + h >= tau:
-                    break
-                fmu.step(h)
-                used += h
-                d, _, _, _, settled = fmu.outputs()
-                ts.append(used)
-                ds.append(d)
-                if settled:
-                    break
+            programmed = self._programmed(board, fmu.d)
+            ts, ds, used = fmu.step_recording(self.sub_step * self.spec.lam, tau, self.max_sub)
         fmu.step(tau - used)
         self._boards[(lvi.k, lvi.n)][3] = board.lvi
         dt, residual, settle, rate, settled = fmu.outputs()
