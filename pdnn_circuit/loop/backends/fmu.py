@@ -68,14 +68,17 @@ class FMUCache:
 
     @staticmethod
     def key(board) -> str:
-        """What the FMU of a lowered board compiles in besides its parameters: the
-        structure-only header (:func:`~pdnn_circuit.native.header.model_data_header` with
-        ``runtime_board=True``), the seed and the programming (SHA-256, hex)."""
+        """What the FMU of a lowered board holds besides its parameters: the structure
+        (:func:`~pdnn_circuit.native.header.structure_arrays`), the seed and the programming
+        (SHA-256, hex)."""
         import hashlib
 
-        from pdnn_circuit.native.header import model_data_header
+        from pdnn_circuit.native.header import structure_arrays
 
-        h = hashlib.sha256(model_data_header(board, 1.0, runtime_board=True).encode())
+        h = hashlib.sha256()
+        for name, value in sorted(structure_arrays(board).items()):
+            h.update(f"\0{name}=".encode())
+            h.update(value.tobytes() if hasattr(value, "tobytes") else repr(value).encode())
         h.update(f"\0seed={int(board.seed)}\0programming={board.programming}\0fmi=2".encode())
         return h.hexdigest()
 
