@@ -251,36 +251,116 @@ def _stop(proc) -> None:
             proc.wait(timeout=10)
 
 
+def _env() -> dict:
+    return dict(os.environ, PYTHONPATH=os.pathsep.join([str(ROOT)] + sys.path))
+
+
+def _scheduler(port, cwd):
+    """A ``dask scheduler`` on ``127.0.0.1:port`` (its own session), once its port is open."""
+    proc = subprocess.Popen([sys.executable, "-m", "distributed.cli.dask_scheduler", "--host", "127.0.0.1",
+                             "--port", str(port), "--no-dashboard"], env=_env(), stdout=subprocess.DEVNULL,
+                            stderr=subprocess.DEVNULL, start_new_session=True, cwd=cwd)
+    deadline = time.monotonic() + 60
+    while True:
+        try:
+            socket.create_connection(("127.0.0.1", port), timeout=1).close()
+            return proc
+        except OSError:
+            if proc.poll() is not None or time.monotonic() > deadline:
+                _stop(proc)
+                pytest.fail("the dask scheduler did not start")
+            time.sleep(0.3)
+
+
+def _worker(address, cwd, folder, nworkers=1):
+    """``dask worker`` processes (one thread each, under their nanny) in a session of their own."""
+    return subprocess.Popen([sys.executable, "-m", "distributed.cli.dask_worker", address, "--nthreads", "1",
+                             "--nworkers", str(nworkers), "--no-dashboard", "--local-directory", str(folder)],
+                            env=_env(), stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                            start_new_session=True, cwd=cwd)
+
+
 @pytest.mark.slow
 def test_a_dask_scheduler_and_worker_started_apart_give_the_same_table(stored, tmp_path):
-    env = dict(os.environ, PYTHONPATH=os.pathsep.join([str(ROOT)] + sys.path))
     port = _free_port()
     address = f"tcp://127.0.0.1:{port}"
     procs = []
     try:
-        procs.append(subprocess.Popen([sys.executable, "-m", "distributed.cli.dask_scheduler", "--host",
-                                       "127.0.0.1", "--port", str(port), "--no-dashboard"],
-                                      env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
-                                      start_new_session=True, cwd=tmp_path))
-        procs.append(subprocess.Popen([sys.executable, "-m", "distributed.cli.dask_worker", address,
-                                       "--nthreads", "1", "--nworkers", "2", "--no-dashboard",
-                                       "--local-directory", str(tmp_path / "w")],
-                                      env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
-                                      start_new_session=True, cwd=tmp_path))
-        deadline = time.monotonic() + 60
-        while True:  # the scheduler's port open
-            try:
-                socket.create_connection(("127.0.0.1", port), timeout=1).close()
-                break
-            except OSError:
-                if time.monotonic() > deadline:
-                    pytest.fail("the dask scheduler did not start")
-                time.sleep(0.3)
+        procs.append(_scheduler(port, tmp_path))
+        procs.append(_worker(address, tmp_path, tmp_path / "w", nworkers=2))
         p = plan()
         remote = run_sweep(p, scheduler=address)
         local = stored[0]
         assert remote.engine == address and remote.workers >= 1
         assert table(remote) == table(local)
+    finally:
+        for proc in reversed(procs):
+            _stop(proc)
+
+
+# 3 grid points × 4 draws = 12 cells of two samples each, every one ok
+LOST = {"scenario": "paper_circle", "duration": 0.2,
+        "solver": {"backend": "emulator", "programming": "raw"},
+        "axes": {"mpc.r": [0.1, 0.2, 0.3]},
+        "random": {"n": 4, "seed": 7, "circuit.seed": {"draw": 0},
+                   "circuit.multiplier.gain_tol": {"uniform": [0.0, 0.01]}}}
+
+
+@pytest.mark.slow
+def test_a_worker_lost_mid_sweep_has_its_cells_rerun(tmp_path):
+    """Two ``dask worker`` processes; once the first cells are stored, one of them is killed
+    (SIGKILL, its nanny too: gone for good) while it runs a cell. The sweep completes on the
+    other with every cell, and its table is the one worker's."""
+    import threading
+
+    from distributed import Client
+
+    port = _free_port()
+    address = f"tcp://127.0.0.1:{port}"
+    procs = []
+    try:
+        procs.append(_scheduler(port, tmp_path))
+        workers = [_worker(address, tmp_path, tmp_path / f"w{i}") for i in range(2)]
+        procs += workers
+        with Client(address, timeout="30s") as watch:
+            watch.wait_for_workers(2, timeout=60)
+            group = {w: os.getpgid(pid) for w, pid in watch.run(os.getpid).items()}  # worker → its session
+            p = sweep_from_mapping(LOST)
+            out = tmp_path / "out"
+            box = {}
+
+            def sweep():
+                try:
+                    box["res"] = run_sweep(p, scheduler=address, out=out, chunk=1)
+                except BaseException as exc:  # reported below
+                    box["exc"] = exc
+
+            thread = threading.Thread(target=sweep, daemon=True)
+            thread.start()
+            victim, deadline = None, time.monotonic() + 60
+            while victim is None and thread.is_alive() and time.monotonic() < deadline:
+                if list(out.glob("cells/*/*.json")):
+                    busy = [w for w, keys in watch.processing().items() if keys and w in group]
+                    if busy:
+                        victim = next(proc for proc in workers if proc.pid == group[busy[0]])
+                        os.killpg(victim.pid, signal.SIGKILL)
+                        break
+                time.sleep(0.02)
+            thread.join(timeout=120)
+            assert victim is not None, "no worker was running a cell after the first cells were stored"
+            assert not thread.is_alive(), "the sweep did not finish after a worker was lost"
+            assert "exc" not in box, repr(box.get("exc"))
+            res = box["res"]
+            victim.wait(timeout=10)
+            # the scheduler saw a task running on the lost worker (and gave it to the other)
+            rerun = watch.run_on_scheduler(lambda dask_scheduler: dask_scheduler.task_prefixes["run_cells"].suspicious)
+            assert rerun >= 1
+            assert len(watch.nthreads()) == 1
+            assert (res.computed, res.stored) == (12, 0) and res.count("ok") == 12, res.errors()
+            assert len(list(out.glob("cells/*/*.json"))) == 12
+            one = run_sweep(p, scheduler=address)  # the survivor alone: a 1-worker run
+            assert one.workers == 1 and one.computed == 12
+            assert table(res) == table(one)
     finally:
         for proc in reversed(procs):
             _stop(proc)
