@@ -251,14 +251,15 @@ def _stop(proc) -> None:
             proc.wait(timeout=10)
 
 
-def _env() -> dict:
-    return dict(os.environ, PYTHONPATH=os.pathsep.join([str(ROOT)] + sys.path))
+def _env(**more) -> dict:
+    return dict(os.environ, PYTHONPATH=os.pathsep.join([str(ROOT)] + sys.path), **more)
 
 
-def _scheduler(port, cwd):
-    """A ``dask scheduler`` on ``127.0.0.1:port`` (its own session), once its port is open."""
+def _scheduler(port, cwd, **env):
+    """A ``dask scheduler`` on ``127.0.0.1:port`` (its own session; ``env``: more variables,
+    e.g. dask's configuration), once its port is open."""
     proc = subprocess.Popen([sys.executable, "-m", "distributed.cli.dask_scheduler", "--host", "127.0.0.1",
-                             "--port", str(port), "--no-dashboard"], env=_env(), stdout=subprocess.DEVNULL,
+                             "--port", str(port), "--no-dashboard"], env=_env(**env), stdout=subprocess.DEVNULL,
                             stderr=subprocess.DEVNULL, start_new_session=True, cwd=cwd)
     deadline = time.monotonic() + 60
     while True:
@@ -307,10 +308,13 @@ LOST = {"scenario": "paper_circle", "duration": 0.2,
 
 
 @pytest.mark.slow
-def test_a_worker_lost_mid_sweep_has_its_cells_rerun(tmp_path):
+@pytest.mark.parametrize("allowed_failures", ["3", "0"])
+def test_a_worker_lost_mid_sweep_has_its_cells_rerun(tmp_path, allowed_failures):
     """Two ``dask worker`` processes; once the first cells are stored, one of them is killed
     (SIGKILL, its nanny too: gone for good) while it runs a cell. The sweep completes on the
-    other with every cell, and its table is the one worker's."""
+    other with every cell, and its table is the one worker's. With dask's default
+    ``allowed-failures`` (3) the scheduler runs the lost task again; with 0 it gives up on
+    it at once (``KilledWorker``) and the engine submits its cells again."""
     import threading
 
     from distributed import Client
@@ -319,7 +323,7 @@ def test_a_worker_lost_mid_sweep_has_its_cells_rerun(tmp_path):
     address = f"tcp://127.0.0.1:{port}"
     procs = []
     try:
-        procs.append(_scheduler(port, tmp_path))
+        procs.append(_scheduler(port, tmp_path, DASK_DISTRIBUTED__SCHEDULER__ALLOWED_FAILURES=allowed_failures))
         workers = [_worker(address, tmp_path, tmp_path / f"w{i}") for i in range(2)]
         procs += workers
         with Client(address, timeout="30s") as watch:
@@ -353,8 +357,9 @@ def test_a_worker_lost_mid_sweep_has_its_cells_rerun(tmp_path):
             res = box["res"]
             victim.wait(timeout=10)
             # the scheduler saw a task running on the lost worker (and gave it to the other)
-            rerun = watch.run_on_scheduler(lambda dask_scheduler: dask_scheduler.task_prefixes["run_cells"].suspicious)
-            assert rerun >= 1
+            rerun = watch.run_on_scheduler(lambda dask_scheduler: (dask_scheduler.allowed_failures,
+                                                                   dask_scheduler.task_prefixes["run_cells"].suspicious))
+            assert rerun[0] == int(allowed_failures) and rerun[1] >= 1
             assert len(watch.nthreads()) == 1
             assert (res.computed, res.stored) == (12, 0) and res.count("ok") == 12, res.errors()
             assert len(list(out.glob("cells/*/*.json"))) == 12

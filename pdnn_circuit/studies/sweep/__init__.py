@@ -53,7 +53,7 @@ exports the FMU of a board once (:class:`~pdnn_circuit.loop.backends.fmu.FMUCach
 FMU compiles in the board's structure and seed; tolerances, λ, bandwidths and rails are
 its parameters) and reuses it for every cell of that board. A cell that raises is
 recorded with its error (status ``error``) and the sweep goes on; a worker lost mid-sweep
-has its cells rerun by the scheduler.
+has its cells rerun (:mod:`~pdnn_circuit.studies.sweep.engine`).
 
 The modules, one concept each: :mod:`~pdnn_circuit.studies.sweep.plan` (the sweep file,
 its plan and cells), :mod:`~pdnn_circuit.studies.sweep.draws` (the random draws),

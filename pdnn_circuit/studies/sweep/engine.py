@@ -8,6 +8,16 @@ horizons, programming) travel together in chunks, so that on the FMU backend a w
 exports the FMU of a board once and reuses it for every cell of that board
 (:mod:`~pdnn_circuit.studies.sweep.cell`). Each cell is stored as its task returns.
 A cell that raises is recorded with its error (status ``error``) and the sweep goes on.
+
+**Lost workers.** A worker lost while it runs a task (killed, out of memory, its machine
+gone) costs nothing but time: the scheduler runs the task again on another worker, up to
+``distributed.scheduler.allowed-failures`` times (3 by default); the client keeps only what
+arrives, so the cells of a lost task are computed once, elsewhere, with the same answer.
+When the scheduler gives up on a task (``KilledWorker``), the engine submits each of its
+cells again alone, up to :data:`LOST_RESUBMITS` times, so that a cell that takes its worker
+down does not take its chunk's other cells with it; after that the cell is recorded as an
+error. A task the cluster cancels (the scheduler lost) stops the sweep, recording nothing
+for its cells: a rerun computes them.
 """
 
 from __future__ import annotations
@@ -25,7 +35,13 @@ from pdnn_circuit.studies.sweep.plan import SweepPlan
 from pdnn_circuit.studies.sweep.result import SweepResult, table_row
 from pdnn_circuit.studies.sweep.store import load_cell, store_cell
 
-__all__ = ["run_sweep"]
+__all__ = ["run_sweep", "LOST_RESUBMITS"]
+
+LOST_RESUBMITS = 2
+"""Times the engine submits a cell again, alone in its task, after the scheduler gave up on
+the task that held it because every worker running it was lost (``KilledWorker``: more than
+``distributed.scheduler.allowed-failures`` of them, 3 by default). A cell whose task is lost
+once more is recorded as an error (``KilledWorker: ...``): it takes its worker down."""
 
 
 def _group_key(cell) -> tuple:
@@ -124,7 +140,11 @@ def run_sweep(plan: SweepPlan, *, workers: int | None = None, scheduler: str | N
 
 
 def _compute(plan, todo, rows, res, *, workers, scheduler, out, progress, chunk, client, on_start):
-    from distributed import Client, LocalCluster, as_completed
+    from concurrent.futures import CancelledError
+
+    from distributed import Client, KilledWorker, LocalCluster, as_completed
+
+    from pdnn_circuit.studies.loop_montecarlo import error_outcome
 
     cluster = None
     own = client is None
@@ -165,15 +185,21 @@ def _compute(plan, todo, rows, res, *, workers, scheduler, out, progress, chunk,
         bar = _Bar(len(todo), bool(progress))
         window = max(4 * threads, 8)
         pending = {}
+        again = []  # cells of a lost task, each to be submitted alone
+        lost = {}  # cell index → times submitted again
         ac = as_completed()
 
         def submit():
-            for part in chunks:
+            while len(pending) < window:
+                if again:
+                    part = [again.pop(0)]
+                else:
+                    part = next(chunks, None)
+                    if part is None:
+                        return
                 fut = client.submit(run_cells, [c.scenario for c in part], pure=False)
                 pending[fut.key] = part
                 ac.add(fut)
-                if len(pending) >= window:
-                    return
 
         submit()
         for fut in ac:
@@ -182,9 +208,18 @@ def _compute(plan, todo, rows, res, *, workers, scheduler, out, progress, chunk,
                 figs = fut.result()
             except (KeyboardInterrupt, MemoryError):
                 raise
-            except Exception as exc:  # the task itself failed (e.g. its worker was lost too often)
-                from pdnn_circuit.studies.loop_montecarlo import error_outcome
-
+            except KilledWorker as exc:  # the workers that ran it were lost, again and again
+                retry = [c for c in part if lost.get(c.index, 0) < LOST_RESUBMITS]
+                for c in retry:
+                    lost[c.index] = lost.get(c.index, 0) + 1
+                again.extend(retry)
+                part = [c for c in part if c.index not in {r.index for r in retry}]
+                figs = [dict(error_outcome(exc, 0.0)) for _ in part]
+            except CancelledError:  # not the cell's doing: nothing to record
+                raise RuntimeError(f"sweep: the cluster cancelled the task of cells {[c.index for c in part]} "
+                                   f"(scheduler lost?); the cells computed so far are stored: run the sweep "
+                                   f"again to compute the others") from None
+            except Exception as exc:  # the task itself failed (e.g. it could not be unpickled)
                 figs = [dict(error_outcome(exc, 0.0)) for _ in part]
             done = []
             for cell, fig in zip(part, figs):
