@@ -3,7 +3,8 @@
 The closed loops are tiny (the paper's circle for 0.1 s: one sample, on the emulator), so
 that the engine — not the circuit — is what these tests spend their time on. The clusters
 are real: a LocalCluster of 2 worker processes shared by the module, one of 1 worker, and a
-``dask scheduler`` with a ``dask worker`` started as subprocesses on free localhost ports.
+``dask scheduler`` with ``dask worker`` processes started as subprocesses on free localhost
+ports (one of which is killed mid-sweep).
 """
 
 from __future__ import annotations
@@ -357,9 +358,9 @@ def test_a_worker_lost_mid_sweep_has_its_cells_rerun(tmp_path, allowed_failures)
             res = box["res"]
             victim.wait(timeout=10)
             # the scheduler saw a task running on the lost worker (and gave it to the other)
-            rerun = watch.run_on_scheduler(lambda dask_scheduler: (dask_scheduler.allowed_failures,
-                                                                   dask_scheduler.task_prefixes["run_cells"].suspicious))
-            assert rerun[0] == int(allowed_failures) and rerun[1] >= 1
+            allowed, lost = watch.run_on_scheduler(lambda dask_scheduler: (
+                dask_scheduler.allowed_failures, dask_scheduler.task_prefixes["run_cells"].suspicious))
+            assert allowed == int(allowed_failures) and lost >= 1
             assert len(watch.nthreads()) == 1
             assert (res.computed, res.stored) == (12, 0) and res.count("ok") == 12, res.errors()
             assert len(list(out.glob("cells/*/*.json"))) == 12

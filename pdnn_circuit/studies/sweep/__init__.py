@@ -68,11 +68,11 @@ from __future__ import annotations
 
 from pdnn_circuit.studies.sweep.cell import run_cell, run_cells, worker_info
 from pdnn_circuit.studies.sweep.draws import DISTRIBUTIONS
-from pdnn_circuit.studies.sweep.engine import run_sweep
+from pdnn_circuit.studies.sweep.engine import LOST_RESUBMITS, run_sweep
 from pdnn_circuit.studies.sweep.plan import (ENGINE_COLUMNS, FIGURE_COLUMNS, MAX_CELLS, SCENARIO_KEYS, SWEEP_KEYS,
                                              Cell, SweepPlan, cell_hash, load_sweep, sweep_from_mapping)
 from pdnn_circuit.studies.sweep.result import SweepResult
 
 __all__ = ["SweepPlan", "Cell", "SweepResult", "load_sweep", "sweep_from_mapping", "run_sweep", "run_cell",
            "run_cells", "worker_info", "cell_hash", "DISTRIBUTIONS", "FIGURE_COLUMNS", "ENGINE_COLUMNS", "SWEEP_KEYS",
-           "SCENARIO_KEYS", "MAX_CELLS"]
+           "SCENARIO_KEYS", "MAX_CELLS", "LOST_RESUBMITS"]

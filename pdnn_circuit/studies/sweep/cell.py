@@ -47,8 +47,8 @@ def run_cell(scenario: dict) -> dict:
 
     Returns
     -------
-    dict — the columns of :data:`~pdnn_circuit.studies.sweep.plan.FIGURE_COLUMNS` but ``meets_target`` (and ``traceback``
-    for an error)
+    dict — the columns of :data:`~pdnn_circuit.studies.sweep.plan.FIGURE_COLUMNS` but
+    ``meets_target`` (and ``traceback`` for an error)
     """
     from pdnn_circuit.studies.loop_montecarlo import error_outcome, run_outcome
 

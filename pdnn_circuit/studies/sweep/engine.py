@@ -97,8 +97,9 @@ def run_sweep(plan: SweepPlan, *, workers: int | None = None, scheduler: str | N
         default ``os.cpu_count()``); not with ``scheduler`` or ``client``
     scheduler : str, optional — address of an existing scheduler (``tcp://HOST:PORT``)
     out : str, optional — the folder whose ``cells/`` holds one file per cell (keyed by
-        :func:`~pdnn_circuit.studies.sweep.plan.cell_hash`): stored cells are read, not run; each cell computed is stored
-        as it arrives (None: nothing stored, every cell runs)
+        :func:`~pdnn_circuit.studies.sweep.plan.cell_hash`): stored cells are read, not
+        run; each cell computed is stored as it arrives (None: nothing stored, every cell
+        runs)
     progress : bool — a progress bar of cells done on stderr
     retry_errors : bool — run again the cells stored with status ``error``
     chunk : int, optional — cells per task (default: up to 8, so that each worker gets
@@ -110,6 +111,13 @@ def run_sweep(plan: SweepPlan, *, workers: int | None = None, scheduler: str | N
     Returns
     -------
     SweepResult — the rows sorted by cell number
+
+    Raises
+    ------
+    ValueError — a bad argument, a scheduler that cannot be reached or has no worker, a
+        worker of another package version
+    RuntimeError — the cluster cancelled a task (e.g. the scheduler was lost): the cells
+        received so far are stored, a rerun computes the others
     """
     if not isinstance(plan, SweepPlan):
         raise TypeError(f"plan: expected a SweepPlan, got {type(plan).__name__}")
