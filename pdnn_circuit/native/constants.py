@@ -39,9 +39,9 @@ import numpy as np
 
 from pdnn_circuit.circuit import emulator, netlist, realization, spec
 from pdnn_circuit.core import ideal, ode
-from pdnn_circuit.native import header
+from pdnn_circuit.native import formats, header
 
-__all__ = ["HEADER_NAME", "Constant", "SCALARS", "TABLES", "FMI_VARIABLES", "KERNEL_OUTPUTS", "constants_header",
+__all__ = ["HEADER_NAME", "Constant", "SCALARS", "TABLES", "STIFF_TABLES", "FMI_VARIABLES", "KERNEL_OUTPUTS", "constants_header",
            "shared_values"]
 
 HEADER_NAME = "pdnn_constants.h"
@@ -76,6 +76,13 @@ class Constant:
 
 
 SCALARS = (
+    Constant("PDNN_STATE_MAGIC", formats, "STATE_MAGIC", "first word of an FMU state (\"PDNS\")"),
+    Constant("PDNN_STATE_VERSION", formats, "STATE_VERSION", "version of the FMU state's layout"),
+    Constant("PDNN_BOARD_MAGIC", formats, "BOARD_MAGIC", "first word of the board resource (\"PDNB\")"),
+    Constant("PDNN_BOARD_VERSION", formats, "BOARD_VERSION", "version of the board resource's layout"),
+    Constant("PDNN_BOARD_HEADER_BYTES", formats, "BOARD_HEADER_BYTES", "bytes of the board resource's header"),
+    Constant("PDNN_CRC32_POLY", formats, "CRC32_POLY", "reflected CRC-32 polynomial of the board resource"),
+    Constant("PDNN_MAX_STEPS0", header, "DEFAULT_MAX_STEPS", "start value of the step budget of one doStep"),
     Constant("PDNN_BIG", header, "BIG", "|x| >= PDNN_BIG means infinite (thresholds, ideal parameters)"),
     Constant("PDNN_STIFFNESS_ITERATIONS", ideal, "STIFFNESS_ITERATIONS", "power iterations of the stiffness bound"),
     Constant("PDNN_STIFFNESS_MARGIN", ideal, "STIFFNESS_MARGIN", "factor on the power-iteration estimate of ||M||_2"),
@@ -100,6 +107,16 @@ SCALARS = (
     Constant("PDNN_ERR_NONFINITE", ode, "ERR_NONFINITE", "error norm of a step whose error is not finite"),
     Constant("PDNN_DIVERGE_AT", ode, "DIVERGE_AT", "a state entry beyond this magnitude (V) is divergence"),
     Constant("PDNN_ARK_GAMMA", ode, "ARK_GAMMA", "ARK5(4)8L[2]SA: the diagonal of the implicit table"),
+    Constant("PDNN_ROS_GAMMA", ode, "ROS_GAMMA", "RODAS4: the diagonal gamma"),
+    Constant("PDNN_ROS_STEP_EXPONENT", ode, "ROS_STEP_EXPONENT", "RODAS4 step-size controller: -1/(3 + 1)"),
+    Constant("PDNN_STIFF_FD_STEP", ode, "STIFF_FD_STEP", "stiff Jacobian: forward-difference increment / max(|y|, kappa)"),
+    Constant("PDNN_STIFF_HOLD", ode, "STIFF_HOLD", "stiff integrator: keep the step while it would grow by <= this"),
+    Constant("PDNN_STIFF_KNEE_BAND", ode, "STIFF_KNEE_BAND",
+             "stiff integrator: a limiter input within this many knees of a threshold: no linear region"),
+    Constant("PDNN_STIFF_MAX_STATES", ode, "STIFF_MAX_STATES", "the stiff integrator takes at most this many states"),
+    Constant("PDNN_STIFF_AUTO_STIFFNESS", ode, "STIFF_AUTO_STIFFNESS",
+             "integrator auto: stiff above this stiffness bound (per lambda)"),
+    Constant("PDNN_STIFF_ERR_FACTOR", ideal, "STIFF_ERR_FACTOR", "stiff integrator: local error tolerance / tol"),
     Constant("PDNN_MUL_MAX_BITS", spec, "MAX_BITS", "largest finite mul_bits (weight resolution, bits)"),
 )
 """The scalar constants, in the order of the header."""
@@ -113,6 +130,14 @@ TABLES = (
     Constant("PDNN_ARK_E", ode, "ARK_E", "ARK5(4)8L[2]SA: error weights b - b_hat"),
 )
 """The tables (Butcher tableaus), rendered inside ``#ifdef PDNN_MODEL_TABLES`` (``model.c``)."""
+
+STIFF_TABLES = (
+    Constant("PDNN_ROS_A", ode, "ROS_A", "RODAS4: stage arguments y + sum_j a_sj K_j"),
+    Constant("PDNN_ROS_C", ode, "ROS_C", "RODAS4: stage right-hand sides f + sum_j c_sj / h K_j"),
+    Constant("PDNN_ROS_M", ode, "ROS_M", "RODAS4: y_new = y + sum_s m_s K_s"),
+    Constant("PDNN_ROS_E", ode, "ROS_E", "RODAS4: error estimate sum_s e_s K_s"),
+)
+"""The stiff integrator's tables, rendered inside ``#ifdef PDNN_STIFF_TABLES`` (``stiff.c``)."""
 
 
 FMI_VARIABLES = (("M", "kk"), ("p", "k"), ("lo", "k"), ("hi", "k"), ("d", "k"), ("residual", 1),
@@ -184,11 +209,11 @@ def _xi_size(name: str) -> str:
     """The C expression of one board's number of draws ``name`` (``XI_SHAPES``)."""
     dims = realization.XI_SHAPES.get(name, ("k",))
     if tuple(dims) == ("k", "k"):
-        return "PDNN_KK"
+        return "(k) * (k)"
     if tuple(dims) == ("k",):
-        return "PDNN_K"
+        return "(k)"
     if len(dims) == 2 and dims[0] == "k" and isinstance(dims[1], int):
-        return f"({dims[1]} * PDNN_K)"
+        return f"({dims[1]} * (k))"
     raise ValueError(f"XI_SHAPES[{name!r}] = {dims!r}: not k, k x k or k x c")
 
 
@@ -256,6 +281,21 @@ static inline double pdnn_step_grow(double err)
     return fmin(PDNN_STEP_MAX_FACTOR, fmax(PDNN_STEP_MIN_FACTOR, fac));
 }
 
+/* the stiff integrator's (RODAS4) step factors after an accepted (err <= 1) or rejected step:
+ * the same controller with the exponent of its order-3 embedding */
+static inline double pdnn_stiff_grow(double err)
+{
+    double fac = err > 0 ? PDNN_STEP_SAFETY * pow(err, PDNN_ROS_STEP_EXPONENT) : PDNN_STEP_MAX_FACTOR;
+    return fmin(PDNN_STEP_MAX_FACTOR, fmax(PDNN_STEP_MIN_FACTOR, fac));
+}
+static inline double pdnn_stiff_shrink(double err)
+{
+    return fmax(PDNN_STEP_REJECT_MIN_FACTOR, PDNN_STEP_SAFETY * pow(err, PDNN_ROS_STEP_EXPONENT));
+}
+
+/* relative local error tolerance of the stiff integrator (pdnn_circuit.core.ideal.STIFF_ERR_FACTOR) */
+static inline double pdnn_stiff_error_tol(double tol) { return PDNN_STIFF_ERR_FACTOR * tol; }
+
 /* step factor after a rejected step of error norm err > 1 (pdnn_circuit.core.ode.integrate) */
 static inline double pdnn_step_shrink(double err)
 {
@@ -266,15 +306,15 @@ static inline double pdnn_step_shrink(double err)
 
 def _value_references() -> list:
     """``VR_*`` (FMI 2, one per element) and ``VR3_*`` (FMI 3, one per array) of :data:`FMI_VARIABLES`."""
-    size2 = {"kk": "(unsigned)PDNN_KK", "k": "PDNN_K", "npar": "P_NPAR", 1: "1u"}
+    size2 = {"kk": "(unsigned)(k) * (unsigned)(k)", "k": "(unsigned)(k)", "npar": "P_NPAR", 1: "1u"}
     size3 = {"kk": "1u", "k": "1u", "npar": "P_NPAR", 1: "1u"}
     out = ["/* FMI 2 value references (pdnn_circuit.native.constants.FMI_VARIABLES, the layout of",
-           " * modelDescription.xml): one per element.  The inputs' references VR_M ... VR_D - 1 double",
-           " * as the core's flat input index (M row-major, then p, lo, hi) */"]
+           " * modelDescription.xml): one per element, so each a function of k.  The inputs' references",
+           " * VR_M(k) ... VR_D(k) - 1 double as the core's flat input index (M row-major, then p, lo, hi) */"]
     prev = None
     for name, size in FMI_VARIABLES + (("count", None),):
         c = "VR_" + _VR_NAMES.get(name, name.upper())
-        out.append(f"#define {c} " + ("0u" if prev is None else f"({prev[0]} + {size2[prev[1]]})"))
+        out.append(f"#define {c}(k) " + ("0u" if prev is None else f"({prev[0]}(k) + {size2[prev[1]]})"))
         prev = (c, size)
     out.append("/* FMI 3 value references: time, then one per variable (arrays: M k x k row-major; p, lo,")
     out.append(" * hi, d: k), one per parameter */")
@@ -288,11 +328,33 @@ def _value_references() -> list:
     return out
 
 
+_CTYPES = {"I": "uint32_t", "i": "int32_t", "Q": "uint64_t", "f8": "double", "u1": "unsigned char"}
+
+
+def _board_format() -> list:
+    """The board resource's layout (:mod:`pdnn_circuit.native.formats`) as X-macros."""
+    out = ["/* the board resource (pdnn_circuit.native.formats): its header's fields in file order,",
+           " * X(name, C type), little-endian, then its arrays X(name, C type, count) in file order, the",
+           " * counts from k and the header's nroles, npar, nxi; then the CRC-32 (uint32, 4 zero bytes) */",
+           f'#define PDNN_BOARD_NAME "{formats.BOARD_NAME}"',
+           "#define PDNN_BOARD_HEADER_FIELDS(X) \\"]
+    out += [f"    X({name}, {_CTYPES[code]}) \\" for name, code in formats.BOARD_HEADER]
+    out.append("    /* end */")
+    out.append("#define PDNN_BOARD_FIELDS(X, k, nroles, npar, nxi) \\")
+    for name, dtype, expr in formats.BOARD_FIELDS:
+        count = " * ".join(f"(size_t)({f})" for f in expr.split("*"))
+        out.append(f"    X({name}, {_CTYPES[dtype]}, {count}) \\")
+    out.append("    /* end */")
+    out.append("")
+    return out
+
+
 def constants_header() -> str:
     """The text of ``pdnn_constants.h``: the shared constants, enums, tables and formulas.
 
-    It does not depend on the board or the problem (``PDNN_K``, ``PDNN_KK`` in its macros
-    come from ``model_data.h`` and ``model.h`` where they are expanded)."""
+    It does not depend on the board or the problem: the macros whose value depends on the
+    number of neurons take it as an argument (``VR_P(k)``, ``PDNN_XI_FIELDS(X, k)``,
+    ``PDNN_NXI(k)``), the C core passing its run-time ``k``."""
     out = ["/* Generated by pdnn-circuit (pdnn_circuit.native.constants) from the Python definitions",
            " * named beside each constant.  Do not edit: change the Python definition. */",
            "#ifndef PDNN_CONSTANTS_H", "#define PDNN_CONSTANTS_H", "", "#include <math.h>", ""]
@@ -302,12 +364,15 @@ def constants_header() -> str:
     out.append("/* numpy.pi: pi of the summer poles */")
     out.append(f"#define PDNN_PI {_c_double(np.pi)}")
     out.append("")
-    for c in TABLES:  # the sizes of the tables, for loops and buffers
+    for c in TABLES + STIFF_TABLES:  # the sizes of the tables, for loops and buffers
         rows = _rows(c.value)
         if _is_vector(c.value):
             out.append(f"#define {c.c_name}_LEN {len(rows[0])} /* {c.owner}: number of weights */")
     out.append(f"#define PDNN_DP_STAGES {len(ode.DP_A)} /* pdnn_circuit.core.ode.DP_A: stages of DOPRI5 */")
     out.append(f"#define PDNN_ARK_STAGES {len(ode.ARK_AE)} /* pdnn_circuit.core.ode.ARK_AE: stages of ARK5(4)8L */")
+    out.append(f"#define PDNN_ROS_STAGES {len(ode.ROS_A)} /* pdnn_circuit.core.ode.ROS_A: stages of RODAS4 */")
+    out.append("/* the values of the parameter integrator (pdnn_circuit.core.ode.INTEGRATORS) */")
+    out.append(_enum("PDNN_INTEGRATOR_", ode.INTEGRATORS))
     out.append("")
     names = [p[0] for p in header.PARAMETERS]
     out.append("/* parameters, in the order of pdnn_circuit.native.header.PARAMETERS */")
@@ -334,8 +399,8 @@ def constants_header() -> str:
     out.append(f"#define PDNN_NROLES {len(netlist.SUMMER_ROLES)}")
     out.append("")
     out.append("/* the unit draws xi of a board, in the order of pdnn_circuit.circuit.realization.XI_ORDER, with")
-    out.append(" * their number per board (XI_SHAPES): X(name, count) for each */")
-    out.append("#define PDNN_XI_FIELDS(X) \\")
+    out.append(" * their number per board of k neurons (XI_SHAPES): X(name, count) for each */")
+    out.append("#define PDNN_XI_FIELDS(X, k) \\")
     out += [f"    X({n}, {_xi_size(n)}) \\" for n in realization.XI_ORDER]
     out.append("    /* end */")
     for n in realization.XI_ORDER:
@@ -349,13 +414,18 @@ def constants_header() -> str:
             n_kk += 1
         else:
             n_k += 1 if dims == ("k",) else dims[1]
-    out.append(f"#define PDNN_NXI ({n_kk} * PDNN_KK + {n_k} * PDNN_K) /* draws per board */")
+    out.append(f"#define PDNN_NXI(k) ({n_kk} * (k) * (k) + {n_k} * (k)) /* draws per board of k neurons */")
     out.append("")
+    out += _board_format()
     out.append(_FORMULAS)
     out.append("#ifdef PDNN_MODEL_TABLES /* the tables only in model.c */")
     for c in TABLES:
         out += _table(c)
     out.append("#endif /* PDNN_MODEL_TABLES */")
+    out.append("#ifdef PDNN_STIFF_TABLES /* the stiff integrator's tables only in stiff.c */")
+    for c in STIFF_TABLES:
+        out += _table(c)
+    out.append("#endif /* PDNN_STIFF_TABLES */")
     out.append("#endif")
     return "\n".join(out) + "\n"
 
@@ -365,7 +435,7 @@ def shared_values() -> dict:
     check that no C source repeats one as a literal."""
     vals = {c.owner: float(c.value) for c in SCALARS}
     vals["numpy.pi"] = float(np.pi)
-    for c in TABLES:
+    for c in TABLES + STIFF_TABLES:
         for i, row in enumerate(_rows(c.value)):
             for j, x in enumerate(row):
                 vals[f"{c.owner}[{i}][{j}]"] = x

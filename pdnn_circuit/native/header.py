@@ -1,9 +1,10 @@
-"""The C core's generated header ``model_data.h`` and the constants it shares with Python.
+"""The C core's per-board data and the constants it shares with Python.
 
-The static C sources of the circuit core (``model.c``, ``model.h``, ``kernel_api.c``) live
-beside this module; :func:`model_data_header` renders the per-board header they include.
-Both the FMU writer (:mod:`pdnn_circuit.export.fmu`) and the ctypes kernel
-(:mod:`pdnn_circuit.native.kernel`) build from these sources and this header.
+The static C sources of the circuit core (``model.c``, ``model.h``, ``board.c``,
+``kernel_api.c``) live beside this module and are the same for every board; the board's
+sizes, structure, draws and start values travel as data: :func:`board_resource` writes the
+FMU's binary resource (:mod:`pdnn_circuit.native.formats`), :func:`structure_arrays` gives
+the structure the ctypes kernel (:mod:`pdnn_circuit.native.kernel`) passes at run time.
 """
 
 from __future__ import annotations
@@ -17,7 +18,7 @@ from pdnn_circuit.circuit.roles import SUMMER_ROLES
 from pdnn_circuit.core.infinity import BIG, clip_big, render_number, render_numbers_c
 
 __all__ = ["BIG", "PARAMETERS", "CFLAGS", "DEFAULT_MAX_STEPS", "c_number", "c_array", "parameter_values",
-           "model_data_header", "source", "pack_inputs"]
+           "board_resource", "structure_arrays", "source", "pack_inputs"]
 
 # (FMU name, CircuitSpec field or None, unit, description) — the order of the C core's parameter
 # enum P_LAMBDA ... P_TOL, generated from this tuple into pdnn_constants.h
@@ -50,6 +51,9 @@ PARAMETERS = (
     ("rail", "rail", "V", "op-amp output saturation +-rail; >= 1e30: none"),
     ("kappa", None, "V/unit", "signal scale, volts per problem unit"),
     ("tol", None, None, "settling tolerance: quiescent when ||lambda dd/dt||_2 <= tol*kappa (problem units)"),
+    ("integrator", None, None, "ODE integrator, an index without unit: 0 auto (stiff where the stiffness bound "
+     "makes explicit steps stability-bound), 1 explicit (DOPRI5; IMEX ARK5(4)8L with lags), 2 stiff (RODAS4, "
+     "dense LU)"),
 )
 DEFAULT_MAX_STEPS = 1_000_000
 """Start value of the step budget of one ``doStep`` (FMU parameter ``max_steps``)."""
@@ -76,79 +80,68 @@ def c_array(ctype, name, values) -> str:
     return f"static const {ctype} {name}[{len(items)}] = {{\n" + "\n".join(lines) + "\n};\n"
 
 
-def parameter_values(spec, kappa, tol):
+def parameter_values(spec, kappa, tol, integrator="auto"):
     """The parameter vector of the C core in :data:`PARAMETERS` order (infinite values as
-    ``±BIG``)."""
+    ``±BIG``); ``integrator`` is one of :data:`pdnn_circuit.core.ode.INTEGRATORS`."""
+    from pdnn_circuit.core.ode import INTEGRATORS
+
+    if integrator not in INTEGRATORS:
+        raise ValueError(f"integrator: {integrator!r} is not one of {', '.join(INTEGRATORS)}")
     vals = []
     for name, field, _, _ in PARAMETERS:
         if name == "kappa":
             vals.append(kappa)
         elif name == "tol":
             vals.append(tol)
+        elif name == "integrator":
+            vals.append(float(INTEGRATORS.index(integrator)))
         else:
             vals.append(getattr(spec, field))
     return [clip_big(v) for v in vals]
 
 
-def model_data_header(board, tol, runtime_board=False) -> str:
-    """``model_data.h`` of a lowered board.
-
-    Parameters
-    ----------
-    board : Board — read for the structure (``netlist``: k, n, sparse; the realisation's
-        masks and summer input counts), board 0's unit draws ξ, the programmed LVI
-        (``M, p, lo, hi`` start values), the spec and κ (parameter start values) and the seed
-    tol : float — start value of the settling-tolerance parameter, problem units
-    runtime_board : bool
-        For the ctypes kernel (:mod:`pdnn_circuit.native.kernel`): only the structure, and
-        as parameter start values those of the ideal circuit (κ = 1, ``tol``); the boards'
-        unit draws, the parameters (the spec, κ) and the inputs are passed at run time, so
-        one build serves every seed and every spec of a structure.
+def structure_arrays(board) -> dict:
+    """The structure of a lowered board as the C core's ``PdnnBoard`` holds it.
 
     Returns
     -------
-    str — the header text (deterministic)
+    dict — ``k``, ``n``; ``maskA``, ``maskB`` (k × k, uint8, row-major), ``hasMd``,
+    ``hasMTe`` (k, uint8), ``n_inputs`` (``len(SUMMER_ROLES)`` × k, float64, rows in role order)
     """
-    from pdnn_circuit.circuit.spec import CircuitSpec
-
     net = board.structure()
-    real, lvi, spec = board.real, board.lvi, board.spec
-    kappa = 1.0 if runtime_board else board.kappa
-    if runtime_board:  # the kernel sets every parameter before it runs: none of the spec is compiled in
-        spec = CircuitSpec(name="set at run time")
-    seed = board.seed
-    k = net.k
-    board_txt = "boards at run time" if runtime_board else f"seed {seed}"
-    out = ["/* Generated by pdnn-circuit from the board the emulator runs.",
-           f" * circuit {spec.name!r}, {board_txt}, k = {k}, n = {net.n}, "
-           f"{'sparse' if net.sparse else 'dense'} netlist.  Do not edit. */",
-           "#ifndef PDNN_MODEL_DATA_H", "#define PDNN_MODEL_DATA_H", "",
-           f"#define PDNN_K {k}", f"#define PDNN_N {net.n}", f"#define PDNN_SEED {-1 if runtime_board else int(seed)}",
-           f"#define PDNN_NPAR {len(PARAMETERS)}", f"#define PDNN_MAX_STEPS0 {DEFAULT_MAX_STEPS}", ""]
-    if runtime_board:
-        out += ["#define PDNN_RUNTIME_BOARD 1", ""]
-    # the tables only in model.c (which defines PDNN_MODEL_TABLES): the API layers need the
-    # sizes alone, and parsing megabytes of tables twice doubles the compile time at large k
-    out += ["#ifdef PDNN_MODEL_TABLES"]
-    out.append(c_array("unsigned char", "pdnn_maskA", real.maskA.astype(int)))
-    out.append(c_array("unsigned char", "pdnn_maskB", real.maskB.astype(int)))
-    out.append(c_array("unsigned char", "pdnn_hasMd", real.hasMd.astype(int)))
-    out.append(c_array("unsigned char", "pdnn_hasMTe", real.hasMTe.astype(int)))
-    out.append(f"/* summer input counts, rows {', '.join(SUMMER_ROLES)} (noise gain = 1 + count) */")
-    out.append(c_array("double", "pdnn_n_inputs", real.n_inputs))
-    if not runtime_board:
-        out.append("/* unit draws xi in [-1, 1] of instance 0 (realization.realize, same order) */")
-        for name in XI_ORDER:
-            out.append(c_array("double", f"pdnn_xi_{name}", real.xi[name][0]))
-        out.append("/* start values: the LVI's M, p, lo, hi (|x| >= 1e30: infinite) and the spec */")
-        out.append(c_array("double", "pdnn_M0", lvi.M))
-        out.append(c_array("double", "pdnn_p0", lvi.p))
-        out.append(c_array("double", "pdnn_lo0", lvi.lo))
-        out.append(c_array("double", "pdnn_hi0", lvi.hi))
-    out.append(c_array("double", "pdnn_par0", parameter_values(spec, kappa, tol)))
-    out.append("#endif /* PDNN_MODEL_TABLES */")
-    out.append("#endif")
-    return "\n".join(out) + "\n"
+    real = board.real
+    u8 = lambda a: np.ascontiguousarray(np.asarray(a).astype(np.uint8))  # noqa: E731
+    return {"k": int(net.k), "n": int(net.n), "maskA": u8(real.maskA), "maskB": u8(real.maskB),
+            "hasMd": u8(real.hasMd), "hasMTe": u8(real.hasMTe),
+            "n_inputs": np.ascontiguousarray(np.asarray(real.n_inputs, dtype=float))}
+
+
+def board_resource(board, tol) -> bytes:
+    """The FMU's board resource (``resources/board.bin``, :mod:`pdnn_circuit.native.formats`)
+    of a lowered board.
+
+    Parameters
+    ----------
+    board : Board — read for the structure (``netlist``: k, n; the realisation's masks and
+        summer input counts), board 0's unit draws ξ, the programmed LVI (``M, p, lo, hi``
+        start values), the spec and κ (parameter start values) and the seed
+    tol : float — start value of the settling-tolerance parameter, problem units
+
+    Returns
+    -------
+    bytes — the file's content (deterministic)
+    """
+    from pdnn_circuit.native.formats import board_bytes
+
+    st = structure_arrays(board)
+    real, lvi = board.real, board.lvi
+    xi = np.concatenate([np.asarray(real.xi[name][0], float).reshape(-1) for name in XI_ORDER])
+    return board_bytes(k=st["k"], n=st["n"], seed=int(board.seed), xi=xi, M0=np.asarray(lvi.M, float),
+                       p0=np.asarray(lvi.p, float), lo0=np.maximum(np.asarray(lvi.lo, float), -BIG),
+                       hi0=np.minimum(np.asarray(lvi.hi, float), BIG),
+                       par0=np.asarray(parameter_values(board.spec, board.kappa, tol), float),
+                       maskA=st["maskA"], maskB=st["maskB"], hasMd=st["hasMd"], hasMTe=st["hasMTe"],
+                       n_inputs=st["n_inputs"])
 
 
 def source(name: str) -> str:

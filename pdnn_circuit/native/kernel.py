@@ -1,11 +1,10 @@
 """The compiled circuit core through ctypes: the FMUs' ``model.c``, without FMI.
 
-The FMUs compile the circuit core (``pdnn_circuit/native/model.c``) with a ``model_data.h``
-that holds one board's unit draws ξ. Here the same ``model.c`` is compiled with a
-``model_data.h`` of the structure only (``PDNN_RUNTIME_BOARD``) and a small C API
-(``native/kernel_api.c``), and the boards' ξ, the parameters and the inputs are passed at
-run time. So one shared library per netlist structure serves every circuit spec, every
-seed and every QP of that structure; it is cached on disk under the content hash of its sources (in the
+The FMUs compile the circuit core (``pdnn_circuit/native/model.c``) and read one board's
+structure and unit draws ξ from their binary resource. Here the same ``model.c`` is compiled
+with a small C API (``native/kernel_api.c``), and the structure (sizes, multiplier masks),
+the boards' ξ, the parameters and the inputs are passed at run time. So one shared library
+serves every netlist structure of a size k, circuit spec, seed and QP; it is cached on disk under the content hash of its sources (in the
 per-user cache folder, see :func:`kernel_cache_dir`; loaded only after its owner,
 permissions and SHA-256 are checked) and built with the
 FMUs' flags (``-O3 -Wall -Wextra -Werror -std=c99``) plus ``-march=native
@@ -45,12 +44,12 @@ from dataclasses import dataclass
 import numpy as np
 
 from pdnn_circuit.native.constants import HEADER_NAME, KERNEL_OUTPUTS, constants_header
-from pdnn_circuit.native.header import CFLAGS, model_data_header, pack_inputs, parameter_values, source
+from pdnn_circuit.native.header import CFLAGS, pack_inputs, parameter_values, source, structure_arrays
 
 __all__ = ["CircuitKernel", "KernelOutputs", "KernelLibrary", "load_kernel", "board_draws", "run_boards",
            "kernel_cache_dir", "user_cache_dir", "UnsafeCache", "CACHE_ENV"]
 
-_SOURCES = ("model.h", "model.c", "kernel_api.c")
+_SOURCES = ("model.h", "stiff.h", "model.c", "stiff.c", "kernel_api.c")
 _NATIVE_FLAGS = ("-march=native", "-ffp-contract=off")
 
 
@@ -239,10 +238,11 @@ class KernelLibrary:
         lib = ctypes.CDLL(path)
         vp, ci, cd, cc = ctypes.c_void_p, ctypes.c_int, ctypes.c_double, ctypes.c_char_p
         ip = ctypes.POINTER(ctypes.c_int)
-        lib.pdnn_k_info.argtypes = [ip, ip, ip, ip]
+        up = ctypes.c_char_p
+        lib.pdnn_k_info.argtypes = [ip, ip, ip]
         lib.pdnn_k_info.restype = ci
         lib.pdnn_k_new.restype = vp
-        lib.pdnn_k_new.argtypes = []
+        lib.pdnn_k_new.argtypes = [ci, ci, up, up, up, up, _DP, cc, ci]
         lib.pdnn_k_free.argtypes = [vp]
         lib.pdnn_k_free.restype = None
         lib.pdnn_k_set_parameters.argtypes = [vp, _DP, ci, cc, ci]
@@ -257,33 +257,51 @@ class KernelLibrary:
         lib.pdnn_k_step.restype = ci
         lib.pdnn_k_outputs.argtypes = [vp, _DP, _DP]
         lib.pdnn_k_outputs.restype = None
-        lib.pdnn_k_batch.argtypes = [_DP, ci, _DP, _DP, ci, ci, cd, _DP, _DP, _DP, ip, cc, ci]
+        lib.pdnn_k_batch.argtypes = [vp, _DP, ci, _DP, _DP, ci, ci, cd, _DP, _DP, _DP, ip, cc, ci]
         lib.pdnn_k_batch.restype = ci
-        kk, nn, nxi, npar = ci(), ci(), ci(), ci()
-        lib.pdnn_k_info(ctypes.byref(kk), ctypes.byref(nn), ctypes.byref(nxi), ctypes.byref(npar))
-        if (kk.value, nn.value) != (k, n):
-            raise RuntimeError(f"{path}: built for k = {kk.value}, n = {nn.value}, expected {k}, {n}")
-        self.lib, self.path, self.k, self.n, self.nxi, self.npar = lib, path, k, n, nxi.value, npar.value
+        a, b, npar = ci(), ci(), ci()
+        lib.pdnn_k_info(ctypes.byref(a), ctypes.byref(b), ctypes.byref(npar))
+        nxi = a.value * k * k + b.value * k
+        self.nxi_coefficients = (a.value, b.value)
+        self.lib, self.path, self.k, self.n, self.nxi, self.npar = lib, path, k, n, nxi, npar.value
+
+    def sized(self, k: int, n: int) -> "KernelLibrary":
+        """This library with the sizes ``k``, ``n`` of a structure (the same shared library)."""
+        if (k, n) == (self.k, self.n):
+            return self
+        out = object.__new__(KernelLibrary)
+        out.__dict__.update(self.__dict__)
+        a, b = self.nxi_coefficients
+        out.k, out.n, out.nxi = k, n, a * k * k + b * k
+        return out
+
+    def new(self, board):
+        """A C kernel handle of the board's structure (free it with ``lib.pdnn_k_free``)."""
+        st = structure_arrays(board)
+        msg = ctypes.create_string_buffer(512)
+        h = self.lib.pdnn_k_new(int(st["k"]), int(st["n"]), st["maskA"].tobytes(), st["maskB"].tobytes(),
+                                st["hasMd"].tobytes(), st["hasMTe"].tobytes(), _ptr(st["n_inputs"]), msg, 512)
+        if not h:
+            raise MemoryError(f"pdnn_k_new: {msg.value.decode(errors='replace')}")
+        return h
 
 
 def load_kernel(board, cc=None) -> KernelLibrary:
-    """The compiled kernel of a board's structure (a lowered
-    :class:`~pdnn_circuit.circuit.board.Board`: its netlist and the realisation's structure
-    tables — any of its boards, any spec: the parameters are set at run time), built on
-    first use and cached on
-    disk (content hash of ``model_data.h``, ``pdnn_constants.h``, the C sources and the
-    flags) and in memory.
+    """The compiled kernel for a board's number of neurons k (a lowered
+    :class:`~pdnn_circuit.circuit.board.Board`; the library serves every structure, board
+    and spec of that k: they are passed at run time, :meth:`KernelLibrary.new`; it is
+    specialised for k, ``-DPDNN_FIXED_K``, so that the compiler knows the loops' trip
+    counts), built on first use and cached on
+    disk (content hash of ``pdnn_constants.h``, the C sources and the flags) and in memory.
 
     The disk cache is :func:`kernel_cache_dir` (checked as described there). A cached
     library is loaded only when it is a regular file of this user, not writable by group
     or others, and its SHA-256 equals the one written beside it (``.so.sha256``) when it
     was built; otherwise it is rebuilt, with a warning."""
     net = board.structure()
-    data_h = model_data_header(board, 1e-6, runtime_board=True)
     sources = {name: source(name) for name in _SOURCES}
-    sources["model_data.h"] = data_h
     sources[HEADER_NAME] = constants_header()
-    flags = _kernel_flags()
+    flags = _kernel_flags() + (f"-DPDNN_FIXED_K={net.k}",)  # a build per size: constant trip counts
     digest = hashlib.sha256(" ".join(flags).encode())
     if _NATIVE_FLAGS[0] in flags:
         digest.update(_cpu_identity().encode())
@@ -292,7 +310,7 @@ def load_kernel(board, cc=None) -> KernelLibrary:
     key = digest.hexdigest()[:24]
     with _LOCK:
         if key in _LIBS:
-            return _LIBS[key]
+            return _LIBS[key].sized(net.k, net.n)
         d = _private_cache_dir()
         so = os.path.join(d, f"pdnn_kernel_{key}.so")
         for _ in range(3):  # a concurrent builder may replace the pair between our write and our check
@@ -303,7 +321,7 @@ def load_kernel(board, cc=None) -> KernelLibrary:
             # the folder is private (checked above), so the checked file is the one dlopen maps
             lib = KernelLibrary(so, net.k, net.n)
             _LIBS[key] = lib
-            return lib
+            return lib.sized(net.k, net.n)
         raise RuntimeError(f"{so}: the compiled kernel failed its content check after rebuilding")
 
 
@@ -325,7 +343,7 @@ def _build(sources: dict, flags: tuple, d: str, so: str, cc=None) -> None:
                 fh.write(text)
         out = os.path.join(tmp, "kernel.so")
         cmd = [exe, *flags, "-I", tmp, "-o", out, os.path.join(tmp, "model.c"),
-               os.path.join(tmp, "kernel_api.c"), "-lm"]
+               os.path.join(tmp, "stiff.c"), os.path.join(tmp, "kernel_api.c"), "-lm"]
         res = subprocess.run(cmd, capture_output=True, text=True)
         if res.returncode != 0 and _NATIVE_FLAGS[0] in flags:  # a compiler without -march=native
             cmd = [c for c in cmd if c not in _NATIVE_FLAGS]
@@ -350,8 +368,8 @@ def _inputs(lvi) -> np.ndarray:
     return pack_inputs(lvi)
 
 
-def _parameters(spec, kappa, tol) -> np.ndarray:
-    return np.ascontiguousarray(parameter_values(spec, kappa, tol), dtype=float)
+def _parameters(spec, kappa, tol, integrator="auto") -> np.ndarray:
+    return np.ascontiguousarray(parameter_values(spec, kappa, tol, integrator), dtype=float)
 
 
 @dataclass
@@ -392,10 +410,16 @@ class CircuitKernel:
         ``lowered.programmed(lvi).lvi`` are another problem's inputs for :meth:`program`,
         ``lowered.unscale`` maps the kernel's ``d`` back. ``tol`` is in the problem's units
         (the kernel's parameter is its equivalent on the programmed state).
+    integrator : {"auto", "explicit", "stiff"} — the ODE integrator (the FMU parameter
+        ``integrator``): ``explicit`` is DOPRI5 (IMEX ARK5(4)8L[2]SA with lags), ``stiff``
+        the L-stable Rosenbrock pair RODAS4 with a dense LU, ``auto`` stiff where the
+        stiffness bound holds explicit steps to stability
+        (:data:`pdnn_circuit.core.ode.STIFF_AUTO_STIFFNESS`) and the board fits
+        (:data:`pdnn_circuit.core.ode.STIFF_MAX_STATES` states, no per-product multiplier lags)
     """
 
     def __init__(self, qp_or_lvi, circuit="ideal", *, seed=0, tol=1e-6, kappa=None, sparse=False, lam=None,
-                 max_steps=1_000_000, board=0, programming="scaled"):
+                 max_steps=1_000_000, board=0, programming="scaled", integrator="auto"):
         from pdnn_circuit.circuit.emulator import prepare
         from pdnn_circuit.circuit.realization import realize
 
@@ -409,12 +433,12 @@ class CircuitKernel:
         self.tol = lowered.quiescence_tol(float(tol))
         self._lib = load_kernel(lowered)
         L = self._lib.lib
-        self._h = L.pdnn_k_new()
-        if not self._h:
-            raise MemoryError("pdnn_k_new: out of memory")
+        self._h = self._lib.new(lowered)
         self._msg = ctypes.create_string_buffer(512)
         self._xi = board_draws(real)[0].copy()
-        self._call(L.pdnn_k_set_parameters, _ptr(_parameters(self.spec, self.kappa, self.tol)), int(max_steps),
+        self.integrator = integrator
+        self._call(L.pdnn_k_set_parameters, _ptr(_parameters(self.spec, self.kappa, self.tol, integrator)),
+                   int(max_steps),
                    error=ValueError)
         L.pdnn_k_set_board(self._h, _ptr(self._xi))
         k = net.k
@@ -480,7 +504,7 @@ class CircuitKernel:
         self.close()
 
 
-def run_boards(board, *, tol=1e-6, t_max=None, max_steps=200_000, threads=None):
+def run_boards(board, *, tol=1e-6, t_max=None, max_steps=200_000, threads=None, integrator="auto"):
     """Run every board of a lowered board batch from ``d = 0`` until quiescent (or ``t_max``).
 
     Parameters
@@ -491,6 +515,7 @@ def run_boards(board, *, tol=1e-6, t_max=None, max_steps=200_000, threads=None):
     t_max : float — circuit-time budget per board, s (default 1e5 λ, as ``solve``)
     max_steps : int — ODE step budget per board
     threads : int — C calls run in parallel (ctypes releases the GIL); default: the CPU count, ≤ 4
+    integrator : {"auto", "explicit", "stiff"} — the ODE integrator (see :class:`CircuitKernel`)
 
     Returns
     -------
@@ -509,7 +534,7 @@ def run_boards(board, *, tol=1e-6, t_max=None, max_steps=200_000, threads=None):
     B, k = board.B, board.k
     t_max = DEFAULT_T_MAX_LAMBDA * spec.lam if t_max is None else float(t_max)
     xi = board_draws(real)
-    par = _parameters(spec, board.kappa, float(tol))
+    par = _parameters(spec, board.kappa, float(tol), integrator)
     inp = _inputs(board.lvi)
     d = np.empty((B, k))
     settle = np.empty(B)
@@ -521,18 +546,23 @@ def run_boards(board, *, tol=1e-6, t_max=None, max_steps=200_000, threads=None):
     msgs = [ctypes.create_string_buffer(512) for _ in range(threads)]
     ip = status.ctypes.data_as(ctypes.POINTER(ctypes.c_int))
 
+    handle = lib.new(board)
+
     def work(i):
         lo, hi = int(bounds[i]), int(bounds[i + 1])
-        r = lib.lib.pdnn_k_batch(_ptr(par), int(max_steps), _ptr(inp), _ptr(xi), lo, hi - lo, t_max * 1.0,
+        r = lib.lib.pdnn_k_batch(handle, _ptr(par), int(max_steps), _ptr(inp), _ptr(xi), lo, hi - lo, t_max * 1.0,
                                  _ptr(d), _ptr(settle), _ptr(steps), ip, msgs[i], 512)
         if r < 0:  # -2: parameters or inputs refused (invalid), -1: out of memory
             raise (ValueError if r == -2 else RuntimeError)(f"pdnn_k_batch: {msgs[i].value.decode(errors='replace')}")
         return r
 
-    if threads == 1:
-        work(0)
-    else:
-        with ThreadPoolExecutor(threads) as ex:
-            list(ex.map(work, range(threads)))
+    try:
+        if threads == 1:
+            work(0)
+        else:
+            with ThreadPoolExecutor(threads) as ex:
+                list(ex.map(work, range(threads)))
+    finally:
+        lib.lib.pdnn_k_free(handle)
     message = next((m.value.decode(errors="replace") for m in msgs if m.value), "")
     return d, settle, steps, status, message

@@ -2,19 +2,22 @@
 
 One source of truth: the FMU is rendered from the same lowered
 :class:`~pdnn_circuit.circuit.board.Board` that :mod:`pdnn_circuit.circuit.emulator` runs
-(:func:`pdnn_circuit.circuit.emulator.prepare`). The generated header ``model_data.h`` holds
-the structure (``k, n``, multiplier masks, which neurons have Σ1/Σ4, summer input
-counts) and the *unit draws* ξ ∈ [−1, 1] of every sampled component; the static C core
+(:func:`pdnn_circuit.circuit.emulator.prepare`). The binary resource ``resources/board.bin``
+(:mod:`pdnn_circuit.native.formats`, read at instantiation) holds the structure (``k, n``,
+multiplier masks, which neurons have Σ1/Σ4, summer input counts), the *unit draws*
+ξ ∈ [−1, 1] of every sampled component and the start values; the static C core
 ``model.c`` computes each component value from ξ and the tolerance parameters exactly
 as :func:`~pdnn_circuit.circuit.realization.realize` does, so tolerances, rails, λ, … are FMU
-parameters (start values: the spec's) while the seed — the board — is fixed.
+parameters (start values: the spec's) while the seed — the board — is fixed. The C
+sources are the same for every board, so the compile time does not grow with k.
 
 Conventions of the FMU (see docs/fmu.md): inputs ``M[i,j]``, ``p[i]``,
 ``lo[i]``, ``hi[i]`` (FMI 3: the arrays ``M``, ``p``, ``lo``, ``hi``) in problem units,
 ``|x| ≥ 1e30`` meaning ±∞ for the thresholds and the ideal (infinite) parameters; outputs
 ``d[i]`` (FMI 3: ``d``), ``residual``, ``settled``, ``settle_time``. Both versions share
-the model core ``model.c``, the rendered ``model_data.h`` and the constants it shares with
-the Python code, ``pdnn_constants.h`` (:mod:`pdnn_circuit.native.constants`); only the thin API layer
+the model core ``model.c``, its board reader ``board.c``, the board resource and the
+constants it shares with the Python code, ``pdnn_constants.h``
+(:mod:`pdnn_circuit.native.constants`); only the thin API layer
 (``fmi2.c`` or ``fmi3.c``), the headers and the package layout differ.
 """
 
@@ -34,15 +37,17 @@ from xml.sax.saxutils import escape
 import numpy as np
 
 from pdnn_circuit._version import __version__
+from pdnn_circuit.core.infinity import render_numbers_c
 from pdnn_circuit.native.constants import FMI_VARIABLES, HEADER_NAME, constants_header
-from pdnn_circuit.native.header import (BIG, CFLAGS, DEFAULT_MAX_STEPS, PARAMETERS, c_number,
-                                        model_data_header, parameter_values, source)
+from pdnn_circuit.native.formats import BOARD_NAME, board_crc
+from pdnn_circuit.native.header import (BIG, CFLAGS, DEFAULT_MAX_STEPS, PARAMETERS, board_resource, c_number,
+                                        parameter_values, source)
 
 __all__ = ["export_fmu", "FmuExport", "PARAMETERS", "variable_names", "BIG"]
 
 FMI_VERSIONS = (2, 3)
-_C_FILES = {2: ("model.c", "fmi2.c"), 3: ("model.c", "fmi3.c")}
-_STATIC_SOURCES = {v: ("model.h",) + files for v, files in _C_FILES.items()}
+_C_FILES = {2: ("model.c", "board.c", "stiff.c", "fmi2.c"), 3: ("model.c", "board.c", "stiff.c", "fmi3.c")}
+_STATIC_SOURCES = {v: ("model.h", "board.h", "stiff.h") + files for v, files in _C_FILES.items()}
 _FMI_HEADERS = {2: ("fmi2Functions.h", "fmi2FunctionTypes.h", "fmi2TypesPlatform.h"),
                 3: ("fmi3Functions.h", "fmi3FunctionTypes.h", "fmi3PlatformTypes.h")}
 BINARY_DIRS = {2: "linux64", 3: "x86_64-linux"}
@@ -176,10 +181,14 @@ def _model_description(k, n, lvi, spec, kappa, tol, seed, guid, ident, sparse) -
             inner += f' start="{c_number(start)}"'
         return f"    <ScalarVariable {attrs}>\n      {inner}/>\n    </ScalarVariable>"
 
-    for i in range(k):
-        for j in range(k):
-            add(real(f"M[{i + 1},{j + 1}]", "input", "continuous", "LVI matrix entry (multiplier weight)",
-                     lvi.M[i, j]))
+    # the k^2 weights: the rows real() would give, built in one pass (160 000 of them at k = 400)
+    starts = iter(render_numbers_c(lvi.M))
+    vr_m = vrs["M[1,1]"]
+    labels = [str(a + 1) for a in range(k)]
+    rows.extend(f'    <ScalarVariable name="M[{a},{b}]" valueReference="{vr_m + ij}" causality="input" '
+                f'variability="continuous" description="LVI matrix entry (multiplier weight)">\n'
+                f'      <Real start="{next(starts)}"/>\n    </ScalarVariable>'
+                for ij, (a, b) in enumerate((a, b) for a in labels for b in labels))
     for i in range(k):
         add(real(f"p[{i + 1}]", "input", "continuous", "LVI vector entry (source)", lvi.p[i]))
     for i in range(k):
@@ -359,13 +368,16 @@ def fmi_headers(version: int = 2) -> dict:
     return out
 
 
-def compile_sources(src_dir, out_so, c_files=_C_FILES[2], cc=None):
-    """Compile the FMU sources into a shared library with ``-Wall -Wextra -Werror``."""
+def compile_sources(src_dir, out_so, c_files=_C_FILES[2], cc=None, k=None):
+    """Compile the FMU sources into a shared library with ``-Wall -Wextra -Werror``; with
+    ``k``, specialised for boards of k neurons (``-DPDNN_FIXED_K=k``: the loops' trip counts
+    known to the compiler; the sources build without it too, for any k)."""
     cc = cc or os.environ.get("CC", "gcc")
     exe = shutil.which(cc)
     if exe is None:
         raise RuntimeError(f"{cc}: C compiler not found (install gcc to export FMUs)")
-    cmd = [exe, *CFLAGS, "-I", str(src_dir), "-o", str(out_so),
+    defines = [f"-DPDNN_FIXED_K={int(k)}"] if k is not None else []
+    cmd = [exe, *CFLAGS, *defines, "-I", str(src_dir), "-o", str(out_so),
            *[os.path.join(src_dir, f) for f in c_files], "-lm"]
     res = subprocess.run(cmd, capture_output=True, text=True)
     if res.returncode != 0:
@@ -426,18 +438,20 @@ def export_fmu(lvi_or_qp, path, *, fmi_version: int = 2, circuit="ideal", seed: 
     board = prepare(lvi_or_qp, circuit, seed=int(seed), sparse=sparse, lam=lam, programming=programming)
     net, spec, lvi, kappa = board.netlist, board.spec, board.lvi, board.kappa
     tol = board.quiescence_tol(tol)  # the FMU's quiescence test is on its programmed state
-    data_h = model_data_header(board, tol)
+    board_bin = board_resource(board, tol)
     sources = {name: _api_source(name) for name in _STATIC_SOURCES[fmi_version]}
-    sources["model_data.h"] = data_h
     sources[HEADER_NAME] = constants_header()
     digest = hashlib.sha256()
     for name in sorted(sources):
         digest.update(name.encode() + b"\0" + sources[name].encode() + b"\0")
+    digest.update(BOARD_NAME.encode() + b"\0" + board_bin + b"\0")
     digest.update(model_identifier.encode())
     guid = "{" + str(uuid.UUID(bytes=digest.digest()[:16], version=4)) + "}"
-    sources["guid.h"] = (f'/* Generated: the content hash of the sources, the FMI {fmi_version} '
-                         f'{"GUID" if fmi_version == 2 else "instantiation token"}. */\n'
-                         f'#define PDNN_GUID "{guid}"\n')
+    crc = board_crc(board_bin)
+    sources["guid.h"] = (f'/* Generated: the content hash of the sources and the board resource, the FMI {fmi_version} '
+                         f'{"GUID" if fmi_version == 2 else "instantiation token"}, and the CRC-32 of the board '
+                         f'resource resources/{BOARD_NAME}. */\n'
+                         f'#define PDNN_GUID "{guid}"\n#define PDNN_BOARD_CRC 0x{crc:08x}u\n')
     sources.update(fmi_headers(fmi_version))
     md = _model_description if fmi_version == 2 else _model_description3
     xml = md(net.k, net.n, lvi, spec, kappa, tol, seed, guid, model_identifier, sparse)
@@ -453,7 +467,7 @@ def export_fmu(lvi_or_qp, path, *, fmi_version: int = 2, circuit="ideal", seed: 
         bin_dir = os.path.join(tmp, "binaries", BINARY_DIRS[fmi_version])
         os.makedirs(bin_dir)
         so = compile_sources(src_dir, os.path.join(bin_dir, model_identifier + ".so"),
-                             c_files=_C_FILES[fmi_version], cc=cc)
+                             c_files=_C_FILES[fmi_version], cc=cc, k=net.k)
         parent = os.path.dirname(os.path.abspath(path))
         os.makedirs(parent, exist_ok=True)
         from pdnn_circuit.core.atomic import atomic_write
@@ -461,6 +475,7 @@ def export_fmu(lvi_or_qp, path, *, fmi_version: int = 2, circuit="ideal", seed: 
         with atomic_write(path, "wb") as fh, zipfile.ZipFile(fh, "w", zipfile.ZIP_DEFLATED) as zf:
             zf.writestr("modelDescription.xml", xml)  # a complete FMU replaces the old one, or nothing does
             zf.write(so, f"binaries/{BINARY_DIRS[fmi_version]}/{model_identifier}.so")
+            zf.writestr(f"resources/{BOARD_NAME}", board_bin)
             for name in sorted(sources):
                 zf.write(os.path.join(src_dir, name), f"sources/{name}")
     return FmuExport(path=path, guid=guid, model_identifier=model_identifier, k=net.k, n=net.n,
