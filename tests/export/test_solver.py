@@ -32,7 +32,10 @@ def test_solve_fmu_equals_the_emulator_on_the_same_board(lane):
     ref = solve(qp, circuit="typical", seed=0)
     for fmu in (exp, exp.path):  # the export's board, or the file alone
         sol = solve_fmu(qp, fmu)
-        assert sol.success and sol.status == "solved", sol.message
+        if fmu is exp:
+            assert sol.success and sol.status == "solved", sol.message
+        else:  # the typical board has rails, and the file alone cannot tell whether a net rests there
+            assert not sol.success and sol.status == "not_settled" and "cannot be checked" in sol.message
         assert np.max(np.abs(sol.x - ref.x)) < 1e-6
         assert sol.settle_time == pytest.approx(ref.settle_time, rel=1e-3)
         assert sol.nit > 0 and sol.extra["convergence_rate"] > 0

@@ -24,6 +24,8 @@ import time
 
 import numpy as np
 
+from pdnn_circuit.core.infinity import BIG
+
 __all__ = ["FMUSolver", "solve_fmu"]
 
 
@@ -49,7 +51,9 @@ class FMUSolver:
         value). With the :class:`~pdnn_circuit.export.fmu.FmuExport`, the export's own board
         programs each problem and a settled run is checked for nets held at the rails
         (status ``"saturated"``); with a path, the problem is equilibrated to the FMU's
-        ``mul_range`` (as the export does) and that check is not made.
+        ``mul_range`` (as the export does) and that check cannot be made, so on a board with
+        finite rails a settled run is not reported ``"solved"`` (status ``"not_settled"``,
+        the message says why).
     tol : float, default 1e-6
         Settling tolerance, problem units. The FMU's ``tol`` parameter (on its programmed
         state, fixed at instantiation) is set from the first problem's programming
@@ -191,12 +195,19 @@ class FMUSolver:
             model = program(board)
             clipped = model.clipped_at_rest(model.initial_state(dt))
             status = "saturated" if clipped else "solved"
+        unchecked = settled and board is None and fmu.real("rail") < BIG  # rails, but no board to check them on
+        if unchecked:
+            status = "not_settled"
         d = dt if T is None else dt * T
         if settled:
             message = f"the FMU settled (its ‖λ ḋ̃‖₂ ≤ tol = {self.fmu_tol:g} on the programmed state) at t/λ = " \
                       f"{settle / self.lam:.6g}"
         else:
             message = f"the FMU did not settle within t_max = {self.t_max:g} s ({self.t_max / self.lam:.3g} λ)"
+        if unchecked:
+            message += ("; but whether a net rests at the rails (rail = "
+                        f"{fmu.real('rail'):g} V) cannot be checked from the .fmu alone: pass the FmuExport "
+                        "that export_fmu returned to have a settled run checked and reported solved")
         if clipped:
             message += f"; {len(clipped)} net(s) held at the rails ({', '.join(clipped[:4])}): not the QP's solution"
         extra = {"convergence_rate": rate, "fmu_tol": self.fmu_tol, "fmu_residual": fmu_res,
