@@ -324,7 +324,7 @@ int main(void)
     fmi2CallbackFunctions cb = {logger, calloc, free, NULL, NULL};
     int i, bad = 0;
     for (i = 0; i < 1000; i++) {
-        fmi2ValueReference vp = VR_P(K), vd = VR_D(K);
+        fmi2ValueReference vp = VR_P(DRIVER_K), vd = VR_D(DRIVER_K);
         fmi2Real v = 0.1 * (i % 7), d = 0.0, nan = NAN;
         fmi2FMUstate st = NULL;
         fmi2Component c = fmi2Instantiate("v", fmi2CoSimulation, PDNN_GUID, RESOURCES, &cb, fmi2False, fmi2False);
@@ -364,7 +364,7 @@ def test_valgrind_1000_cycles(fmu_dir):
     (src / "driver.c").write_text(_DRIVER)
     exe = src / "driver"
     flags = [f for f in CFLAGS if f not in ("-shared", "-fPIC") and not f.startswith("-O")]
-    subprocess.run(["gcc", *flags, "-g", "-O1", f"-DK={res.k}", f'-DRESOURCES="{(src / "resources").as_uri()}"',
+    subprocess.run(["gcc", *flags, "-g", "-O1", f"-DDRIVER_K={res.k}", f'-DRESOURCES="{(src / "resources").as_uri()}"',
                     "-I", str(src / "sources"), "-o", str(exe), str(src / "driver.c"),
                     *[str(src / "sources" / f) for f in ("model.c", "board.c", "stiff.c", "fmi2.c")],
                     "-lm"], check=True, capture_output=True, text=True)

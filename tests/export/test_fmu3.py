@@ -447,7 +447,7 @@ int main(void)
     int i, bad = 0;
     for (i = 0; i < CYCLES; i++) {
         fmi3ValueReference vp = VR3_P, vd = VR3_D;
-        fmi3Float64 p[K], d[K];
+        fmi3Float64 p[DRIVER_K], d[DRIVER_K];
         fmi3Boolean ev, term, early;
         fmi3Float64 last;
         fmi3FMUState st = NULL, st2 = NULL;
@@ -458,9 +458,9 @@ int main(void)
         if (!c) return 2;
         fmi3EnterInitializationMode(c, fmi3False, 0.0, 0.0, fmi3False, 0.0);
         fmi3ExitInitializationMode(c);
-        fmi3GetFloat64(c, &vp, 1, p, K);
+        fmi3GetFloat64(c, &vp, 1, p, DRIVER_K);
         p[0] = 0.1 * (i % 7);
-        if (fmi3SetFloat64(c, &vp, 1, p, K) != fmi3OK) bad++;
+        if (fmi3SetFloat64(c, &vp, 1, p, DRIVER_K) != fmi3OK) bad++;
         if (fmi3DoStep(c, 0.0, 1e-6, fmi3True, &ev, &term, &early, &last) != fmi3OK) bad++;
         fmi3GetFMUState(c, &st);
         if (fmi3DoStep(c, 1e-6, i % 100 == 0 ? 1e-3 : 2e-6, fmi3True, &ev, &term, &early, &last) != fmi3OK) bad++;
@@ -473,10 +473,10 @@ int main(void)
         if (fmi3SetFMUState(c, st2) != fmi3OK) bad++;
         fmi3FreeFMUState(c, &st);
         fmi3FreeFMUState(c, &st2);
-        fmi3GetFloat64(c, &vd, 1, d, K);
+        fmi3GetFloat64(c, &vd, 1, d, DRIVER_K);
         if (i % 10 == 0) {
             p[0] = NAN;
-            if (fmi3SetFloat64(c, &vp, 1, p, K) != fmi3Error) bad++;
+            if (fmi3SetFloat64(c, &vp, 1, p, DRIVER_K) != fmi3Error) bad++;
             fmi3Reset(c);
         }
         fmi3FreeInstance(c);
@@ -505,10 +505,10 @@ def test_valgrind_fmi3_cycles(fmu3_dir):
     (src / "driver.c").write_text(_DRIVER3)
     exe = src / "driver"
     flags = [f for f in CFLAGS if f not in ("-shared", "-fPIC") and not f.startswith("-O")]
-    subprocess.run(["gcc", *flags, "-g", "-O1", "-DCYCLES=200", f"-DK={res.k}",
+    subprocess.run(["gcc", *flags, "-g", "-O1", "-DCYCLES=200", f"-DDRIVER_K={res.k}",
                     f'-DRESOURCES="{src / "resources"}/"', "-I", str(src / "sources"), "-o", str(exe),
                     str(src / "driver.c"), str(src / "sources" / "model.c"), str(src / "sources" / "board.c"),
-                    str(src / "sources" / "fmi3.c"), "-lm"], check=True, capture_output=True, text=True)
+                    str(src / "sources" / "stiff.c"), str(src / "sources" / "fmi3.c"), "-lm"], check=True, capture_output=True, text=True)
     out = subprocess.run([vg, "--error-exitcode=1", "--leak-check=full", "--errors-for-leak-kinds=definite",
                           "-q", str(exe)], capture_output=True, text=True, timeout=600)
     assert out.returncode == 0, out.stderr[-3000:]

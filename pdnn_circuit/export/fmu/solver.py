@@ -106,7 +106,7 @@ class FMUSolver:
         self.k, self.n = int(start["k"]), int(start["n"])
         self.lam = float(start["lambda"])
         mul_range = float(start["mul_range"])
-        self.mul_range = np.inf if mul_range >= 1e30 else mul_range
+        self.mul_range = np.inf if mul_range >= BIG else mul_range
         self.kappa = float(start["kappa"]) if kappa is None else float(kappa)
         self.tol = float(tol)
         self.programming = self.export.board.programming if self.export is not None else programming
