@@ -27,13 +27,8 @@ factorial grid and optional random draws (Monte Carlo)::
 A **cell** is one closed-loop run (:func:`~pdnn_circuit.loop.cosim.run_closed_loop`) of
 the scenario with one grid point and one draw applied. Cells are numbered grid point
 by grid point (the last axis fastest), draw fastest: ``cell = grid_index × n + draw``.
-Random distributions: ``{uniform = [lo, hi]}``, ``{loguniform = [lo, hi]}``,
-``{normal = [mean, std]}``, ``{integers = [lo, hi]}`` (``lo ≤ x < hi``),
-``{choice = [a, b, …]}`` and ``{draw = start}`` (``start + draw``: e.g. one board per
-draw). Draw ``i`` of key ``K`` comes from its own generator
-``default_rng([seed, crc32(K), i])``, so it does not depend on ``n``, on the other keys
-or on the grid: every grid point sees the same draws (common random numbers), and a
-study extended from 100 to 1000 draws keeps its first 100 cells.
+The random distributions, and why draw ``i`` of a key is the same at every grid point, are
+described in :mod:`pdnn_circuit.studies.sweep.draws`.
 
 **Same answers anywhere.** A cell's *specification* is its whole scenario (base,
 overrides, grid point and drawn values, as a TOML mapping) and the package version;
