@@ -7,7 +7,9 @@ times so that a change of the machine's load hits all three alike:
 
 * a plain loop in this process (``run_cell`` one after the other, no Dask);
 * ``run_sweep`` on a LocalCluster of 1 worker process (one thread);
-* ``run_sweep`` on a LocalCluster of 2 worker processes.
+* ``run_sweep`` on a LocalCluster of 2 worker processes;
+* two plain loops at once in two separate processes, half the cells each, no Dask: what
+  two cores of this machine give two independent jobs, the ceiling any engine can reach.
 
 It prints the medians: cells per minute, the speed-up of 2 workers over 1, and the
 overhead of the engine per cell, ``wall(1 worker) / wall(plain loop) − 1``. On a machine
@@ -44,6 +46,25 @@ def _plan(cells: int, duration: float):
     })
 
 
+def _warm(scenario) -> None:
+    from pdnn_circuit.studies.sweep import run_cell
+
+    run_cell(scenario)  # this process's FMU, exported before the timed runs
+
+
+def _plain_share(scenarios) -> float:
+    """Run cells one after the other in this process; the sum of their closed loops' wall time."""
+    from pdnn_circuit.studies.sweep import run_cell
+
+    loops = 0.0
+    for sc in scenarios:
+        row = run_cell(sc)
+        if row["status"] == "error":
+            raise RuntimeError(row["reason"])
+        loops += row["wall_time_s"]
+    return loops
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--cells", type=int, default=24, help="cells per run (even)")
@@ -52,9 +73,13 @@ def main(argv=None) -> int:
     ap.add_argument("--json", metavar="FILE", help="also write the figures as JSON")
     args = ap.parse_args(argv)
 
-    from distributed import Client, LocalCluster
+    import multiprocessing
+    from concurrent.futures import ProcessPoolExecutor
+
+    from distributed import Client
 
     from pdnn_circuit.studies.sweep import run_cell, run_sweep
+    from pdnn_circuit.studies.sweep.engine import local_cluster
 
     plan = _plan(args.cells, args.duration)
     cells = list(plan.cells())
@@ -64,12 +89,16 @@ def main(argv=None) -> int:
     run_cell(warm)  # this process's FMU, exported once
     clusters = {}
     for n in (1, 2):
-        cl = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None)
+        cl = local_cluster(n)  # the cluster the sweep command starts
         c = Client(cl)
         c.run(run_cell, warm)  # every worker exports its FMU before the timed runs
         clusters[n] = (cl, c)
-    times = {"plain": [], 1: [], 2: []}
-    inside = {"plain": [], 1: [], 2: []}  # Σ of the rows' wall_time_s (the closed loops themselves)
+    pair = ProcessPoolExecutor(2, mp_context=multiprocessing.get_context("spawn"), initializer=_warm,
+                               initargs=(warm,))
+    halves = [[c.scenario for c in cells[0::2]], [c.scenario for c in cells[1::2]]]
+    list(pair.map(_plain_share, [halves[0][:1], halves[1][:1]]))  # both processes started and warm
+    times = {"plain": [], 1: [], 2: [], "pair": []}
+    inside = {"plain": [], 1: [], 2: [], "pair": []}  # Σ of the rows' wall_time_s (the closed loops themselves)
     try:
         for r in range(args.repeats):
             t0 = time.perf_counter()
@@ -88,9 +117,14 @@ def main(argv=None) -> int:
                     times[n].append(time.perf_counter() - t0)
                     assert res.computed == len(cells) and not res.errors()
                     inside[n].append(sum(r["wall_time_s"] for r in res.rows))
+            t0 = time.perf_counter()
+            inside["pair"].append(sum(pair.map(_plain_share, halves)))
+            times["pair"].append(time.perf_counter() - t0)
             print(f"repeat {r + 1}: plain {times['plain'][-1]:.2f} s, 1 worker {times[1][-1]:.2f} s, "
-                  f"2 workers {times[2][-1]:.2f} s (load {os.getloadavg()[0]:.1f})", flush=True)
+                  f"2 workers {times[2][-1]:.2f} s, two plain processes {times['pair'][-1]:.2f} s "
+                  f"(load {os.getloadavg()[0]:.1f})", flush=True)
     finally:
+        pair.shutdown()
         for cl, c in clusters.values():
             c.close()
             cl.close()
@@ -102,6 +136,8 @@ def main(argv=None) -> int:
            "median_wall_s": {str(k): v for k, v in med.items()},
            "cells_per_minute": {str(k): v for k, v in per_min.items()},
            "speedup_2_over_1": med[1] / med[2],
+           "speedup_two_plain_processes": med["plain"] / med["pair"],
+           "fraction_of_ceiling": (med[1] / med[2]) / (med["plain"] / med["pair"]),
            "engine_overhead_per_cell": med[1] / med["plain"] - 1.0,
            "plain_s_per_cell": med["plain"] / len(cells),
            "closed_loop_s_per_cell": {str(k): v / len(cells) for k, v in loops.items()},
@@ -112,6 +148,9 @@ def main(argv=None) -> int:
     print(f"cells per minute: plain loop {per_min['plain']:.1f}, 1 worker {per_min[1]:.1f}, "
           f"2 workers {per_min[2]:.1f}")
     print(f"speed-up 2 workers / 1 worker: {out['speedup_2_over_1']:.2f} (target ≥ 1.8 on 2 free cores)")
+    print(f"two plain processes at once, no Dask: speed-up {out['speedup_two_plain_processes']:.2f} over the plain "
+          f"loop (this machine's ceiling for two jobs); the engine reaches "
+          f"{100 * out['fraction_of_ceiling']:.0f} % of it")
     print(f"engine overhead per cell (1 worker vs plain loop): {100 * out['engine_overhead_per_cell']:+.1f} % "
           f"(target ≤ 5 %), plain loop {out['plain_s_per_cell']:.3f} s per cell")
     print(f"closed loops per cell: plain {loops['plain'] / len(cells):.3f} s, 1 worker {loops[1] / len(cells):.3f} s; "

@@ -35,7 +35,7 @@ from pdnn_circuit.studies.sweep.plan import SweepPlan
 from pdnn_circuit.studies.sweep.result import SweepResult, table_row
 from pdnn_circuit.studies.sweep.store import load_cell, store_cell
 
-__all__ = ["run_sweep", "LOST_RESUBMITS"]
+__all__ = ["run_sweep", "local_cluster", "QUIET_CLUSTER", "LOST_RESUBMITS"]
 
 LOST_RESUBMITS = 2
 """Times the engine submits a cell again, alone in its task, after the scheduler gave up on
@@ -147,10 +147,56 @@ def run_sweep(plan: SweepPlan, *, workers: int | None = None, scheduler: str | N
     return res
 
 
+#: Dask settings of the in-process cluster: no statistical profiler, and the event loops'
+#: watchdog tick, memory monitor and system monitor at 200 ms / 1 s / 2 s instead of
+#: 20 ms / 100 ms / 500 ms (see local_cluster).
+QUIET_CLUSTER = {"distributed.worker.profile.enabled": False, "distributed.admin.tick.interval": "200ms",
+                 "distributed.worker.memory.monitor-interval": "1s",
+                 "distributed.admin.system-monitor.interval": "2s"}
+
+
+def local_cluster(workers: int | None = None, *, dashboard: str | None = None):
+    """The in-process ``LocalCluster`` a sweep runs on when given no scheduler.
+
+    Parameters
+    ----------
+    workers : int, optional — worker processes, one thread each (default: the CPU count).
+    dashboard : str, optional — the dashboard's address (``":0"`` any free port; None: none).
+
+    Returns
+    -------
+    distributed.LocalCluster
+
+    Notes
+    -----
+    With Dask's defaults the cluster's own periodic work costs a core's share that the cells
+    need when every core runs a worker: the workers' statistical profiler samples the computing
+    thread's stack every 10 ms under the GIL, and the scheduler's and nannies' event loops (in
+    this process) wake every 20 ms, using 9 % of a core with no task running. Measured on two
+    cores (``python benchmarks/sweep_throughput.py``), two workers ran their closed loops about
+    20 % slower than two plain processes. ``QUIET_CLUSTER`` switches the profiler off and slows
+    the watchdog tick, memory monitor and system monitor (idle cost 2 % of a core). A remote
+    cluster keeps its own configuration; the same settings in its workers' environment are
+    ``DASK_DISTRIBUTED__WORKER__PROFILE__ENABLED=False`` and
+    ``DASK_DISTRIBUTED__ADMIN__TICK__INTERVAL=200ms``.
+    """
+    import logging
+
+    import dask
+    from distributed import LocalCluster
+
+    n = int(workers or os.cpu_count() or 1)
+    if n < 1:
+        raise ValueError(f"workers: must be ≥ 1, got {workers}")
+    with dask.config.set(QUIET_CLUSTER):
+        return LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=dashboard,
+                            silence_logs=logging.ERROR)
+
+
 def _compute(plan, todo, rows, res, *, workers, scheduler, out, progress, chunk, client, on_start):
     from concurrent.futures import CancelledError
 
-    from distributed import Client, KilledWorker, LocalCluster, as_completed
+    from distributed import Client, KilledWorker, as_completed
 
     from pdnn_circuit.studies.loop_montecarlo import error_outcome
 
@@ -164,11 +210,7 @@ def _compute(plan, todo, rows, res, *, workers, scheduler, out, progress, chunk,
                 raise ValueError(f"scheduler: cannot connect to {scheduler} ({exc})") from None
             res.engine = scheduler
         else:
-            import logging
-
-            dash = ":0" if progress and _has_bokeh() else None
-            cluster = LocalCluster(n_workers=int(workers or os.cpu_count() or 1), threads_per_worker=1,
-                                   processes=True, dashboard_address=dash, silence_logs=logging.ERROR)
+            cluster = local_cluster(workers, dashboard=":0" if progress and _has_bokeh() else None)
             client = Client(cluster)
             res.engine = "local"
     else:
