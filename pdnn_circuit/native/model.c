@@ -989,7 +989,7 @@ static int do_step(PdnnModel *m, const PdnnXi *xi, double H, char *msg, int len,
     const double lam = m->par[P_LAMBDA], tol = m->par[P_TOL];
     const double settle_v = tol * m->par[P_KAPPA];
     double T, s = 0.0, rtol, atol;
-    int n, i, st;
+    int n, i, st, rejected = 0;
     long nstep = 0;
 
     if (!m->started || m->inputs_changed) {
@@ -1166,10 +1166,13 @@ static int do_step(PdnnModel *m, const PdnnXi *xi, double H, char *msg, int len,
                 break;
             }
             m->q_last = q;
-            hnew = sw ? pdnn_stiff_hold(sw, hh, hh * pdnn_stiff_grow(err)) : hh * pdnn_step_grow(err);
+            hnew = sw ? pdnn_stiff_hold(sw, hh, hh * (rejected ? fmin(1.0, pdnn_stiff_grow(err)) : pdnn_stiff_grow(err)))
+                      : hh * pdnn_step_grow(err);
+            rejected = 0;
             m->h = truncated ? fmax(m->h, hnew) : hnew;
         } else {
             m->h = hh * (sw ? pdnn_stiff_shrink(err) : pdnn_step_shrink(err));
+            rejected = 1;
             if (m->h < PDNN_H_UNDERFLOW * fmax(1.0, (m->t - m->t_change) / lam + s)) {
                 snprintf(msg, (size_t)len, "step size underflow at t = %.6g s", m->t + s * lam);
                 return PDNN_ERROR;
