@@ -1166,7 +1166,10 @@ static int do_step(PdnnModel *m, const PdnnXi *xi, double H, char *msg, int len,
                 break;
             }
             m->q_last = q;
-            hnew = sw ? pdnn_stiff_hold(sw, hh, hh * (rejected ? fmin(1.0, pdnn_stiff_grow(err)) : pdnn_stiff_grow(err)))
+            /* the stiff step does not grow right after a rejection (next to a limiter's
+             * switching the controller would grow it 5x and be rejected again) */
+            hnew = sw ? pdnn_stiff_hold(sw, hh, hh * (rejected ? fmin(1.0, pdnn_stiff_grow(err))
+                                                               : pdnn_stiff_grow(err)))
                       : hh * pdnn_step_grow(err);
             rejected = 0;
             m->h = truncated ? fmax(m->h, hnew) : hnew;
