@@ -33,16 +33,13 @@ from __future__ import annotations
 import ctypes
 import hashlib
 import os
-import stat
-import sys
-import tempfile
 import threading
-import warnings
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 
 import numpy as np
 
+from pdnn_circuit.native.cache import CACHE_ENV, UnsafeCache, cache_dir, cached_build, user_cache_dir
 from pdnn_circuit.native.constants import HEADER_NAME, KERNEL_OUTPUTS, constants_header
 from pdnn_circuit.native.header import CFLAGS, pack_inputs, parameter_values, source, structure_arrays
 
@@ -79,35 +76,8 @@ _LIBS: dict = {}
 _DP = ctypes.POINTER(ctypes.c_double)
 
 
-CACHE_ENV = "PDNN_CACHE_DIR"
-_POSIX = os.name == "posix"
-_FALLBACK: list = []  # this process's private temporary cache, once one was needed
-
-
-class UnsafeCache(RuntimeError):
-    """A cache folder or file that another user could have written (see :func:`kernel_cache_dir`)."""
-
-
-def user_cache_dir() -> str:
-    """pdnn-circuit's per-user cache folder.
-
-    ``$PDNN_CACHE_DIR`` if set; else the platform's user cache folder:
-    ``$XDG_CACHE_HOME/pdnn-circuit`` (an absolute ``XDG_CACHE_HOME``) or
-    ``~/.cache/pdnn-circuit`` on Linux and other POSIX systems,
-    ``~/Library/Caches/pdnn-circuit`` on macOS, ``%LOCALAPPDATA%\\pdnn-circuit\\Cache`` on
-    Windows.
-    """
-    env = os.environ.get(CACHE_ENV)
-    if env:
-        return os.path.abspath(os.path.expanduser(env))
-    if sys.platform == "win32":
-        base = os.environ.get("LOCALAPPDATA") or os.path.join(os.path.expanduser("~"), "AppData", "Local")
-        return os.path.join(base, "pdnn-circuit", "Cache")
-    if sys.platform == "darwin":
-        return os.path.join(os.path.expanduser("~"), "Library", "Caches", "pdnn-circuit")
-    xdg = os.environ.get("XDG_CACHE_HOME")
-    base = xdg if xdg and os.path.isabs(xdg) else os.path.join(os.path.expanduser("~"), ".cache")
-    return os.path.join(base, "pdnn-circuit")
+KERNEL_CACHE = "kernels"
+"""The cache sub-folder of the compiled kernels (:func:`pdnn_circuit.native.cache.cached_build`)."""
 
 
 def kernel_cache_dir() -> str:
@@ -119,112 +89,7 @@ def kernel_cache_dir() -> str:
     or owned by another user than root; otherwise it warns and uses a private temporary
     folder for the process.
     """
-    return os.path.join(user_cache_dir(), "kernels")
-
-
-def _owner_ok(st) -> bool:
-    return not _POSIX or st.st_uid == os.geteuid()
-
-
-def _check_private_dir(path: str) -> None:
-    """``path`` is a folder of ours that nobody else can write, under folders that nobody
-    else can rearrange; raises :class:`UnsafeCache` naming what is wrong."""
-    st = os.stat(path)
-    if not stat.S_ISDIR(st.st_mode):
-        raise UnsafeCache(f"{path}: not a folder")
-    if not _POSIX:
-        return
-    if st.st_uid != os.geteuid():
-        raise UnsafeCache(f"{path}: owned by uid {st.st_uid}, not by this user (uid {os.geteuid()})")
-    if st.st_mode & 0o022:
-        raise UnsafeCache(f"{path}: writable by group or others (mode {stat.S_IMODE(st.st_mode):04o}; "
-                          f"chmod 700 {path})")
-
-
-def _check_ancestors(path: str) -> None:
-    """No folder above ``path`` lets another user swap what is below it."""
-    if not _POSIX:
-        return
-    a = os.path.dirname(path)
-    while True:
-        st = os.stat(a)
-        if st.st_uid not in (0, os.geteuid()):
-            raise UnsafeCache(f"{a}: owned by uid {st.st_uid}, another user (the cache below it is not private)")
-        if st.st_mode & 0o022 and not st.st_mode & stat.S_ISVTX:
-            raise UnsafeCache(f"{a}: writable by group or others and not sticky (mode "
-                              f"{stat.S_IMODE(st.st_mode):04o}; the cache below it is not private)")
-        up = os.path.dirname(a)
-        if up == a:
-            return
-        a = up
-
-
-def _private_cache_dir() -> str:
-    """:func:`kernel_cache_dir`, created (0700) and checked; else, with a warning, a fresh
-    private temporary folder for this process."""
-    root = user_cache_dir()
-    d = os.path.join(root, "kernels")
-    try:
-        os.makedirs(os.path.dirname(root), exist_ok=True)
-        for p in (root, d):
-            try:
-                os.mkdir(p, 0o700)
-            except FileExistsError:
-                pass
-            _check_private_dir(p)
-        _check_ancestors(root)
-        return d
-    except (UnsafeCache, OSError) as exc:
-        if not _FALLBACK:
-            import atexit
-            import shutil
-
-            tmp = tempfile.mkdtemp(prefix="pdnn-circuit-kernels-")
-            atexit.register(shutil.rmtree, tmp, True)
-            _FALLBACK.append(tmp)
-            warnings.warn(f"kernel cache refused: {exc}; compiling into the private temporary folder {tmp} "
-                          f"for this process instead (fix the folder or set {CACHE_ENV})",
-                          RuntimeWarning, stacklevel=3)
-        return _FALLBACK[0]
-
-
-def _read_private_file(path: str):
-    """The bytes of ``path``, a regular file of this user not writable by group or others
-    and not a symbolic link; None when it does not exist. Raises :class:`UnsafeCache`."""
-    try:
-        fd = os.open(path, os.O_RDONLY | getattr(os, "O_NOFOLLOW", 0) | getattr(os, "O_CLOEXEC", 0))
-    except FileNotFoundError:
-        return None
-    except OSError as exc:  # ELOOP: a symbolic link
-        raise UnsafeCache(f"{path}: cannot be opened safely ({exc.strerror})") from None
-    with os.fdopen(fd, "rb") as fh:
-        st = os.fstat(fh.fileno())
-        if not stat.S_ISREG(st.st_mode):
-            raise UnsafeCache(f"{path}: not a regular file")
-        if not _owner_ok(st):
-            raise UnsafeCache(f"{path}: owned by uid {st.st_uid}, not by this user")
-        if _POSIX and st.st_mode & 0o022:
-            raise UnsafeCache(f"{path}: writable by group or others (mode {stat.S_IMODE(st.st_mode):04o})")
-        return fh.read()
-
-
-def _verified(so: str) -> bool:
-    """Is the cached library ``so`` ours and exactly the one we built (the SHA-256 in its
-    ``.sha256`` sidecar)? False, with a warning when something was there but failed a check."""
-    try:
-        side = _read_private_file(so + ".sha256")
-        data = _read_private_file(so)
-        if data is None:
-            return False
-        if side is None:
-            raise UnsafeCache(f"{so}: no {os.path.basename(so)}.sha256 beside it")
-        expected = side.decode("ascii", "replace").split()[:1]
-        if expected != [hashlib.sha256(data).hexdigest()]:
-            raise UnsafeCache(f"{so}: its SHA-256 does not match {os.path.basename(so)}.sha256")
-        return True
-    except UnsafeCache as exc:
-        warnings.warn(f"compiled kernel not loaded: {exc}; rebuilding it", RuntimeWarning, stacklevel=3)
-        return False
+    return cache_dir(KERNEL_CACHE)
 
 
 def _ptr(a: np.ndarray):
@@ -311,51 +176,35 @@ def load_kernel(board, cc=None) -> KernelLibrary:
     with _LOCK:
         if key in _LIBS:
             return _LIBS[key].sized(net.k, net.n)
-        d = _private_cache_dir()
-        so = os.path.join(d, f"pdnn_kernel_{key}.so")
-        for _ in range(3):  # a concurrent builder may replace the pair between our write and our check
-            if not _verified(so):
-                _build(sources, flags, d, so, cc)
-                if not _verified(so):
-                    continue
-            # the folder is private (checked above), so the checked file is the one dlopen maps
-            lib = KernelLibrary(so, net.k, net.n)
-            _LIBS[key] = lib
-            return lib.sized(net.k, net.n)
-        raise RuntimeError(f"{so}: the compiled kernel failed its content check after rebuilding")
+        so = cached_build(KERNEL_CACHE, f"pdnn_kernel_{key}.so", lambda tmp: _build(sources, flags, tmp, cc), "kernel")
+        # the folder is private (checked by cached_build), so the checked file is the one dlopen maps
+        lib = KernelLibrary(so, net.k, net.n)
+        _LIBS[key] = lib
+        return lib.sized(net.k, net.n)
 
 
-def _build(sources: dict, flags: tuple, d: str, so: str, cc=None) -> None:
-    """Compile the kernel in a private folder inside ``d``, write its SHA-256 to
-    ``so + ".sha256"`` (atomically) and rename the library to ``so``."""
+def _build(sources: dict, flags: tuple, tmp: str, cc=None) -> str:
+    """Compile the kernel in the private folder ``tmp``; the library's path."""
     import shutil
     import subprocess
-
-    from pdnn_circuit.core.atomic import atomic_write
 
     cc = cc or os.environ.get("CC", "gcc")
     exe = shutil.which(cc)
     if exe is None:
         raise RuntimeError(f"{cc}: C compiler not found (install gcc to use the compiled kernel)")
-    with tempfile.TemporaryDirectory(prefix="pdnn_kernel_", dir=d) as tmp:
-        for name, text in sources.items():
-            with open(os.path.join(tmp, name), "w") as fh:
-                fh.write(text)
-        out = os.path.join(tmp, "kernel.so")
-        cmd = [exe, *flags, "-I", tmp, "-o", out, os.path.join(tmp, "model.c"),
-               os.path.join(tmp, "stiff.c"), os.path.join(tmp, "kernel_api.c"), "-lm"]
+    for name, text in sources.items():
+        with open(os.path.join(tmp, name), "w") as fh:
+            fh.write(text)
+    out = os.path.join(tmp, "kernel.so")
+    cmd = [exe, *flags, "-I", tmp, "-o", out, os.path.join(tmp, "model.c"),
+           os.path.join(tmp, "stiff.c"), os.path.join(tmp, "kernel_api.c"), "-lm"]
+    res = subprocess.run(cmd, capture_output=True, text=True)
+    if res.returncode != 0 and _NATIVE_FLAGS[0] in flags:  # a compiler without -march=native
+        cmd = [c for c in cmd if c not in _NATIVE_FLAGS]
         res = subprocess.run(cmd, capture_output=True, text=True)
-        if res.returncode != 0 and _NATIVE_FLAGS[0] in flags:  # a compiler without -march=native
-            cmd = [c for c in cmd if c not in _NATIVE_FLAGS]
-            res = subprocess.run(cmd, capture_output=True, text=True)
-        if res.returncode != 0:
-            raise RuntimeError(f"compiling the kernel failed:\n{' '.join(cmd)}\n{res.stderr}")
-        os.chmod(out, 0o700)
-        with open(out, "rb") as fh:
-            digest = hashlib.sha256(fh.read()).hexdigest()
-        with atomic_write(so + ".sha256", private=True) as fh:
-            fh.write(f"{digest}  {os.path.basename(so)}\n")
-        os.replace(out, so)  # atomic: concurrent builders leave one complete file
+    if res.returncode != 0:
+        raise RuntimeError(f"compiling the kernel failed:\n{' '.join(cmd)}\n{res.stderr}")
+    return out
 
 
 def board_draws(real) -> np.ndarray:

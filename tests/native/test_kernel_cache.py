@@ -21,6 +21,7 @@ import pytest
 
 from helpers import require_tool
 from pdnn_circuit import QP
+from pdnn_circuit.native import cache as native_cache
 from pdnn_circuit.native import kernel
 from pdnn_circuit.circuit.emulator import prepare
 
@@ -68,7 +69,7 @@ def _isolate(mp, tmp):
     mp.setenv("XDG_CACHE_HOME", str(tmp / "xdg"))
     mp.setenv("PDNN_KERNEL_PORTABLE", "1")  # the quickest build
     mp.setattr(kernel, "_LIBS", {})
-    mp.setattr(kernel, "_FALLBACK", [], raising=False)
+    mp.setattr(native_cache, "_FALLBACK", {})
     return root
 
 
@@ -183,11 +184,11 @@ def test_unsafe_cache_folder_is_refused(case, tmp_path, monkeypatch):
     else:
         os.chown(cache, 65534, 65534)
     with pytest.warns(RuntimeWarning, match="kernel cache refused"):
-        d = kernel._private_cache_dir()
+        d = native_cache.private_dir(kernel.KERNEL_CACHE)
     assert not d.startswith(str(cache))
     st = os.stat(d)
     assert st.st_uid == os.geteuid() and st.st_mode & 0o777 == 0o700
-    assert kernel._private_cache_dir() == d  # one private folder per process, one warning
+    assert native_cache.private_dir(kernel.KERNEL_CACHE) == d  # one private folder per process, one warning
 
 
 @pytest.mark.skipif(os.name != "posix", reason="POSIX permissions")
