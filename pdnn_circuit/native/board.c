@@ -8,6 +8,7 @@
 #include <string.h>
 
 #include "board.h"
+#include "build.h"
 
 /* one little-endian unsigned integer of n bytes (n <= sizeof(uint64_t)) at p */
 static uint64_t rd_u(const unsigned char *p, size_t n)
@@ -239,4 +240,28 @@ int pdnn_board_load(PdnnBoard *b, const char *location, int is_uri, uint32_t crc
     free(bytes);
     free(path);
     return st;
+}
+
+int pdnn_token_check(const char *token, uint32_t *crc, char *msg, int len)
+{
+    static const char build[] = PDNN_BUILD_ID; /* 8 hexadecimal digits */
+    size_t i, n = token ? strlen(token) : 0;
+    uint32_t c = 0;
+    int ok = n == 38 && token[0] == '{' && token[37] == '}' && sizeof(build) == 9;
+    for (i = 1; ok && i < 37; i++) {
+        if (i == 9 || i == 14 || i == 19 || i == 24) ok = token[i] == '-';
+        else ok = hexval(token[i]) >= 0 && (token[i] < 'A' || token[i] > 'F');
+    }
+    if (!ok) {
+        snprintf(msg, (size_t)len, "token %s is not one of a pdnn-circuit FMU ({8-4-4-4-12 lowercase hex digits})",
+                 token ? token : "(null)");
+        return PDNN_ERROR;
+    }
+    if (strncmp(token + 10, build, 4) != 0 || strncmp(token + 15, build + 4, 4) != 0) {
+        snprintf(msg, (size_t)len, "token %s does not match this binary (build %s)", token, build);
+        return PDNN_ERROR;
+    }
+    for (i = 1; i < 9; i++) c = (c << 4) | (uint32_t)hexval(token[i]);
+    *crc = c;
+    return PDNN_OK;
 }

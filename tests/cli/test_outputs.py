@@ -201,6 +201,8 @@ def test_interrupted_export_fmu_keeps_previous_fmu(point, gcc, tmp_path, monkeyp
         def boom(*a, **k):
             raise KeyboardInterrupt
         monkeypatch.setattr(export, "compile_sources", boom)
+        # an empty binary cache (outside tmp_path, whose files are checked), so that it compiles
+        monkeypatch.setenv("PDNN_CACHE_DIR", str(tmp_path.parent / f"{tmp_path.name}_cache"))
     else:  # modelDescription.xml is in the zip, the binary is being added
         real = zipfile.ZipFile.write
 

@@ -51,7 +51,7 @@ def test_validate_fmu_reports_no_problems(paper_fmus, circuit):
     with zipfile.ZipFile(res.path) as zf:
         names = set(zf.namelist())
     assert {"modelDescription.xml", "binaries/linux64/PDNNCircuit.so", "sources/model.c", "sources/fmi2.c",
-            "sources/model.h", "sources/board.c", "sources/board.h", "sources/guid.h", "sources/fmi2Functions.h",
+            "sources/model.h", "sources/board.c", "sources/board.h", "sources/build.h", "sources/fmi2Functions.h",
             "resources/board.bin"} <= names
     assert "sources/model_data.h" not in names  # the board is data, not a generated header
 
@@ -315,7 +315,6 @@ _DRIVER = r"""
 #include <stdlib.h>
 #include <math.h>
 #include "fmi2Functions.h"
-#include "guid.h"
 #include "model.h"
 static void logger(fmi2ComponentEnvironment e, fmi2String n, fmi2Status s, fmi2String c, fmi2String m, ...)
 { (void)e; (void)n; (void)s; (void)c; (void)m; }
@@ -327,7 +326,7 @@ int main(void)
         fmi2ValueReference vp = VR_P(DRIVER_K), vd = VR_D(DRIVER_K);
         fmi2Real v = 0.1 * (i % 7), d = 0.0, nan = NAN;
         fmi2FMUstate st = NULL;
-        fmi2Component c = fmi2Instantiate("v", fmi2CoSimulation, PDNN_GUID, RESOURCES, &cb, fmi2False, fmi2False);
+        fmi2Component c = fmi2Instantiate("v", fmi2CoSimulation, DRIVER_TOKEN, RESOURCES, &cb, fmi2False, fmi2False);
         if (!c) return 2;
         fmi2SetupExperiment(c, fmi2False, 0.0, 0.0, fmi2False, 0.0);
         fmi2EnterInitializationMode(c);
@@ -365,6 +364,7 @@ def test_valgrind_1000_cycles(fmu_dir):
     exe = src / "driver"
     flags = [f for f in CFLAGS if f not in ("-shared", "-fPIC") and not f.startswith("-O")]
     subprocess.run(["gcc", *flags, "-g", "-O1", f"-DDRIVER_K={res.k}", f'-DRESOURCES="{(src / "resources").as_uri()}"',
+                    f'-DDRIVER_TOKEN="{res.guid}"',
                     "-I", str(src / "sources"), "-o", str(exe), str(src / "driver.c"),
                     *[str(src / "sources" / f) for f in ("model.c", "board.c", "stiff.c", "fmi2.c")],
                     "-lm"], check=True, capture_output=True, text=True)

@@ -126,7 +126,7 @@ def test_validate_fmu3_reports_no_problems(paper_fmus3, circuit):
         names = set(zf.namelist())
     assert {"modelDescription.xml", "binaries/x86_64-linux/PDNNCircuit.so", "sources/buildDescription.xml",
             "sources/model.c", "sources/fmi3.c", "sources/model.h", "sources/board.c", "resources/board.bin",
-            "sources/guid.h",
+            "sources/build.h",
             "sources/fmi3Functions.h", "sources/fmi3FunctionTypes.h", "sources/fmi3PlatformTypes.h"} <= names
     assert not any(n.startswith("binaries/linux64") or "fmi2" in n for n in names)
     md = read_model_description(res.path)
@@ -151,7 +151,8 @@ def test_board_resource_is_shared_and_token_is_derived_from_content(fmu3_dir, pa
     with zipfile.ZipFile(again.path) as z3, zipfile.ZipFile(v2.path) as z2:
         assert z3.read("resources/board.bin") == z2.read("resources/board.bin")
         assert z3.read("sources/model.c") == z2.read("sources/model.c")
-        assert again.guid.encode() in z3.read("sources/guid.h")
+        build = again.guid[10:14] + again.guid[15:19]  # the token repeats the build's hash (fmu_token)
+        assert f'PDNN_BUILD_ID "{build}"'.encode() in z3.read("sources/build.h")
 
 
 def test_sources_rebuild_from_build_description(fmu3_dir, paper_fmus3, paper_qp):
@@ -438,7 +439,6 @@ _DRIVER3 = r"""
 #include <stdlib.h>
 #include <math.h>
 #include "fmi3Functions.h"
-#include "guid.h"
 #include "model.h"
 static void logger(fmi3InstanceEnvironment e, fmi3Status s, fmi3String c, fmi3String m)
 { (void)e; (void)s; (void)c; (void)m; }
@@ -453,7 +453,7 @@ int main(void)
         fmi3FMUState st = NULL, st2 = NULL;
         size_t size = 0;
         fmi3Byte *buf;
-        fmi3Instance c = fmi3InstantiateCoSimulation("v", PDNN_GUID, RESOURCES, fmi3False, fmi3False, fmi3False, fmi3False,
+        fmi3Instance c = fmi3InstantiateCoSimulation("v", DRIVER_TOKEN, RESOURCES, fmi3False, fmi3False, fmi3False, fmi3False,
                                                      NULL, 0, NULL, logger, NULL);
         if (!c) return 2;
         fmi3EnterInitializationMode(c, fmi3False, 0.0, 0.0, fmi3False, 0.0);
@@ -506,8 +506,8 @@ def test_valgrind_fmi3_cycles(fmu3_dir):
     exe = src / "driver"
     flags = [f for f in CFLAGS if f not in ("-shared", "-fPIC") and not f.startswith("-O")]
     subprocess.run(["gcc", *flags, "-g", "-O1", "-DCYCLES=200", f"-DDRIVER_K={res.k}",
-                    f'-DRESOURCES="{src / "resources"}/"', "-I", str(src / "sources"), "-o", str(exe),
-                    str(src / "driver.c"), str(src / "sources" / "model.c"), str(src / "sources" / "board.c"),
+                    f'-DRESOURCES="{src / "resources"}/"', f'-DDRIVER_TOKEN="{res.guid}"', "-I", str(src / "sources"),
+                    "-o", str(exe), str(src / "driver.c"), str(src / "sources" / "model.c"), str(src / "sources" / "board.c"),
                     str(src / "sources" / "stiff.c"), str(src / "sources" / "fmi3.c"), "-lm"], check=True, capture_output=True, text=True)
     out = subprocess.run([vg, "--error-exitcode=1", "--leak-check=full", "--errors-for-leak-kinds=definite",
                           "-q", str(exe)], capture_output=True, text=True, timeout=600)

@@ -3,6 +3,9 @@
 * The resource round-trips through the Python reader, and the FMU refuses (an error status
   and a logged message at instantiation) a missing, truncated, corrupted, foreign or
   wrong-version resource, FMI 2 and FMI 3.
+* One compiled binary per size serves every board (it is cached, see
+  :data:`pdnn_circuit.export.fmu.writer.FMU_CACHE`): another board's resource is still refused,
+  through the CRC-32 in the FMU's token, and a token of another build or malformed is refused.
 * A large board (k = 138, the paper's MPC at N = 12, N_u = 11) exports, validates in fmpy,
   steps there, and gives the compiled kernel's doubles (slow).
 """
@@ -35,14 +38,19 @@ def small_fmus(tmp_path_factory):
     qp = QP(**QP_SMALL)
     bigger = QP(W=np.eye(3), c=[0.1, -0.2, 0.3], lb=[-1.0] * 3, ub=[1.0] * 3)
     return {"dir": d, 2: export_fmu(qp, d / "r2.fmu", fmi_version=2), 3: export_fmu(qp, d / "r3.fmu", fmi_version=3),
-            "other": export_fmu(bigger, d / "other.fmu", fmi_version=2)}
+            "other": export_fmu(bigger, d / "other.fmu", fmi_version=2),
+            "same size": {v: export_fmu(qp, d / f"t{v}.fmu", fmi_version=v, circuit="typical", seed=3) for v in (2, 3)}}
 
 
 def _instantiate(path, unzip, version):
     """Instantiate the FMU unpacked in ``unzip``; (instance or None, logged messages)."""
     from fmpy import read_model_description
 
-    md = read_model_description(path)
+    return _instantiate_with(read_model_description(path), unzip, version)
+
+
+def _instantiate_with(md, unzip, version):
+    """Instantiate with the GUID / token ``md.guid``; (instance or None, logged messages)."""
     msgs = []
     kw = dict(guid=md.guid, unzipDirectory=str(unzip), modelIdentifier=md.coSimulation.modelIdentifier,
               instanceName="r")
@@ -96,6 +104,8 @@ def test_missing_truncated_corrupt_or_foreign_resource_is_refused(small_fmus, ve
     base = extract(res.path)
     with zipfile.ZipFile(small_fmus["other"].path) as zf:
         foreign = zf.read("resources/board.bin")
+    with zipfile.ZipFile(small_fmus["same size"][version].path) as zf:
+        sibling = zf.read("resources/board.bin")  # the same binary's size and structure, another board
     try:
         good = (pathlib.Path(base) / "resources" / "board.bin").read_bytes()
         s, msgs = _instantiate(res.path, base, version)
@@ -110,10 +120,10 @@ def test_missing_truncated_corrupt_or_foreign_resource_is_refused(small_fmus, ve
         flipped[len(good) // 2] ^= 0x10
         cases = {"missing": None, "empty": b"", "truncated": good[:len(good) // 2], "header only": good[:48],
                  "corrupted": bytes(flipped), "extended": good + b"\0" * 8, "wrong version": bytes(wrong_version),
-                 "foreign": foreign}
+                 "foreign": foreign, "sibling": sibling}
         expect = {"missing": "cannot be opened", "empty": "truncated", "truncated": "truncated",
                   "header only": "truncated", "corrupted": "CRC-32 does not match", "extended": "wrong size",
-                  "wrong version": "not a board resource of this version", "foreign": "not this FMU's"}
+                  "wrong version": "not a board resource of this version", "foreign": "not this FMU's", "sibling": "not this FMU's"}
         for name, blob in cases.items():
             d = tmp_path / name.replace(" ", "_")
             shutil.copytree(base, d)
@@ -128,6 +138,61 @@ def test_missing_truncated_corrupt_or_foreign_resource_is_refused(small_fmus, ve
             assert any("Instantiate" in m for m in msgs), (name, msgs)
     finally:
         shutil.rmtree(base, ignore_errors=True)
+
+
+@pytest.mark.parametrize("version", [2, 3])
+def test_one_cached_binary_serves_every_board_of_a_size(small_fmus, version, tmp_path, monkeypatch):
+    """Two boards of one size (ideal seed 0, typical seed 3) carry the same binary, and a
+    further export takes it from the cache without compiling."""
+    from pdnn_circuit.export.fmu import export_fmu, writer
+
+    so = f"binaries/{writer.BINARY_DIRS[version]}/PDNNCircuit.so"
+    with zipfile.ZipFile(small_fmus[version].path) as a, zipfile.ZipFile(small_fmus["same size"][version].path) as b:
+        assert a.read(so) == b.read(so)
+        assert a.read("resources/board.bin") != b.read("resources/board.bin")
+        assert a.read("sources/build.h") == b.read("sources/build.h")
+
+    def no_compiler(*args, **kw):
+        raise AssertionError("compiled although the binary is cached")
+
+    monkeypatch.setattr(writer, "compile_sources", no_compiler)
+    res = export_fmu(QP(**QP_SMALL), tmp_path / "again.fmu", fmi_version=version, circuit="typical", seed=4)
+    with zipfile.ZipFile(res.path) as zf:
+        assert zf.read(so) == _member(small_fmus[version].path, so)
+    guids = {small_fmus[version].guid, small_fmus["same size"][version].guid, res.guid}
+    assert len(guids) == 3 and len({g[10:19] for g in guids}) == 1  # one build, three FMUs
+
+
+def _member(path, name):
+    with zipfile.ZipFile(path) as zf:
+        return zf.read(name)
+
+
+@pytest.mark.parametrize("version", [2, 3])
+def test_token_of_another_build_or_malformed_is_refused(small_fmus, version):
+    """The binary checks the token the importer passes: its build part must be this build's
+    (``PDNN_BUILD_ID``), and its form that of :func:`~pdnn_circuit.export.fmu.writer.fmu_token`."""
+    from fmpy import extract, read_model_description
+
+    res = small_fmus[version]
+    md = read_model_description(res.path)
+    unzip = extract(res.path)
+    good = res.guid
+    other_build = good[:10] + ("0000" if good[10:14] != "0000" else "1111") + good[14:]
+    try:
+        for token, why in ((other_build, "does not match this binary"), (good.upper(), "is not one of"),
+                           (good[:-1], "is not one of"), ("", "is not one of")):
+            md.guid = token
+            s, msgs = _instantiate_with(md, unzip, version)
+            assert s is None, f"{token!r}: accepted"
+            assert any(why in m for m in msgs), (token, msgs)
+        md.guid = good
+        s, msgs = _instantiate_with(md, unzip, version)
+        assert s is not None, msgs
+        s.freeInstance()
+        s.freeLibrary()
+    finally:
+        shutil.rmtree(unzip, ignore_errors=True)
 
 
 @pytest.mark.slow

@@ -7,7 +7,6 @@
 #include <string.h>
 
 #include "fmi2Functions.h"
-#include "guid.h"
 #include "model.h"
 #include "board.h"
 
@@ -20,6 +19,7 @@ typedef struct {
     fmi2CallbackFunctions cb;
     char name[128];
     int log_all;
+    char token[PDNN_TOKEN_MAX]; /* the GUID / instantiationToken it was instantiated with */
     double start_time;
 } Instance;
 
@@ -100,7 +100,7 @@ static int own_state(const Instance *c, const SavedState *s, char *msg)
         snprintf(msg, MSG_LEN, "NULL FMU state");
         return PDNN_ERROR;
     }
-    return pdnn_state_check_header(s, &c->m, PDNN_GUID, 2, N_STATES, msg, MSG_LEN);
+    return pdnn_state_check_header(s, &c->m, c->token, 2, N_STATES, msg, MSG_LEN);
 }
 
 static void mem_free(Instance *c, void *p)
@@ -132,14 +132,14 @@ fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2Str
     Instance *c;
     const char *name = instanceName ? instanceName : "pdnn";
     char msg[MSG_LEN];
+    uint32_t crc = 0;
     (void)visible;
     if (fmuType != fmi2CoSimulation) {
         log_to(functions, name, fmi2Error, "fmi2Instantiate: only co-simulation is supported");
         return NULL;
     }
-    if (!fmuGUID || strcmp(fmuGUID, PDNN_GUID) != 0) {
-        log_to(functions, name, fmi2Error, "fmi2Instantiate: GUID %s does not match this binary (%s)",
-               fmuGUID ? fmuGUID : "(null)", PDNN_GUID);
+    if (pdnn_token_check(fmuGUID, &crc, msg, MSG_LEN) != PDNN_OK) {
+        log_to(functions, name, fmi2Error, "fmi2Instantiate: GUID: %s", msg);
         return NULL;
     }
     c = (Instance *)((functions && functions->allocateMemory) ? functions->allocateMemory(1, sizeof(Instance))
@@ -152,9 +152,10 @@ fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2Str
     memset(c, 0, sizeof(Instance));
     if (functions) c->cb = *functions;
     snprintf(c->name, sizeof(c->name), "%s", name);
+    snprintf(c->token, sizeof(c->token), "%s", fmuGUID);
     c->log_all = loggingOn ? 1 : 0;
     /* the board (sizes, structure, draws, start values), then the model's arrays on the heap */
-    if (pdnn_board_load(&c->b, fmuResourceLocation, 1, (uint32_t)PDNN_BOARD_CRC, msg, MSG_LEN) != PDNN_OK
+    if (pdnn_board_load(&c->b, fmuResourceLocation, 1, crc, msg, MSG_LEN) != PDNN_OK
         || pdnn_model_init(&c->m, &c->b, msg, MSG_LEN) != PDNN_OK) {
         log_to(functions, name, fmi2Error, "fmi2Instantiate: %s", msg);
         pdnn_board_free(&c->b);
@@ -357,7 +358,7 @@ fmi2Status fmi2GetFMUstate(fmi2Component comp, fmi2FMUstate *FMUstate)
     } else if (own_state(c, s, msg) != PDNN_OK) { /* overwritten only if it is one of ours */
         return refuse(c, "fmi2GetFMUstate", msg);
     }
-    pdnn_state_save(s, &c->m, PDNN_GUID, 2, (int)c->state);
+    pdnn_state_save(s, &c->m, c->token, 2, (int)c->state);
     *FMUstate = s;
     return fmi2OK;
 }
@@ -418,7 +419,7 @@ fmi2Status fmi2DeSerializeFMUstate(fmi2Component comp, const fmi2Byte bytes[], s
     }
     s = (SavedState *)mem_alloc(c, pdnn_state_size(&c->m));
     if (!s) return refuse(c, "fmi2DeSerializeFMUstate", "out of memory");
-    if (pdnn_state_deserialize((const unsigned char *)bytes, size, s, &c->m, PDNN_GUID, 2, N_STATES, msg, MSG_LEN)
+    if (pdnn_state_deserialize((const unsigned char *)bytes, size, s, &c->m, c->token, 2, N_STATES, msg, MSG_LEN)
         != PDNN_OK) {
         mem_free(c, s);
         return refuse(c, "fmi2DeSerializeFMUstate", msg);

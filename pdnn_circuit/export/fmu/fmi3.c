@@ -11,7 +11,6 @@
 #include <string.h>
 
 #include "fmi3Functions.h"
-#include "guid.h"
 #include "model.h"
 #include "board.h"
 
@@ -24,6 +23,7 @@ typedef struct {
     fmi3InstanceEnvironment env;
     fmi3LogMessageCallback logger;
     int log_all;
+    char token[PDNN_TOKEN_MAX]; /* the GUID / instantiationToken it was instantiated with */
 } Instance;
 
 typedef PdnnState SavedState; /* model.h: header (token, sizes), the model's scalars and arrays; serialized
@@ -72,7 +72,7 @@ static int own_state(const Instance *c, const SavedState *s, char *msg)
         snprintf(msg, MSG_LEN, "NULL FMU state");
         return PDNN_ERROR;
     }
-    return pdnn_state_check_header(s, &c->m, PDNN_GUID, 3, N_STATES, msg, MSG_LEN);
+    return pdnn_state_check_header(s, &c->m, c->token, 3, N_STATES, msg, MSG_LEN);
 }
 
 /* ------------------------------------------------------------------ common */
@@ -114,6 +114,7 @@ fmi3Instance fmi3InstantiateCoSimulation(fmi3String instanceName, fmi3String ins
 {
     Instance *c = (Instance *)calloc(1, sizeof(Instance));
     char msg[MSG_LEN];
+    uint32_t crc = 0;
     (void)instanceName; (void)visible; (void)earlyReturnAllowed;
     (void)requiredIntermediateVariables; (void)intermediateUpdate;
     if (!c) {
@@ -125,13 +126,12 @@ fmi3Instance fmi3InstantiateCoSimulation(fmi3String instanceName, fmi3String ins
     c->env = instanceEnvironment;
     c->logger = logMessage;
     c->log_all = 1;
-    if (!instantiationToken || strcmp(instantiationToken, PDNN_GUID) != 0) {
-        logmsg(c, fmi3Error, "logStatusError",
-               "fmi3InstantiateCoSimulation: instantiationToken %s does not match this binary (%s)",
-               instantiationToken ? instantiationToken : "(null)", PDNN_GUID);
+    if (pdnn_token_check(instantiationToken, &crc, msg, MSG_LEN) != PDNN_OK) {
+        logmsg(c, fmi3Error, "logStatusError", "fmi3InstantiateCoSimulation: instantiationToken: %s", msg);
         free(c);
         return NULL;
     }
+    snprintf(c->token, sizeof(c->token), "%s", instantiationToken);
     if (eventModeUsed) {
         logmsg(c, fmi3Error, "logStatusError",
                "fmi3InstantiateCoSimulation: event mode is not supported (hasEventMode=false)");
@@ -145,7 +145,7 @@ fmi3Instance fmi3InstantiateCoSimulation(fmi3String instanceName, fmi3String ins
         return NULL;
     }
     /* the board (sizes, structure, draws, start values), then the model's arrays on the heap */
-    if (pdnn_board_load(&c->b, resourcePath, 0, (uint32_t)PDNN_BOARD_CRC, msg, MSG_LEN) != PDNN_OK
+    if (pdnn_board_load(&c->b, resourcePath, 0, crc, msg, MSG_LEN) != PDNN_OK
         || pdnn_model_init(&c->m, &c->b, msg, MSG_LEN) != PDNN_OK) {
         logmsg(c, fmi3Error, "logStatusError", "fmi3InstantiateCoSimulation: %s", msg);
         pdnn_board_free(&c->b);
@@ -496,7 +496,7 @@ fmi3Status fmi3GetFMUState(fmi3Instance instance, fmi3FMUState *FMUState)
     } else if (own_state(c, s, msg) != PDNN_OK) { /* overwritten only if it is one of ours */
         return refuse(c, "fmi3GetFMUState", msg);
     }
-    pdnn_state_save(s, &c->m, PDNN_GUID, 3, (int)c->state);
+    pdnn_state_save(s, &c->m, c->token, 3, (int)c->state);
     *FMUState = s;
     return fmi3OK;
 }
@@ -559,7 +559,7 @@ fmi3Status fmi3DeserializeFMUState(fmi3Instance instance, const fmi3Byte seriali
     }
     s = (SavedState *)calloc(1, pdnn_state_size(&c->m));
     if (!s) return refuse(c, "fmi3DeserializeFMUState", "out of memory");
-    if (pdnn_state_deserialize((const unsigned char *)serializedState, size, s, &c->m, PDNN_GUID, 3, N_STATES, msg,
+    if (pdnn_state_deserialize((const unsigned char *)serializedState, size, s, &c->m, c->token, 3, N_STATES, msg,
                                MSG_LEN) != PDNN_OK) {
         free(s);
         return refuse(c, "fmi3DeserializeFMUState", msg);

@@ -27,8 +27,6 @@ import hashlib
 import os
 import shutil
 import subprocess
-import tempfile
-import uuid
 import zipfile
 from dataclasses import dataclass
 from importlib import resources
@@ -38,18 +36,24 @@ import numpy as np
 
 from pdnn_circuit._version import __version__
 from pdnn_circuit.core.infinity import render_numbers_c
+from pdnn_circuit.native.cache import cached_build
 from pdnn_circuit.native.constants import FMI_VARIABLES, HEADER_NAME, constants_header
 from pdnn_circuit.native.formats import BOARD_NAME, board_crc
 from pdnn_circuit.native.header import (BIG, CFLAGS, DEFAULT_MAX_STEPS, PARAMETERS, board_resource, c_number,
                                         parameter_values, source)
 
-__all__ = ["export_fmu", "FmuExport", "PARAMETERS", "variable_names", "BIG"]
+__all__ = ["export_fmu", "FmuExport", "PARAMETERS", "variable_names", "BIG", "fmu_token", "FMU_CACHE"]
 
 FMI_VERSIONS = (2, 3)
 _C_FILES = {2: ("model.c", "board.c", "stiff.c", "fmi2.c"), 3: ("model.c", "board.c", "stiff.c", "fmi3.c")}
 _STATIC_SOURCES = {v: ("model.h", "board.h", "stiff.h") + files for v, files in _C_FILES.items()}
 _FMI_HEADERS = {2: ("fmi2Functions.h", "fmi2FunctionTypes.h", "fmi2TypesPlatform.h"),
                 3: ("fmi3Functions.h", "fmi3FunctionTypes.h", "fmi3PlatformTypes.h")}
+BUILD_HEADER = "build.h"
+"""The generated header with the build's content hash ``PDNN_BUILD_ID`` (see :func:`fmu_token`)."""
+FMU_CACHE = "fmu-binaries"
+"""The cache sub-folder of compiled FMU binaries (:func:`pdnn_circuit.native.cache.cached_build`):
+one per FMI version, size k, model identifier, sources, flags and compiler."""
 BINARY_DIRS = {2: "linux64", 3: "x86_64-linux"}
 """``binaries/<dir>`` of the compiled shared library, by FMI version."""
 
@@ -368,14 +372,44 @@ def fmi_headers(version: int = 2) -> dict:
     return out
 
 
-def compile_sources(src_dir, out_so, c_files=_C_FILES[2], cc=None, k=None):
-    """Compile the FMU sources into a shared library with ``-Wall -Wextra -Werror``; with
-    ``k``, specialised for boards of k neurons (``-DPDNN_FIXED_K=k``: the loops' trip counts
-    known to the compiler; the sources build without it too, for any k)."""
+def _compiler(cc=None) -> str:
+    """The C compiler's path: ``cc``, else ``$CC``, else ``gcc``; RuntimeError when not found."""
     cc = cc or os.environ.get("CC", "gcc")
     exe = shutil.which(cc)
     if exe is None:
         raise RuntimeError(f"{cc}: C compiler not found (install gcc to export FMUs)")
+    return exe
+
+
+def _compiler_identity(exe: str) -> str:
+    """What a cached binary depends on of the compiler: its path and ``--version`` banner."""
+    try:
+        res = subprocess.run([exe, "--version"], capture_output=True, text=True, timeout=30)
+        return exe + "\n" + res.stdout
+    except (OSError, subprocess.SubprocessError) as exc:
+        raise RuntimeError(f"{exe}: the C compiler does not run ({exc})") from None
+
+
+def fmu_token(build_key: str, board_bin: bytes, model_identifier: str) -> str:
+    """An FMU's GUID (FMI 2) / instantiationToken (FMI 3), ``{CCCCCCCC-BBBB-BBBB-HHHH-HHHHHHHHHHHH}``.
+
+    ``C``: the CRC-32 of the board resource, ``B``: the first 8 hexadecimal digits of the
+    build's content hash ``build_key`` (the binary's ``PDNN_BUILD_ID``), ``H``: 64 bits of the
+    content hash of build, board and model identifier. The binary checks ``B`` against its own
+    and refuses a board resource whose CRC-32 is not ``C`` (``pdnn_token_check`` in ``board.c``),
+    so that the one cached binary of a size serves every board and still refuses another FMU's.
+    """
+    crc = board_crc(board_bin)
+    h = hashlib.sha256(build_key.encode() + b"\0" + board_bin + b"\0" + model_identifier.encode()).hexdigest()
+    b = build_key[:8]
+    return "{" + f"{crc:08x}-{b[:4]}-{b[4:]}-{h[:4]}-{h[4:16]}" + "}"
+
+
+def compile_sources(src_dir, out_so, c_files=_C_FILES[2], cc=None, k=None):
+    """Compile the FMU sources into a shared library with ``-Wall -Wextra -Werror``; with
+    ``k``, specialised for boards of k neurons (``-DPDNN_FIXED_K=k``: the loops' trip counts
+    known to the compiler; the sources build without it too, for any k)."""
+    exe = _compiler(cc)
     defines = [f"-DPDNN_FIXED_K={int(k)}"] if k is not None else []
     cmd = [exe, *CFLAGS, *defines, "-I", str(src_dir), "-o", str(out_so),
            *[os.path.join(src_dir, f) for f in c_files], "-lm"]
@@ -441,43 +475,44 @@ def export_fmu(lvi_or_qp, path, *, fmi_version: int = 2, circuit="ideal", seed: 
     board_bin = board_resource(board, tol)
     sources = {name: _api_source(name) for name in _STATIC_SOURCES[fmi_version]}
     sources[HEADER_NAME] = constants_header()
-    digest = hashlib.sha256()
-    for name in sorted(sources):
-        digest.update(name.encode() + b"\0" + sources[name].encode() + b"\0")
-    digest.update(BOARD_NAME.encode() + b"\0" + board_bin + b"\0")
-    digest.update(model_identifier.encode())
-    guid = "{" + str(uuid.UUID(bytes=digest.digest()[:16], version=4)) + "}"
-    crc = board_crc(board_bin)
-    sources["guid.h"] = (f'/* Generated: the content hash of the sources and the board resource, the FMI {fmi_version} '
-                         f'{"GUID" if fmi_version == 2 else "instantiation token"}, and the CRC-32 of the board '
-                         f'resource resources/{BOARD_NAME}. */\n'
-                         f'#define PDNN_GUID "{guid}"\n#define PDNN_BOARD_CRC 0x{crc:08x}u\n')
     sources.update(fmi_headers(fmi_version))
+    exe = _compiler(cc)
+    defines = (f"-DPDNN_FIXED_K={int(net.k)}",)
+    build = hashlib.sha256()  # everything the binary is built from, nothing of the board
+    for name in sorted(sources):
+        build.update(name.encode() + b"\0" + sources[name].encode() + b"\0")
+    for part in (*CFLAGS, *defines, *_C_FILES[fmi_version], model_identifier, _compiler_identity(exe)):
+        build.update(part.encode() + b"\0")
+    build_key = build.hexdigest()
+    sources[BUILD_HEADER] = (f"/* Generated: the content hash of the FMU's sources and build flags, which its token "
+                             f"(GUID) repeats; one binary serves every board of its size. */\n"
+                             f'#define PDNN_BUILD_ID "{build_key[:8]}"\n')
+    guid = fmu_token(build_key, board_bin, model_identifier)
     md = _model_description if fmi_version == 2 else _model_description3
     xml = md(net.k, net.n, lvi, spec, kappa, tol, seed, guid, model_identifier, sparse)
     if fmi_version == 3:
         sources["buildDescription.xml"] = _build_description(model_identifier)
     path = os.fspath(path)
-    with tempfile.TemporaryDirectory(prefix="pdnn_fmu_") as tmp:
-        src_dir = os.path.join(tmp, "sources")
-        os.makedirs(src_dir)
-        for name, text in sources.items():
-            with open(os.path.join(src_dir, name), "w") as fh:
-                fh.write(text)
-        bin_dir = os.path.join(tmp, "binaries", BINARY_DIRS[fmi_version])
-        os.makedirs(bin_dir)
-        so = compile_sources(src_dir, os.path.join(bin_dir, model_identifier + ".so"),
-                             c_files=_C_FILES[fmi_version], cc=cc, k=net.k)
-        parent = os.path.dirname(os.path.abspath(path))
-        os.makedirs(parent, exist_ok=True)
-        from pdnn_circuit.core.atomic import atomic_write
+    c_files = _C_FILES[fmi_version]
 
-        with atomic_write(path, "wb") as fh, zipfile.ZipFile(fh, "w", zipfile.ZIP_DEFLATED) as zf:
-            zf.writestr("modelDescription.xml", xml)  # a complete FMU replaces the old one, or nothing does
-            zf.write(so, f"binaries/{BINARY_DIRS[fmi_version]}/{model_identifier}.so")
-            zf.writestr(f"resources/{BOARD_NAME}", board_bin)
-            for name in sorted(sources):
-                zf.write(os.path.join(src_dir, name), f"sources/{name}")
+    def compile_into(tmp):
+        for name, text in sources.items():
+            with open(os.path.join(tmp, name), "w") as fh:
+                fh.write(text)
+        return compile_sources(tmp, os.path.join(tmp, model_identifier + ".so"), c_files=c_files, cc=exe, k=net.k)
+
+    so = cached_build(FMU_CACHE, f"{model_identifier}_fmi{fmi_version}_k{net.k}_{build_key[:24]}.so", compile_into,
+                      "FMU binary")
+    parent = os.path.dirname(os.path.abspath(path))
+    os.makedirs(parent, exist_ok=True)
+    from pdnn_circuit.core.atomic import atomic_write
+
+    with atomic_write(path, "wb") as fh, zipfile.ZipFile(fh, "w", zipfile.ZIP_DEFLATED) as zf:
+        zf.writestr("modelDescription.xml", xml)  # a complete FMU replaces the old one, or nothing does
+        zf.write(so, f"binaries/{BINARY_DIRS[fmi_version]}/{model_identifier}.so")
+        zf.writestr(f"resources/{BOARD_NAME}", board_bin)
+        for name in sorted(sources):
+            zf.writestr(f"sources/{name}", sources[name])
     return FmuExport(path=path, guid=guid, model_identifier=model_identifier, k=net.k, n=net.n,
                      kappa=float(kappa), spec=spec, seed=int(seed), sparse=bool(sparse),
                      fmi_version=int(fmi_version), board=board)
