@@ -76,6 +76,7 @@ def _kernel_flags() -> tuple:
     return tuple(CFLAGS) + _NATIVE_FLAGS
 _LOCK = threading.Lock()
 _LIBS: dict = {}
+_KEYS: dict = {}  # compiler flags -> cache key of the library built with them
 _DP = ctypes.POINTER(ctypes.c_double)
 
 
@@ -259,6 +260,12 @@ class KernelLibrary:
         lib.pdnn_k_outputs.restype = None
         lib.pdnn_k_batch.argtypes = [vp, _DP, ci, _DP, _DP, ci, ci, cd, _DP, _DP, _DP, ip, cc, ci]
         lib.pdnn_k_batch.restype = ci
+        lib.pdnn_k_start.argtypes = [vp, _DP, cc, ci]
+        lib.pdnn_k_start.restype = ci
+        lib.pdnn_k_advance.argtypes = [vp, cd, ci, ci, _DP, cc, ci]
+        lib.pdnn_k_advance.restype = ci
+        lib.pdnn_k_state.argtypes = [vp, _DP, _DP]
+        lib.pdnn_k_state.restype = None
         a, b, npar = ci(), ci(), ci()
         lib.pdnn_k_info(ctypes.byref(a), ctypes.byref(b), ctypes.byref(npar))
         nxi = a.value * k * k + b.value * k
@@ -299,9 +306,13 @@ def load_kernel(board, cc=None) -> KernelLibrary:
     or others, and its SHA-256 equals the one written beside it (``.so.sha256``) when it
     was built; otherwise it is rebuilt, with a warning."""
     net = board.structure()
+    flags = _kernel_flags() + (f"-DPDNN_FIXED_K={net.k}",)  # a build per size: constant trip counts
+    with _LOCK:  # the sources do not change while the process runs: hash them once per flags
+        key = _KEYS.get(flags)
+        if key is not None and key in _LIBS:
+            return _LIBS[key].sized(net.k, net.n)
     sources = {name: source(name) for name in _SOURCES}
     sources[HEADER_NAME] = constants_header()
-    flags = _kernel_flags() + (f"-DPDNN_FIXED_K={net.k}",)  # a build per size: constant trip counts
     digest = hashlib.sha256(" ".join(flags).encode())
     if _NATIVE_FLAGS[0] in flags:
         digest.update(_cpu_identity().encode())
@@ -309,6 +320,7 @@ def load_kernel(board, cc=None) -> KernelLibrary:
         digest.update(name.encode() + b"\0" + sources[name].encode() + b"\0")
     key = digest.hexdigest()[:24]
     with _LOCK:
+        _KEYS[flags] = key
         if key in _LIBS:
             return _LIBS[key].sized(net.k, net.n)
         d = _private_cache_dir()

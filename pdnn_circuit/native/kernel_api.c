@@ -106,6 +106,38 @@ int pdnn_k_step(void *hv, double H, char *msg, int len)
     return pdnn_do_step_board(&h->m, &h->xi, H, msg, len);
 }
 
+/* Engine calls (pdnn_circuit.native.engine): start a transient on the board set by
+ * pdnn_k_set_board from y0 (pdnn_k_info's layout, ns states; NULL: d = 0, lags at rest) ... */
+int pdnn_k_start(void *hv, const double *y0, char *msg, int len)
+{
+    Kernel *h = (Kernel *)hv;
+    return pdnn_start(&h->m, &h->xi, y0, msg, len);
+}
+
+/* ... advance it H seconds (flags: PDNN_ADVANCE_RUN_ON to run on through quiescence) with a
+ * step budget of max_steps for this call; *t_state: the time of the state afterwards ... */
+int pdnn_k_advance(void *hv, double H, int flags, int max_steps, double *t_state, char *msg, int len)
+{
+    Kernel *h = (Kernel *)hv;
+    h->m.max_steps = max_steps;
+    return pdnn_advance(&h->m, &h->xi, H, flags, t_state, msg, len);
+}
+
+/* ... and read it: y (ns states, volts) and out[0..5] = ns, quiescence ||lambda dd/dt||_2 at
+ * the state (V), accepted steps of the transient, step attempts since creation, settled,
+ * settle time (s, since the start; NaN when not settled) */
+void pdnn_k_state(const void *hv, double *y, double *out)
+{
+    const Kernel *h = (const Kernel *)hv;
+    if (y) memcpy(y, h->m.y, sizeof(double) * (size_t)h->m.ns);
+    out[0] = (double)h->m.ns;
+    out[1] = h->m.q_last;
+    out[2] = (double)(h->m.rate_count - 1);
+    out[3] = (double)h->m.steps;
+    out[4] = h->m.settled ? 1.0 : 0.0;
+    out[5] = h->m.settled ? h->m.settle_time : NAN;
+}
+
 /* d (k, problem units) and out (PDNN_KOUT_COUNT): residual, settle_time, settled,
  * convergence_rate, steps, t (pdnn_constants.h, pdnn_circuit.native.constants.KERNEL_OUTPUTS) */
 void pdnn_k_outputs(const void *hv, double *d, double *out)

@@ -971,18 +971,64 @@ static int use_stiff(const PdnnModel *m)
     return m->stiff > PDNN_STIFF_AUTO_STIFFNESS && pdnn_stiff_fits(m);
 }
 
-static int do_step(PdnnModel *m, const PdnnXi *xi, double H, char *msg, int len, PdnnStiff **swp);
+static int do_step(PdnnModel *m, const PdnnXi *xi, double H, int flags, double *t_state, char *msg, int len,
+                   PdnnStiff **swp);
 
 int pdnn_do_step_board(PdnnModel *m, const PdnnXi *xi, double H, char *msg, int len)
 {
+    return pdnn_advance(m, xi, H, 0, NULL, msg, len);
+}
+
+int pdnn_advance(PdnnModel *m, const PdnnXi *xi, double H, int flags, double *t_state, char *msg, int len)
+{
     PdnnStiff *sw = NULL;
-    int r = do_step(m, xi, H, msg, len, &sw);
+    int r = do_step(m, xi, H, flags, t_state, msg, len, &sw);
     pdnn_stiff_free(sw);
     return r;
 }
 
-/* pdnn_do_step_board; *swp: the stiff integrator's work arrays, allocated here when it runs */
-static int do_step(PdnnModel *m, const PdnnXi *xi, double H, char *msg, int len, PdnnStiff **swp)
+/* a fresh transient at the present state: settle bookkeeping, step proposal, rate record */
+static void restart(PdnnModel *m)
+{
+    const double settle_v = m->par[P_TOL] * m->par[P_KAPPA];
+    double q0;
+    m->settled = 0;
+    m->settle_time = 0.0;
+    m->t_change = m->t;
+    m->h = 0.0;
+    rhs(m, m->y, m->f);
+    q0 = quiet(m, m->f);
+    m->rate_n = 0;
+    m->rate_count = 0;
+    m->rate_stride = 1;
+    m->rate_qmax = 0.0;
+    rate_record(m, 0.0, q0);
+    m->q_last = q0;
+    if (q0 <= settle_v) m->settled = 1; /* quiescent at the start */
+}
+
+int pdnn_start(PdnnModel *m, const PdnnXi *xi, const double *y0, char *msg, int len)
+{
+    if (program(m, xi, msg, len) != PDNN_OK) return PDNN_ERROR;
+    initial_state(m);
+    if (y0) {
+        int i;
+        memcpy(m->y, y0, sizeof(double) * (size_t)m->ns);
+        for (i = 0; i < m->ns; i++)
+            if (!isfinite(m->y[i])) {
+                snprintf(msg, (size_t)len, "y0[%d]: not finite", i);
+                return PDNN_ERROR;
+            }
+    }
+    m->started = 1;
+    m->inputs_changed = 0;
+    restart(m);
+    return PDNN_OK;
+}
+
+/* pdnn_advance; *swp: the stiff integrator's work arrays, allocated here when it runs */
+static int do_step(PdnnModel *m, const PdnnXi *xi, double H, int flags, double *t_state, char *msg, int len,
+                   PdnnStiff **swp)
 {
     K_LOCAL;
     PdnnStiff *sw = NULL;
@@ -992,27 +1038,16 @@ static int do_step(PdnnModel *m, const PdnnXi *xi, double H, char *msg, int len,
     int n, i, st;
     long nstep = 0;
 
+    const int run_on = flags & PDNN_ADVANCE_RUN_ON;
+    if (t_state) *t_state = m->t;
     if (!m->started || m->inputs_changed) {
-        double q0;
         if (program(m, xi, msg, len) != PDNN_OK) return PDNN_ERROR;
         if (!m->started) initial_state(m);
         m->started = 1;
         m->inputs_changed = 0;
-        m->settled = 0;
-        m->settle_time = 0.0;
-        m->t_change = m->t;
-        m->h = 0.0;
-        rhs(m, m->y, m->f);
-        q0 = quiet(m, m->f);
-        m->rate_n = 0;
-        m->rate_count = 0;
-        m->rate_stride = 1;
-        m->rate_qmax = 0.0;
-        rate_record(m, 0.0, q0);
-        m->q_last = q0;
-        if (q0 <= settle_v) m->settled = 1; /* quiescent at the start */
+        restart(m);
     }
-    if (m->settled || H <= 0) { /* fast-forward: the circuit is at rest */
+    if ((m->settled && !run_on) || H <= 0) { /* fast-forward: the circuit is at rest */
         m->t += H;
         return PDNN_OK;
     }
@@ -1051,6 +1086,7 @@ static int do_step(PdnnModel *m, const PdnnXi *xi, double H, char *msg, int len,
         double hh = fmin(m->h, T - s), err = 0.0;
         int truncated = hh < m->h;
         if (++nstep > m->max_steps) {
+            if (t_state) *t_state = m->t + s * lam;
             snprintf(msg, (size_t)len, "not settled: step budget max_steps = %d of one doStep spent at t = %.6g s "
                      "(use smaller communication steps or a larger max_steps)", m->max_steps, m->t + s * lam);
             return PDNN_ERROR;
@@ -1154,16 +1190,20 @@ static int do_step(PdnnModel *m, const PdnnXi *xi, double H, char *msg, int len,
             if (sw) pdnn_stiff_moved(sw);
             for (i = 0; i < n; i++)
                 if (!isfinite(m->y[i]) || fabs(m->y[i]) > PDNN_DIVERGE_AT) {
+                    if (t_state) *t_state = m->t + s * lam;
                     snprintf(msg, (size_t)len, "the circuit state diverged at t = %.6g s", m->t + s * lam);
                     return PDNN_ERROR;
                 }
             q = quiet(m, m->f);
             rate_record(m, m->t + s * lam - m->t_change, q);
-            if (q <= settle_v) {
+            if (q <= settle_v && !m->settled) {
                 m->settled = 1;
                 m->settle_time = m->t + (s - hh * (1.0 - log_fraction(m->q_last, q, settle_v))) * lam - m->t_change;
-                m->q_last = q;
-                break;
+                if (!run_on) {
+                    m->q_last = q;
+                    if (t_state) *t_state = m->t + s * lam;
+                    break;
+                }
             }
             m->q_last = q;
             hnew = sw ? pdnn_stiff_hold(sw, hh, hh * pdnn_stiff_grow(err)) : hh * pdnn_step_grow(err);
@@ -1171,11 +1211,13 @@ static int do_step(PdnnModel *m, const PdnnXi *xi, double H, char *msg, int len,
         } else {
             m->h = hh * (sw ? pdnn_stiff_shrink(err) : pdnn_step_shrink(err));
             if (m->h < PDNN_H_UNDERFLOW * fmax(1.0, (m->t - m->t_change) / lam + s)) {
+                if (t_state) *t_state = m->t + s * lam;
                 snprintf(msg, (size_t)len, "step size underflow at t = %.6g s", m->t + s * lam);
                 return PDNN_ERROR;
             }
         }
     }
+    if (t_state && !(m->settled && !run_on)) *t_state = m->t + H;
     m->t += H;
     return PDNN_OK;
 }

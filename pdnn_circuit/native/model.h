@@ -217,6 +217,15 @@ int pdnn_check_step(const PdnnModel *m, double t_comm, double H, char *msg, int 
  * board's own draws (PdnnBoard.xi, the FMU) or on the board xi. */
 int pdnn_do_step(PdnnModel *m, double H, char *msg, int len);
 int pdnn_do_step_board(PdnnModel *m, const PdnnXi *xi, double H, char *msg, int len);
+/* pdnn_do_step_board with options (flags): PDNN_ADVANCE_RUN_ON integrates the whole H
+ * although the circuit became quiescent (its settle time is still the first crossing);
+ * without it the step stops at quiescence as an FMU's does.  *t_state (if not NULL): the
+ * time (s) of the state y afterwards (a step that stopped at quiescence: that step point). */
+#define PDNN_ADVANCE_RUN_ON 1
+int pdnn_advance(PdnnModel *m, const PdnnXi *xi, double H, int flags, double *t_state, char *msg, int len);
+/* Program the board xi and start a transient at the present time from y0 (ns states, the
+ * layout above), or from d = 0 with every lag at its target (y0 NULL). */
+int pdnn_start(PdnnModel *m, const PdnnXi *xi, const double *y0, char *msg, int len);
 /* the PdnnXi of a flat array of PDNN_NXI(k) draws (the order of PdnnXi) */
 void pdnn_xi_from_flat(PdnnXi *xi, const double *flat, int k);
 /* Outputs */

@@ -1,0 +1,362 @@
+"""Engines that run a programmed board: the compiled core, or the numpy model.
+
+Every command that emulates a board runs a :class:`~pdnn_circuit.circuit.emulator.CircuitModel`
+through an engine and gets the same :class:`~pdnn_circuit.circuit.emulator.ModelRun`:
+
+* ``"compiled"`` — the C circuit core of the FMUs (``model.c``, through
+  :mod:`pdnn_circuit.native.kernel`), stepped from one communication point to the next;
+  at each one the runner reads the whole state back in the numpy model's layout
+  (:func:`state_index`), so the recorded ``ys`` give the nets, the headroom and the
+  saturation report through the numpy model as before.
+* ``"numpy"`` — :func:`pdnn_circuit.circuit.emulator.run_model`, the reference the compiled
+  core is tested against (``tests/native/test_engine.py``).
+* ``"auto"`` (the default) — ``"compiled"`` when a C compiler is found (``$CC``, else
+  ``gcc``) and the board has its netlist (the core reads its structure); otherwise
+  ``"numpy"``, with the reason in :attr:`Engine.reason`.
+
+The two engines integrate the same equations with the same step controller and error
+tolerances, but not the same steps: the compiled core steps each board on its own and
+may take the stiff Rosenbrock pair where the numpy model takes the IMEX pair (``integrator
+= "auto"``). Their results agree to the settling tolerance, not bit for bit: docs/engines.md.
+
+Recording (``record=True``): the states at the communication points — ``t_record`` if
+given (circuit seconds), else :func:`record_grid` (steps of :data:`GRID_DT0_LAMBDA` λ, then
+growing by :data:`GRID_GROWTH` of the time reached), and the last point of the run.
+"""
+
+from __future__ import annotations
+
+import ctypes
+import dataclasses
+import os
+import shutil
+import time
+from dataclasses import dataclass
+
+import numpy as np
+
+from pdnn_circuit.circuit.emulator import INTEGRATORS, ModelRun, run_model as run_numpy
+from pdnn_circuit.core.ode import DIVERGE_AT
+from pdnn_circuit.native.header import pack_inputs, parameter_values
+from pdnn_circuit.native.kernel import board_draws, load_kernel
+
+__all__ = ["ENGINES", "ENGINE_ALIASES", "Engine", "resolve_engine", "run_model", "run_compiled", "state_index",
+           "record_grid", "GRID_DT0_LAMBDA", "GRID_GROWTH", "compiler"]
+
+ENGINES = ("auto", "compiled", "numpy")
+ENGINE_ALIASES = {"kernel": "compiled", "emulator": "numpy"}
+"""Older names still accepted: ``kernel`` (the compiled core) and ``emulator`` (the numpy model)."""
+
+GRID_DT0_LAMBDA = 0.05
+"""First recording interval of the compiled runner, units of λ ..."""
+GRID_GROWTH = 0.05
+"""... and from ``t = GRID_DT0_LAMBDA / GRID_GROWTH`` on, the interval is this fraction of
+the time reached (a log-spaced tail: ~47 points per decade of time, so the exponential
+decay behind the rate fit keeps many points while a long run stays a few hundred)."""
+
+QUIET_DT0_LAMBDA = 1.0
+QUIET_GROWTH = 0.25
+"""The communication points of a run that records nothing (the budgets and the watch are
+checked there): intervals of this many λ, then this fraction of the time reached."""
+
+_STEP_FLAG_RUN_ON = 1  # PDNN_ADVANCE_RUN_ON of model.h
+_NSTATE_OUT = 6  # pdnn_k_state's out[]
+_DP = ctypes.POINTER(ctypes.c_double)
+
+
+def compiler() -> str | None:
+    """The C compiler the compiled core is built with (``$CC``, else ``gcc``), or None."""
+    return shutil.which(os.environ.get("CC", "gcc"))
+
+
+@dataclass(frozen=True)
+class Engine:
+    """A resolved engine: :meth:`run` has :func:`~pdnn_circuit.circuit.emulator.run_model`'s
+    signature (and the engine is callable the same way).
+
+    Attributes
+    ----------
+    name : {"compiled", "numpy"} — the engine that runs
+    asked : {"auto", "compiled", "numpy"} — what was asked for
+    reason : str — why ``name`` (for ``auto``: the compiler found, or why not)
+    """
+
+    name: str
+    asked: str
+    reason: str
+
+    def run(self, model, **kwargs) -> ModelRun:
+        """Run ``model`` (a :class:`~pdnn_circuit.circuit.emulator.CircuitModel`) with this engine.
+
+        With ``asked == "auto"`` a board the compiled core cannot take (no netlist) runs on
+        the numpy model; ``t_record`` and ``watch`` are the compiled runner's (the numpy
+        model records its own step points and ignores them)."""
+        if self.name == "compiled":
+            if model.board.netlist is None and self.asked == "auto":
+                return _numpy(model, **kwargs)
+            return run_compiled(model, **kwargs)
+        return _numpy(model, **kwargs)
+
+    __call__ = run
+
+    def to_dict(self) -> dict:
+        return {"name": self.name, "asked": self.asked, "reason": self.reason}
+
+
+def _numpy(model, *, t_record=None, watch=None, **kwargs) -> ModelRun:
+    return run_numpy(model, **kwargs)
+
+
+def resolve_engine(engine="auto") -> Engine:
+    """The engine named ``engine`` (``"auto"``, ``"compiled"``, ``"numpy"``, the aliases of
+    :data:`ENGINE_ALIASES`, or an :class:`Engine`, returned as it is).
+
+    Raises
+    ------
+    ValueError — an unknown name, or ``"compiled"`` without a C compiler
+    """
+    if isinstance(engine, Engine):
+        return engine
+    name = ENGINE_ALIASES.get(engine, engine)
+    if name not in ENGINES:
+        raise ValueError(f"engine: expected one of {', '.join(ENGINES)}, got {engine!r}")
+    cc = compiler()
+    cc_name = os.environ.get("CC", "gcc")
+    if name == "numpy":
+        return Engine("numpy", name, "as asked")
+    if name == "compiled":
+        if cc is None:
+            raise ValueError(f"engine: 'compiled' needs a C compiler ({cc_name} not found; set CC or use "
+                             "--engine numpy)")
+        return Engine("compiled", name, "as asked")
+    if cc is None:
+        return Engine("numpy", "auto", f"no C compiler ({cc_name} not found): the numpy model")
+    return Engine("compiled", "auto", f"C compiler {cc}")
+
+
+def run_model(model, *, engine="auto", **kwargs) -> ModelRun:
+    """:func:`pdnn_circuit.circuit.emulator.run_model` on the engine ``engine`` (see
+    :func:`resolve_engine`); the other keywords are run_model's, plus ``t_record`` and
+    ``watch`` (:func:`run_compiled`)."""
+    return resolve_engine(engine).run(model, **kwargs)
+
+
+def state_index(model) -> np.ndarray:
+    """Where each state of the compiled core sits in the numpy model's state.
+
+    The two layouts are the same (model.h, docs/circuit-model.md "State": the integrators,
+    then the summer, integrator op-amp, limiter-recovery and multiplier lags present) but
+    for the multipliers with a slew limit: the numpy model holds all k² products of a bank
+    (an absent one at its constant target), the core only those present, in row-major
+    order of the bank's mask.
+
+    Returns
+    -------
+    ndarray (n_core,) of int — numpy state index of each core state
+    """
+    n = model.n_states
+    if not model.per_product:
+        return np.arange(n)
+    real = model.real
+    a, b = model.block("mA"), model.block("mB")
+    present = [np.arange(a.start), a.start + np.flatnonzero(np.asarray(real.maskA).reshape(-1)),
+               b.start + np.flatnonzero(np.asarray(real.maskB).reshape(-1))]
+    return np.concatenate(present).astype(int)
+
+
+def record_grid(t_max: float, lam: float, dt0: float = GRID_DT0_LAMBDA, growth: float = GRID_GROWTH) -> np.ndarray:
+    """The compiled runner's default communication points (circuit seconds) up to ``t_max``:
+    intervals of ``dt0`` λ, then ``growth`` times the time reached (see :data:`GRID_GROWTH`)."""
+    t0 = dt0 / growth * lam  # where the two rules meet
+    n_lin = int(np.floor(t0 / (dt0 * lam) + 1e-9))
+    lin = np.arange(1, n_lin + 1) * dt0 * lam
+    if t_max > t0:
+        n_log = int(np.ceil(np.log(t_max / t0) / np.log1p(growth)))
+        log = t0 * (1 + growth) ** np.arange(1, n_log + 1)
+        grid = np.concatenate([lin, log])
+    else:
+        grid = lin
+    grid = grid[grid < t_max * (1 - 1e-12)]
+    return np.append(grid, t_max)
+
+
+def _status(msg: str):
+    """The numpy integrator's status of a core error message."""
+    if "step budget" in msg:
+        return "max_steps"
+    if "underflow" in msg:
+        return "max_steps"
+    if "diverged" in msg:
+        return "diverged"
+    return "error"
+
+
+def run_compiled(model, *, tol: float, t_max: float, d0=None, max_steps=200_000, max_wall=60.0, record=False,
+                 stop_on_settle=True, integrator="auto", t_record=None, watch=None) -> ModelRun:
+    """:func:`pdnn_circuit.circuit.emulator.run_model` on the compiled core (same arguments,
+    same :class:`~pdnn_circuit.circuit.emulator.ModelRun`).
+
+    Each board runs in its own core instance and with its own step sizes; all are advanced
+    together from one communication point to the next (``t_record``, circuit seconds, or
+    :func:`record_grid`), where the runner reads their states and checks the budgets.
+    ``integrator``: ``"auto"`` lets the core pick (it may take the stiff Rosenbrock pair),
+    ``"dopri5"`` / ``"ark"`` its explicit pair (DOPRI5, or the IMEX pair with lags).
+    ``max_steps`` counts step attempts per board, as the numpy integrator does.
+
+    ``watch``: an object with ``observe(t, q) -> Instability | None`` (``t`` circuit
+    seconds, ``q`` (B,) quiescence in problem units), called at every communication point
+    of a one-board run; a returned instability ends the run ``unstable``.
+
+    ``nfev`` is an estimate (step attempts × stages; the core does not count its
+    right-hand-side evaluations).
+    """
+    if integrator not in INTEGRATORS:
+        raise ValueError(f"integrator: expected one of {', '.join(INTEGRATORS)}, got {integrator!r}")
+    if integrator == "ark" and not model.has_lags:
+        raise ValueError("integrator: 'ark' needs lags (a finite summer.gbw, integrator.gbw or "
+                         "multiplier.bandwidth, or limiter.recovery > 0); this board has none, use 'auto' or 'dopri5'")
+    if watch is not None and model.B != 1:
+        raise ValueError(f"watch: observes one board, the model has {model.B}")
+    wall0 = time.perf_counter()
+    board = model.board
+    spec = model.real.spec
+    lam = spec.lam
+    B, k, kappa = model.B, model.k, model.kappa
+    settle_v = tol * model.lvi.settle_scale * kappa
+    lib = load_kernel(board)
+    L = lib.lib
+    par = np.ascontiguousarray(parameter_values(spec, kappa, tol * model.lvi.settle_scale,
+                                                "auto" if integrator == "auto" else "explicit"), dtype=float)
+    inp = pack_inputs(model.lvi)
+    xi = np.ascontiguousarray(board_draws(model.real), dtype=float)
+    idx = state_index(model)
+    Y = model.initial_state(d0)  # (B, n): the numpy layout; absent products stay at their targets
+    Y = np.array(np.broadcast_to(Y, (B, model.n_states)), dtype=float)
+    msg = ctypes.create_string_buffer(512)
+    out = np.empty(_NSTATE_OUT)
+    yc = np.empty(idx.size)
+    tstate = ctypes.c_double()
+    handles = []
+
+    def call(fn, *args, error=RuntimeError):
+        if fn(*args, msg, 512) != 0:
+            raise error(f"{fn.__name__}: {msg.value.decode(errors='replace')}")
+
+    try:
+        for b in range(B):
+            h = lib.new(board)
+            handles.append(h)
+            call(L.pdnn_k_set_parameters, h, par.ctypes.data_as(_DP), int(max_steps), error=ValueError)
+            L.pdnn_k_set_board(h, xi[b].ctypes.data_as(_DP))
+            call(L.pdnn_k_set_inputs, h, inp.ctypes.data_as(_DP), error=ValueError)
+            y0c = None if d0 is None else np.ascontiguousarray(Y[b, idx])
+            call(L.pdnn_k_start, h, None if y0c is None else y0c.ctypes.data_as(_DP))
+            L.pdnn_k_state(h, yc.ctypes.data_as(_DP), out.ctypes.data_as(_DP))
+            if int(out[0]) != idx.size:
+                raise RuntimeError(f"state layout: the core has {int(out[0])} states, the numpy model maps "
+                                   f"{idx.size}")
+            Y[b, idx] = yc
+        return _run(model, L, handles, Y, idx, lam, settle_v, t_max, max_steps, max_wall, record, stop_on_settle,
+                    t_record, watch, wall0, msg, out, yc, tstate)
+    finally:
+        for h in handles:
+            L.pdnn_k_free(h)
+
+
+def _run(model, L, handles, Y, idx, lam, settle_v, t_max, max_steps, max_wall, record, stop_on_settle, t_record,
+         watch, wall0, msg, out, yc, tstate):
+    B, k, kappa = model.B, model.k, model.kappa
+    stages = 8 if model.has_lags else 6
+    q = np.empty(B)
+    settle = np.full(B, np.nan)
+    attempts = np.zeros(B, dtype=np.int64)
+    accepted = np.zeros(B, dtype=np.int64)
+    t_b = np.zeros(B)          # time of each board's state, s
+    done = np.zeros(B, dtype=bool)
+    ended = [None] * B         # (status, message) of a board that stopped in error
+
+    def read(b):
+        L.pdnn_k_state(handles[b], yc.ctypes.data_as(_DP), out.ctypes.data_as(_DP))
+        Y[b, idx] = yc
+        q[b] = out[1]
+        accepted[b] = int(out[2])
+        attempts[b] = int(out[3])
+        if out[4]:
+            settle[b] = out[5]
+
+    for b in range(B):
+        read(b)
+    ts, ys, qs = ([0.0], [Y.copy()], [q / kappa]) if record else (None, None, None)
+    status, message = "t_end", f"reached t_end = {t_max / lam:g}"
+    instability = None
+    if stop_on_settle and np.all(~np.isnan(settle)):
+        status, message = "settled", "quiescent at t = 0"
+        done[:] = True
+    if t_record is not None:
+        grid = np.asarray(t_record, dtype=float).reshape(-1)
+        if grid.size and (np.any(np.diff(grid) <= 0) or grid[0] < 0 or not np.all(np.isfinite(grid))):
+            raise ValueError("t_record: expected increasing finite times ≥ 0 (s)")
+        grid = grid[(grid > 0) & (grid < t_max * (1 - 1e-12))]
+        grid = np.append(grid, t_max)
+    elif record:
+        grid = record_grid(t_max, lam)
+    else:  # only the budgets and the watch look in between
+        grid = record_grid(t_max, lam, QUIET_DT0_LAMBDA, QUIET_GROWTH)
+    flags = 0 if stop_on_settle else _STEP_FLAG_RUN_ON
+    t = 0.0
+    for t_next in grid:
+        if done.all():
+            break
+        if time.perf_counter() - wall0 > max_wall:
+            status, message = "wall_time", f"wall-time budget of {max_wall:g} s spent at t = {t / lam:.6g}"
+            break
+        for b in [b for b in range(B) if not done[b]]:
+            left = int(max_steps - attempts[b])
+            if left <= 0:
+                ended[b] = ("max_steps", f"step budget of {max_steps} spent at t = {t_b[b] / lam:.6g}")
+                done[b] = True
+                continue
+            r = L.pdnn_k_advance(handles[b], float(t_next - t), flags, left, ctypes.byref(tstate), msg, 512)
+            t_b[b] = tstate.value
+            read(b)
+            if r != 0:
+                text = msg.value.decode(errors="replace")
+                st = _status(text)
+                if st == "max_steps" and "underflow" in text:
+                    text = f"step size underflow at t = {t_b[b] / lam:.6g}"
+                elif st == "max_steps":
+                    text = f"step budget of {max_steps} spent at t = {t_b[b] / lam:.6g}"
+                elif st == "diverged":
+                    text = f"state grew beyond {DIVERGE_AT:g} at t = {t_b[b] / lam:.6g}"
+                ended[b] = (st, text)
+                done[b] = True
+            elif stop_on_settle and not np.isnan(settle[b]):
+                done[b] = True
+        t = float(t_next)
+        if record:
+            ts.append(float(np.max(t_b)) if done.all() else t)
+            ys.append(Y.copy())
+            qs.append(q / kappa)
+        if any(e is not None for e in ended):
+            break
+        if watch is not None:
+            instability = watch.observe(float(t_b[0]), q / kappa)
+            if instability is not None:
+                status, message = "unstable", instability.message
+                break
+        if stop_on_settle and done.all():
+            status, message = "settled", f"quiescent (≤ {settle_v:g}) at t = {np.max(t_b) / lam:.6g}"
+            break
+    errs = [e for e in ended if e is not None]
+    if errs:
+        order = ("diverged", "error", "max_steps")
+        status, message = min(errs, key=lambda e: order.index(e[0]) if e[0] in order else 0)
+    t_reached = float(np.max(t_b))
+    run = ModelRun(d=Y[:, :k] / kappa, settle_time=settle.copy(), status=status, message=message,
+                   t_reached=t_reached, steps=int(accepted.max()), nfev=int(attempts.sum() * stages + B),
+                   rejected=int((attempts - accepted).sum()),
+                   t=np.asarray(ts) if record else None, ys=np.asarray(ys) if record else None,
+                   qs=np.asarray(qs) if record else None)
+    if instability is not None and "instability" in {f.name for f in dataclasses.fields(ModelRun)}:
+        run.instability = instability
+    return run
