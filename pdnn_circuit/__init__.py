@@ -4,6 +4,7 @@ Public API (each name is documented in its module)
 --------------------------------------------------
 QP, load_qp, LVI : the convex QP, its ``.npz`` reader, its LVI (SPEC §4, eqs. (29)-(31))
 solve, Solution : run the PDNN circuit on a QP (eq. (32)); ideal or a non-ideal board
+    (``engine=``: the compiled core or the numpy model, docs/engines.md)
 MPCConfig, build_qp, PAPER_CIRCLE, PAPER_LANE_CHANGE : the paper's MPC QP (eqs. (12)-(28))
 CircuitSpec, get_spec, PRESETS : circuit specifications (``ideal``, ``typical``, TOML)
 build_netlist, Netlist : Fig. 1 as data
@@ -26,7 +27,7 @@ from pdnn_circuit.studies.montecarlo import monte_carlo
 from pdnn_circuit.studies.loop_montecarlo import loop_monte_carlo
 from pdnn_circuit.loop.mpc import PAPER_CIRCLE, PAPER_LANE_CHANGE, MPCConfig, build_qp
 from pdnn_circuit.circuit.netlist import Netlist, build_netlist
-from pdnn_circuit.circuit.solve import solve
+from pdnn_circuit.native.engine import solve
 from pdnn_circuit.core.precondition import precondition
 from pdnn_circuit.core.qp import QP, load_qp
 from pdnn_circuit.studies.report import complexity_report

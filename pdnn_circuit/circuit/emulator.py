@@ -685,7 +685,7 @@ class PoleStability:
 
 
 def pole_stability(model: CircuitModel, t_max: float = 1e5, eps: float = 1e-7,
-                   max_wall: float = 60.0, d_eq=None) -> PoleStability:
+                   max_wall: float = 60.0, d_eq=None, runner=None) -> PoleStability:
     """Linearise a one-board circuit with lags at its equilibrium (see
     :class:`PoleStability`): forward differences of ``rhs`` (relative step ``eps``) over the
     states that move (integrators, and every summer, multiplier and integrator op-amp pole
@@ -695,7 +695,9 @@ def pole_stability(model: CircuitModel, t_max: float = 1e5, eps: float = 1e-7,
     otherwise it is found by a run of the board without lags.
 
     ``t_max``: budget of the pole-free run that finds the equilibrium, units of λ;
-    ``max_wall``: its wall-time budget, s.
+    ``max_wall``: its wall-time budget, s; ``runner``: what runs it (a callable with
+    :func:`run_model`'s signature, e.g. an engine of :mod:`pdnn_circuit.native.engine`;
+    default :func:`run_model`).
     """
     if model.B != 1 or not model._lags:
         raise ValueError("model: expected one board with lags (a finite summer.gbw, integrator.gbw or "
@@ -703,7 +705,7 @@ def pole_stability(model: CircuitModel, t_max: float = 1e5, eps: float = 1e-7,
     real = model.real
     if d_eq is None:
         still = CircuitModel(model.board.with_boards(realize_like(real, **NO_LAGS)))
-        run = run_model(still, tol=1e-9, t_max=t_max * real.spec.lam, max_wall=max_wall)
+        run = (runner or run_model)(still, tol=1e-9, t_max=t_max * real.spec.lam, max_wall=max_wall)
         if run.status != "settled":
             raise ValueError(f"model: the board without lags does not settle either ({run.message})")
         d_eq = run.d[0]
@@ -752,11 +754,13 @@ def saturation_message(clipped, spec, lvi: LVI, kappa: float) -> str:
 
 def solve_circuit(qp: QP, circuit, *, lam=None, tol=1e-6, seed=0, d0=None, t_max=None,
                   max_steps=200_000, max_wall=60.0, record=False, sparse=False, wall0=None,
-                  programming="scaled"):
+                  programming="scaled", runner=None):
     """Solve a QP on the emulated netlist with a circuit specification (see ``solve``).
 
     ``programming``: see :func:`~pdnn_circuit.circuit.board.lower`; ``tol`` and ``d0`` are in
-    the problem's units, the output is unscaled (:meth:`~pdnn_circuit.circuit.board.Board.unscale`)."""
+    the problem's units, the output is unscaled (:meth:`~pdnn_circuit.circuit.board.Board.unscale`).
+    ``runner``: what runs the board, a callable with :func:`run_model`'s signature (an
+    engine of :mod:`pdnn_circuit.native.engine`); default :func:`run_model`, the numpy model."""
     from pdnn_circuit.core.ideal import DEFAULT_T_MAX_LAMBDA, finish_solution
 
     wall0 = time.perf_counter() if wall0 is None else wall0
@@ -765,7 +769,8 @@ def solve_circuit(qp: QP, circuit, *, lam=None, tol=1e-6, seed=0, d0=None, t_max
     net, spec, kappa = board.netlist, board.spec, board.kappa
     model = CircuitModel(board)
     t_max = DEFAULT_T_MAX_LAMBDA * spec.lam if t_max is None else t_max
-    run = run_model(model, tol=board.quiescence_tol(tol), t_max=t_max,
+    runner = runner or run_model
+    run = runner(model, tol=board.quiescence_tol(tol), t_max=t_max,
                     d0=None if d0 is None else board.scale(np.asarray(d0, dtype=float)),
                     max_steps=max_steps, max_wall=max_wall, record=True)
     status = "solved" if run.status == "settled" else "not_settled"
@@ -785,7 +790,7 @@ def solve_circuit(qp: QP, circuit, *, lam=None, tol=1e-6, seed=0, d0=None, t_max
     if status != "solved" and model._lags:  # did the poles destabilise the loop?
         try:
             # within what is left of the solve's wall-time budget
-            stab = pole_stability(model, max_wall=max(0.0, max_wall - (time.perf_counter() - wall0)))
+            stab = pole_stability(model, max_wall=max(0.0, max_wall - (time.perf_counter() - wall0)), runner=runner)
         except ValueError:
             stab = None
         if stab is not None:

@@ -33,7 +33,7 @@ def solve(qp: QP, *, lam: float | None = None, tol: float = DEFAULT_TOL, circuit
           seed=0, d0=None, t_max=None, max_steps: int | None = None, max_wall: float = 60.0,
           check: bool = True, record: bool = False, sparse: bool = False,
           method: str = "auto", precondition=False, programming: str = "scaled", atol: float | None = None,
-          rtol: float | None = None, _weights=None) -> Solution:
+          rtol: float | None = None, runner=None, _weights=None) -> Solution:
     """Solve a QP with the LVI-PDNN circuit.
 
     Parameters
@@ -109,6 +109,11 @@ def solve(qp: QP, *, lam: float | None = None, tol: float = DEFAULT_TOL, circuit
         the problem's units and a part relative to the data (as OSQP's ``eps_abs``,
         ``eps_rel``). That is ``tol = (atol + rtol·S)/ς`` in the terms above; the result's
         ``extra["tol"]`` says which ``tol`` was used.
+    runner : callable, optional
+        What runs a board: a callable with
+        :func:`~pdnn_circuit.circuit.emulator.run_model`'s signature; default the numpy
+        model. ``pdnn_circuit.solve`` (:func:`pdnn_circuit.native.engine.solve`) takes an
+        ``engine`` name instead and passes the engine here.
 
     Returns
     -------
@@ -151,7 +156,7 @@ def solve(qp: QP, *, lam: float | None = None, tol: float = DEFAULT_TOL, circuit
         return _solve_preconditioned(qp, lam=lam, tol=tol, circuit=circuit, seed=seed,
                                      d0=d0, t_max=t_max, max_steps=max_steps, max_wall=max_wall,
                                      check=check, record=record, sparse=sparse, method=method,
-                                     programming=programming, why=pre_why)
+                                     programming=programming, why=pre_why, runner=runner)
     if lam is None:
         from pdnn_circuit.circuit.spec import get_spec
 
@@ -189,7 +194,7 @@ def solve(qp: QP, *, lam: float | None = None, tol: float = DEFAULT_TOL, circuit
 
         sol = solve_circuit(qp, circuit, lam=lam, tol=tol, seed=seed, d0=d0, t_max=t_max,
                             max_steps=max_steps, max_wall=max_wall, record=record,
-                            sparse=sparse, wall0=wall0, programming=programming)
+                            sparse=sparse, wall0=wall0, programming=programming, runner=runner)
         sol.extra.update(pre_check)
         sol.extra.update(choices=choices, budgets=budgets, stop=_board_stop(sol, budgets))
         return sol
@@ -498,7 +503,8 @@ def _auto_method(lvi: LVI) -> str:
 
 
 def _solve_preconditioned(qp: QP, *, lam, tol, circuit, seed, d0, t_max, max_steps,
-                          max_wall, check, record, sparse, method, programming, why="asked") -> Solution:
+                          max_wall, check, record, sparse, method, programming, why="asked",
+                          runner=None) -> Solution:
     """Program the circuit with the scaled QP, run it, and unscale its output."""
     from pdnn_circuit.core.precondition import precondition as _precondition
 
@@ -516,7 +522,8 @@ def _solve_preconditioned(qp: QP, *, lam, tol, circuit, seed, d0, t_max, max_ste
         # the unscaled read-out moves by at most tol
         sub = solve(pre.scaled, lam=lam, tol=tol / max(1.0, float(np.max(T))), circuit=circuit,
                     seed=seed, d0=d0s, t_max=t_max, max_steps=max_steps, max_wall=max_wall,
-                    check=False, record=record, sparse=sparse, precondition=False, programming=programming)
+                    check=False, record=record, sparse=sparse, precondition=False, programming=programming,
+                    runner=runner)
         extra = _pre_extra(sub, pre_check, pre, why)
         sub.message += (f" on the scaled board's integrators, chosen so that the unscaled read-out "
                         f"moves by at most tol = {tol:g}")

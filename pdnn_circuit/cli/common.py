@@ -21,7 +21,7 @@ import sys
 
 __all__ = ["EXIT_OK", "EXIT_INPUT", "EXIT_TOLERANCE", "UsageError", "Parser", "JsonStdout", "emit_json",
            "fmt_vec", "log", "pos_float", "finite_float", "pos_int", "nonneg_int", "output_args",
-           "want_progress", "circuit_args", "programming_args", "problem_args", "problem_from_args",
+           "want_progress", "circuit_args", "engine_args", "engine_from_args", "engine_line", "programming_args", "problem_args", "problem_from_args",
            "load_problem_file", "check_mpc_size", "check_t_end", "prediction_arg"]
 
 log = logging.getLogger("pdnn_circuit")
@@ -216,6 +216,35 @@ def circuit_args(p, default: str = "ideal") -> None:
     p.add_argument("--circuit", default=default, metavar="ideal|typical|analog-multiplier|FILE.toml",
                    help=f"circuit specification: a preset name or a TOML file (default: {default})")
     p.add_argument("--seed", type=nonneg_int, default=0, help="seed of the sampled component values (default 0)")
+
+
+ENGINE_HELP = ("what runs a board: auto (default) the compiled circuit core when a C compiler is found "
+               "($CC, else gcc), else the numpy model; compiled; numpy (the reference; docs/engines.md)")
+
+
+def engine_args(p, help_extra: str = "") -> None:
+    """Add ``--engine auto|compiled|numpy`` (:func:`pdnn_circuit.native.engine.resolve_engine`);
+    the older names ``kernel`` (compiled) and ``emulator`` (numpy) are accepted too."""
+    from pdnn_circuit.native.engine import ENGINE_ALIASES, ENGINES
+
+    p.add_argument("--engine", choices=ENGINES + tuple(ENGINE_ALIASES), default="auto",
+                   metavar="{" + ",".join(ENGINES) + "}", help=ENGINE_HELP + help_extra)
+
+
+def engine_from_args(args):
+    """The :class:`~pdnn_circuit.native.engine.Engine` of ``--engine``; ``ValueError`` naming
+    the flag when it cannot run (``compiled`` without a C compiler)."""
+    from pdnn_circuit.native.engine import resolve_engine
+
+    try:
+        return resolve_engine(getattr(args, "engine", "auto"))
+    except ValueError as exc:
+        raise ValueError(f"--engine: {str(exc).removeprefix('engine: ')}") from None
+
+
+def engine_line(eng: dict) -> str:
+    """The text output's line about the engine (:meth:`~pdnn_circuit.native.engine.Engine.to_dict`)."""
+    return f"engine       {eng['name']} ({eng['reason']})"
 
 
 def programming_args(p) -> None:

@@ -60,9 +60,8 @@ examples:
 
 
 def _cmd_solve(args) -> int:
-    from pdnn_circuit.circuit.solve import solve
-
     from pdnn_circuit.core import limits
+    from pdnn_circuit.native.engine import solve
 
     qp, source = common.problem_from_args(args)
     ideal = args.circuit == "ideal"
@@ -74,7 +73,7 @@ def _cmd_solve(args) -> int:
                 check=not args.no_check, max_wall=args.max_wall, sparse=args.sparse,
                 method=args.method, precondition=pre, programming=args.programming,
                 t_max=None if args.t_max is None else _t_max_s(args), max_steps=args.max_steps,
-                atol=args.atol, rtol=args.rtol)
+                atol=args.atol, rtol=args.rtol, engine=common.engine_from_args(args))
     if "tol_from" in sol.extra:  # --atol/--rtol replaced --tol
         args.tol = sol.extra["tol_from"]["tol"]
     code = EXIT_OK if sol.status == "solved" else EXIT_TOLERANCE
@@ -91,6 +90,8 @@ def _cmd_solve(args) -> int:
         return code
     print(f"problem      {source}: n = {qp.n}, m = {qp.m}, meq = {qp.meq}, k = {qp.n + qp.m + qp.meq}")
     print(f"circuit      {sol.circuit}, λ = {sol.lam:g} s, tol = {args.tol:g}")
+    if sol.extra.get("engine", {}).get("name") in ("compiled", "numpy"):
+        print(common.engine_line(sol.extra["engine"]))
     if "max_abs_weight" in sol.extra:
         print(f"programming  {sol.extra['programming']}: max |M_ij| = {sol.extra['max_abs_weight']:.4g} as programmed")
     ch = sol.extra.get("choices", {})
@@ -169,6 +170,7 @@ def register(sub, circuit_args=common.circuit_args) -> None:
                         "on the ideal circuit, off on a board, whose --programming scaled already "
                         "equilibrates it)")
     circuit_args(p)
+    common.engine_args(p)
     common.programming_args(p)
     p.add_argument("--json", action="store_true", help="print one JSON object")
     output_args(p, progress=False)

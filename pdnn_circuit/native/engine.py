@@ -40,7 +40,7 @@ from pdnn_circuit.core.ode import DIVERGE_AT
 from pdnn_circuit.native.header import pack_inputs, parameter_values
 from pdnn_circuit.native.kernel import board_draws, load_kernel
 
-__all__ = ["ENGINES", "ENGINE_ALIASES", "Engine", "resolve_engine", "run_model", "run_compiled", "state_index",
+__all__ = ["solve", "ENGINES", "ENGINE_ALIASES", "Engine", "resolve_engine", "run_model", "run_compiled", "state_index",
            "record_grid", "GRID_DT0_LAMBDA", "GRID_GROWTH", "compiler"]
 
 ENGINES = ("auto", "compiled", "numpy")
@@ -360,3 +360,22 @@ def _run(model, L, handles, Y, idx, lam, settle_v, t_max, max_steps, max_wall, r
     if instability is not None and "instability" in {f.name for f in dataclasses.fields(ModelRun)}:
         run.instability = instability
     return run
+
+
+def solve(qp, *, engine="auto", **kwargs):
+    """:func:`pdnn_circuit.circuit.solve.solve` with a board run by the engine ``engine``
+    (``"auto"``, ``"compiled"``, ``"numpy"``: :func:`resolve_engine`); the other keywords are
+    its own. ``extra["engine"]`` states the engine (:meth:`Engine.to_dict`; on the ideal
+    circuit, which runs eq. (32) without a board, ``name`` is ``"ideal"``)."""
+    from pdnn_circuit.circuit.solve import solve as solve_numpy
+
+    eng = resolve_engine(engine)
+    sol = solve_numpy(qp, runner=eng, **kwargs)
+    circuit, sparse = kwargs.get("circuit"), kwargs.get("sparse", False)
+    board = not (circuit is None or (isinstance(circuit, str) and circuit == "ideal")) or sparse
+    if board:
+        sol.extra["engine"] = eng.to_dict()
+    else:
+        sol.extra["engine"] = {"name": "ideal", "asked": eng.asked,
+                               "reason": "no board: the ideal circuit's own integrator (eq. (32))"}
+    return sol
