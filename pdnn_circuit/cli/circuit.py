@@ -186,7 +186,7 @@ def _cmd_simulate(args) -> int:
     if cli.want_progress(args):
         sys.stderr.write(f"simulate: running the circuit of {source} ...\n")
     tr = simulate(qp, circuit=args.circuit, seed=args.seed, t_end=args.t_end, nets=args.nets, tol=args.tol,
-                  sparse=args.sparse, programming=args.programming)
+                  sparse=args.sparse, programming=args.programming, engine=cli.engine_from_args(args))
     cli.log.info("simulate: %d steps to t_end = %.4g s in %.3g s", tr.steps, tr.t_end, tr.wall_time)
     if args.csv:
         tr.to_csv(args.csv, units="volts" if args.volts else "problem")
@@ -201,6 +201,7 @@ def _cmd_simulate(args) -> int:
     settle = (f"{tr.settle_time:.4g} s = {tr.settle_time / tr.lam:.4g} λ" if tr.settled else "not settled")
     print(f"problem      {source}: k = {tr.d.size}, n = {tr.n}")
     print(f"circuit      {tr.circuit} (seed {tr.seed}), λ = {tr.lam:g} s, κ = {tr.kappa:.4g} V/unit, tol = {tr.tol:g}")
+    print(cli.engine_line(tr.engine))
     print(f"status       {tr.status} ({tr.message})")
     print(f"settle time  {settle} (circuit time); ran to {tr.t_end:.4g} s, {tr.t.size} samples")
     print(f"u            {cli.fmt_vec(tr.d[:tr.n])}")
@@ -273,6 +274,7 @@ def register(sub, circuit_args=cli.circuit_args) -> None:
                        epilog=_EPILOG_SIMULATE, formatter_class=fmt)
     cli.problem_args(p, default=None, show_horizons=False)
     circuit_args(p)
+    cli.engine_args(p)
     cli.programming_args(p)
     p.add_argument("--t-end", dest="t_end", type=cli.pos_float, default=None, metavar="SECONDS",
                    help="end of the run, circuit seconds (default: 2 × settling time)")
@@ -297,9 +299,7 @@ def register(sub, circuit_args=cli.circuit_args) -> None:
     cli.programming_args(p)
     p.add_argument("--samples", type=cli.pos_int, default=1000, help="circuit instances (default 1000)")
     p.add_argument("--chunk", type=cli.pos_int, default=100, help="instances per batched run (default 100)")
-    p.add_argument("--engine", choices=("emulator", "kernel"), default="emulator",
-                   help="emulator (numpy, the reference) or kernel (the FMU's compiled C core through "
-                        "ctypes; needs gcc; ~10x faster)")
+    cli.engine_args(p, help_extra="; kernel and emulator are older names of compiled and numpy")
     p.add_argument("--tol", type=cli.pos_float, default=1e-6, help="settling tolerance (default 1e-6)")
     p.add_argument("--sparse", action="store_true", help="prune structurally-zero weights")
     p.add_argument("--plot", metavar="FILE.png", help="histograms of error and settling time")

@@ -47,7 +47,7 @@ QP_ONLY = {"qp": "QP.npz", "qp_file": "--qp", "example": "--example", "N": "--N"
 LOOP_ONLY = {"boards": "--boards", "target": "--target", "metric": "--metric", "confidence": "--confidence",
              "interval": "--interval", "duration": "--duration", "out": "--out"}
 """Flags of the closed-loop mode (dest → flag), refused without ``--scenario``."""
-QP_DEFAULTS = {"circuit": "typical", "seed": 0, "tol": 1e-6, "samples": 1000, "chunk": 100, "engine": "emulator"}
+QP_DEFAULTS = {"circuit": "typical", "seed": 0, "tol": 1e-6, "samples": 1000, "chunk": 100, "engine": "auto"}
 """The QP mode's defaults of the flags whose parser default is None (so that the closed-loop
 mode can tell a given flag from a default one)."""
 

@@ -60,6 +60,7 @@ QUIET_GROWTH = 0.25
 checked there): intervals of this many λ, then this fraction of the time reached."""
 
 _STEP_FLAG_RUN_ON = 1  # PDNN_ADVANCE_RUN_ON of model.h
+_STEP_FLAG_EVEN = 2  # PDNN_ADVANCE_EVEN
 _NSTATE_OUT = 6  # pdnn_k_state's out[]
 _DP = ctypes.POINTER(ctypes.c_double)
 
@@ -302,7 +303,7 @@ def _run(model, L, handles, Y, idx, lam, settle_v, t_max, max_steps, max_wall, r
         grid = record_grid(t_max, lam)
     else:  # only the budgets and the watch look in between
         grid = record_grid(t_max, lam, QUIET_DT0_LAMBDA, QUIET_GROWTH)
-    flags = 0 if stop_on_settle else _STEP_FLAG_RUN_ON
+    flags = _STEP_FLAG_EVEN | (0 if stop_on_settle else _STEP_FLAG_RUN_ON)
     t = 0.0
     for t_next in grid:
         if done.all():

@@ -1038,7 +1038,7 @@ static int do_step(PdnnModel *m, const PdnnXi *xi, double H, int flags, double *
     int n, i, st;
     long nstep = 0;
 
-    const int run_on = flags & PDNN_ADVANCE_RUN_ON;
+    const int run_on = flags & PDNN_ADVANCE_RUN_ON, even = flags & PDNN_ADVANCE_EVEN;
     if (t_state) *t_state = m->t;
     if (!m->started || m->inputs_changed) {
         if (program(m, xi, msg, len) != PDNN_OK) return PDNN_ERROR;
@@ -1085,6 +1085,10 @@ static int do_step(PdnnModel *m, const PdnnXi *xi, double H, int flags, double *
     while (s < T * (1 - PDNN_T_END_RTOL)) {
         double hh = fmin(m->h, T - s), err = 0.0;
         int truncated = hh < m->h;
+        if (even && m->h < T - s && 2.0 * m->h > T - s) { /* two equal steps, not a sliver at the end */
+            hh = 0.5 * (T - s);
+            truncated = 1;
+        }
         if (++nstep > m->max_steps) {
             if (t_state) *t_state = m->t + s * lam;
             snprintf(msg, (size_t)len, "not settled: step budget max_steps = %d of one doStep spent at t = %.6g s "

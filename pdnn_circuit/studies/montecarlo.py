@@ -88,6 +88,8 @@ class MonteCarloResult:
     kappa : float — signal scale, V per unit
     t_max : float — circuit-time budget per chunk, s
     wall_time : float — emulation wall-clock seconds (all chunks)
+    engine : dict — the engine that ran the boards
+        (:meth:`~pdnn_circuit.native.engine.Engine.to_dict`)
     """
 
     errors: np.ndarray
@@ -105,6 +107,7 @@ class MonteCarloResult:
     wall_time: float = 0.0
     statuses: list = field(default_factory=list, repr=False)
     saturated: np.ndarray | None = field(default=None, repr=False)
+    engine: dict = field(default_factory=dict, repr=False)
 
     def __post_init__(self):
         if self.saturated is None:
@@ -133,6 +136,7 @@ class MonteCarloResult:
             "u_ref": self.u_ref,
             "chunk_statuses": self.statuses,
             "wall_time_s": self.wall_time,
+            "engine": self.engine,
         })
 
     def to_text(self) -> str:
@@ -151,7 +155,8 @@ class MonteCarloResult:
             f"p95 {g(e['p95'])}, max {g(e['max'])}",
             f"settle time  mean {g(s['mean'])} λ, p50 {g(s['p50'])} λ, p95 {g(s['p95'])} λ, max {g(s['max'])} λ "
             f"(circuit time; λ = {self.lam:g} s)",
-            f"wall time    {self.wall_time:.3g} s (emulation on this computer)",
+            f"wall time    {self.wall_time:.3g} s (emulation on this computer"
+            + (f", {self.engine['name']} engine)" if self.engine else ")"),
         ])
 
     def plot(self, path) -> None:
@@ -190,12 +195,11 @@ class MonteCarloResult:
         plt.close(fig)
 
 
-ENGINES = ("emulator", "kernel")
 
 
 def monte_carlo(qp, circuit="typical", samples: int = 1000, seed: int = 0, tol: float = 1e-6,
                 chunk: int = 100, progress=None, *, lam=None, sparse: bool = False, t_max=None,
-                max_wall: float = 600.0, u_ref=None, engine: str = "emulator", threads=None,
+                max_wall: float = 600.0, u_ref=None, engine: str = "auto", threads=None,
                 programming: str = "scaled") -> MonteCarloResult:
     """Distribution of solution error and settling time over sampled circuit instances.
 
@@ -214,10 +218,13 @@ def monte_carlo(qp, circuit="typical", samples: int = 1000, seed: int = 0, tol: 
     t_max : float, optional — circuit-time budget per chunk, s (default 1e5 λ)
     max_wall : float — wall-time budget per chunk, s
     u_ref : array_like, optional — reference optimum (default: ideal PDNN to 1e-10)
-    engine : str — ``"emulator"`` (numpy, a chunk shares one step size) or ``"kernel"``
-        (the compiled circuit core of the FMUs through ctypes, :func:`pdnn_circuit.native.kernel.run_boards`:
-        the same boards — the same ξ from ``realize`` — each integrated on its own; needs gcc)
-    threads : int, optional — kernel engine: parallel C calls (default: CPU count, ≤ 4)
+    engine : str — ``"auto"`` (default: ``"compiled"`` when a C compiler is found),
+        ``"compiled"`` (the compiled circuit core of the FMUs through ctypes,
+        :func:`pdnn_circuit.native.kernel.run_boards`: the same boards — the same ξ from
+        ``realize`` — each integrated on its own) or ``"numpy"`` (a chunk shares one step
+        size); the older names ``"kernel"`` and ``"emulator"`` are accepted
+        (:func:`pdnn_circuit.native.engine.resolve_engine`)
+    threads : int, optional — compiled engine: parallel C calls (default: CPU count, ≤ 4)
     programming : {"scaled", "raw"} — how the boards are programmed
         (:func:`pdnn_circuit.circuit.board.lower`); their outputs are unscaled
 
@@ -234,8 +241,10 @@ def monte_carlo(qp, circuit="typical", samples: int = 1000, seed: int = 0, tol: 
 
     if not isinstance(qp, QP):
         raise TypeError(f"qp: expected a QP, got {type(qp).__name__}")
-    if engine not in ENGINES:
-        raise ValueError(f"engine: must be one of {', '.join(ENGINES)}, got {engine!r}")
+    from pdnn_circuit.native.engine import resolve_engine
+
+    eng = resolve_engine(engine)
+    engine = "kernel" if eng.name == "compiled" else "emulator"
     for name, v in (("samples", samples), ("chunk", chunk)):
         if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or v < 1:
             raise ValueError(f"{name}: must be an integer ≥ 1, got {v!r}")
@@ -311,4 +320,4 @@ def monte_carlo(qp, circuit="typical", samples: int = 1000, seed: int = 0, tol: 
                             saturated=sat,
                             u=np.concatenate(us), u_ref=u_ref, lam=spec.lam, tol=tol, circuit=spec.name,
                             seed=int(seed), chunk=int(chunk), kappa=board0.kappa, t_max=t_max,
-                            wall_time=time.perf_counter() - wall0, statuses=statuses)
+                            wall_time=time.perf_counter() - wall0, statuses=statuses, engine=eng.to_dict())

@@ -112,6 +112,7 @@ class Transient:
     quiescence : ndarray (T,) — ``‖λ ḋ‖₂ / κ`` at every step, problem units per λ
     circuit : str; seed; status : str (``settled`` / ``not_settled``); message : str
     steps : int; wall_time : float — emulation wall-clock seconds
+    engine : dict — the engine that ran the board (:meth:`~pdnn_circuit.native.engine.Engine.to_dict`)
     """
 
     t: np.ndarray
@@ -137,6 +138,7 @@ class Transient:
     steps: int = 0
     wall_time: float = 0.0
     rail: float = np.inf
+    engine: dict = field(default_factory=dict)
 
     @property
     def settled(self) -> bool:
@@ -223,8 +225,13 @@ class Transient:
             "rail_V": self.rail if np.isfinite(self.rail) else None,
             "saturated_nets": list(self.saturated),
             "peak_V_by_kind": self.peak_kind_V, "peak_V_by_net": self.peak_family_V,
-            "nets": list(self.names), "wall_time_s": self.wall_time,
+            "nets": list(self.names), "wall_time_s": self.wall_time, "engine": self.engine,
         })
+
+
+WAVEFORM_POINTS = 1000
+"""The compiled engine records the waveforms at this many evenly spaced times to ``t_end``
+(the numpy model at its own step points)."""
 
 
 def _settle_from_record(t, q, thr):
@@ -240,7 +247,7 @@ def _settle_from_record(t, q, thr):
 
 def simulate(qp, circuit="ideal", seed=0, t_end=None, nets=("d",), *, tol: float = 1e-6,
              lam=None, sparse: bool = False, d0=None, max_steps: int = 200_000,
-             max_wall: float = 120.0, programming: str = "scaled") -> Transient:
+             max_wall: float = 120.0, programming: str = "scaled", engine="auto") -> Transient:
     """Run the netlist's transient and record the chosen nets.
 
     Parameters
@@ -258,6 +265,10 @@ def simulate(qp, circuit="ideal", seed=0, t_end=None, nets=("d",), *, tol: float
     programming : {"scaled", "raw"} — how the problem is programmed
         (:func:`pdnn_circuit.circuit.board.lower`): the recorded nets are the programmed
         circuit's (``values`` = volts / κ), ``d`` and ``residual`` are unscaled to the problem
+    engine : {"auto", "compiled", "numpy"} — what runs the board
+        (:func:`pdnn_circuit.native.engine.resolve_engine`): the compiled core records the
+        nets at :data:`WAVEFORM_POINTS` evenly spaced times, the numpy model at its own
+        step points
 
     Returns
     -------
@@ -268,12 +279,14 @@ def simulate(qp, circuit="ideal", seed=0, t_end=None, nets=("d",), *, tol: float
     The ideal spec runs eq. (32) through the netlist emulator (κ = 1 with infinite
     rails). See the module docstring for the settling time and the default ``t_end``.
     """
-    from pdnn_circuit.circuit.emulator import prepare, program, run_model
+    from pdnn_circuit.circuit.emulator import prepare, program
     from pdnn_circuit.core.ideal import DEFAULT_T_MAX_LAMBDA
     from pdnn_circuit.core.qp import QP
     from pdnn_circuit.circuit.spec import get_spec
+    from pdnn_circuit.native.engine import resolve_engine
 
     wall0 = time.perf_counter()
+    run_model = resolve_engine(engine)
     tol = float(tol)
     if not np.isfinite(tol) or tol <= 0:
         raise ValueError(f"tol: must be a finite number > 0, got {tol!r}")
@@ -298,7 +311,7 @@ def simulate(qp, circuit="ideal", seed=0, t_end=None, nets=("d",), *, tol: float
         if not t_end > 0:  # quiescent at t = 0
             t_end = 10.0 * spec.lam
     run = run_model(model, tol=tol_c, t_max=t_end, d0=d0, max_steps=max_steps, max_wall=max_wall,
-                    record=True, stop_on_settle=False)
+                    record=True, stop_on_settle=False, t_record=np.arange(1, WAVEFORM_POINTS) * (t_end / WAVEFORM_POINTS))
     steps += run.steps
     t, ys = run.t, run.ys
     thr = tol_c * kappa
@@ -340,4 +353,5 @@ def simulate(qp, circuit="ideal", seed=0, t_end=None, nets=("d",), *, tol: float
                      tol=tol, settle_time=settle, first_settle_time=first_settle, d=d.copy(), n=n,
                      residual=residual, saturated=list(head.saturated), peak_family_V=peak_fam,
                      peak_kind_V=peak_kind, quiescence=q / kappa, circuit=spec.name, seed=seed, status=status,
-                     message=message, steps=steps, wall_time=time.perf_counter() - wall0, rail=rail)
+                     message=message, steps=steps, wall_time=time.perf_counter() - wall0, rail=rail,
+                     engine=run_model.to_dict())
