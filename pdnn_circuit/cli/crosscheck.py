@@ -39,7 +39,8 @@ def _cmd_crosscheck(args) -> int:
     qp, source = problem_from_args(args)
     if want_progress(args):
         sys.stderr.write(f"crosscheck: exporting the circuit of {source}, running {args.tool} and the emulator ...\n")
-    kw = dict(circuit=args.circuit, seed=args.seed, max_wall=args.max_wall, programming=args.programming)
+    kw = dict(circuit=args.circuit, seed=args.seed, max_wall=args.max_wall, programming=args.programming,
+              engine=common.engine_from_args(args))
     if args.t_end is not None:
         kw["t_end"] = args.t_end
     if args.final_tol is not None:
@@ -64,7 +65,8 @@ def _cmd_crosscheck(args) -> int:
         emit_json(dict(res.to_dict(), source=source))
         return code
     print(f"problem      {source}, k = {res.k}, circuit {args.circuit} (seed {args.seed})")
-    print(f"tool         {res.tool}: {res.tool_wall_time_s:.3g} s wall; emulator {res.emulator_wall_time_s:.3g} s")
+    print(f"tool         {res.tool}: {res.tool_wall_time_s:.3g} s wall; emulator {res.emulator_wall_time_s:.3g} s "
+          f"({res.extra['engine']['name']} engine)")
     print(f"final        max |d_tool − d_emulator| = {res.final_max_abs_diff:.3g} (tolerance {res.final_tol:g})")
     print(f"tube         {res.tube_violations} violations (value band {res.value_tol:g}, time band {res.time_tol:g} s)")
     print(f"verdict      {'agree' if res.agrees else 'DISAGREE'}")
@@ -83,6 +85,7 @@ def register(sub, circuit_args=common.circuit_args) -> None:
     p.add_argument("--max-wall", type=common.pos_float, metavar="S", default=DEFAULT_MAX_WALL,
                    help=f"wall-time budget of each simulation, s (default {DEFAULT_MAX_WALL:g})")
     circuit_args(p)
+    common.engine_args(p)
     common.programming_args(p)
     p.add_argument("--json", action="store_true", help="print one JSON object")
     common.output_args(p)

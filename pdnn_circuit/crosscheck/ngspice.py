@@ -111,7 +111,8 @@ def _start(text: str, k: int) -> np.ndarray:
 def crosscheck_ngspice(qp, *, circuit="ideal", seed=0, sparse=False, tol=1e-9, value_tol=None,
                        time_tol=None, final_tol=1e-6, t_end=None, max_step=None, workdir=None,
                        keep_deck=None, stop_on_settle=False,
-                       max_wall: float = _cc.DEFAULT_MAX_WALL, programming="scaled", d0=None) -> "_cc.Crosscheck":
+                       max_wall: float = _cc.DEFAULT_MAX_WALL, programming="scaled", d0=None,
+                       engine="auto") -> "_cc.Crosscheck":
     """Export the circuit, run it in ngspice and in the emulator, and compare.
 
     Parameters
@@ -134,6 +135,9 @@ def crosscheck_ngspice(qp, *, circuit="ideal", seed=0, sparse=False, tol=1e-9, v
     max_wall : float — wall-time budget, s, of each simulation (ngspice's run, the
         emulator's run); one that does not reach ``t_end`` within it raises
         :class:`crosscheck.Unfinished` (an oscillating board: give a shorter ``t_end``)
+    engine : {"auto", "compiled", "numpy"} — what runs the emulator's board
+        (:func:`pdnn_circuit.native.engine.resolve_engine`); the compiled core records
+        at ngspice's time points
     programming : {"scaled", "raw"} — how the problem is programmed
         (:func:`pdnn_circuit.circuit.board.lower`); both simulators run that board and are
         compared on its programmed state
@@ -163,7 +167,11 @@ def crosscheck_ngspice(qp, *, circuit="ideal", seed=0, sparse=False, tol=1e-9, v
     relative), offset (≥ 1e-4 V) or leak of the typical preset moves the equilibrium by
     far more than 1e-6.
     """
+    from pdnn_circuit.native.engine import resolve_engine
+
     tw0 = time.perf_counter()
+    eng = resolve_engine(engine)
+    dense = eng.name == "compiled"  # records where it is asked to: after ngspice, at its points
     board = board_model(qp, circuit, seed, sparse, programming)  # both tools run the programmed board
     net, model = board.netlist, emulator.program(board)
     if d0 is not None:  # the start in the programmed board's units
@@ -174,13 +182,13 @@ def crosscheck_ngspice(qp, *, circuit="ideal", seed=0, sparse=False, tol=1e-9, v
         from pdnn_circuit.core.ideal import DEFAULT_T_MAX_LAMBDA
 
         t0 = time.perf_counter()
-        probe = emulator.run_model(model, tol=tol, t_max=DEFAULT_T_MAX_LAMBDA * lam, record=stop_on_settle,
-                                   max_wall=max_wall, d0=d0)
+        probe = eng.run(model, tol=tol, t_max=DEFAULT_T_MAX_LAMBDA * lam, record=stop_on_settle and not dense,
+                        max_wall=max_wall, d0=d0)
         if probe.status != "settled":
             raise _cc.Unfinished(f"t_end: the emulator did not settle to tol = {tol:g} ({probe.message}); "
                                  "give t_end (--t-end) explicitly")
         t_end = stop_time(float(probe.settle_time[0]), lam)
-        if stop_on_settle:
+        if stop_on_settle and not dense:
             run, emu_wall = probe, time.perf_counter() - t0
     deck = build_deck(board, t_end=float(t_end), max_step=max_step, d0=d0)
     deck_path = None
@@ -193,8 +201,8 @@ def crosscheck_ngspice(qp, *, circuit="ideal", seed=0, sparse=False, tol=1e-9, v
     tool_wall = time.perf_counter() - t0
     if run is None:
         t0 = time.perf_counter()
-        run = emulator.run_model(model, tol=tol, t_max=deck.t_end, record=True,
-                                 stop_on_settle=stop_on_settle, max_wall=max_wall, d0=d0)
+        run = eng.run(model, tol=tol, t_max=deck.t_end, record=True, stop_on_settle=stop_on_settle,
+                      max_wall=max_wall, d0=d0, t_record=t_sp[t_sp > 0] if dense else None)
         emu_wall = time.perf_counter() - t0
         _cc.check_finished(run, deck.t_end)
     kap = model.kappa
@@ -219,7 +227,8 @@ def crosscheck_ngspice(qp, *, circuit="ideal", seed=0, sparse=False, tol=1e-9, v
              "kappa_V_per_unit": kap, "circuit": model.real.spec.name, "seed": seed, "sparse": sparse,
              "n": n, "ngspice_points": int(t_sp.size), "emulator_points": int(t_em.size),
              "emulator_status": run.status, "max_step_s": deck.max_step,
-             "d_ngspice": d_sp[-1], "d_emulator": run.d[0], "total_wall_time_s": None}
+             "d_ngspice": d_sp[-1], "d_emulator": run.d[0], "total_wall_time_s": None,
+             "engine": eng.to_dict()}
     extra["total_wall_time_s"] = time.perf_counter() - tw0
     return _cc.Crosscheck(tool="ngspice", k=k, final_max_abs_diff=final, tube_violations=viol,
                           tool_wall_time_s=tool_wall, emulator_wall_time_s=emu_wall, final_tol=final_tol,

@@ -141,7 +141,7 @@ def run_rumoca(model_text_or_dir, t_end: float, *, n_out: int = 1000, rtol: floa
 def crosscheck_rumoca(qp, *, circuit="ideal", seed=0, sparse=False, tol=1e-9, value_tol=None, time_tol=None,
                       final_tol=1e-6, t_end=None, rtol=1e-10, solver="rk-like", out_step=0.02,
                       max_points=20_000, keep_dir=None, max_wall: float = DEFAULT_MAX_WALL,
-                      programming="scaled", d0=None) -> Crosscheck:
+                      programming="scaled", d0=None, engine="auto") -> Crosscheck:
     """Export the circuit, simulate it with rumoca and with the emulator, compare.
 
     Both run from discharged integrators (or from ``d0``, problem units, every lag at its
@@ -183,8 +183,9 @@ def crosscheck_rumoca(qp, *, circuit="ideal", seed=0, sparse=False, tol=1e-9, va
     ``max_abs_diff_at_emulator_steps``, and the optimum errors
     ``‖d(t_end) − d*‖∞`` of both against the ideal optimum (``solve(qp, tol=1e-11)``).
     """
-    from pdnn_circuit.circuit.emulator import program, run_model
+    from pdnn_circuit.circuit.emulator import program
     from pdnn_circuit.circuit.solve import solve
+    from pdnn_circuit.native.engine import resolve_engine
 
     if not isinstance(qp, QP):
         raise TypeError(f"qp: expected a QP, got {type(qp).__name__}")
@@ -206,12 +207,13 @@ def crosscheck_rumoca(qp, *, circuit="ideal", seed=0, sparse=False, tol=1e-9, va
         if d0 is not None:  # the model that ran: it starts at d0
             with atomic_write(res.model_path) as fh:
                 fh.write(text)
+    eng = resolve_engine(engine)
+    n_out = min(max(100, int(math.ceil(t_end / (out_step * lam)))), max_points)
     w0 = time.perf_counter()
-    run = run_model(model, tol=tol, t_max=t_end, record=True, stop_on_settle=False, max_steps=1_000_000,
-                    max_wall=max_wall, d0=d0)
+    run = eng.run(model, tol=tol, t_max=t_end, record=True, stop_on_settle=False, max_steps=1_000_000,
+                  max_wall=max_wall, d0=d0, t_record=np.arange(1, n_out) * (t_end / n_out))
     emu_wall = time.perf_counter() - w0
     check_finished(run, t_end)
-    n_out = min(max(100, int(math.ceil(t_end / (out_step * lam)))), max_points)
     time_tol = 0.5 * t_end / n_out if time_tol is None else float(time_tol)
     w0 = time.perf_counter()
     t_tool, D_tool, info = run_rumoca(text, t_end, rtol=rtol, solver=solver, name=name, n_out=n_out,
@@ -234,7 +236,7 @@ def crosscheck_rumoca(qp, *, circuit="ideal", seed=0, sparse=False, tol=1e-9, va
              "rumoca_compile_s": info["compile_s"], "rumoca_simulate_s": info["simulate_s"],
              "rumoca_version": info["rumoca_version"], "rumoca_points": info["points"], "rumoca_solver": solver,
              "rumoca_rtol": rtol, "emulator_status": run.status, "emulator_steps": run.steps,
-             "emulator_tol": tol,
+             "emulator_tol": tol, "engine": eng.to_dict(),
              "max_abs_diff_at_emulator_steps": float(np.max(np.abs(Y_at - D_emu))),
              "max_abs_diff_after_5_lambda": float(np.max(np.abs(Y_at - D_emu)[t_emu >= 5 * lam], initial=0.0)),
              "optimum_error": float(np.max(np.abs(Y_tool[-1] - d_star))),

@@ -229,7 +229,7 @@ class Transient:
         })
 
 
-WAVEFORM_POINTS = 1000
+WAVEFORM_POINTS = 400
 """The compiled engine records the waveforms at this many evenly spaced times to ``t_end``
 (the numpy model at its own step points)."""
 
