@@ -55,6 +55,8 @@ def _cmd_design(args) -> int:
     spec = get_spec(args.circuit)
     if args.duration is not None:
         sc = replace(sc, duration=args.duration)
+    if args.engine is not None:
+        sc = replace(sc, engine=args.engine)
     lo = args.lambda_min if args.lambda_min is not None else LAMBDA_RANGE[0]
     hi = args.lambda_max if args.lambda_max is not None else LAMBDA_RANGE[1]
     if not lo < hi:
@@ -136,6 +138,11 @@ def register(sub) -> None:
                    help="circuit backend of the closed loop at lambda_s (default the scenario's, else emulator)")
     p.add_argument("--max-wall", type=pos_float, metavar="SECONDS",
                    help="wall-time budget of one sample on the board without poles (default 300 s)")
+    from pdnn_circuit.native.engine import ENGINE_ALIASES, ENGINES
+
+    p.add_argument("--engine", choices=ENGINES + tuple(ENGINE_ALIASES), default=None, metavar="{auto,compiled,numpy}",
+                   help="what runs the emulator's boards: auto the compiled circuit core when a C compiler is found, "
+                        "else the numpy model; compiled; numpy (default: the scenario's solver.engine, auto)")
     p.add_argument("--no-verify", action="store_true",
                    help="skip the closed loop at lambda_s (no settling times, no real-time margin)")
     p.add_argument("--json", action="store_true", help="print one JSON object")

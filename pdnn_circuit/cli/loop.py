@@ -118,6 +118,8 @@ def _scenario_from_args(args):
         ch["tol"] = args.tol
     if args.programming is not None:
         ch["programming"] = args.programming
+    if getattr(args, "engine", None) is not None:
+        ch["engine"] = args.engine
     sc = replace(sc, **ch) if ch else sc
     dflag = (f"--duration {sc.duration:g} s" if args.duration is not None else
              f"the duration {sc.duration:g} s (the data's span)" if args.trajectory_csv else
@@ -165,7 +167,7 @@ def run_scenario(sc, *, solver=None, progress=False):
 
     return run_closed_loop(sc.make_trajectory(), duration=sc.duration, config=sc.mpc, pose0=sc.pose0,
                            solver=solver or sc.solver, circuit=sc.circuit, seed=sc.seed, tol=sc.tol,
-                           progress=progress, programming=sc.programming)
+                           progress=progress, programming=sc.programming, engine=sc.engine)
 
 
 SOLVER_TEXT = {
@@ -495,6 +497,11 @@ def register(sub, circuit_args=common.circuit_args) -> None:
     p.add_argument("--programming", choices=PROGRAMMINGS, default=None,
                    help="scaled: program the equilibrated QP, every weight within multiplier.range, and unscale "
                         "the output; raw: the QP as posed (default: the scenario's solver.programming, scaled)")
+    from pdnn_circuit.native.engine import ENGINE_ALIASES, ENGINES
+
+    p.add_argument("--engine", choices=ENGINES + tuple(ENGINE_ALIASES), default=None, metavar="{auto,compiled,numpy}",
+                   help="what runs the board of --solver emulator: auto the compiled circuit core when a C compiler "
+                        "is found, else the numpy model; compiled; numpy (default: the scenario's solver.engine, auto)")
     p.add_argument("--out", metavar="DIR", help="output folder (default results/<scenario>/; created if missing, "
                    "its parent must exist)")
     p.add_argument("--no-figures", action="store_true", help="skip the PNG figures")

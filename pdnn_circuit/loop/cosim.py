@@ -163,7 +163,7 @@ def _feasible(prob, last_du) -> bool:
 def run_closed_loop(trajectory, *, duration: float, config: MPCConfig = MPCConfig(),
                     pose0=(0.0, 0.0, 0.0), solver="emulator", circuit="ideal", seed=0, tol=1e-6,
                     backend: Backend | None = None, progress=None, keep_transients=4,
-                    programming="scaled") -> CosimResult:
+                    programming="scaled", engine="auto") -> CosimResult:
     """Run the closed loop for ``duration`` seconds.
 
     Parameters
@@ -177,6 +177,8 @@ def run_closed_loop(trajectory, *, duration: float, config: MPCConfig = MPCConfi
     progress : bool — a progress bar on stderr (default False)
     keep_transients : int — how many circuit transients to keep for the figures
     programming : {"scaled", "raw"} — how the circuit backends program each sample's QP
+    engine : {"auto", "compiled", "numpy"} — what runs the ``emulator`` backend's board
+        (:func:`pdnn_circuit.native.engine.resolve_engine`)
     """
     from pdnn_circuit.core import limits
 
@@ -196,7 +198,8 @@ def run_closed_loop(trajectory, *, duration: float, config: MPCConfig = MPCConfi
             raise ValueError(f"duration: {duration:g} s, but {why} (no extrapolation: shorten the run "
                              f"or hold the last point)")
     owned = backend is None
-    backend = backend or make_backend(solver, circuit=circuit, seed=seed, tol=tol, programming=programming)
+    backend = backend or make_backend(solver, circuit=circuit, seed=seed, tol=tol, programming=programming,
+                                      engine=engine)
     plant = Unicycle()
     pose = np.asarray(pose0, dtype=float).reshape(3)
     u_prev = np.zeros(2)

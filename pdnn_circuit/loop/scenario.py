@@ -21,6 +21,7 @@ Layout (unknown keys are errors naming the key)::
     backend = "fmu"                       # fmu | emulator | slsqp | osqp
     tol = 1e-6                            # circuit settling tolerance
     programming = "scaled"                # scaled | raw: how the circuit is programmed
+    engine = "auto"                       # auto | compiled | numpy: what runs an emulator board
     [circuit]
     preset = "ideal"                      # or "typical"; further CircuitSpec tables may
     seed = 0                              # override it, as in a circuit TOML file
@@ -66,6 +67,8 @@ class Scenario:
     solver : str — backend
     tol : float — circuit settling tolerance
     programming : str — ``"scaled"`` or ``"raw"`` (:func:`pdnn_circuit.circuit.board.lower`)
+    engine : str — what runs the ``emulator`` backend's board: ``"auto"``, ``"compiled"``
+        or ``"numpy"`` (:func:`pdnn_circuit.native.engine.resolve_engine`)
     circuit : CircuitSpec
     seed : int
     description : str
@@ -83,6 +86,7 @@ class Scenario:
     seed: int = 0
     description: str = ""
     programming: str = "scaled"
+    engine: str = "auto"
 
     def __post_init__(self):
         check_name(self.name, "name")
@@ -102,7 +106,8 @@ class Scenario:
         return {"name": self.name, "duration": self.duration, "trajectory": self.trajectory,
                 "trajectory_params": dict(self.trajectory_params), "pose0": list(self.pose0),
                 "mpc": self.mpc.to_dict(), "solver": self.solver, "tol": self.tol,
-                "circuit": self.circuit.name, "seed": self.seed, "programming": self.programming}
+                "circuit": self.circuit.name, "seed": self.seed, "programming": self.programming,
+                "engine": self.engine}
 
 
 def check_name(name, key: str = "name") -> str:
@@ -217,9 +222,15 @@ def scenario_from_mapping(data: dict, *, source: str = "<mapping>", base_dir: st
     sol = data.get("solver", {})
     if not isinstance(sol, dict):
         raise ValueError(f"solver: expected a [solver] table in {source}")
-    extra = sorted(set(sol) - {"backend", "tol", "programming"})
+    extra = sorted(set(sol) - {"backend", "tol", "programming", "engine"})
     if extra:
-        raise ValueError(f"solver.{extra[0]}: unknown key (allowed: backend, tol, programming)")
+        raise ValueError(f"solver.{extra[0]}: unknown key (allowed: backend, tol, programming, engine)")
+    if "engine" in sol:
+        from pdnn_circuit.native.engine import ENGINE_ALIASES, ENGINES
+
+        if sol["engine"] not in ENGINES + tuple(ENGINE_ALIASES):
+            raise ValueError(f"solver.engine: expected one of {', '.join(ENGINES)}, got {sol['engine']!r}")
+        kw["engine"] = sol["engine"]
     if "programming" in sol:
         from pdnn_circuit.circuit.board import PROGRAMMINGS
 

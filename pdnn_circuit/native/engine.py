@@ -19,15 +19,20 @@ tolerances, but not the same steps: the compiled core steps each board on its ow
 may take the stiff Rosenbrock pair where the numpy model takes the IMEX pair (``integrator
 = "auto"``). Their results agree to the settling tolerance, not bit for bit: docs/engines.md.
 
-Recording (``record=True``): the states at the communication points — ``t_record`` if
-given (circuit seconds), else :func:`record_grid` (steps of :data:`GRID_DT0_LAMBDA` λ, then
-growing by :data:`GRID_GROWTH` of the time reached), and the last point of the run.
+Recording (``record=True``): one board without ``t_record`` is recorded at every accepted
+step of the core, as the numpy model records its own (the core then takes exactly the
+steps of one uninterrupted run); otherwise the states at the communication points —
+``t_record`` if given (circuit seconds), else :func:`record_grid` (steps of
+:data:`GRID_DT0_LAMBDA` λ, then growing by :data:`GRID_GROWTH` of the time reached) — and
+the last point of the run. The rate fit uses the core's accepted step points in every case
+(:class:`CompiledRun`).
 """
 
 from __future__ import annotations
 
 import ctypes
 import dataclasses
+import itertools
 import os
 import shutil
 import time
@@ -35,7 +40,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from pdnn_circuit.circuit.emulator import INTEGRATORS, ModelRun, run_model as run_numpy
+from pdnn_circuit.circuit.emulator import (INTEGRATORS, RATE_FIT_MIN_POINTS, RATE_FIT_TOP, ModelRun,
+                                           run_model as run_numpy)
 from pdnn_circuit.core.ode import DIVERGE_AT
 from pdnn_circuit.native.header import pack_inputs, parameter_values
 from pdnn_circuit.native.kernel import board_draws, load_kernel
@@ -59,8 +65,10 @@ QUIET_GROWTH = 0.25
 """The communication points of a run that records nothing (the budgets and the watch are
 checked there): intervals of this many λ, then this fraction of the time reached."""
 
+_RATE_BUF = 2048  # PDNN_RATE_BUF of model.h
 _STEP_FLAG_RUN_ON = 1  # PDNN_ADVANCE_RUN_ON of model.h
 _STEP_FLAG_EVEN = 2  # PDNN_ADVANCE_EVEN
+_STEP_FLAG_ONE = 4  # PDNN_ADVANCE_ONE_STEP
 _NSTATE_OUT = 6  # pdnn_k_state's out[]
 _DP = ctypes.POINTER(ctypes.c_double)
 
@@ -179,6 +187,30 @@ def record_grid(t_max: float, lam: float, dt0: float = GRID_DT0_LAMBDA, growth: 
         grid = lin
     grid = grid[grid < t_max * (1 - 1e-12)]
     return np.append(grid, t_max)
+
+
+@dataclass
+class CompiledRun(ModelRun):
+    """A :class:`~pdnn_circuit.circuit.emulator.ModelRun` of the compiled core, with the
+    quiescence at the core's accepted step points (``step_t`` (s), ``step_q`` (problem
+    units), one array per board), which the rate fit uses as the numpy model's uses its
+    own step points: the recorded communication points are spaced otherwise, and a decay
+    that is not one exponential fits to another slope on other points."""
+
+    step_t: list = dataclasses.field(default_factory=list, repr=False)
+    step_q: list = dataclasses.field(default_factory=list, repr=False)
+
+    def convergence_rate(self, b: int = 0, tol: float | None = None) -> float:
+        """:meth:`ModelRun.convergence_rate` on the core's accepted step points."""
+        if self.qs is None:
+            raise ValueError("record: the run was not recorded")
+        t, q = self.step_t[b], self.step_q[b]
+        top = RATE_FIT_TOP * np.max(q)
+        floor = 0.0 if tol is None else tol
+        sel = (q < top) & (q > floor) & (t > 0)
+        if np.count_nonzero(sel) < RATE_FIT_MIN_POINTS:
+            return float("nan")
+        return float(-np.polyfit(t[sel], np.log(q[sel]), 1)[0])
 
 
 def _status(msg: str):
@@ -303,9 +335,12 @@ def _run(model, L, handles, Y, idx, lam, settle_v, t_max, max_steps, max_wall, r
         grid = record_grid(t_max, lam)
     else:  # only the budgets and the watch look in between
         grid = record_grid(t_max, lam, QUIET_DT0_LAMBDA, QUIET_GROWTH)
-    flags = _STEP_FLAG_EVEN | (0 if stop_on_settle else _STEP_FLAG_RUN_ON)
+    # one recorded board without requested times: every accepted step, as the numpy model
+    # records (the steps are then the core's own, not cut at communication points)
+    one = record and t_record is None and B == 1
+    flags = _STEP_FLAG_EVEN | (0 if stop_on_settle else _STEP_FLAG_RUN_ON) | (_STEP_FLAG_ONE if one else 0)
     t = 0.0
-    for t_next in grid:
+    for t_next in (itertools.repeat(t_max) if one else grid):
         if done.all():
             break
         if time.perf_counter() - wall0 > max_wall:
@@ -317,7 +352,8 @@ def _run(model, L, handles, Y, idx, lam, settle_v, t_max, max_steps, max_wall, r
                 ended[b] = ("max_steps", f"step budget of {max_steps} spent at t = {t_b[b] / lam:.6g}")
                 done[b] = True
                 continue
-            r = L.pdnn_k_advance(handles[b], float(t_next - t), flags, left, ctypes.byref(tstate), msg, 512)
+            r = L.pdnn_k_advance(handles[b], float(t_next - (t_b[b] if one else t)), flags, left,
+                                 ctypes.byref(tstate), msg, 512)
             t_b[b] = tstate.value
             read(b)
             if r != 0:
@@ -333,7 +369,7 @@ def _run(model, L, handles, Y, idx, lam, settle_v, t_max, max_steps, max_wall, r
                 done[b] = True
             elif stop_on_settle and not np.isnan(settle[b]):
                 done[b] = True
-        t = float(t_next)
+        t = float(t_b[0]) if one else float(t_next)
         if record:
             ts.append(float(np.max(t_b)) if done.all() else t)
             ys.append(Y.copy())
@@ -348,16 +384,24 @@ def _run(model, L, handles, Y, idx, lam, settle_v, t_max, max_steps, max_wall, r
         if stop_on_settle and done.all():
             status, message = "settled", f"quiescent (≤ {settle_v:g}) at t = {np.max(t_b) / lam:.6g}"
             break
+        if one and t >= t_max * (1 - 1e-12):
+            break
     errs = [e for e in ended if e is not None]
     if errs:
         order = ("diverged", "error", "max_steps")
         status, message = min(errs, key=lambda e: order.index(e[0]) if e[0] in order else 0)
     t_reached = float(np.max(t_b))
-    run = ModelRun(d=Y[:, :k] / kappa, settle_time=settle.copy(), status=status, message=message,
+    run = CompiledRun(d=Y[:, :k] / kappa, settle_time=settle.copy(), status=status, message=message,
                    t_reached=t_reached, steps=int(accepted.max()), nfev=int(attempts.sum() * stages + B),
                    rejected=int((attempts - accepted).sum()),
                    t=np.asarray(ts) if record else None, ys=np.asarray(ys) if record else None,
                    qs=np.asarray(qs) if record else None)
+    if record:
+        bt, bq = np.empty(_RATE_BUF), np.empty(_RATE_BUF)
+        for b in range(B):
+            n = L.pdnn_k_rate_points(handles[b], bt.ctypes.data_as(_DP), bq.ctypes.data_as(_DP), _RATE_BUF)
+            run.step_t.append(bt[:n].copy())
+            run.step_q.append(bq[:n] / kappa)
     if instability is not None and "instability" in {f.name for f in dataclasses.fields(ModelRun)}:
         run.instability = instability
     return run

@@ -266,6 +266,8 @@ class KernelLibrary:
         lib.pdnn_k_advance.restype = ci
         lib.pdnn_k_state.argtypes = [vp, _DP, _DP]
         lib.pdnn_k_state.restype = None
+        lib.pdnn_k_rate_points.argtypes = [vp, _DP, _DP, ci]
+        lib.pdnn_k_rate_points.restype = ci
         a, b, npar = ci(), ci(), ci()
         lib.pdnn_k_info(ctypes.byref(a), ctypes.byref(b), ctypes.byref(npar))
         nxi = a.value * k * k + b.value * k

@@ -138,6 +138,18 @@ void pdnn_k_state(const void *hv, double *y, double *out)
     out[5] = h->m.settled ? h->m.settle_time : NAN;
 }
 
+/* ... and the (t, quiescence) points of the transient at its accepted steps (s since the
+ * start, V; every rate_stride-th once more than PDNN_RATE_BUF were taken): copies at most
+ * n_max, returns their number */
+int pdnn_k_rate_points(const void *hv, double *t, double *q, int n_max)
+{
+    const Kernel *h = (const Kernel *)hv;
+    int n = h->m.rate_n < n_max ? h->m.rate_n : n_max;
+    memcpy(t, h->m.rate_t, sizeof(double) * (size_t)n);
+    memcpy(q, h->m.rate_q, sizeof(double) * (size_t)n);
+    return n;
+}
+
 /* d (k, problem units) and out (PDNN_KOUT_COUNT): residual, settle_time, settled,
  * convergence_rate, steps, t (pdnn_constants.h, pdnn_circuit.native.constants.KERNEL_OUTPUTS) */
 void pdnn_k_outputs(const void *hv, double *d, double *out)

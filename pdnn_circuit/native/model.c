@@ -1038,7 +1038,7 @@ static int do_step(PdnnModel *m, const PdnnXi *xi, double H, int flags, double *
     int n, i, st;
     long nstep = 0;
 
-    const int run_on = flags & PDNN_ADVANCE_RUN_ON, even = flags & PDNN_ADVANCE_EVEN;
+    const int run_on = flags & PDNN_ADVANCE_RUN_ON, even = flags & PDNN_ADVANCE_EVEN, one = flags & PDNN_ADVANCE_ONE_STEP;
     if (t_state) *t_state = m->t;
     if (!m->started || m->inputs_changed) {
         if (program(m, xi, msg, len) != PDNN_OK) return PDNN_ERROR;
@@ -1212,6 +1212,7 @@ static int do_step(PdnnModel *m, const PdnnXi *xi, double H, int flags, double *
             m->q_last = q;
             hnew = sw ? pdnn_stiff_hold(sw, hh, hh * pdnn_stiff_grow(err)) : hh * pdnn_step_grow(err);
             m->h = truncated ? fmax(m->h, hnew) : hnew;
+            if (one) break;
         } else {
             m->h = hh * (sw ? pdnn_stiff_shrink(err) : pdnn_step_shrink(err));
             if (m->h < PDNN_H_UNDERFLOW * fmax(1.0, (m->t - m->t_change) / lam + s)) {
@@ -1220,6 +1221,11 @@ static int do_step(PdnnModel *m, const PdnnXi *xi, double H, int flags, double *
                 return PDNN_ERROR;
             }
         }
+    }
+    if (one) { /* the time the step reached, not H */
+        if (t_state && !(m->settled && !run_on)) *t_state = m->t + s * lam;
+        m->t += s * lam;
+        return PDNN_OK;
     }
     if (t_state && !(m->settled && !run_on)) *t_state = m->t + H;
     m->t += H;

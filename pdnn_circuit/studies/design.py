@@ -629,7 +629,8 @@ def collect_samples(sc, spec, *, seed=0, tol=1e-6, max_wall=MAX_WALL_SAMPLE, pro
     from pdnn_circuit.loop.cosim import run_closed_loop
 
     free = lag_free(spec)
-    rec = _Recorder(make_backend("emulator", circuit=free, seed=seed, tol=tol, record=True, max_wall=max_wall))
+    rec = _Recorder(make_backend("emulator", circuit=free, seed=seed, tol=tol, record=True, max_wall=max_wall,
+                                 engine=getattr(sc, "engine", "auto")))
     _emit(progress, f"closed loop of {sc.name} on the board without parasitic poles "
                     f"({round(sc.duration / sc.mpc.tau)} samples)")
     res = run_closed_loop(sc.make_trajectory(), duration=sc.duration, config=sc.mpc, pose0=sc.pose0,
@@ -700,7 +701,7 @@ def verify_closed_loop(sc, spec, lam, *, backend="emulator", seed=0, tol=1e-6, p
     _emit(progress, f"closed loop at λ = {lam:.4g} s with the parasitic poles ({backend})")
     res = run_closed_loop(sc.make_trajectory(), duration=sc.duration, config=sc.mpc, pose0=sc.pose0,
                           solver=backend, circuit=spec.with_(lam=float(lam)), seed=seed, tol=tol,
-                          progress=progress, keep_transients=1)
+                          progress=progress, keep_transients=1, engine=getattr(sc, "engine", "auto"))
     s = res.summary()
     st = res.log["settle_time_s"]
     worst = int(np.nanargmax(st)) if np.any(np.isfinite(st)) else None

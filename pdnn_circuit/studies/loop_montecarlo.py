@@ -453,6 +453,7 @@ def loop_monte_carlo(scenario, boards: int = 20, *, seed=None, circuit=None, tol
     def factory(b):
         if backend_factory is not None:
             return backend_factory(b)
+        opts.setdefault("engine", sc.engine)
         return make_backend("emulator", circuit=sc.circuit, seed=seed, tol=sc.tol, record=False, board=b, **opts)
 
     def run(backend):

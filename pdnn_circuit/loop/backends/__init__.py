@@ -18,7 +18,7 @@ BACKENDS = ("fmu", "emulator", "slsqp", "osqp")
 
 
 def make_backend(name: str, *, circuit="ideal", seed=0, tol=1e-6, record=True, programming="scaled",
-                 **options) -> Backend:
+                 engine="auto", **options) -> Backend:
     """Backend by name: ``fmu``, ``emulator``, ``slsqp``, ``osqp``.
 
     Parameters
@@ -28,6 +28,8 @@ def make_backend(name: str, *, circuit="ideal", seed=0, tol=1e-6, record=True, p
         units) and transient recording; the digital solvers do not use them
     programming : {"scaled", "raw"} — how the circuit backends program each QP
         (:func:`pdnn_circuit.circuit.board.lower`); the digital solvers do not use it
+    engine : {"auto", "compiled", "numpy"} — what runs the ``emulator`` backend's board
+        (:func:`pdnn_circuit.native.engine.resolve_engine`); the others do not use it
     **options — further keyword arguments of the backend's constructor (e.g. ``lam``,
         ``max_wall`` for ``emulator``; ``lam``, ``sub_step`` for ``fmu``)
 
@@ -36,7 +38,8 @@ def make_backend(name: str, *, circuit="ideal", seed=0, tol=1e-6, record=True, p
     ValueError — an unknown ``name``, or an option the backend does not take (named)
     """
     if name == "emulator":
-        return EmulatorBackend(circuit, seed=seed, tol=tol, record=record, programming=programming, **options)
+        return EmulatorBackend(circuit, seed=seed, tol=tol, record=record, programming=programming, engine=engine,
+                               **options)
     if name in ("slsqp", "osqp"):
         return DigitalBackend(name, **options)
     if name == "fmu":

@@ -27,15 +27,20 @@ class EmulatorBackend(Backend):
         the integrators keep: the programmed state, as on the FMU)
     programming : {"scaled", "raw"} — how each sample's QP is programmed
         (:func:`pdnn_circuit.circuit.board.lower`); the circuit's output is unscaled
+    engine : {"auto", "compiled", "numpy"} — what runs the board
+        (:func:`pdnn_circuit.native.engine.resolve_engine`)
     """
 
     name = "emulator"
     is_circuit = True
 
     def __init__(self, circuit="ideal", *, seed=0, tol=1e-6, record=True, warm_start=True,
-                 lam=None, max_wall=30.0, board=0, programming="scaled"):
+                 lam=None, max_wall=30.0, board=0, programming="scaled", engine="auto"):
         from pdnn_circuit.circuit.board import PROGRAMMINGS
         from pdnn_circuit.circuit.spec import get_spec
+        from pdnn_circuit.native.engine import resolve_engine
+
+        self.engine = resolve_engine(engine)
 
         if programming not in PROGRAMMINGS:
             raise ValueError(f"programming: expected one of {', '.join(PROGRAMMINGS)}, got {programming!r}")
@@ -68,7 +73,7 @@ class EmulatorBackend(Backend):
         return self._base.programmed(lvi, self._kappa)
 
     def solve(self, problem: MPCProblem, record=None) -> SampleResult:
-        from pdnn_circuit.circuit.emulator import program, run_model
+        from pdnn_circuit.circuit.emulator import program
 
         t0 = time.perf_counter()
         lvi = problem.qp.to_lvi()
@@ -77,8 +82,8 @@ class EmulatorBackend(Backend):
         rows = tuple(problem.state_rows)
         d0 = self._d if (self.warm and self._d is not None and rows == self._rows) else None
         tol = board.quiescence_tol(self.tol)
-        run = run_model(model, tol=tol, t_max=1e5 * self.spec.lam, d0=d0, record=True,
-                        max_wall=self.max_wall)
+        run = self.engine.run(model, tol=tol, t_max=1e5 * self.spec.lam, d0=d0, record=True,
+                              max_wall=self.max_wall)
         self._d, self._rows = run.d[0].copy(), rows  # the charge, programmed units
         d = board.unscale(run.d[0])
         clipped = model.clipped_at_rest(run.ys[-1]) if run.status == "settled" else []

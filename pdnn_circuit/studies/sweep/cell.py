@@ -60,7 +60,7 @@ def run_cell(scenario: dict) -> dict:
         sc = scenario_of(scenario, "sweep cell")
         opts = {"cache": _fmu_cache()} if sc.solver == "fmu" else {}
         backend = make_backend(sc.solver, circuit=sc.circuit, seed=sc.seed, tol=sc.tol, record=False,
-                               programming=sc.programming, **opts) if sc.solver in ("fmu", "emulator") \
+                               programming=sc.programming, engine=sc.engine, **opts) if sc.solver in ("fmu", "emulator") \
             else make_backend(sc.solver)
         try:
             res = run_closed_loop(sc.make_trajectory(), duration=sc.duration, config=sc.mpc, pose0=sc.pose0,
