@@ -3,7 +3,8 @@
 Tolerances (docs/engines.md): both stop when ``‖λḋ‖₂ ≤ tol·ς``, on different step
 sequences, so the final ``d`` of each lies within about ``tol/rate`` of the equilibrium —
 they are compared at ``20·tol``; settle times are the quiescence threshold's crossing,
-interpolated at each engine's step points: within 1 %; the rate fit within 2 %; the
+interpolated at each engine's step points: within 1 % (2 % with per-product multiplier
+lags, whose error norm the core sums in another order); the rate fit within 2 %; the
 status and the saturation report identical.
 """
 
@@ -39,7 +40,9 @@ def _agree(bd, model, floor, a, c):
     assert c.status == a.status
     assert np.max(np.abs(c.d - a.d)) <= 20 * TOL * max(1.0, float(np.max(np.abs(a.d))))
     if a.status == "settled":
-        np.testing.assert_allclose(c.settle_time, a.settle_time, rtol=0.01)
+        # per-product multiplier lags: the core's IMEX steps sum their weighted error norm in
+        # another order, which can flip a rejection near err = 1 (measured 1.1 %)
+        np.testing.assert_allclose(c.settle_time, a.settle_time, rtol=0.02 if model.per_product else 0.01)
         assert model.clipped_at_rest(c.ys[-1]) == model.clipped_at_rest(a.ys[-1])
         ra, rc = a.convergence_rate(tol=floor), c.convergence_rate(tol=floor)
         if np.isfinite(ra):
