@@ -19,9 +19,9 @@ tolerances, but not the same steps: the compiled core steps each board on its ow
 may take the stiff Rosenbrock pair where the numpy model takes the IMEX pair (``integrator
 = "auto"``). Their results agree to the settling tolerance, not bit for bit: docs/engines.md.
 
-Recording (``record=True``): one board without ``t_record`` is recorded at every accepted
-step of the core, as the numpy model records its own (the core then takes exactly the
-steps of one uninterrupted run); otherwise the states at the communication points —
+Recording (``record=True``): one board without ``t_record`` is run step by step and
+recorded at every accepted step of the core, as the numpy model records its own (the core
+then takes exactly the steps of one uninterrupted run, recorded or not); otherwise the states at the communication points —
 ``t_record`` if given (circuit seconds), else :func:`record_grid` (steps of
 :data:`GRID_DT0_LAMBDA` λ, then growing by :data:`GRID_GROWTH` of the time reached) — and
 the last point of the run. The rate fit uses the core's accepted step points in every case
@@ -335,9 +335,10 @@ def _run(model, L, handles, Y, idx, lam, settle_v, t_max, max_steps, max_wall, r
         grid = record_grid(t_max, lam)
     else:  # only the budgets and the watch look in between
         grid = record_grid(t_max, lam, QUIET_DT0_LAMBDA, QUIET_GROWTH)
-    # one recorded board without requested times: every accepted step, as the numpy model
-    # records (the steps are then the core's own, not cut at communication points)
-    one = record and t_record is None and B == 1
+    # one board without requested times: step by step (recorded at every accepted step, as
+    # the numpy model records; the steps are then the core's own, never cut at communication
+    # points, so that a run's settle time does not depend on whether it is recorded)
+    one = t_record is None and B == 1
     flags = _STEP_FLAG_EVEN | (0 if stop_on_settle else _STEP_FLAG_RUN_ON) | (_STEP_FLAG_ONE if one else 0)
     t = 0.0
     for t_next in (itertools.repeat(t_max) if one else grid):

@@ -304,6 +304,7 @@ def simulate(qp, circuit="ideal", seed=0, t_end=None, nets=("d",), *, tol: float
     model = program(board)
     budget = DEFAULT_T_MAX_LAMBDA * spec.lam
     steps = 0
+    first = None
     if t_end is None:
         first = run_model(model, tol=tol_c, t_max=budget, d0=d0, max_steps=max_steps, max_wall=max_wall)
         steps += first.steps
@@ -317,7 +318,10 @@ def simulate(qp, circuit="ideal", seed=0, t_end=None, nets=("d",), *, tol: float
     thr = tol_c * kappa
     q = model.quiescence(ys[:, 0, :]) if model.B == 1 else np.array([model.quiescence(y)[0] for y in ys])
     settle = _settle_from_record(t, q, thr)
-    first_settle = float(run.settle_time[0])
+    # the first quiescent point of the trajectory: the probe's when there was one (the
+    # compiled engine steps the recorded run to the waveform times, so its steps differ)
+    first_settle = float(first.settle_time[0]) if first is not None and first.status == "settled" \
+        else float(run.settle_time[0])
     reached = run.t_reached >= t_end * (1 - 1e-9)
     if np.isfinite(settle) and reached:
         status, message = "settled", f"quiescent (‖λḋ‖₂ ≤ {tol:g}·κ) from t = {settle:.6g} s to t_end = {t[-1]:.6g} s"
