@@ -195,3 +195,14 @@ def test_simulate_waveforms_within_the_crosscheck_tube(gcc):
         peak = float(np.max(np.abs(a.values)))
         assert tube_violations(a.t, a.values, c.t, c.values, value_tol=1e-3 * peak, time_tol=0.5 * a.lam) == 0
         assert c.status == a.status and c.saturated == a.saturated
+
+
+def test_scenario_key_and_backend_carry_the_engine():
+    from pdnn_circuit.loop.backends import make_backend
+    from pdnn_circuit.loop.scenario import scenario_from_mapping
+
+    sc = scenario_from_mapping({"solver": {"backend": "emulator", "engine": "numpy"}}, source="test")
+    assert sc.engine == "numpy" and sc.to_dict()["engine"] == "numpy"
+    with pytest.raises(ValueError, match="solver.engine"):
+        scenario_from_mapping({"solver": {"engine": "gpu"}}, source="test")
+    assert make_backend("emulator", engine="numpy").engine.name == "numpy"
