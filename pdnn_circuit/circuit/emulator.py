@@ -31,7 +31,7 @@ from pdnn_circuit.core.lvi import LVI
 from pdnn_circuit.core.ode import integrate
 from pdnn_circuit.core.qp import QP
 
-__all__ = ["CircuitModel", "program", "solve_circuit", "run_model", "ModelRun", "pole_stability",
+__all__ = ["CircuitModel", "program", "solve_circuit", "run_model", "ModelRun", "pole_stability", "board_jacobian",
            "PoleStability", "saturation_message"]
 
 
@@ -560,6 +560,8 @@ class ModelRun:
     ys: np.ndarray | None = None    # (T, B, n_states) volts
     qs: np.ndarray | None = None    # (T, B) quiescence ‖λ ḋ‖₂, problem units
     rejected: int = 0               # rejected ODE steps (``steps`` counts the accepted ones)
+    instability: "Instability | None" = None  # why the run ended ``unstable`` (circuit.stability)
+    instabilities: list | None = None  # (B,) each board's Instability or None, when watched
 
     def convergence_rate(self, b: int = 0, tol: float | None = None) -> float:
         """Fitted exponential decay rate α (1/s) of the quiescence measure of instance b.
@@ -605,11 +607,18 @@ from the generated header ``pdnn_constants.h`` (:mod:`pdnn_circuit.native.consta
 
 
 def run_model(model: CircuitModel, *, tol: float, t_max: float, d0=None, max_steps=200_000,
-              max_wall=60.0, record=False, stop_on_settle=True, integrator="auto") -> ModelRun:
+              max_wall=60.0, record=False, stop_on_settle=True, integrator="auto", watch=True) -> ModelRun:
     """Run a programmed circuit from ``d0`` until quiescent (or ``t_max`` circuit seconds).
 
     Quiescent: ``‖λḋ‖₂ ≤ tol·ς·κ`` (V) over the integrators and the summer poles' lags,
     ``ς`` the problem's :attr:`~pdnn_circuit.core.lvi.LVI.settle_scale`.
+
+    ``watch``: an :class:`~pdnn_circuit.circuit.stability.InstabilityWatch` observes every
+    accepted step and ends a run that will not settle (a growing mode, a limit cycle, a
+    divergence) with status ``"unstable"`` and the :class:`~pdnn_circuit.circuit.stability.Instability`
+    on the result (``instability``); ``False`` runs to quiescence or a budget. A run that
+    does not stop on settling (``stop_on_settle=False``) is only watched: its verdict lands
+    in ``instability`` and the run goes on to ``t_max``.
 
     ``integrator``: ``"dopri5"`` (explicit), ``"ark"`` (IMEX: the lags — summer, multiplier
     and integrator op-amp poles, limiter recovery — implicit, see :mod:`pdnn_circuit.core.ode`)
@@ -638,16 +647,36 @@ def run_model(model: CircuitModel, *, tol: float, t_max: float, d0=None, max_ste
         rtol = np.where(pole, 0.0, etol)
         atol = np.where(pole, POLE_ATOL_FRACTION * settle_v, etol * model.kappa)
         atol_q = np.where(pole, POLE_ATOL_MOTION, 0.0)
+    monitor, seen = None, []
+    if watch:
+        from pdnn_circuit.circuit.stability import InstabilityWatch
+
+        w = InstabilityWatch(model, tol=tol / model.lvi.settle_scale)
+        k_ = model.k
+        inv_kappa = 1.0 / model.kappa
+
+        def monitor(t, y, q):
+            if seen:
+                return None
+            # the integrator outputs (for a limit cycle's frequency) of one board only: a batch
+            # would store B·k values per step
+            inst = w.observe(t * lam, q * inv_kappa, y[:, :k_] * inv_kappa if model.B == 1 else None)
+            if inst is None:
+                return None
+            seen.append(inst)
+            return inst.message if stop_on_settle else None
     run = integrate(model.rhs, y0, t_end=t_max / lam, settle_tol=settle_v, rtol=rtol,
                     atol=atol, quiet=model.quiescence, max_steps=max_steps, max_wall=max_wall, record=record,
                     stop_on_settle=stop_on_settle, post_step=model.clamp, split=model if use_ark else None,
-                    atol_q=atol_q if use_ark else None, err_weights=model.error_weights)
+                    atol_q=atol_q if use_ark else None, err_weights=model.error_weights, monitor=monitor)
     d = run.y[:, :model.k] / model.kappa
     return ModelRun(d=d, settle_time=run.settle_time * lam, status=run.status, message=run.message,
                     t_reached=run.t * lam, steps=run.steps, nfev=run.nfev, rejected=run.rejected,
                     t=np.asarray(run.ts) * lam if record else None,
                     ys=np.asarray(run.ys) if record else None,
-                    qs=np.asarray(run.qs) / model.kappa if record else None)
+                    qs=np.asarray(run.qs) / model.kappa if record else None,
+                    instability=seen[0] if seen else None,
+                    instabilities=list(w.verdicts) if watch else None)
 
 
 def prepare(qp_or_lvi, circuit, *, seed=0, sparse=False, batch=1, lam=None, programming="scaled") -> Board:
@@ -684,6 +713,33 @@ class PoleStability:
         return {"max_real_part_per_lambda": self.rate, "frequency_Hz": self.freq, "stable": self.stable}
 
 
+def board_jacobian(model: CircuitModel, d_eq, eps: float = 1e-7) -> np.ndarray:
+    """Jacobian of ``λ ẏ`` of a one-board circuit at its equilibrium ``d_eq`` (problem units),
+    1/λ, over the states that move (the integrators and every lag with τ > 0): forward
+    differences of ``rhs`` with relative step ``eps``. A board with a multiplier slew limit
+    is linearised without it (at rest no slew limit binds), its multipliers held as row sums
+    (see :func:`pole_stability`)."""
+    if model.B != 1:
+        raise ValueError("model: expected one board")
+    if model.per_product:
+        model = model.without_slew()
+    y0 = model.initial_state(np.asarray(d_eq, dtype=float).reshape(model.k))
+    f0 = model.rhs(y0)[0]
+    moving = np.concatenate([np.ones(model.k, dtype=bool), model.lag_taus[0] > 0])
+    idx = np.flatnonzero(moving)
+    J = np.empty((idx.size, idx.size))
+    # the perturbed states as a batch of the one board (its arrays broadcast), in chunks
+    # that bound the memory (chunk × n_states)
+    chunk = max(1, 4_000_000 // max(y0.shape[1], 1))
+    for c0 in range(0, idx.size, chunk):
+        cols = idx[c0:c0 + chunk]
+        Y = np.repeat(y0, cols.size, axis=0)
+        h = eps * np.maximum(1.0, np.abs(y0[0, cols]))
+        Y[np.arange(cols.size), cols] += h
+        J[:, c0:c0 + cols.size] = ((model.rhs(Y)[:, idx] - f0[idx]) / h[:, None]).T
+    return J
+
+
 def pole_stability(model: CircuitModel, t_max: float = 1e5, eps: float = 1e-7,
                    max_wall: float = 60.0, d_eq=None) -> PoleStability:
     """Linearise a one-board circuit with lags at its equilibrium (see
@@ -692,14 +748,15 @@ def pole_stability(model: CircuitModel, t_max: float = 1e5, eps: float = 1e-7,
     and limiter recovery state with τ > 0), then their eigenvalues.
 
     ``d_eq``: the equilibrium (problem units) when it is known, e.g. a settled sample;
-    otherwise it is found by a run of the board without lags.
+    otherwise it is found by a run of the board without lags. With ``d_eq`` a board without
+    lags is linearised too (its integrators only).
 
     ``t_max``: budget of the pole-free run that finds the equilibrium, units of λ;
     ``max_wall``: its wall-time budget, s.
     """
-    if model.B != 1 or not model._lags:
+    if model.B != 1 or (not model._lags and d_eq is None):
         raise ValueError("model: expected one board with lags (a finite summer.gbw, integrator.gbw or "
-                         "multiplier.bandwidth, or limiter.recovery > 0)")
+                         "multiplier.bandwidth, or limiter.recovery > 0), or its equilibrium d_eq")
     real = model.real
     if d_eq is None:
         still = CircuitModel(model.board.with_boards(realize_like(real, **NO_LAGS)))
@@ -708,24 +765,10 @@ def pole_stability(model: CircuitModel, t_max: float = 1e5, eps: float = 1e-7,
             raise ValueError(f"model: the board without lags does not settle either ({run.message})")
         d_eq = run.d[0]
     d_eq = np.asarray(d_eq, dtype=float).reshape(model.k)
-    per_product = model.per_product
-    if per_product:
-        # at rest no slew limit binds, so the linearisation is the board without one, whose
-        # multipliers are held as row sums (exact, see CircuitModel); the product
-        # combinations no summer sees decay alone at −1/τ_m
-        model = model.without_slew()
-    y0 = model.initial_state(d_eq)
-    f0 = model.rhs(y0)[0]
-    moving = np.concatenate([np.ones(model.k, dtype=bool), model.lag_taus[0] > 0])
-    idx = np.flatnonzero(moving)
-    J = np.empty((idx.size, idx.size))
-    for c, j in enumerate(idx):
-        y = y0.copy()
-        h = eps * max(1.0, abs(y0[0, j]))
-        y[0, j] += h
-        J[:, c] = (model.rhs(y)[0, idx] - f0[idx]) / h
+    J = board_jacobian(model, d_eq, eps=eps)
     ev = np.linalg.eigvals(J)
-    if per_product:
+    if model.per_product:
+        # the product combinations no summer sees decay alone at −1/τ_m
         ev = np.append(ev, -1.0 / model._tM)
     top = ev[np.argmax(ev.real)]
     return PoleStability(rate=float(top.real), freq=float(abs(top.imag)) / (2 * np.pi * real.spec.lam),

@@ -248,7 +248,8 @@ class OdeRun:
     f : ndarray (B, n) — ``f(y)`` at the final state
     quiet : ndarray (B,) — quiescence measure at the end
     settle_time : ndarray (B,) — first time each instance was quiescent (nan if never)
-    status : str — ``"settled"``, ``"t_end"``, ``"max_steps"``, ``"wall_time"``, ``"diverged"``
+    status : str — ``"settled"``, ``"t_end"``, ``"max_steps"``, ``"wall_time"``, ``"diverged"``,
+        ``"unstable"`` (the ``monitor`` ended it)
     message : str
     steps, rejected, nfev : int — work counters
     ts, ys, qs : list — recorded step points (time, state, quiescence) if requested
@@ -296,7 +297,7 @@ def _l2(y, f):
 def integrate(fun, y0, *, t_end=np.inf, settle_tol=1e-6, rtol=1e-6, atol=1e-9,
               quiet=None, h0=None, h_max=np.inf, max_steps=200_000, max_wall=np.inf,
               stop_on_settle=True, record=False, diverge_at=DIVERGE_AT, post_step=None,
-              split=None, atol_q=None, err_weights=None) -> OdeRun:
+              split=None, atol_q=None, err_weights=None, monitor=None) -> OdeRun:
     """Integrate ``ẏ = fun(y)`` from ``y0`` (shape (B, n)) with adaptive DOPRI5, or with
     ARK5(4)8L[2]SA when ``split`` is given.
 
@@ -323,6 +324,10 @@ def integrate(fun, y0, *, t_end=np.inf, settle_tol=1e-6, rtol=1e-6, atol=1e-9,
         stiff implicit part (``fun(y) = f_E(y) + f_I(y)``): integrate with the IMEX pair.
     atol_q : ndarray (n,), optional — more absolute tolerance per state, in proportion
         to the instance's quiescence measure at the start of the step (``atol + atol_q·q``).
+    monitor : callable ``(t, y, q) -> str or None``, optional — called after every accepted
+        step that did not end the run (time, state (B, n), quiescence (B,)); a message ends
+        the run with status ``"unstable"`` and that message (e.g. an instability watch).
+        It must be cheap: it runs once per step.
     Notes
     -----
     ``settle_time`` is the first quiescent step point moved back by log-linear
@@ -419,6 +424,11 @@ def integrate(fun, y0, *, t_end=np.inf, settle_tol=1e-6, rtol=1e-6, atol=1e-9,
             if stop_on_settle and np.all(~np.isnan(settle)):
                 status, message = "settled", f"quiescent (≤ {settle_tol:g}) at t = {t:.6g}"
                 break
+            if monitor is not None:
+                why = monitor(t, y, q)
+                if why:
+                    status, message = "unstable", str(why)
+                    break
             fac = STEP_SAFETY * err ** expo if err > 0 else STEP_MAX_FACTOR
             h *= min(STEP_MAX_FACTOR, max(STEP_MIN_FACTOR, fac))
         else:

@@ -1,0 +1,342 @@
+"""Early recognition of a board that will not settle: a growing mode, a limit cycle, a divergence.
+
+A board whose poles destabilise its loop oscillates for ever; without a verdict its run would
+spend the whole step, circuit-time or wall-time budget. :class:`InstabilityWatch` looks at the
+quiescence measure ``q = ‖λ ḋ‖₂`` (problem units) an engine hands it after every accepted step
+(or every chunk of steps) and ends the run ``unstable`` with an :class:`Instability` as soon as
+one of two detectors is sure (docs/circuit-model.md, "Unstable boards"):
+
+(a) *linearised mode*. Once a board has run :data:`LINEARISE_AFTER_LAMBDA` without settling
+    and its envelope (below) has stopped decaying, it is linearised once at its own
+    equilibrium (:func:`~pdnn_circuit.circuit.emulator.pole_stability`, the equilibrium solved
+    digitally by :mod:`~pdnn_circuit.circuit.effective` where that is exact). A largest real
+    part above the margin (:data:`RATE_FLOOR_PER_LAMBDA`, or :data:`RATE_ERROR_FACTOR` times
+    the eigenvalue's own difference error) means the equilibrium repels: the board cannot
+    settle there.
+(b) *limit cycle / divergence*, from the transient alone, where the linearisation is not
+    available or says stable but the board still does not settle (a nonlinear limit cycle,
+    slew). The envelope is the largest ``q`` in each of :data:`ENVELOPE_WINDOWS` equal windows
+    of the run's second half ``[t/2, t]``; a least-squares line through the logarithms of those
+    maxima gives its growth rate. A board whose envelope changes by more than the factor
+    :data:`ENVELOPE_FLAT` over that half is *not decaying*; it is judged unstable once the half
+    is long enough that a stable board would have decayed by far more:
+    :data:`SPAN_E_FOLDS` e-folds of its linearisation's slowest rate (at least
+    :data:`SPAN_MIN_LAMBDA`), or :data:`SPAN_UNKNOWN_LAMBDA` without a linearisation.
+    The frequency is the strongest line of the spectrum of the integrator outputs over
+    ``[t/2, t]`` when the engine passes them, else half that of ``q`` (the norm of an
+    oscillating vector swings at twice its frequency).
+
+A board that becomes quiescent once (``q ≤ tol·ς``) is settled and never judged.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+__all__ = ["Instability", "InstabilityWatch", "LINEARISE_AFTER_LAMBDA", "RATE_FLOOR_PER_LAMBDA",
+           "RATE_ERROR_FACTOR", "ENVELOPE_WINDOWS", "ENVELOPE_FLAT", "SPAN_E_FOLDS", "SPAN_MIN_LAMBDA",
+           "SPAN_UNKNOWN_LAMBDA", "CHECK_FACTOR", "KINDS"]
+
+KINDS = ("linearised mode", "limit cycle", "divergence")
+"""What :attr:`Instability.kind` can be."""
+
+LINEARISE_AFTER_LAMBDA = 20.0
+"""No verdict before this many λ: a healthy board of the presets settles on the paper's QPs in
+6–40 λ (the scaled typical and analog-multiplier boards), and the first λ of any run are the
+transient from the discharged state, whose ``q`` may rise before it decays."""
+RATE_FLOOR_PER_LAMBDA = 1e-3
+"""Smallest linearised growth rate (1/λ) that counts as unstable. The Jacobian is a forward
+difference (relative step 1e-7) of a right-hand side whose entries reach ~10³/λ (the fastest
+poles): its rounding and truncation errors move an eigenvalue by ~10⁻⁵–10⁻⁴/λ, and a zero
+eigenvalue of a degenerate direction (a singular W) comes out at ±10⁻⁹/λ; 10⁻³/λ is above both,
+and a mode growing that slowly needs 1000 λ per e-fold — no board that grows slower has been
+seen."""
+RATE_ERROR_FACTOR = 10.0
+"""... and it must also exceed this many times the eigenvalue's own error estimate, the change
+of the largest real part between Jacobians with relative steps 1e-7 and 1e-6."""
+ENVELOPE_WINDOWS = 4
+"""Windows of ``[t/2, t]`` whose maxima of ``q`` make the envelope."""
+ENVELOPE_FLAT = 0.5
+"""The envelope is *not decaying* when its fitted change over ``[t/2, t]`` is above this factor."""
+SPAN_E_FOLDS = 10.0
+"""(b) judges a board whose linearisation is stable (largest real part ``r < 0``) only once
+``t/2 ≥ SPAN_E_FOLDS/|r|``: a board in the basin of that equilibrium decays there by ``e^-10``,
+so a fitted change above :data:`ENVELOPE_FLAT` would mean a decay ~140 times slower than its
+own linearisation's, which a settling board does not show."""
+SPAN_MIN_LAMBDA = 40.0
+"""Shortest second half ``[t/2, t]`` (λ) that (b) judges (several periods of the slowest
+oscillation seen on the presets, 13 λ)."""
+SPAN_UNKNOWN_LAMBDA = 1000.0
+"""Second half (λ) that (b) needs when the board has no linearisation (its equilibrium could
+not be found) or a marginal one (``|r|`` within the margin)."""
+CHECK_FACTOR = 1.0625
+"""The watch judges at circuit times growing by this factor (between them ``observe`` only
+stores the sample): the cost stays a small fraction of a step's."""
+LINEARISE_MAX_WALL = 10.0
+"""Wall-time budget (s) of the lag-free run that finds an equilibrium the digital solve
+cannot (one with nets clipped)."""
+
+
+@dataclass
+class Instability:
+    """Why a run ended ``unstable``.
+
+    Attributes
+    ----------
+    kind : str — ``"linearised mode"``, ``"limit cycle"`` or ``"divergence"`` (:data:`KINDS`)
+    rate_per_lambda : float — growth rate of the mode, 1/λ: the linearisation's largest real
+        part, or the envelope's fitted rate (≈ 0 for a limit cycle: its amplitude holds)
+    frequency_Hz : float — frequency of the mode, Hz (0 for a real mode)
+    t_detected : float — circuit time of the verdict, s
+    message : str — one line for users: what, frequency, growth, what to change
+    board : int — which board of a batch (0 for one board)
+    """
+
+    kind: str
+    rate_per_lambda: float
+    frequency_Hz: float
+    t_detected: float
+    message: str
+    board: int = 0
+
+    def to_dict(self) -> dict:
+        return {"kind": self.kind, "rate_per_lambda": float(self.rate_per_lambda),
+                "frequency_Hz": float(self.frequency_Hz), "t_detected_s": float(self.t_detected),
+                "board": int(self.board), "message": self.message}
+
+
+@dataclass
+class _Linear:
+    rate: float      # 1/λ
+    freq: float      # Hz
+    margin: float    # 1/λ
+
+
+ADVICE = ("a larger λ (pdnn-circuit design finds the smallest stable one), the sparse netlist or faster "
+          "parts (summer.gbw, integrator.gbw, multiplier.bandwidth)")
+"""What the message suggests changing."""
+
+
+class InstabilityWatch:
+    """Watches a run's quiescence and says when a board will not settle (module docstring).
+
+    Parameters
+    ----------
+    model : CircuitModel — the board(s) being run
+    tol : float — the run's settling tolerance as :func:`~pdnn_circuit.circuit.emulator.run_model`
+        takes it, problem units: a board is quiescent at ``q ≤ tol·ς`` (ς the LVI's
+        ``settle_scale``)
+
+    Attributes
+    ----------
+    verdicts : list — per board, its :class:`Instability` or None
+    linear : list — per board, its linearisation ``(rate 1/λ, freq Hz)`` once computed, else None
+    """
+
+    def __init__(self, model, *, tol: float):
+        if not (isinstance(tol, (int, float, np.floating)) and np.isfinite(tol) and tol > 0):
+            raise ValueError(f"tol: must be a finite number > 0, got {tol!r}")
+        self.model = model
+        self.B = int(model.B)
+        self.lam = float(model.real.spec.lam)
+        self.threshold = float(tol) * model.lvi.settle_scale
+        self.settled = np.zeros(self.B, dtype=bool)
+        self.verdicts = [None] * self.B
+        self._lin = [False] * self.B  # False: not computed; None: not available
+        self._t: list = []
+        self._q: list = []
+        self._d: list = []
+        self._next = LINEARISE_AFTER_LAMBDA
+
+    # ------------------------------------------------------------------ feed
+    def observe(self, t: float, q, d=None) -> Instability | None:
+        """Take the sample at circuit time ``t`` (s): ``q`` (B,) the quiescence measure
+        ``‖λḋ‖₂`` in problem units, ``d`` (B, k) optionally the integrator outputs (they give
+        the frequency of a limit cycle directly). Samples come in increasing ``t``.
+
+        Returns the :class:`Instability` of a board once every board of the run is settled
+        or judged unstable and at least one is unstable (for one board: as soon as it is
+        judged), else None."""
+        q = np.asarray(q, dtype=float).reshape(self.B)
+        tl = float(t) / self.lam
+        self.settled |= q <= self.threshold
+        self._t.append(tl)
+        self._q.append(q.copy())
+        if d is not None:
+            self._d.append(np.array(d, dtype=float).reshape(self.B, -1))
+        if tl < self._next:
+            return None
+        self._next = tl * CHECK_FACTOR
+        self._forget(tl / 2)
+        for b in range(self.B):
+            if self.settled[b] or self.verdicts[b] is not None:
+                continue
+            self.verdicts[b] = self._judge(b, tl)
+        pending = ~self.settled & np.array([v is None for v in self.verdicts])
+        found = [v for v in self.verdicts if v is not None]
+        if found and not pending.any():
+            return found[0]
+        return None
+
+    def _forget(self, t_from):
+        """Drop the samples before ``t_from`` (λ): no later judgement looks at them."""
+        ts = self._t
+        i = int(np.searchsorted(np.asarray(ts), t_from)) - 1  # keep one sample before
+        if i > 0:
+            del self._t[:i], self._q[:i]
+            if self._d:
+                del self._d[:i]
+
+    # ------------------------------------------------------------- judgement
+    def _envelope(self, b, tl):
+        """``(change over [t/2, t], fitted rate 1/λ)`` of board b's envelope, or None."""
+        ts = np.asarray(self._t)
+        qs = np.asarray(self._q)[:, b]
+        lo = tl / 2
+        edges = lo + (tl - lo) * np.arange(ENVELOPE_WINDOWS + 1) / ENVELOPE_WINDOWS
+        mx, ctr = [], []
+        for a, z in zip(edges[:-1], edges[1:]):
+            sel = (ts >= a) & (ts <= z)
+            if not sel.any():
+                return None
+            j = np.argmax(qs[sel])
+            mx.append(qs[sel][j])
+            ctr.append(ts[sel][j])
+        mx = np.maximum(np.asarray(mx), 1e-300)
+        ctr = np.asarray(ctr)
+        if np.ptp(ctr) <= 0:
+            return None
+        slope = float(np.polyfit(ctr, np.log(mx), 1)[0])
+        return float(np.exp(slope * (tl - lo))), slope
+
+    def _judge(self, b, tl):
+        env = self._envelope(b, tl)
+        if env is None:
+            return None
+        change, slope = env
+        if change <= ENVELOPE_FLAT:
+            return None  # decaying: let it settle
+        if self._lin[b] is False:
+            self._lin[b] = self._linearise(b)
+        lin = self._lin[b]
+        t_s = tl * self.lam
+        if lin is not None and lin.rate > lin.margin:
+            msg = (f"unstable: a linearised mode grows at {lin.rate:.3g}/λ ({_hz(lin.freq)}) at the board's "
+                   f"equilibrium, so it oscillates instead of settling (seen at t/λ = {tl:.4g}); try {ADVICE}")
+            return Instability("linearised mode", lin.rate, lin.freq, t_s, msg, b)
+        span = tl / 2
+        if lin is not None and lin.rate < -lin.margin:
+            need = max(SPAN_MIN_LAMBDA, SPAN_E_FOLDS / abs(lin.rate))
+        else:
+            need = SPAN_UNKNOWN_LAMBDA
+        if span < need:
+            return None
+        freq = self._frequency(b, tl)
+        kind = "divergence" if change > 1.0 / ENVELOPE_FLAT else "limit cycle"
+        lin_txt = "" if lin is None else f"; its linearisation decays at {lin.rate:.3g}/λ"
+        if kind == "limit cycle":
+            what = (f"a limit cycle ({_hz(freq)}): the amplitude of ‖λḋ‖ holds (fitted {slope:.3g}/λ over "
+                    f"t/λ = {tl / 2:.4g}…{tl:.4g}){lin_txt}")
+        else:
+            what = (f"a divergence{'' if freq == 0 else ' (' + _hz(freq) + ')'}: ‖λḋ‖ grows at {slope:.3g}/λ "
+                    f"(×{change:.3g} over t/λ = {tl / 2:.4g}…{tl:.4g}){lin_txt}")
+        return Instability(kind, slope, freq, t_s, f"unstable: {what}; try {ADVICE}", b)
+
+    def _linearise(self, b):
+        """Board b's linearisation at its equilibrium, or None when it cannot be had."""
+        from pdnn_circuit.circuit.emulator import CircuitModel, board_jacobian, pole_stability
+
+        model = self.model if self.B == 1 else CircuitModel(self.model.board.instance(b))
+        d_eq = _equilibrium(model, self.threshold)
+        try:
+            one = pole_stability(model, d_eq=d_eq, max_wall=LINEARISE_MAX_WALL)
+            top = complex(one.rate, 2 * np.pi * one.freq * self.lam)
+            two = _nearest_eigenvalue(board_jacobian(model, one.d_eq, eps=1e-6), top)
+        except (ValueError, np.linalg.LinAlgError):
+            return None
+        if not (np.isfinite(one.rate) and np.isfinite(two.real)):
+            return None
+        margin = max(RATE_FLOOR_PER_LAMBDA, RATE_ERROR_FACTOR * abs(one.rate - two.real))
+        return _Linear(one.rate, one.freq, margin)
+
+    @property
+    def linear(self) -> list:
+        return [None if (x is False or x is None) else (x.rate, x.freq) for x in self._lin]
+
+    def _frequency(self, b, tl):
+        """Frequency (Hz) of board b's motion over ``[t/2, t]``: the strongest line of the
+        integrator outputs' spectrum (or half that of ``q``), 0 when no line stands out."""
+        ts = np.asarray(self._t)
+        sel = ts >= tl / 2
+        if np.count_nonzero(sel) < 16:
+            return 0.0
+        ts = ts[sel]
+        if self._d and len(self._d) == len(self._t):
+            D = np.asarray(self._d)[sel][:, b, :]
+            x = D[:, int(np.argmax(np.var(D, axis=0)))]
+            half = 1.0
+        else:
+            x = np.asarray(self._q)[sel][:, b]
+            half = 0.5
+        n = 1024
+        grid = np.linspace(ts[0], ts[-1], n)
+        xs = np.interp(grid, ts, x)
+        xs = xs - xs.mean()
+        spec = np.abs(np.fft.rfft(xs * np.hanning(n)))[1:]
+        if spec.size < 4 or spec.max() <= 0:
+            return 0.0
+        j = int(np.argmax(spec))
+        if spec[j] < 4.0 * np.median(spec):
+            return 0.0
+        f_per_lambda = (j + 1) / (grid[-1] - grid[0])
+        return half * f_per_lambda / self.lam
+
+
+def _nearest_eigenvalue(J, mu, iterations=8):
+    """The eigenvalue of ``J`` nearest to ``mu`` by shifted inverse iteration (one LU
+    factorisation, cheaper than all eigenvalues again)."""
+    import scipy.linalg as sla
+
+    n = J.shape[0]
+    shift = mu + 1e-6 * (1.0 + abs(mu))  # off the eigenvalue itself, so that J − σI is regular
+    lu = sla.lu_factor(J.astype(complex) - shift * np.eye(n), check_finite=False)
+    x = np.ones(n, dtype=complex) / np.sqrt(n)
+    est = mu
+    for _ in range(iterations):
+        y = sla.lu_solve(lu, x, check_finite=False)
+        ny = np.linalg.norm(y)
+        if not np.isfinite(ny) or ny == 0:
+            break
+        est = shift + np.vdot(x, x) / np.vdot(x, y)
+        x = y / ny
+    return complex(est)
+
+
+def _equilibrium(model, threshold):
+    """The board's equilibrium (problem units) solved digitally
+    (:func:`~pdnn_circuit.circuit.effective.effective_lvi`), if it is one of the emulated
+    board (no net clipped there); else None (``pole_stability`` then finds it by a run)."""
+    from pdnn_circuit.circuit.effective import effective_lvi
+
+    try:
+        eff = effective_lvi(model)
+        d = eff.to_d(eff.solve())
+    except (ValueError, np.linalg.LinAlgError, FloatingPointError):
+        return None
+    if not np.all(np.isfinite(d)):
+        return None
+    f = model.rhs(model.initial_state(d))
+    if float(np.sqrt(np.sum(f[0] ** 2))) > 1e-3 * threshold * model.kappa:
+        return None
+    return d
+
+
+def _hz(f):
+    if f <= 0:
+        return "a real mode, 0 Hz"
+    for div, unit in ((1e6, "MHz"), (1e3, "kHz")):
+        if f >= div:
+            return f"{f / div:.4g} {unit}"
+    return f"{f:.4g} Hz"
