@@ -613,12 +613,13 @@ def run_model(model: CircuitModel, *, tol: float, t_max: float, d0=None, max_ste
     Quiescent: ``‖λḋ‖₂ ≤ tol·ς·κ`` (V) over the integrators and the summer poles' lags,
     ``ς`` the problem's :attr:`~pdnn_circuit.core.lvi.LVI.settle_scale`.
 
-    ``watch``: an :class:`~pdnn_circuit.circuit.stability.InstabilityWatch` observes every
-    accepted step and ends a run that will not settle (a growing mode, a limit cycle, a
-    divergence) with status ``"unstable"`` and the :class:`~pdnn_circuit.circuit.stability.Instability`
-    on the result (``instability``); ``False`` runs to quiescence or a budget. A run that
-    does not stop on settling (``stop_on_settle=False``) is only watched: its verdict lands
-    in ``instability`` and the run goes on to ``t_max``.
+    ``watch``: with ``True`` an :class:`~pdnn_circuit.circuit.stability.InstabilityWatch`
+    observes every accepted step and ends a run that will not settle (a growing mode, a
+    limit cycle, a divergence) with status ``"unstable"`` and the
+    :class:`~pdnn_circuit.circuit.stability.Instability` on the result (``instability``);
+    ``"report"`` only records the verdict and runs on (a transient wanted to its end), as
+    does ``True`` on a run that does not stop on settling (``stop_on_settle=False``);
+    ``False`` runs to quiescence or a budget unwatched.
 
     ``integrator``: ``"dopri5"`` (explicit), ``"ark"`` (IMEX: the lags — summer, multiplier
     and integrator op-amp poles, limiter recovery — implicit, see :mod:`pdnn_circuit.core.ode`)
@@ -664,7 +665,7 @@ def run_model(model: CircuitModel, *, tol: float, t_max: float, d0=None, max_ste
             if inst is None:
                 return None
             seen.append(inst)
-            return inst.message if stop_on_settle else None
+            return inst.message if stop_on_settle and watch != "report" else None
     run = integrate(model.rhs, y0, t_end=t_max / lam, settle_tol=settle_v, rtol=rtol,
                     atol=atol, quiet=model.quiescence, max_steps=max_steps, max_wall=max_wall, record=record,
                     stop_on_settle=stop_on_settle, post_step=model.clamp, split=model if use_ark else None,
@@ -811,7 +812,7 @@ def solve_circuit(qp: QP, circuit, *, lam=None, tol=1e-6, seed=0, d0=None, t_max
     run = run_model(model, tol=board.quiescence_tol(tol), t_max=t_max,
                     d0=None if d0 is None else board.scale(np.asarray(d0, dtype=float)),
                     max_steps=max_steps, max_wall=max_wall, record=True)
-    status = "solved" if run.status == "settled" else "not_settled"
+    status = {"settled": "solved", "unstable": "unstable"}.get(run.status, "not_settled")
     head = model.headroom(run.ys)
     clipped = model.clipped_at_rest(run.ys[-1]) if status == "solved" else []
     if clipped:
@@ -819,13 +820,20 @@ def solve_circuit(qp: QP, circuit, *, lam=None, tol=1e-6, seed=0, d0=None, t_max
         message = saturation_message(clipped, spec, net.lvi, kappa)
     elif status == "solved":
         message = f"quiescent (‖λ ḋ‖₂ ≤ {tol:g}·ς units) at t/λ = {run.t_reached / spec.lam:.6g}"
+    elif status == "unstable":
+        message = run.instability.message
     else:
         message = f"{run.status}: {run.message.replace('t = ', 't/λ = ')}"
     extra = {"kappa_V_per_unit": kappa, "headroom": head.to_dict(), "sparse": sparse,
              "seed": seed, "components": net.counts(), "t_reached_s": run.t_reached,
              "clipped_at_rest": clipped, "settle_threshold": tol * board.problem.settle_scale,
              "programming": board.programming, "max_abs_weight": board.max_abs_weight}
-    if status != "solved" and model._lags:  # did the poles destabilise the loop?
+    if run.instability is not None:
+        extra["instability"] = run.instability.to_dict()
+        if run.instability.kind == "linearised mode":  # the watch's linearisation is pole_stability's
+            extra["pole_stability"] = {"max_real_part_per_lambda": run.instability.rate_per_lambda,
+                                       "frequency_Hz": run.instability.frequency_Hz, "stable": False}
+    if status == "not_settled" and model._lags:  # did the poles destabilise the loop?
         try:
             # within what is left of the solve's wall-time budget
             stab = pole_stability(model, max_wall=max(0.0, max_wall - (time.perf_counter() - wall0)))

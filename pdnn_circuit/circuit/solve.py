@@ -438,6 +438,9 @@ def _board_stop(sol: Solution, budgets: dict) -> dict:
     if sol.status == "solved":
         return {"reason": "settled", "text": sol.message, "advice": ""}
     msg = sol.message
+    if sol.status == "unstable":
+        return {"reason": "unstable", "text": msg, "advice": "a larger λ (pdnn-circuit design), the sparse "
+                "netlist or faster parts"}
     for key, reason, advice in (("t_end", "t_max", "try --t-max with a longer horizon"),
                                 ("step budget", "max_steps", "try --max-steps ×10"),
                                 ("wall-time", "max_wall", "try a larger --max-wall"),

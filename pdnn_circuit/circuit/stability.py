@@ -42,7 +42,7 @@ __all__ = ["Instability", "InstabilityWatch", "LINEARISE_AFTER_LAMBDA", "RATE_FL
 KINDS = ("linearised mode", "limit cycle", "divergence")
 """What :attr:`Instability.kind` can be."""
 
-LINEARISE_AFTER_LAMBDA = 20.0
+LINEARISE_AFTER_LAMBDA = 10.0
 """No verdict before this many λ: a healthy board of the presets settles on the paper's QPs in
 6–40 λ (the scaled typical and analog-multiplier boards), and the first λ of any run are the
 transient from the discharged state, whose ``q`` may rise before it decays."""
@@ -237,7 +237,7 @@ class InstabilityWatch:
         kind = "divergence" if change > 1.0 / ENVELOPE_FLAT else "limit cycle"
         lin_txt = "" if lin is None else f"; its linearisation decays at {lin.rate:.3g}/λ"
         if kind == "limit cycle":
-            what = (f"a limit cycle ({_hz(freq)}): the amplitude of ‖λḋ‖ holds (fitted {slope:.3g}/λ over "
+            what = (f"a limit cycle ({_hz(freq)}): the amplitude of ‖λḋ‖ holds (fitted {_rate(slope)} over "
                     f"t/λ = {tl / 2:.4g}…{tl:.4g}){lin_txt}")
         else:
             what = (f"a divergence{'' if freq == 0 else ' (' + _hz(freq) + ')'}: ‖λḋ‖ grows at {slope:.3g}/λ "
@@ -280,17 +280,21 @@ class InstabilityWatch:
         else:
             x = np.asarray(self._q)[sel][:, b]
             half = 0.5
-        n = 1024
+        n, pad = 1024, 8  # samples, and zero padding for a finer grid of lines
         grid = np.linspace(ts[0], ts[-1], n)
         xs = np.interp(grid, ts, x)
         xs = xs - xs.mean()
-        spec = np.abs(np.fft.rfft(xs * np.hanning(n)))[1:]
-        if spec.size < 4 or spec.max() <= 0:
-            return 0.0
+        spec = np.abs(np.fft.rfft(xs * np.hanning(n), n * pad))
+        spec[:pad] = 0.0  # the mean's line and its window
         j = int(np.argmax(spec))
-        if spec[j] < 4.0 * np.median(spec):
+        if spec[j] <= 0 or j + 1 >= spec.size or spec[j] < 4.0 * np.median(spec[pad:]):
             return 0.0
-        f_per_lambda = (j + 1) / (grid[-1] - grid[0])
+        # the peak between grid lines: a parabola through the log magnitudes of its three lines
+        a, c, e = np.log(spec[j - 1:j + 2] + 1e-300)
+        den = a - 2 * c + e
+        shift = 0.5 * (a - e) / den if den < 0 else 0.0
+        dt = (grid[-1] - grid[0]) / (n - 1)
+        f_per_lambda = (j + shift) / (n * pad * dt)
         return half * f_per_lambda / self.lam
 
 
@@ -323,7 +327,7 @@ def _equilibrium(model, threshold):
     try:
         eff = effective_lvi(model)
         d = eff.to_d(eff.solve())
-    except (ValueError, np.linalg.LinAlgError, FloatingPointError):
+    except (ValueError, RuntimeError, np.linalg.LinAlgError, FloatingPointError):  # Newton failed
         return None
     if not np.all(np.isfinite(d)):
         return None
@@ -331,6 +335,11 @@ def _equilibrium(model, threshold):
     if float(np.sqrt(np.sum(f[0] ** 2))) > 1e-3 * threshold * model.kappa:
         return None
     return d
+
+
+def _rate(r):
+    """A fitted rate (1/λ) for the message: ``0/λ`` when it is zero to rounding."""
+    return "0/λ" if abs(r) < 1e-9 else f"{r:.3g}/λ"
 
 
 def _hz(f):

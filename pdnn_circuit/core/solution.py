@@ -8,7 +8,7 @@ import numpy as np
 
 __all__ = ["Solution", "STATUSES", "jsonable"]
 
-STATUSES = ("solved", "not_settled", "saturated", "infeasible", "unbounded")
+STATUSES = ("solved", "not_settled", "saturated", "unstable", "infeasible", "unbounded")
 """Possible values of :attr:`Solution.status`."""
 
 

@@ -194,7 +194,7 @@ def crosscheck_ngspice(qp, *, circuit="ideal", seed=0, sparse=False, tol=1e-9, v
     if run is None:
         t0 = time.perf_counter()
         run = emulator.run_model(model, tol=tol, t_max=deck.t_end, record=True,
-                                 stop_on_settle=stop_on_settle, max_wall=max_wall, d0=d0)
+                                 stop_on_settle=stop_on_settle, max_wall=max_wall, d0=d0, watch="report")
         emu_wall = time.perf_counter() - t0
         _cc.check_finished(run, deck.t_end)
     kap = model.kappa
@@ -219,7 +219,8 @@ def crosscheck_ngspice(qp, *, circuit="ideal", seed=0, sparse=False, tol=1e-9, v
              "kappa_V_per_unit": kap, "circuit": model.real.spec.name, "seed": seed, "sparse": sparse,
              "n": n, "ngspice_points": int(t_sp.size), "emulator_points": int(t_em.size),
              "emulator_status": run.status, "max_step_s": deck.max_step,
-             "d_ngspice": d_sp[-1], "d_emulator": run.d[0], "total_wall_time_s": None}
+             "d_ngspice": d_sp[-1], "d_emulator": run.d[0], "total_wall_time_s": None,
+             "emulator_instability": None if run.instability is None else run.instability.to_dict()}
     extra["total_wall_time_s"] = time.perf_counter() - tw0
     return _cc.Crosscheck(tool="ngspice", k=k, final_max_abs_diff=final, tube_violations=viol,
                           tool_wall_time_s=tool_wall, emulator_wall_time_s=emu_wall, final_tol=final_tol,

@@ -239,7 +239,8 @@ def crosscheck_rumoca(qp, *, circuit="ideal", seed=0, sparse=False, tol=1e-9, va
              "max_abs_diff_after_5_lambda": float(np.max(np.abs(Y_at - D_emu)[t_emu >= 5 * lam], initial=0.0)),
              "optimum_error": float(np.max(np.abs(Y_tool[-1] - d_star))),
              "emulator_optimum_error": float(np.max(np.abs(D_emu[-1] - d_star))),
-             "reference_status": ref.status}
+             "reference_status": ref.status,
+             "emulator_instability": None if run.instability is None else run.instability.to_dict()}
     if keep_dir is not None:
         extra["dir"] = str(keep_dir)
     return Crosscheck(tool="rumoca", k=k, final_max_abs_diff=final_diff, tube_violations=viol,

@@ -80,6 +80,8 @@ class CosimResult:
     max_violation: float
     saturated_steps: int = 0
     transients: list = field(default_factory=list, repr=False)
+    unstable_steps: int = 0
+    unstable_reason: str | None = None
 
     @property
     def steps(self) -> int:
@@ -106,6 +108,9 @@ class CosimResult:
             "infeasible_steps": self.infeasible_steps,
             "failed_steps": self.failed_steps,
             "saturated_steps": self.saturated_steps,
+            # samples whose board was judged unstable (failed ones too), and the first one's reason
+            "unstable_steps": self.unstable_steps,
+            "unstable_reason": self.unstable_reason,
             "max_settle_time_s": max_settle,
             # τ / worst settling time — only when every sample settled: a sample that did not
             # (or came to rest saturated) leaves the worst case unknown
@@ -201,7 +206,8 @@ def run_closed_loop(trajectory, *, duration: float, config: MPCConfig = MPCConfi
     pose = np.asarray(pose0, dtype=float).reshape(3)
     u_prev = np.zeros(2)
     log = {c: [] for c in LOG_COLUMNS}
-    infeasible = failed = saturated = 0
+    infeasible = failed = saturated = unstable = 0
+    unstable_reason = None
     max_viol = 0.0
     transients = []
     last_du = None
@@ -229,6 +235,10 @@ def run_closed_loop(trajectory, *, duration: float, config: MPCConfig = MPCConfi
             if res.status != "solved" or not np.all(np.isfinite(du)):
                 failed += 1  # a saturated sample is a failed one: its Δu is not the QP's solution
                 saturated += res.status == "saturated"
+                if res.status == "unstable":
+                    unstable += 1
+                    if unstable_reason is None:
+                        unstable_reason = f"sample {k} (t = {t:g} s): {res.message}"
                 du = np.where(np.isfinite(du), du, 0.0)
             max_viol = max(max_viol, prob.qp.violation(du))
             last_du = du
@@ -261,4 +271,4 @@ def run_closed_loop(trajectory, *, duration: float, config: MPCConfig = MPCConfi
     return CosimResult(log=arr, config=config, solver=backend.name, tau=tau, wall_time=wall,
                        infeasible_steps=infeasible, failed_steps=failed, max_violation=max_viol,
                        saturated_steps=saturated,
-                       transients=transients)
+                       transients=transients, unstable_steps=unstable, unstable_reason=unstable_reason)

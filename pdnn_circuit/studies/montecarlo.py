@@ -82,6 +82,8 @@ class MonteCarloResult:
     settled : ndarray (samples,) of bool — came to rest with no net held at the rails
     saturated : ndarray (samples,) of bool — came to rest with nets held at the rails
         (:meth:`~pdnn_circuit.circuit.emulator.CircuitModel.clipped_at_rest`): not a solution
+    unstable : ndarray (samples,) of bool — judged unstable by the instability watch
+        (:mod:`pdnn_circuit.circuit.stability`: a growing mode, a limit cycle, a divergence)
     u : ndarray (samples, n) — primal outputs
     u_ref : ndarray (n,) — ideal optimum u*
     lam : float — nominal λ, s; tol : float; circuit : str; seed : int; chunk : int
@@ -105,10 +107,13 @@ class MonteCarloResult:
     wall_time: float = 0.0
     statuses: list = field(default_factory=list, repr=False)
     saturated: np.ndarray | None = field(default=None, repr=False)
+    unstable: np.ndarray | None = field(default=None, repr=False)
 
     def __post_init__(self):
         if self.saturated is None:
             self.saturated = np.zeros(self.errors.shape, dtype=bool)
+        if self.unstable is None:
+            self.unstable = np.zeros(self.errors.shape, dtype=bool)
 
     @property
     def samples(self) -> int:
@@ -127,6 +132,7 @@ class MonteCarloResult:
             "settled_fraction": self.settled_fraction,
             "settled_count": int(np.sum(self.settled)),
             "saturated_count": int(np.sum(self.saturated)),
+            "unstable_count": int(np.sum(self.unstable)),
             "error": summary_stats(self.errors),
             "settle_time_s": summary_stats(self.settle_times),
             "settle_time_lambda": summary_stats(self.settle_times / self.lam),
@@ -146,7 +152,9 @@ class MonteCarloResult:
             f"λ = {self.lam:g} s, tol = {self.tol:g}",
             f"settled      {np.sum(self.settled)}/{self.samples} ({100 * self.settled_fraction:.1f} %)"
             + (f"; {np.sum(self.saturated)} came to rest with nets at the rails (saturated, not solved)"
-               if np.any(self.saturated) else ""),
+               if np.any(self.saturated) else "")
+            + (f"; {np.sum(self.unstable)} judged unstable (a growing mode or a limit cycle)"
+               if np.any(self.unstable) else ""),
             f"error        ‖u − u*‖∞: mean {g(e['mean'])}, std {g(e['std'])}, p50 {g(e['p50'])}, "
             f"p95 {g(e['p95'])}, max {g(e['max'])}",
             f"settle time  mean {g(s['mean'])} λ, p50 {g(s['p50'])} λ, p95 {g(s['p95'])} λ, max {g(s['max'])} λ "
@@ -270,7 +278,7 @@ def monte_carlo(qp, circuit="typical", samples: int = 1000, seed: int = 0, tol: 
     tol_c = board0.quiescence_tol(tol)  # the programmed state's tolerance
     net, spec = board0.netlist, board0.spec
     t_max = DEFAULT_T_MAX_LAMBDA * spec.lam if t_max is None else float(t_max)
-    errors, settles, us, statuses, sats = [], [], [], [], []
+    errors, settles, us, statuses, sats, unst = [], [], [], [], [], []
     bar = _Bar(samples, progress)
     done, c = 0, 0
     bar.update(0)
@@ -281,6 +289,8 @@ def monte_carlo(qp, circuit="typical", samples: int = 1000, seed: int = 0, tol: 
                                                                             start=done))
             if engine == "kernel":
                 from pdnn_circuit.native.kernel import run_boards
+
+                unst.append(np.zeros(B, dtype=bool))  # the compiled runs are not watched
 
                 # the settling threshold tol·ς, as run_model applies it (solve's criterion)
                 d, st, _, bad, msg = run_boards(board, tol=tol_c * net.lvi.settle_scale, t_max=t_max,
@@ -294,6 +304,7 @@ def monte_carlo(qp, circuit="typical", samples: int = 1000, seed: int = 0, tol: 
                 run = run_model(model, tol=tol_c, t_max=t_max, max_wall=max_wall)
                 u, st, status = board.unscale(run.d)[:, :n], np.asarray(run.settle_time, dtype=float), run.status
                 d = run.d
+                unst.append(np.array([v is not None for v in (run.instabilities or [None] * B)], dtype=bool))
             rest = model.initial_state(np.where(np.isfinite(d), d, 0.0))
             sats.append(model.saturated_at_rest(rest, boards=np.isfinite(st)))  # all boards in one batch
             errors.append(np.max(np.abs(u - u_ref[None, :]), axis=1) if n else np.zeros(B))
@@ -308,7 +319,7 @@ def monte_carlo(qp, circuit="typical", samples: int = 1000, seed: int = 0, tol: 
     st = np.concatenate(settles)
     sat = np.concatenate(sats)
     return MonteCarloResult(errors=np.concatenate(errors), settle_times=st, settled=np.isfinite(st) & ~sat,
-                            saturated=sat,
+                            saturated=sat, unstable=np.concatenate(unst) & ~np.isfinite(st),
                             u=np.concatenate(us), u_ref=u_ref, lam=spec.lam, tol=tol, circuit=spec.name,
                             seed=int(seed), chunk=int(chunk), kappa=board0.kappa, t_max=t_max,
                             wall_time=time.perf_counter() - wall0, statuses=statuses)

@@ -110,7 +110,10 @@ class Transient:
     peak_family_V : dict — peak |V| per net family
     peak_kind_V : dict — peak |V| per component kind (integrator, limiter, summer, multiplier)
     quiescence : ndarray (T,) — ``‖λ ḋ‖₂ / κ`` at every step, problem units per λ
-    circuit : str; seed; status : str (``settled`` / ``not_settled``); message : str
+    circuit : str; seed; status : str (``settled`` / ``not_settled`` / ``unstable``); message : str
+    instability : dict or None — the instability watch's verdict
+        (:meth:`~pdnn_circuit.circuit.stability.Instability.to_dict`): the run goes on to
+        ``t_end`` all the same
     steps : int; wall_time : float — emulation wall-clock seconds
     """
 
@@ -137,6 +140,7 @@ class Transient:
     steps: int = 0
     wall_time: float = 0.0
     rail: float = np.inf
+    instability: dict | None = None
 
     @property
     def settled(self) -> bool:
@@ -223,7 +227,7 @@ class Transient:
             "rail_V": self.rail if np.isfinite(self.rail) else None,
             "saturated_nets": list(self.saturated),
             "peak_V_by_kind": self.peak_kind_V, "peak_V_by_net": self.peak_family_V,
-            "nets": list(self.names), "wall_time_s": self.wall_time,
+            "nets": list(self.names), "wall_time_s": self.wall_time, "instability": self.instability,
         })
 
 
@@ -294,7 +298,9 @@ def simulate(qp, circuit="ideal", seed=0, t_end=None, nets=("d",), *, tol: float
     if t_end is None:
         first = run_model(model, tol=tol_c, t_max=budget, d0=d0, max_steps=max_steps, max_wall=max_wall)
         steps += first.steps
-        t_end = 2.0 * float(first.settle_time[0]) if first.status == "settled" else first.t_reached
+        # twice the settle time; on a board judged unstable, twice the time of the verdict
+        t_end = 2.0 * float(first.settle_time[0]) if first.status == "settled" else (
+            2.0 * first.t_reached if first.status == "unstable" else first.t_reached)
         if not t_end > 0:  # quiescent at t = 0
             t_end = 10.0 * spec.lam
     run = run_model(model, tol=tol_c, t_max=t_end, d0=d0, max_steps=max_steps, max_wall=max_wall,
@@ -312,6 +318,9 @@ def simulate(qp, circuit="ideal", seed=0, t_end=None, nets=("d",), *, tol: float
         status = "not_settled"
         message = (f"{run.status}: {run.message}" if not reached else
                    f"not quiescent at t_end = {t[-1]:.6g} s (‖λḋ‖₂/κ = {q[-1] / kappa:.3g} > {tol:g})")
+    inst = run.instability  # the watch's verdict: the run itself goes on to t_end
+    if status != "settled" and inst is not None:
+        status, message = "unstable", f"{inst.message} (run on to t = {t[-1]:.6g} s)"
     # waveforms
     cols = [_split(nm) for nm in names]
     volts = np.empty((len(t), len(names)))
@@ -340,4 +349,5 @@ def simulate(qp, circuit="ideal", seed=0, t_end=None, nets=("d",), *, tol: float
                      tol=tol, settle_time=settle, first_settle_time=first_settle, d=d.copy(), n=n,
                      residual=residual, saturated=list(head.saturated), peak_family_V=peak_fam,
                      peak_kind_V=peak_kind, quiescence=q / kappa, circuit=spec.name, seed=seed, status=status,
-                     message=message, steps=steps, wall_time=time.perf_counter() - wall0, rail=rail)
+                     message=message, steps=steps, wall_time=time.perf_counter() - wall0, rail=rail,
+                     instability=None if inst is None else inst.to_dict())

@@ -85,6 +85,8 @@ class SampleResult:
     t, d : ndarray — the circuit's transient (circuit s, problem units), when recorded
     programmed : Programmed — board, problem, scale and start of a recorded sample
     clipped : list of str — nets held at the rails when the sample came to rest
+    message : str — why a sample failed, where the backend says (e.g. an ``"unstable"`` board's
+        instability: :mod:`pdnn_circuit.circuit.stability`)
     """
 
     du: np.ndarray
@@ -97,6 +99,7 @@ class SampleResult:
     d: np.ndarray | None = field(default=None, repr=False)
     programmed: Programmed | None = field(default=None, repr=False)
     clipped: list = field(default_factory=list, repr=False)
+    message: str = ""
 
 
 def rest_status(model, d, settled: bool):

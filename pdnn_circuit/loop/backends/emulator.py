@@ -82,7 +82,8 @@ class EmulatorBackend(Backend):
         self._d, self._rows = run.d[0].copy(), rows  # the charge, programmed units
         d = board.unscale(run.d[0])
         clipped = model.clipped_at_rest(run.ys[-1]) if run.status == "settled" else []
-        status = ("saturated" if clipped else "solved") if run.status == "settled" else "not_settled"
+        status = (("saturated" if clipped else "solved") if run.status == "settled" else
+                  "unstable" if run.status == "unstable" else "not_settled")
         rec = self.record if record is None else bool(record)
         start = np.zeros(lvi.k) if d0 is None else np.array(d0, dtype=float)
         T = None if board.programming == "raw" else board.equilibration.T
@@ -91,4 +92,5 @@ class EmulatorBackend(Backend):
                             rate=run.convergence_rate(0, tol), wall_time=time.perf_counter() - t0,
                             t=run.t if rec else None,
                             d=board.unscale(run.ys[:, 0, :lvi.k] / kappa) if rec else None,
-                            programmed=Programmed(board.real, board.lvi, kappa, start, tol, T=T) if rec else None)
+                            programmed=Programmed(board.real, board.lvi, kappa, start, tol, T=T) if rec else None,
+                            message="" if run.status == "settled" else run.message)
