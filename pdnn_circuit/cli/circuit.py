@@ -49,14 +49,19 @@ examples:
   pdnn-circuit simulate qp.npz --nets d[1],d[2],e[1] --t-end 5e-5 --json
   pdnn-circuit simulate --example paper-circle --nets all --csv all.csv
 
-exit codes: 0 settled, 2 invalid input, 3 not quiescent at t_end
+A board that oscillates or diverges is reported unstable (status, JSON "instability":
+kind, frequency, growth rate) and still run to t_end; without --t-end the run shows
+twice the time it took to judge it.
+
+exit codes: 0 settled, 2 invalid input, 3 not quiescent at t_end (or unstable)
 """
 
 _EPILOG_MC = """\
 Samples --samples circuit instances (component tolerances of --circuit, seeded by
 --seed) and runs each on the QP: distribution of the solution error ‖u − u*‖∞ against
 the ideal optimum, of the settling time, and the fraction that settled within the
-budget. A progress bar is shown on stderr (not with --json).
+budget. A progress bar is shown on stderr (not with --json). A board that oscillates
+or diverges ends early and is counted in unstable_count (the numpy engine).
 
 examples:
   pdnn-circuit montecarlo --example paper-circle --circuit typical --samples 200 --json

@@ -45,7 +45,8 @@ weight within multiplier.range, and unscales its output; raw programs the proble
 posed. --json reports the programming and max_abs_weight, the largest |M_ij| programmed.
 
 status: solved (exit 0); not_settled, saturated (settled with nets held at the rails:
-not the QP's solution), infeasible, unbounded (exit 3). The digital pre-check (two
+not the QP's solution), unstable (the board oscillates or diverges: ended early, with
+the mode's frequency and growth rate, JSON "instability"), infeasible, unbounded (exit 3). The digital pre-check (two
 LPs on equilibrated rows) reports infeasible/unbounded only when sure; when it cannot
 tell, the circuit runs and decides. --no-check skips it. wall_time_s is the emulation's
 time (not the pre-check's, reported as pre_check_time_s).

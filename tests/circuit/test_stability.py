@@ -208,3 +208,38 @@ def test_montecarlo_counts_unstable_boards():
                      progress=False, engine="emulator")
     assert mc.to_dict()["unstable_count"] == 2 and mc.settled_fraction == 0.0
     assert "judged unstable" in mc.to_text()
+
+
+def test_emulator_backend_sample_on_an_unstable_board():
+    from pdnn_circuit.loop.backends import make_backend
+    from pdnn_circuit.loop.examples import mpc_example
+
+    be = make_backend("emulator", circuit=SLOW_SUMMERS, seed=0, tol=1e-6, record=False)
+    try:
+        res = be.solve(mpc_example("paper-circle"))
+    finally:
+        be.close()
+    assert res.status == "unstable" and "linearised mode grows" in res.message and "kHz" in res.message
+
+
+def test_cosim_counts_an_unstable_sample_as_failed_with_its_reason():
+    from pdnn_circuit.loop.backends.base import Backend, SampleResult
+    from pdnn_circuit.loop.cosim import run_closed_loop
+    from pdnn_circuit.loop.trajectory import Circle
+
+    class Shaky(Backend):
+        name = "shaky"
+
+        def __init__(self):
+            self.calls = 0
+
+        def solve(self, problem, record=None):
+            self.calls += 1
+            bad = self.calls == 2
+            return SampleResult(du=np.zeros(problem.qp.n), status="unstable" if bad else "solved",
+                                message="unstable: a limit cycle (50 kHz)" if bad else "")
+
+    res = run_closed_loop(Circle(), duration=0.3, pose0=(2.05, -0.02, 1.5), backend=Shaky(), keep_transients=0)
+    s = res.summary()
+    assert s["failed_steps"] == 1 and s["unstable_steps"] == 1
+    assert s["unstable_reason"].startswith("sample 1 (t = 0.1 s): unstable: a limit cycle")
