@@ -42,10 +42,13 @@ __all__ = ["Instability", "InstabilityWatch", "LINEARISE_AFTER_LAMBDA", "RATE_FL
 KINDS = ("linearised mode", "limit cycle", "divergence")
 """What :attr:`Instability.kind` can be."""
 
-LINEARISE_AFTER_LAMBDA = 10.0
-"""No verdict before this many λ: a healthy board of the presets settles on the paper's QPs in
-6–40 λ (the scaled typical and analog-multiplier boards), and the first λ of any run are the
-transient from the discharged state, whose ``q`` may rise before it decays."""
+LINEARISE_AFTER_LAMBDA = 5.0
+"""No verdict before this many λ: the first λ are the transient from the discharged state,
+whose ``q`` rises before it decays. By 5 λ a healthy board's envelope is decaying: the
+preset boards (typical, analog-multiplier) on the paper's circle and lane-change QPs, which
+settle in 12–43 λ, have ``q`` 100–1000 times below its peak at 10 λ and are never
+linearised; slowly settling boards (the ideal sparse board on the N = 10 QPs,
+preconditioned: 190–240 λ) are linearised once, found stable and run on."""
 RATE_FLOOR_PER_LAMBDA = 1e-3
 """Smallest linearised growth rate (1/λ) that counts as unstable. The Jacobian is a forward
 difference (relative step 1e-7) of a right-hand side whose entries reach ~10³/λ (the fastest

@@ -306,9 +306,11 @@ def run_outcome(res) -> dict:
     if not all(math.isfinite(row[c]) for c in METRICS.values()):
         row.update(status="error", reason="the tracking error is not finite (the loop diverged)")
     elif row["failed_steps"]:
-        other = row["failed_steps"] - not_settled - saturated
+        unstable = int(s.get("unstable_steps", 0))
+        other = row["failed_steps"] - not_settled - saturated - unstable
         parts = [f"{not_settled} not settled" if not_settled else "",
                  f"{saturated} at rest with nets at the rails" if saturated else "",
+                 f"{unstable} on an unstable board ({s['unstable_reason']})" if unstable else "",
                  f"{other} failed otherwise" if other else ""]
         row.update(status="failed", reason=f"{row['failed_steps']} of {row['steps']} samples failed: "
                                            + ", ".join(p for p in parts if p))

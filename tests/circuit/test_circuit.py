@@ -278,8 +278,9 @@ def test_finite_gbw_oscillation_on_the_lane_change_qp():
         if not settles:
             assert out.residual > 1e-2  # not merely slow: far from any equilibrium
     sol = solve(qp, circuit=_raw_typical(), check=False, t_max=3e-5, max_wall=600.0,
-                programming="raw")  # t_max, not wall time, ends it
-    assert sol.status == "not_settled" and "Finite bandwidth" in sol.message  # see also test_pole_stability
+                programming="raw")  # the instability watch, not a budget, ends it
+    assert sol.status == "unstable" and sol.extra["t_reached_s"] < 3e-5  # see also test_pole_stability
+    assert "linearised mode grows" in sol.message and "larger λ" in sol.message
     assert solve(qp, circuit="typical", check=False).status == "solved"  # scaled (the default)
 
 
@@ -311,5 +312,6 @@ def test_pole_stability_explains_the_oscillation():
         realize_like(real, mul_offset=0.0)
     sol = solve(example_problem("paper-lane-change"), circuit=_raw_typical(), check=False, t_max=3e-5,
                 max_wall=600.0, programming="raw")
-    assert sol.status == "not_settled" and sol.extra["pole_stability"]["stable"] is False
-    assert "unstable with its poles" in sol.message
+    assert sol.status == "unstable" and sol.extra["pole_stability"]["stable"] is False
+    assert sol.extra["instability"]["rate_per_lambda"] == pytest.approx(
+        sol.extra["pole_stability"]["max_real_part_per_lambda"])

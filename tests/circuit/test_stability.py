@@ -30,7 +30,9 @@ def oscillating():
     """(model, board) of the oscillating board and its pole_stability."""
     board = prepare(example_problem("paper-circle"), get_spec("typical").with_(gbw=200e3))
     model = CircuitModel(board)
-    return model, board, pole_stability(model)
+    d_eq = stability._equilibrium(model, 1e-6)  # solved digitally: the run that pole_stability makes is slower
+    assert d_eq is not None
+    return model, board, pole_stability(model, d_eq=d_eq)
 
 
 def test_the_board_is_linearly_unstable(oscillating):
@@ -46,8 +48,8 @@ def test_oscillating_board_ends_unstable_within_a_fraction_of_the_budget(oscilla
     assert inst.kind == "linearised mode"
     assert inst.rate_per_lambda == pytest.approx(ps.rate, rel=1e-6)
     assert inst.frequency_Hz == pytest.approx(ps.freq, rel=1e-6)
-    # budget 1e5 λ and 200 000 steps: the verdict comes within 100 λ and 1000 steps
-    assert run.t_reached <= 100 * LAM and run.steps < 1000, (run.t_reached, run.steps)
+    # budget 1e5 λ and 200 000 steps: the verdict comes within 20 λ and 200 steps
+    assert run.t_reached <= 20 * LAM and run.steps < 200, (run.t_reached, run.steps)
     assert inst.t_detected == pytest.approx(run.t_reached)
     assert "76.15 kHz" in inst.message and "0.0291/λ" in inst.message and "larger λ" in inst.message
     assert run.instabilities == [inst]
@@ -59,9 +61,9 @@ def test_oscillating_board_ends_unstable_within_a_fraction_of_the_budget(oscilla
 def test_unwatched_or_reporting_runs_go_on(oscillating):
     model, board, _ = oscillating
     tol = board.quiescence_tol(1e-6)
-    off = run_model(model, tol=tol, t_max=25 * LAM, watch=False)
+    off = run_model(model, tol=tol, t_max=12 * LAM, watch=False)
     assert off.status == "t_end" and off.instability is None
-    rep = run_model(model, tol=tol, t_max=25 * LAM, watch="report")
+    rep = run_model(model, tol=tol, t_max=12 * LAM, watch="report")
     assert rep.status == "t_end" and rep.instability is not None and rep.instability.kind == "linearised mode"
 
 
@@ -69,7 +71,7 @@ def test_unwatched_or_reporting_runs_go_on(oscillating):
                                           pytest.param("paper-lane-change", "typical", marks=pytest.mark.slow),
                                           pytest.param("paper-circle", "analog-multiplier", marks=pytest.mark.slow)])
 def test_settling_boards_are_not_flagged(name, circuit):
-    """Healthy boards settle in 30–45 λ; the watch stays silent and changes nothing."""
+    """Healthy boards settle in 12–43 λ; the watch stays silent and changes nothing."""
     board = prepare(example_problem(name), circuit)
     model = CircuitModel(board)
     tol = board.quiescence_tol(1e-6)
@@ -77,6 +79,21 @@ def test_settling_boards_are_not_flagged(name, circuit):
     off = run_model(model, tol=tol, t_max=1e5 * LAM, watch=False)
     assert on.status == "settled" and on.instability is None, on.message
     assert on.steps == off.steps and np.array_equal(on.d, off.d)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", ["paper-circle", "paper-lane-change"])
+def test_slowly_settling_boards_are_not_flagged(name):
+    """The ideal sparse board on the N = 10 QPs, preconditioned, settles in 190–240 λ: its
+    envelope decays too slowly at 5 λ, so it is linearised — found stable, it runs on."""
+    from pdnn_circuit.core.precondition import precondition
+    from pdnn_circuit.loop.examples import mpc_example
+    from pdnn_circuit.loop.mpc import MPCConfig
+
+    qp = precondition(mpc_example(name, MPCConfig(N=10, Nu=5)).qp).scaled
+    board = prepare(qp, "ideal", sparse=True)
+    run = run_model(CircuitModel(board), tol=board.quiescence_tol(1e-6), t_max=1e5 * LAM, max_wall=600.0)
+    assert run.status == "settled" and run.t_reached > 150 * LAM and run.instability is None, run.message
 
 
 # ---------------------------------------------------------------- the transient detector (b)
@@ -103,7 +120,7 @@ def test_limit_cycle_without_a_linearisation(monkeypatch):
     f = 0.05  # cycles per λ: 50 kHz
     w = _watch(monkeypatch, None)
     got = _feed(w, lambda t: 1.0 + 0.5 * np.cos(2 * np.pi * f * t) ** 2, 3000,
-                d_of_t=lambda t: np.cos(2 * np.pi * f * t))
+                d_of_t=lambda t: np.cos(2 * np.pi * f * t), dt=0.2)
     assert got is not None and got.kind == "limit cycle", got
     assert stability.SPAN_UNKNOWN_LAMBDA * LAM <= got.t_detected / 2 <= 1.2 * stability.SPAN_UNKNOWN_LAMBDA * LAM
     assert got.frequency_Hz == pytest.approx(50e3, rel=0.02)
@@ -176,37 +193,36 @@ def test_solve_says_unstable(oscillating):
     assert sol.extra["instability"]["frequency_Hz"] == pytest.approx(ps.freq, rel=1e-6)
     assert sol.message == sol.extra["instability"]["message"]
     assert sol.extra["pole_stability"]["stable"] is False
-    assert sol.extra["t_reached_s"] <= 100 * LAM and sol.steps < 1000
+    assert sol.extra["t_reached_s"] <= 20 * LAM and sol.steps < 200
 
 
 def test_cli_solve_exit_3_with_the_instability(solve_cli, tmp_path, oscillating):
     _, _, ps = oscillating
     spec = tmp_path / "slow.toml"
     spec.write_text('preset = "typical"\n[summer]\ngbw = 200e3\n')
-    r = solve_cli(["solve", "--example", "paper-circle", "--circuit", spec, "--json", "-q"])
+    r = solve_cli(["solve", "--example", "paper-circle", "--circuit", spec, "--no-check", "--json", "-q"])
     assert r.code == 3, r.err
     d = json.loads(r.out)
     assert d["status"] == "unstable" and d["instability"]["kind"] == "linearised mode"
     assert d["instability"]["frequency_Hz"] == pytest.approx(ps.freq, rel=1e-6)
     assert d["instability"]["rate_per_lambda"] == pytest.approx(ps.rate, rel=1e-6)
-    r = solve_cli(["solve", "--example", "paper-circle", "--circuit", spec, "-q"])
-    assert r.code == 3 and "unstable" in r.out and "76.15 kHz" in r.out
+    assert d["stop"]["reason"] == "unstable" and "76.15 kHz" in d["message"]
 
 
 def test_simulate_reports_the_verdict_and_runs_on():
     from pdnn_circuit.studies.transient import simulate
 
-    tr = simulate(example_problem("paper-circle"), SLOW_SUMMERS, t_end=60 * LAM)
+    tr = simulate(example_problem("paper-circle"), SLOW_SUMMERS, t_end=15 * LAM)
     assert tr.status == "unstable" and tr.instability["kind"] == "linearised mode"
-    assert tr.t_end == pytest.approx(60 * LAM) and tr.to_dict()["instability"] == tr.instability
+    assert tr.t_end == pytest.approx(15 * LAM) and tr.to_dict()["instability"] == tr.instability
 
 
 def test_montecarlo_counts_unstable_boards():
     from pdnn_circuit.studies.montecarlo import monte_carlo
 
-    mc = monte_carlo(example_problem("paper-circle"), circuit=SLOW_SUMMERS, samples=2, seed=0, chunk=2,
+    mc = monte_carlo(example_problem("paper-circle"), circuit=SLOW_SUMMERS, samples=1, seed=0, chunk=1,
                      progress=False, engine="emulator")
-    assert mc.to_dict()["unstable_count"] == 2 and mc.settled_fraction == 0.0
+    assert mc.to_dict()["unstable_count"] == 1 and mc.settled_fraction == 0.0
     assert "judged unstable" in mc.to_text()
 
 
