@@ -28,7 +28,6 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from pdnn_circuit.circuit.emulator import CircuitModel
 
 __all__ = ["EffectiveLVI", "effective_lvi", "solve_projection"]
 
@@ -67,8 +66,9 @@ class EffectiveLVI:
                                 knee=self.knee)
 
 
-def effective_lvi(model: CircuitModel, b: int = 0) -> EffectiveLVI:
-    """Read ``(M̃, p̃, Ω̃, D, δ)`` off instance ``b`` of a programmed circuit."""
+def effective_lvi(model, b: int = 0) -> EffectiveLVI:
+    """Read ``(M̃, p̃, Ω̃, D, δ)`` off instance ``b`` of a programmed circuit (a
+    :class:`~pdnn_circuit.circuit.emulator.CircuitModel`)."""
     R = model.real
     k = model.k
     I = np.eye(k)

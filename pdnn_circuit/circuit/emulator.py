@@ -165,6 +165,14 @@ class CircuitModel:
         """Time constants of the lag states (B, n_states − k), units of λ (0: algebraic)."""
         return self._tau_lags
 
+    def pole_stability(self, **options) -> "PoleStability":
+        """:func:`pole_stability` of this (one-board) circuit."""
+        return pole_stability(self, **options)
+
+    def jacobian(self, d_eq, eps: float = 1e-7) -> np.ndarray:
+        """:func:`board_jacobian` of this (one-board) circuit at ``d_eq``."""
+        return board_jacobian(self, d_eq, eps=eps)
+
     def block(self, name: str):
         """The slice of a lag block of the state (``"sum"``: the five summers, ``"ri"``,
         ``"q"``, ``"mA"``, ``"mB"``), or None when the board has no such block."""

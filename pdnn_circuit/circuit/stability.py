@@ -249,14 +249,14 @@ class InstabilityWatch:
 
     def _linearise(self, b):
         """Board b's linearisation at its equilibrium, or None when it cannot be had."""
-        from pdnn_circuit.circuit.emulator import CircuitModel, board_jacobian, pole_stability
-
-        model = self.model if self.B == 1 else CircuitModel(self.model.board.instance(b))
+        # the model's own methods (CircuitModel.pole_stability, .jacobian): this module sits
+        # below the emulator, which runs the watch
+        model = self.model if self.B == 1 else type(self.model)(self.model.board.instance(b))
         d_eq = _equilibrium(model, self.threshold)
         try:
-            one = pole_stability(model, d_eq=d_eq, max_wall=LINEARISE_MAX_WALL)
+            one = model.pole_stability(d_eq=d_eq, max_wall=LINEARISE_MAX_WALL)
             top = complex(one.rate, 2 * np.pi * one.freq * self.lam)
-            two = _nearest_eigenvalue(board_jacobian(model, one.d_eq, eps=1e-6), top)
+            two = _nearest_eigenvalue(model.jacobian(one.d_eq, eps=1e-6), top)
         except (ValueError, np.linalg.LinAlgError):
             return None
         if not (np.isfinite(one.rate) and np.isfinite(two.real)):
