@@ -51,7 +51,7 @@ examples:
 
 A board that oscillates or diverges is reported unstable (status, JSON "instability":
 kind, frequency, growth rate) and still run to t_end; without --t-end the run shows
-twice the time it took to judge it.
+twice the time it took to judge it, and at least four periods of its mode.
 
 exit codes: 0 settled, 2 invalid input, 3 not quiescent at t_end (or unstable)
 """

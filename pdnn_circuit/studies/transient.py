@@ -299,8 +299,11 @@ def simulate(qp, circuit="ideal", seed=0, t_end=None, nets=("d",), *, tol: float
         first = run_model(model, tol=tol_c, t_max=budget, d0=d0, max_steps=max_steps, max_wall=max_wall)
         steps += first.steps
         # twice the settle time; on a board judged unstable, twice the time of the verdict
-        t_end = 2.0 * float(first.settle_time[0]) if first.status == "settled" else (
-            2.0 * first.t_reached if first.status == "unstable" else first.t_reached)
+        # and at least four periods of its mode
+        t_end = 2.0 * float(first.settle_time[0]) if first.status == "settled" else first.t_reached
+        if first.status == "unstable":
+            f = first.instability.frequency_Hz
+            t_end = max(2.0 * first.t_reached, 4.0 / f if f > 0 else 0.0)
         if not t_end > 0:  # quiescent at t = 0
             t_end = 10.0 * spec.lam
     run = run_model(model, tol=tol_c, t_max=t_end, d0=d0, max_steps=max_steps, max_wall=max_wall,
