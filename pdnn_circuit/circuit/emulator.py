@@ -31,7 +31,7 @@ from pdnn_circuit.core.lvi import LVI
 from pdnn_circuit.core.ode import integrate
 from pdnn_circuit.core.qp import QP
 
-__all__ = ["CircuitModel", "program", "solve_circuit", "run_model", "ModelRun", "pole_stability",
+__all__ = ["CircuitModel", "program", "solve_circuit", "run_model", "ModelRun", "pole_stability", "board_jacobian",
            "PoleStability", "saturation_message"]
 
 
@@ -164,6 +164,14 @@ class CircuitModel:
     def lag_taus(self) -> np.ndarray:
         """Time constants of the lag states (B, n_states − k), units of λ (0: algebraic)."""
         return self._tau_lags
+
+    def pole_stability(self, **options) -> "PoleStability":
+        """:func:`pole_stability` of this (one-board) circuit."""
+        return pole_stability(self, **options)
+
+    def jacobian(self, d_eq, eps: float = 1e-7) -> np.ndarray:
+        """:func:`board_jacobian` of this (one-board) circuit at ``d_eq``."""
+        return board_jacobian(self, d_eq, eps=eps)
 
     def block(self, name: str):
         """The slice of a lag block of the state (``"sum"``: the five summers, ``"ri"``,
@@ -560,6 +568,8 @@ class ModelRun:
     ys: np.ndarray | None = None    # (T, B, n_states) volts
     qs: np.ndarray | None = None    # (T, B) quiescence ‖λ ḋ‖₂, problem units
     rejected: int = 0               # rejected ODE steps (``steps`` counts the accepted ones)
+    instability: "Instability | None" = None  # why the run ended ``unstable`` (circuit.stability)
+    instabilities: list | None = None  # (B,) each board's Instability or None, when watched
 
     def convergence_rate(self, b: int = 0, tol: float | None = None) -> float:
         """Fitted exponential decay rate α (1/s) of the quiescence measure of instance b.
@@ -605,11 +615,19 @@ from the generated header ``pdnn_constants.h`` (:mod:`pdnn_circuit.native.consta
 
 
 def run_model(model: CircuitModel, *, tol: float, t_max: float, d0=None, max_steps=200_000,
-              max_wall=60.0, record=False, stop_on_settle=True, integrator="auto") -> ModelRun:
+              max_wall=60.0, record=False, stop_on_settle=True, integrator="auto", watch=True) -> ModelRun:
     """Run a programmed circuit from ``d0`` until quiescent (or ``t_max`` circuit seconds).
 
     Quiescent: ``‖λḋ‖₂ ≤ tol·ς·κ`` (V) over the integrators and the summer poles' lags,
     ``ς`` the problem's :attr:`~pdnn_circuit.core.lvi.LVI.settle_scale`.
+
+    ``watch``: with ``True`` an :class:`~pdnn_circuit.circuit.stability.InstabilityWatch`
+    observes every accepted step and ends a run that will not settle (a growing mode, a
+    limit cycle, a divergence) with status ``"unstable"`` and the
+    :class:`~pdnn_circuit.circuit.stability.Instability` on the result (``instability``);
+    ``"report"`` only records the verdict and runs on (a transient wanted to its end), as
+    does ``True`` on a run that does not stop on settling (``stop_on_settle=False``);
+    ``False`` runs to quiescence or a budget unwatched.
 
     ``integrator``: ``"dopri5"`` (explicit), ``"ark"`` (IMEX: the lags — summer, multiplier
     and integrator op-amp poles, limiter recovery — implicit, see :mod:`pdnn_circuit.core.ode`)
@@ -638,16 +656,36 @@ def run_model(model: CircuitModel, *, tol: float, t_max: float, d0=None, max_ste
         rtol = np.where(pole, 0.0, etol)
         atol = np.where(pole, POLE_ATOL_FRACTION * settle_v, etol * model.kappa)
         atol_q = np.where(pole, POLE_ATOL_MOTION, 0.0)
+    monitor, seen = None, []
+    if watch:
+        from pdnn_circuit.circuit.stability import InstabilityWatch
+
+        w = InstabilityWatch(model, tol=tol / model.lvi.settle_scale)
+        k_ = model.k
+        inv_kappa = 1.0 / model.kappa
+
+        def monitor(t, y, q):
+            if seen:
+                return None
+            # the integrator outputs (for a limit cycle's frequency) of one board only: a batch
+            # would store B·k values per step
+            inst = w.observe(t * lam, q * inv_kappa, y[:, :k_] * inv_kappa if model.B == 1 else None)
+            if inst is None:
+                return None
+            seen.append(inst)
+            return inst.message if stop_on_settle and watch != "report" else None
     run = integrate(model.rhs, y0, t_end=t_max / lam, settle_tol=settle_v, rtol=rtol,
                     atol=atol, quiet=model.quiescence, max_steps=max_steps, max_wall=max_wall, record=record,
                     stop_on_settle=stop_on_settle, post_step=model.clamp, split=model if use_ark else None,
-                    atol_q=atol_q if use_ark else None, err_weights=model.error_weights)
+                    atol_q=atol_q if use_ark else None, err_weights=model.error_weights, monitor=monitor)
     d = run.y[:, :model.k] / model.kappa
     return ModelRun(d=d, settle_time=run.settle_time * lam, status=run.status, message=run.message,
                     t_reached=run.t * lam, steps=run.steps, nfev=run.nfev, rejected=run.rejected,
                     t=np.asarray(run.ts) * lam if record else None,
                     ys=np.asarray(run.ys) if record else None,
-                    qs=np.asarray(run.qs) / model.kappa if record else None)
+                    qs=np.asarray(run.qs) / model.kappa if record else None,
+                    instability=seen[0] if seen else None,
+                    instabilities=list(w.verdicts) if watch else None)
 
 
 def prepare(qp_or_lvi, circuit, *, seed=0, sparse=False, batch=1, lam=None, programming="scaled") -> Board:
@@ -684,6 +722,33 @@ class PoleStability:
         return {"max_real_part_per_lambda": self.rate, "frequency_Hz": self.freq, "stable": self.stable}
 
 
+def board_jacobian(model: CircuitModel, d_eq, eps: float = 1e-7) -> np.ndarray:
+    """Jacobian of ``λ ẏ`` of a one-board circuit at its equilibrium ``d_eq`` (problem units),
+    1/λ, over the states that move (the integrators and every lag with τ > 0): forward
+    differences of ``rhs`` with relative step ``eps``. A board with a multiplier slew limit
+    is linearised without it (at rest no slew limit binds), its multipliers held as row sums
+    (see :func:`pole_stability`)."""
+    if model.B != 1:
+        raise ValueError("model: expected one board")
+    if model.per_product:
+        model = model.without_slew()
+    y0 = model.initial_state(np.asarray(d_eq, dtype=float).reshape(model.k))
+    f0 = model.rhs(y0)[0]
+    moving = np.concatenate([np.ones(model.k, dtype=bool), model.lag_taus[0] > 0])
+    idx = np.flatnonzero(moving)
+    J = np.empty((idx.size, idx.size))
+    # the perturbed states as a batch of the one board (its arrays broadcast), in chunks
+    # that bound the memory (chunk × n_states)
+    chunk = max(1, 4_000_000 // max(y0.shape[1], 1))
+    for c0 in range(0, idx.size, chunk):
+        cols = idx[c0:c0 + chunk]
+        Y = np.repeat(y0, cols.size, axis=0)
+        h = eps * np.maximum(1.0, np.abs(y0[0, cols]))
+        Y[np.arange(cols.size), cols] += h
+        J[:, c0:c0 + cols.size] = ((model.rhs(Y)[:, idx] - f0[idx]) / h[:, None]).T
+    return J
+
+
 def pole_stability(model: CircuitModel, t_max: float = 1e5, eps: float = 1e-7,
                    max_wall: float = 60.0, d_eq=None, runner=None) -> PoleStability:
     """Linearise a one-board circuit with lags at its equilibrium (see
@@ -692,16 +757,17 @@ def pole_stability(model: CircuitModel, t_max: float = 1e5, eps: float = 1e-7,
     and limiter recovery state with τ > 0), then their eigenvalues.
 
     ``d_eq``: the equilibrium (problem units) when it is known, e.g. a settled sample;
-    otherwise it is found by a run of the board without lags.
+    otherwise it is found by a run of the board without lags. With ``d_eq`` a board without
+    lags is linearised too (its integrators only).
 
     ``t_max``: budget of the pole-free run that finds the equilibrium, units of λ;
     ``max_wall``: its wall-time budget, s; ``runner``: what runs it (a callable with
     :func:`run_model`'s signature, e.g. an engine of :mod:`pdnn_circuit.native.engine`;
     default :func:`run_model`).
     """
-    if model.B != 1 or not model._lags:
+    if model.B != 1 or (not model._lags and d_eq is None):
         raise ValueError("model: expected one board with lags (a finite summer.gbw, integrator.gbw or "
-                         "multiplier.bandwidth, or limiter.recovery > 0)")
+                         "multiplier.bandwidth, or limiter.recovery > 0), or its equilibrium d_eq")
     real = model.real
     if d_eq is None:
         still = CircuitModel(model.board.with_boards(realize_like(real, **NO_LAGS)))
@@ -710,24 +776,10 @@ def pole_stability(model: CircuitModel, t_max: float = 1e5, eps: float = 1e-7,
             raise ValueError(f"model: the board without lags does not settle either ({run.message})")
         d_eq = run.d[0]
     d_eq = np.asarray(d_eq, dtype=float).reshape(model.k)
-    per_product = model.per_product
-    if per_product:
-        # at rest no slew limit binds, so the linearisation is the board without one, whose
-        # multipliers are held as row sums (exact, see CircuitModel); the product
-        # combinations no summer sees decay alone at −1/τ_m
-        model = model.without_slew()
-    y0 = model.initial_state(d_eq)
-    f0 = model.rhs(y0)[0]
-    moving = np.concatenate([np.ones(model.k, dtype=bool), model.lag_taus[0] > 0])
-    idx = np.flatnonzero(moving)
-    J = np.empty((idx.size, idx.size))
-    for c, j in enumerate(idx):
-        y = y0.copy()
-        h = eps * max(1.0, abs(y0[0, j]))
-        y[0, j] += h
-        J[:, c] = (model.rhs(y)[0, idx] - f0[idx]) / h
+    J = board_jacobian(model, d_eq, eps=eps)
     ev = np.linalg.eigvals(J)
-    if per_product:
+    if model.per_product:
+        # the product combinations no summer sees decay alone at −1/τ_m
         ev = np.append(ev, -1.0 / model._tM)
     top = ev[np.argmax(ev.real)]
     return PoleStability(rate=float(top.real), freq=float(abs(top.imag)) / (2 * np.pi * real.spec.lam),
@@ -773,7 +825,7 @@ def solve_circuit(qp: QP, circuit, *, lam=None, tol=1e-6, seed=0, d0=None, t_max
     run = runner(model, tol=board.quiescence_tol(tol), t_max=t_max,
                     d0=None if d0 is None else board.scale(np.asarray(d0, dtype=float)),
                     max_steps=max_steps, max_wall=max_wall, record=True)
-    status = "solved" if run.status == "settled" else "not_settled"
+    status = {"settled": "solved", "unstable": "unstable"}.get(run.status, "not_settled")
     head = model.headroom(run.ys)
     clipped = model.clipped_at_rest(run.ys[-1]) if status == "solved" else []
     if clipped:
@@ -781,13 +833,20 @@ def solve_circuit(qp: QP, circuit, *, lam=None, tol=1e-6, seed=0, d0=None, t_max
         message = saturation_message(clipped, spec, net.lvi, kappa)
     elif status == "solved":
         message = f"quiescent (‖λ ḋ‖₂ ≤ {tol:g}·ς units) at t/λ = {run.t_reached / spec.lam:.6g}"
+    elif status == "unstable":
+        message = run.instability.message
     else:
         message = f"{run.status}: {run.message.replace('t = ', 't/λ = ')}"
     extra = {"kappa_V_per_unit": kappa, "headroom": head.to_dict(), "sparse": sparse,
              "seed": seed, "components": net.counts(), "t_reached_s": run.t_reached,
              "clipped_at_rest": clipped, "settle_threshold": tol * board.problem.settle_scale,
              "programming": board.programming, "max_abs_weight": board.max_abs_weight}
-    if status != "solved" and model._lags:  # did the poles destabilise the loop?
+    if run.instability is not None:
+        extra["instability"] = run.instability.to_dict()
+        if run.instability.kind == "linearised mode":  # the watch's linearisation is pole_stability's
+            extra["pole_stability"] = {"max_real_part_per_lambda": run.instability.rate_per_lambda,
+                                       "frequency_Hz": run.instability.frequency_Hz, "stable": False}
+    if status == "not_settled" and model._lags:  # did the poles destabilise the loop?
         try:
             # within what is left of the solve's wall-time budget
             stab = pole_stability(model, max_wall=max(0.0, max_wall - (time.perf_counter() - wall0)), runner=runner)

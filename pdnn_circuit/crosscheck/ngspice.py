@@ -202,7 +202,8 @@ def crosscheck_ngspice(qp, *, circuit="ideal", seed=0, sparse=False, tol=1e-9, v
     if run is None:
         t0 = time.perf_counter()
         run = eng.run(model, tol=tol, t_max=deck.t_end, record=True, stop_on_settle=stop_on_settle,
-                      max_wall=max_wall, d0=d0, t_record=t_sp[t_sp > 0] if dense else None)
+                      max_wall=max_wall, d0=d0, watch="report",
+                      t_record=t_sp[t_sp > 0] if dense else None)
         emu_wall = time.perf_counter() - t0
         _cc.check_finished(run, deck.t_end)
     kap = model.kappa
@@ -228,7 +229,8 @@ def crosscheck_ngspice(qp, *, circuit="ideal", seed=0, sparse=False, tol=1e-9, v
              "n": n, "ngspice_points": int(t_sp.size), "emulator_points": int(t_em.size),
              "emulator_status": run.status, "max_step_s": deck.max_step,
              "d_ngspice": d_sp[-1], "d_emulator": run.d[0], "total_wall_time_s": None,
-             "engine": eng.to_dict()}
+             "engine": eng.to_dict(),
+             "emulator_instability": None if run.instability is None else run.instability.to_dict()}
     extra["total_wall_time_s"] = time.perf_counter() - tw0
     return _cc.Crosscheck(tool="ngspice", k=k, final_max_abs_diff=final, tube_violations=viol,
                           tool_wall_time_s=tool_wall, emulator_wall_time_s=emu_wall, final_tol=final_tol,

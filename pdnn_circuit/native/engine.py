@@ -42,6 +42,7 @@ import numpy as np
 
 from pdnn_circuit.circuit.emulator import (INTEGRATORS, RATE_FIT_MIN_POINTS, RATE_FIT_TOP, ModelRun,
                                            run_model as run_numpy)
+from pdnn_circuit.circuit.stability import InstabilityWatch
 from pdnn_circuit.core.ode import DIVERGE_AT
 from pdnn_circuit.native.header import pack_inputs, parameter_values
 from pdnn_circuit.native.kernel import board_draws, load_kernel
@@ -112,7 +113,7 @@ class Engine:
         return {"name": self.name, "asked": self.asked, "reason": self.reason}
 
 
-def _numpy(model, *, t_record=None, watch=None, **kwargs) -> ModelRun:
+def _numpy(model, *, t_record=None, **kwargs) -> ModelRun:
     return run_numpy(model, **kwargs)
 
 
@@ -225,7 +226,7 @@ def _status(msg: str):
 
 
 def run_compiled(model, *, tol: float, t_max: float, d0=None, max_steps=200_000, max_wall=60.0, record=False,
-                 stop_on_settle=True, integrator="auto", t_record=None, watch=None) -> ModelRun:
+                 stop_on_settle=True, integrator="auto", t_record=None, watch=True) -> ModelRun:
     """:func:`pdnn_circuit.circuit.emulator.run_model` on the compiled core (same arguments,
     same :class:`~pdnn_circuit.circuit.emulator.ModelRun`).
 
@@ -236,9 +237,13 @@ def run_compiled(model, *, tol: float, t_max: float, d0=None, max_steps=200_000,
     ``"dopri5"`` / ``"ark"`` its explicit pair (DOPRI5, or the IMEX pair with lags).
     ``max_steps`` counts step attempts per board, as the numpy integrator does.
 
-    ``watch``: an object with ``observe(t, q) -> Instability | None`` (``t`` circuit
-    seconds, ``q`` (B,) quiescence in problem units), called at every communication point
-    of a one-board run; a returned instability ends the run ``unstable``.
+    ``watch``: as for the numpy model — ``True`` watches a one-board run with an
+    :class:`~pdnn_circuit.circuit.stability.InstabilityWatch` and ends it ``unstable`` once
+    the board is judged so (``"report"``: records the verdict and runs on; ``False``: no
+    watch); or an object with ``observe(t, q, d) -> Instability | None`` (``t`` circuit
+    seconds, ``q`` (B,) quiescence and ``d`` (B, k) integrator outputs in problem units),
+    called at every communication point. A run of several boards is not watched unless
+    given such an object.
 
     ``nfev`` is an estimate (step attempts × stages; the core does not count its
     right-hand-side evaluations).
@@ -248,13 +253,18 @@ def run_compiled(model, *, tol: float, t_max: float, d0=None, max_steps=200_000,
     if integrator == "ark" and not model.has_lags:
         raise ValueError("integrator: 'ark' needs lags (a finite summer.gbw, integrator.gbw or "
                          "multiplier.bandwidth, or limiter.recovery > 0); this board has none, use 'auto' or 'dopri5'")
-    if watch is not None and model.B != 1:
+    report = watch == "report"
+    if watch is True or report:
+        watch = InstabilityWatch(model, tol=tol) if model.B == 1 else None
+    elif watch is False:
+        watch = None
+    elif watch is not None and model.B != 1:
         raise ValueError(f"watch: observes one board, the model has {model.B}")
     wall0 = time.perf_counter()
     board = model.board
     spec = model.real.spec
     lam = spec.lam
-    B, k, kappa = model.B, model.k, model.kappa
+    B, kappa = model.B, model.kappa
     settle_v = tol * model.lvi.settle_scale * kappa
     lib = load_kernel(board)
     L = lib.lib
@@ -290,14 +300,14 @@ def run_compiled(model, *, tol: float, t_max: float, d0=None, max_steps=200_000,
                                    f"{idx.size}")
             Y[b, idx] = yc
         return _run(model, L, handles, Y, idx, lam, settle_v, t_max, max_steps, max_wall, record, stop_on_settle,
-                    t_record, watch, wall0, msg, out, yc, tstate)
+                    t_record, watch, report, wall0, msg, out, yc, tstate)
     finally:
         for h in handles:
             L.pdnn_k_free(h)
 
 
 def _run(model, L, handles, Y, idx, lam, settle_v, t_max, max_steps, max_wall, record, stop_on_settle, t_record,
-         watch, wall0, msg, out, yc, tstate):
+         watch, report, wall0, msg, out, yc, tstate):
     B, k, kappa = model.B, model.k, model.kappa
     stages = 8 if model.has_lags else 6
     q = np.empty(B)
@@ -377,9 +387,9 @@ def _run(model, L, handles, Y, idx, lam, settle_v, t_max, max_steps, max_wall, r
             qs.append(q / kappa)
         if any(e is not None for e in ended):
             break
-        if watch is not None:
-            instability = watch.observe(float(t_b[0]), q / kappa)
-            if instability is not None:
+        if watch is not None and instability is None:
+            instability = watch.observe(float(t_b[0]), q / kappa, Y[:, :k] / kappa)
+            if instability is not None and stop_on_settle and not report:
                 status, message = "unstable", instability.message
                 break
         if stop_on_settle and done.all():
@@ -403,8 +413,9 @@ def _run(model, L, handles, Y, idx, lam, settle_v, t_max, max_steps, max_wall, r
             n = L.pdnn_k_rate_points(handles[b], bt.ctypes.data_as(_DP), bq.ctypes.data_as(_DP), _RATE_BUF)
             run.step_t.append(bt[:n].copy())
             run.step_q.append(bq[:n] / kappa)
-    if instability is not None and "instability" in {f.name for f in dataclasses.fields(ModelRun)}:
-        run.instability = instability
+    run.instability = instability
+    if isinstance(watch, InstabilityWatch):
+        run.instabilities = list(watch.verdicts)
     return run
 
 

@@ -110,7 +110,10 @@ class Transient:
     peak_family_V : dict — peak |V| per net family
     peak_kind_V : dict — peak |V| per component kind (integrator, limiter, summer, multiplier)
     quiescence : ndarray (T,) — ``‖λ ḋ‖₂ / κ`` at every step, problem units per λ
-    circuit : str; seed; status : str (``settled`` / ``not_settled``); message : str
+    circuit : str; seed; status : str (``settled`` / ``not_settled`` / ``unstable``); message : str
+    instability : dict or None — the instability watch's verdict
+        (:meth:`~pdnn_circuit.circuit.stability.Instability.to_dict`): the run goes on to
+        ``t_end`` all the same
     steps : int; wall_time : float — emulation wall-clock seconds
     engine : dict — the engine that ran the board (:meth:`~pdnn_circuit.native.engine.Engine.to_dict`)
     """
@@ -139,6 +142,7 @@ class Transient:
     wall_time: float = 0.0
     rail: float = np.inf
     engine: dict = field(default_factory=dict)
+    instability: dict | None = None
 
     @property
     def settled(self) -> bool:
@@ -226,6 +230,7 @@ class Transient:
             "saturated_nets": list(self.saturated),
             "peak_V_by_kind": self.peak_kind_V, "peak_V_by_net": self.peak_family_V,
             "nets": list(self.names), "wall_time_s": self.wall_time, "engine": self.engine,
+            "instability": self.instability,
         })
 
 
@@ -308,7 +313,12 @@ def simulate(qp, circuit="ideal", seed=0, t_end=None, nets=("d",), *, tol: float
     if t_end is None:
         first = run_model(model, tol=tol_c, t_max=budget, d0=d0, max_steps=max_steps, max_wall=max_wall)
         steps += first.steps
+        # twice the settle time; on a board judged unstable, twice the time of the verdict
+        # and at least four periods of its mode
         t_end = 2.0 * float(first.settle_time[0]) if first.status == "settled" else first.t_reached
+        if first.status == "unstable":
+            f = first.instability.frequency_Hz
+            t_end = max(2.0 * first.t_reached, 4.0 / f if f > 0 else 0.0)
         if not t_end > 0:  # quiescent at t = 0
             t_end = 10.0 * spec.lam
     run = run_model(model, tol=tol_c, t_max=t_end, d0=d0, max_steps=max_steps, max_wall=max_wall,
@@ -329,6 +339,9 @@ def simulate(qp, circuit="ideal", seed=0, t_end=None, nets=("d",), *, tol: float
         status = "not_settled"
         message = (f"{run.status}: {run.message}" if not reached else
                    f"not quiescent at t_end = {t[-1]:.6g} s (‖λḋ‖₂/κ = {q[-1] / kappa:.3g} > {tol:g})")
+    inst = run.instability  # the watch's verdict: the run itself goes on to t_end
+    if status != "settled" and inst is not None:
+        status, message = "unstable", f"{inst.message} (run on to t = {t[-1]:.6g} s)"
     # waveforms
     cols = [_split(nm) for nm in names]
     volts = np.empty((len(t), len(names)))
@@ -358,4 +371,4 @@ def simulate(qp, circuit="ideal", seed=0, t_end=None, nets=("d",), *, tol: float
                      residual=residual, saturated=list(head.saturated), peak_family_V=peak_fam,
                      peak_kind_V=peak_kind, quiescence=q / kappa, circuit=spec.name, seed=seed, status=status,
                      message=message, steps=steps, wall_time=time.perf_counter() - wall0, rail=rail,
-                     engine=run_model.to_dict())
+                     engine=run_model.to_dict(), instability=None if inst is None else inst.to_dict())

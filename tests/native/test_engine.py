@@ -125,7 +125,7 @@ class _Watch:
     def __init__(self, lam):
         self.lam, self.seen = lam, []
 
-    def observe(self, t, q):
+    def observe(self, t, q, d=None):
         self.seen.append((t, q.copy()))
         return _Inst() if t >= 3 * self.lam else None
 
