@@ -80,6 +80,8 @@ class CosimResult:
     max_violation: float
     saturated_steps: int = 0
     transients: list = field(default_factory=list, repr=False)
+    unstable_steps: int = 0
+    unstable_reason: str | None = None
 
     @property
     def steps(self) -> int:
@@ -106,6 +108,9 @@ class CosimResult:
             "infeasible_steps": self.infeasible_steps,
             "failed_steps": self.failed_steps,
             "saturated_steps": self.saturated_steps,
+            # samples whose board was judged unstable (failed ones too), and the first one's reason
+            "unstable_steps": self.unstable_steps,
+            "unstable_reason": self.unstable_reason,
             "max_settle_time_s": max_settle,
             # τ / worst settling time — only when every sample settled: a sample that did not
             # (or came to rest saturated) leaves the worst case unknown
@@ -163,7 +168,7 @@ def _feasible(prob, last_du) -> bool:
 def run_closed_loop(trajectory, *, duration: float, config: MPCConfig = MPCConfig(),
                     pose0=(0.0, 0.0, 0.0), solver="emulator", circuit="ideal", seed=0, tol=1e-6,
                     backend: Backend | None = None, progress=None, keep_transients=4,
-                    programming="scaled") -> CosimResult:
+                    programming="scaled", engine="auto") -> CosimResult:
     """Run the closed loop for ``duration`` seconds.
 
     Parameters
@@ -177,6 +182,8 @@ def run_closed_loop(trajectory, *, duration: float, config: MPCConfig = MPCConfi
     progress : bool — a progress bar on stderr (default False)
     keep_transients : int — how many circuit transients to keep for the figures
     programming : {"scaled", "raw"} — how the circuit backends program each sample's QP
+    engine : {"auto", "compiled", "numpy"} — what runs the ``emulator`` backend's board
+        (:func:`pdnn_circuit.native.engine.resolve_engine`)
     """
     from pdnn_circuit.core import limits
 
@@ -196,12 +203,14 @@ def run_closed_loop(trajectory, *, duration: float, config: MPCConfig = MPCConfi
             raise ValueError(f"duration: {duration:g} s, but {why} (no extrapolation: shorten the run "
                              f"or hold the last point)")
     owned = backend is None
-    backend = backend or make_backend(solver, circuit=circuit, seed=seed, tol=tol, programming=programming)
+    backend = backend or make_backend(solver, circuit=circuit, seed=seed, tol=tol, programming=programming,
+                                      engine=engine)
     plant = Unicycle()
     pose = np.asarray(pose0, dtype=float).reshape(3)
     u_prev = np.zeros(2)
     log = {c: [] for c in LOG_COLUMNS}
-    infeasible = failed = saturated = 0
+    infeasible = failed = saturated = unstable = 0
+    unstable_reason = None
     max_viol = 0.0
     transients = []
     last_du = None
@@ -229,6 +238,10 @@ def run_closed_loop(trajectory, *, duration: float, config: MPCConfig = MPCConfi
             if res.status != "solved" or not np.all(np.isfinite(du)):
                 failed += 1  # a saturated sample is a failed one: its Δu is not the QP's solution
                 saturated += res.status == "saturated"
+                if res.status == "unstable":
+                    unstable += 1
+                    if unstable_reason is None:
+                        unstable_reason = f"sample {k} (t = {t:g} s): {res.message}"
                 du = np.where(np.isfinite(du), du, 0.0)
             max_viol = max(max_viol, prob.qp.violation(du))
             last_du = du
@@ -261,4 +274,4 @@ def run_closed_loop(trajectory, *, duration: float, config: MPCConfig = MPCConfi
     return CosimResult(log=arr, config=config, solver=backend.name, tau=tau, wall_time=wall,
                        infeasible_steps=infeasible, failed_steps=failed, max_violation=max_viol,
                        saturated_steps=saturated,
-                       transients=transients)
+                       transients=transients, unstable_steps=unstable, unstable_reason=unstable_reason)

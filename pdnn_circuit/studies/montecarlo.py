@@ -82,12 +82,16 @@ class MonteCarloResult:
     settled : ndarray (samples,) of bool — came to rest with no net held at the rails
     saturated : ndarray (samples,) of bool — came to rest with nets held at the rails
         (:meth:`~pdnn_circuit.circuit.emulator.CircuitModel.clipped_at_rest`): not a solution
+    unstable : ndarray (samples,) of bool — judged unstable by the instability watch
+        (:mod:`pdnn_circuit.circuit.stability`: a growing mode, a limit cycle, a divergence)
     u : ndarray (samples, n) — primal outputs
     u_ref : ndarray (n,) — ideal optimum u*
     lam : float — nominal λ, s; tol : float; circuit : str; seed : int; chunk : int
     kappa : float — signal scale, V per unit
     t_max : float — circuit-time budget per chunk, s
     wall_time : float — emulation wall-clock seconds (all chunks)
+    engine : dict — the engine that ran the boards
+        (:meth:`~pdnn_circuit.native.engine.Engine.to_dict`)
     """
 
     errors: np.ndarray
@@ -105,10 +109,14 @@ class MonteCarloResult:
     wall_time: float = 0.0
     statuses: list = field(default_factory=list, repr=False)
     saturated: np.ndarray | None = field(default=None, repr=False)
+    engine: dict = field(default_factory=dict, repr=False)
+    unstable: np.ndarray | None = field(default=None, repr=False)
 
     def __post_init__(self):
         if self.saturated is None:
             self.saturated = np.zeros(self.errors.shape, dtype=bool)
+        if self.unstable is None:
+            self.unstable = np.zeros(self.errors.shape, dtype=bool)
 
     @property
     def samples(self) -> int:
@@ -127,12 +135,14 @@ class MonteCarloResult:
             "settled_fraction": self.settled_fraction,
             "settled_count": int(np.sum(self.settled)),
             "saturated_count": int(np.sum(self.saturated)),
+            "unstable_count": int(np.sum(self.unstable)),
             "error": summary_stats(self.errors),
             "settle_time_s": summary_stats(self.settle_times),
             "settle_time_lambda": summary_stats(self.settle_times / self.lam),
             "u_ref": self.u_ref,
             "chunk_statuses": self.statuses,
             "wall_time_s": self.wall_time,
+            "engine": self.engine,
         })
 
     def to_text(self) -> str:
@@ -146,12 +156,15 @@ class MonteCarloResult:
             f"λ = {self.lam:g} s, tol = {self.tol:g}",
             f"settled      {np.sum(self.settled)}/{self.samples} ({100 * self.settled_fraction:.1f} %)"
             + (f"; {np.sum(self.saturated)} came to rest with nets at the rails (saturated, not solved)"
-               if np.any(self.saturated) else ""),
+               if np.any(self.saturated) else "")
+            + (f"; {np.sum(self.unstable)} judged unstable (a growing mode or a limit cycle)"
+               if np.any(self.unstable) else ""),
             f"error        ‖u − u*‖∞: mean {g(e['mean'])}, std {g(e['std'])}, p50 {g(e['p50'])}, "
             f"p95 {g(e['p95'])}, max {g(e['max'])}",
             f"settle time  mean {g(s['mean'])} λ, p50 {g(s['p50'])} λ, p95 {g(s['p95'])} λ, max {g(s['max'])} λ "
             f"(circuit time; λ = {self.lam:g} s)",
-            f"wall time    {self.wall_time:.3g} s (emulation on this computer)",
+            f"wall time    {self.wall_time:.3g} s (emulation on this computer"
+            + (f", {self.engine['name']} engine)" if self.engine else ")"),
         ])
 
     def plot(self, path) -> None:
@@ -190,12 +203,11 @@ class MonteCarloResult:
         plt.close(fig)
 
 
-ENGINES = ("emulator", "kernel")
 
 
 def monte_carlo(qp, circuit="typical", samples: int = 1000, seed: int = 0, tol: float = 1e-6,
                 chunk: int = 100, progress=None, *, lam=None, sparse: bool = False, t_max=None,
-                max_wall: float = 600.0, u_ref=None, engine: str = "emulator", threads=None,
+                max_wall: float = 600.0, u_ref=None, engine: str = "auto", threads=None,
                 programming: str = "scaled") -> MonteCarloResult:
     """Distribution of solution error and settling time over sampled circuit instances.
 
@@ -214,10 +226,13 @@ def monte_carlo(qp, circuit="typical", samples: int = 1000, seed: int = 0, tol: 
     t_max : float, optional — circuit-time budget per chunk, s (default 1e5 λ)
     max_wall : float — wall-time budget per chunk, s
     u_ref : array_like, optional — reference optimum (default: ideal PDNN to 1e-10)
-    engine : str — ``"emulator"`` (numpy, a chunk shares one step size) or ``"kernel"``
-        (the compiled circuit core of the FMUs through ctypes, :func:`pdnn_circuit.native.kernel.run_boards`:
-        the same boards — the same ξ from ``realize`` — each integrated on its own; needs gcc)
-    threads : int, optional — kernel engine: parallel C calls (default: CPU count, ≤ 4)
+    engine : str — ``"auto"`` (default: ``"compiled"`` when a C compiler is found),
+        ``"compiled"`` (the compiled circuit core of the FMUs through ctypes,
+        :func:`pdnn_circuit.native.kernel.run_boards`: the same boards — the same ξ from
+        ``realize`` — each integrated on its own) or ``"numpy"`` (a chunk shares one step
+        size); the older names ``"kernel"`` and ``"emulator"`` are accepted
+        (:func:`pdnn_circuit.native.engine.resolve_engine`)
+    threads : int, optional — compiled engine: parallel C calls (default: CPU count, ≤ 4)
     programming : {"scaled", "raw"} — how the boards are programmed
         (:func:`pdnn_circuit.circuit.board.lower`); their outputs are unscaled
 
@@ -234,8 +249,10 @@ def monte_carlo(qp, circuit="typical", samples: int = 1000, seed: int = 0, tol: 
 
     if not isinstance(qp, QP):
         raise TypeError(f"qp: expected a QP, got {type(qp).__name__}")
-    if engine not in ENGINES:
-        raise ValueError(f"engine: must be one of {', '.join(ENGINES)}, got {engine!r}")
+    from pdnn_circuit.native.engine import resolve_engine
+
+    eng = resolve_engine(engine)
+    engine = "kernel" if eng.name == "compiled" else "emulator"
     for name, v in (("samples", samples), ("chunk", chunk)):
         if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or v < 1:
             raise ValueError(f"{name}: must be an integer ≥ 1, got {v!r}")
@@ -270,7 +287,7 @@ def monte_carlo(qp, circuit="typical", samples: int = 1000, seed: int = 0, tol: 
     tol_c = board0.quiescence_tol(tol)  # the programmed state's tolerance
     net, spec = board0.netlist, board0.spec
     t_max = DEFAULT_T_MAX_LAMBDA * spec.lam if t_max is None else float(t_max)
-    errors, settles, us, statuses, sats = [], [], [], [], []
+    errors, settles, us, statuses, sats, unst = [], [], [], [], [], []
     bar = _Bar(samples, progress)
     done, c = 0, 0
     bar.update(0)
@@ -281,6 +298,8 @@ def monte_carlo(qp, circuit="typical", samples: int = 1000, seed: int = 0, tol: 
                                                                             start=done))
             if engine == "kernel":
                 from pdnn_circuit.native.kernel import run_boards
+
+                unst.append(np.zeros(B, dtype=bool))  # the compiled runs are not watched
 
                 # the settling threshold tol·ς, as run_model applies it (solve's criterion)
                 d, st, _, bad, msg = run_boards(board, tol=tol_c * net.lvi.settle_scale, t_max=t_max,
@@ -294,6 +313,7 @@ def monte_carlo(qp, circuit="typical", samples: int = 1000, seed: int = 0, tol: 
                 run = run_model(model, tol=tol_c, t_max=t_max, max_wall=max_wall)
                 u, st, status = board.unscale(run.d)[:, :n], np.asarray(run.settle_time, dtype=float), run.status
                 d = run.d
+                unst.append(np.array([v is not None for v in (run.instabilities or [None] * B)], dtype=bool))
             rest = model.initial_state(np.where(np.isfinite(d), d, 0.0))
             sats.append(model.saturated_at_rest(rest, boards=np.isfinite(st)))  # all boards in one batch
             errors.append(np.max(np.abs(u - u_ref[None, :]), axis=1) if n else np.zeros(B))
@@ -308,7 +328,7 @@ def monte_carlo(qp, circuit="typical", samples: int = 1000, seed: int = 0, tol: 
     st = np.concatenate(settles)
     sat = np.concatenate(sats)
     return MonteCarloResult(errors=np.concatenate(errors), settle_times=st, settled=np.isfinite(st) & ~sat,
-                            saturated=sat,
+                            saturated=sat, unstable=np.concatenate(unst) & ~np.isfinite(st),
                             u=np.concatenate(us), u_ref=u_ref, lam=spec.lam, tol=tol, circuit=spec.name,
                             seed=int(seed), chunk=int(chunk), kappa=board0.kappa, t_max=t_max,
-                            wall_time=time.perf_counter() - wall0, statuses=statuses)
+                            wall_time=time.perf_counter() - wall0, statuses=statuses, engine=eng.to_dict())

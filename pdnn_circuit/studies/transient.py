@@ -110,8 +110,12 @@ class Transient:
     peak_family_V : dict — peak |V| per net family
     peak_kind_V : dict — peak |V| per component kind (integrator, limiter, summer, multiplier)
     quiescence : ndarray (T,) — ``‖λ ḋ‖₂ / κ`` at every step, problem units per λ
-    circuit : str; seed; status : str (``settled`` / ``not_settled``); message : str
+    circuit : str; seed; status : str (``settled`` / ``not_settled`` / ``unstable``); message : str
+    instability : dict or None — the instability watch's verdict
+        (:meth:`~pdnn_circuit.circuit.stability.Instability.to_dict`): the run goes on to
+        ``t_end`` all the same
     steps : int; wall_time : float — emulation wall-clock seconds
+    engine : dict — the engine that ran the board (:meth:`~pdnn_circuit.native.engine.Engine.to_dict`)
     """
 
     t: np.ndarray
@@ -137,6 +141,8 @@ class Transient:
     steps: int = 0
     wall_time: float = 0.0
     rail: float = np.inf
+    engine: dict = field(default_factory=dict)
+    instability: dict | None = None
 
     @property
     def settled(self) -> bool:
@@ -223,8 +229,14 @@ class Transient:
             "rail_V": self.rail if np.isfinite(self.rail) else None,
             "saturated_nets": list(self.saturated),
             "peak_V_by_kind": self.peak_kind_V, "peak_V_by_net": self.peak_family_V,
-            "nets": list(self.names), "wall_time_s": self.wall_time,
+            "nets": list(self.names), "wall_time_s": self.wall_time, "engine": self.engine,
+            "instability": self.instability,
         })
+
+
+WAVEFORM_POINTS = 400
+"""The compiled engine records the waveforms at this many evenly spaced times to ``t_end``
+(the numpy model at its own step points)."""
 
 
 def _settle_from_record(t, q, thr):
@@ -240,7 +252,7 @@ def _settle_from_record(t, q, thr):
 
 def simulate(qp, circuit="ideal", seed=0, t_end=None, nets=("d",), *, tol: float = 1e-6,
              lam=None, sparse: bool = False, d0=None, max_steps: int = 200_000,
-             max_wall: float = 120.0, programming: str = "scaled") -> Transient:
+             max_wall: float = 120.0, programming: str = "scaled", engine="auto") -> Transient:
     """Run the netlist's transient and record the chosen nets.
 
     Parameters
@@ -258,6 +270,10 @@ def simulate(qp, circuit="ideal", seed=0, t_end=None, nets=("d",), *, tol: float
     programming : {"scaled", "raw"} — how the problem is programmed
         (:func:`pdnn_circuit.circuit.board.lower`): the recorded nets are the programmed
         circuit's (``values`` = volts / κ), ``d`` and ``residual`` are unscaled to the problem
+    engine : {"auto", "compiled", "numpy"} — what runs the board
+        (:func:`pdnn_circuit.native.engine.resolve_engine`): the compiled core records the
+        nets at :data:`WAVEFORM_POINTS` evenly spaced times, the numpy model at its own
+        step points
 
     Returns
     -------
@@ -268,12 +284,14 @@ def simulate(qp, circuit="ideal", seed=0, t_end=None, nets=("d",), *, tol: float
     The ideal spec runs eq. (32) through the netlist emulator (κ = 1 with infinite
     rails). See the module docstring for the settling time and the default ``t_end``.
     """
-    from pdnn_circuit.circuit.emulator import prepare, program, run_model
+    from pdnn_circuit.circuit.emulator import prepare, program
     from pdnn_circuit.core.ideal import DEFAULT_T_MAX_LAMBDA
     from pdnn_circuit.core.qp import QP
     from pdnn_circuit.circuit.spec import get_spec
+    from pdnn_circuit.native.engine import resolve_engine
 
     wall0 = time.perf_counter()
+    run_model = resolve_engine(engine)
     tol = float(tol)
     if not np.isfinite(tol) or tol <= 0:
         raise ValueError(f"tol: must be a finite number > 0, got {tol!r}")
@@ -291,20 +309,29 @@ def simulate(qp, circuit="ideal", seed=0, t_end=None, nets=("d",), *, tol: float
     model = program(board)
     budget = DEFAULT_T_MAX_LAMBDA * spec.lam
     steps = 0
+    first = None
     if t_end is None:
         first = run_model(model, tol=tol_c, t_max=budget, d0=d0, max_steps=max_steps, max_wall=max_wall)
         steps += first.steps
+        # twice the settle time; on a board judged unstable, twice the time of the verdict
+        # and at least four periods of its mode
         t_end = 2.0 * float(first.settle_time[0]) if first.status == "settled" else first.t_reached
+        if first.status == "unstable":
+            f = first.instability.frequency_Hz
+            t_end = max(2.0 * first.t_reached, 4.0 / f if f > 0 else 0.0)
         if not t_end > 0:  # quiescent at t = 0
             t_end = 10.0 * spec.lam
     run = run_model(model, tol=tol_c, t_max=t_end, d0=d0, max_steps=max_steps, max_wall=max_wall,
-                    record=True, stop_on_settle=False)
+                    record=True, stop_on_settle=False, t_record=np.arange(1, WAVEFORM_POINTS) * (t_end / WAVEFORM_POINTS))
     steps += run.steps
     t, ys = run.t, run.ys
     thr = tol_c * kappa
     q = model.quiescence(ys[:, 0, :]) if model.B == 1 else np.array([model.quiescence(y)[0] for y in ys])
     settle = _settle_from_record(t, q, thr)
-    first_settle = float(run.settle_time[0])
+    # the first quiescent point of the trajectory: the probe's when there was one (the
+    # compiled engine steps the recorded run to the waveform times, so its steps differ)
+    first_settle = float(first.settle_time[0]) if first is not None and first.status == "settled" \
+        else float(run.settle_time[0])
     reached = run.t_reached >= t_end * (1 - 1e-9)
     if np.isfinite(settle) and reached:
         status, message = "settled", f"quiescent (‖λḋ‖₂ ≤ {tol:g}·κ) from t = {settle:.6g} s to t_end = {t[-1]:.6g} s"
@@ -312,6 +339,9 @@ def simulate(qp, circuit="ideal", seed=0, t_end=None, nets=("d",), *, tol: float
         status = "not_settled"
         message = (f"{run.status}: {run.message}" if not reached else
                    f"not quiescent at t_end = {t[-1]:.6g} s (‖λḋ‖₂/κ = {q[-1] / kappa:.3g} > {tol:g})")
+    inst = run.instability  # the watch's verdict: the run itself goes on to t_end
+    if status != "settled" and inst is not None:
+        status, message = "unstable", f"{inst.message} (run on to t = {t[-1]:.6g} s)"
     # waveforms
     cols = [_split(nm) for nm in names]
     volts = np.empty((len(t), len(names)))
@@ -340,4 +370,5 @@ def simulate(qp, circuit="ideal", seed=0, t_end=None, nets=("d",), *, tol: float
                      tol=tol, settle_time=settle, first_settle_time=first_settle, d=d.copy(), n=n,
                      residual=residual, saturated=list(head.saturated), peak_family_V=peak_fam,
                      peak_kind_V=peak_kind, quiescence=q / kappa, circuit=spec.name, seed=seed, status=status,
-                     message=message, steps=steps, wall_time=time.perf_counter() - wall0, rail=rail)
+                     message=message, steps=steps, wall_time=time.perf_counter() - wall0, rail=rail,
+                     engine=run_model.to_dict(), instability=None if inst is None else inst.to_dict())

@@ -1,0 +1,136 @@
+"""The emulator against ngspice (and rumoca) on the same transient, and ``solve`` against SLSQP.
+
+For each board preset (``ideal``, ``typical``, ``analog-multiplier``) and problem (the paper's
+circle and lane-change QPs, three random QPs of k = 11, 30 and 90), one cross-check
+(:func:`pdnn_circuit.crosscheck.ngspice.crosscheck_ngspice`, and with ``--rumoca`` also
+:func:`~pdnn_circuit.crosscheck.rumoca.crosscheck_rumoca`) simulates the same transient — from
+discharged integrators to the same stop time — in the tool and in the emulator (``--engine``,
+default the compiled core), and compares them in a tube. The table gives both wall times, their
+ratio (target ≤ 0.1) and whether they agree. A last row times ``solve(qp, circuit="typical")``
+on the paper QP against SciPy's SLSQP (medians of ``--repeats`` calls; target ≤ 1.0).
+
+    python benchmarks/engine_vs_spice.py [--presets ideal typical analog-multiplier]
+        [--problems paper-circle paper-lane-change random11 random30 random90] [--rumoca]
+        [--engine compiled] [--max-wall 600] [--repeats 5] [--json out.json]
+
+The figures depend on the machine and its load: both sides of a ratio run in the same
+process, one after the other, so a change of load between them shows as noise.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import statistics
+import sys
+import time
+
+import numpy as np
+
+PRESETS = ("ideal", "typical", "analog-multiplier")
+PROBLEMS = ("paper-circle", "paper-lane-change", "random11", "random30", "random90")
+RANDOM_SIZES = {"random11": (4, 7), "random30": (10, 20), "random90": (30, 60)}
+
+
+def random_qp(n: int, m: int, seed: int):
+    """A random strictly convex QP with ``m`` inequality rows and a box, feasible by construction
+    (``x0`` inside the box and a third of the rows passing through it), weights of order one."""
+    from pdnn_circuit import QP
+
+    rng = np.random.default_rng(seed)
+    Q, _ = np.linalg.qr(rng.standard_normal((n, n)))
+    W = (Q * rng.uniform(0.2, 2.0, n)) @ Q.T
+    E = rng.standard_normal((m, n))
+    E /= np.linalg.norm(E, 2)
+    x0 = rng.uniform(-0.5, 0.5, n)
+    slack = np.where(rng.random(m) < 1 / 3, 0.0, rng.uniform(0.05, 0.5, m))
+    return QP(W=0.5 * (W + W.T), c=rng.standard_normal(n), E=E, b=E @ x0 + slack, lb=-np.ones(n), ub=np.ones(n))
+
+
+def problem(name: str):
+    from pdnn_circuit.loop.examples import example_problem
+
+    if name in RANDOM_SIZES:
+        n, m = RANDOM_SIZES[name]
+        return random_qp(n, m, seed=n + m)
+    return example_problem(name)
+
+
+def one(tool: str, qp, preset: str, engine: str, max_wall: float) -> dict:
+    from pdnn_circuit.crosscheck.common import Unfinished
+    from pdnn_circuit.crosscheck.ngspice import crosscheck_ngspice
+    from pdnn_circuit.crosscheck.rumoca import crosscheck_rumoca
+
+    fn = crosscheck_ngspice if tool == "ngspice" else crosscheck_rumoca
+    t0 = time.perf_counter()
+    try:
+        res = fn(qp, circuit=preset, engine=engine, max_wall=max_wall)
+    except (Unfinished, RuntimeError, ValueError) as exc:
+        return {"error": f"{type(exc).__name__}: {str(exc).splitlines()[0][:160]}",
+                "wall_s": time.perf_counter() - t0}
+    return {"k": res.k, "tool_s": res.tool_wall_time_s, "emulator_s": res.emulator_wall_time_s,
+            "ratio": res.emulator_wall_time_s / res.tool_wall_time_s, "agrees": res.agrees,
+            "t_end_s": res.t_end, "engine": res.extra.get("engine", engine)}
+
+
+def solve_row(repeats: int, engine: str) -> dict:
+    from pdnn_circuit import solve
+    from pdnn_circuit.core.baselines import solve_slsqp
+    from pdnn_circuit.loop.examples import example_problem
+
+    qp = example_problem("paper-circle")
+
+    def med(f):
+        ts = []
+        for _ in range(repeats):
+            t = time.perf_counter()
+            out = f()
+            ts.append(time.perf_counter() - t)
+        return statistics.median(ts), out
+
+    t_pdnn, sol = med(lambda: solve(qp, circuit="typical", engine=engine))
+    t_slsqp, _ = med(lambda: solve_slsqp(qp))
+    return {"solve_typical_s": t_pdnn, "slsqp_s": t_slsqp, "ratio": t_pdnn / t_slsqp, "status": sol.status}
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--presets", nargs="+", default=list(PRESETS), choices=PRESETS)
+    ap.add_argument("--problems", nargs="+", default=list(PROBLEMS), choices=PROBLEMS)
+    ap.add_argument("--rumoca", action="store_true", help="also cross-check with rumoca")
+    ap.add_argument("--engine", default="compiled", choices=("compiled", "numpy", "auto"))
+    ap.add_argument("--max-wall", type=float, default=600.0, help="wall-time budget of each simulation, s")
+    ap.add_argument("--repeats", type=int, default=5, help="calls per median of the solve row")
+    ap.add_argument("--json", metavar="FILE", help="also write the rows as JSON")
+    args = ap.parse_args(argv)
+    tools = ["ngspice"] + (["rumoca"] if args.rumoca else [])
+    print(f"load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} CPUs; engine {args.engine}", flush=True)
+    print(f"{'tool':8s} {'preset':18s} {'problem':18s} {'k':>4s} {'tool s':>9s} {'emulator s':>10s} "
+          f"{'ratio':>7s}  target ≤ 0.1  agrees", flush=True)
+    rows = []
+    for tool in tools:
+        for preset in args.presets:
+            for name in args.problems:
+                r = {"tool": tool, "preset": preset, "problem": name, **one(tool, problem(name), preset, args.engine,
+                                                                            args.max_wall)}
+                rows.append(r)
+                if "error" in r:
+                    print(f"{tool:8s} {preset:18s} {name:18s} {'':>4s} not compared: {r['error']}", flush=True)
+                else:
+                    print(f"{tool:8s} {preset:18s} {name:18s} {r['k']:4d} {r['tool_s']:9.2f} {r['emulator_s']:10.3f} "
+                          f"{r['ratio']:7.3f}  {'met' if r['ratio'] <= 0.1 else 'MISSED':12s} {r['agrees']}",
+                          flush=True)
+    s = solve_row(args.repeats, args.engine)
+    print(f"solve --circuit typical, paper QP: {1e3 * s['solve_typical_s']:.1f} ms, SLSQP {1e3 * s['slsqp_s']:.2f} ms: "
+          f"ratio {s['ratio']:.1f} (target ≤ 1.0; {s['status']})")
+    if args.json:
+        from pdnn_circuit.core.atomic import atomic_write
+
+        with atomic_write(args.json) as fh:
+            json.dump({"rows": rows, "solve": s, "load_average_1min": os.getloadavg()[0]}, fh, indent=1)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
