@@ -660,7 +660,7 @@ def run_model(model: CircuitModel, *, tol: float, t_max: float, d0=None, max_ste
     if watch:
         from pdnn_circuit.circuit.stability import InstabilityWatch
 
-        w = InstabilityWatch(model, tol=tol / model.lvi.settle_scale)
+        w = InstabilityWatch(model, tol=tol / model.lvi.settle_scale, deadline=time.perf_counter() + max_wall)
         k_ = model.k
         inv_kappa = 1.0 / model.kappa
 

@@ -31,6 +31,8 @@ A board that becomes quiescent once (``q ≤ tol·ς``) is settled and never jud
 
 from __future__ import annotations
 
+import time
+
 from dataclasses import dataclass
 
 import numpy as np
@@ -131,6 +133,9 @@ class InstabilityWatch:
     tol : float — the run's settling tolerance as :func:`~pdnn_circuit.circuit.emulator.run_model`
         takes it, problem units: a board is quiescent at ``q ≤ tol·ς`` (ς the LVI's
         ``settle_scale``)
+    deadline : float, optional — the ``time.perf_counter()`` by which the watched run must end
+        (its wall budget): the lag-free run that finds an equilibrium the digital solve cannot
+        gets at most what is left of it (and at most :data:`LINEARISE_MAX_WALL`)
 
     Attributes
     ----------
@@ -138,7 +143,7 @@ class InstabilityWatch:
     linear : list — per board, its linearisation ``(rate 1/λ, freq Hz)`` once computed, else None
     """
 
-    def __init__(self, model, *, tol: float):
+    def __init__(self, model, *, tol: float, deadline: float | None = None):
         if not (isinstance(tol, (int, float, np.floating)) and np.isfinite(tol) and tol > 0):
             raise ValueError(f"tol: must be a finite number > 0, got {tol!r}")
         self.model = model
@@ -152,6 +157,7 @@ class InstabilityWatch:
         self._q: list = []
         self._d: list = []
         self._next = LINEARISE_AFTER_LAMBDA
+        self.deadline = deadline  # time.perf_counter() by which the run that watches must end
 
     # ------------------------------------------------------------------ feed
     def observe(self, t: float, q, d=None) -> Instability | None:
@@ -253,8 +259,13 @@ class InstabilityWatch:
         # below the emulator, which runs the watch
         model = self.model if self.B == 1 else type(self.model)(self.model.board.instance(b))
         d_eq = _equilibrium(model, self.threshold)
+        wall = LINEARISE_MAX_WALL
+        if self.deadline is not None and d_eq is None:  # the equilibrium's run shares the run's wall budget
+            wall = min(wall, self.deadline - time.perf_counter())
+            if wall <= 0:
+                return None
         try:
-            one = model.pole_stability(d_eq=d_eq, max_wall=LINEARISE_MAX_WALL)
+            one = model.pole_stability(d_eq=d_eq, max_wall=wall)
             top = complex(one.rate, 2 * np.pi * one.freq * self.lam)
             two = _nearest_eigenvalue(model.jacobian(one.d_eq, eps=1e-6), top)
         except (ValueError, np.linalg.LinAlgError):

@@ -244,24 +244,34 @@ int pdnn_board_load(PdnnBoard *b, const char *location, int is_uri, uint32_t crc
 
 int pdnn_token_check(const char *token, uint32_t *crc, char *msg, int len)
 {
-    static const char build[] = PDNN_BUILD_ID; /* 8 hexadecimal digits */
-    size_t i, n = token ? strlen(token) : 0;
+    static const char build[] = PDNN_BUILD_ID; /* the build id's hexadecimal digits */
+    static const int digits[PDNN_TOKEN_NGROUPS] = PDNN_TOKEN_GROUP_DIGITS;
+    const char *at[PDNN_TOKEN_NGROUPS]; /* where each group starts in the token */
+    const char *p = token;
+    size_t used = 0;
     uint32_t c = 0;
-    int ok = n == 38 && token[0] == '{' && token[37] == '}' && sizeof(build) == 9;
-    for (i = 1; ok && i < 37; i++) {
-        if (i == 9 || i == 14 || i == 19 || i == 24) ok = token[i] == '-';
-        else ok = hexval(token[i]) >= 0 && (token[i] < 'A' || token[i] > 'F');
+    int g, i, ok = token && *p++ == '{';
+    for (g = 0; ok && g < PDNN_TOKEN_NGROUPS; g++) {
+        at[g] = p;
+        for (i = 0; ok && i < digits[g]; i++, p++) ok = hexval(*p) >= 0 && !(*p >= 'A' && *p <= 'F');
+        if (ok) ok = *p++ == (g + 1 < PDNN_TOKEN_NGROUPS ? '-' : '}');
     }
+    if (ok) ok = *p == '\0';
     if (!ok) {
         snprintf(msg, (size_t)len, "token %s is not one of a pdnn-circuit FMU ({8-4-4-4-12 lowercase hex digits})",
                  token ? token : "(null)");
         return PDNN_ERROR;
     }
-    if (strncmp(token + 10, build, 4) != 0 || strncmp(token + 15, build + 4, 4) != 0) {
+    for (g = PDNN_TOKEN_BUILD_GROUP; ok && g < PDNN_TOKEN_BUILD_GROUP + PDNN_TOKEN_BUILD_GROUPS; g++) {
+        ok = used + (size_t)digits[g] < sizeof(build) && strncmp(at[g], build + used, (size_t)digits[g]) == 0;
+        used += (size_t)digits[g];
+    }
+    if (!ok || used + 1 != sizeof(build)) {
         snprintf(msg, (size_t)len, "token %s does not match this binary (build %s)", token, build);
         return PDNN_ERROR;
     }
-    for (i = 1; i < 9; i++) c = (c << 4) | (uint32_t)hexval(token[i]);
+    for (i = 0; i < digits[PDNN_TOKEN_CRC_GROUP]; i++) /* base sixteen, as hexval */
+        c = c * (uint32_t)(sizeof("0123456789abcdef") - 1) + (uint32_t)hexval(at[PDNN_TOKEN_CRC_GROUP][i]);
     *crc = c;
     return PDNN_OK;
 }

@@ -41,7 +41,7 @@ from pdnn_circuit.circuit import emulator, netlist, realization, spec
 from pdnn_circuit.core import ideal, ode
 from pdnn_circuit.native import formats, header
 
-__all__ = ["HEADER_NAME", "Constant", "SCALARS", "TABLES", "STIFF_TABLES", "FMI_VARIABLES", "KERNEL_OUTPUTS", "constants_header",
+__all__ = ["HEADER_NAME", "Constant", "SCALARS", "TABLES", "STIFF_TABLES", "FMI_VARIABLES", "KERNEL_OUTPUTS", "KERNEL_STATE_OUTPUTS", "constants_header",
            "shared_values"]
 
 HEADER_NAME = "pdnn_constants.h"
@@ -158,6 +158,11 @@ _VR_NAMES = {"M": "M", "p": "P", "lo": "LO", "hi": "HI", "d": "D", "residual": "
 KERNEL_OUTPUTS = ("residual", "settle_time", "settled", "convergence_rate", "steps", "t")
 """The scalar outputs the ctypes kernel's ``pdnn_k_outputs`` writes, in this order (read by
 :meth:`pdnn_circuit.native.kernel.CircuitKernel.outputs`; ``PDNN_KOUT_*`` in C)."""
+KERNEL_STATE_OUTPUTS = ("n_states", "q", "accepted", "attempts", "settled", "settle_time")
+"""The scalars the ctypes kernel's ``pdnn_k_state`` writes beside the state, in this order
+(read by :mod:`pdnn_circuit.native.engine`; ``PDNN_KSTATE_*`` in C): the number of states,
+the quiescence measure (V), accepted steps of the transient, step attempts since creation,
+settled (0/1), settle time (s; NaN when not settled)."""
 
 
 def _c_double(x) -> str:
@@ -392,6 +397,16 @@ def constants_header() -> str:
     out.append("/* the scalar outputs of the ctypes kernel (pdnn_circuit.native.constants.KERNEL_OUTPUTS) */")
     out.append(_enum("PDNN_KOUT_", KERNEL_OUTPUTS))
     out.append(f"#define PDNN_KOUT_COUNT {len(KERNEL_OUTPUTS)}")
+    out.append("/* the scalars beside the ctypes kernel's state (pdnn_circuit.native.constants.KERNEL_STATE_OUTPUTS) */")
+    out.append(_enum("PDNN_KSTATE_", KERNEL_STATE_OUTPUTS))
+    out.append(f"#define PDNN_KSTATE_COUNT {len(KERNEL_STATE_OUTPUTS)}")
+    out.append("/* the FMU token's groups of hexadecimal digits (pdnn_circuit.native.formats.TOKEN_GROUPS), between")
+    out.append(" * braces and separated by dashes: the board resource's CRC-32, the build id (two groups), a hash */")
+    out.append("#define PDNN_TOKEN_GROUP_DIGITS {" + ", ".join(str(g) for g in formats.TOKEN_GROUPS) + "}")
+    out.append(f"#define PDNN_TOKEN_NGROUPS {len(formats.TOKEN_GROUPS)}")
+    out.append(f"#define PDNN_TOKEN_CRC_GROUP {formats.TOKEN_CRC_GROUP}")
+    out.append(f"#define PDNN_TOKEN_BUILD_GROUP {formats.TOKEN_BUILD_GROUPS[0]}")
+    out.append(f"#define PDNN_TOKEN_BUILD_GROUPS {len(formats.TOKEN_BUILD_GROUPS)}")
     out.append("")
     out.append("/* the summers of a neuron, in the order of pdnn_circuit.circuit.netlist.SUMMER_ROLES: the rows of")
     out.append(" * pdnn_n_inputs and tau, the nets and the pole states */")

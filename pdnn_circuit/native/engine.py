@@ -44,6 +44,7 @@ from pdnn_circuit.circuit.emulator import (INTEGRATORS, RATE_FIT_MIN_POINTS, RAT
                                            run_model as run_numpy)
 from pdnn_circuit.circuit.stability import InstabilityWatch
 from pdnn_circuit.core.ode import DIVERGE_AT
+from pdnn_circuit.native.constants import KERNEL_STATE_OUTPUTS
 from pdnn_circuit.native.header import pack_inputs, parameter_values
 from pdnn_circuit.native.kernel import board_draws, load_kernel
 
@@ -70,7 +71,7 @@ _RATE_BUF = 2048  # PDNN_RATE_BUF of model.h
 _STEP_FLAG_RUN_ON = 1  # PDNN_ADVANCE_RUN_ON of model.h
 _STEP_FLAG_EVEN = 2  # PDNN_ADVANCE_EVEN
 _STEP_FLAG_ONE = 4  # PDNN_ADVANCE_ONE_STEP
-_NSTATE_OUT = 6  # pdnn_k_state's out[]
+_KS = {name: i for i, name in enumerate(KERNEL_STATE_OUTPUTS)}  # pdnn_k_state's out[]
 _DP = ctypes.POINTER(ctypes.c_double)
 
 
@@ -254,19 +255,19 @@ def run_compiled(model, *, tol: float, t_max: float, d0=None, max_steps=200_000,
         raise ValueError("integrator: 'ark' needs lags (a finite summer.gbw, integrator.gbw or "
                          "multiplier.bandwidth, or limiter.recovery > 0); this board has none, use 'auto' or 'dopri5'")
     report = watch == "report"
-    if watch is True or report:
-        watch = InstabilityWatch(model, tol=tol) if model.B == 1 else None
-    elif watch is False:
-        watch = None
-    elif watch is not None and model.B != 1:
+    if watch is not None and not isinstance(watch, (bool, str)) and model.B != 1:
         raise ValueError(f"watch: observes one board, the model has {model.B}")
-    wall0 = time.perf_counter()
     board = model.board
     spec = model.real.spec
     lam = spec.lam
     B, kappa = model.B, model.kappa
     settle_v = tol * model.lvi.settle_scale * kappa
-    lib = load_kernel(board)
+    lib = load_kernel(board)  # a first use compiles it: not the emulation's time, nor its budget
+    wall0 = time.perf_counter()
+    if watch is True or report:  # its deadline is the run's own wall budget
+        watch = InstabilityWatch(model, tol=tol, deadline=wall0 + max_wall) if model.B == 1 else None
+    elif watch is False:
+        watch = None
     L = lib.lib
     par = np.ascontiguousarray(parameter_values(spec, kappa, tol * model.lvi.settle_scale,
                                                 "auto" if integrator == "auto" else "explicit"), dtype=float)
@@ -276,7 +277,7 @@ def run_compiled(model, *, tol: float, t_max: float, d0=None, max_steps=200_000,
     Y = model.initial_state(d0)  # (B, n): the numpy layout; absent products stay at their targets
     Y = np.array(np.broadcast_to(Y, (B, model.n_states)), dtype=float)
     msg = ctypes.create_string_buffer(512)
-    out = np.empty(_NSTATE_OUT)
+    out = np.empty(len(KERNEL_STATE_OUTPUTS))
     yc = np.empty(idx.size)
     tstate = ctypes.c_double()
     handles = []
@@ -295,8 +296,8 @@ def run_compiled(model, *, tol: float, t_max: float, d0=None, max_steps=200_000,
             y0c = None if d0 is None else np.ascontiguousarray(Y[b, idx])
             call(L.pdnn_k_start, h, None if y0c is None else y0c.ctypes.data_as(_DP))
             L.pdnn_k_state(h, yc.ctypes.data_as(_DP), out.ctypes.data_as(_DP))
-            if int(out[0]) != idx.size:
-                raise RuntimeError(f"state layout: the core has {int(out[0])} states, the numpy model maps "
+            if int(out[_KS["n_states"]]) != idx.size:
+                raise RuntimeError(f"state layout: the core has {int(out[_KS['n_states']])} states, the numpy model maps "
                                    f"{idx.size}")
             Y[b, idx] = yc
         return _run(model, L, handles, Y, idx, lam, settle_v, t_max, max_steps, max_wall, record, stop_on_settle,
@@ -321,11 +322,11 @@ def _run(model, L, handles, Y, idx, lam, settle_v, t_max, max_steps, max_wall, r
     def read(b):
         L.pdnn_k_state(handles[b], yc.ctypes.data_as(_DP), out.ctypes.data_as(_DP))
         Y[b, idx] = yc
-        q[b] = out[1]
-        accepted[b] = int(out[2])
-        attempts[b] = int(out[3])
-        if out[4]:
-            settle[b] = out[5]
+        q[b] = out[_KS["q"]]
+        accepted[b] = int(out[_KS["accepted"]])
+        attempts[b] = int(out[_KS["attempts"]])
+        if out[_KS["settled"]]:
+            settle[b] = out[_KS["settle_time"]]
 
     for b in range(B):
         read(b)

@@ -28,7 +28,7 @@ import zlib
 import numpy as np
 
 __all__ = ["BOARD_NAME", "BOARD_MAGIC", "BOARD_VERSION", "BOARD_HEADER", "BOARD_HEADER_BYTES", "BOARD_FIELDS",
-           "CRC32_POLY", "STATE_MAGIC", "STATE_VERSION", "board_bytes", "board_crc", "read_board",
+           "CRC32_POLY", "TOKEN_GROUPS", "TOKEN_CRC_GROUP", "TOKEN_BUILD_GROUPS", "STATE_MAGIC", "STATE_VERSION", "board_bytes", "board_crc", "read_board",
            "field_count"]
 
 BOARD_NAME = "board.bin"
@@ -48,6 +48,13 @@ BOARD_FIELDS = (("n_inputs", "f8", "nroles*k"), ("xi", "f8", "nxi"), ("M0", "f8"
 """The arrays after the header: name (``PdnnBoard``'s field), element type, count."""
 CRC32_POLY = 0xEDB88320
 """The reflected CRC-32 polynomial of the board resource's checksum (``zlib.crc32``)."""
+TOKEN_GROUPS = (8, 4, 4, 4, 12)
+"""An FMU's token (FMI 2 GUID, FMI 3 instantiationToken): groups of lowercase hexadecimal
+digits, between braces and separated by dashes (the form of a UUID)."""
+TOKEN_CRC_GROUP = 0
+"""The group holding the CRC-32 of the FMU's board resource."""
+TOKEN_BUILD_GROUPS = (1, 2)
+"""The consecutive groups holding the build id (``PDNN_BUILD_ID``, their digits joined)."""
 STATE_MAGIC = 0x534E4450
 """``b"PDNS"``: the first word of an FMU state (``PdnnStateHeader.magic``)."""
 STATE_VERSION = 4

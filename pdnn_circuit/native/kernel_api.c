@@ -123,19 +123,19 @@ int pdnn_k_advance(void *hv, double H, int flags, int max_steps, double *t_state
     return pdnn_advance(&h->m, &h->xi, H, flags, t_state, msg, len);
 }
 
-/* ... and read it: y (ns states, volts) and out[0..5] = ns, quiescence ||lambda dd/dt||_2 at
- * the state (V), accepted steps of the transient, step attempts since creation, settled,
- * settle time (s, since the start; NaN when not settled) */
+/* ... and read it: y (ns states, volts) and out[PDNN_KSTATE_*] (KERNEL_STATE_OUTPUTS) = ns,
+ * quiescence ||lambda dd/dt||_2 at the state (V), accepted steps of the transient, step
+ * attempts since creation, settled, settle time (s, since the start; NaN when not settled) */
 void pdnn_k_state(const void *hv, double *y, double *out)
 {
     const Kernel *h = (const Kernel *)hv;
     if (y) memcpy(y, h->m.y, sizeof(double) * (size_t)h->m.ns);
-    out[0] = (double)h->m.ns;
-    out[1] = h->m.q_last;
-    out[2] = (double)(h->m.rate_count - 1);
-    out[3] = (double)h->m.steps;
-    out[4] = h->m.settled ? 1.0 : 0.0;
-    out[5] = h->m.settled ? h->m.settle_time : NAN;
+    out[PDNN_KSTATE_N_STATES] = (double)h->m.ns;
+    out[PDNN_KSTATE_Q] = h->m.q_last;
+    out[PDNN_KSTATE_ACCEPTED] = (double)(h->m.rate_count - 1);
+    out[PDNN_KSTATE_ATTEMPTS] = (double)h->m.steps;
+    out[PDNN_KSTATE_SETTLED] = h->m.settled ? 1.0 : 0.0;
+    out[PDNN_KSTATE_SETTLE_TIME] = h->m.settled ? h->m.settle_time : NAN;
 }
 
 /* ... and the (t, quiescence) points of the transient at its accepted steps (s since the

@@ -292,6 +292,7 @@ def test_max_wall_bounds_the_whole_solve_including_the_stability_diagnosis():
     # an infeasible QP on a board with summer poles: the run ends on the wall budget, and
     # the pole-stability diagnosis that follows a non-settling run shares that budget
     qp = QP(W=[[1.0]], c=[0.0], E=[[1.0], [-1.0]], b=[-1.0, -1.0])
+    solve(qp, circuit="typical", check=False, max_wall=0.01)  # the compiled core of this size built (not timed)
     t0 = time.perf_counter()
     sol = solve(qp, circuit="typical", check=False, max_wall=2.0)
     assert sol.status == "not_settled"

@@ -102,7 +102,10 @@ def test_convergence_rate_is_fitted_and_consistent(loop):
         for rs, conv in zip(loop.transients, data):
             assert conv is not None
             assert conv.settle_time == pytest.approx(rs.settle_time, rel=1e-9)
-            assert conv.quiescence_rate == pytest.approx(rs.rate, rel=1e-9)
+            # the backend's rate is fitted where its engine ran (the compiled core's points, in C), the
+            # re-run's by numpy's polyfit over the same decay: least squares in another order and
+            # conditioning (t ~ 1e-5 s): measured 3e-8 apart
+            assert conv.quiescence_rate == pytest.approx(rs.rate, rel=1e-6)
             assert conv.rate > 0
             assert 0.5 <= conv.rate / rs.rate <= 1.25, (conv.rate, rs.rate)
             t0, t1 = conv.fit_window

@@ -143,6 +143,7 @@ def test_kernel_cache_and_errors(gcc, tmp_path, monkeypatch, paper_qp):
     from pdnn_circuit.native import kernel
     from pdnn_circuit.circuit.emulator import prepare
 
+    monkeypatch.delenv("PDNN_CACHE_DIR", raising=False)
     monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path))
     monkeypatch.setattr(kernel, "_LIBS", {})
     board = prepare(paper_qp, "ideal")

@@ -38,7 +38,8 @@ from pdnn_circuit._version import __version__
 from pdnn_circuit.core.infinity import render_numbers_c
 from pdnn_circuit.native.cache import cached_build
 from pdnn_circuit.native.constants import FMI_VARIABLES, HEADER_NAME, constants_header
-from pdnn_circuit.native.formats import BOARD_NAME, board_crc
+from pdnn_circuit.native.formats import (BOARD_NAME, TOKEN_BUILD_GROUPS, TOKEN_CRC_GROUP, TOKEN_GROUPS,
+                                         board_crc)
 from pdnn_circuit.native.header import (BIG, CFLAGS, DEFAULT_MAX_STEPS, PARAMETERS, board_resource, c_number,
                                         parameter_values, source)
 
@@ -399,10 +400,18 @@ def fmu_token(build_key: str, board_bin: bytes, model_identifier: str) -> str:
     and refuses a board resource whose CRC-32 is not ``C`` (``pdnn_token_check`` in ``board.c``),
     so that the one cached binary of a size serves every board and still refuses another FMU's.
     """
-    crc = board_crc(board_bin)
     h = hashlib.sha256(build_key.encode() + b"\0" + board_bin + b"\0" + model_identifier.encode()).hexdigest()
-    b = build_key[:8]
-    return "{" + f"{crc:08x}-{b[:4]}-{b[4:]}-{h[:4]}-{h[4:16]}" + "}"
+    groups = {TOKEN_CRC_GROUP: f"{board_crc(board_bin):08x}"}
+    at = 0
+    for g in TOKEN_BUILD_GROUPS:
+        groups[g] = build_key[at:at + TOKEN_GROUPS[g]]
+        at += TOKEN_GROUPS[g]
+    at = 0
+    for g, n in enumerate(TOKEN_GROUPS):
+        if g not in groups:
+            groups[g] = h[at:at + n]
+            at += n
+    return "{" + "-".join(groups[g] for g in range(len(TOKEN_GROUPS))) + "}"
 
 
 def compile_sources(src_dir, out_so, c_files=_C_FILES[2], cc=None, k=None):
@@ -484,9 +493,10 @@ def export_fmu(lvi_or_qp, path, *, fmi_version: int = 2, circuit="ideal", seed: 
     for part in (*CFLAGS, *defines, *_C_FILES[fmi_version], model_identifier, _compiler_identity(exe)):
         build.update(part.encode() + b"\0")
     build_key = build.hexdigest()
+    build_id = build_key[:sum(TOKEN_GROUPS[g] for g in TOKEN_BUILD_GROUPS)]
     sources[BUILD_HEADER] = (f"/* Generated: the content hash of the FMU's sources and build flags, which its token "
                              f"(GUID) repeats; one binary serves every board of its size. */\n"
-                             f'#define PDNN_BUILD_ID "{build_key[:8]}"\n')
+                             f'#define PDNN_BUILD_ID "{build_id}"\n')
     guid = fmu_token(build_key, board_bin, model_identifier)
     md = _model_description if fmi_version == 2 else _model_description3
     xml = md(net.k, net.n, lvi, spec, kappa, tol, seed, guid, model_identifier, sparse)
