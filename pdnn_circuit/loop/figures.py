@@ -18,6 +18,16 @@ def _plt():
     return plt
 
 
+def _path_axes(ax, title: str) -> None:
+    """The axes of a path plot: x and y in metres at equal scale, grid, legend, title."""
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.grid(alpha=0.3)
+    ax.legend(loc="best")
+    ax.set_title(title)
+
+
 def closed_loop_figures(result, out_dir, prefix="", title="") -> dict:
     """Write path, errors, inputs and (for circuit backends) PDNN-convergence PNGs.
 
@@ -45,12 +55,7 @@ def closed_loop_figures(result, out_dir, prefix="", title="") -> dict:
     ax.plot(L["x_r"], L["y_r"], "k--", lw=1.2, label="reference")
     ax.plot(L["x"], L["y"], "C0", lw=1.5, label=f"robot ({label})")
     ax.plot(L["x"][0], L["y"][0], "C0o", ms=5)
-    ax.set_xlabel("x (m)")
-    ax.set_ylabel("y (m)")
-    ax.set_aspect("equal", adjustable="datalim")
-    ax.grid(alpha=0.3)
-    ax.legend(loc="best")
-    ax.set_title("Tracking path")
+    _path_axes(ax, "Tracking path")
     save(fig, "path")
 
     # tracking errors (Figs. 5, 8, 11, 14)
@@ -102,12 +107,7 @@ def horizon_figure(runs: dict, path) -> str:
         ax.plot(L["x"][0], L["y"][0], f"C{i}o", ms=4)
         # an error below 1e-12 m is drawn there (the log scale has no zero)
         bx.semilogy(L["t"], np.maximum(res.position_error(), 1e-12), f"C{i}", lw=1.3, label=label)
-    ax.set_xlabel("x (m)")
-    ax.set_ylabel("y (m)")
-    ax.set_aspect("equal", adjustable="datalim")
-    ax.grid(alpha=0.3)
-    ax.legend(loc="best")
-    ax.set_title("Tracking path per horizon")
+    _path_axes(ax, "Tracking path per horizon")
     bx.set_xlabel("t (s)")
     bx.set_ylabel("position error (m)")
     bx.grid(alpha=0.3, which="both")

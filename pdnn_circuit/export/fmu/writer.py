@@ -23,6 +23,7 @@ constants it shares with the Python code, ``pdnn_constants.h``
 
 from __future__ import annotations
 
+import functools
 import hashlib
 import os
 import shutil
@@ -382,6 +383,7 @@ def _compiler(cc=None) -> str:
     return exe
 
 
+@functools.lru_cache(maxsize=8)
 def _compiler_identity(exe: str) -> str:
     """What a cached binary depends on of the compiler: its path and ``--version`` banner."""
     try:
