@@ -125,7 +125,9 @@ def main(argv=None) -> int:
                   f"(load {os.getloadavg()[0]:.1f})", flush=True)
     finally:
         pair.shutdown()
-        for cl, c in clusters.values():
+        # closed in reverse: each cluster restores, on closing, the log levels it found, and
+        # the first one found Dask's own (INFO), which would print the second one's shutdown
+        for cl, c in reversed(list(clusters.values())):
             c.close()
             cl.close()
     med = {k: statistics.median(v) for k, v in times.items()}
