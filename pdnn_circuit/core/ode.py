@@ -37,7 +37,8 @@ import numpy as np
 __all__ = ["OdeRun", "integrate", "SplitODE", "DP_A", "DP_E", "ARK_GAMMA", "ARK_AE", "ARK_AI", "ARK_B", "ARK_E",
            "ARK_C", "STEP_SAFETY", "STEP_MAX_FACTOR", "STEP_MIN_FACTOR", "STEP_REJECT_MIN_FACTOR", "STEP_EXPONENT",
            "H0_FRACTION", "H0_NORM_FLOOR", "H0_DEFAULT", "H0_MAX", "T_END_RTOL", "H_UNDERFLOW", "ERR_NONFINITE",
-           "DIVERGE_AT", "ROS_GAMMA", "ROS_A", "ROS_C", "ROS_M", "ROS_E", "ROS_STEP_EXPONENT", "STIFF_FD_STEP", "STIFF_HOLD", "STIFF_KNEE_BAND",
+           "DIVERGE_AT", "ROS_GAMMA", "ROS_A", "ROS_C", "ROS_M", "ROS_E", "ROS_STEP_EXPONENT", "STIFF_FD_STEP", "STIFF_HOLD", "STIFF_UPDATE_RANK",
+           "STIFF_LU_PANEL", "STIFF_LU_TILE_ROWS", "STIFF_LU_TILE_COLS", "STIFF_KNEE_BAND",
            "STIFF_MAX_STATES", "STIFF_AUTO_STIFFNESS", "INTEGRATORS", "rosenbrock_step"]
 
 # Dormand-Prince 5(4) tableau (Hairer, Nørsett & Wanner, Table 5.2).
@@ -137,9 +138,25 @@ elsewhere once per linear region."""
 STIFF_HOLD = 2.0
 """The stiff integrator keeps its step (and its factorisation) while the controller would
 grow it by no more than this factor: one factorisation per doubling instead of one per step."""
+STIFF_UPDATE_RANK = 16
+"""When at most this many limiters switch between two of the stiff integrator's steps (and
+nothing else does), its Jacobian is updated by their rank instead of recomputed: a limiter's
+slope enters the Jacobian of a hard-clip board as one outer product, found from one
+finite difference along the limiter's input gradient. A fresh Jacobian is computed once the
+updates since the last one add up to the number of states."""
+STIFF_LU_PANEL = 24
+"""Columns per panel of the compiled stiff integrator's blocked LU factorisation (the
+panel is reduced column by column, then the trailing matrix updated by tiles)."""
+STIFF_LU_TILE_ROWS = 8
+"""Rows of a tile of that update, held in vector registers while a panel's columns pass."""
+STIFF_LU_TILE_COLS = 4
+"""Columns of a tile of that update. The blocking changes the speed only: every element of
+the factors is the same double as in plain row-by-row elimination."""
 STIFF_MAX_STATES = 1600
 """Largest number of states the compiled stiff integrator takes (its dense ``n × n``
-factorisation: 20 MB of work arrays and about ``n³/3`` multiply-adds per factorisation)."""
+matrices — the Jacobian, its LU factors and their upper part by rows — and the limiters'
+input gradients, ``k × n``: at most 3.5 n² doubles, 72 MB, and about ``n³/3`` multiply-adds
+per factorisation)."""
 STIFF_AUTO_STIFFNESS = 200.0
 """``integrator = auto`` takes the stiff integrator when the stiffness bound
 ``σ(1 + σ)`` (:func:`pdnn_circuit.core.ideal.stiffness`, per λ) exceeds this: the explicit

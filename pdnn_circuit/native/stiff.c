@@ -1,6 +1,7 @@
 /* PDNN circuit core: the stiff integrator, see stiff.h.  The tableau (PDNN_ROS_GAMMA,
  * PDNN_ROS_A, PDNN_ROS_C, PDNN_ROS_M, PDNN_ROS_E) is pdnn_circuit.core.ode's, rendered into
- * pdnn_constants.h; the finite-difference increment and the size limit too. */
+ * pdnn_constants.h; the finite-difference increment, the rank-update limit, the LU's
+ * blocking and the size limit too. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -9,21 +10,29 @@
 #include "stiff.h"
 
 struct PdnnStiff {
-    int n;
+    int n, k;
     int jac_ok;      /* J is the Jacobian at the present m->y, or of its linear region (pwl) */
     int moved;       /* m->y moved since the last step */
     int here;        /* J was computed at the present m->y */
     int pwl;         /* J's state is in a linear region, named in sig (regions) */
-    long njac;       /* Jacobians */
+    long njac;       /* Jacobians by finite differences of every state */
+    long nupd;       /* Jacobians by a rank update (limiters switched) */
+    long rank;       /* the rank added by updates since the last full Jacobian */
     size_t nsig;     /* bytes of a region's name */
     unsigned char *sig, *sig_y; /* the regions of J's state and of the present state */
     double lu_h;     /* the step size of the factorisation in LU (0: none) */
     long nfact;      /* factorisations */
-    double *J;       /* n x n row-major, J[i n + j] = d f_i / d y_j */
-    double *LU;      /* the LU factors of I/(h gamma) - J, row-major, unit lower part */
-    int *piv;        /* row i of LU is row piv[i] of the matrix */
+    double *J;       /* n x n column-major, J[j n + i] = d f_i / d y_j */
+    double *S;       /* k x n row-major, S[i n + j] = d s_i / d y_j: the limiters' inputs (s nets) */
+    double *s0;      /* k: the limiters' inputs at the state of a finite-difference Jacobian */
+    double *LU;      /* the LU factors of I/(h gamma) - J, column-major, unit lower part */
+    double *U;       /* their upper part again, packed by rows (n (n + 1) / 2) */
+    int *piv;        /* LAPACK-style interchanges: row c was swapped with row piv[c] >= c at step c */
     double *K;       /* PDNN_ROS_STAGES stages of n */
     double *Y, *F, *b;
+    double *P, *E;   /* n x PDNN_STIFF_UPDATE_RANK: a rank update's increments and rate differences */
+    double *G;       /* PDNN_STIFF_UPDATE_RANK^2: their limiter-input increments */
+    int *sw;         /* PDNN_STIFF_UPDATE_RANK: the limiters that switched */
 };
 
 int pdnn_stiff_fits(const PdnnModel *m) { return !m->mpp && m->ns <= PDNN_STIFF_MAX_STATES; }
@@ -31,17 +40,24 @@ int pdnn_stiff_fits(const PdnnModel *m) { return !m->mpp && m->ns <= PDNN_STIFF_
 PdnnStiff *pdnn_stiff_new(int n, int k)
 {
     PdnnStiff *w = (PdnnStiff *)calloc(1, sizeof(PdnnStiff));
-    size_t nn = (size_t)n * (size_t)n;
+    const size_t nn = (size_t)n * (size_t)n, R = PDNN_STIFF_UPDATE_RANK;
     if (!w) return NULL;
     w->n = n;
+    w->k = k;
     w->J = (double *)malloc(sizeof(double) * nn);
+    w->S = (double *)malloc(sizeof(double) * (size_t)k * (size_t)n);
+    w->s0 = (double *)malloc(sizeof(double) * (size_t)k);
     w->LU = (double *)malloc(sizeof(double) * nn);
+    w->U = (double *)malloc(sizeof(double) * (nn + (size_t)n) / 2);
     w->piv = (int *)malloc(sizeof(int) * (size_t)n);
     w->K = (double *)malloc(sizeof(double) * (size_t)n * PDNN_ROS_STAGES);
     w->Y = (double *)malloc(sizeof(double) * (size_t)n * 3);
+    w->P = (double *)malloc(sizeof(double) * (size_t)n * R * 2);
+    w->G = (double *)malloc(sizeof(double) * R * R);
+    w->sw = (int *)malloc(sizeof(int) * R);
     w->nsig = (size_t)(PDNN_NROLES + 3) * (size_t)k;
     w->sig = (unsigned char *)malloc(2 * w->nsig);
-    if (!w->J || !w->LU || !w->piv || !w->K || !w->Y || !w->sig) {
+    if (!w->J || !w->S || !w->s0 || !w->LU || !w->U || !w->piv || !w->K || !w->Y || !w->P || !w->G || !w->sw || !w->sig) {
         pdnn_stiff_free(w);
         return NULL;
     }
@@ -49,6 +65,7 @@ PdnnStiff *pdnn_stiff_new(int n, int k)
     w->moved = 1;
     w->F = w->Y + n;
     w->b = w->Y + 2 * n;
+    w->E = w->P + (size_t)n * R;
     return w;
 }
 
@@ -56,10 +73,16 @@ void pdnn_stiff_free(PdnnStiff *w)
 {
     if (!w) return;
     free(w->J);
+    free(w->S);
+    free(w->s0);
     free(w->LU);
+    free(w->U);
     free(w->piv);
     free(w->K);
     free(w->Y);
+    free(w->P);
+    free(w->G);
+    free(w->sw);
     free(w->sig);
     free(w);
 }
@@ -71,34 +94,138 @@ void pdnn_stiff_moved(PdnnStiff *w)
 }
 
 long pdnn_stiff_factorisations(const PdnnStiff *w) { return w->nfact; }
+long pdnn_stiff_jacobians(const PdnnStiff *w) { return w->njac; }
+long pdnn_stiff_updates(const PdnnStiff *w) { return w->nupd; }
+const double *pdnn_stiff_jacobian(const PdnnStiff *w) { return w->J; }
 
 double pdnn_stiff_hold(const PdnnStiff *w, double h, double h_new)
 {
     return (w->lu_h == h && h_new >= h && h_new <= PDNN_STIFF_HOLD * h) ? h : h_new;
 }
 
-/* J by forward differences of rhs at m->y (m->f = rhs(m->y)), column by column; the
- * increment PDNN_STIFF_FD_STEP max(|y_j|, kappa) */
+/* J by forward differences of rhs at m->y (m->f = rhs(m->y), the nets of that call in
+ * m->w_nets), column by column; the increment PDNN_STIFF_FD_STEP max(|y_j|, kappa).  The
+ * limiters' inputs' differences give S = ds/dy on the way. */
 static void jacobian(PdnnModel *m, PdnnStiff *w, PdnnRhsFn rhs)
 {
-    const int n = w->n;
-    const double kap = m->par[P_KAPPA];
+    const int n = w->n, K = w->k;
+    const double kap = m->par[P_KAPPA], *sn = m->w_nets + PDNN_ROLE_S * K;
     double *Y = w->Y, *F = w->F;
     int i, j;
+    memcpy(w->s0, sn, sizeof(double) * (size_t)K);
     memcpy(Y, m->y, sizeof(double) * (size_t)n);
     for (j = 0; j < n; j++) {
         const double yj = Y[j], dlt = PDNN_STIFF_FD_STEP * fmax(fabs(yj), kap);
-        double inv;
+        double inv, *restrict Jj = w->J + (size_t)j * n;
         Y[j] = yj + dlt;
         inv = 1.0 / (Y[j] - yj); /* the increment as represented */
         rhs(m, Y, F);
-        for (i = 0; i < n; i++) w->J[(size_t)i * n + j] = (F[i] - m->f[i]) * inv;
+        for (i = 0; i < n; i++) Jj[i] = (F[i] - m->f[i]) * inv;
+        for (i = 0; i < K; i++) w->S[(size_t)i * n + j] = (sn[i] - w->s0[i]) * inv;
         Y[j] = yj;
     }
     w->jac_ok = 1;
     w->here = 1;
     w->lu_h = 0.0;
+    w->rank = 0;
     w->njac++;
+}
+
+/* The Jacobian of the present state m->y (m->f = rhs(m->y)) from J's, when only the r
+ * limiters sw[0, r) switched between their linear regions: the limiter i's slope enters J as
+ * u_i S_i (S_i = ds_i/dy, unchanged: the limiters' inputs are upstream of them), so
+ * J_new = J + U S_sw with U (n x r) from r forward differences of rhs at m->y along the
+ * rows S_i (increments P, n x r):  (J_new - J) P = U S_sw P, i.e. U = (rhs differences - J P) G^-1
+ * with G = S_sw P (r x r).  Exact to rounding like a fresh Jacobian, for r rhs evaluations
+ * and O(r n^2) arithmetic instead of n evaluations.  Returns 0 when G is singular (the
+ * caller computes a fresh Jacobian). */
+static int rank_update(PdnnModel *m, PdnnStiff *w, PdnnRhsFn rhs, int r)
+{
+    const int n = w->n;
+    const double kap = m->par[P_KAPPA], *y0 = m->y;
+    double *Y = w->Y, *F = w->F, *G = w->G;
+    int a, c, i, j, gp[PDNN_STIFF_UPDATE_RANK];
+    for (c = 0; c < r; c++) {
+        const double *restrict Si = w->S + (size_t)w->sw[c] * n;
+        double *restrict Pc = w->P + (size_t)c * n, *restrict Ec = w->E + (size_t)c * n;
+        double smax = 0.0, ymax = 0.0, t;
+        for (j = 0; j < n; j++)
+            if (Si[j] != 0.0) {
+                smax = fmax(smax, fabs(Si[j]));
+                ymax = fmax(ymax, fabs(y0[j]));
+            }
+        if (!(smax > 0.0) || !isfinite(smax)) return 0;
+        t = PDNN_STIFF_FD_STEP * fmax(ymax, kap) / smax;
+        for (j = 0; j < n; j++) {
+            Y[j] = y0[j] + t * Si[j];
+            Pc[j] = Y[j] - y0[j]; /* the increment as represented */
+        }
+        rhs(m, Y, F);
+        for (i = 0; i < n; i++) Ec[i] = F[i] - m->f[i];
+        for (j = 0; j < n; j++) { /* Ec -= J Pc, column by column */
+            const double pj = Pc[j], *restrict Jj = w->J + (size_t)j * n;
+            if (pj != 0.0)
+                for (i = 0; i < n; i++) Ec[i] -= Jj[i] * pj;
+        }
+    }
+    /* G^T, r x r row-major: G[c r + a] = S_a . P_c */
+    for (c = 0; c < r; c++)
+        for (a = 0; a < r; a++) {
+            const double *restrict Sa = w->S + (size_t)w->sw[a] * n, *restrict Pc = w->P + (size_t)c * n;
+            double g = 0.0;
+            for (j = 0; j < n; j++) g += Sa[j] * Pc[j];
+            G[c * r + a] = g; /* row c of G^T */
+        }
+    /* LU with partial pivoting of G^T; then per state i: G^T u_i = e_i (u_i, e_i: rows of U, E) */
+    for (c = 0; c < r; c++) {
+        int p = c;
+        for (a = c + 1; a < r; a++)
+            if (fabs(G[a * r + c]) > fabs(G[p * r + c])) p = a;
+        gp[c] = p;
+        if (p != c)
+            for (j = 0; j < r; j++) {
+                const double tmp = G[c * r + j];
+                G[c * r + j] = G[p * r + j];
+                G[p * r + j] = tmp;
+            }
+        if (G[c * r + c] == 0.0 || !isfinite(G[c * r + c])) return 0;
+        for (a = c + 1; a < r; a++) {
+            const double l = G[a * r + c] / G[c * r + c];
+            G[a * r + c] = l;
+            for (j = c + 1; j < r; j++) G[a * r + j] -= l * G[c * r + j];
+        }
+    }
+    for (i = 0; i < n; i++) {
+        double u[PDNN_STIFF_UPDATE_RANK];
+        for (c = 0; c < r; c++) u[c] = w->E[(size_t)c * n + i];
+        for (c = 0; c < r; c++)
+            if (gp[c] != c) {
+                const double tmp = u[c];
+                u[c] = u[gp[c]];
+                u[gp[c]] = tmp;
+            }
+        for (c = 0; c < r; c++)
+            for (a = 0; a < c; a++) u[c] -= G[c * r + a] * u[a];
+        for (c = r - 1; c >= 0; c--) {
+            for (a = c + 1; a < r; a++) u[c] -= G[c * r + a] * u[a];
+            u[c] /= G[c * r + c];
+        }
+        for (c = 0; c < r; c++) w->E[(size_t)c * n + i] = u[c]; /* E now holds U */
+    }
+    for (j = 0; j < n; j++) { /* J += U S_sw, column by column */
+        double *restrict Jj = w->J + (size_t)j * n;
+        for (c = 0; c < r; c++) {
+            const double sj = w->S[(size_t)w->sw[c] * n + j], *restrict Uc = w->E + (size_t)c * n;
+            if (sj != 0.0)
+                for (i = 0; i < n; i++) Jj[i] += Uc[i] * sj;
+        }
+    }
+    w->jac_ok = 1;
+    w->here = 0; /* as a reused Jacobian: renewed on a retry where the region's name may miss a switching */
+    w->lu_h = 0.0;
+    w->rank += r;
+    w->nupd++;
+    return 1;
 }
 
 /* Whether the linear regions of the board can be told from its nets (regions): its
@@ -138,70 +265,196 @@ static int regions(const PdnnModel *m, const double *y, const double *f, unsigne
     return linear;
 }
 
-/* LU with partial pivoting of I/(h gamma) - J (row operations skip zero multipliers: the
- * board's Jacobian is sparse) */
+/* The LU factorisation below: blocked by panels of PDNN_STIFF_LU_PANEL columns; the trailing
+ * matrix's update by tiles of TR x TC elements held in registers (GNU C vector types where
+ * the compiler has them: 4 doubles with AVX, else 2).  Every element sees the same
+ * operations in the same order as in plain row-by-row elimination, so the factors are the
+ * same doubles whatever the blocking or the vector width. */
+#define TR PDNN_STIFF_LU_TILE_ROWS
+#define TC PDNN_STIFF_LU_TILE_COLS
+#if defined(__GNUC__)
+#if defined(__AVX__)
+#define NV 2 /* vectors per tile column */
+#else
+#define NV (TR / 2)
+#endif
+#define VW (TR / NV) /* doubles per vector */
+typedef double pdnn_vd __attribute__((vector_size(sizeof(double) * VW)));
+static inline pdnn_vd vload(const double *p)
+{
+    pdnn_vd v;
+    memcpy(&v, p, sizeof v);
+    return v;
+}
+static inline void vstore(double *p, pdnn_vd v) { memcpy(p, &v, sizeof v); }
+#endif
+
+/* A[i0, i0 + TR) x [j0, j0 + TC) -= L[., c0..c1) U[c0..c1, .] (column-major, leading
+ * dimension n; rows c0..c1 above i0), the products subtracted one by one in the order of c */
+static void tile_update(int n, double *A, int i0, int j0, int c0, int c1)
+{
+    double *a = A + (size_t)j0 * n + i0;
+    int c, q;
+#if defined(__GNUC__)
+    pdnn_vd t[TC][NV];
+    int v;
+    for (q = 0; q < TC; q++)
+        for (v = 0; v < NV; v++) t[q][v] = vload(a + (size_t)q * n + VW * v);
+    for (c = c0; c < c1; c++) {
+        const double *l = A + (size_t)c * n + i0;
+        pdnn_vd lv[NV];
+        for (v = 0; v < NV; v++) lv[v] = vload(l + VW * v);
+        for (q = 0; q < TC; q++) {
+            const double u = a[(size_t)q * n + c - i0];
+            for (v = 0; v < NV; v++) t[q][v] -= lv[v] * u;
+        }
+    }
+    for (q = 0; q < TC; q++)
+        for (v = 0; v < NV; v++) vstore(a + (size_t)q * n + VW * v, t[q][v]);
+#else
+    int r;
+    for (c = c0; c < c1; c++) {
+        const double *l = A + (size_t)c * n + i0;
+        for (q = 0; q < TC; q++) {
+            double *aq = a + (size_t)q * n;
+            const double u = aq[c - i0];
+            for (r = 0; r < TR; r++) aq[r] -= l[r] * u;
+        }
+    }
+#endif
+}
+
+/* where row i of the upper triangle starts in U (packed by rows) */
+static size_t upper_row(int n, int i) { return (size_t)i * (size_t)n - (size_t)i * (size_t)(i - 1) / 2; }
+
+/* rows a and b of the columns [j0, j1) */
+static void swap_rows(int n, double *A, int j0, int j1, int a, int b)
+{
+    int c;
+    for (c = j0; c < j1; c++) {
+        double *ac = A + (size_t)c * n, t = ac[a];
+        ac[a] = ac[b];
+        ac[b] = t;
+    }
+}
+
+/* LU with partial pivoting of I/(h gamma) - J, column-major, by panels: each panel's columns
+ * reduced one by one (left-looking), then the rows of the trailing columns in the panel
+ * (U12 = L11^-1 A12) and the trailing matrix (A22 -= L21 U12, by tiles) */
 static void factorise(PdnnStiff *w, double h)
 {
     const int n = w->n;
     const double sig = 1.0 / (h * PDNN_ROS_GAMMA);
     double *A = w->LU;
-    int i, j, c;
-    for (i = 0; i < n; i++) {
-        for (j = 0; j < n; j++) A[(size_t)i * n + j] = -w->J[(size_t)i * n + j];
-        A[(size_t)i * n + i] += sig;
-        w->piv[i] = i;
+    int i, j, c, k0;
+    for (j = 0; j < n; j++) {
+        double *restrict aj = A + (size_t)j * n;
+        const double *restrict Jj = w->J + (size_t)j * n;
+        for (i = 0; i < n; i++) aj[i] = -Jj[i];
+        aj[j] += sig;
     }
-    for (c = 0; c < n; c++) {
-        int p = c;
-        double mx = fabs(A[(size_t)c * n + c]), *restrict rc;
-        for (i = c + 1; i < n; i++)
-            if (fabs(A[(size_t)i * n + c]) > mx) {
-                mx = fabs(A[(size_t)i * n + c]);
-                p = i;
+    for (k0 = 0; k0 < n; k0 += PDNN_STIFF_LU_PANEL) {
+        const int k1 = k0 + PDNN_STIFF_LU_PANEL < n ? k0 + PDNN_STIFF_LU_PANEL : n;
+        int i0, j0;
+        for (j = k0; j < k1; j++) {
+            double *restrict aj = A + (size_t)j * n, mx;
+            int p;
+            for (c = k0; c < j; c++) {
+                const double u = aj[c], *restrict lc = A + (size_t)c * n;
+                if (u == 0.0) continue; /* the board's Jacobian is sparse */
+                for (i = c + 1; i < n; i++) aj[i] -= lc[i] * u;
             }
-        if (p != c) {
-            double *rp = A + (size_t)p * n, *rq = A + (size_t)c * n, t;
-            int ti = w->piv[p];
-            for (j = 0; j < n; j++) {
-                t = rp[j];
-                rp[j] = rq[j];
-                rq[j] = t;
+            p = j;
+            mx = fabs(aj[j]);
+            for (i = j + 1; i < n; i++)
+                if (fabs(aj[i]) > mx) {
+                    mx = fabs(aj[i]);
+                    p = i;
+                }
+            w->piv[j] = p;
+            if (p != j) swap_rows(n, A, k0, k1, j, p);
+            if (aj[j] == 0.0) continue; /* singular: the solve gives inf/NaN, the step is rejected */
+            for (i = j + 1; i < n; i++)
+                if (aj[i] != 0.0) aj[i] /= aj[j];
+        }
+        for (j = k0; j < k1; j++)
+            if (w->piv[j] != j) { /* the panel's interchanges in the columns left and right of it */
+                swap_rows(n, A, 0, k0, j, w->piv[j]);
+                swap_rows(n, A, k1, n, j, w->piv[j]);
             }
-            w->piv[p] = w->piv[c];
-            w->piv[c] = ti;
+        for (j = k1; j < n; j++) { /* U12 */
+            double *restrict aj = A + (size_t)j * n;
+            for (c = k0; c < k1; c++) {
+                const double u = aj[c], *restrict lc = A + (size_t)c * n;
+                for (i = c + 1; i < k1; i++) aj[i] -= lc[i] * u;
+            }
         }
-        rc = A + (size_t)c * n;
-        if (rc[c] == 0.0) continue; /* singular: the solve gives inf/NaN, the step is rejected */
-        for (i = c + 1; i < n; i++) {
-            double *restrict ri = A + (size_t)i * n, l = ri[c];
-            if (l == 0.0) continue;
-            l /= rc[c];
-            ri[c] = l;
-            for (j = c + 1; j < n; j++) ri[j] -= l * rc[j];
+        for (j0 = k1; j0 + TC <= n; j0 += TC) { /* A22 */
+            for (i0 = k1; i0 + TR <= n; i0 += TR) tile_update(n, A, i0, j0, k0, k1);
+            for (j = j0; j < j0 + TC; j++) {
+                double *restrict aj = A + (size_t)j * n;
+                for (i = i0; i < n; i++)
+                    for (c = k0; c < k1; c++) aj[i] -= A[(size_t)c * n + i] * aj[c];
+            }
         }
+        for (j = j0; j < n; j++) {
+            double *restrict aj = A + (size_t)j * n;
+            for (c = k0; c < k1; c++) {
+                const double u = aj[c], *restrict lc = A + (size_t)c * n;
+                for (i = k1; i < n; i++) aj[i] -= lc[i] * u;
+            }
+        }
+    }
+    for (j = 0; j < n; j++) { /* U by rows */
+        const double *restrict aj = A + (size_t)j * n;
+        for (i = 0; i <= j; i++) w->U[upper_row(n, i) + (size_t)(j - i)] = aj[i];
     }
     w->lu_h = h;
     w->nfact++;
 }
 
-/* x = (I/(h gamma) - J)^-1 b (x and b distinct) */
+/* x = (I/(h gamma) - J)^-1 b (x and b distinct): forward by columns of L, back by rows of U */
 static void solve(const PdnnStiff *w, const double *restrict b, double *restrict x)
 {
     const int n = w->n;
     const double *A = w->LU;
-    int i, j;
-    for (i = 0; i < n; i++) {
-        const double *restrict ri = A + (size_t)i * n;
-        double s = b[w->piv[i]];
-        for (j = 0; j < i; j++) s -= ri[j] * x[j];
-        x[i] = s;
+    int i, c;
+    memcpy(x, b, sizeof(double) * (size_t)n);
+    for (c = 0; c < n; c++) {
+        const int q = w->piv[c];
+        if (q != c) {
+            const double t = x[c];
+            x[c] = x[q];
+            x[q] = t;
+        }
     }
-    for (i = n - 1; i >= 0; i--) {
-        const double *restrict ri = A + (size_t)i * n;
+    for (c = 0; c < n; c++) {
+        const double xc = x[c], *restrict lc = A + (size_t)c * n;
+        if (xc != 0.0)
+            for (i = c + 1; i < n; i++) x[i] -= lc[i] * xc;
+    }
+    for (i = n - 1; i >= 0; i--) { /* by rows of U, each sum in the order of the columns */
+        const double *restrict ri = w->U + upper_row(n, i);
         double s = x[i];
-        for (j = i + 1; j < n; j++) s -= ri[j] * x[j];
-        x[i] = s / ri[i];
+        for (c = 1; c < n - i; c++) s -= ri[c] * x[i + c];
+        x[i] = s / ri[0];
     }
+}
+
+/* When the region of the present state (sig_y) differs from J's (sig) in the limiters only,
+ * r <= PDNN_STIFF_UPDATE_RANK of them, and the updates since the last full Jacobian add up
+ * to rank <= n: r, the switched limiters in sw; else 0 (a full Jacobian) */
+static int switched(PdnnStiff *w)
+{
+    const int K = w->k;
+    int i, r = 0;
+    if (memcmp(w->sig_y + K, w->sig + K, w->nsig - (size_t)K) != 0) return 0;
+    for (i = 0; i < K; i++)
+        if (w->sig_y[i] != w->sig[i]) {
+            if (r == PDNN_STIFF_UPDATE_RANK) return 0;
+            w->sw[r++] = i;
+        }
+    return w->rank + r <= w->n ? r : 0;
 }
 
 double pdnn_stiff_step(PdnnModel *m, PdnnStiff *w, PdnnRhsFn rhs, double h, double rtol, double atol,
@@ -210,12 +463,16 @@ double pdnn_stiff_step(PdnnModel *m, PdnnStiff *w, PdnnRhsFn rhs, double h, doub
     const int n = w->n, K = m->k;
     const double *restrict y0 = m->y;
     double *restrict Y = w->Y, *restrict F = w->F, *restrict b = w->b, *restrict yn = m->ytmp, err = 0.0;
-    int s, q, i;
+    int s, q, i, r = 0;
     if (w->moved) { /* a new state: a new Jacobian, unless in the same linear region */
         w->moved = 0;
         if (w->jac_ok && w->pwl) {
             rhs(m, y0, F); /* its nets */
-            if (!regions(m, y0, F, w->sig_y) || memcmp(w->sig_y, w->sig, w->nsig) != 0) w->jac_ok = 0;
+            if (!regions(m, y0, F, w->sig_y)) w->jac_ok = 0;
+            else if (memcmp(w->sig_y, w->sig, w->nsig) != 0) {
+                w->jac_ok = 0;
+                r = switched(w);
+            }
         } else {
             w->jac_ok = 0;
         }
@@ -223,6 +480,9 @@ double pdnn_stiff_step(PdnnModel *m, PdnnStiff *w, PdnnRhsFn rhs, double h, doub
         /* a retry after a rejected step with the Jacobian of another state: renewed where the
          * region's name may miss a switching (a lag's saturated target is not a net) */
         w->jac_ok = 0;
+    }
+    if (r > 0) { /* only limiters switched: a rank-r update */
+        if (rank_update(m, w, rhs, r)) memcpy(w->sig, w->sig_y, w->nsig);
     }
     if (!w->jac_ok) {
         rhs(m, y0, F); /* the region of the new Jacobian */

@@ -3,7 +3,8 @@
  * use_stiff).  One step of the transformed Rosenbrock scheme of pdnn_circuit.core.ode
  * (rosenbrock_step, tables PDNN_ROS_* of pdnn_constants.h) on the whole state, with a
  * finite-difference Jacobian of the model's right-hand side (exact between the limiters'
- * switchings of a hard-clip board, which is piecewise linear) and a dense LU with partial
+ * switchings of a hard-clip board, which is piecewise linear; when a few limiters switch,
+ * updated by their rank from as many finite differences) and a dense blocked LU with partial
  * pivoting of I/(h gamma) - J, refactorised only when the step size or the Jacobian changes.
  * The work arrays live on the heap for one doStep (pdnn_stiff_new ... pdnn_stiff_free), so
  * nothing of them is in the model or in an FMU state. */
@@ -32,7 +33,12 @@ double pdnn_stiff_step(PdnnModel *m, PdnnStiff *w, PdnnRhsFn rhs, double h, doub
 /* the next step after an accepted step of h whose controller proposes h_new: h itself
  * (its factorisation reused) while h <= h_new <= PDNN_STIFF_HOLD h, else h_new */
 double pdnn_stiff_hold(const PdnnStiff *w, double h, double h_new);
-/* factorisations and Jacobians so far (for the step statistics) */
+/* factorisations, finite-difference Jacobians and rank-updated Jacobians so far (for the
+ * step statistics) */
 long pdnn_stiff_factorisations(const PdnnStiff *w);
+long pdnn_stiff_jacobians(const PdnnStiff *w);
+long pdnn_stiff_updates(const PdnnStiff *w);
+/* the present Jacobian, n x n column-major (J[j n + i] = d f_i / d y_j) */
+const double *pdnn_stiff_jacobian(const PdnnStiff *w);
 
 #endif
