@@ -135,10 +135,10 @@ def driver(tmp_path_factory):
     return exe, tmp
 
 
-def _problem(seed=3):
+def _problem(seed=3, spread=0.5):
     rng = np.random.default_rng(seed)
     S = np.eye(N) + 0.3 * rng.standard_normal((N, N)) / np.sqrt(N)
-    R = -(np.eye(N) + 0.5 * rng.standard_normal((N, N)) / np.sqrt(N)) * 40.0  # stiff
+    R = -(np.eye(N) + spread * rng.standard_normal((N, N)) / np.sqrt(N)) * 40.0  # stiff
     c = rng.uniform(-0.3, 0.3, N)
     p = rng.standard_normal(N)
     a = rng.uniform(0.5, 2.0, N)
@@ -197,7 +197,7 @@ def test_rank_update_equals_a_fresh_jacobian(driver):
 
 
 def test_step_through_the_blocked_lu_equals_a_dense_solve(driver):
-    prob = _problem(seed=5)
+    prob = _problem(seed=5, spread=4.0)  # off-diagonal R: the LU swaps rows
     S, R, c, p, a, lo, hi, Y, _ = prob
 
     def fun(y):
