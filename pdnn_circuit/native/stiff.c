@@ -20,6 +20,7 @@ struct PdnnStiff {
     long rank;       /* the rank added by updates since the last full Jacobian */
     size_t nsig;     /* bytes of a region's name */
     unsigned char *sig, *sig_y; /* the regions of J's state and of the present state */
+    unsigned char *sig_t;       /* the region of a finite difference's perturbed state */
     double lu_h;     /* the step size of the factorisation in LU (0: none) */
     long nfact;      /* factorisations */
     double *J;       /* n x n column-major, J[j n + i] = d f_i / d y_j */
@@ -56,12 +57,13 @@ PdnnStiff *pdnn_stiff_new(int n, int k)
     w->G = (double *)malloc(sizeof(double) * R * R);
     w->sw = (int *)malloc(sizeof(int) * R);
     w->nsig = (size_t)(PDNN_NROLES + 3) * (size_t)k;
-    w->sig = (unsigned char *)malloc(2 * w->nsig);
+    w->sig = (unsigned char *)malloc(3 * w->nsig);
     if (!w->J || !w->S || !w->s0 || !w->LU || !w->U || !w->piv || !w->K || !w->Y || !w->P || !w->G || !w->sw || !w->sig) {
         pdnn_stiff_free(w);
         return NULL;
     }
     w->sig_y = w->sig + w->nsig;
+    w->sig_t = w->sig_y + w->nsig;
     w->moved = 1;
     w->F = w->Y + n;
     w->b = w->Y + 2 * n;
@@ -103,9 +105,18 @@ double pdnn_stiff_hold(const PdnnStiff *w, double h, double h_new)
     return (w->lu_h == h && h_new >= h && h_new <= PDNN_STIFF_HOLD * h) ? h : h_new;
 }
 
+static int regions(const PdnnModel *m, const double *y, const double *f, unsigned char *sig);
+
+/* whether the state of the last rhs call (y, rates f) is in the linear region sig */
+static int in_region(const PdnnModel *m, PdnnStiff *w, const double *y, const double *f, const unsigned char *sig)
+{
+    return regions(m, y, f, w->sig_t) && memcmp(w->sig_t, sig, w->nsig) == 0;
+}
+
 /* J by forward differences of rhs at m->y (m->f = rhs(m->y), the nets of that call in
- * m->w_nets), column by column; the increment PDNN_STIFF_FD_STEP max(|y_j|, kappa).  The
- * limiters' inputs' differences give S = ds/dy on the way. */
+ * m->w_nets), column by column; the increment PDNN_STIFF_FD_STEP max(|y_j|, kappa), backward
+ * where forward would leave the linear region of m->y (sig, when pwl) and backward does not.
+ * The limiters' inputs' differences give S = ds/dy on the way. */
 static void jacobian(PdnnModel *m, PdnnStiff *w, PdnnRhsFn rhs)
 {
     const int n = w->n, K = w->k;
@@ -118,8 +129,16 @@ static void jacobian(PdnnModel *m, PdnnStiff *w, PdnnRhsFn rhs)
         const double yj = Y[j], dlt = PDNN_STIFF_FD_STEP * fmax(fabs(yj), kap);
         double inv, *restrict Jj = w->J + (size_t)j * n;
         Y[j] = yj + dlt;
-        inv = 1.0 / (Y[j] - yj); /* the increment as represented */
         rhs(m, Y, F);
+        if (w->pwl && !in_region(m, w, Y, F, w->sig)) { /* across a switching: backward, if that stays */
+            Y[j] = yj - dlt;
+            rhs(m, Y, F);
+            if (!in_region(m, w, Y, F, w->sig)) {
+                Y[j] = yj + dlt;
+                rhs(m, Y, F);
+            }
+        }
+        inv = 1.0 / (Y[j] - yj); /* the increment as represented */
         for (i = 0; i < n; i++) Jj[i] = (F[i] - m->f[i]) * inv;
         for (i = 0; i < K; i++) w->S[(size_t)i * n + j] = (sn[i] - w->s0[i]) * inv;
         Y[j] = yj;
@@ -137,8 +156,9 @@ static void jacobian(PdnnModel *m, PdnnStiff *w, PdnnRhsFn rhs)
  * J_new = J + U S_sw with U (n x r) from r forward differences of rhs at m->y along the
  * rows S_i (increments P, n x r):  (J_new - J) P = U S_sw P, i.e. U = (rhs differences - J P) G^-1
  * with G = S_sw P (r x r).  Exact to rounding like a fresh Jacobian, for r rhs evaluations
- * and O(r n^2) arithmetic instead of n evaluations.  Returns 0 when G is singular (the
- * caller computes a fresh Jacobian). */
+ * and O(r n^2) arithmetic instead of n evaluations.  Returns 0 when G is singular or both
+ * differences along some S_i leave the present region sig_y (the caller then computes a
+ * fresh Jacobian). */
 static int rank_update(PdnnModel *m, PdnnStiff *w, PdnnRhsFn rhs, int r)
 {
     const int n = w->n;
@@ -156,11 +176,16 @@ static int rank_update(PdnnModel *m, PdnnStiff *w, PdnnRhsFn rhs, int r)
             }
         if (!(smax > 0.0) || !isfinite(smax)) return 0;
         t = PDNN_STIFF_FD_STEP * fmax(ymax, kap) / smax;
-        for (j = 0; j < n; j++) {
-            Y[j] = y0[j] + t * Si[j];
-            Pc[j] = Y[j] - y0[j]; /* the increment as represented */
+        for (;;) { /* forward, else backward; neither leaving the region */
+            for (j = 0; j < n; j++) {
+                Y[j] = y0[j] + t * Si[j];
+                Pc[j] = Y[j] - y0[j]; /* the increment as represented */
+            }
+            rhs(m, Y, F);
+            if (in_region(m, w, Y, F, w->sig_y)) break;
+            if (t < 0) return 0;
+            t = -t;
         }
-        rhs(m, Y, F);
         for (i = 0; i < n; i++) Ec[i] = F[i] - m->f[i];
         for (j = 0; j < n; j++) { /* Ec -= J Pc, column by column */
             const double pj = Pc[j], *restrict Jj = w->J + (size_t)j * n;
