@@ -10,7 +10,9 @@ limiters' rank, one that starts afresh at every state computes it by finite diff
 Checked: the updated Jacobian equals the exact one (``−diag(a) + R·D·S``) as closely as a
 fresh finite-difference one does (both ~1e-7 of ``max|J|``: the differences' rounding), and
 the steps taken with either agree to 1e-9 (measured ~1e-11); a switch of more than
-``STIFF_UPDATE_RANK`` limiters takes a fresh Jacobian; the RODAS4 step through the
+``STIFF_UPDATE_RANK`` limiters takes a fresh Jacobian; differences that would cross a
+limiter sitting next to its threshold go the other way (the Jacobian of the state's
+region, not of its neighbour's); the RODAS4 step through the
 blocked LU (61 states: panels and tiles with remainders, a step size that makes the
 partial pivoting swap rows) equals :func:`pdnn_circuit.core.ode.rosenbrock_step` with a
 dense numpy solve of the same Jacobian to 1e-12.
@@ -145,12 +147,14 @@ def _problem(seed=3, spread=0.5):
     lo, hi = -np.ones(N), np.ones(N)
     # states: y0, then groups of limiters pushed across a threshold, the others' inputs kept
     y = np.linalg.solve(S, rng.uniform(-0.8, 0.8, N) - c)
-    groups = [[5], [7, 20, 33], list(range(40, 42 + ode.STIFF_UPDATE_RANK)), [1, 59]]
+    groups = [[5], [7, 20, 33], list(range(40, 42 + ode.STIFF_UPDATE_RANK)), [1, 59], [10]]
     states = [y]
-    for g in groups:
+    for t, g in enumerate(groups):
         s = S @ states[-1] + c
         ds = np.zeros(N)
         ds[g] = np.where(np.abs(s[g]) < 1, np.sign(s[g] + 1e-3) * 1.5 - s[g], -s[g] * 0.5)
+        if t == len(groups) - 1:  # a limiter left 1e-13 inside its upper threshold: differences cross it
+            ds[11] = hi[11] - 1e-13 - s[11]
         states.append(states[-1] + np.linalg.solve(S, ds))
     return S, R, c, p, a, lo, hi, np.array(states), groups
 
@@ -173,7 +177,7 @@ def _run(driver, prob, fresh, h=H):
 def _exact_jacobian(prob, y):
     S, R, c, _, a, lo, hi, _, _ = prob
     s = S @ y + c
-    return -np.diag(a) + R @ (((s > lo) & (s < hi)).astype(float)[:, None] * S)
+    return -np.diag(a) + R @ (((s >= lo) & (s <= hi)).astype(float)[:, None] * S)
 
 
 def test_rank_update_equals_a_fresh_jacobian(driver):
@@ -183,7 +187,9 @@ def test_rank_update_equals_a_fresh_jacobian(driver):
     switched = [len(g) for g in groups]
     assert all(n <= ode.STIFF_UPDATE_RANK for n in switched if n != switched[2]) and switched[2] > ode.STIFF_UPDATE_RANK
     # counters (full Jacobians, rank updates) after each state: the third group is too many
-    assert [tuple(r[0][:2]) for r in chain] == [(1, 0), (1, 1), (1, 2), (2, 2), (2, 3)]
+    assert [tuple(r[0][:2]) for r in chain] == [(1, 0), (1, 1), (1, 2), (2, 2), (2, 3), (2, 4)]
+    s_last = prob[0] @ Y[-1] + prob[2]
+    assert 0 < prob[6][11] - s_last[11] < 1e-12
     for t, y in enumerate(Y):
         J = _exact_jacobian(prob, y)
         scale = np.max(np.abs(J))
