@@ -1,14 +1,15 @@
-"""Run an exported PDNN FMU (FMI 2 co-simulation) through fmpy by variable name.
+"""Run an exported PDNN FMU (FMI 2 or FMI 3 co-simulation) through fmpy by variable name.
 
 :class:`FMUInstance` is the one place where this package calls an FMU: it resolves
-names (``M[i,j]``, ``p[i]``, ``d[i]``, ``settle_time`` …) to value references once,
-collects the FMU's log messages, and turns an FMI error status into a ``RuntimeError``
-that carries them.
+names (FMI 2: ``M[i,j]``, ``p[i]``, ``d[i]``; FMI 3: the arrays ``M``, ``p``, ``d``; and
+``settle_time`` …) to value references once, collects the FMU's log messages, and turns an
+FMI error status into a ``RuntimeError`` that carries them.
 """
 
 from __future__ import annotations
 
 import ctypes
+import re
 import shutil
 
 import numpy as np
@@ -37,55 +38,112 @@ def fmi2_callbacks(logger):
 
 
 class FMUInstance:
-    """An instantiated, initialised PDNN FMU.
+    """An instantiated, initialised PDNN FMU, FMI 2 or FMI 3 (read from its modelDescription).
+
+    Both versions are driven alike: all ``k² + 3k`` inputs set in one call, ``d`` and the
+    scalar outputs read in one call. FMI 3 is the one to use at large k: its
+    modelDescription has 38 variables whatever k, while FMI 2's has k² + 5k + 31, which
+    fmpy's ``read_model_description`` takes seconds to read at k ≥ 240 (docs/fmu.md, "Large k").
 
     Parameters
     ----------
     path : str — the ``.fmu``
     params : dict — parameter values to set during initialisation (``tol``, ``kappa`` …)
     name : str — instance name
+    model_description : fmpy ModelDescription, optional — of ``path``, when the caller has
+        read it already (at large k reading an FMI 2 description takes seconds)
+
+    Attributes
+    ----------
+    md : fmpy ModelDescription; fmi_version : int — 2 or 3; k : int — neurons
+    vr : dict — variable name → value reference
+    messages : list of str — what the FMU logged
     """
 
-    def __init__(self, path, params=None, name="pdnn"):
+    def __init__(self, path, params=None, name="pdnn", model_description=None):
         from fmpy import extract, read_model_description
-        from fmpy.fmi2 import FMU2Slave
 
-        self.md = read_model_description(str(path))
+        self.md = read_model_description(str(path)) if model_description is None else model_description
+        self.fmi_version = 3 if str(self.md.fmiVersion).startswith("3") else 2
         self.vr = {v.name: v.valueReference for v in self.md.modelVariables}
-        self.k = next(int(v.start) for v in self.md.modelVariables if v.name == "k")
+        self._type = {v.name: v.type for v in self.md.modelVariables}
+        self.k = k = next(int(v.start) for v in self.md.modelVariables if v.name == "k")
         self._dir = extract(str(path))
         self.messages = []
-
-        def logger(env, inst, status, cat, msg):
-            self.messages.append(msg.decode(errors="replace"))
-
-        self._cb = cb = fmi2_callbacks(logger)
-        self._slave = FMU2Slave(guid=self.md.guid, unzipDirectory=self._dir,
-                                modelIdentifier=self.md.coSimulation.modelIdentifier, instanceName=name)
-        self._slave.instantiate(callbacks=cb)
         self.t = 0.0
-        k = self.k
-        self._vr_M = [self.vr[f"M[{i + 1},{j + 1}]"] for i in range(k) for j in range(k)]
-        self._vr = {fam: [self.vr[f"{fam}[{i + 1}]"] for i in range(k)] for fam in ("p", "lo", "hi", "d")}
+        kw = dict(guid=self.md.guid, unzipDirectory=self._dir, modelIdentifier=self.md.coSimulation.modelIdentifier,
+                  instanceName=name)
         # the per-sample calls go straight to the C functions with ctypes arrays built once
         # (fmpy's setReal/getReal convert Python lists element by element)
-        from fmpy.fmi2 import fmi2Boolean, fmi2Real, fmi2ValueReference
+        if self.fmi_version == 3:
+            from fmpy.fmi3 import FMU3Slave, fmi3Boolean, fmi3Float64, fmi3ValueReference
 
-        vin = self._vr_M + self._vr["p"] + self._vr["lo"] + self._vr["hi"]
-        self._in_vr = (fmi2ValueReference * len(vin))(*vin)
-        self._in = np.empty(len(vin))
-        self._in_ptr = self._in.ctypes.data_as(ctypes.POINTER(fmi2Real))
-        vout = self._vr["d"] + [self.vr[n] for n in ("residual", "settle_time", "convergence_rate")]
-        self._out_vr = (fmi2ValueReference * len(vout))(*vout)
-        self._out = np.empty(len(vout))
-        self._out_ptr = self._out.ctypes.data_as(ctypes.POINTER(fmi2Real))
-        self._settled_vr = (fmi2ValueReference * 1)(self.vr["settled"])
-        self._settled = (fmi2Boolean * 1)()
-        self._call(self._slave.setupExperiment, startTime=0.0)
-        self._call(self._slave.enterInitializationMode)
+            def log3(env, status, cat, msg):
+                self.messages.append(msg.decode(errors="replace"))
+
+            self._slave = FMU3Slave(**kw)
+            self._instantiate(logMessage=log3)
+            vin = [self.vr[a] for a in ("M", "p", "lo", "hi")]
+            vout = [self.vr[a] for a in ("d", "residual", "settle_time", "convergence_rate")]
+            real, boolean, vref = fmi3Float64, fmi3Boolean, fmi3ValueReference
+            self._set, self._get, self._get_bool = (self._slave.fmi3SetFloat64, self._slave.fmi3GetFloat64,
+                                                    self._slave.fmi3GetBoolean)
+        else:
+            from fmpy.fmi2 import FMU2Slave, fmi2Boolean, fmi2Real, fmi2ValueReference
+
+            def logger(env, inst, status, cat, msg):
+                self.messages.append(msg.decode(errors="replace"))
+
+            self._cb = cb = fmi2_callbacks(logger)
+            self._slave = FMU2Slave(**kw)
+            self._instantiate(callbacks=cb)
+            vin = [self.vr[f"M[{i + 1},{j + 1}]"] for i in range(k) for j in range(k)]
+            vin += [self.vr[f"{fam}[{i + 1}]"] for fam in ("p", "lo", "hi") for i in range(k)]
+            vout = [self.vr[f"d[{i + 1}]"] for i in range(k)]
+            vout += [self.vr[n] for n in ("residual", "settle_time", "convergence_rate")]
+            real, boolean, vref = fmi2Real, fmi2Boolean, fmi2ValueReference
+            self._set, self._get, self._get_bool = (self._slave.fmi2SetReal, self._slave.fmi2GetReal,
+                                                    self._slave.fmi2GetBoolean)
+        self._in_vr = (vref * len(vin))(*vin)
+        self._in = np.empty(k * k + 3 * k)
+        self._in_ptr = self._in.ctypes.data_as(ctypes.POINTER(real))
+        self._out_vr = (vref * len(vout))(*vout)
+        self._out = np.empty(k + 3)
+        self._out_ptr = self._out.ctypes.data_as(ctypes.POINTER(real))
+        self._settled_vr = (vref * 1)(self.vr["settled"])
+        self._settled = (boolean * 1)()
+        if self.fmi_version == 3:
+            self._call(self._slave.enterInitializationMode, startTime=0.0)
+        else:
+            self._call(self._slave.setupExperiment, startTime=0.0)
+            self._call(self._slave.enterInitializationMode)
         for key, val in (params or {}).items():
-            self._call(self._slave.setReal, [self.vr[key]], [float(val)])
+            self.set_parameter(key, val)
         self._call(self._slave.exitInitializationMode)
+
+    def _instantiate(self, **kw):
+        try:
+            self._call(self._slave.instantiate, **kw)
+        except RuntimeError:  # refused (a foreign board resource, a wrong token …): nothing to free but the library
+            self._slave.freeLibrary()
+            shutil.rmtree(self._dir, ignore_errors=True)
+            raise
+
+    def set_parameter(self, name: str, value) -> None:
+        """Set a parameter (``tol``, ``kappa``, ``max_steps`` …) by name: during
+        initialisation only (all the FMU's parameters are ``fixed``)."""
+        if name not in self.vr:
+            raise ValueError(f"params: the FMU has no variable {name!r}")
+        s, vr, typ = self._slave, [self.vr[name]], self._type[name]
+        if self.fmi_version == 3:
+            if typ == "Float64":
+                self._call(s.setFloat64, vr, [float(value)])
+            else:
+                self._call(s.setInt32, vr, [int(value)])
+        elif typ == "Real":
+            self._call(s.setReal, vr, [float(value)])
+        else:
+            self._call(s.setInteger, vr, [int(value)])
 
     def _call(self, fn, *args, **kw):
         try:
@@ -98,14 +156,21 @@ class FMUInstance:
     def program(self, lvi) -> None:
         """Set the inputs ``M, p, lo, hi`` from an LVI (±inf thresholds as ±1e30), in one call."""
         buf = pack_inputs(lvi, self._in)
-        s = self._slave
-        self._call(s.fmi2SetReal, s.component, self._in_vr, len(buf), self._in_ptr)
+        c = self._slave.component
+        if self.fmi_version == 3:  # four array variables, k² + 3k values
+            self._call(self._set, c, self._in_vr, len(self._in_vr), self._in_ptr, len(buf))
+        else:
+            self._call(self._set, c, self._in_vr, len(buf), self._in_ptr)
 
     def outputs(self):
         """``(d, residual, settle_time, convergence_rate, settled)`` in two calls."""
-        s = self._slave
-        self._call(s.fmi2GetReal, s.component, self._out_vr, len(self._out), self._out_ptr)
-        self._call(s.fmi2GetBoolean, s.component, self._settled_vr, 1, self._settled)
+        c = self._slave.component
+        if self.fmi_version == 3:
+            self._call(self._get, c, self._out_vr, len(self._out_vr), self._out_ptr, len(self._out))
+            self._call(self._get_bool, c, self._settled_vr, 1, self._settled, 1)
+        else:
+            self._call(self._get, c, self._out_vr, len(self._out), self._out_ptr)
+            self._call(self._get_bool, c, self._settled_vr, 1, self._settled)
         o = self._out
         k = self.k
         return o[:k].copy(), float(o[k]), float(o[k + 1]), float(o[k + 2]), bool(self._settled[0])
@@ -140,17 +205,40 @@ class FMUInstance:
         return self.outputs()[0]
 
     def real(self, name: str) -> float:
-        return float(self._slave.getReal([self.vr[name]])[0])
+        """A Real (FMI 3: Float64) value by name: a scalar variable (``rail``, ``tol`` …) or,
+        in either version, an element by its FMI 2 name (``M[i,j]``, ``p[i]``, ``d[i]``, 1-based;
+        FMI 3 reads the array variable and picks the element)."""
+        if self.fmi_version == 2:
+            return float(self._call(self._slave.getReal, [self.vr[name]])[0])
+        if name in self.vr:
+            return float(self._call(self._slave.getFloat64, [self.vr[name]])[0])
+        m = re.fullmatch(r"(M)\[(\d+),(\d+)\]|(p|lo|hi|d)\[(\d+)\]", name)
+        if m is None:
+            raise KeyError(name)
+        k = self.k
+        base = m.group(1) or m.group(4)
+        i, j = (int(m.group(2)), int(m.group(3))) if m.group(1) else (int(m.group(5)), 1)
+        if not (1 <= i <= k and 1 <= j <= (k if m.group(1) else 1)):
+            raise KeyError(name)
+        size = k * k if m.group(1) else k
+        values = self._call(self._slave.getFloat64, [self.vr[base]], nValues=size)
+        return float(values[(i - 1) * k + j - 1] if m.group(1) else values[i - 1])
 
     def integer(self, name: str) -> int:
-        """An Integer variable (``steps``, ``k`` …) by name."""
-        return int(self._call(self._slave.getInteger, [self.vr[name]])[0])
+        """An integer variable (``steps``, ``k`` …) by name."""
+        s = self._slave
+        if self.fmi_version == 3:
+            get = s.getInt64 if self._type[name] == "Int64" else s.getInt32
+        else:
+            get = s.getInteger
+        return int(self._call(get, [self.vr[name]])[0])
 
     @property
     def settled(self) -> bool:
-        return bool(self._slave.getBoolean([self.vr["settled"]])[0])
+        return bool(self._call(self._slave.getBoolean, [self.vr["settled"]])[0])
 
     def close(self) -> None:
+        """Terminate and free the instance and remove its unpacked folder."""
         try:
             self._slave.terminate()
             self._slave.freeInstance()

@@ -42,13 +42,14 @@ def _problem_qp(problem):
 
 
 class FMUSolver:
-    """An exported PDNN FMU (FMI 2 co-simulation) as a QP solver.
+    """An exported PDNN FMU (FMI 2 or FMI 3 co-simulation) as a QP solver.
 
     Parameters
     ----------
     fmu : str, PathLike or FmuExport
         The ``.fmu`` (what :func:`~pdnn_circuit.export.fmu.export_fmu` wrote, or its return
-        value). With the :class:`~pdnn_circuit.export.fmu.FmuExport`, the export's own board
+        value), FMI 2 or FMI 3 (at large k prefer FMI 3, which fmpy reads in a
+        fraction of a second: docs/fmu.md, "Large k"). With the :class:`~pdnn_circuit.export.fmu.FmuExport`, the export's own board
         programs each problem and a settled run is checked for nets held at the rails
         (status ``"saturated"``); with a path, the problem is equilibrated to the FMU's
         ``mul_range`` (as the export does) and that check cannot be made, so on a board with
@@ -96,13 +97,13 @@ class FMUSolver:
             md = read_model_description(self.path)
         except Exception as exc:  # not a zip, no modelDescription.xml, invalid XML
             raise ValueError(f"fmu: {self.path}: not a readable FMU ({exc})") from None
-        if not str(md.fmiVersion).startswith("2"):
-            raise ValueError(f"fmu: {self.path} is an FMI {md.fmiVersion} FMU; FMUSolver runs FMI 2 "
-                             "(export with fmi_version=2)")
+        if not str(md.fmiVersion).startswith(("2", "3")):
+            raise ValueError(f"fmu: {self.path} is an FMI {md.fmiVersion} FMU; FMUSolver runs FMI 2 and FMI 3")
         start = {v.name: v.start for v in md.modelVariables}
         for key in ("k", "n", "lambda", "mul_range", "kappa"):
             if key not in start:
                 raise ValueError(f"fmu: {self.path} is not a PDNN circuit FMU (no variable {key!r})")
+        self._md = md  # read once: FMUInstance takes it
         self.k, self.n = int(start["k"]), int(start["n"])
         self.lam = float(start["lambda"])
         mul_range = float(start["mul_range"])
@@ -178,7 +179,8 @@ class FMUSolver:
         if self.instance is None:
             unscaled = 1.0 if T is None else lvi.settle_scale / prog.settle_scale
             self.fmu_tol = self.tol * unscaled
-            self.instance = FMUInstance(self.path, params={"tol": self.fmu_tol, "kappa": self.kappa}, name=self.name)
+            self.instance = FMUInstance(self.path, params={"tol": self.fmu_tol, "kappa": self.kappa}, name=self.name,
+                                        model_description=self._md)
         fmu = self.instance
         steps0 = fmu.integer("steps")
         fmu.program(prog)
