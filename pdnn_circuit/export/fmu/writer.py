@@ -278,8 +278,9 @@ def _model_description3(k, n, lvi, spec, kappa, tol, seed, token, ident, sparse)
             attrs += f' unit="{escape(unit)}"'
         attrs += f' description="{escape(desc)}"'
         if start is not None:
-            vals = np.asarray(start).reshape(-1)
-            attrs += ' start="' + " ".join(c_number(v) if tag == "Float64" else str(int(v)) for v in vals) + '"'
+            vals = np.asarray(start).reshape(-1)  # k² of them for M: rendered in one pass
+            attrs += ' start="' + " ".join(render_numbers_c(vals) if tag == "Float64" else
+                                           [str(int(v)) for v in vals]) + '"'
         if dims:
             inner = "".join(f'\n      <Dimension start="{d}"/>' for d in dims)
             rows.append(f"    <{tag} {attrs}>{inner}\n    </{tag}>")

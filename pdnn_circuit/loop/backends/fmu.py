@@ -79,21 +79,23 @@ class FMUCache:
         for name, value in sorted(structure_arrays(board).items()):
             h.update(f"\0{name}=".encode())
             h.update(value.tobytes() if hasattr(value, "tobytes") else repr(value).encode())
-        h.update(f"\0seed={int(board.seed)}\0programming={board.programming}\0fmi=2".encode())
+        h.update(f"\0seed={int(board.seed)}\0programming={board.programming}".encode())
         return h.hexdigest()
 
-    def fmu(self, lvi, board, tol) -> str:
+    def fmu(self, lvi, board, tol, fmi_version: int = 3) -> str:
         """The path of the FMU of ``board`` (lowered from ``lvi`` with its spec, seed and
-        programming), exported on first use."""
+        programming), FMI ``fmi_version``, exported on first use."""
         from pdnn_circuit.export.fmu.writer import export_fmu
 
-        key = self.key(board)
+        digest = self.key(board)
+        key = (digest, int(fmi_version))
         path = self._paths.get(key)
         if path is not None and os.path.isfile(path):
             self.hits += 1
             return path
-        path = os.path.join(self.folder, f"pdnn_{key[:24]}.fmu")
-        export_fmu(lvi, path, circuit=board.spec, seed=int(board.seed), tol=tol, programming=board.programming)
+        path = os.path.join(self.folder, f"pdnn_{digest[:24]}_fmi{int(fmi_version)}.fmu")
+        export_fmu(lvi, path, fmi_version=fmi_version, circuit=board.spec, seed=int(board.seed), tol=tol,
+                   programming=board.programming)
         self._paths[key] = path
         self.builds += 1
         return path
@@ -119,13 +121,16 @@ class FMUBackend(Backend):
     programming : {"scaled", "raw"} — how each sample's QP is programmed into the FMU's inputs
     cache : FMUCache, optional — take the FMU from this cache (exported once per structure
         and seed, every parameter set at instantiation) instead of exporting one per backend
+    fmi_version : {3, 2} — the FMU's FMI version: both give the same doubles; FMI 3's array
+        variables keep its modelDescription small (fmpy reads it in well under a second at
+        any k, FMI 2's k² + 5k + 31 scalars take seconds from k ≈ 240 on)
     """
 
     name = "fmu"
     is_circuit = True
 
     def __init__(self, circuit="ideal", *, seed=0, tol=1e-6, record=True, lam=None, sub_step=2.0,
-                 max_sub_steps=100, programming="scaled", cache=None):
+                 max_sub_steps=100, programming="scaled", cache=None, fmi_version=3):
         from pdnn_circuit.circuit.board import PROGRAMMINGS
         from pdnn_circuit.circuit.spec import get_spec
 
@@ -141,6 +146,9 @@ class FMUBackend(Backend):
         if cache is not None and not isinstance(cache, FMUCache):
             raise TypeError(f"cache: expected an FMUCache, got {type(cache).__name__}")
         self.cache = cache
+        if isinstance(fmi_version, bool) or fmi_version not in (2, 3):
+            raise ValueError(f"fmi_version: must be 2 or 3, got {fmi_version!r}")
+        self.fmi_version = int(fmi_version)
         self._tmp = tempfile.mkdtemp(prefix="pdnn_fmu_backend_")
         self._inst = {}
         self._boards = {}  # (k, n) -> [the export's Board, kappa, the FMU's tol, LVI programmed last]
@@ -155,13 +163,13 @@ class FMUBackend(Backend):
         if key not in self._inst:
             if self.cache is None:
                 path = os.path.join(self._tmp, f"pdnn_k{lvi.k}.fmu")
-                board = export_fmu(lvi, path, circuit=self.spec, seed=self.seed, tol=self.tol,
-                                   programming=self.programming).board
+                board = export_fmu(lvi, path, fmi_version=self.fmi_version, circuit=self.spec, seed=self.seed,
+                                   tol=self.tol, programming=self.programming).board
             else:
                 from pdnn_circuit.circuit.emulator import prepare
 
                 board = prepare(lvi, self.spec, seed=self.seed, programming=self.programming)
-                path = self.cache.fmu(lvi, board, self.tol)
+                path = self.cache.fmu(lvi, board, self.tol, self.fmi_version)
             kappa = closed_loop_kappa(self.spec, board.lvi)
             # the FMU's quiescence test is on its programmed state (fixed at instantiation)
             tol = board.quiescence_tol(self.tol)
