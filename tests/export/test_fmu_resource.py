@@ -7,7 +7,7 @@
   :data:`pdnn_circuit.export.fmu.writer.FMU_CACHE`): another board's resource is still refused,
   through the CRC-32 in the FMU's token, and a token of another build or malformed is refused.
 * A large board (k = 138, the paper's MPC at N = 12, N_u = 11) exports, validates in fmpy,
-  steps there, and gives the compiled kernel's doubles (slow).
+  steps there, and gives the compiled kernel's doubles (slow; k = 360: test_fmu_large.py).
 """
 
 from __future__ import annotations
@@ -198,12 +198,17 @@ def test_token_of_another_build_or_malformed_is_refused(small_fmus, version):
 @pytest.mark.slow
 @pytest.mark.parametrize("version", [2, 3])
 def test_large_k_fmu_validates_steps_and_agrees_with_the_kernel(tmp_path, version):
-    """k = 138 through fmpy: validated, stepped 2 λ from d = 0, the kernel's doubles."""
+    """k = 138 through fmpy: validated, stepped 2 λ from d = 0, the kernel's doubles.
+
+    FMI 2 is validated as ``validate_fmu`` does but for its check of each name against the
+    grammar of structured names, which costs fmpy some 3 ms a name (about a minute for these
+    19 628): the names are those of :func:`~pdnn_circuit.export.fmu.variable_names`, whose
+    form the paper FMU's test validates (tests/export/test_fmu.py)."""
     require_tool("gcc")
     from fmpy import extract, read_model_description
     from fmpy.validation import validate_fmu
 
-    from pdnn_circuit.export.fmu import export_fmu
+    from pdnn_circuit.export.fmu import export_fmu, variable_names
     from pdnn_circuit.loop.examples import mpc_example
     from pdnn_circuit.loop.mpc import PAPER_CIRCLE
     from pdnn_circuit.native.kernel import CircuitKernel
@@ -212,8 +217,12 @@ def test_large_k_fmu_validates_steps_and_agrees_with_the_kernel(tmp_path, versio
     res = export_fmu(qp, tmp_path / f"k138_{version}.fmu", fmi_version=version, circuit="ideal", seed=0)
     k, h = res.k, 2 * res.spec.lam
     assert k == 138
-    assert validate_fmu(res.path) == []
-    md = read_model_description(res.path)
+    if version == 3:
+        assert validate_fmu(res.path) == []
+        md = read_model_description(res.path)
+    else:
+        md = read_model_description(res.path, validate=True, validate_model_structure=True)  # raises on a problem
+        assert {v.name: v.valueReference for v in md.modelVariables} == variable_names(k)
     vr = {v.name: v.valueReference for v in md.modelVariables}
     unzip = extract(res.path)
     try:
