@@ -444,7 +444,10 @@ def export_fmu(lvi_or_qp, path, *, fmi_version: int = 2, circuit="ideal", seed: 
     lvi_or_qp : QP or LVI
         Its size fixes the circuit; its values are the start values of the inputs.
     path : str or PathLike — the ``.fmu`` to write
-    fmi_version : int — 2 (FMI 2.0) or 3 (FMI 3.0 co-simulation, array variables)
+    fmi_version : int — 2 (FMI 2.0, one scalar variable per element) or 3 (FMI 3.0
+        co-simulation, array variables: a modelDescription of 38 variables whatever k, which
+        fmpy reads in well under a second where FMI 2's k² + 5k + 31 take seconds from
+        k ≈ 240 on and its ``validate_fmu`` minutes from k ≈ 100 on; docs/fmu.md, "Large k")
     circuit : str or CircuitSpec — ``ideal``, ``typical`` or a TOML file
     seed : int — seed of the sampled component values (the board; fixed in the FMU)
     sparse : bool — prune structurally-zero multipliers (from the given problem's M)
