@@ -61,19 +61,27 @@ def tube_violations(t_ref, y_ref, t, y, *, value_tol: float, time_tol: float) ->
     y_ref = np.asarray(y_ref, float)
     t = np.asarray(t, float)
     y = np.asarray(y, float)
-    bad = 0
-    for i, ti in enumerate(t):
-        lo_t, hi_t = ti - time_tol, ti + time_tol
-        sel = (t_ref >= lo_t) & (t_ref <= hi_t)
-        pts = [y_ref[sel]] if np.any(sel) else []
-        for te in (lo_t, hi_t, ti):
-            te = min(max(te, t_ref[0]), t_ref[-1])
-            pts.append(np.array([[np.interp(te, t_ref, y_ref[:, j]) for j in range(y_ref.shape[1])]]))
-        band = np.vstack(pts)
-        lo = band.min(axis=0) - value_tol
-        hi = band.max(axis=0) + value_tol
-        bad += int(np.count_nonzero((y[i] < lo) | (y[i] > hi)))
-    return bad
+    if t.size == 0:
+        return 0
+    lo_t, hi_t = t - time_tol, t + time_tol
+    # the reference's samples inside each window: rows a[i]:b[i] (t_ref is increasing)
+    a = np.searchsorted(t_ref, lo_t, side="left")
+    b = np.searchsorted(t_ref, hi_t, side="right")
+    inside = b > a
+    # min/max over each window in one pass: reduceat over the interleaved bounds [a0, b0,
+    # a1, b1, ...] reduces y_ref[a_i:b_i] at the even places (a sentinel row keeps b_i valid)
+    ext = np.vstack([y_ref, y_ref[-1:]])
+    idx = np.empty(2 * t.size, dtype=np.intp)
+    idx[0::2], idx[1::2] = np.minimum(a, len(t_ref)), b
+    lo = np.minimum.reduceat(ext, idx, axis=0)[0::2]
+    hi = np.maximum.reduceat(ext, idx, axis=0)[0::2]
+    lo[~inside], hi[~inside] = np.inf, -np.inf
+    # the reference interpolated at both ends of the window and at t itself
+    for te in (lo_t, hi_t, t):
+        te = np.clip(te, t_ref[0], t_ref[-1])
+        yi = np.column_stack([np.interp(te, t_ref, y_ref[:, j]) for j in range(y_ref.shape[1])])
+        lo, hi = np.minimum(lo, yi), np.maximum(hi, yi)
+    return int(np.count_nonzero((y < lo - value_tol) | (y > hi + value_tol)))
 
 
 @dataclass
