@@ -203,7 +203,16 @@ def test_paper_qp_ideal(rumoca, paper):
 
 @pytest.mark.slow
 def test_paper_qp_typical_inside_tube(rumoca, paper):
-    cc = crosscheck_rumoca(paper, circuit="typical", seed=0)
+    # 45 λ of transient: the typical board is quiescent to 1e-6 at 32 λ (checked here), so the
+    # window holds its whole transient and 13 λ at rest. The default window (1.5 × the ideal
+    # circuit's settling to 1e-9, 93 λ) shows no more and doubles rumoca's time, whose
+    # explicit steps follow the summers' fast poles all the way.
+    from pdnn_circuit.circuit.solve import solve
+
+    lam = PRESETS["typical"].lam
+    sol = solve(paper, circuit="typical", seed=0, tol=1e-6)
+    assert sol.status == "solved" and sol.settle_time < 35 * lam
+    cc = crosscheck_rumoca(paper, circuit="typical", seed=0, t_end=45 * lam)
     assert cc.tube_violations == 0, cc.to_dict()
     assert cc.final_max_abs_diff <= 1e-6
     # the non-ideal board settles off the ideal optimum, the same amount in both tools
