@@ -161,15 +161,19 @@ def test_stage_solve_satisfies_the_stage_equation(typical_model):
 
 
 def test_typical_transient_matches_fine_dopri5(typical_model):
-    """IMEX vs a DOPRI5 run with steps ≤ 0.002 λ (each resolves the fastest pole
-    τ ≈ 0.005 λ) interpolated at the IMEX step points: integrator outputs within 1e-5 V
-    (10⁻⁵ of the signal range; the step tolerance is ~1e-9 relative), summer outputs
-    within 1e-4 V after the first 0.2 λ, settle times within 1 %."""
+    """IMEX vs a DOPRI5 run with steps ≤ 0.005 λ (each resolves the fastest pole
+    τ ≈ 0.005 λ) interpolated at the IMEX step points by cubic Hermite interpolation (its
+    derivatives are the model's rates there; with linear interpolation the reference
+    needs 2.5× the steps to be as fine: ≤ 0.002 λ gave 9e-7 V, 0.005 λ 8e-6 V): integrator
+    outputs within 1e-5 V (10⁻⁵ of the signal range; the step tolerance is ~1e-9
+    relative), summer outputs within 1e-4 V after the first 0.2 λ, settle times within 1 %."""
+    from scipy.interpolate import CubicHermiteSpline
+
     m = typical_model
     k, kap = m.k, m.kappa
     etol = local_error_tol(1e-6, m.lvi)
     ref = integrate(m.rhs, m.initial_state(), t_end=100.0, settle_tol=1e-6 * kap, rtol=etol, atol=etol * kap,
-                    quiet=m.quiescence, record=True, post_step=m.clamp, h_max=0.002, max_steps=200_000)
+                    quiet=m.quiescence, record=True, post_step=m.clamp, h_max=0.005, max_steps=200_000)
     assert ref.status == "settled"
     run = run_model(m, tol=1e-6, t_max=1e-4, record=True, max_wall=np.inf)  # "auto": the IMEX pair on this board
     assert run.status == "settled"
@@ -177,7 +181,7 @@ def test_typical_transient_matches_fine_dopri5(typical_model):
     t = run.t / m.real.spec.lam
     rt, ry = np.asarray(ref.ts), np.asarray(ref.ys)[:, 0, :]
     sel = t <= rt[-1]
-    yi = np.array([np.interp(t[sel], rt, ry[:, i]) for i in range(m.n_states)]).T
+    yi = CubicHermiteSpline(rt, ry, m.rhs(ry), axis=0)(t[sel])  # rhs of all step points at once
     Y = run.ys[sel, 0, :]
     assert np.max(np.abs(yi[:, :k] - Y[:, :k])) < 1e-5
     assert np.max(np.abs(yi[t[sel] > 0.2, k:] - Y[t[sel] > 0.2, k:])) < 1e-4
