@@ -683,6 +683,7 @@ def _loop_section(res, say, quick):
         res.loop["n20_wall_40s"] = float("nan")
         res.bounds["loop_n20_40s"] = f"not run: {why} (k = {k20})"
         return
+    dur = 1.0 if quick else 40.0  # quick: the first 10 samples (the loop's slowest: it converges from its offset)
     say(f"closed loop: {dur:g} s of the circle through the FMU (N = 20, Nu = 10)")
     backend = FMUBackend("ideal")
     try:
