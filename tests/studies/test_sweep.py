@@ -375,7 +375,9 @@ def test_a_worker_lost_mid_sweep_has_its_cells_rerun(tmp_path, allowed_failures)
 @pytest.mark.slow
 def test_an_unreachable_scheduler_is_an_input_error():
     with pytest.raises(ValueError, match="scheduler"):
-        run_sweep(plan(), scheduler=f"tcp://127.0.0.1:{_free_port()}")
+        run_sweep(plan(), scheduler=f"tcp://127.0.0.1:{_free_port()}", connect_timeout=1.0)
+    with pytest.raises(ValueError, match="connect_timeout"):
+        run_sweep(plan(), scheduler="tcp://127.0.0.1:1", connect_timeout=0)
 
 
 # ------------------------------------------------------------------ the FMU backend

@@ -87,7 +87,7 @@ class _Bar:
 
 def run_sweep(plan: SweepPlan, *, workers: int | None = None, scheduler: str | None = None, out=None,
               progress=None, retry_errors: bool = False, chunk: int | None = None, client=None,
-              on_start=None) -> SweepResult:
+              on_start=None, connect_timeout: float = 10.0) -> SweepResult:
     """Run every cell of a sweep not yet stored in ``out``, on ``dask.distributed``.
 
     Parameters
@@ -107,6 +107,7 @@ def run_sweep(plan: SweepPlan, *, workers: int | None = None, scheduler: str | N
     client : distributed.Client, optional — use this client (the caller owns it)
     on_start : callable, optional — ``on_start(client)`` once the cluster is up (e.g. to
         print the dashboard link)
+    connect_timeout : float — how long to try to reach ``scheduler``, s
 
     Returns
     -------
@@ -126,6 +127,9 @@ def run_sweep(plan: SweepPlan, *, workers: int | None = None, scheduler: str | N
     if workers is not None and (isinstance(workers, bool) or not isinstance(workers, (int, np.integer))
                                 or workers < 1):
         raise ValueError(f"workers: must be an integer ≥ 1, got {workers!r}")
+    if not (isinstance(connect_timeout, (int, float)) and not isinstance(connect_timeout, bool)
+            and 0 < connect_timeout < np.inf):
+        raise ValueError(f"connect_timeout: must be a number of seconds > 0, got {connect_timeout!r}")
     if chunk is not None and (isinstance(chunk, bool) or not isinstance(chunk, (int, np.integer)) or chunk < 1):
         raise ValueError(f"chunk: must be an integer ≥ 1, got {chunk!r}")
     t0 = time.perf_counter()
@@ -140,7 +144,7 @@ def run_sweep(plan: SweepPlan, *, workers: int | None = None, scheduler: str | N
     res = SweepResult(plan=plan, rows=[], stored=stored)
     if todo:
         _compute(plan, todo, rows, res, workers=workers, scheduler=scheduler, out=out, progress=progress,
-                 chunk=chunk, client=client, on_start=on_start)
+                 chunk=chunk, client=client, on_start=on_start, connect_timeout=connect_timeout)
     res.rows = [rows[i] for i in sorted(rows)]
     res.computed = len(res.rows) - stored
     res.wall_time = time.perf_counter() - t0
@@ -193,7 +197,8 @@ def local_cluster(workers: int | None = None, *, dashboard: str | None = None):
                             silence_logs=logging.ERROR)
 
 
-def _compute(plan, todo, rows, res, *, workers, scheduler, out, progress, chunk, client, on_start):
+def _compute(plan, todo, rows, res, *, workers, scheduler, out, progress, chunk, client, on_start,
+             connect_timeout):
     from concurrent.futures import CancelledError
 
     from distributed import Client, KilledWorker, as_completed
@@ -205,7 +210,7 @@ def _compute(plan, todo, rows, res, *, workers, scheduler, out, progress, chunk,
     if own:
         if scheduler is not None:
             try:
-                client = Client(scheduler, timeout="10s")
+                client = Client(scheduler, timeout=f"{float(connect_timeout)}s")
             except (OSError, TimeoutError) as exc:
                 raise ValueError(f"scheduler: cannot connect to {scheduler} ({exc})") from None
             res.engine = scheduler
