@@ -36,8 +36,9 @@ __all__ = ["CircuitModel", "program", "solve_circuit", "run_model", "ModelRun", 
 
 
 def _sat(x, rail):
-    if np.isfinite(rail):
-        return np.clip(x, -rail, rail, out=x)
+    if np.isfinite(rail):  # np.clip(x, -rail, rail, out=x), without its wrapper's cost
+        np.maximum(x, -rail, out=x)
+        return np.minimum(x, rail, out=x)
     return x
 
 
@@ -303,25 +304,31 @@ class CircuitModel:
                                                            0.0))
             weights = cached[1]
 
+        geom = self.__dict__.setdefault("_lag_geometry", {})  # per block: constant for the model
+
         def lag(sl, tgt, sr=np.inf):
             z = y[:, sl]
             lsl = slice(sl.start - k, sl.stop - k)
-            tau = taus[:, lsl]
-            pos = tau > 0
-            tp = np.where(pos, tau, 1.0)
+            g = geom.get((sl.start, sl.stop))
+            if g is None:
+                tau = taus[:, lsl]
+                pos = tau > 0
+                g = geom[(sl.start, sl.stop)] = (pos, np.where(pos, tau, 1.0), bool(pos.all()))
+            pos, tp, every = g  # every lag of the block has a pole: np.where(pos, a, b) is a
             if rest:
                 x = tgt
             elif ha is None:
-                x = np.where(pos, z, tgt)
+                x = z if every else np.where(pos, z, tgt)
             else:
                 x = tgt + (z - tgt) * weights[:, lsl]
                 if np.isfinite(sr):  # the slew limit binds: x moves at ±sr
                     step = ha * sr
                     x = np.where(np.abs(x - z) > step, z + np.sign(tgt - z) * step, x)
-                x = np.where(pos, x, tgt)
+                if not every:
+                    x = np.where(pos, x, tgt)
             if Y is not y:
                 Y[:, sl] = x
-            rate = np.where(pos, (tgt - x) / tp, 0.0)
+            rate = (tgt - x) / tp if every else np.where(pos, (tgt - x) / tp, 0.0)
             if np.isfinite(sr):
                 rate = np.clip(rate, -sr, sr)
             F[:, sl] = rate
