@@ -64,10 +64,13 @@ def test_fmu_instance_and_solver_give_the_same_doubles_on_fmi2_and_fmi3(paper_pa
         with FMUSolver(res) as solver:
             sol = solver.solve(qp)
             again = solver.solve(qp)  # warm: from the settled state
-        got[v, "solve"] = (sol.status, sol.x, sol.settle_time, sol.steps, again.x, again.steps)
+        with FMUSolver(res.path) as solver:  # the .fmu alone, recording the transient
+            rec = solver.solve(qp, record=True)
+        got[v, "solve"] = (sol.status, sol.x, sol.settle_time, sol.steps, again.x, again.steps, rec.t, rec.trajectory,
+                           rec.status)
     for a, b in zip(got[2], got[3]):
         assert np.array_equal(a, b)
-    assert got[2, "solve"][0] == "solved"
+    assert got[2, "solve"][0] == "solved" and len(got[2, "solve"][6]) > 3
     for a, b in zip(got[2, "solve"], got[3, "solve"]):
         assert np.array_equal(a, b)
 
