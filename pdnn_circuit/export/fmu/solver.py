@@ -48,12 +48,12 @@ class FMUSolver:
     ----------
     fmu : str, PathLike or FmuExport
         The ``.fmu`` (what :func:`~pdnn_circuit.export.fmu.export_fmu` wrote, or its return
-        value), FMI 2 or FMI 3 (at large k prefer FMI 3, which fmpy reads in a fraction of
-        a second: docs/fmu.md, "Large k"). With the
-        :class:`~pdnn_circuit.export.fmu.FmuExport`, the export's own board programs each
-        problem and a settled run is checked for nets held at the rails (status ``"saturated"``); with a path, the problem is equilibrated to the FMU's
-        ``mul_range`` (as the export does) and that check cannot be made, so on a board with
-        finite rails a settled run is not reported ``"solved"`` (status ``"not_settled"``,
+        value), FMI 2 or FMI 3 (at large k prefer FMI 3, which fmpy reads in a fraction of a
+        second: docs/fmu.md, "Large k"). With the :class:`~pdnn_circuit.export.fmu.FmuExport`,
+        the export's own board programs each problem and a settled run is checked for nets held
+        at the rails (status ``"saturated"``); with a path, the problem is equilibrated to the
+        FMU's ``mul_range`` (as the export does) and that check cannot be made, so on a board
+        with finite rails a settled run is not reported ``"solved"`` (status ``"not_settled"``,
         the message says why).
     tol : float, default 1e-6
         Settling tolerance, problem units. The FMU's ``tol`` parameter (on its programmed
