@@ -311,8 +311,8 @@ class BenchResult:
                 lines.append(f"{k:>6}" + "".join(f"{f(self.scaling[fam].get(k, float('nan'))):>16}" for fam in fams))
             ex = self.scaling.get("exponents", {})
             lines.append(f"{'exp.':>6}" + "".join(f"{f(ex.get(fam, float('nan')), 'x'):>16}" for fam in fams))
-            lines.append("(fmu_ideal, kernel_ideal: from d = 0; fmu_ideal only up to the size its tables compile "
-                         "in reasonable time)")
+            lines.append("(fmu_ideal, kernel_ideal: from d = 0; fmu_ideal up to k = 72 only: beyond, kernel_ideal "
+                         "times the same C core without fmpy's calls)")
         lines += ["", "Closed loop and Monte Carlo:"]
         for k, v in self.loop.items():
             lines.append(f"  loop.{k} = {v:.4g}" if isinstance(v, (int, float)) else f"  loop.{k} = {v}")
@@ -560,7 +560,7 @@ def _scaling_section(res, say, quick, repeat, fmu, tmp):
     from pdnn_circuit.circuit.solve import solve
 
     sizes = [(3, 2), (5, 3)] if quick else [(3, 2), (5, 3), (8, 4), (10, 5), (15, 8), (20, 10), (30, 30)]
-    fmu_k_max = 48 if quick else 72  # the FMU's ξ tables compile in minutes beyond (k = 138: ~1 min)
+    fmu_k_max = 48 if quick else 72  # beyond, kernel_ideal times the same C core (the FMU adds fmpy's calls)
     for fam in ("osqp_cold", "daqp", "slsqp", "emulator_ideal") + (("fmu_ideal", "kernel_ideal") if fmu else ()):
         res.scaling[fam] = {}
     why = {}

@@ -35,7 +35,8 @@ def register(sub, circuit_args=common.circuit_args) -> None:
     problem_args(p)
     p.add_argument("--fmi", type=int, choices=(2, 3), default=2,
                    help="FMI version: 2 (scalar variables, binaries/linux64) or 3 (arrays, binaries/x86_64-linux, "
-                        "buildDescription.xml); default 2")
+                        "buildDescription.xml); default 2. For large k use 3: FMI 2 has k² scalar inputs, "
+                        "which fmpy's validate_fmu checks at ~3 ms each (6 min at k = 360)")
     p.add_argument("--sparse", action="store_true", help="prune structurally-zero multipliers")
     p.add_argument("--tol", type=pos_float, default=1e-6, help="start value of the settling tolerance (default 1e-6)")
     p.add_argument("--lambda", dest="lam", type=pos_float, default=None, metavar="SECONDS",
