@@ -278,8 +278,9 @@ def _model_description3(k, n, lvi, spec, kappa, tol, seed, token, ident, sparse)
             attrs += f' unit="{escape(unit)}"'
         attrs += f' description="{escape(desc)}"'
         if start is not None:
-            vals = np.asarray(start).reshape(-1)
-            attrs += ' start="' + " ".join(c_number(v) if tag == "Float64" else str(int(v)) for v in vals) + '"'
+            vals = np.asarray(start).reshape(-1)  # k² of them for M: rendered in one pass
+            attrs += ' start="' + " ".join(render_numbers_c(vals) if tag == "Float64" else
+                                           [str(int(v)) for v in vals]) + '"'
         if dims:
             inner = "".join(f'\n      <Dimension start="{d}"/>' for d in dims)
             rows.append(f"    <{tag} {attrs}>{inner}\n    </{tag}>")
@@ -443,7 +444,10 @@ def export_fmu(lvi_or_qp, path, *, fmi_version: int = 2, circuit="ideal", seed: 
     lvi_or_qp : QP or LVI
         Its size fixes the circuit; its values are the start values of the inputs.
     path : str or PathLike — the ``.fmu`` to write
-    fmi_version : int — 2 (FMI 2.0) or 3 (FMI 3.0 co-simulation, array variables)
+    fmi_version : int — 2 (FMI 2.0, one scalar variable per element) or 3 (FMI 3.0
+        co-simulation, array variables: a modelDescription of 38 variables whatever k, which
+        fmpy reads in well under a second where FMI 2's k² + 5k + 31 take seconds from
+        k ≈ 240 on and its ``validate_fmu`` minutes from k ≈ 100 on; docs/fmu.md, "Large k")
     circuit : str or CircuitSpec — ``ideal``, ``typical`` or a TOML file
     seed : int — seed of the sampled component values (the board; fixed in the FMU)
     sparse : bool — prune structurally-zero multipliers (from the given problem's M)
