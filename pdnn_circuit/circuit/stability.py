@@ -153,9 +153,7 @@ class InstabilityWatch:
         self.settled = np.zeros(self.B, dtype=bool)
         self.verdicts = [None] * self.B
         self._lin = [False] * self.B  # False: not computed; None: not available
-        self._t: list = []
-        self._q: list = []
-        self._d: list = []
+        self._s = _Samples(self.B)
         self._next = LINEARISE_AFTER_LAMBDA
         self.deadline = deadline  # time.perf_counter() by which the run that watches must end
 
@@ -171,10 +169,7 @@ class InstabilityWatch:
         q = np.asarray(q, dtype=float).reshape(self.B)
         tl = float(t) / self.lam
         self.settled |= q <= self.threshold
-        self._t.append(tl)
-        self._q.append(q.copy())
-        if d is not None:
-            self._d.append(np.array(d, dtype=float).reshape(self.B, -1))
+        self._s.add(np.array([tl]), q[None], None if d is None else np.asarray(d, dtype=float).reshape(1, self.B, -1))
         if tl < self._next:
             return None
         self._next = tl * CHECK_FACTOR
@@ -189,20 +184,50 @@ class InstabilityWatch:
             return found[0]
         return None
 
+    @property
+    def next_check(self) -> float:
+        """Circuit time (s) of the next judgement: :meth:`observe` only stores samples before it."""
+        return self._next * self.lam
+
+    def observe_many(self, t, q, d=None):
+        """:meth:`observe` of ``N`` samples in turn — ``t`` (N,) s, ``q`` (N, B), ``d``
+        (N, B, k) or None — with the same verdicts; the samples between judgements are stored
+        at once.
+
+        Returns ``(i, instability)`` for the first sample ``i`` at which :meth:`observe` would
+        return an :class:`Instability` (the samples after it are not taken), else None."""
+        t = np.asarray(t, dtype=float).reshape(-1)
+        n = t.size
+        q = np.asarray(q, dtype=float).reshape(n, self.B)
+        if d is not None:
+            d = np.asarray(d, dtype=float).reshape(n, self.B, -1)
+        tl = t / self.lam
+        i = 0
+        while i < n:
+            later = np.flatnonzero(~(tl[i:] < self._next))
+            j = n if later.size == 0 else i + int(later[0])
+            if j > i:  # stored only, as observe does before the next judgement
+                self.settled |= np.any(q[i:j] <= self.threshold, axis=0)
+                self._s.add(tl[i:j], q[i:j], None if d is None else d[i:j])
+            if j == n:
+                return None
+            found = self.observe(t[j], q[j], None if d is None else d[j])
+            if found is not None:
+                return j, found
+            i = j + 1
+        return None
+
     def _forget(self, t_from):
         """Drop the samples before ``t_from`` (λ): no later judgement looks at them."""
-        ts = self._t
-        i = int(np.searchsorted(np.asarray(ts), t_from)) - 1  # keep one sample before
+        i = int(np.searchsorted(self._s.t, t_from)) - 1  # keep one sample before
         if i > 0:
-            del self._t[:i], self._q[:i]
-            if self._d:
-                del self._d[:i]
+            self._s.drop(i)
 
     # ------------------------------------------------------------- judgement
     def _envelope(self, b, tl):
         """``(change over [t/2, t], fitted rate 1/λ)`` of board b's envelope, or None."""
-        ts = np.asarray(self._t)
-        qs = np.asarray(self._q)[:, b]
+        ts = self._s.t
+        qs = self._s.q[:, b]
         lo = tl / 2
         edges = lo + (tl - lo) * np.arange(ENVELOPE_WINDOWS + 1) / ENVELOPE_WINDOWS
         mx, ctr = [], []
@@ -282,17 +307,17 @@ class InstabilityWatch:
     def _frequency(self, b, tl):
         """Frequency (Hz) of board b's motion over ``[t/2, t]``: the strongest line of the
         integrator outputs' spectrum (or half that of ``q``), 0 when no line stands out."""
-        ts = np.asarray(self._t)
+        ts = self._s.t
         sel = ts >= tl / 2
         if np.count_nonzero(sel) < 16:
             return 0.0
         ts = ts[sel]
-        if self._d and len(self._d) == len(self._t):
-            D = np.asarray(self._d)[sel][:, b, :]
+        if self._s.d is not None:
+            D = self._s.d[sel][:, b, :]
             x = D[:, int(np.argmax(np.var(D, axis=0)))]
             half = 1.0
         else:
-            x = np.asarray(self._q)[sel][:, b]
+            x = self._s.q[sel][:, b]
             half = 0.5
         n, pad = 1024, 8  # samples, and zero padding for a finer grid of lines
         grid = np.linspace(ts[0], ts[-1], n)
@@ -310,6 +335,58 @@ class InstabilityWatch:
         dt = (grid[-1] - grid[0]) / (n - 1)
         f_per_lambda = (j + shift) / (n * pad * dt)
         return half * f_per_lambda / self.lam
+
+
+class _Samples:
+    """The watch's samples in growing arrays: ``t`` (N,) λ, ``q`` (N, B) and ``d`` (N, B, k),
+    the last None unless every sample came with it."""
+
+    def __init__(self, B):
+        self._t, self._q, self._d = np.empty(0), np.empty((0, B)), None
+        self._lo = self._hi = 0
+        self._with_d = True
+
+    def add(self, t, q, d=None):
+        n = t.size
+        if d is None:
+            self._with_d = False
+            self._d = None
+        if self._hi + n > self._t.size:  # compact, and grow to twice what is kept
+            keep = self._hi - self._lo
+            cap = max(256, 2 * (keep + n))
+            self._t = _moved(self._t, self._lo, self._hi, cap)
+            self._q = _moved(self._q, self._lo, self._hi, cap)
+            if self._with_d and (self._d is not None or keep == 0):
+                self._d = _moved(self._d if self._d is not None else np.empty((0,) + d.shape[1:]), self._lo,
+                                 self._hi, cap)
+            self._lo, self._hi = 0, keep
+        self._t[self._hi:self._hi + n] = t
+        self._q[self._hi:self._hi + n] = q
+        if self._with_d:
+            self._d[self._hi:self._hi + n] = d
+        self._hi += n
+
+    def drop(self, i):
+        """Forget the first ``i`` samples."""
+        self._lo = min(self._lo + i, self._hi)
+
+    @property
+    def t(self):
+        return self._t[self._lo:self._hi]
+
+    @property
+    def q(self):
+        return self._q[self._lo:self._hi]
+
+    @property
+    def d(self):
+        return self._d[self._lo:self._hi] if self._with_d and self._d is not None else None
+
+
+def _moved(a, lo, hi, cap):
+    out = np.empty((cap,) + a.shape[1:])
+    out[:hi - lo] = a[lo:hi]
+    return out
 
 
 def _nearest_eigenvalue(J, mu, iterations=8):

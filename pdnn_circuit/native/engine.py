@@ -5,9 +5,15 @@ through an engine and gets the same :class:`~pdnn_circuit.circuit.emulator.Model
 
 * ``"compiled"`` — the C circuit core of the FMUs (``model.c``, through
   :mod:`pdnn_circuit.native.kernel`), stepped from one communication point to the next;
-  at each one the runner reads the whole state back in the numpy model's layout
-  (:func:`state_index`), so the recorded ``ys`` give the nets, the headroom and the
-  saturation report through the numpy model as before.
+  the core writes the state at each into arrays, which the runner puts in the numpy
+  model's layout (:func:`state_index`), so the recorded ``ys`` give the nets, the headroom
+  and the saturation report through the numpy model as before. The points are run in
+  blocks, one C call per block and board (``pdnn_k_advance_points``): each point is
+  exactly one ``pdnn_k_advance`` (the same steps as one call per point); the wall-time
+  budget is checked between blocks (sized to take about :data:`_BLOCK_WALL`), the step
+  budget before every point, and the instability watch takes a block's samples at once
+  (a block ends at its next judgement, so its verdicts fall where they would sample by
+  sample).
 * ``"numpy"`` — :func:`pdnn_circuit.circuit.emulator.run_model`, the reference the compiled
   core is tested against (``tests/native/test_engine.py``).
 * ``"auto"`` (the default) — ``"compiled"`` when a C compiler is found (``$CC``, else
@@ -32,7 +38,6 @@ from __future__ import annotations
 
 import ctypes
 import dataclasses
-import itertools
 import os
 import shutil
 import time
@@ -71,6 +76,14 @@ _RATE_BUF = 2048  # PDNN_RATE_BUF of model.h
 _STEP_FLAG_RUN_ON = 1  # PDNN_ADVANCE_RUN_ON of model.h
 _STEP_FLAG_EVEN = 2  # PDNN_ADVANCE_EVEN
 _STEP_FLAG_ONE = 4  # PDNN_ADVANCE_ONE_STEP
+_ADV_ERROR, _ADV_BUDGET, _ADV_SETTLED = 1, 2, 3  # pdnn_k_advance_points' returns (kernel_api.c)
+_BLOCK_MIN = 16
+"""Points of a run's first block (one pdnn_k_advance_points call per board) ..."""
+_BLOCK_WALL = 0.01
+"""... and the wall time (s) the later blocks are sized to take: the wall budget and the
+watch act between blocks, and the calls' overhead stays a small part of the run."""
+_BLOCK_BYTES = 1 << 24  # the states kept of one block stay below this many bytes
+_NEVER = np.iinfo(np.int64).max
 _KS = {name: i for i, name in enumerate(KERNEL_STATE_OUTPUTS)}  # pdnn_k_state's out[]
 _DP = ctypes.POINTER(ctypes.c_double)
 
@@ -279,7 +292,6 @@ def run_compiled(model, *, tol: float, t_max: float, d0=None, max_steps=200_000,
     msg = ctypes.create_string_buffer(512)
     out = np.empty(len(KERNEL_STATE_OUTPUTS))
     yc = np.empty(idx.size)
-    tstate = ctypes.c_double()
     handles = []
 
     def call(fn, *args, error=RuntimeError):
@@ -301,36 +313,30 @@ def run_compiled(model, *, tol: float, t_max: float, d0=None, max_steps=200_000,
                                    f"{idx.size}")
             Y[b, idx] = yc
         return _run(model, L, handles, Y, idx, lam, settle_v, t_max, max_steps, max_wall, record, stop_on_settle,
-                    t_record, watch, report, wall0, msg, out, yc, tstate)
+                    t_record, watch, report, wall0, msg, yc)
     finally:
         for h in handles:
             L.pdnn_k_free(h)
 
 
 def _run(model, L, handles, Y, idx, lam, settle_v, t_max, max_steps, max_wall, record, stop_on_settle, t_record,
-         watch, report, wall0, msg, out, yc, tstate):
+         watch, report, wall0, msg, yc):
     B, k, kappa = model.B, model.k, model.kappa
     stages = 8 if model.has_lags else 6
-    q = np.empty(B)
+    nks = len(KERNEL_STATE_OUTPUTS)
+    last = np.empty((B, nks))  # pdnn_k_state's out of each board's present state
     settle = np.full(B, np.nan)
-    attempts = np.zeros(B, dtype=np.int64)
-    accepted = np.zeros(B, dtype=np.int64)
     t_b = np.zeros(B)          # time of each board's state, s
     done = np.zeros(B, dtype=bool)
     ended = [None] * B         # (status, message) of a board that stopped in error
-
-    def read(b):
-        L.pdnn_k_state(handles[b], yc.ctypes.data_as(_DP), out.ctypes.data_as(_DP))
-        Y[b, idx] = yc
-        q[b] = out[_KS["q"]]
-        accepted[b] = int(out[_KS["accepted"]])
-        attempts[b] = int(out[_KS["attempts"]])
-        if out[_KS["settled"]]:
-            settle[b] = out[_KS["settle_time"]]
-
+    beyond = np.zeros(B, dtype=bool)  # the core ran past the run's last point (another board ended earlier)
     for b in range(B):
-        read(b)
-    ts, ys, qs = ([0.0], [Y.copy()], [q / kappa]) if record else (None, None, None)
+        L.pdnn_k_state(handles[b], yc.ctypes.data_as(_DP), last[b].ctypes.data_as(_DP))
+        Y[b, idx] = yc
+        if last[b, _KS["settled"]]:
+            settle[b] = last[b, _KS["settle_time"]]
+    q = last[:, _KS["q"]].copy()
+    ts, ys, qs = ([np.zeros(1)], [Y[None].copy()], [q[None] / kappa]) if record else (None, None, None)
     status, message = "t_end", f"reached t_end = {t_max / lam:g}"
     instability = None
     if stop_on_settle and np.all(~np.isnan(settle)):
@@ -346,74 +352,170 @@ def _run(model, L, handles, Y, idx, lam, settle_v, t_max, max_steps, max_wall, r
         grid = record_grid(t_max, lam)
     else:  # only the budgets and the watch look in between
         grid = record_grid(t_max, lam, QUIET_DT0_LAMBDA, QUIET_GROWTH)
+    grid = np.ascontiguousarray(grid)
     # one board without requested times: step by step (recorded at every accepted step, as
     # the numpy model records; the steps are then the core's own, never cut at communication
     # points, so that a run's settle time does not depend on whether it is recorded)
     one = t_record is None and B == 1
     flags = _STEP_FLAG_EVEN | (0 if stop_on_settle else _STEP_FLAG_RUN_ON) | (_STEP_FLAG_ONE if one else 0)
-    t = 0.0
-    for t_next in (itertools.repeat(t_max) if one else grid):
-        if done.all():
-            break
+    t_end_one = t_max * (1 - 1e-12)
+    target = np.array([t_max])
+    ny = idx.size if record else k  # the core states kept at each point (the integrators first)
+    yk = idx[:ny]
+    # the watch takes a block's samples at once when it can (InstabilityWatch.observe_many);
+    # a block then ends at its next judgement, so that a verdict falls on a block's last point
+    bulk = watch is None or (hasattr(watch, "observe_many") and hasattr(watch, "next_check"))
+    cap = max(_BLOCK_MIN, _BLOCK_BYTES // (8 * B * max(ny, 1)))
+    n_blk = _BLOCK_MIN if bulk else 1
+    nd = ctypes.c_int()
+    t = 0.0    # time of the last point (requested times: that time; one board stepping: its state's)
+    pos = 0    # next requested time of grid
+    while not done.all():
         if time.perf_counter() - wall0 > max_wall:
             status, message = "wall_time", f"wall-time budget of {max_wall:g} s spent at t = {t / lam:.6g}"
             break
+        n = n_blk if one else min(n_blk, grid.size - pos)
+        if n <= 0:
+            break
+        t_stop = np.inf
+        if watch is not None and bulk and instability is None and B == 1:
+            t_stop = watch.next_check * (1 - 1e-9)  # a sample before it is never judged
+        if one:
+            t_stop = min(t_stop, t_end_one)
+        tic = time.perf_counter()
+        Tb = np.empty((B, n + 1))
+        Yb = np.empty((B, n + 1, ny))
+        Ob = np.empty((B, n + 1, nks))
+        Tb[:, 0], Yb[:, 0], Ob[:, 0] = t_b, Y[:, yk], last  # row 0: the state before the block
+        nb = np.zeros(B, dtype=np.int64)  # points each board did in this block
+        end = np.full(B, _NEVER)  # local row at which a board became done
+        halt = _NEVER  # local row after which the run stops (a board ended)
+        req = target if one else grid[pos:pos + n]
         for b in [b for b in range(B) if not done[b]]:
-            left = int(max_steps - attempts[b])
-            if left <= 0:
-                ended[b] = ("max_steps", f"step budget of {max_steps} spent at t = {t_b[b] / lam:.6g}")
-                done[b] = True
-                continue
-            r = L.pdnn_k_advance(handles[b], float(t_next - (t_b[b] if one else t)), flags, left,
-                                 ctypes.byref(tstate), msg, 512)
-            t_b[b] = tstate.value
-            read(b)
-            if r != 0:
+            r = L.pdnn_k_advance_points(handles[b], req.ctypes.data_as(_DP), float(t_b[b] if one else t), n, flags,
+                                        int(max_steps), float(t_stop), ny, Tb[b, 1:].ctypes.data_as(_DP),
+                                        Yb[b, 1:].ctypes.data_as(_DP), Ob[b, 1:].ctypes.data_as(_DP),
+                                        ctypes.byref(nd), msg, 512)
+            nb[b] = nd.value
+            tb = Tb[b, nb[b]] / lam
+            if r == _ADV_BUDGET:  # at the next point, before advancing
+                end[b] = nb[b]
+                ended[b] = ("max_steps", f"step budget of {max_steps} spent at t = {tb:.6g}")
+                halt = min(halt, end[b])
+            elif r == _ADV_ERROR:
+                end[b] = nb[b] - 1
                 text = msg.value.decode(errors="replace")
                 st = _status(text)
                 if st == "max_steps" and "underflow" in text:
-                    text = f"step size underflow at t = {t_b[b] / lam:.6g}"
+                    text = f"step size underflow at t = {tb:.6g}"
                 elif st == "max_steps":
-                    text = f"step budget of {max_steps} spent at t = {t_b[b] / lam:.6g}"
+                    text = f"step budget of {max_steps} spent at t = {tb:.6g}"
                 elif st == "diverged":
-                    text = f"state grew beyond {DIVERGE_AT:g} at t = {t_b[b] / lam:.6g}"
+                    text = f"state grew beyond {DIVERGE_AT:g} at t = {tb:.6g}"
                 ended[b] = (st, text)
+                halt = min(halt, end[b])
+            elif r == _ADV_SETTLED:
+                end[b] = nb[b] - 1
+        # the rows of this block: up to where a board that did not end stopped (all n, or at
+        # t_stop), else up to the last end; and not past a board's end in error
+        going = [int(nb[b]) for b in range(B) if not done[b] and end[b] == _NEVER]
+        rows = min(going) if going else int(max(end[b] for b in range(B) if not done[b])) + 1
+        rows = min(rows, halt + 1)
+        was = done.copy()
+        r_loc = np.arange(rows)
+        # per row and board: its state's row (0: before the block, for a board already done)
+        jj = np.where(was[:, None], 0, np.minimum(r_loc[None, :] + 1, nb[:, None]))
+        bi = np.arange(B)[:, None]
+        T_rows = Tb[bi, jj]                       # (B, rows)
+        O_rows = Ob[bi, jj]                       # (B, rows, nks)
+        Y_rows = Yb[bi, jj]                       # (B, rows, ny)
+        q_rows = O_rows[:, :, _KS["q"]]
+        done_rows = was[:, None] | (r_loc[None, :] >= end[:, None])
+        all_rows = done_rows.all(axis=0)
+        if stop_on_settle and all_rows.any():  # every board done (settled or ended): the run ends there
+            rows = min(rows, int(np.argmax(all_rows)) + 1)
+        # the watch sees the points up to a board's end in error (the run stops before it looks)
+        n_watch = rows - (1 if halt < rows else 0)
+        cut = None
+        if watch is not None and instability is None and n_watch > 0:
+            d_rows = Y_rows[:, :n_watch, :k].transpose(1, 0, 2) / kappa
+            if bulk:
+                got = watch.observe_many(T_rows[0, :n_watch], q_rows[:, :n_watch].T / kappa, d_rows)
+            else:
+                got = None
+                for i in range(n_watch):
+                    v = watch.observe(float(T_rows[0, i]), q_rows[:, i] / kappa, d_rows[i])
+                    if v is not None:
+                        got = (i, v)
+                        break
+            if got is not None:
+                instability = got[1]
+                if stop_on_settle and not report:
+                    status, message = "unstable", instability.message
+                    cut = got[0]
+                    rows = cut + 1
+        R = rows - 1
+        for b in range(B):
+            j = int(jj[b, R])
+            if was[b]:
+                continue
+            t_b[b] = Tb[b, j]
+            last[b] = Ob[b, j]
+            if record:
+                Y[b, idx] = Yb[b, j]
+            else:
+                Y[b, :k] = Yb[b, j, :k]
+            if last[b, _KS["settled"]]:
+                settle[b] = last[b, _KS["settle_time"]]
+            if R >= end[b]:
                 done[b] = True
-            elif stop_on_settle and not np.isnan(settle[b]):
-                done[b] = True
-        t = float(t_b[0]) if one else float(t_next)
+            else:  # an end after the run's last point (the watch stopped it) is not this run's
+                ended[b] = None
+                beyond[b] = j < nb[b]
+        q = last[:, _KS["q"]].copy()
         if record:
-            ts.append(float(np.max(t_b)) if done.all() else t)
-            ys.append(Y.copy())
-            qs.append(q / kappa)
-        if any(e is not None for e in ended):
+            if one:
+                t_rows = T_rows[0, :rows]
+            else:
+                t_rows = np.where(all_rows[:rows], T_rows[:, :rows].max(axis=0), grid[pos:pos + rows])
+            Yr = np.repeat(Y[None], rows, axis=0)
+            for b in range(B):
+                if not was[b]:
+                    Yr[:, b, idx] = Y_rows[b, :rows]
+            ts.append(np.asarray(t_rows, dtype=float))
+            ys.append(Yr)
+            qs.append(q_rows[:, :rows].T / kappa)
+        pos += rows
+        t = float(t_b[0]) if one else float(grid[pos - 1])
+        toc = time.perf_counter() - tic
+        if bulk:
+            n_blk = int(min(cap, max(_BLOCK_MIN, _BLOCK_WALL * rows / max(toc, 1e-9))))
+        if any(e is not None for e in ended) or cut is not None:
             break
-        if watch is not None and instability is None:
-            instability = watch.observe(float(t_b[0]), q / kappa, Y[:, :k] / kappa)
-            if instability is not None and stop_on_settle and not report:
-                status, message = "unstable", instability.message
-                break
         if stop_on_settle and done.all():
             status, message = "settled", f"quiescent (≤ {settle_v:g}) at t = {np.max(t_b) / lam:.6g}"
             break
-        if one and t >= t_max * (1 - 1e-12):
+        if one and t >= t_end_one:
             break
     errs = [e for e in ended if e is not None]
     if errs:
         order = ("diverged", "error", "max_steps")
         status, message = min(errs, key=lambda e: order.index(e[0]) if e[0] in order else 0)
+    accepted = last[:, _KS["accepted"]].astype(np.int64)
+    attempts = last[:, _KS["attempts"]].astype(np.int64)
     t_reached = float(np.max(t_b))
     run = CompiledRun(d=Y[:, :k] / kappa, settle_time=settle.copy(), status=status, message=message,
-                   t_reached=t_reached, steps=int(accepted.max()), nfev=int(attempts.sum() * stages + B),
-                   rejected=int((attempts - accepted).sum()),
-                   t=np.asarray(ts) if record else None, ys=np.asarray(ys) if record else None,
-                   qs=np.asarray(qs) if record else None)
+                      t_reached=t_reached, steps=int(accepted.max()), nfev=int(attempts.sum() * stages + B),
+                      rejected=int((attempts - accepted).sum()),
+                      t=np.concatenate(ts) if record else None, ys=np.concatenate(ys) if record else None,
+                      qs=np.concatenate(qs) if record else None)
     if record:
         bt, bq = np.empty(_RATE_BUF), np.empty(_RATE_BUF)
         for b in range(B):
             n = L.pdnn_k_rate_points(handles[b], bt.ctypes.data_as(_DP), bq.ctypes.data_as(_DP), _RATE_BUF)
-            run.step_t.append(bt[:n].copy())
-            run.step_q.append(bq[:n] / kappa)
+            keep = slice(None) if not beyond[b] else bt[:n] <= t_b[b]
+            run.step_t.append(bt[:n][keep].copy())
+            run.step_q.append(bq[:n][keep] / kappa)
     run.instability = instability
     if isinstance(watch, InstabilityWatch):
         run.instabilities = list(watch.verdicts)

@@ -129,6 +129,8 @@ class KernelLibrary:
         lib.pdnn_k_start.restype = ci
         lib.pdnn_k_advance.argtypes = [vp, cd, ci, ci, _DP, cc, ci]
         lib.pdnn_k_advance.restype = ci
+        lib.pdnn_k_advance_points.argtypes = [vp, _DP, cd, ci, ci, ci, cd, ci, _DP, _DP, _DP, ip, cc, ci]
+        lib.pdnn_k_advance_points.restype = ci
         lib.pdnn_k_state.argtypes = [vp, _DP, _DP]
         lib.pdnn_k_state.restype = None
         lib.pdnn_k_rate_points.argtypes = [vp, _DP, _DP, ci]

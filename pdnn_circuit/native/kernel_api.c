@@ -15,6 +15,8 @@ typedef struct {
     PdnnXi xi;
 } Kernel;
 
+void pdnn_k_state(const void *hv, double *y, double *out);
+
 int pdnn_k_info(int *nxi_per_kk, int *nxi_per_k, int *npar)
 {
     *nxi_per_kk = (PDNN_NXI(2) - 2 * PDNN_NXI(1)) / 2; /* PDNN_NXI(k) = a k^2 + b k */
@@ -121,6 +123,48 @@ int pdnn_k_advance(void *hv, double H, int flags, int max_steps, double *t_state
     Kernel *h = (Kernel *)hv;
     h->m.max_steps = max_steps;
     return pdnn_advance(&h->m, &h->xi, H, flags, t_state, msg, len);
+}
+
+/* ... or advance it through n communication points in one call, each exactly as one
+ * pdnn_k_advance (so the steps are the same as n calls of it): without
+ * PDNN_ADVANCE_ONE_STEP in flags point i is the requested time t_req[i] (s, increasing;
+ * H = t_req[i] - t_req[i - 1], t_req[-1] = t_from); with it, point i is one accepted step
+ * towards t_req[0] (H = t_req[0] - the time of the state).  Before each point the step
+ * budget left is max_steps minus the attempts since creation.  After each point: t_out[i]
+ * (the time of the state, s), y_out[i * ny ...] (the first ny states, V) and
+ * o_out[i * PDNN_KSTATE_COUNT ...] (pdnn_k_state's out).  *n_done: the points done.
+ * Returns PDNN_OK (all n done), PDNN_ERROR (point *n_done - 1 failed; message in msg; its
+ * state recorded), PDNN_K_BUDGET (the budget was spent before point *n_done, not advanced),
+ * PDNN_K_SETTLED (quiescent at point *n_done - 1, without PDNN_ADVANCE_RUN_ON) or
+ * PDNN_K_REACHED (the time of point *n_done - 1 is >= t_stop). */
+enum { PDNN_K_BUDGET = 2, PDNN_K_SETTLED = 3, PDNN_K_REACHED = 4 };
+
+int pdnn_k_advance_points(void *hv, const double *t_req, double t_from, int n, int flags, int max_steps,
+                          double t_stop, int ny, double *t_out, double *y_out, double *o_out, int *n_done, char *msg,
+                          int len)
+{
+    Kernel *h = (Kernel *)hv;
+    const int one = flags & PDNN_ADVANCE_ONE_STEP;
+    double t_prev = t_from, ts = t_from;
+    int i, r = PDNN_OK;
+    *n_done = 0;
+    for (i = 0; i < n; i++) {
+        const long left = (long)max_steps - h->m.steps;
+        double H;
+        if (left <= 0) return PDNN_K_BUDGET;
+        H = one ? t_req[0] - ts : t_req[i] - t_prev;
+        h->m.max_steps = (int)left;
+        r = pdnn_advance(&h->m, &h->xi, H, flags, &ts, msg, len);
+        if (!one) t_prev = t_req[i];
+        t_out[i] = ts;
+        pdnn_k_state(h, NULL, o_out + (size_t)i * PDNN_KSTATE_COUNT);
+        memcpy(y_out + (size_t)i * (size_t)ny, h->m.y, sizeof(double) * (size_t)ny);
+        *n_done = i + 1;
+        if (r != PDNN_OK) return PDNN_ERROR;
+        if (!(flags & PDNN_ADVANCE_RUN_ON) && h->m.settled) return PDNN_K_SETTLED;
+        if (ts >= t_stop) return PDNN_K_REACHED;
+    }
+    return PDNN_OK;
 }
 
 /* ... and read it: y (ns states, volts) and out[PDNN_KSTATE_*] (KERNEL_STATE_OUTPUTS) = ns,

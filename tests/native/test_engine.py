@@ -206,3 +206,84 @@ def test_scenario_key_and_backend_carry_the_engine():
     with pytest.raises(ValueError, match="solver.engine"):
         scenario_from_mapping({"solver": {"engine": "gpu"}}, source="test")
     assert make_backend("emulator", engine="numpy").engine.name == "numpy"
+
+
+def _per_point(model, tol, t_max, grid, *, stop_on_settle):
+    """The reference the block runner keeps: one ``pdnn_k_advance`` per requested time (the
+    communication points cut the core's steps exactly so), the state read after each."""
+    import ctypes
+
+    from pdnn_circuit.native.constants import KERNEL_STATE_OUTPUTS
+    from pdnn_circuit.native.header import pack_inputs, parameter_values
+    from pdnn_circuit.native.kernel import board_draws, load_kernel
+
+    lib = load_kernel(model.board)
+    L, dp = lib.lib, ctypes.POINTER(ctypes.c_double)
+    par = np.ascontiguousarray(parameter_values(model.real.spec, model.kappa, tol * model.lvi.settle_scale, "auto"))
+    inp, xi = pack_inputs(model.lvi), np.ascontiguousarray(board_draws(model.real)[0])
+    msg, ts = ctypes.create_string_buffer(512), ctypes.c_double()
+    h = lib.new(model.board)
+    try:
+        assert L.pdnn_k_set_parameters(h, par.ctypes.data_as(dp), 10**6, msg, 512) == 0
+        L.pdnn_k_set_board(h, xi.ctypes.data_as(dp))
+        assert L.pdnn_k_set_inputs(h, inp.ctypes.data_as(dp), msg, 512) == 0
+        assert L.pdnn_k_start(h, None, msg, 512) == 0
+        y, out = np.empty(E.state_index(model).size), np.empty(len(KERNEL_STATE_OUTPUTS))
+        flags = 2 | (0 if stop_on_settle else 1)  # PDNN_ADVANCE_EVEN, PDNN_ADVANCE_RUN_ON
+        t, rows = 0.0, []
+        for t_next in np.append(grid, t_max):
+            steps = int(out[3]) if rows else 0
+            assert L.pdnn_k_advance(h, float(t_next - t), flags, 10**6 - steps, ctypes.byref(ts), msg, 512) == 0
+            L.pdnn_k_state(h, y.ctypes.data_as(dp), out.ctypes.data_as(dp))
+            rows.append((ts.value, y.copy(), out[1]))
+            t = float(t_next)
+            if stop_on_settle and out[4]:
+                break
+        return rows
+    finally:
+        L.pdnn_k_free(h)
+
+
+@pytest.mark.parametrize("circuit,stop", [("ideal", False), ("typical", False), ("typical", True)])
+def test_requested_times_are_run_in_blocks_as_point_by_point(gcc, circuit, stop, monkeypatch):
+    """Requested times (thousands: a cross-check records at ngspice's points) run in blocks of
+    one C call each; the states at every point are those of one pdnn_k_advance per point,
+    to the last bit, whatever the block size."""
+    model = CircuitModel(prepare(example_problem("paper-circle"), circuit))
+    lam, tol = model.real.spec.lam, 1e-6
+    grid = np.linspace(0.0, 40 * lam, 2001)[1:-1]
+    runs = [E.run_compiled(model, tol=tol, t_max=40 * lam, record=True, stop_on_settle=stop, t_record=grid,
+                           watch="report")]
+    monkeypatch.setattr(E, "_BLOCK_MIN", 7)
+    monkeypatch.setattr(E, "_BLOCK_WALL", 0.0)  # blocks of 7 points
+    runs.append(E.run_compiled(model, tol=tol, t_max=40 * lam, record=True, stop_on_settle=stop, t_record=grid,
+                               watch="report"))
+    ref = _per_point(model, tol, 40 * lam, grid, stop_on_settle=stop)
+    idx = E.state_index(model)
+    for run in runs:
+        assert run.status == ("settled" if stop else "t_end") and run.ys.shape[0] == len(ref) + 1
+        np.testing.assert_array_equal(run.ys[1:, 0][:, idx], np.array([r[1] for r in ref]))
+        np.testing.assert_array_equal(run.qs[1:, 0], np.array([r[2] for r in ref]) / model.kappa)
+        if not stop:
+            np.testing.assert_array_equal(run.t[1:], np.append(grid, 40 * lam))
+        assert run.t_reached == ref[-1][0]
+    a, b = runs
+    np.testing.assert_array_equal(a.settle_time, b.settle_time)
+    np.testing.assert_array_equal(a.step_t[0], b.step_t[0])
+    assert (a.steps, a.rejected, a.message) == (b.steps, b.rejected, b.message)
+
+
+def test_watch_takes_a_block_as_sample_by_sample():
+    """InstabilityWatch.observe_many gives the verdict observe gives, at the same sample."""
+    from pdnn_circuit.circuit.stability import InstabilityWatch
+
+    model = CircuitModel(prepare(example_problem("paper-circle"), "ideal"))
+    lam = model.real.spec.lam
+    t = np.linspace(0.0, 400 * lam, 20001)[1:]
+    q = (1e-2 * (1.5 + np.sin(2 * np.pi * t / (7 * lam))))[:, None]  # a limit cycle: q never settles
+    d = np.stack([np.sin(2 * np.pi * t / (7 * lam))] * model.k, axis=1)[:, None, :]
+    one, many = InstabilityWatch(model, tol=1e-6), InstabilityWatch(model, tol=1e-6)
+    seen = next((i, v) for i in range(t.size) if (v := one.observe(t[i], q[i], d[i])) is not None)
+    got = many.observe_many(t[:3000], q[:3000], d[:3000]) or many.observe_many(t[3000:], q[3000:], d[3000:])
+    assert got[1].to_dict() == seen[1].to_dict() and got[0] + 3000 == seen[0]
+    assert seen[1].kind == "limit cycle"
