@@ -10,7 +10,7 @@ through an engine and gets the same :class:`~pdnn_circuit.circuit.emulator.Model
   and the saturation report through the numpy model as before. The points are run in
   blocks, one C call per block and board (``pdnn_k_advance_points``): each point is
   exactly one ``pdnn_k_advance`` (the same steps as one call per point); the wall-time
-  budget is checked between blocks (sized to take about :data:`_BLOCK_WALL`), the step
+  budget is checked between blocks (sized to take about 10 ms), the step
   budget before every point, and the instability watch takes a block's samples at once
   (a block ends at its next judgement, so its verdicts fall where they would sample by
   sample).
