@@ -225,24 +225,31 @@ class InstabilityWatch:
 
     # ------------------------------------------------------------- judgement
     def _envelope(self, b, tl):
-        """``(change over [t/2, t], fitted rate 1/λ)`` of board b's envelope, or None."""
+        """``(change over [t/2, t], fitted rate 1/λ)`` of board b's envelope, or None (a clearly
+        decaying one by the closed-form least-squares line, else by ``np.polyfit``)."""
         ts = self._s.t
         qs = self._s.q[:, b]
         lo = tl / 2
         edges = lo + (tl - lo) * np.arange(ENVELOPE_WINDOWS + 1) / ENVELOPE_WINDOWS
         mx, ctr = [], []
-        for a, z in zip(edges[:-1], edges[1:]):
-            sel = (ts >= a) & (ts <= z)
-            if not sel.any():
+        starts = np.searchsorted(ts, edges[:-1], side="left")  # the samples come in increasing t
+        stops = np.searchsorted(ts, edges[1:], side="right")
+        for i0, i1 in zip(starts, stops):
+            if i1 <= i0:
                 return None
-            j = np.argmax(qs[sel])
-            mx.append(qs[sel][j])
-            ctr.append(ts[sel][j])
+            j = i0 + int(np.argmax(qs[i0:i1]))
+            mx.append(qs[j])
+            ctr.append(ts[j])
         mx = np.maximum(np.asarray(mx), 1e-300)
         ctr = np.asarray(ctr)
         if np.ptp(ctr) <= 0:
             return None
-        slope = float(np.polyfit(ctr, np.log(mx), 1)[0])
+        ly = np.log(mx)
+        xc = ctr - ctr.mean()
+        fast = float(np.dot(xc, ly - ly.mean()) / np.dot(xc, xc))  # the same line in closed form
+        if np.exp(fast * (tl - lo)) < ENVELOPE_FLAT * (1 - 1e-6):
+            return float(np.exp(fast * (tl - lo))), fast  # surely decaying: no verdict either way
+        slope = float(np.polyfit(ctr, ly, 1)[0])
         return float(np.exp(slope * (tl - lo))), slope
 
     def _judge(self, b, tl):

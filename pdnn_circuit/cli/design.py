@@ -170,14 +170,15 @@ def _warn(check, what) -> list:
     return [text]
 
 
-def stability_warnings(qp, circuit, *, lam=None, seed=0, sparse=False, precondition=False, kappa=None) -> list:
+def stability_warnings(qp, circuit, *, lam=None, seed=0, sparse=False, precondition=False, kappa=None,
+                       engine="numpy") -> list:
     """Warn (stderr, and the returned list for ``--json``) when λ is unstable for the QP
     on this board, or when that could not be checked; nothing for a board without
     parasitic poles or a stable one (:func:`pdnn_circuit.studies.design.check_problem`)."""
     from pdnn_circuit.studies.design import check_problem
 
     return _warn(check_problem(qp, circuit, lam=lam, seed=seed, sparse=sparse, precondition=precondition,
-                               kappa=kappa), "this QP")
+                               kappa=kappa, engine=engine), "this QP")
 
 
 def first_sample_warnings(result, circuit) -> list:

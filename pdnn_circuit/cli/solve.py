@@ -81,8 +81,10 @@ def _cmd_solve(args) -> int:
     from pdnn_circuit.cli.design import stability_warnings
 
     applied = sol.extra.get("choices", {}).get("precondition", {}).get("applied")  # what solve ran
+    engine = sol.extra.get("engine", {}).get("name")  # the board's equilibrium on the engine that solved
     warnings = stability_warnings(qp, args.circuit, lam=args.lam, seed=args.seed, sparse=args.sparse,
-                                         precondition=pre if applied is None else applied)
+                                  precondition=pre if applied is None else applied,
+                                  engine=engine if engine in ("compiled", "numpy") else "numpy")
     if args.json:
         out = sol.to_dict()
         out.update(source=source, n=qp.n, m=qp.m, meq=qp.meq, k=qp.n + qp.m + qp.meq, tol=args.tol,

@@ -287,8 +287,10 @@ def run_compiled(model, *, tol: float, t_max: float, d0=None, max_steps=200_000,
     inp = pack_inputs(model.lvi)
     xi = np.ascontiguousarray(board_draws(model.real), dtype=float)
     idx = state_index(model)
-    Y = model.initial_state(d0)  # (B, n): the numpy layout; absent products stay at their targets
-    Y = np.array(np.broadcast_to(Y, (B, model.n_states)), dtype=float)
+    if d0 is None and idx.size == model.n_states:  # the core's start fills every state
+        Y = np.zeros((B, model.n_states))
+    else:  # (B, n): the numpy layout; absent products stay at their targets
+        Y = np.array(np.broadcast_to(model.initial_state(d0), (B, model.n_states)), dtype=float)
     msg = ctypes.create_string_buffer(512)
     out = np.empty(len(KERNEL_STATE_OUTPUTS))
     yc = np.empty(idx.size)

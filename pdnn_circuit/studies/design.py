@@ -197,13 +197,14 @@ def linearise(model, d_eq, *, eps=1e-7) -> Linearisation:
                          n_states=int(J.shape[0]))
 
 
-def equilibrium(model_free, d0=None, *, tol=EQ_TOL, max_wall=60.0):
+def equilibrium(model_free, d0=None, *, tol=EQ_TOL, max_wall=60.0, engine="numpy"):
     """The equilibrium (problem units) of a board without parasitic poles, run from ``d0``
-    to ``tol``; ``ValueError`` naming the reason when it does not settle."""
-    from pdnn_circuit.circuit.emulator import run_model
+    to ``tol`` on ``engine`` (:func:`pdnn_circuit.native.engine.resolve_engine`);
+    ``ValueError`` naming the reason when it does not settle."""
+    from pdnn_circuit.native.engine import run_model
 
     lam = float(model_free.real.spec.lam)
-    run = run_model(model_free, tol=tol, t_max=1e5 * lam, d0=d0, max_wall=max_wall)
+    run = run_model(model_free, engine=engine, tol=tol, t_max=1e5 * lam, d0=d0, max_wall=max_wall)
     if run.status != "settled":
         raise ValueError(f"the board without parasitic poles does not settle to {tol:g} ({run.message})")
     return run.d[0]
@@ -240,13 +241,14 @@ class StabilityCheck:
                 "mode": self.lin.to_dict() if self.lin is not None else None}
 
 
-def check_stability(board, lvi=None, kappa=None, *, d0=None, max_wall=30.0) -> StabilityCheck:
+def check_stability(board, lvi=None, kappa=None, *, d0=None, max_wall=30.0, engine="numpy") -> StabilityCheck:
     """Linearise a lowered one-board :class:`~pdnn_circuit.circuit.board.Board` (programmed
     with ``lvi`` at scale ``kappa``; default: its own) at its equilibrium, at its λ.
 
     A board without parasitic poles is stable at every λ when it is stable at all: its
     dynamics in units of λ do not depend on λ (``stable`` True, ``reason`` says so).
     Never raises for a board that cannot be checked: ``checked`` is False with the reason.
+    ``engine`` runs the board without its poles to its equilibrium (:func:`equilibrium`).
     """
     from pdnn_circuit.circuit.emulator import program
     from pdnn_circuit.circuit.realization import realize
@@ -260,7 +262,7 @@ def check_stability(board, lvi=None, kappa=None, *, d0=None, max_wall=30.0) -> S
         free = board.with_boards(realize(board.structure(), lag_free(board.spec), seed=board.seed))
         lvi = board.lvi if lvi is None else lvi
         kappa = board.kappa if kappa is None else kappa
-        d_eq = equilibrium(program(free, lvi, kappa), d0, max_wall=max_wall)
+        d_eq = equilibrium(program(free, lvi, kappa), d0, max_wall=max_wall, engine=engine)
         lin = linearise(program(board, lvi, kappa), d_eq)
     except (ValueError, FloatingPointError, np.linalg.LinAlgError) as exc:
         return StabilityCheck(False, None, lam, str(exc))
@@ -268,7 +270,7 @@ def check_stability(board, lvi=None, kappa=None, *, d0=None, max_wall=30.0) -> S
 
 
 def check_problem(qp, circuit, *, lam=None, seed=0, sparse=False, precondition=False, kappa=None,
-                  max_wall=30.0) -> StabilityCheck:
+                  max_wall=30.0, engine="numpy") -> StabilityCheck:
     """:func:`check_stability` of a QP as ``solve`` (or ``export-fmu``) programs it: the
     Ruiz-scaled QP when ``precondition`` applies
     (:func:`~pdnn_circuit.core.precondition.should_precondition`), at λ ``lam`` (default
@@ -287,7 +289,7 @@ def check_problem(qp, circuit, *, lam=None, seed=0, sparse=False, precondition=F
         board = prepare(run, spec, seed=seed, sparse=sparse, lam=lam_v)
     except (ValueError, FloatingPointError) as exc:
         return StabilityCheck(False, None, lam_v, str(exc))
-    return check_stability(board, kappa=kappa, max_wall=max_wall)
+    return check_stability(board, kappa=kappa, max_wall=max_wall, engine=engine)
 
 
 def check_programmed(prog, *, max_wall=30.0) -> StabilityCheck:
