@@ -287,3 +287,15 @@ def test_watch_takes_a_block_as_sample_by_sample():
     got = many.observe_many(t[:3000], q[:3000], d[:3000]) or many.observe_many(t[3000:], q[3000:], d[3000:])
     assert got[1].to_dict() == seen[1].to_dict() and got[0] + 3000 == seen[0]
     assert seen[1].kind == "limit cycle"
+
+
+@pytest.mark.slow
+def test_stability_check_on_the_compiled_core_agrees(gcc):
+    """``solve``'s stability pre-warning runs the board's equilibrium on the engine that
+    solved: the compiled core's equilibrium (to 1e-9) linearises to the numpy one's mode."""
+    from pdnn_circuit.studies.design import check_problem
+
+    qp = example_problem("paper-circle")
+    a, c = (check_problem(qp, "typical", engine=e) for e in ("numpy", "compiled"))
+    assert a.checked and c.checked and a.stable is c.stable is True
+    assert c.lin.rate == pytest.approx(a.lin.rate, rel=1e-6) and c.lin.freq == pytest.approx(a.lin.freq, abs=1.0)
