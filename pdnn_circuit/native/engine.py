@@ -11,9 +11,10 @@ through an engine and gets the same :class:`~pdnn_circuit.circuit.emulator.Model
   blocks, one C call per block and board (``pdnn_k_advance_points``): each point is
   exactly one ``pdnn_k_advance`` (the same steps as one call per point); the wall-time
   budget is checked between blocks (sized to take about 10 ms), the step
-  budget before every point, and the instability watch takes a block's samples at once
-  (a block ends at its next judgement, so its verdicts fall where they would sample by
-  sample).
+  budget before every point, and the instability watch takes a block's samples at once,
+  judging at the samples it would judge one by one; a verdict that ends the run ends it at
+  that sample (a recorded run's block ends at each judgement time, so that the core's
+  rate points stop there too).
 * ``"numpy"`` — :func:`pdnn_circuit.circuit.emulator.run_model`, the reference the compiled
   core is tested against (``tests/native/test_engine.py``).
 * ``"auto"`` (the default) — ``"compiled"`` when a C compiler is found (``$CC``, else
@@ -367,6 +368,10 @@ def _run(model, L, handles, Y, idx, lam, settle_v, t_max, max_steps, max_wall, r
     # the watch takes a block's samples at once when it can (InstabilityWatch.observe_many);
     # a block then ends at its next judgement, so that a verdict falls on a block's last point
     bulk = watch is None or (hasattr(watch, "observe_many") and hasattr(watch, "next_check"))
+    # a verdict that ends a recorded run must fall on a block's last point (the core's rate
+    # points past it would be kept otherwise); elsewhere a block may run past it: the states
+    # at the verdict are in the block's arrays, and the run ends there
+    cut_at_checks = watch is not None and bulk and B == 1 and record and stop_on_settle and not report
     cap = max(_BLOCK_MIN, _BLOCK_BYTES // (8 * B * max(ny, 1)))
     n_blk = _BLOCK_MIN if bulk else 1
     nd = ctypes.c_int()
@@ -380,7 +385,7 @@ def _run(model, L, handles, Y, idx, lam, settle_v, t_max, max_steps, max_wall, r
         if n <= 0:
             break
         t_stop = np.inf
-        if watch is not None and bulk and instability is None and B == 1:
+        if cut_at_checks and instability is None:
             t_stop = watch.next_check * (1 - 1e-9)  # a sample before it is never judged
         if one:
             t_stop = min(t_stop, t_end_one)
