@@ -41,7 +41,8 @@ from pdnn_circuit.circuit import emulator, netlist, realization, spec
 from pdnn_circuit.core import ideal, ode
 from pdnn_circuit.native import formats, header
 
-__all__ = ["HEADER_NAME", "Constant", "SCALARS", "TABLES", "STIFF_TABLES", "FMI_VARIABLES", "KERNEL_OUTPUTS", "KERNEL_STATE_OUTPUTS", "constants_header",
+__all__ = ["HEADER_NAME", "Constant", "SCALARS", "TABLES", "STIFF_TABLES", "FMI_VARIABLES", "KERNEL_OUTPUTS", "KERNEL_STATE_OUTPUTS", "ADVANCE_FLAGS",
+           "ADVANCE_RETURNS", "constants_header",
            "shared_values"]
 
 HEADER_NAME = "pdnn_constants.h"
@@ -168,6 +169,17 @@ KERNEL_STATE_OUTPUTS = ("n_states", "q", "accepted", "attempts", "settled", "set
 (read by :mod:`pdnn_circuit.native.engine`; ``PDNN_KSTATE_*`` in C): the number of states,
 the quiescence measure (V), accepted steps of the transient, step attempts since creation,
 settled (0/1), settle time (s; NaN when not settled)."""
+
+ADVANCE_FLAGS = {"RUN_ON": 1, "EVEN": 2, "ONE_STEP": 4}
+"""Bits of the ``flags`` of ``pdnn_advance`` / ``pdnn_k_advance`` / ``pdnn_k_advance_points``
+(``PDNN_ADVANCE_*`` in C): ``RUN_ON`` integrates the whole interval although the circuit
+became quiescent; ``EVEN`` ends an interval with two equal steps rather than a step and a
+sliver; ``ONE_STEP`` returns after one accepted step."""
+
+ADVANCE_RETURNS = {"BUDGET": 2, "SETTLED": 3, "REACHED": 4}
+"""Returns of ``pdnn_k_advance_points`` beside ``PDNN_OK`` (0) and ``PDNN_ERROR`` (1)
+(``PDNN_K_*`` in C): the step budget was spent before the next point; quiescent at the last
+point done; the last point done reached the stop time."""
 
 
 def _c_double(x) -> str:
@@ -405,6 +417,12 @@ def constants_header() -> str:
     out.append("/* the scalars beside the ctypes kernel's state (pdnn_circuit.native.constants.KERNEL_STATE_OUTPUTS) */")
     out.append(_enum("PDNN_KSTATE_", KERNEL_STATE_OUTPUTS))
     out.append(f"#define PDNN_KSTATE_COUNT {len(KERNEL_STATE_OUTPUTS)}")
+    out.append("/* the flags of pdnn_advance and the ctypes kernel's advance calls "
+               "(pdnn_circuit.native.constants.ADVANCE_FLAGS) */")
+    out += [f"#define PDNN_ADVANCE_{n} {v}" for n, v in ADVANCE_FLAGS.items()]
+    out.append("/* returns of pdnn_k_advance_points beside PDNN_OK and PDNN_ERROR "
+               "(pdnn_circuit.native.constants.ADVANCE_RETURNS) */")
+    out += [f"#define PDNN_K_{n} {v}" for n, v in ADVANCE_RETURNS.items()]
     out.append("/* the FMU token's groups of hexadecimal digits (pdnn_circuit.native.formats.TOKEN_GROUPS), between")
     out.append(" * braces and separated by dashes: the board resource's CRC-32, the build id (two groups), a hash */")
     out.append("#define PDNN_TOKEN_GROUP_DIGITS {" + ", ".join(str(g) for g in formats.TOKEN_GROUPS) + "}")

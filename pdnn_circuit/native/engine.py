@@ -50,7 +50,7 @@ from pdnn_circuit.circuit.emulator import (INTEGRATORS, RATE_FIT_MIN_POINTS, RAT
                                            run_model as run_numpy)
 from pdnn_circuit.circuit.stability import InstabilityWatch
 from pdnn_circuit.core.ode import DIVERGE_AT
-from pdnn_circuit.native.constants import KERNEL_STATE_OUTPUTS
+from pdnn_circuit.native.constants import ADVANCE_FLAGS, ADVANCE_RETURNS, KERNEL_STATE_OUTPUTS
 from pdnn_circuit.native.header import pack_inputs, parameter_values
 from pdnn_circuit.native.kernel import board_draws, load_kernel
 
@@ -74,10 +74,11 @@ QUIET_GROWTH = 0.25
 checked there): intervals of this many λ, then this fraction of the time reached."""
 
 _RATE_BUF = 2048  # PDNN_RATE_BUF of model.h
-_STEP_FLAG_RUN_ON = 1  # PDNN_ADVANCE_RUN_ON of model.h
-_STEP_FLAG_EVEN = 2  # PDNN_ADVANCE_EVEN
-_STEP_FLAG_ONE = 4  # PDNN_ADVANCE_ONE_STEP
-_ADV_ERROR, _ADV_BUDGET, _ADV_SETTLED = 1, 2, 3  # pdnn_k_advance_points' returns (kernel_api.c)
+_STEP_FLAG_RUN_ON = ADVANCE_FLAGS["RUN_ON"]
+_STEP_FLAG_EVEN = ADVANCE_FLAGS["EVEN"]
+_STEP_FLAG_ONE = ADVANCE_FLAGS["ONE_STEP"]
+_ADV_ERROR = 1  # PDNN_ERROR of model.h (the C API's error return, as every pdnn_k_* call)
+_ADV_BUDGET, _ADV_SETTLED = ADVANCE_RETURNS["BUDGET"], ADVANCE_RETURNS["SETTLED"]
 _BLOCK_MIN = 16
 """Points of a run's first block (one pdnn_k_advance_points call per board) ..."""
 _BLOCK_WALL = 0.01

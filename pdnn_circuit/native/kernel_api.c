@@ -137,7 +137,6 @@ int pdnn_k_advance(void *hv, double H, int flags, int max_steps, double *t_state
  * state recorded), PDNN_K_BUDGET (the budget was spent before point *n_done, not advanced),
  * PDNN_K_SETTLED (quiescent at point *n_done - 1, without PDNN_ADVANCE_RUN_ON) or
  * PDNN_K_REACHED (the time of point *n_done - 1 is >= t_stop). */
-enum { PDNN_K_BUDGET = 2, PDNN_K_SETTLED = 3, PDNN_K_REACHED = 4 };
 
 int pdnn_k_advance_points(void *hv, const double *t_req, double t_from, int n, int flags, int max_steps,
                           double t_stop, int ny, double *t_out, double *y_out, double *o_out, int *n_done, char *msg,

@@ -221,9 +221,9 @@ int pdnn_do_step_board(PdnnModel *m, const PdnnXi *xi, double H, char *msg, int 
  * although the circuit became quiescent (its settle time is still the first crossing);
  * without it the step stops at quiescence as an FMU's does.  *t_state (if not NULL): the
  * time (s) of the state y afterwards (a step that stopped at quiescence: that step point). */
-#define PDNN_ADVANCE_RUN_ON 1
-#define PDNN_ADVANCE_EVEN 2 /* end H with two equal steps rather than a step and a sliver */
-#define PDNN_ADVANCE_ONE_STEP (PDNN_ADVANCE_EVEN << 1) /* return after one accepted step (within H); the time advances by that step */
+/* (PDNN_ADVANCE_EVEN: end H with two equal steps rather than a step and a sliver;
+ * PDNN_ADVANCE_ONE_STEP: return after one accepted step within H, the time advancing by
+ * that step; the flags are generated into pdnn_constants.h) */
 int pdnn_advance(PdnnModel *m, const PdnnXi *xi, double H, int flags, double *t_state, char *msg, int len);
 /* Program the board xi and start a transient at the present time from y0 (ns states, the
  * layout above), or from d = 0 with every lag at its target (y0 NULL). */
