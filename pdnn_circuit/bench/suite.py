@@ -659,6 +659,10 @@ def _loop_section(res, say, quick):
     res.loop["faster_than_real_time"] = dur / r.wall_time
     res.loop["failed_steps"] = r.failed_steps
 
+    if quick:  # a k = 180 kernel and FMU (two compiler runs) and a loop for a figure a quick run does not judge
+        res.loop["n20_wall_40s"] = float("nan")
+        res.bounds["loop_n20_40s"] = "not run in a quick run"
+        return
     # N = 20, N_u = 10 (k = 180): first one QP of the loop through the compiled core with a step
     # budget — a board that cannot settle one sample would spend minutes failing 400
     cfg = MPCConfig(N=20, Nu=10)
@@ -683,7 +687,6 @@ def _loop_section(res, say, quick):
         res.loop["n20_wall_40s"] = float("nan")
         res.bounds["loop_n20_40s"] = f"not run: {why} (k = {k20})"
         return
-    dur = 1.0 if quick else 40.0  # quick: the first 10 samples (the loop's slowest: it converges from its offset)
     say(f"closed loop: {dur:g} s of the circle through the FMU (N = 20, Nu = 10)")
     backend = FMUBackend("ideal")
     try:
