@@ -3,7 +3,11 @@
 * a deterministic hypothesis profile (``derandomize=True``, no deadline, few examples);
 * the ``solve_cli`` fixture (runs ``pdnn_circuit.cli.main.main`` and captures its exit code,
   stdout and stderr) and the ``rng`` fixture;
-* the accuracy summary printed at the end of the run (figures from ``helpers.record_error``).
+* the accuracy summary printed at the end of the run (figures from ``helpers.record_error``);
+* single-threaded BLAS in the test processes (``OPENBLAS_NUM_THREADS=1`` unless set): set
+  before pytest-xdist starts its workers, which inherit it. With one worker per core, each
+  worker's own BLAS threads only compete for the same cores — and OpenBLAS's threads spin
+  while they wait: the numpy-heavy tests took a third less wall time and 40 % less CPU so.
 
 This folder is put on ``sys.path`` here, so that a test module in any sub-folder can
 ``import helpers``.
@@ -11,14 +15,18 @@ This folder is put on ``sys.path`` here, so that a test module in any sub-folder
 
 from __future__ import annotations
 
-import json
 import os
-import sys
-from dataclasses import dataclass
 
-import numpy as np
-import pytest
-from hypothesis import HealthCheck, settings
+for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):  # before numpy, and before the workers
+    os.environ.setdefault(_var, "1")
+
+import json  # noqa: E402
+import sys  # noqa: E402
+from dataclasses import dataclass  # noqa: E402
+
+import numpy as np  # noqa: E402
+import pytest  # noqa: E402
+from hypothesis import HealthCheck, settings  # noqa: E402
 
 if os.path.dirname(os.path.abspath(__file__)) not in sys.path:
     sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
