@@ -34,19 +34,26 @@ import ctypes
 import hashlib
 import os
 import threading
+import time
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 
 import numpy as np
 
 from pdnn_circuit.native.cache import CACHE_ENV, UnsafeCache, cache_dir, cached_build, user_cache_dir
-from pdnn_circuit.native.constants import HEADER_NAME, KERNEL_OUTPUTS, constants_header
+from pdnn_circuit.native.constants import (HEADER_NAME, KERNEL_OUTPUTS, KERNEL_STATE_OUTPUTS, PROFILE_COUNTERS,
+                                           PROFILE_FIELDS, PROFILE_HEADER_NAME, constants_header, profile_header)
 from pdnn_circuit.native.header import CFLAGS, pack_inputs, parameter_values, source, structure_arrays
 
-__all__ = ["CircuitKernel", "KernelOutputs", "KernelLibrary", "load_kernel", "board_draws", "run_boards",
+__all__ = ["CircuitKernel", "KernelOutputs", "KernelProfile", "KernelLibrary", "load_kernel", "board_draws", "run_boards",
            "kernel_cache_dir", "user_cache_dir", "UnsafeCache", "CACHE_ENV"]
 
 _SOURCES = ("model.h", "stiff.h", "model.c", "stiff.c", "kernel_api.c")
+_C_FILES = ("model.c", "stiff.c", "kernel_api.c")
+_PROFILE_SOURCES = ("profile.c", "profile.h")
+_PROFILE_C_FILES = ("model.c", "profile.c", "kernel_api.c")  # profile.c includes stiff_profiled.c
+_PROFILE_FLAG = "-DPDNN_PROFILE"
+_PROFILE_ANCHOR = "\ndouble pdnn_stiff_step("
 _NATIVE_FLAGS = ("-march=native", "-ffp-contract=off")
 
 
@@ -97,10 +104,22 @@ def _ptr(a: np.ndarray):
     return a.ctypes.data_as(_DP)
 
 
-class KernelLibrary:
-    """The compiled core for one netlist structure (see :func:`load_kernel`)."""
+def _profiled_stiff(text: str) -> str:
+    """``stiff.c`` for the profiling build: ``profile.h`` (the timed wrappers of its static
+    functions) included just before ``pdnn_stiff_step``, whose calls then go through them."""
+    if text.count(_PROFILE_ANCHOR) != 1:
+        raise RuntimeError("stiff.c: the profiling build needs exactly one definition line "
+                           f"{_PROFILE_ANCHOR.strip()!r}...) to place its wrappers before")
+    at = text.index(_PROFILE_ANCHOR) + 1
+    return (text[:at] + '#include "profile.h" /* the profiling build: timed wrappers of the functions above */\n'
+            + text[at:])
 
-    def __init__(self, path: str, k: int, n: int):
+
+class KernelLibrary:
+    """The compiled core for one netlist structure (see :func:`load_kernel`); ``profile``:
+    the profiling build (``pdnn_profile_read``, ``pdnn_profile_reset``)."""
+
+    def __init__(self, path: str, k: int, n: int, profile: bool = False):
         lib = ctypes.CDLL(path)
         vp, ci, cd, cc = ctypes.c_void_p, ctypes.c_int, ctypes.c_double, ctypes.c_char_p
         ip = ctypes.POINTER(ctypes.c_int)
@@ -135,6 +154,12 @@ class KernelLibrary:
         lib.pdnn_k_state.restype = None
         lib.pdnn_k_rate_points.argtypes = [vp, _DP, _DP, ci]
         lib.pdnn_k_rate_points.restype = ci
+        if profile:
+            lib.pdnn_profile_read.argtypes = [_DP, ci]
+            lib.pdnn_profile_read.restype = ci
+            lib.pdnn_profile_reset.argtypes = []
+            lib.pdnn_profile_reset.restype = None
+        self.profile = bool(profile)
         a, b, npar = ci(), ci(), ci()
         lib.pdnn_k_info(ctypes.byref(a), ctypes.byref(b), ctypes.byref(npar))
         nxi = a.value * k * k + b.value * k
@@ -162,7 +187,7 @@ class KernelLibrary:
         return h
 
 
-def load_kernel(board, cc=None) -> KernelLibrary:
+def load_kernel(board, cc=None, profile: bool = False) -> KernelLibrary:
     """The compiled kernel for a board's number of neurons k (a lowered
     :class:`~pdnn_circuit.circuit.board.Board`; the library serves every structure, board
     and spec of that k: they are passed at run time, :meth:`KernelLibrary.new`; it is
@@ -173,15 +198,28 @@ def load_kernel(board, cc=None) -> KernelLibrary:
     The disk cache is :func:`kernel_cache_dir` (checked as described there). A cached
     library is loaded only when it is a regular file of this user, not writable by group
     or others, and its SHA-256 equals the one written beside it (``.so.sha256``) when it
-    was built; otherwise it is rebuilt, with a warning."""
+    was built; otherwise it is rebuilt, with a warning.
+
+    ``profile=True``: the profiling build (``-DPDNN_PROFILE``; its own cache key), whose
+    stiff integrator counts and times its parts (:class:`KernelProfile`); it computes the
+    same doubles as the normal build, which it leaves unchanged (``profile.c`` beside this
+    module compiles a copy of ``stiff.c`` with timed wrappers of its parts)."""
+    if not isinstance(profile, bool):
+        raise ValueError(f"profile: must be True or False, got {profile!r}")
     net = board.structure()
     flags = _kernel_flags() + (f"-DPDNN_FIXED_K={net.k}",)  # a build per size: constant trip counts
+    if profile:
+        flags += (_PROFILE_FLAG,)
     with _LOCK:  # the sources do not change while the process runs: hash them once per flags
         key = _KEYS.get(flags)
         if key is not None and key in _LIBS:
             return _LIBS[key].sized(net.k, net.n)
     sources = {name: source(name) for name in _SOURCES}
     sources[HEADER_NAME] = constants_header()
+    if profile:
+        sources.update({name: source(name) for name in _PROFILE_SOURCES})
+        sources[PROFILE_HEADER_NAME] = profile_header()
+        sources["stiff_profiled.c"] = _profiled_stiff(sources["stiff.c"])
     digest = hashlib.sha256(" ".join(flags).encode())
     if _NATIVE_FLAGS[0] in flags:
         digest.update(_cpu_identity().encode())
@@ -192,14 +230,16 @@ def load_kernel(board, cc=None) -> KernelLibrary:
         _KEYS[flags] = key
         if key in _LIBS:
             return _LIBS[key].sized(net.k, net.n)
-        so = cached_build(KERNEL_CACHE, f"pdnn_kernel_{key}.so", lambda tmp: _build(sources, flags, tmp, cc), "kernel")
+        files = _PROFILE_C_FILES if profile else _C_FILES
+        so = cached_build(KERNEL_CACHE, f"pdnn_kernel_{key}.so", lambda tmp: _build(sources, flags, tmp, cc, files),
+                          "kernel")
         # the folder is private (checked by cached_build), so the checked file is the one dlopen maps
-        lib = KernelLibrary(so, net.k, net.n)
+        lib = KernelLibrary(so, net.k, net.n, profile=profile)
         _LIBS[key] = lib
         return lib.sized(net.k, net.n)
 
 
-def _build(sources: dict, flags: tuple, tmp: str, cc=None) -> str:
+def _build(sources: dict, flags: tuple, tmp: str, cc=None, files=_C_FILES) -> str:
     """Compile the kernel in the private folder ``tmp``; the library's path."""
     import shutil
     import subprocess
@@ -212,8 +252,7 @@ def _build(sources: dict, flags: tuple, tmp: str, cc=None) -> str:
         with open(os.path.join(tmp, name), "w") as fh:
             fh.write(text)
     out = os.path.join(tmp, "kernel.so")
-    cmd = [exe, *flags, "-I", tmp, "-o", out, os.path.join(tmp, "model.c"),
-           os.path.join(tmp, "stiff.c"), os.path.join(tmp, "kernel_api.c"), "-lm"]
+    cmd = [exe, *flags, "-I", tmp, "-o", out, *(os.path.join(tmp, f) for f in files), "-lm"]
     res = subprocess.run(cmd, capture_output=True, text=True)
     if res.returncode != 0 and _NATIVE_FLAGS[0] in flags:  # a compiler without -march=native
         cmd = [c for c in cmd if c not in _NATIVE_FLAGS]
@@ -256,6 +295,99 @@ class KernelOutputs:
     t: float
 
 
+@dataclass
+class KernelProfile:
+    """What the profiling build's stiff integrator did in the profiled calls of a
+    :class:`CircuitKernel` (``profile=True``; :meth:`CircuitKernel.profile`).
+
+    Attributes
+    ----------
+    k : int — neurons; n_states : int — states, the order of the LU
+    counts : dict — per counter of :data:`pdnn_circuit.native.constants.PROFILE_COUNTERS`:
+        ``stiff`` steps (attempts), full ``jacobian`` s, rank ``update`` s (``update_rank``: the
+        ranks they added), ``lu`` factorisations, stage ``solve`` s, ``rhs`` evaluations in
+        the stiff integrator (``rhs_jacobian``: those in Jacobians and updates)
+    cpu, wall : dict — the counters' thread CPU and monotonic seconds (inclusive: a
+        Jacobian's rhs evaluations count in ``jacobian`` and in ``rhs``; none for ``update_rank``)
+    calls : int — profiled kernel calls (:meth:`CircuitKernel.step`)
+    call_cpu, call_wall : float — their thread CPU and wall seconds, s (measured around the C call)
+    steps : int — ODE step attempts in them, explicit and stiff
+    """
+
+    k: int
+    n_states: int
+    counts: dict
+    cpu: dict
+    wall: dict
+    calls: int
+    call_cpu: float
+    call_wall: float
+    steps: int
+
+    @property
+    def explicit_steps(self) -> int:
+        """ODE step attempts of the explicit integrators (the profiled calls' steps not stiff)."""
+        return self.steps - self.counts["stiff"]
+
+    def seconds(self, clock: str = "cpu") -> dict:
+        """Exclusive seconds of the profiled calls by part: ``jacobian``, ``update`` (rhs
+        included), ``lu``, ``solve``, ``rhs`` (the evaluations outside Jacobians and updates:
+        stages, region checks), ``stiff_other`` (the rest of the stiff steps: stage sums,
+        error norm, regions) and ``outside`` (the calls' time outside the stiff integrator:
+        explicit steps, the quiescence test, programming). They add up to the calls' time
+        (or to the stiff integrator's, if longer by the clocks' granularity).
+
+        Parameters
+        ----------
+        clock : {"cpu", "wall"} — thread CPU time or monotonic time
+        """
+        if clock not in ("cpu", "wall"):
+            raise ValueError(f"clock: must be 'cpu' or 'wall', got {clock!r}")
+        t = self.cpu if clock == "cpu" else self.wall
+        call = self.call_cpu if clock == "cpu" else self.call_wall
+        out = {"jacobian": t["jacobian"], "update": t["update"], "lu": t["lu"], "solve": t["solve"],
+               "rhs": max(0.0, t["rhs"] - t["rhs_jacobian"])}
+        out["stiff_other"] = max(0.0, t["stiff"] - sum(out.values()))
+        out["outside"] = max(0.0, call - t["stiff"])
+        return out
+
+    def shares(self, clock: str = "cpu") -> dict:
+        """:meth:`seconds` as fractions of their sum (≤ 1 each, sum 1; NaN without time)."""
+        sec = self.seconds(clock)
+        tot = sum(sec.values())
+        return {name: (v / tot if tot > 0 else float("nan")) for name, v in sec.items()}
+
+    def text(self, clock: str = "cpu") -> str:
+        """One line: the parts' counts and shares of the profiled calls' time, e.g.
+        ``1 full Jacobian + 59 rank updates 31 %, 131 LUs (n = 361) 45 %, …``."""
+        sh, c = self.shares(clock), self.counts
+        if c["stiff"] == 0:
+            return f"the explicit integrators only ({self.explicit_steps} steps; no stiff step)"
+
+        def pct(*names):
+            return f"{100.0 * sum(sh[n] for n in names):.0f} %"
+
+        def many(v, word):
+            return f"{v} {word}" + ("" if v == 1 else "s")
+
+        parts = [f"{many(c['jacobian'], 'full Jacobian')} + {many(c['update'], 'rank update')} "
+                 f"{pct('jacobian', 'update')}",
+                 f"{many(c['lu'], 'LU')} (n = {self.n_states}) {pct('lu')}",
+                 f"{many(c['solve'], 'stage solve')} {pct('solve')}",
+                 f"{c['rhs'] - c['rhs_jacobian']} other rhs {pct('rhs')}",
+                 f"rest of {c['stiff']} stiff steps {pct('stiff_other')}"]
+        if self.explicit_steps or sh["outside"] >= 0.005:
+            parts.append(f"outside the stiff integrator ({self.explicit_steps} explicit steps) {pct('outside')}")
+        return ", ".join(parts)
+
+    def to_dict(self) -> dict:
+        """Plain numbers (JSON): counts, seconds by counter and by part, shares."""
+        return {"k": self.k, "n_states": self.n_states, "counts": dict(self.counts), "cpu_s": dict(self.cpu),
+                "wall_s": dict(self.wall), "calls": self.calls, "call_cpu_s": self.call_cpu,
+                "call_wall_s": self.call_wall, "steps": self.steps, "explicit_steps": self.explicit_steps,
+                "parts_cpu_s": self.seconds("cpu"), "shares_cpu": self.shares("cpu")}
+
+
 class CircuitKernel:
     """One board of a circuit in the compiled core, programmed and stepped like an FMU.
 
@@ -281,10 +413,13 @@ class CircuitKernel:
         stiffness bound holds explicit steps to stability
         (:data:`pdnn_circuit.core.ode.STIFF_AUTO_STIFFNESS`) and the board fits
         (:data:`pdnn_circuit.core.ode.STIFF_MAX_STATES` states, no per-product multiplier lags)
+    profile : bool — the profiling build of the core (its own compiled library, the same
+        results): :meth:`profile` then tells what the stiff integrator's parts cost in the
+        calls of :meth:`step` (:class:`KernelProfile`)
     """
 
     def __init__(self, qp_or_lvi, circuit="ideal", *, seed=0, tol=1e-6, kappa=None, sparse=False, lam=None,
-                 max_steps=1_000_000, board=0, programming="scaled", integrator="auto"):
+                 max_steps=1_000_000, board=0, programming="scaled", integrator="auto", profile=False):
         from pdnn_circuit.circuit.emulator import prepare
         from pdnn_circuit.circuit.realization import realize
 
@@ -296,7 +431,10 @@ class CircuitKernel:
         self.net, self.spec, self.lowered = net, lowered.spec, lowered
         self.kappa = float(lowered.kappa if kappa is None else kappa)
         self.tol = lowered.quiescence_tol(float(tol))
-        self._lib = load_kernel(lowered)
+        if not isinstance(profile, bool):
+            raise ValueError(f"profile: must be True or False, got {profile!r}")
+        self._lib = load_kernel(lowered, profile=profile)
+        self._prof = None
         L = self._lib.lib
         self._h = self._lib.new(lowered)
         self._msg = ctypes.create_string_buffer(512)
@@ -311,6 +449,8 @@ class CircuitKernel:
         self._out = np.empty(len(KERNEL_OUTPUTS))
         self._in = np.empty(k * k + 3 * k)
         self.t = 0.0
+        if profile:
+            self.reset_profile()
         self.program(net.lvi)
 
     @property
@@ -342,8 +482,65 @@ class CircuitKernel:
 
     def step(self, h: float) -> None:
         """Advance ``h`` seconds of circuit time (stops integrating once quiescent)."""
-        self._call(self._lib.lib.pdnn_k_step, float(h))
+        if self._prof is None:
+            self._call(self._lib.lib.pdnn_k_step, float(h))
+        else:
+            self._profiled_step(float(h))
         self.t += h
+
+    def _steps(self) -> int:
+        self._lib.lib.pdnn_k_outputs(self._h, _ptr(self._d), _ptr(self._out))
+        return int(self._out[KERNEL_OUTPUTS.index("steps")])
+
+    def _profiled_step(self, h: float) -> None:
+        L, p = self._lib.lib, self._prof
+        steps0 = self._steps()
+        L.pdnn_profile_reset()  # the counters are the thread's: read them in this thread, around this call
+        c0, w0 = time.thread_time(), time.perf_counter()
+        try:
+            self._call(L.pdnn_k_step, h)
+        finally:
+            c1, w1 = time.thread_time(), time.perf_counter()
+            buf = np.zeros(len(PROFILE_COUNTERS) * len(PROFILE_FIELDS))
+            if L.pdnn_profile_read(_ptr(buf), buf.size) != buf.size:
+                raise RuntimeError("pdnn_profile_read: the library's counters are not pdnn_profile.h's")
+            p["counters"] += buf.reshape(len(PROFILE_COUNTERS), len(PROFILE_FIELDS))
+            p["calls"] += 1
+            p["call_cpu"] += c1 - c0
+            p["call_wall"] += w1 - w0
+            p["steps"] += self._steps() - steps0
+
+    def reset_profile(self) -> None:
+        """Start :meth:`profile`'s sums afresh (a profiling kernel, ``profile=True``)."""
+        self._require_profile()
+        self._prof = {"counters": np.zeros((len(PROFILE_COUNTERS), len(PROFILE_FIELDS))), "calls": 0,
+                      "call_cpu": 0.0, "call_wall": 0.0, "steps": 0}
+
+    def _require_profile(self):
+        if not self._lib.profile:
+            raise RuntimeError("profile: this kernel is the normal build, which has no profiling counters; "
+                               "create it with CircuitKernel(..., profile=True)")
+
+    def profile(self) -> KernelProfile:
+        """What the stiff integrator's parts did and cost in the calls of :meth:`step` since
+        the kernel was made or :meth:`reset_profile` (a profiling kernel, ``profile=True``).
+
+        Raises
+        ------
+        RuntimeError — the kernel is the normal build (``profile=False``)
+        """
+        self._require_profile()
+        p = self._prof
+        ctr = p["counters"]
+        names = [n for n, _ in PROFILE_COUNTERS]
+        fc, fu, fw = (PROFILE_FIELDS.index(f) for f in ("count", "cpu", "wall"))
+        st = np.empty(len(KERNEL_STATE_OUTPUTS))
+        self._lib.lib.pdnn_k_state(self._h, None, _ptr(st))
+        return KernelProfile(k=self.k, n_states=int(st[KERNEL_STATE_OUTPUTS.index("n_states")]),
+                             counts={n: int(round(ctr[i, fc])) for i, n in enumerate(names)},
+                             cpu={n: float(ctr[i, fu]) for i, n in enumerate(names)},
+                             wall={n: float(ctr[i, fw]) for i, n in enumerate(names)}, calls=p["calls"],
+                             call_cpu=p["call_cpu"], call_wall=p["call_wall"], steps=p["steps"])
 
     def outputs(self) -> KernelOutputs:
         self._lib.lib.pdnn_k_outputs(self._h, _ptr(self._d), _ptr(self._out))
