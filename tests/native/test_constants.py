@@ -29,7 +29,8 @@ from pdnn_circuit.native.constants import (FMI_VARIABLES, HEADER_NAME, KERNEL_OU
 C_SOURCES = (("pdnn_circuit.native", "model.c"), ("pdnn_circuit.native", "model.h"),
              ("pdnn_circuit.native", "stiff.c"), ("pdnn_circuit.native", "stiff.h"),
              ("pdnn_circuit.native", "kernel_api.c"), ("pdnn_circuit.native", "board.c"),
-             ("pdnn_circuit.native", "board.h"), ("pdnn_circuit.export.fmu", "fmi2.c"),
+             ("pdnn_circuit.native", "board.h"), ("pdnn_circuit.native", "profile.c"),
+             ("pdnn_circuit.native", "profile.h"), ("pdnn_circuit.export.fmu", "fmi2.c"),
              ("pdnn_circuit.export.fmu", "fmi3.c"))
 """The hand-written C sources of the core and its FMI layers."""
 
@@ -49,7 +50,9 @@ C_ONLY = {
     160: "model.c: buffer for a message about a state's input",
     128: "fmi2.c: buffer for the instance name",
     512: "fmi2.c, fmi3.c: MSG_LEN, buffer for a log message",
-    1e-9: "model.c pdnn_check_step: relative tolerance of the FMI communication point",
+    1e-9: "model.c pdnn_check_step: relative tolerance of the FMI communication point; "
+          "profile.c: seconds per nanosecond",
+    199309: "profile.c: _POSIX_C_SOURCE 199309L, the POSIX revision with clock_gettime",
     1e-300: "model.c pdnn_check_step: absolute floor of that tolerance",
     37.5: "model.c add_knee: |z| beyond which softplus(z) rounds to z or exp(z) (argued there)",
     746.0: "model.c add_knee: exp(z) underflows to 0 below -746",
