@@ -188,10 +188,10 @@ def fmu_runner(qp, circuit, tmp, tol=1e-6):
     return inst, run, export_s
 
 
-def kernel_runner(qp, circuit, tol=1e-6, cold=False, max_steps=1_000_000):
+def kernel_runner(qp, circuit, tol=1e-6, cold=False, max_steps=1_000_000, profile=False):
     """The ctypes kernel of ``qp``'s structure: ``(kernel, run, build_s)`` where ``run(q)``
     programs q, advances 0.1 s and returns ``(u, settled)``; ``build_s`` is the build's wall
-    time, s."""
+    time, s. ``profile``: the profiling build (``kernel.profile()`` after a run)."""
     from pdnn_circuit.loop.backends.base import closed_loop_kappa
     from pdnn_circuit.native.kernel import CircuitKernel
     from pdnn_circuit.circuit.spec import get_spec
@@ -203,7 +203,7 @@ def kernel_runner(qp, circuit, tol=1e-6, cold=False, max_steps=1_000_000):
 
     t0 = time.perf_counter()
     kappa = closed_loop_kappa(spec, equilibrate(qp.to_lvi(), spec.mul_range).lvi)  # of the programmed LVI
-    ker = CircuitKernel(qp, spec, seed=0, tol=tol, kappa=kappa, max_steps=max_steps)
+    ker = CircuitKernel(qp, spec, seed=0, tol=tol, kappa=kappa, max_steps=max_steps, profile=profile)
     build_s = time.perf_counter() - t0
 
     def run(q):
@@ -243,6 +243,7 @@ class BenchResult:
     machine: dict = field(default_factory=dict)
     sections: tuple = SECTIONS
     bounds: dict = field(default_factory=dict)  # target name → what bounds it (a measured profile)
+    profiles: dict = field(default_factory=dict)  # k → the compiled path's C profile (KernelProfile.to_dict)
 
     def value(self, key):
         sec, _, name = key.partition(".")
@@ -282,7 +283,8 @@ class BenchResult:
                 for fam, d in self.scaling.items()}
         return jsonable({"quick": self.quick, "sections": list(self.sections), "machine": self.machine,
                           "paper": self.paper, "scaling": scal, "loop": self.loop, "mc": self.mc,
-                          "targets": self.targets, "notes": self.notes})
+                          "targets": self.targets, "notes": self.notes,
+                          "profiles": {str(k): v for k, v in self.profiles.items()}})
 
     def table(self) -> str:
         def f(v, unit="ms"):
@@ -366,6 +368,50 @@ class BenchResult:
 
         atomic_savefig(fig, path, dpi=110)  # a complete PNG or none
         plt.close(fig)
+
+
+PROFILE_MIN_K = 90
+"""The scaling section profiles the compiled path in C (:func:`kernel_profile`) at the sizes
+from this k on (in a quick run: its largest size only): below, the parts cost microseconds
+and the profile's clock readings would be a visible part of them."""
+
+
+def kernel_profile(qp, circuit="ideal", tol=1e-6, max_steps=20_000):
+    """One cold solve of ``qp`` (as :func:`kernel_runner` ``cold=True``) on the profiling
+    build of the kernel: its :class:`~pdnn_circuit.native.kernel.KernelProfile` (a gcc run
+    per size the first time, cached)."""
+    ker, run, _ = kernel_runner(qp, circuit, tol=tol, cold=True, max_steps=max_steps, profile=True)
+    try:
+        run(qp)
+        return ker.profile()
+    finally:
+        ker.close()
+
+
+_PROFILE_GROUPS = (("Jacobians", ("jacobian", "update")), ("LUs", ("lu",)), ("stage solves", ("solve",)),
+                   ("rhs", ("rhs",)), ("rest", ("stiff_other", "outside")))
+
+
+def profile_growth_text(profiles: dict) -> str:
+    """How the parts of the compiled path grow with k: the exponents of least-squares fits of
+    log CPU time on log k of each part (:data:`_PROFILE_GROUPS`) and of the whole, and the
+    counts at the smallest and largest k (``profiles``: k → KernelProfile)."""
+    ks = sorted(profiles)
+    if len(ks) < 2:
+        return ""
+    secs = {k: profiles[k].seconds("cpu") for k in ks}
+    fits = []
+    for label, names in _PROFILE_GROUPS + (("whole", None),):
+        d = {k: (sum(secs[k].values()) if names is None else sum(secs[k][n] for n in names)) for k in ks}
+        e = _fit_exponent(d)
+        if math.isfinite(e):
+            fits.append(f"{label} {e:.2f}")
+    lo, hi = profiles[ks[0]].counts, profiles[ks[-1]].counts
+    counts = ", ".join(f"{label} {lo[n]} → {hi[n]}" for label, n in
+                       (("LUs", "lu"), ("stage solves", "solve"), ("rank updates", "update"),
+                        ("full Jacobians", "jacobian")))
+    return (f"profile (C) over k = {', '.join(map(str, ks))}: CPU time ∝ k^e with e = " + ", ".join(fits)
+            + f"; counts k = {ks[0]} → {ks[-1]}: {counts}")
 
 
 def _fmt_s(v):
@@ -561,6 +607,7 @@ def _scaling_section(res, say, quick, repeat, fmu, tmp):
 
     sizes = [(3, 2), (5, 3)] if quick else [(3, 2), (5, 3), (8, 4), (10, 5), (15, 8), (20, 10), (30, 30)]
     fmu_k_max = 48 if quick else 72  # beyond, kernel_ideal times the same C core (the FMU adds fmpy's calls)
+    profiled = {}  # k → KernelProfile of the compiled path
     for fam in ("osqp_cold", "daqp", "slsqp", "emulator_ideal") + (("fmu_ideal", "kernel_ideal") if fmu else ()):
         res.scaling[fam] = {}
     why = {}
@@ -587,6 +634,13 @@ def _scaling_section(res, say, quick, repeat, fmu, tmp):
                     why[k] = "not settled within 0.1 s of circuit time"
             finally:
                 ker.close()
+            if settled and (k >= PROFILE_MIN_K if not quick else (N, Nu) == sizes[-1]):
+                say(f"scaling: profiling the compiled path at k = {k}")
+                try:
+                    profiled[k] = kernel_profile(q, "ideal")
+                    res.profiles[k] = profiled[k].to_dict()
+                except RuntimeError as exc:  # a failing profile is a note, not a lost benchmark
+                    res.notes.append(f"kernel profile at k = {k}: {' '.join(str(exc).split())[:160]}")
         except RuntimeError as exc:
             res.scaling["kernel_ideal"][k] = float("nan")
             why[k] = " ".join(str(exc).split())[:200]
@@ -628,12 +682,19 @@ def _scaling_section(res, say, quick, repeat, fmu, tmp):
     elif math.isfinite(kd.get(kmax, float("nan"))):
         res.bounds["k360_compiled"] = (f"kernel {kd[kmax] * 1e3:.3g} ms vs OSQP cold "
                                        f"{res.scaling['osqp_cold'][kmax] * 1e3:.3g} ms at k = {kmax}")
+        if kmax in profiled:
+            res.bounds["k360_compiled"] += f"; profile (C, k = {kmax}, CPU): {profiled[kmax].text()}"
     if failed:
         ex = res.scaling["exponents"].get("kernel_ideal", float("nan"))
         res.bounds["k_exponent"] = (f"does not settle at k = {', '.join(map(str, failed))}; over the settled "
                                     f"k = {', '.join(map(str, settled))} the exponent is {ex:.3g}")
     else:
         res.bounds["k_exponent"] = "fitted over k = " + ", ".join(map(str, ks))
+    growth = profile_growth_text(profiled)
+    if growth:
+        res.bounds["k_exponent"] += "; " + growth
+    elif quick:
+        res.bounds["k_exponent"] += "; the parts' growth is profiled in a full run only (a profiling build per size)"
 
 
 def _loop_section(res, say, quick):
