@@ -42,6 +42,7 @@ UNIT_TESTS = {
     "core/test_ark.py": ("pdnn_circuit.core.ode",),
     "circuit/test_circuit.py": ("pdnn_circuit.circuit.emulator", "pdnn_circuit.circuit.effective"),
     "native/test_kernel_cache.py": ("pdnn_circuit.native.kernel", "pdnn_circuit.native.cache"),
+    "native/test_profile.py": ("pdnn_circuit.native.kernel", "pdnn_circuit.native.constants"),
     "export/test_fmu3.py": ("pdnn_circuit.export.fmu",),
     "export/test_fmu_hardening.py": ("pdnn_circuit.export.fmu",),
 }

@@ -49,6 +49,32 @@ def test_profile_argument_is_checked():
         kernel.CircuitKernel(example_problem("paper-circle"), "ideal", profile="yes")
 
 
+def _synthetic(k=100, **over):
+    names = [n for n, _ in PROFILE_COUNTERS]
+    counts = dict(zip(names, (200, 1, 50, 80, 120, 1200, 1600, 150)))
+    cpu = dict(zip(names, (0.9, 0.05, 0.05, 0.0, 0.4, 0.2, 0.15, 0.06)))
+    kw = dict(k=k, n_states=k, counts=counts, cpu=cpu, wall={n: 2 * v for n, v in cpu.items()}, calls=1,
+              call_cpu=1.0, call_wall=2.0, steps=230)
+    kw.update(over)
+    return kernel.KernelProfile(**kw)
+
+
+def test_profile_parts_are_exclusive_and_add_up():
+    p = _synthetic()
+    sec = p.seconds("cpu")
+    assert sec["rhs"] == pytest.approx(0.15 - 0.06)  # outside the Jacobians and updates
+    assert sec["stiff_other"] == pytest.approx(0.9 - 0.05 - 0.05 - 0.4 - 0.2 - 0.09)
+    assert sec["outside"] == pytest.approx(0.1)
+    assert sum(sec.values()) == pytest.approx(p.call_cpu)
+    assert p.shares("wall") == pytest.approx(p.shares("cpu"))
+    assert p.explicit_steps == 30
+    assert p.text() == ("1 full Jacobian + 50 rank updates 10 %, 120 LUs (n = 100) 40 %, 1200 stage solves 20 %, "
+                        "1450 other rhs 9 %, rest of 200 stiff steps 11 %, outside the stiff integrator "
+                        "(30 explicit steps) 10 %")
+    none = _synthetic(counts=dict(p.counts, stiff=0), steps=40)
+    assert none.text() == "the explicit integrators only (40 steps; no stiff step)"
+
+
 def _stiff_qp():
     from dataclasses import replace
 
