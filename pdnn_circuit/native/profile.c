@@ -7,8 +7,8 @@
  * ctypes call runs in its caller's thread), summed since the thread's last
  * pdnn_profile_reset.  Times are inclusive: a Jacobian's or a rank update's rhs evaluations
  * count in it and in rhs (rhs_jacobian: those of them).  Each timed event costs four clock
- * readings (tens to hundreds of ns), which inflates the cheap parts' times at small k;
- * the counts are exact. */
+ * readings (six for an rhs in a Jacobian; tens to hundreds of ns each), which inflates the
+ * cheap parts' times at small k; the counts are exact. */
 #ifndef PDNN_PROFILE
 #error "profile.c is the profiling build's (-DPDNN_PROFILE)"
 #endif
