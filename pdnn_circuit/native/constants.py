@@ -29,6 +29,9 @@ same operations in the same order as the Python expressions, so the C core compu
 same doubles. The FMU writer and the ctypes kernel (:func:`pdnn_circuit.native.kernel.load_kernel`)
 ship this header with the sources (it is part of the FMU's GUID and of the kernel's cache
 key); the hand-written C sources carry no copy of any of these numbers (checked by the tests).
+The profiling build of the kernel has a second generated header, ``pdnn_profile.h``
+(:func:`profile_header`, the counters :data:`PROFILE_COUNTERS`), which no other build
+ships, so that ``pdnn_constants.h`` is the same with or without it.
 """
 
 from __future__ import annotations

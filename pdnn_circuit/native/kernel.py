@@ -18,6 +18,9 @@ Set ``PDNN_KERNEL_PORTABLE=1`` for the FMUs' flags alone.
 * :func:`run_boards` — ``B`` boards (e.g. a Monte Carlo batch from
   :func:`~pdnn_circuit.circuit.realization.realize`) with one problem, in one C call per thread.
   Each board is integrated on its own (its own step sizes), from ``d = 0``, until quiescent.
+* ``CircuitKernel(..., profile=True)`` — the profiling build (``-DPDNN_PROFILE``, cached
+  apart, the same results): :meth:`CircuitKernel.profile` gives a :class:`KernelProfile`,
+  the counts and times of the stiff integrator's parts measured in C (docs/kernel.md).
 
 Example
 -------
@@ -45,8 +48,8 @@ from pdnn_circuit.native.constants import (HEADER_NAME, KERNEL_OUTPUTS, KERNEL_S
                                            PROFILE_FIELDS, PROFILE_HEADER_NAME, constants_header, profile_header)
 from pdnn_circuit.native.header import CFLAGS, pack_inputs, parameter_values, source, structure_arrays
 
-__all__ = ["CircuitKernel", "KernelOutputs", "KernelProfile", "KernelLibrary", "load_kernel", "board_draws", "run_boards",
-           "kernel_cache_dir", "user_cache_dir", "UnsafeCache", "CACHE_ENV"]
+__all__ = ["CircuitKernel", "KernelOutputs", "KernelProfile", "KernelLibrary", "load_kernel", "board_draws",
+           "run_boards", "kernel_cache_dir", "user_cache_dir", "UnsafeCache", "CACHE_ENV"]
 
 _SOURCES = ("model.h", "stiff.h", "model.c", "stiff.c", "kernel_api.c")
 _C_FILES = ("model.c", "stiff.c", "kernel_api.c")
