@@ -18,7 +18,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 __all__ = ["Crosscheck", "tube_violations", "require_tool", "ToolMissing", "Unfinished", "check_finished",
-           "DEFAULT_MAX_WALL", "Oscillation", "oscillation"]
+           "EmulatorTransient", "DEFAULT_MAX_WALL", "Oscillation", "oscillation"]
 
 DEFAULT_MAX_WALL = 600.0
 """Default wall-time budget, s, of each of a cross-check's two simulations (the tool's and the emulator's)."""
@@ -136,6 +136,37 @@ def oscillation(t, y, ref: float, *, t_from: float = 0.0) -> Oscillation:
     rate = float(np.polyfit(np.asarray(tp), np.log(np.asarray(peaks)), 1)[0])
     freq = float((tc.size - 1) / (2.0 * (tc[-1] - tc[0])))
     return Oscillation(rate=rate, freq=freq, half_periods=int(tc.size - 1))
+
+
+@dataclass(frozen=True)
+class EmulatorTransient:
+    """The emulator's half of a cross-check, run alone (no tool): what it simulated and its
+    wall time (``crosscheck.ngspice.emulator_transient``, ``crosscheck.rumoca.emulator_transient``).
+
+    Attributes
+    ----------
+    tool : str — the cross-check it stands for (``ngspice`` or ``rumoca``)
+    k : int — neurons
+    t_end : float — circuit seconds simulated
+    points : int — recorded times (the start included)
+    steps : int — the emulator's ODE steps
+    wall_time_s : float — wall time of the recorded run, s
+    status : str — the run's status (``t_end`` or ``settled``)
+    engine : str — the engine that ran it (``compiled`` or ``numpy``)
+    """
+
+    tool: str
+    k: int
+    t_end: float
+    points: int
+    steps: int
+    wall_time_s: float
+    status: str
+    engine: str
+
+    def to_dict(self) -> dict:
+        return {"tool": self.tool, "k": self.k, "t_end_s": self.t_end, "points": self.points,
+                "steps": self.steps, "wall_time_s": self.wall_time_s, "status": self.status, "engine": self.engine}
 
 
 @dataclass

@@ -21,7 +21,14 @@ from pdnn_circuit.core.qp import QP
 from pdnn_circuit.crosscheck import common as _cc
 from pdnn_circuit.export.spice import OUTPUT_FILE, SpiceDeck, board_model, build_deck, stop_time
 
-__all__ = ["run_ngspice", "crosscheck_ngspice"]
+__all__ = ["run_ngspice", "crosscheck_ngspice", "emulator_transient", "BOUND_POINTS_PER_MAX_STEP"]
+
+BOUND_POINTS_PER_MAX_STEP = 4
+"""Recorded points per ``.tran`` maximum step of :func:`emulator_transient`'s uniform grid.
+ngspice writes one point per accepted step and its steps are at most ``max_step`` long,
+so it writes at least ``t_end / max_step`` points; where it shortens its steps (limiter
+corners, the first λ), more. The emulator's cost grows with the points it is asked to
+record, so the grid is chosen denser than ngspice's usual output."""
 
 # ------------------------------------------------------------------------ running
 def _read_wrdata(path, k):
@@ -108,6 +115,93 @@ def _start(text: str, k: int) -> np.ndarray:
 
 
 # --------------------------------------------------------------------- crosscheck
+def _setup(qp, circuit, seed, sparse, programming, d0, engine):
+    """The engine, the programmed board both simulators run, its model, and the start in
+    the programmed board's units."""
+    from pdnn_circuit.native.engine import resolve_engine
+
+    eng = resolve_engine(engine)
+    board = board_model(qp, circuit, seed, sparse, programming)
+    model = emulator.program(board)
+    return eng, board, model, (None if d0 is None else board.scale(d0))
+
+
+def _probe_stop_time(eng, model, lam, tol, max_wall, d0, record=False):
+    """The default stop time (:func:`~pdnn_circuit.export.spice.stop_time` of the
+    emulator's settling time to ``tol``; λ in s) and the probe run that found it."""
+    from pdnn_circuit.core.ideal import DEFAULT_T_MAX_LAMBDA
+
+    probe = eng.run(model, tol=tol, t_max=DEFAULT_T_MAX_LAMBDA * lam, record=record, max_wall=max_wall, d0=d0)
+    if probe.status != "settled":
+        raise _cc.Unfinished(f"t_end: the emulator did not settle to tol = {tol:g} ({probe.message}); "
+                             "give t_end (--t-end) explicitly")
+    return stop_time(float(probe.settle_time[0]), lam), probe
+
+
+_EMULATOR_MAX_STEPS = 200_000
+"""Step budget of a cross-check's recorded emulator run, plus two per requested time (each
+requested time ends a step of the compiled core)."""
+
+
+def _emulate(eng, model, tol, t_end, stop_on_settle, max_wall, d0, t_record):
+    """The emulator's recorded run of a cross-check and its wall time, s."""
+    t0 = time.perf_counter()
+    steps = _EMULATOR_MAX_STEPS + (0 if t_record is None else 2 * len(t_record))
+    run = eng.run(model, tol=tol, t_max=t_end, record=True, stop_on_settle=stop_on_settle, max_steps=steps,
+                  max_wall=max_wall, d0=d0, watch="report", t_record=t_record)
+    wall = time.perf_counter() - t0
+    _cc.check_finished(run, t_end)
+    return run, wall
+
+
+def emulator_transient(qp, *, circuit="ideal", seed=0, sparse=False, tol=1e-9, t_end=None, max_step=None,
+                       points=None, max_wall: float = _cc.DEFAULT_MAX_WALL, programming="scaled", d0=None,
+                       engine="auto") -> "_cc.EmulatorTransient":
+    """The emulator's half of :func:`crosscheck_ngspice` alone, without ngspice.
+
+    The same programmed board, start and stop time (default: 2 × the emulator's settling
+    time to ``tol``) as the cross-check; where the cross-check records at the times
+    ngspice wrote, this run records at ``points`` uniform times. It times the emulator's
+    side of a transient that ngspice did not finish, so that a benchmark can still bound
+    the ratio of the two (ngspice took longer than its budget).
+
+    Parameters
+    ----------
+    qp, circuit, seed, sparse, tol, t_end, max_step, max_wall, programming, d0, engine :
+        as for :func:`crosscheck_ngspice`
+    points : int, optional — recorded times (default ``BOUND_POINTS_PER_MAX_STEP ×
+        ⌈t_end / max_step⌉``, max_step the deck's, λ/10 by default); at most 10⁷
+
+    Returns
+    -------
+    EmulatorTransient — ``wall_time_s`` of the recorded run (the probe that sets the stop
+    time is not counted, as in the cross-check)
+
+    Raises
+    ------
+    crosscheck.Unfinished — the emulator did not settle (stop time) or finish
+    """
+    from pdnn_circuit.export.spice import MAX_STEP_LAMBDA
+
+    eng, board, model, d0 = _setup(qp, circuit, seed, sparse, programming, d0, engine)
+    if t_end is None:
+        t_end, _ = _probe_stop_time(eng, model, board.lam, tol, max_wall, d0)
+    t_end = float(t_end)
+    if not (t_end > 0 and np.isfinite(t_end)):
+        raise ValueError(f"t_end: must be a finite time > 0 s, got {t_end!r}")
+    step = MAX_STEP_LAMBDA * board.lam if max_step is None else float(max_step)
+    if not (step > 0 and np.isfinite(step)):
+        raise ValueError(f"max_step: must be a finite time > 0 s, got {max_step!r}")
+    if points is None:
+        points = BOUND_POINTS_PER_MAX_STEP * int(np.ceil(t_end / step))
+    if isinstance(points, bool) or not isinstance(points, (int, np.integer)) or not 1 <= points <= 10**7:
+        raise ValueError(f"points: must be an integer in [1, 1e7], got {points!r}")
+    grid = np.arange(1, int(points) + 1) * (t_end / int(points))
+    run, wall = _emulate(eng, model, tol, t_end, False, max_wall, d0, grid if eng.name == "compiled" else None)
+    return _cc.EmulatorTransient(tool="ngspice", k=model.k, t_end=t_end, points=int(np.asarray(run.t).size),
+                                 steps=int(run.steps), wall_time_s=wall, status=run.status, engine=eng.name)
+
+
 def crosscheck_ngspice(qp, *, circuit="ideal", seed=0, sparse=False, tol=1e-9, value_tol=None,
                        time_tol=None, final_tol=1e-6, t_end=None, max_step=None, workdir=None,
                        keep_deck=None, stop_on_settle=False,
@@ -167,27 +261,16 @@ def crosscheck_ngspice(qp, *, circuit="ideal", seed=0, sparse=False, tol=1e-9, v
     relative), offset (≥ 1e-4 V) or leak of the typical preset moves the equilibrium by
     far more than 1e-6.
     """
-    from pdnn_circuit.native.engine import resolve_engine
-
     tw0 = time.perf_counter()
-    eng = resolve_engine(engine)
+    eng, board, model, d0 = _setup(qp, circuit, seed, sparse, programming, d0, engine)
+    net = board.netlist
     dense = eng.name == "compiled"  # records where it is asked to: after ngspice, at its points
-    board = board_model(qp, circuit, seed, sparse, programming)  # both tools run the programmed board
-    net, model = board.netlist, emulator.program(board)
-    if d0 is not None:  # the start in the programmed board's units
-        d0 = board.scale(d0)
     lam = board.lam
     run = emu_wall = None
     if t_end is None:  # the emulator's settling time sets the stop time (and, with stop_on_settle, is the reference)
-        from pdnn_circuit.core.ideal import DEFAULT_T_MAX_LAMBDA
-
         t0 = time.perf_counter()
-        probe = eng.run(model, tol=tol, t_max=DEFAULT_T_MAX_LAMBDA * lam, record=stop_on_settle and not dense,
-                        max_wall=max_wall, d0=d0)
-        if probe.status != "settled":
-            raise _cc.Unfinished(f"t_end: the emulator did not settle to tol = {tol:g} ({probe.message}); "
-                                 "give t_end (--t-end) explicitly")
-        t_end = stop_time(float(probe.settle_time[0]), lam)
+        t_end, probe = _probe_stop_time(eng, model, lam, tol, max_wall, d0,
+                                         record=stop_on_settle and not dense)
         if stop_on_settle and not dense:
             run, emu_wall = probe, time.perf_counter() - t0
     deck = build_deck(board, t_end=float(t_end), max_step=max_step, d0=d0)
@@ -200,12 +283,8 @@ def crosscheck_ngspice(qp, *, circuit="ideal", seed=0, sparse=False, tol=1e-9, v
     t_sp, V_sp = run_ngspice(deck, workdir, timeout=max_wall)
     tool_wall = time.perf_counter() - t0
     if run is None:
-        t0 = time.perf_counter()
-        run = eng.run(model, tol=tol, t_max=deck.t_end, record=True, stop_on_settle=stop_on_settle,
-                      max_wall=max_wall, d0=d0, watch="report",
-                      t_record=t_sp[t_sp > 0] if dense else None)
-        emu_wall = time.perf_counter() - t0
-        _cc.check_finished(run, deck.t_end)
+        run, emu_wall = _emulate(eng, model, tol, deck.t_end, stop_on_settle, max_wall, d0,
+                                 t_sp[t_sp > 0] if dense else None)
     kap = model.kappa
     k = model.k
     d_sp = V_sp / kap

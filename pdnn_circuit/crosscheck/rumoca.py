@@ -18,11 +18,11 @@ import numpy as np
 
 from pdnn_circuit.core.atomic import atomic_write
 from pdnn_circuit.core.qp import QP
-from pdnn_circuit.crosscheck.common import (DEFAULT_MAX_WALL, Crosscheck, ToolMissing, Unfinished, check_finished,
-                                           tube_violations)
+from pdnn_circuit.crosscheck.common import (DEFAULT_MAX_WALL, Crosscheck, EmulatorTransient, ToolMissing, Unfinished,
+                                           check_finished, tube_violations)
 from pdnn_circuit.export.modelica import board_model, copy_package, default_name, default_t_end, export_modelica, render_model
 
-__all__ = ["run_rumoca", "crosscheck_rumoca"]
+__all__ = ["run_rumoca", "crosscheck_rumoca", "emulator_transient"]
 
 _INSTALL_HINT = "pip install rumoca"
 
@@ -138,6 +138,61 @@ def run_rumoca(model_text_or_dir, t_end: float, *, n_out: int = 1000, rtol: floa
             shutil.rmtree(tmp, ignore_errors=True)
 
 
+def _setup(qp, circuit, seed, sparse, programming, d0, engine, t_end, out_step, max_points):
+    """The engine, the programmed board both simulators run, its model, the start in the
+    programmed board's units, the stop time (s) and rumoca's output intervals."""
+    from pdnn_circuit.circuit.emulator import program
+    from pdnn_circuit.native.engine import resolve_engine
+
+    board = board_model(qp, circuit, seed, sparse, programming)
+    model = program(board)
+    if d0 is not None:
+        d0 = board.scale(d0)
+    lam = board.spec.lam
+    t_end = float(default_t_end(board.lvi, lam) if t_end is None else t_end)
+    n_out = min(max(100, int(math.ceil(t_end / (out_step * lam)))), max_points)
+    return resolve_engine(engine), board, model, d0, t_end, n_out
+
+
+def _emulate(eng, model, tol, t_end, n_out, max_wall, d0):
+    """The emulator's recorded run of a cross-check (at rumoca's output grid) and its wall time, s."""
+    w0 = time.perf_counter()
+    run = eng.run(model, tol=tol, t_max=t_end, record=True, stop_on_settle=False, max_steps=1_000_000,
+                  max_wall=max_wall, d0=d0, t_record=np.arange(1, n_out) * (t_end / n_out))
+    wall = time.perf_counter() - w0
+    check_finished(run, t_end)
+    return run, wall
+
+
+def emulator_transient(qp, *, circuit="ideal", seed=0, sparse=False, tol=1e-9, t_end=None, out_step=0.02,
+                       max_points=20_000, max_wall: float = DEFAULT_MAX_WALL, programming="scaled", d0=None,
+                       engine="auto") -> EmulatorTransient:
+    """The emulator's half of :func:`crosscheck_rumoca` alone, without rumoca: the same
+    board, start, stop time and output grid, the same recorded run (its wall time is the
+    cross-check's ``emulator_wall_time_s``). It times the emulator's side of a transient
+    that rumoca did not finish, so that a benchmark can still bound the ratio of the two.
+
+    Parameters
+    ----------
+    as for :func:`crosscheck_rumoca`
+
+    Returns
+    -------
+    EmulatorTransient
+
+    Raises
+    ------
+    crosscheck.Unfinished — the emulator did not finish within ``max_wall``
+    """
+    if not isinstance(qp, QP):
+        raise TypeError(f"qp: expected a QP, got {type(qp).__name__}")
+    eng, board, model, d0, t_end, n_out = _setup(qp, circuit, seed, sparse, programming, d0, engine, t_end,
+                                                 out_step, max_points)
+    run, wall = _emulate(eng, model, tol, t_end, n_out, max_wall, d0)
+    return EmulatorTransient(tool="rumoca", k=model.k, t_end=t_end, points=int(np.asarray(run.t).size),
+                                 steps=int(run.steps), wall_time_s=wall, status=run.status, engine=eng.name)
+
+
 def crosscheck_rumoca(qp, *, circuit="ideal", seed=0, sparse=False, tol=1e-9, value_tol=None, time_tol=None,
                       final_tol=1e-6, t_end=None, rtol=1e-10, solver="rk-like", out_step=0.02,
                       max_points=20_000, keep_dir=None, max_wall: float = DEFAULT_MAX_WALL,
@@ -183,22 +238,15 @@ def crosscheck_rumoca(qp, *, circuit="ideal", seed=0, sparse=False, tol=1e-9, va
     ``max_abs_diff_at_emulator_steps``, and the optimum errors
     ``‖d(t_end) − d*‖∞`` of both against the ideal optimum (``solve(qp, tol=1e-11)``).
     """
-    from pdnn_circuit.circuit.emulator import program
     from pdnn_circuit.circuit.solve import solve
-    from pdnn_circuit.native.engine import resolve_engine
 
     if not isinstance(qp, QP):
         raise TypeError(f"qp: expected a QP, got {type(qp).__name__}")
     _rumoca()  # fail early (ToolMissing) before any work
-    board = board_model(qp, circuit, seed, sparse, programming)  # both tools run the programmed board
-    model = program(board)
-    if d0 is not None:  # the start in the programmed board's units
-        d0 = board.scale(d0)
+    eng, board, model, d0, t_end, n_out = _setup(qp, circuit, seed, sparse, programming, d0, engine, t_end,
+                                                 out_step, max_points)
     spec = board.spec
     lam = spec.lam
-    if t_end is None:
-        t_end = default_t_end(board.lvi, lam)
-    t_end = float(t_end)
     value_tol = 1e-7 if value_tol is None else float(value_tol)
     name = default_name(spec.name, model.k, seed, sparse)
     text = render_model(board, name, t_end, d0=d0)
@@ -207,13 +255,7 @@ def crosscheck_rumoca(qp, *, circuit="ideal", seed=0, sparse=False, tol=1e-9, va
         if d0 is not None:  # the model that ran: it starts at d0
             with atomic_write(res.model_path) as fh:
                 fh.write(text)
-    eng = resolve_engine(engine)
-    n_out = min(max(100, int(math.ceil(t_end / (out_step * lam)))), max_points)
-    w0 = time.perf_counter()
-    run = eng.run(model, tol=tol, t_max=t_end, record=True, stop_on_settle=False, max_steps=1_000_000,
-                  max_wall=max_wall, d0=d0, t_record=np.arange(1, n_out) * (t_end / n_out))
-    emu_wall = time.perf_counter() - w0
-    check_finished(run, t_end)
+    run, emu_wall = _emulate(eng, model, tol, t_end, n_out, max_wall, d0)
     time_tol = 0.5 * t_end / n_out if time_tol is None else float(time_tol)
     w0 = time.perf_counter()
     t_tool, D_tool, info = run_rumoca(text, t_end, rtol=rtol, solver=solver, name=name, n_out=n_out,
