@@ -9,20 +9,31 @@ default the compiled core), and compares them in a tube. The table gives both wa
 ratio (target ≤ 0.1) and whether they agree. A last row times ``solve(qp, circuit="typical")``
 on the paper QP against SciPy's SLSQP (medians of ``--repeats`` calls; target ≤ 1.0).
 
+Each cross-check runs in a child process with a hard wall of ``2 × max_wall + 60`` s (rumoca's
+compile is outside its own budget). A tool that does not finish gives no comparison, and its
+row a bound instead of a ratio: the emulator's half alone
+(:func:`~pdnn_circuit.crosscheck.ngspice.emulator_transient`: the same board and stop time,
+recorded at the tool's output grid — rumoca's exactly, for ngspice a uniform grid
+``BOUND_POINTS_PER_MAX_STEP`` times denser than ngspice's maximum step) is timed, and the
+ratio is below ``emulator / max_wall`` since the tool ran at least ``max_wall`` s.
+
     python benchmarks/engine_vs_spice.py [--presets ideal typical analog-multiplier]
         [--problems paper-circle paper-lane-change random11 random30 random90] [--rumoca]
-        [--engine compiled] [--max-wall 600] [--repeats 5] [--json out.json]
+        [--tools ngspice rumoca] [--engine compiled] [--max-wall 600] [--repeats 5] [--no-solve]
+        [--json out.json]
 
-The figures depend on the machine and its load: both sides of a ratio run in the same
-process, one after the other, so a change of load between them shows as noise.
+The figures depend on the machine and its load: both sides of a measured ratio run in the
+same process, one after the other, so a change of load between them shows as noise.
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import math
 import os
 import statistics
+import subprocess
 import sys
 import time
 
@@ -57,7 +68,8 @@ def problem(name: str):
     return example_problem(name)
 
 
-def one(tool: str, qp, preset: str, engine: str, max_wall: float) -> dict:
+def _crosscheck(tool: str, qp, preset: str, engine: str, max_wall: float) -> dict:
+    """One cross-check (both simulators, the comparison), timed: the measured row."""
     from pdnn_circuit.crosscheck.common import Unfinished
     from pdnn_circuit.crosscheck.ngspice import crosscheck_ngspice
     from pdnn_circuit.crosscheck.rumoca import crosscheck_rumoca
@@ -68,10 +80,61 @@ def one(tool: str, qp, preset: str, engine: str, max_wall: float) -> dict:
         res = fn(qp, circuit=preset, engine=engine, max_wall=max_wall)
     except (Unfinished, RuntimeError, ValueError) as exc:
         return {"error": f"{type(exc).__name__}: {str(exc).splitlines()[0][:160]}",
+                "unfinished": isinstance(exc, Unfinished) and str(exc).startswith(tool),
                 "wall_s": time.perf_counter() - t0}
-    return {"k": res.k, "tool_s": res.tool_wall_time_s, "emulator_s": res.emulator_wall_time_s,
-            "ratio": res.emulator_wall_time_s / res.tool_wall_time_s, "agrees": res.agrees,
-            "t_end_s": res.t_end, "engine": res.extra.get("engine", engine)}
+    row = {"k": res.k, "tool_s": res.tool_wall_time_s, "emulator_s": res.emulator_wall_time_s,
+           "ratio": res.emulator_wall_time_s / res.tool_wall_time_s, "agrees": res.agrees,
+           "t_end_s": res.t_end, "engine": res.extra.get("engine", engine)}
+    if tool == "ngspice":  # how dense ngspice's output was, against the bound's grid
+        row["tool_points"] = res.extra["ngspice_points"]
+        row["points_per_max_step"] = res.extra["ngspice_points"] / (res.t_end / res.extra["max_step_s"])
+    else:
+        row["tool_points"] = res.extra["rumoca_points"]
+    return row
+
+
+def _emulator_side(tool: str, qp, preset: str, engine: str, max_wall: float) -> dict:
+    """The emulator's half alone (``emulator_transient``), for a row whose tool did not finish."""
+    from pdnn_circuit.crosscheck import ngspice, rumoca
+    from pdnn_circuit.crosscheck.common import Unfinished
+
+    fn = ngspice.emulator_transient if tool == "ngspice" else rumoca.emulator_transient
+    try:
+        et = fn(qp, circuit=preset, engine=engine, max_wall=max_wall)
+    except (Unfinished, RuntimeError, ValueError) as exc:
+        return {"emulator_error": f"{type(exc).__name__}: {str(exc).splitlines()[0][:160]}"}
+    return {"k": et.k, "emulator_s": et.wall_time_s, "emulator_points": et.points, "t_end_s": et.t_end}
+
+
+def one(tool: str, name: str, preset: str, engine: str, max_wall: float) -> dict:
+    """One row: the cross-check in a child process with a hard wall of ``2 max_wall + 60`` s
+    (rumoca's compile is outside its own budget). When the tool does not finish, the
+    emulator's half alone is timed here and the row gives the bound ``ratio < emulator /
+    max_wall``: the tool ran at least ``max_wall`` s (its own budget, or the hard wall less
+    the work before it, which is checked to be below ``max_wall + 60`` s)."""
+    hard = 2 * max_wall + 60
+    cmd = [sys.executable, os.path.abspath(__file__), "--row", tool, preset, name, "--engine", engine,
+           "--max-wall", repr(max_wall)]
+    t0 = time.perf_counter()
+    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, text=True)
+    try:
+        out, _ = proc.communicate(timeout=hard)
+        lines = out.strip().splitlines()
+        row = json.loads(lines[-1]) if proc.returncode == 0 and lines else {
+            "error": f"the row's process failed (exit {proc.returncode})", "unfinished": False}
+    except subprocess.TimeoutExpired:
+        proc.kill()
+        proc.communicate()
+        row = {"error": f"{tool} did not finish within the row's hard wall of {hard:g} s", "unfinished": True,
+               "killed": True}
+    row["row_wall_s"] = time.perf_counter() - t0
+    if row.get("unfinished"):
+        t1 = time.perf_counter()
+        row.update(_emulator_side(tool, problem(name), preset, engine, max_wall))
+        before = time.perf_counter() - t1  # what the row did before its tool ran, at most
+        if "emulator_s" in row and (not row.get("killed") or before <= max_wall + 60):
+            row["ratio_below"] = row["emulator_s"] / max_wall
+    return row
 
 
 def solve_row(repeats: int, engine: str) -> dict:
@@ -94,17 +157,43 @@ def solve_row(repeats: int, engine: str) -> dict:
     return {"solve_typical_s": t_pdnn, "slsqp_s": t_slsqp, "ratio": t_pdnn / t_slsqp, "status": sol.status}
 
 
+def _print_row(r: dict) -> None:
+    tool, preset, name = r["tool"], r["preset"], r["problem"]
+    if "ratio" in r:
+        print(f"{tool:8s} {preset:18s} {name:18s} {r['k']:4d} {r['tool_s']:9.2f} {r['emulator_s']:10.3f} "
+              f"{r['ratio']:7.3f}  {'met' if r['ratio'] <= 0.1 else 'MISSED':12s} {r['agrees']}", flush=True)
+    elif "ratio_below" in r:
+        print(f"{tool:8s} {preset:18s} {name:18s} {r['k']:4d} {'> ' + format(r['max_wall'], 'g'):>9s} "
+              f"{r['emulator_s']:10.3f} {'< ' + format(r['ratio_below'], '.3f'):>7s}  "
+              f"{'met' if r['ratio_below'] <= 0.1 else 'unknown':12s} not compared ({r['error']})", flush=True)
+    else:
+        print(f"{tool:8s} {preset:18s} {name:18s} {'':>4s} not compared: {r['error']}"
+              + (f"; emulator: {r['emulator_error']}" if "emulator_error" in r else ""), flush=True)
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--presets", nargs="+", default=list(PRESETS), choices=PRESETS)
     ap.add_argument("--problems", nargs="+", default=list(PROBLEMS), choices=PROBLEMS)
     ap.add_argument("--rumoca", action="store_true", help="also cross-check with rumoca")
+    ap.add_argument("--tools", nargs="+", choices=("ngspice", "rumoca"),
+                    help="the tools to run (default ngspice, and rumoca with --rumoca)")
     ap.add_argument("--engine", default="compiled", choices=("compiled", "numpy", "auto"))
     ap.add_argument("--max-wall", type=float, default=600.0, help="wall-time budget of each simulation, s")
     ap.add_argument("--repeats", type=int, default=5, help="calls per median of the solve row")
+    ap.add_argument("--no-solve", action="store_true", help="leave out the solve row")
     ap.add_argument("--json", metavar="FILE", help="also write the rows as JSON")
+    ap.add_argument("--row", nargs=3, metavar=("TOOL", "PRESET", "PROBLEM"), help=argparse.SUPPRESS)
     args = ap.parse_args(argv)
-    tools = ["ngspice"] + (["rumoca"] if args.rumoca else [])
+    if not (args.max_wall > 0 and math.isfinite(args.max_wall)):
+        ap.error(f"--max-wall: must be a finite number of seconds > 0, got {args.max_wall!r}")
+    if args.repeats < 1:
+        ap.error(f"--repeats: must be ≥ 1, got {args.repeats}")
+    if args.row:  # one cross-check in this (child) process: one JSON line
+        tool, preset, name = args.row
+        print(json.dumps(_crosscheck(tool, problem(name), preset, args.engine, args.max_wall)), flush=True)
+        return 0
+    tools = args.tools or (["ngspice"] + (["rumoca"] if args.rumoca else []))
     print(f"load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} CPUs; engine {args.engine}", flush=True)
     print(f"{'tool':8s} {'preset':18s} {'problem':18s} {'k':>4s} {'tool s':>9s} {'emulator s':>10s} "
           f"{'ratio':>7s}  target ≤ 0.1  agrees", flush=True)
@@ -112,18 +201,15 @@ def main(argv=None) -> int:
     for tool in tools:
         for preset in args.presets:
             for name in args.problems:
-                r = {"tool": tool, "preset": preset, "problem": name, **one(tool, problem(name), preset, args.engine,
-                                                                            args.max_wall)}
+                r = {"tool": tool, "preset": preset, "problem": name, "max_wall": args.max_wall,
+                     "load_average_1min": os.getloadavg()[0], **one(tool, name, preset, args.engine, args.max_wall)}
                 rows.append(r)
-                if "error" in r:
-                    print(f"{tool:8s} {preset:18s} {name:18s} {'':>4s} not compared: {r['error']}", flush=True)
-                else:
-                    print(f"{tool:8s} {preset:18s} {name:18s} {r['k']:4d} {r['tool_s']:9.2f} {r['emulator_s']:10.3f} "
-                          f"{r['ratio']:7.3f}  {'met' if r['ratio'] <= 0.1 else 'MISSED':12s} {r['agrees']}",
-                          flush=True)
-    s = solve_row(args.repeats, args.engine)
-    print(f"solve --circuit typical, paper QP: {1e3 * s['solve_typical_s']:.1f} ms, SLSQP {1e3 * s['slsqp_s']:.2f} ms: "
-          f"ratio {s['ratio']:.1f} (target ≤ 1.0; {s['status']})")
+                _print_row(r)
+    s = None
+    if not args.no_solve:
+        s = solve_row(args.repeats, args.engine)
+        print(f"solve --circuit typical, paper QP: {1e3 * s['solve_typical_s']:.1f} ms, SLSQP "
+              f"{1e3 * s['slsqp_s']:.2f} ms: ratio {s['ratio']:.1f} (target ≤ 1.0; {s['status']})")
     if args.json:
         from pdnn_circuit.core.atomic import atomic_write
 
