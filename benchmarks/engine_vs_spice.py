@@ -9,13 +9,16 @@ default the compiled core), and compares them in a tube. The table gives both wa
 ratio (target ≤ 0.1) and whether they agree. A last row times ``solve(qp, circuit="typical")``
 on the paper QP against SciPy's SLSQP (medians of ``--repeats`` calls; target ≤ 1.0).
 
-Each cross-check runs in a child process with a hard wall of ``2 × max_wall + 60`` s (rumoca's
+Each cross-check runs in a child process with a hard wall of ``3 × max_wall + 120`` s (rumoca's
 compile is outside its own budget). A tool that does not finish gives no comparison, and its
 row a bound instead of a ratio: the emulator's half alone
 (:func:`~pdnn_circuit.crosscheck.ngspice.emulator_transient`: the same board and stop time,
 recorded at the tool's output grid — rumoca's exactly, for ngspice a uniform grid
 ``BOUND_POINTS_PER_MAX_STEP`` times denser than ngspice's maximum step) is timed, and the
-ratio is below ``emulator / max_wall`` since the tool ran at least ``max_wall`` s.
+ratio is below ``emulator / t`` for the time ``t`` the tool ran at least (its budget, which it
+spent, or from its start to the hard wall's kill). A bound for ngspice ("met*") assumes that
+ngspice writes at most that many points per maximum step: each finished ngspice row records
+its density (``points_per_max_step``) to check it.
 
     python benchmarks/engine_vs_spice.py [--presets ideal typical analog-multiplier]
         [--problems paper-circle paper-lane-change random11 random30 random90] [--rumoca]
@@ -32,6 +35,7 @@ import argparse
 import json
 import math
 import os
+import signal
 import statistics
 import subprocess
 import sys
@@ -80,7 +84,7 @@ def _crosscheck(tool: str, qp, preset: str, engine: str, max_wall: float) -> dic
         res = fn(qp, circuit=preset, engine=engine, max_wall=max_wall)
     except (Unfinished, RuntimeError, ValueError) as exc:
         return {"error": f"{type(exc).__name__}: {str(exc).splitlines()[0][:160]}",
-                "unfinished": isinstance(exc, Unfinished) and str(exc).startswith(tool),
+                "tool_budget_spent": isinstance(exc, Unfinished) and exc.who == tool,
                 "wall_s": time.perf_counter() - t0}
     row = {"k": res.k, "tool_s": res.tool_wall_time_s, "emulator_s": res.emulator_wall_time_s,
            "ratio": res.emulator_wall_time_s / res.tool_wall_time_s, "agrees": res.agrees,
@@ -103,37 +107,89 @@ def _emulator_side(tool: str, qp, preset: str, engine: str, max_wall: float) -> 
         et = fn(qp, circuit=preset, engine=engine, max_wall=max_wall)
     except (Unfinished, RuntimeError, ValueError) as exc:
         return {"emulator_error": f"{type(exc).__name__}: {str(exc).splitlines()[0][:160]}"}
-    return {"k": et.k, "emulator_s": et.wall_time_s, "emulator_points": et.points, "t_end_s": et.t_end}
+    return {"k": et.k, "emulator_alone_s": et.wall_time_s, "emulator_points": et.points, "t_end_s": et.t_end}
+
+
+def _announce_tool_runs() -> None:
+    """In a row's child process: print ``{"tool_start": t}`` and ``{"tool_end": t}`` lines
+    (``time.monotonic()``, one clock for every process of the machine) around each run of
+    the tool, so that the parent knows, when it kills the child, whether the tool was running
+    and for how long."""
+    from pdnn_circuit.crosscheck import ngspice, rumoca
+
+    for mod, name in ((ngspice, "run_ngspice"), (rumoca, "run_rumoca")):
+        def announced(*args, _run=getattr(mod, name), **kwargs):
+            print(json.dumps({"tool_start": time.monotonic()}), flush=True)
+            try:
+                return _run(*args, **kwargs)
+            finally:
+                print(json.dumps({"tool_end": time.monotonic()}), flush=True)
+
+        setattr(mod, name, announced)
+
+
+def row_outcome(tool: str, lines: list, returncode, killed_at, max_wall: float) -> dict:
+    """What a row's child process says: the measured row, or why there is none.
+
+    Parameters
+    ----------
+    tool : str — the row's tool
+    lines : list of str — the child's stdout lines (``tool_start`` / ``tool_end`` events,
+        then the row as one JSON object, unless it was killed)
+    returncode : int or None — the child's exit code
+    killed_at : float or None — ``time.monotonic()`` when the parent killed it
+    max_wall : float — the tool's own budget, s
+
+    Returns
+    -------
+    dict — the child's row; where the tool did not finish, ``tool_at_least_s``: how long the
+    tool ran at least (its own budget, which it spent; or, killed while it ran, from its start
+    to the kill). Nothing else earns a bound: a probe or emulator that did not finish, a
+    failure, a kill before the tool started or after it ended.
+    """
+    events = [json.loads(x) for x in lines if x.startswith('{"tool_')]
+    starts = [e["tool_start"] for e in events if "tool_start" in e]
+    ends = [e["tool_end"] for e in events if "tool_end" in e]
+    if killed_at is not None:
+        if starts and len(ends) < len(starts):
+            return {"error": f"{tool} still ran when its row's hard wall ended it", "killed": True,
+                    "tool_at_least_s": killed_at - starts[0]}
+        where = "after the tool ended" if starts else "before the tool started"
+        return {"error": f"the row's hard wall ended it {where}", "killed": True}
+    rows = [x for x in lines if x.startswith("{") and not x.startswith('{"tool_')]
+    if returncode != 0 or not rows:
+        return {"error": f"the row's process failed (exit {returncode})"}
+    row = json.loads(rows[-1])
+    if row.pop("tool_budget_spent", False):
+        row["tool_at_least_s"] = max_wall
+    return row
 
 
 def one(tool: str, name: str, preset: str, engine: str, max_wall: float) -> dict:
-    """One row: the cross-check in a child process with a hard wall of ``2 max_wall + 60`` s
-    (rumoca's compile is outside its own budget). When the tool does not finish, the
-    emulator's half alone is timed here and the row gives the bound ``ratio < emulator /
-    max_wall``: the tool ran at least ``max_wall`` s (its own budget, or the hard wall less
-    the work before it, which is checked to be below ``max_wall + 60`` s)."""
-    hard = 2 * max_wall + 60
+    """One row: the cross-check in a child process (its own session, so that a kill ends the
+    tool too) with a hard wall of ``3 max_wall + 120`` s — the probe, the tool's run and the
+    recorded run each have ``max_wall``; rumoca's compile is outside its own budget. When
+    the tool did not finish (:func:`row_outcome`), the emulator's half alone is timed here
+    (``emulator_alone_s``) and the row gives the bound ``ratio_below = emulator_alone_s /
+    tool_at_least_s``."""
+    hard = 3 * max_wall + 120
     cmd = [sys.executable, os.path.abspath(__file__), "--row", tool, preset, name, "--engine", engine,
            "--max-wall", repr(max_wall)]
     t0 = time.perf_counter()
-    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, text=True)
+    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, text=True, start_new_session=True)
+    killed_at = None
     try:
         out, _ = proc.communicate(timeout=hard)
-        lines = out.strip().splitlines()
-        row = json.loads(lines[-1]) if proc.returncode == 0 and lines else {
-            "error": f"the row's process failed (exit {proc.returncode})", "unfinished": False}
     except subprocess.TimeoutExpired:
-        proc.kill()
-        proc.communicate()
-        row = {"error": f"{tool} did not finish within the row's hard wall of {hard:g} s", "unfinished": True,
-               "killed": True}
+        killed_at = time.monotonic()
+        os.killpg(proc.pid, signal.SIGKILL)
+        out, _ = proc.communicate()
+    row = row_outcome(tool, (out or "").strip().splitlines(), proc.returncode, killed_at, max_wall)
     row["row_wall_s"] = time.perf_counter() - t0
-    if row.get("unfinished"):
-        t1 = time.perf_counter()
+    if row.get("tool_at_least_s", 0) > 0:
         row.update(_emulator_side(tool, problem(name), preset, engine, max_wall))
-        before = time.perf_counter() - t1  # what the row did before its tool ran, at most
-        if "emulator_s" in row and (not row.get("killed") or before <= max_wall + 60):
-            row["ratio_below"] = row["emulator_s"] / max_wall
+        if "emulator_alone_s" in row:
+            row["ratio_below"] = row["emulator_alone_s"] / row["tool_at_least_s"]
     return row
 
 
@@ -163,9 +219,11 @@ def _print_row(r: dict) -> None:
         print(f"{tool:8s} {preset:18s} {name:18s} {r['k']:4d} {r['tool_s']:9.2f} {r['emulator_s']:10.3f} "
               f"{r['ratio']:7.3f}  {'met' if r['ratio'] <= 0.1 else 'MISSED':12s} {r['agrees']}", flush=True)
     elif "ratio_below" in r:
-        print(f"{tool:8s} {preset:18s} {name:18s} {r['k']:4d} {'> ' + format(r['max_wall'], 'g'):>9s} "
-              f"{r['emulator_s']:10.3f} {'< ' + format(r['ratio_below'], '.3f'):>7s}  "
-              f"{'met' if r['ratio_below'] <= 0.1 else 'unknown':12s} not compared ({r['error']})", flush=True)
+        met = r["ratio_below"] <= 0.1
+        verdict = ("met*" if tool == "ngspice" else "met") if met else "unknown"
+        print(f"{tool:8s} {preset:18s} {name:18s} {r['k']:4d} {'> ' + format(r['tool_at_least_s'], '.0f'):>9s} "
+              f"{r['emulator_alone_s']:10.3f} {'< ' + format(r['ratio_below'], '.3f'):>7s}  "
+              f"{verdict:12s} not compared ({r['error']})", flush=True)
     else:
         print(f"{tool:8s} {preset:18s} {name:18s} {'':>4s} not compared: {r['error']}"
               + (f"; emulator: {r['emulator_error']}" if "emulator_error" in r else ""), flush=True)
@@ -189,8 +247,11 @@ def main(argv=None) -> int:
         ap.error(f"--max-wall: must be a finite number of seconds > 0, got {args.max_wall!r}")
     if args.repeats < 1:
         ap.error(f"--repeats: must be ≥ 1, got {args.repeats}")
-    if args.row:  # one cross-check in this (child) process: one JSON line
+    if args.row:  # one cross-check in this (child) process: its tool's runs announced, the row as one JSON line
         tool, preset, name = args.row
+        if tool not in ("ngspice", "rumoca") or preset not in PRESETS or name not in PROBLEMS:
+            ap.error(f"--row: unknown tool, preset or problem {args.row!r}")
+        _announce_tool_runs()
         print(json.dumps(_crosscheck(tool, problem(name), preset, args.engine, args.max_wall)), flush=True)
         return 0
     tools = args.tools or (["ngspice"] + (["rumoca"] if args.rumoca else []))
@@ -205,6 +266,14 @@ def main(argv=None) -> int:
                      "load_average_1min": os.getloadavg()[0], **one(tool, name, preset, args.engine, args.max_wall)}
                 rows.append(r)
                 _print_row(r)
+    if any("ratio_below" in r and r["tool"] == "ngspice" for r in rows):
+        from pdnn_circuit.crosscheck.ngspice import BOUND_POINTS_PER_MAX_STEP
+
+        dens = [r["points_per_max_step"] for r in rows if "points_per_max_step" in r]
+        seen = f"the ngspice runs that finished here wrote {min(dens):.2f}–{max(dens):.2f}" if dens else \
+            "no ngspice run finished here"
+        print(f"* a bound with ngspice's output times assumed: at most {BOUND_POINTS_PER_MAX_STEP} points per "
+              f"maximum step ({seen})", flush=True)
     s = None
     if not args.no_solve:
         s = solve_row(args.repeats, args.engine)

@@ -72,10 +72,12 @@ def profile_row(qp, tol: float, max_steps: int):
     None when it does not settle within the step budget."""
     ker = CircuitKernel(qp, "ideal", tol=tol, max_steps=max_steps, integrator="stiff", profile=True)
     try:
-        ker.solve(ker.lowered.lvi, h=1e5 * ker.spec.lam, cold=True)
+        out = ker.solve(ker.lowered.lvi, h=1e5 * ker.spec.lam, cold=True)
+        return ker.profile() if out.settled else None
     except RuntimeError:
         return None
-    return ker.profile()
+    finally:
+        ker.close()
 
 
 def profile_table(rows) -> list:

@@ -379,10 +379,12 @@ and the profile's clock readings would be a visible part of them."""
 def kernel_profile(qp, circuit="ideal", tol=1e-6, max_steps=20_000):
     """One cold solve of ``qp`` (as :func:`kernel_runner` ``cold=True``) on the profiling
     build of the kernel: its :class:`~pdnn_circuit.native.kernel.KernelProfile` (a gcc run
-    per size the first time, cached)."""
+    per size the first time, cached); RuntimeError when the solve did not settle."""
     ker, run, _ = kernel_runner(qp, circuit, tol=tol, cold=True, max_steps=max_steps, profile=True)
     try:
-        run(qp)
+        _, settled = run(qp)
+        if not settled:  # a profile of a run that did not settle is not the compiled path's
+            raise RuntimeError(f"the profiled solve (k = {qp.to_lvi().k}) did not settle within 0.1 s")
         return ker.profile()
     finally:
         ker.close()

@@ -30,7 +30,13 @@ class ToolMissing(RuntimeError):
 
 class Unfinished(RuntimeError):
     """A simulation of a cross-check did not reach its stop time (wall-time or step budget,
-    divergence): there is nothing to compare, so no verdict. The message says which and why."""
+    divergence): there is nothing to compare, so no verdict. The message says which and why;
+    ``who`` names the simulator that did not finish (``"ngspice"``, ``"rumoca"``,
+    ``"emulator"``; None when not known)."""
+
+    def __init__(self, message: str = "", *, who: str | None = None):
+        super().__init__(message)
+        self.who = who
 
 
 def check_finished(run, t_end: float, who: str = "emulator") -> None:
@@ -38,7 +44,7 @@ def check_finished(run, t_end: float, who: str = "emulator") -> None:
     ``t_end`` or settled (then its state holds within the tolerance)."""
     if run.status not in ("t_end", "settled"):
         raise Unfinished(f"{who}: stopped at t = {run.t_reached:.6g} s of t_end = {t_end:.6g} s "
-                         f"({run.status}: {run.message})")
+                         f"({run.status}: {run.message})", who=who)
 
 
 def require_tool(name: str, hint: str) -> str:

@@ -21,14 +21,20 @@ from pdnn_circuit.core.qp import QP
 from pdnn_circuit.crosscheck import common as _cc
 from pdnn_circuit.export.spice import OUTPUT_FILE, SpiceDeck, board_model, build_deck, stop_time
 
-__all__ = ["run_ngspice", "crosscheck_ngspice", "emulator_transient", "BOUND_POINTS_PER_MAX_STEP"]
+__all__ = ["run_ngspice", "crosscheck_ngspice", "emulator_transient", "BOUND_POINTS_PER_MAX_STEP",
+           "MAX_RECORDED_VALUES"]
+
+MAX_RECORDED_VALUES = 250_000_000
+"""At most this many doubles (2 GB) in the recorded states of :func:`emulator_transient`."""
 
 BOUND_POINTS_PER_MAX_STEP = 4
 """Recorded points per ``.tran`` maximum step of :func:`emulator_transient`'s uniform grid.
 ngspice writes one point per accepted step and its steps are at most ``max_step`` long,
 so it writes at least ``t_end / max_step`` points; where it shortens its steps (limiter
-corners, the first λ), more. The emulator's cost grows with the points it is asked to
-record, so the grid is chosen denser than ngspice's usual output."""
+corners, the first λ), more — how many more is not known before it finishes. The
+emulator's cost grows with the points it is asked to record, so a bound timed on this grid
+assumes ngspice writes at most this many points per maximum step (the benchmark records
+the density of every ngspice run that finishes, to check the assumption)."""
 
 # ------------------------------------------------------------------------ running
 def _read_wrdata(path, k):
@@ -88,7 +94,7 @@ def run_ngspice(deck, workdir=None, *, timeout: float = 600.0):
         proc = subprocess.run([exe, "-b", "deck.cir"], cwd=workdir, capture_output=True, text=True,
                               timeout=timeout)
     except subprocess.TimeoutExpired:
-        raise _cc.Unfinished(f"ngspice: wall-time budget of {timeout:g} s spent on {cir}") from None
+        raise _cc.Unfinished(f"ngspice: wall-time budget of {timeout:g} s spent on {cir}", who="ngspice") from None
     log = proc.stdout + proc.stderr
     with atomic_write(os.path.join(workdir, "ngspice.log")) as fh:
         fh.write(log)
@@ -134,7 +140,7 @@ def _probe_stop_time(eng, model, lam, tol, max_wall, d0, record=False):
     probe = eng.run(model, tol=tol, t_max=DEFAULT_T_MAX_LAMBDA * lam, record=record, max_wall=max_wall, d0=d0)
     if probe.status != "settled":
         raise _cc.Unfinished(f"t_end: the emulator did not settle to tol = {tol:g} ({probe.message}); "
-                             "give t_end (--t-end) explicitly")
+                             "give t_end (--t-end) explicitly", who="emulator")
     return stop_time(float(probe.settle_time[0]), lam), probe
 
 
@@ -170,7 +176,8 @@ def emulator_transient(qp, *, circuit="ideal", seed=0, sparse=False, tol=1e-9, t
     qp, circuit, seed, sparse, tol, t_end, max_step, max_wall, programming, d0, engine :
         as for :func:`crosscheck_ngspice`
     points : int, optional — recorded times (default ``BOUND_POINTS_PER_MAX_STEP ×
-        ⌈t_end / max_step⌉``, max_step the deck's, λ/10 by default); at most 10⁷
+        ⌈t_end / max_step⌉``, max_step the deck's, λ/10 by default); the recorded states
+        may hold at most ``MAX_RECORDED_VALUES`` doubles
 
     Returns
     -------
@@ -183,19 +190,23 @@ def emulator_transient(qp, *, circuit="ideal", seed=0, sparse=False, tol=1e-9, t
     """
     from pdnn_circuit.export.spice import MAX_STEP_LAMBDA
 
+    if t_end is not None and not (float(t_end) > 0 and np.isfinite(float(t_end))):
+        raise ValueError(f"t_end: must be a finite time > 0 s, got {t_end!r}")
+    if max_step is not None and not (float(max_step) > 0 and np.isfinite(float(max_step))):
+        raise ValueError(f"max_step: must be a finite time > 0 s, got {max_step!r}")
+    if points is not None and (isinstance(points, bool) or not isinstance(points, (int, np.integer)) or points < 1):
+        raise ValueError(f"points: must be an integer ≥ 1, got {points!r}")
     eng, board, model, d0 = _setup(qp, circuit, seed, sparse, programming, d0, engine)
     if t_end is None:
         t_end, _ = _probe_stop_time(eng, model, board.lam, tol, max_wall, d0)
     t_end = float(t_end)
-    if not (t_end > 0 and np.isfinite(t_end)):
-        raise ValueError(f"t_end: must be a finite time > 0 s, got {t_end!r}")
     step = MAX_STEP_LAMBDA * board.lam if max_step is None else float(max_step)
-    if not (step > 0 and np.isfinite(step)):
-        raise ValueError(f"max_step: must be a finite time > 0 s, got {max_step!r}")
     if points is None:
         points = BOUND_POINTS_PER_MAX_STEP * int(np.ceil(t_end / step))
-    if isinstance(points, bool) or not isinstance(points, (int, np.integer)) or not 1 <= points <= 10**7:
-        raise ValueError(f"points: must be an integer in [1, 1e7], got {points!r}")
+    if int(points) * model.n_states > MAX_RECORDED_VALUES:
+        raise ValueError(f"points: {int(points)} recorded states of {model.n_states} values exceed "
+                         f"{MAX_RECORDED_VALUES:.0e} values ({8 * MAX_RECORDED_VALUES / 2**30:.1f} GiB); "
+                         "give fewer points or a longer max_step")
     grid = np.arange(1, int(points) + 1) * (t_end / int(points))
     run, wall = _emulate(eng, model, tol, t_end, False, max_wall, d0, grid if eng.name == "compiled" else None)
     return _cc.EmulatorTransient(tool="ngspice", k=model.k, t_end=t_end, points=int(np.asarray(run.t).size),
@@ -251,7 +262,7 @@ def crosscheck_ngspice(qp, *, circuit="ideal", seed=0, sparse=False, tol=1e-9, v
     (V/κ). The final states agree to the simulators' equilibrium accuracy (the emulator
     stops being quiescent at ``‖λḋ‖₂ ≤ tol``, 1e-9; ngspice's Newton iterate is exact to
     rounding on these piecewise-linear elements): measured 1e-11 … 1e-8, hence
-    ``final_tol = 1e-6`` (the issue's bound) with a wide margin. During the transient the
+    ``final_tol = 1e-6`` (the agreement level asked of every cross-check) with a wide margin. During the transient the
     two differ by their truncation errors (ngspice: trapezoidal rule, reltol 1e-6, steps
     ≤ λ/10; the emulator: DOPRI5 or, with summer poles, ARK5(4)8L at rtol 0.01·tol) and, at limiter and rail corners, by
     when each finds the switch. The tube therefore is ``time_tol = λ/2`` (a corner found

@@ -100,6 +100,7 @@ def run_rumoca(model_text_or_dir, t_end: float, *, n_out: int = 1000, rtol: floa
         name = name or _model_name(text)
         root = str(mo.parent)
         w0 = time.perf_counter()
+        w1 = None  # the end of the compile: the budget is the simulation's
         try:
             sess = rm.Session(roots=[root])
             model = sess.load(str(mo), model=name)
@@ -111,8 +112,8 @@ def run_rumoca(model_text_or_dir, t_end: float, *, n_out: int = 1000, rtol: floa
             if isinstance(exc, (KeyboardInterrupt, SystemExit)):
                 raise
             msg = _rumoca_message(exc) if isinstance(exc, rm.RumocaError) else f"{type(exc).__name__}: {exc}"
-            if max_wall is not None and time.perf_counter() - w0 >= max_wall:
-                raise Unfinished(f"rumoca: wall-time budget of {max_wall:g} s spent ({msg})") from None
+            if max_wall is not None and w1 is not None and time.perf_counter() - w1 >= max_wall:
+                raise Unfinished(f"rumoca: wall-time budget of {max_wall:g} s spent ({msg})", who="rumoca") from None
             raise RuntimeError(f"rumoca: {msg}") from None
         w2 = time.perf_counter()
         k = int(re.search(r"parameter Integer k = (\d+)", text).group(1))
@@ -150,7 +151,13 @@ def _setup(qp, circuit, seed, sparse, programming, d0, engine, t_end, out_step, 
         d0 = board.scale(d0)
     lam = board.spec.lam
     t_end = float(default_t_end(board.lvi, lam) if t_end is None else t_end)
-    n_out = min(max(100, int(math.ceil(t_end / (out_step * lam)))), max_points)
+    if not (t_end > 0 and math.isfinite(t_end)):
+        raise ValueError(f"t_end: must be a finite time > 0 s, got {t_end!r}")
+    if not (float(out_step) > 0 and math.isfinite(float(out_step))):
+        raise ValueError(f"out_step: must be a finite number of λ > 0, got {out_step!r}")
+    if isinstance(max_points, bool) or not isinstance(max_points, (int, np.integer)) or max_points < 100:
+        raise ValueError(f"max_points: must be an integer ≥ 100, got {max_points!r}")
+    n_out = min(max(100, int(math.ceil(t_end / (out_step * lam)))), int(max_points))
     return resolve_engine(engine), board, model, d0, t_end, n_out
 
 
@@ -229,8 +236,8 @@ def crosscheck_rumoca(qp, *, circuit="ideal", seed=0, sparse=False, tol=1e-9, va
       (emulator ``0.01·tol``, rumoca ``rtol``); what remains is the interpolation of
       rumoca's grid, measured on the paper QP after the first 5 λ as 8e-8 at a grid of
       0.02 λ and 4e-9 at 0.005 λ (∝ spacing², so the solvers agree far better); 1e-7 is
-      10× tighter than the issue's 1e-6 agreement level, with the time band for the rest.
-    * ``final_tol = 1e-6`` units (the issue's figure; met by ~1e-11 on the paper QP).
+      10× tighter than the 1e-6 agreement level, with the time band for the rest.
+    * ``final_tol = 1e-6`` units (the agreement level of every cross-check; met by ~1e-11 on the paper QP).
 
     Returns
     -------

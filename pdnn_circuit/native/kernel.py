@@ -502,16 +502,18 @@ class CircuitKernel:
         c0, w0 = time.thread_time(), time.perf_counter()
         try:
             self._call(L.pdnn_k_step, h)
-        finally:
+        finally:  # the call's own error, if any, is the one raised
             c1, w1 = time.thread_time(), time.perf_counter()
             buf = np.zeros(len(PROFILE_COUNTERS) * len(PROFILE_FIELDS))
-            if L.pdnn_profile_read(_ptr(buf), buf.size) != buf.size:
-                raise RuntimeError("pdnn_profile_read: the library's counters are not pdnn_profile.h's")
-            p["counters"] += buf.reshape(len(PROFILE_COUNTERS), len(PROFILE_FIELDS))
-            p["calls"] += 1
-            p["call_cpu"] += c1 - c0
-            p["call_wall"] += w1 - w0
-            p["steps"] += self._steps() - steps0
+            got = L.pdnn_profile_read(_ptr(buf), buf.size)
+            if got == buf.size:
+                p["counters"] += buf.reshape(len(PROFILE_COUNTERS), len(PROFILE_FIELDS))
+                p["calls"] += 1
+                p["call_cpu"] += c1 - c0
+                p["call_wall"] += w1 - w0
+                p["steps"] += self._steps() - steps0
+        if got != buf.size:
+            raise RuntimeError("pdnn_profile_read: the library's counters are not pdnn_profile.h's")
 
     def reset_profile(self) -> None:
         """Start :meth:`profile`'s sums afresh (a profiling kernel, ``profile=True``)."""

@@ -59,3 +59,13 @@ def _gcc():
     import shutil
 
     return shutil.which("gcc") is not None
+
+
+def test_an_emulator_budget_names_the_emulator(lane):
+    """A benchmark bounds a ratio only for a tool that spent its budget: the emulator's own
+    budget says it was the emulator's."""
+    from pdnn_circuit.crosscheck.common import Unfinished
+
+    with pytest.raises(Unfinished) as exc:
+        ngspice.emulator_transient(lane, max_wall=1e-9)
+    assert exc.value.who == "emulator"

@@ -64,12 +64,12 @@ def test_fmu_n10_tracks_as_osqp_short(kind):
 @pytest.mark.parametrize("name", NAMES)
 def test_fmu_long_horizon_loops_track_as_osqp(name):
     """Every scenario, its whole duration: the ideal circuit at settling tolerance 1e-8
-    drives the robot within 1e-6 m of OSQP's loop, and no sample fails. Minutes to hours
-    each (N = 30: k = 360 through the FMU), so run on request: ``PDNN_LONG_LOOPS=1``."""
+    drives the robot within 1e-6 m of OSQP's loop, and no sample fails. Minutes each
+    (N = 30, k = 360 through the FMU: 2.5–5.5 min), so run on request: ``PDNN_LONG_LOOPS=1``."""
     from helpers import require
 
     if not os.environ.get("PDNN_LONG_LOOPS"):
-        pytest.skip("the whole-duration long-horizon loops run with PDNN_LONG_LOOPS=1 (minutes to hours each)")
+        pytest.skip("the whole-duration long-horizon loops run with PDNN_LONG_LOOPS=1 (minutes each)")
     _gcc()
     require("osqp")
     a, b = _circuit_vs_osqp(name)
