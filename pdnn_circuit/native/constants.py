@@ -180,6 +180,15 @@ ADVANCE_FLAGS = {"RUN_ON": 1, "EVEN": 2, "ONE_STEP": 4}
 became quiescent; ``EVEN`` ends an interval with two equal steps rather than a step and a
 sliver; ``ONE_STEP`` returns after one accepted step."""
 
+API_RETURNS = {"OK": 0, "ERROR": 1}
+"""Returns of the C core's calls (``PDNN_OK``, ``PDNN_ERROR`` in C): every ``pdnn_*`` and
+``pdnn_k_*`` call that can fail returns ``ERROR`` with a message, else ``OK``."""
+
+RATE_BUF = 2048
+"""Recorded (t, quiescence) points of one transient for the convergence-rate fit
+(``PDNN_RATE_BUF`` in C: the model's buffers, and at most this many points from
+``pdnn_k_rate_points``)."""
+
 ADVANCE_RETURNS = {"BUDGET": 2, "SETTLED": 3, "REACHED": 4}
 """Returns of ``pdnn_k_advance_points`` beside ``PDNN_OK`` (0) and ``PDNN_ERROR`` (1)
 (``PDNN_K_*`` in C): the step budget was spent before the next point; quiescent at the last
@@ -447,6 +456,10 @@ def constants_header() -> str:
     out.append("/* the flags of pdnn_advance and the ctypes kernel's advance calls "
                "(pdnn_circuit.native.constants.ADVANCE_FLAGS) */")
     out += [f"#define PDNN_ADVANCE_{n} {v}" for n, v in ADVANCE_FLAGS.items()]
+    out.append("/* returns of the C core's calls (pdnn_circuit.native.constants.API_RETURNS) */")
+    out.append("enum { " + ", ".join(f"PDNN_{n} = {v}" for n, v in API_RETURNS.items()) + " };")
+    out.append("/* recorded points of one transient for the rate fit (pdnn_circuit.native.constants.RATE_BUF) */")
+    out.append(f"#define PDNN_RATE_BUF {int(RATE_BUF)}")
     out.append("/* returns of pdnn_k_advance_points beside PDNN_OK and PDNN_ERROR "
                "(pdnn_circuit.native.constants.ADVANCE_RETURNS) */")
     out += [f"#define PDNN_K_{n} {v}" for n, v in ADVANCE_RETURNS.items()]

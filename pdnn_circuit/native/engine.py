@@ -50,7 +50,7 @@ from pdnn_circuit.circuit.emulator import (INTEGRATORS, RATE_FIT_MIN_POINTS, RAT
                                            run_model as run_numpy)
 from pdnn_circuit.circuit.stability import InstabilityWatch
 from pdnn_circuit.core.ode import DIVERGE_AT
-from pdnn_circuit.native.constants import ADVANCE_FLAGS, ADVANCE_RETURNS, KERNEL_STATE_OUTPUTS
+from pdnn_circuit.native.constants import ADVANCE_FLAGS, ADVANCE_RETURNS, API_RETURNS, KERNEL_STATE_OUTPUTS, RATE_BUF
 from pdnn_circuit.native.header import pack_inputs, parameter_values
 from pdnn_circuit.native.kernel import board_draws, load_kernel
 
@@ -73,11 +73,10 @@ QUIET_GROWTH = 0.25
 """The communication points of a run that records nothing (the budgets and the watch are
 checked there): intervals of this many λ, then this fraction of the time reached."""
 
-_RATE_BUF = 2048  # PDNN_RATE_BUF of model.h
 _STEP_FLAG_RUN_ON = ADVANCE_FLAGS["RUN_ON"]
 _STEP_FLAG_EVEN = ADVANCE_FLAGS["EVEN"]
 _STEP_FLAG_ONE = ADVANCE_FLAGS["ONE_STEP"]
-_ADV_ERROR = 1  # PDNN_ERROR of model.h (the C API's error return, as every pdnn_k_* call)
+_ADV_ERROR = API_RETURNS["ERROR"]
 _ADV_BUDGET, _ADV_SETTLED = ADVANCE_RETURNS["BUDGET"], ADVANCE_RETURNS["SETTLED"]
 _BLOCK_MIN = 16
 """Points of a run's first block (one pdnn_k_advance_points call per board) ..."""
@@ -299,7 +298,7 @@ def run_compiled(model, *, tol: float, t_max: float, d0=None, max_steps=200_000,
     handles = []
 
     def call(fn, *args, error=RuntimeError):
-        if fn(*args, msg, 512) != 0:
+        if fn(*args, msg, 512) != API_RETURNS["OK"]:
             raise error(f"{fn.__name__}: {msg.value.decode(errors='replace')}")
 
     try:
@@ -518,9 +517,9 @@ def _run(model, L, handles, Y, idx, lam, settle_v, t_max, max_steps, max_wall, r
                       t=np.concatenate(ts) if record else None, ys=np.concatenate(ys) if record else None,
                       qs=np.concatenate(qs) if record else None)
     if record:
-        bt, bq = np.empty(_RATE_BUF), np.empty(_RATE_BUF)
+        bt, bq = np.empty(RATE_BUF), np.empty(RATE_BUF)
         for b in range(B):
-            n = L.pdnn_k_rate_points(handles[b], bt.ctypes.data_as(_DP), bq.ctypes.data_as(_DP), _RATE_BUF)
+            n = L.pdnn_k_rate_points(handles[b], bt.ctypes.data_as(_DP), bq.ctypes.data_as(_DP), RATE_BUF)
             keep = slice(None) if not beyond[b] else bt[:n] <= t_b[b]
             run.step_t.append(bt[:n][keep].copy())
             run.step_q.append(bq[:n][keep] / kappa)

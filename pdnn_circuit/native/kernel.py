@@ -44,8 +44,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from pdnn_circuit.native.cache import CACHE_ENV, UnsafeCache, cache_dir, cached_build, user_cache_dir
-from pdnn_circuit.native.constants import (HEADER_NAME, KERNEL_OUTPUTS, KERNEL_STATE_OUTPUTS, PROFILE_COUNTERS,
-                                           PROFILE_FIELDS, PROFILE_HEADER_NAME, constants_header, profile_header)
+from pdnn_circuit.native.constants import (API_RETURNS, HEADER_NAME, KERNEL_OUTPUTS, KERNEL_STATE_OUTPUTS,
+                                           PROFILE_COUNTERS, PROFILE_FIELDS, PROFILE_HEADER_NAME, constants_header,
+                                           profile_header)
 from pdnn_circuit.native.header import CFLAGS, pack_inputs, parameter_values, source, structure_arrays
 
 __all__ = ["CircuitKernel", "KernelOutputs", "KernelProfile", "KernelLibrary", "load_kernel", "board_draws",
@@ -461,7 +462,7 @@ class CircuitKernel:
         return self.net.k
 
     def _call(self, fn, *args, error=RuntimeError):
-        if fn(self._h, *args, self._msg, len(self._msg)) != 0:
+        if fn(self._h, *args, self._msg, len(self._msg)) != API_RETURNS["OK"]:
             raise error(f"{fn.__name__}: {self._msg.value.decode(errors='replace')}")
 
     def program(self, lvi) -> None:

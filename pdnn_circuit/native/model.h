@@ -22,7 +22,6 @@
 /* the core indexes the k x k arrays with int */
 #define PDNN_K_MAX 46340
 
-#define PDNN_RATE_BUF 2048       /* recorded (t, quiescence) points of one transient for the rate fit */
 #if PDNN_DP_STAGES > PDNN_ARK_STAGES
 #error "the stage buffer holds PDNN_ARK_STAGES stages: DOPRI5 needs more"
 #endif
@@ -147,8 +146,7 @@ int pdnn_model_init(PdnnModel *m, const PdnnBoard *b, char *msg, int len);
 /* Free the arrays (the struct itself is the caller's). */
 void pdnn_model_free(PdnnModel *m);
 
-/* status codes of the core */
-enum { PDNN_OK = 0, PDNN_ERROR = 1 };
+/* status codes of the core: PDNN_OK, PDNN_ERROR (pdnn_constants.h) */
 
 /* FMU state (fmi2.c, fmi3.c): in memory, a header naming the FMU and its sizes, then the
  * model's scalars (from PdnnModel.k to the end of the struct, padded to 8 bytes), its saved

@@ -40,7 +40,6 @@ tolerance, ``1u`` steps), two (``2 * i`` strides, the FMI version 2) and one hal
 
 C_ONLY = {
     46340: "model.h: the largest k with k*k in an int (#error guard)",
-    2048: "model.h PDNN_RATE_BUF: (t, q) points kept for the rate fit (Python keeps every point)",
     3: "model.h: the three vectors x, M x, M^T M x of the power iteration (w_pow); "
        "PDNN_STATE_VERSION 3u; fmi3.c: the FMI version 3 passed to the state functions",
     64: "model.h PDNN_TOKEN_MAX: bytes of the GUID kept in a saved FMU state",
