@@ -166,7 +166,7 @@ def row_outcome(tool: str, lines: list, returncode, killed_at, max_wall: float) 
 
 
 def one(tool: str, name: str, preset: str, engine: str, max_wall: float) -> dict:
-    """One row: the cross-check in a child process (its own session, so that a kill ends the
+    """One row: the cross-check in a child process (its own process group, so that a kill ends the
     tool too) with a hard wall of ``3 max_wall + 120`` s — the probe, the tool's run and the
     recorded run each have ``max_wall``; rumoca's compile is outside its own budget. When
     the tool did not finish (:func:`row_outcome`), the emulator's half alone is timed here
