@@ -121,10 +121,10 @@ def test_profiling_build_gives_the_same_results_and_consistent_counts():
     with pytest.raises(ValueError, match="clock"):
         p.shares("gpu")
 
-    kers[True].reset_profile()  # sums afresh: a warm call from the settled state does (almost) nothing
+    kers[True].reset_profile()  # sums afresh: a call from the settled state fast-forwards
     kers[True].step(1e-6)
     q = kers[True].profile()
-    assert q.calls == 1 and q.counts["stiff"] <= p.counts["stiff"]
+    assert q.calls == 1 and q.counts["stiff"] == 0 and q.counts["lu"] == 0  # settled: fast-forwarded
 
     with pytest.raises(RuntimeError, match="profile=True"):
         kers[False].profile()
