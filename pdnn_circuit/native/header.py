@@ -17,8 +17,8 @@ from pdnn_circuit.circuit.realization import XI_ORDER
 from pdnn_circuit.circuit.roles import SUMMER_ROLES
 from pdnn_circuit.core.infinity import BIG, clip_big, render_number, render_numbers_c
 
-__all__ = ["BIG", "PARAMETERS", "CFLAGS", "DEFAULT_MAX_STEPS", "c_number", "c_array", "parameter_values",
-           "board_resource", "structure_arrays", "source", "pack_inputs"]
+__all__ = ["BIG", "PARAMETERS", "CFLAGS", "FIXED_K_MAX", "size_defines", "DEFAULT_MAX_STEPS", "c_number",
+           "c_array", "parameter_values", "board_resource", "structure_arrays", "source", "pack_inputs"]
 
 # (FMU name, CircuitSpec field or None, unit, description) — the order of the C core's parameter
 # enum P_LAMBDA ... P_TOL, generated from this tuple into pdnn_constants.h
@@ -59,6 +59,17 @@ DEFAULT_MAX_STEPS = 1_000_000
 """Start value of the step budget of one ``doStep`` (FMU parameter ``max_steps``)."""
 CFLAGS = ("-shared", "-fPIC", "-O3", "-Wall", "-Wextra", "-Werror", "-std=c99")
 """Compiler flags of every build of the C core (FMU and kernel)."""
+FIXED_K_MAX = 64
+"""The largest number of neurons k a build of the C core is specialised for (``-DPDNN_FIXED_K=k``,
+:func:`size_defines`): below it the known trip counts let the compiler unroll and vectorise
+the short loops; above it the loops are long whatever the build, and one build serves every k."""
+
+
+def size_defines(k: int) -> tuple:
+    """The preprocessor flags that specialise a build of the C core for boards of ``k`` neurons:
+    ``("-DPDNN_FIXED_K=k",)`` up to :data:`FIXED_K_MAX`, else none (the build serves any k)."""
+    k = int(k)
+    return (f"-DPDNN_FIXED_K={k}",) if k <= FIXED_K_MAX else ()
 
 
 def c_number(x) -> str:

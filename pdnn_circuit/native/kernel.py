@@ -47,7 +47,7 @@ from pdnn_circuit.native.cache import CACHE_ENV, UnsafeCache, cache_dir, cached_
 from pdnn_circuit.native.constants import (API_RETURNS, HEADER_NAME, KERNEL_OUTPUTS, KERNEL_STATE_OUTPUTS,
                                            PROFILE_COUNTERS, PROFILE_FIELDS, PROFILE_HEADER_NAME, constants_header,
                                            profile_header)
-from pdnn_circuit.native.header import CFLAGS, pack_inputs, parameter_values, source, structure_arrays
+from pdnn_circuit.native.header import CFLAGS, pack_inputs, parameter_values, size_defines, source, structure_arrays
 
 __all__ = ["CircuitKernel", "KernelOutputs", "KernelProfile", "KernelLibrary", "load_kernel", "board_draws",
            "run_boards", "kernel_cache_dir", "user_cache_dir", "UnsafeCache", "CACHE_ENV"]
@@ -195,8 +195,9 @@ def load_kernel(board, cc=None, profile: bool = False) -> KernelLibrary:
     """The compiled kernel for a board's number of neurons k (a lowered
     :class:`~pdnn_circuit.circuit.board.Board`; the library serves every structure, board
     and spec of that k: they are passed at run time, :meth:`KernelLibrary.new`; it is
-    specialised for k, ``-DPDNN_FIXED_K``, so that the compiler knows the loops' trip
-    counts), built on first use and cached on
+    specialised for k up to :data:`~pdnn_circuit.native.header.FIXED_K_MAX`,
+    ``-DPDNN_FIXED_K``, so that the compiler knows the short loops' trip counts; one library
+    serves every larger k), built on first use and cached on
     disk (content hash of ``pdnn_constants.h``, the C sources and the flags) and in memory.
 
     The disk cache is :func:`kernel_cache_dir` (checked as described there). A cached
@@ -211,7 +212,7 @@ def load_kernel(board, cc=None, profile: bool = False) -> KernelLibrary:
     if not isinstance(profile, bool):
         raise ValueError(f"profile: must be True or False, got {profile!r}")
     net = board.structure()
-    flags = _kernel_flags() + (f"-DPDNN_FIXED_K={net.k}",)  # a build per size: constant trip counts
+    flags = _kernel_flags() + size_defines(net.k)  # a build per small size: constant trip counts
     if profile:
         flags += (_PROFILE_FLAG,)
     with _LOCK:  # the sources do not change while the process runs: hash them once per flags

@@ -42,7 +42,7 @@ from pdnn_circuit.native.constants import FMI_VARIABLES, HEADER_NAME, constants_
 from pdnn_circuit.native.formats import (BOARD_NAME, TOKEN_BUILD_GROUPS, TOKEN_CRC_GROUP, TOKEN_GROUPS,
                                          board_crc)
 from pdnn_circuit.native.header import (BIG, CFLAGS, DEFAULT_MAX_STEPS, PARAMETERS, board_resource, c_number,
-                                        parameter_values, source)
+                                        parameter_values, size_defines, source)
 
 __all__ = ["export_fmu", "FmuExport", "PARAMETERS", "variable_names", "BIG", "fmu_token", "FMU_CACHE"]
 
@@ -419,10 +419,11 @@ def fmu_token(build_key: str, board_bin: bytes, model_identifier: str) -> str:
 
 def compile_sources(src_dir, out_so, c_files=_C_FILES[2], cc=None, k=None):
     """Compile the FMU sources into a shared library with ``-Wall -Wextra -Werror``; with
-    ``k``, specialised for boards of k neurons (``-DPDNN_FIXED_K=k``: the loops' trip counts
-    known to the compiler; the sources build without it too, for any k)."""
+    ``k`` up to :data:`~pdnn_circuit.native.header.FIXED_K_MAX`, specialised for boards of k
+    neurons (``-DPDNN_FIXED_K=k``: the loops' trip counts known to the compiler); the sources
+    build without it too, for any k."""
     exe = _compiler(cc)
-    defines = [f"-DPDNN_FIXED_K={int(k)}"] if k is not None else []
+    defines = list(size_defines(k)) if k is not None else []
     cmd = [exe, *CFLAGS, *defines, "-I", str(src_dir), "-o", str(out_so),
            *[os.path.join(src_dir, f) for f in c_files], "-lm"]
     res = subprocess.run(cmd, capture_output=True, text=True)
@@ -492,7 +493,7 @@ def export_fmu(lvi_or_qp, path, *, fmi_version: int = 2, circuit="ideal", seed: 
     sources[HEADER_NAME] = constants_header()
     sources.update(fmi_headers(fmi_version))
     exe = _compiler(cc)
-    defines = (f"-DPDNN_FIXED_K={int(net.k)}",)
+    defines = size_defines(net.k)
     build = hashlib.sha256()  # everything the binary is built from, nothing of the board
     for name in sorted(sources):
         build.update(name.encode() + b"\0" + sources[name].encode() + b"\0")
@@ -517,7 +518,8 @@ def export_fmu(lvi_or_qp, path, *, fmi_version: int = 2, circuit="ideal", seed: 
                 fh.write(text)
         return compile_sources(tmp, os.path.join(tmp, model_identifier + ".so"), c_files=c_files, cc=exe, k=net.k)
 
-    so = cached_build(FMU_CACHE, f"{model_identifier}_fmi{fmi_version}_k{net.k}_{build_key[:24]}.so", compile_into,
+    size = f"k{net.k}" if defines else "kany"  # one binary serves every board of a size beyond FIXED_K_MAX
+    so = cached_build(FMU_CACHE, f"{model_identifier}_fmi{fmi_version}_{size}_{build_key[:24]}.so", compile_into,
                       "FMU binary")
     parent = os.path.dirname(os.path.abspath(path))
     os.makedirs(parent, exist_ok=True)
