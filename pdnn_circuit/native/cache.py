@@ -22,7 +22,7 @@ import threading
 import warnings
 
 __all__ = ["CACHE_ENV", "UnsafeCache", "user_cache_dir", "cache_dir", "private_dir", "read_private_file",
-           "cached_build"]
+           "cached_build", "cached_object"]
 
 CACHE_ENV = "PDNN_CACHE_DIR"
 _POSIX = os.name == "posix"
@@ -179,6 +179,50 @@ def _install(out: str, path: str) -> None:
     with atomic_write(path + ".sha256", private=True) as fh:
         fh.write(f"{digest}  {os.path.basename(path)}\n")
     os.replace(out, path)  # atomic: concurrent builders leave one complete file
+
+
+def cached_object(sub: str, exe: str, flags, c_file: str, sources: dict) -> str:
+    """The object file of one C source of the core that does not depend on the board's size
+    (e.g. ``stiff.c``), compiled once per compiler, flags and sources and cached in ``sub``
+    (:func:`cached_build`), so that the builds of the sizes link it instead of compiling it again.
+
+    Parameters
+    ----------
+    sub : str — the cache's sub-folder
+    exe : str — the C compiler's path
+    flags : sequence of str — the compile flags (no size define: the object serves every k)
+    c_file : str — the source's name, a key of ``sources``
+    sources : dict — name → text of ``c_file`` and every header it may include
+
+    Raises
+    ------
+    ValueError — ``c_file`` not in ``sources``, or a flag that defines the size
+    RuntimeError — the compiler failed (its message)
+    """
+    import subprocess
+
+    if c_file not in sources:
+        raise ValueError(f"c_file: {c_file!r} is not among the sources")
+    flags = tuple(flags)
+    if any(f.startswith("-DPDNN_FIXED_K") for f in flags):
+        raise ValueError(f"flags: an object shared by every size cannot be built with {flags}")
+    digest = hashlib.sha256((exe + "\0" + " ".join(flags)).encode())
+    for name in sorted(sources):
+        digest.update(name.encode() + b"\0" + sources[name].encode() + b"\0")
+    stem = os.path.splitext(c_file)[0]
+
+    def build(tmp):
+        for name, text in sources.items():
+            with open(os.path.join(tmp, name), "w") as fh:
+                fh.write(text)
+        out = os.path.join(tmp, stem + ".o")
+        cmd = [exe, *flags, "-c", "-I", tmp, "-o", out, os.path.join(tmp, c_file)]
+        res = subprocess.run(cmd, capture_output=True, text=True)
+        if res.returncode != 0:
+            raise RuntimeError(f"compiling {c_file} failed:\n{' '.join(cmd)}\n{res.stderr}")
+        return out
+
+    return cached_build(sub, f"pdnn_{stem}_{digest.hexdigest()[:24]}.o", build, f"{c_file} object")
 
 
 def cached_build(sub: str, name: str, build, what: str = "kernel") -> str:

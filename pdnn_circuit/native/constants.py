@@ -44,13 +44,30 @@ from pdnn_circuit.circuit import emulator, netlist, realization, spec
 from pdnn_circuit.core import ideal, ode
 from pdnn_circuit.native import formats, header
 
-__all__ = ["HEADER_NAME", "Constant", "SCALARS", "TABLES", "STIFF_TABLES", "FMI_VARIABLES", "KERNEL_OUTPUTS", "KERNEL_STATE_OUTPUTS", "ADVANCE_FLAGS",
+__all__ = ["HEADER_NAME", "SHARED_SOURCE", "SHARED_SOURCE_HEADERS", "shared_source_inputs", "Constant", "SCALARS", "TABLES", "STIFF_TABLES", "FMI_VARIABLES", "KERNEL_OUTPUTS", "KERNEL_STATE_OUTPUTS", "ADVANCE_FLAGS",
            "ADVANCE_RETURNS", "PROFILE_COUNTERS", "PROFILE_FIELDS", "PROFILE_HEADER_NAME", "constants_header",
            "profile_header",
            "shared_values"]
 
 HEADER_NAME = "pdnn_constants.h"
 """File name of the generated header (``#include``d by ``model.h``)."""
+
+SHARED_SOURCE = "stiff.c"
+"""The C core's source that does not depend on the board's size: its object is compiled once per
+compiler and flags and linked into the builds of every k (:func:`shared_source_inputs`)."""
+SHARED_SOURCE_HEADERS = ("stiff.h", "model.h")
+"""The static headers :data:`SHARED_SOURCE` includes (directly or through each other), besides
+the generated ``pdnn_constants.h``."""
+
+
+def shared_source_inputs(sources: dict) -> dict:
+    """Of a build's sources (name → text), those :data:`SHARED_SOURCE`'s object is compiled from:
+    itself and the headers it includes (:data:`SHARED_SOURCE_HEADERS` and the constants header)."""
+    names = (SHARED_SOURCE, *SHARED_SOURCE_HEADERS, HEADER_NAME)
+    missing = [name for name in names if name not in sources]
+    if missing:
+        raise ValueError(f"sources: {', '.join(missing)} not among them")
+    return {name: sources[name] for name in names}
 
 
 @dataclass(frozen=True)

@@ -43,10 +43,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from pdnn_circuit.native.cache import CACHE_ENV, UnsafeCache, cache_dir, cached_build, user_cache_dir
+from pdnn_circuit.native.cache import CACHE_ENV, UnsafeCache, cache_dir, cached_build, cached_object, user_cache_dir
 from pdnn_circuit.native.constants import (API_RETURNS, HEADER_NAME, KERNEL_OUTPUTS, KERNEL_STATE_OUTPUTS,
-                                           PROFILE_COUNTERS, PROFILE_FIELDS, PROFILE_HEADER_NAME, constants_header,
-                                           profile_header)
+                                           PROFILE_COUNTERS, PROFILE_FIELDS, PROFILE_HEADER_NAME, SHARED_SOURCE,
+                                           constants_header, profile_header, shared_source_inputs)
 from pdnn_circuit.native.header import CFLAGS, pack_inputs, parameter_values, size_defines, source, structure_arrays
 
 __all__ = ["CircuitKernel", "KernelOutputs", "KernelProfile", "KernelLibrary", "load_kernel", "board_draws",
@@ -212,9 +212,8 @@ def load_kernel(board, cc=None, profile: bool = False) -> KernelLibrary:
     if not isinstance(profile, bool):
         raise ValueError(f"profile: must be True or False, got {profile!r}")
     net = board.structure()
-    flags = _kernel_flags() + size_defines(net.k)  # a build per small size: constant trip counts
-    if profile:
-        flags += (_PROFILE_FLAG,)
+    base = _kernel_flags() + ((_PROFILE_FLAG,) if profile else ())
+    flags = base + size_defines(net.k)  # a build per small size: constant trip counts
     with _LOCK:  # the sources do not change while the process runs: hash them once per flags
         key = _KEYS.get(flags)
         if key is not None and key in _LIBS:
@@ -236,7 +235,7 @@ def load_kernel(board, cc=None, profile: bool = False) -> KernelLibrary:
         if key in _LIBS:
             return _LIBS[key].sized(net.k, net.n)
         files = _PROFILE_C_FILES if profile else _C_FILES
-        so = cached_build(KERNEL_CACHE, f"pdnn_kernel_{key}.so", lambda tmp: _build(sources, flags, tmp, cc, files),
+        so = cached_build(KERNEL_CACHE, f"pdnn_kernel_{key}.so", lambda tmp: _build(sources, flags, tmp, cc, files, base),
                           "kernel")
         # the folder is private (checked by cached_build), so the checked file is the one dlopen maps
         lib = KernelLibrary(so, net.k, net.n, profile=profile)
@@ -244,8 +243,10 @@ def load_kernel(board, cc=None, profile: bool = False) -> KernelLibrary:
         return lib.sized(net.k, net.n)
 
 
-def _build(sources: dict, flags: tuple, tmp: str, cc=None, files=_C_FILES) -> str:
-    """Compile the kernel in the private folder ``tmp``; the library's path."""
+def _build(sources: dict, flags: tuple, tmp: str, cc=None, files=_C_FILES, base_flags=None) -> str:
+    """Compile the kernel in the private folder ``tmp``; the library's path. The size-independent
+    source :data:`SHARED_SOURCE` is linked as the object cached for ``base_flags`` (the flags
+    without the size define; :func:`~pdnn_circuit.native.cache.cached_object`)."""
     import shutil
     import subprocess
 
@@ -256,8 +257,12 @@ def _build(sources: dict, flags: tuple, tmp: str, cc=None, files=_C_FILES) -> st
     for name, text in sources.items():
         with open(os.path.join(tmp, name), "w") as fh:
             fh.write(text)
+    inputs = [os.path.join(tmp, f) for f in files]
+    if base_flags is not None and SHARED_SOURCE in files:
+        obj = cached_object(KERNEL_CACHE, exe, base_flags, SHARED_SOURCE, shared_source_inputs(sources))
+        inputs[files.index(SHARED_SOURCE)] = obj
     out = os.path.join(tmp, "kernel.so")
-    cmd = [exe, *flags, "-I", tmp, "-o", out, *(os.path.join(tmp, f) for f in files), "-lm"]
+    cmd = [exe, *flags, "-I", tmp, "-o", out, *inputs, "-lm"]
     res = subprocess.run(cmd, capture_output=True, text=True)
     if res.returncode != 0 and _NATIVE_FLAGS[0] in flags:  # a compiler without -march=native
         cmd = [c for c in cmd if c not in _NATIVE_FLAGS]

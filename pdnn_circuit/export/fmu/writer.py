@@ -37,8 +37,9 @@ import numpy as np
 
 from pdnn_circuit._version import __version__
 from pdnn_circuit.core.infinity import render_numbers_c
-from pdnn_circuit.native.cache import cached_build
-from pdnn_circuit.native.constants import FMI_VARIABLES, HEADER_NAME, constants_header
+from pdnn_circuit.native.cache import cached_build, cached_object
+from pdnn_circuit.native.constants import (FMI_VARIABLES, HEADER_NAME, SHARED_SOURCE, constants_header,
+                                           shared_source_inputs)
 from pdnn_circuit.native.formats import (BOARD_NAME, TOKEN_BUILD_GROUPS, TOKEN_CRC_GROUP, TOKEN_GROUPS,
                                          board_crc)
 from pdnn_circuit.native.header import (BIG, CFLAGS, DEFAULT_MAX_STEPS, PARAMETERS, board_resource, c_number,
@@ -417,15 +418,15 @@ def fmu_token(build_key: str, board_bin: bytes, model_identifier: str) -> str:
     return "{" + "-".join(groups[g] for g in range(len(TOKEN_GROUPS))) + "}"
 
 
-def compile_sources(src_dir, out_so, c_files=_C_FILES[2], cc=None, k=None):
+def compile_sources(src_dir, out_so, c_files=_C_FILES[2], cc=None, k=None, objects=()):
     """Compile the FMU sources into a shared library with ``-Wall -Wextra -Werror``; with
     ``k`` up to :data:`~pdnn_circuit.native.header.FIXED_K_MAX`, specialised for boards of k
     neurons (``-DPDNN_FIXED_K=k``: the loops' trip counts known to the compiler); the sources
-    build without it too, for any k."""
+    build without it too, for any k. ``objects``: compiled object files linked in as well."""
     exe = _compiler(cc)
     defines = list(size_defines(k)) if k is not None else []
     cmd = [exe, *CFLAGS, *defines, "-I", str(src_dir), "-o", str(out_so),
-           *[os.path.join(src_dir, f) for f in c_files], "-lm"]
+           *[os.path.join(src_dir, f) for f in c_files], *map(str, objects), "-lm"]
     res = subprocess.run(cmd, capture_output=True, text=True)
     if res.returncode != 0:
         errors = [ln for ln in res.stderr.splitlines() if "error" in ln.lower()]
@@ -516,7 +517,10 @@ def export_fmu(lvi_or_qp, path, *, fmi_version: int = 2, circuit="ideal", seed: 
         for name, text in sources.items():
             with open(os.path.join(tmp, name), "w") as fh:
                 fh.write(text)
-        return compile_sources(tmp, os.path.join(tmp, model_identifier + ".so"), c_files=c_files, cc=exe, k=net.k)
+        # the size-independent source as its object cached for these flags (one compile for every k)
+        obj = cached_object(FMU_CACHE, exe, CFLAGS, SHARED_SOURCE, shared_source_inputs(sources))
+        return compile_sources(tmp, os.path.join(tmp, model_identifier + ".so"),
+                               c_files=tuple(f for f in c_files if f != SHARED_SOURCE), cc=exe, k=net.k, objects=(obj,))
 
     size = f"k{net.k}" if defines else "kany"  # one binary serves every board of a size beyond FIXED_K_MAX
     so = cached_build(FMU_CACHE, f"{model_identifier}_fmi{fmi_version}_{size}_{build_key[:24]}.so", compile_into,
