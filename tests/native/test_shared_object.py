@@ -3,47 +3,48 @@ flags and linked into the kernel and FMU builds of every k (native.cache.cached_
 
 from __future__ import annotations
 
-import numpy as np
+import os
+import subprocess
+import sys
+
 import pytest
 
 from helpers import require_tool
-from pdnn_circuit import QP
-from pdnn_circuit.circuit.emulator import prepare
-from pdnn_circuit.native import kernel
 from pdnn_circuit.native.cache import cached_object
 from pdnn_circuit.native.constants import SHARED_SOURCE, shared_source_inputs
 
 
-def _qp(n):
-    return QP(W=np.eye(n), c=-np.arange(1.0, n + 1), lb=-2 * np.ones(n), ub=2 * np.ones(n))
+_CHILD = """
+import sys
+import numpy as np
+from pdnn_circuit import QP
+from pdnn_circuit.native.kernel import CircuitKernel
+from pdnn_circuit.export.fmu.runner import FMUInstance
+from pdnn_circuit.export.fmu.writer import export_fmu
+for n in (1, 2):
+    qp = QP(W=np.eye(n), c=-np.arange(1.0, n + 1), lb=-2 * np.ones(n), ub=2 * np.ones(n))
+    ker = CircuitKernel(qp, "ideal", seed=0, tol=1e-9)
+    out = ker.solve(ker.lowered.lvi, 1e-3, cold=True)
+    d = ker.lowered.unscale(out.d)[:n]
+    ker.close()
+    assert out.settled and np.allclose(d, np.arange(1.0, n + 1), atol=1e-6), (n, d)
+    path = sys.argv[1] + f"/k{n}.fmu"
+    export_fmu(qp, path, seed=0)
+    inst = FMUInstance(path)
+    inst.step(1e-3)
+    assert inst.outputs()[4], n  # settled
+    inst.close()
+"""
 
 
 @pytest.mark.slow  # four builds and two objects in a fresh cache (~15 s)
-def test_builds_of_two_sizes_link_one_shared_object(tmp_path, monkeypatch):
+def test_builds_of_two_sizes_link_one_shared_object(tmp_path):
     require_tool("gcc")
-    from pdnn_circuit.export.fmu.runner import FMUInstance
-    from pdnn_circuit.export.fmu.writer import export_fmu
-
-    monkeypatch.setenv("PDNN_CACHE_DIR", str(tmp_path / "cache"))
-    monkeypatch.setattr(kernel, "_LIBS", {})  # build here, not from this process's memory
-    monkeypatch.setattr(kernel, "_KEYS", {})
-    for n in (1, 2):
-        qp = _qp(n)
-        ker = kernel.CircuitKernel(qp, "ideal", seed=0, tol=1e-9)
-        try:
-            out = ker.solve(ker.lowered.lvi, 1e-3, cold=True)
-            d = ker.lowered.unscale(out.d)[:n]
-        finally:
-            ker.close()
-        assert out.settled and np.allclose(d, np.minimum(np.arange(1.0, n + 1), 2.0), atol=1e-6)
-        path = tmp_path / f"k{n}.fmu"
-        export_fmu(qp, path, seed=0)
-        inst = FMUInstance(str(path))
-        try:
-            inst.step(1e-3)
-            assert inst.outputs()[4]  # settled
-        finally:
-            inst.close()
+    # a fresh process: nothing of this one's in-memory library cache
+    env = {**os.environ, "PDNN_CACHE_DIR": str(tmp_path / "cache")}
+    res = subprocess.run([sys.executable, "-c", _CHILD, str(tmp_path)], capture_output=True, text=True, env=env,
+                         timeout=300)
+    assert res.returncode == 0, res.stderr[-3000:]
     for sub in ("kernels", "fmu-binaries"):
         objs = sorted((tmp_path / "cache" / sub).glob("pdnn_stiff_*.o"))
         libs = sorted((tmp_path / "cache" / sub).glob("*.so"))
