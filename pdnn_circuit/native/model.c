@@ -547,68 +547,6 @@ static double max_abs(const double *v, int n)
     return mx;
 }
 
-/* clip(s, lo, hi) as fmin(fmax(s, lo), hi) of glibc computes it (a NaN s gives lo; lo <= hi),
- * without the calls into libm */
-static inline double clip_lo_hi(double s, double lo, double hi)
-{
-    const double t = s >= lo ? s : lo;
-    return t <= hi ? t : hi;
-}
-
-/* The sums of a multiplier row in four partial sums: term q goes to partial q mod 4, and the
- * row's sum is (s0 + s1) + (s2 + s3). Independent additions, which the compiler pipelines and
- * vectorises, and the same double in every build (the order is the C code's). */
-#define ROW_SUM4(count, TERM, out)                                                        \
-    do {                                                                                  \
-        double s0_ = 0.0, s1_ = 0.0, s2_ = 0.0, s3_ = 0.0;                                \
-        const int n_ = (count), blocks_ = n_ >> 2; /* whole blocks of four terms */       \
-        int b_, q_;                                                                       \
-        for (b_ = 0; b_ < blocks_; b_++) {                                                \
-            q_ = b_ << 2;                                                                 \
-            s0_ += TERM(q_);                                                              \
-            s1_ += TERM(q_ + 1);                                                          \
-            s2_ += TERM(q_ + 2);                                                          \
-            s3_ += TERM(q_ + 3);                                                          \
-        }                                                                                 \
-        q_ = blocks_ << 2;                                                                \
-        if (q_ < n_) s0_ += TERM(q_);                                                     \
-        if (q_ + 1 < n_) s1_ += TERM(q_ + 1);                                             \
-        if (q_ + 2 < n_) s2_ += TERM(q_ + 2);                                             \
-        (out) = (s0_ + s1_) + (s2_ + s3_);                                                \
-    } while (0)
-
-/* sum_j gs_j sat(Mg_j x_j + om_j) over a full row (row pointers gs, Mg, om) */
-static inline double row_sat_full(const double *restrict gs, const double *restrict Mg, const double *restrict om,
-                                  const double *restrict x, int k, double rail)
-{
-    double s;
-#define TERM_FULL(q) (gs[q] * sat(Mg[q] * x[q] + om[q], rail))
-    ROW_SUM4(k, TERM_FULL, s);
-#undef TERM_FULL
-    return s;
-}
-
-/* the same over the row's multipliers present, columns col[0, count) */
-static inline double row_sat_list(const double *restrict gs, const double *restrict Mg, const double *restrict om,
-                                  const double *restrict x, const int *restrict col, int count, double rail)
-{
-    double s;
-#define TERM_LIST(q) (gs[col[q]] * sat(Mg[col[q]] * x[col[q]] + om[col[q]], rail))
-    ROW_SUM4(count, TERM_LIST, s);
-#undef TERM_LIST
-    return s;
-}
-
-/* sum_q G_q x_col[q] over a row's nonzero weights */
-static inline double row_linear(const double *restrict G, const int *restrict col, const double *restrict x, int count)
-{
-    double s;
-#define TERM_LIN(q) (G[q] * x[col[q]])
-    ROW_SUM4(count, TERM_LIN, s);
-#undef TERM_LIN
-    return s;
-}
-
 /* Sigma1 (A multipliers) or Sigma4 (B multipliers): out = sat(sum_j gs_ij sat(Mg_ij x_j + om_ij) + o) */
 static void mult(const PdnnModel *m, int which_b, const double *restrict x, double *restrict out)
 {
@@ -621,25 +559,26 @@ static void mult(const PdnnModel *m, int which_b, const double *restrict x, doub
     const unsigned char *has = which_b ? m->bd->hasMTe : m->bd->hasMd;
     const int *mptr = which_b ? m->bd->maskB_ptr : m->bd->maskA_ptr, *mcol = which_b ? m->bd->maskB_col : m->bd->maskA_col;
     const int k = K;
-    const double rail = m->rail, ommax = which_b ? m->maxomB : m->maxomA;
-    int i, slow = 0;
-    if (isfinite(rail)) {
-        const double xmax = max_abs(x, k);
+    double rail = m->rail, xmax = max_abs(x, k), ommax = which_b ? m->maxomB : m->maxomA;
+    int i, j, slow = 0;
+    if (isfinite(rail))
         for (i = 0; i < k; i++)
             if (mx[i] * xmax + ommax >= rail) slow = 1;
-    }
     for (i = 0; i < k; i++) {
-        double s;
+        double s = 0.0;
         if (slow) { /* the multipliers present (an absent one adds sat(0 x_j + 0) = 0 exactly);
-                     * a full row contiguously (the same sum) */
+                     * a full row contiguously (the same sum, vectorised) */
             if (mptr[i + 1] - mptr[i] == k)
-                s = row_sat_full(gs + i * k, Mg + i * k, om + i * k, x, k, rail);
+                for (j = 0; j < k; j++) s += gs[i * k + j] * sat(Mg[i * k + j] * x[j] + om[i * k + j], rail);
             else
-                s = row_sat_list(gs + i * k, Mg + i * k, om + i * k, x, mcol + mptr[i], mptr[i + 1] - mptr[i], rail);
+                for (j = mptr[i]; j < mptr[i + 1]; j++) {
+                    const int ij = i * k + mcol[j];
+                    s += gs[ij] * sat(Mg[ij] * x[mcol[j]] + om[ij], rail);
+                }
             s += o[i];
         } else { /* no multiplier can saturate: the nonzero weights in column order (the zero
-                  * ones add exactly 0.0, and their offsets are in c) */
-            s = row_linear(G + ptr[i], col + ptr[i], x, ptr[i + 1] - ptr[i]);
+                  * ones add exactly 0.0, and their offsets are in c), so this is the dense sum */
+            for (j = ptr[i]; j < ptr[i + 1]; j++) s += G[j] * x[col[j]];
             s += c[i];
         }
         if (isfinite(rail)) s = sat(s, rail);
@@ -675,7 +614,7 @@ static double add_knee(double base, double sign, double z, double knee)
 static double net_g(const PdnnModel *m, int i, double s)
 {
     double lo = m->lo_v[i], hi = m->hi_v[i], knee = m->knee, out = s;
-    if (knee <= 0) return clip_lo_hi(s, lo, hi);
+    if (knee <= 0) return fmin(fmax(s, lo), hi);
     if (isfinite(lo)) out = add_knee(lo, 1.0, (s - lo) / knee, knee);
     if (isfinite(hi)) out = add_knee(out, -1.0, (s - hi) / knee, knee);
     return out;
@@ -716,7 +655,7 @@ static const double *clip_inputs(const PdnnModel *m, const double *restrict x, d
 }
 
 /* the limiter's overdrive: its input beyond the hard-clip thresholds, s - clip(s, lo, hi) (V) */
-static double overdrive(const PdnnModel *m, int i, double s) { return s - clip_lo_hi(s, m->lo_v[i], m->hi_v[i]); }
+static double overdrive(const PdnnModel *m, int i, double s) { return s - fmin(fmax(s, m->lo_v[i]), m->hi_v[i]); }
 
 /* all nets of a board without lags at integrator outputs v: Md, s, e, MTe, r (k each) */
 static void nets_algebraic(PdnnModel *m, const double *restrict v, double *restrict nets)
@@ -809,9 +748,12 @@ static inline void mult_lagged(const PdnnModel *m, const Chain *c, const int mod
             }
         else { /* an absent multiplier adds sat(0 x_j + 0) = 0 exactly */
             if (full)
-                s = row_sat_full(gs + i * k, Mg + i * k, om + i * k, x, k, rail);
+                for (j = 0; j < k; j++) s += gs[i * k + j] * sat(Mg[i * k + j] * x[j] + om[i * k + j], rail);
             else
-                s = row_sat_list(gs + i * k, Mg + i * k, om + i * k, x, mcol + mptr[i], mptr[i + 1] - mptr[i], rail);
+                for (j = mptr[i]; j < mptr[i + 1]; j++) {
+                    const int ij = i * k + mcol[j];
+                    s += gs[ij] * sat(Mg[ij] * x[mcol[j]] + om[ij], rail);
+                }
             s = lag(m, c, mode, off + i, s, INFINITY);
         }
         s += o[i];

@@ -354,13 +354,11 @@ def test_c_tables_and_layouts_are_the_python_ones(tmp_path):
 
 
 # fingerprints of the compiled core's results on the paper QP (d, residual, settle time,
-# convergence rate as float.hex, and the step count): a change that is meant to leave every
-# double as it was must leave these; recorded with the multiplier rows summed in four partial
-# sums (model.c, ROW_SUM4; the sequential sums gave d within 4e-8 of these); x86-64 Linux with
-# glibc's libm
+# convergence rate as float.hex, and the step count), recorded before its numbers were
+# generated from the Python definitions; x86-64 Linux with glibc's libm
 _FINGERPRINTS = {
-    "ideal": "ce9dfca5e276f5df883d1bf7c11c3de360c64c8daf9516795f77e25b32a80b1c",
-    "typical": "61aa2a36c895b77be4b6f9da550a19dc98896cab8572f93b9f195e0dd21afffe",
+    "ideal": "981a9e06fe80feb747751854bd35394ebbd63bcf027c984de800be3e325258dd",
+    "typical": "4e17e7f5751e30588d9daf1790c591bd0a5cfad0c5f7dbae991d241ea771fa95",
 }
 
 
