@@ -22,6 +22,11 @@ Compiled paths: ``fmu_*`` is the exported FMU through fmpy (one ``doStep`` per Q
 * ``osqp_warm`` — OSQP set up once and re-solving each QP warm from its own solution.
 * ``…_cold`` — from ``d = 0`` (the circuit discharged), as ``solve`` and SLSQP start.
 
+The compiled paths of a board and their target's baseline (``osqp_warm_seq`` for the ideal
+board, ``slsqp_seq`` — SLSQP over the same sequence — for the typical one) are measured in
+turns, a pass of each per round (:func:`interleaved_sequence_times`), so that the machine's
+changing load falls on both sides of the ratio alike.
+
 The targets on compiled circuit emulation take the fastest compiled path of the same
 protocol (``paper.compiled_ideal`` names it in ``paper.compiled_ideal_path``).
 """
@@ -38,7 +43,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-__all__ = ["run_bench", "BenchResult", "TARGETS", "Target", "SECTIONS", "paper_states", "fmu_runner", "kernel_runner", "sequence_time"]
+__all__ = ["run_bench", "BenchResult", "TARGETS", "Target", "SECTIONS", "paper_states", "fmu_runner", "kernel_runner", "sequence_time",
+           "interleaved_sequence_times"]
 
 SECTIONS = ("paper", "scaling", "loop", "mc")
 """The suite's sections, in the order they run."""
@@ -64,7 +70,7 @@ TARGETS = (
            "≤ 1.0 × OSQP warm on the same sequence", "paper.compiled_ideal", "paper.osqp_warm_seq", 1.0, "x",
            "paper"),
     Target("compiled_typical_vs_slsqp", "compiled, paper QP typical ≤ 1.0 × SLSQP", "paper.compiled_typical",
-           "paper.slsqp", 1.0, "x", "paper"),
+           "paper.slsqp_seq", 1.0, "x", "paper"),
     Target("k360_compiled", "compiled, k = 360 ideal ≤ 10 ms per QP and ≤ 1.0 × OSQP cold",
            "scaling.kernel_ideal@360", None, 0.010, "s", "scaling",
            also=(("scaling.kernel_ideal@360", "scaling.osqp_cold@360", 1.0),)),
@@ -229,6 +235,32 @@ def sequence_time(fn, qs, rounds):
     return statistics.median(times), outs
 
 
+def interleaved_sequence_times(fns: dict, qs, rounds):
+    """:func:`sequence_time` of several functions (name → fn) whose passes take turns: round r
+    runs one pass of each, in the order of ``fns`` rotated by r, so that a change in the
+    machine's load while they run falls on all of them alike and their ratio stays fair on a
+    shared machine. Each function keeps its own state (its passes start from the same
+    state: its own result for the last QP). Returns ``(medians, outputs)``: name → median time
+    per QP, s; name → the outputs of its last pass."""
+    names = list(fns)
+    if not names or rounds < 1:
+        raise ValueError(f"fns and rounds: need a function and a round, got {len(names)} and {rounds}")
+    for name in names:
+        fns[name](qs[-1])
+    times = {name: [] for name in names}
+    outs = {}
+    for r in range(rounds):
+        at = r % len(names)
+        for name in names[at:] + names[:at]:
+            fn, got = fns[name], []
+            for q in qs:
+                t0 = time.perf_counter()
+                got.append(fn(q))
+                times[name].append(time.perf_counter() - t0)
+            outs[name] = got
+    return {name: statistics.median(v) for name, v in times.items()}, outs
+
+
 @dataclass
 class BenchResult:
     """Medians (s), ratios and targets of one benchmark run."""
@@ -295,7 +327,7 @@ class BenchResult:
         base = self.paper.get("slsqp", float("nan"))
         lines = ["Paper QP (k = 30), median per QP, ratio to SLSQP / OSQP warm:",
                  f"{'solver':<22}{'median':>12}{'/ SLSQP':>10}{'/ OSQP warm':>12}"]
-        for name in ("daqp", "osqp_cold", "osqp_warm", "osqp_warm_seq", "slsqp", "emulator_ideal",
+        for name in ("daqp", "osqp_cold", "osqp_warm", "osqp_warm_seq", "slsqp", "slsqp_seq", "emulator_ideal",
                      "emulator_typical", "fmu_ideal", "fmu_typical", "kernel_ideal", "kernel_typical",
                      "kernel_ideal_cold", "kernel_typical_cold"):
             if name not in self.paper:
@@ -542,47 +574,57 @@ def _paper_section(res, qps, per_qp, close, say, tmp, quick, repeat, fmu):
     res.paper["emulator_typical"] = statistics.median(
         _median_time(lambda: solve(q, circuit="typical", check=False), 1)[0] for q in typ_qs)
     rounds = 3 if quick else 7
-    say("paper QP: OSQP warm along the sequence of QPs")
     seq_warm = _OsqpWarm(qps[0])
-    res.paper["osqp_warm_seq"], outs = sequence_time(seq_warm.solve, qps, rounds)
-    if not all(close(i, u) for i, u in enumerate(outs)):
-        res.notes.append("osqp_warm_seq did not meet tolerance")
     if not fmu:
+        say("paper QP: OSQP warm along the sequence of QPs")
+        res.paper["osqp_warm_seq"], outs = sequence_time(seq_warm.solve, qps, rounds)
+        if not all(close(i, u) for i, u in enumerate(outs)):
+            res.notes.append("osqp_warm_seq did not meet tolerance")
         for name in ("compiled_ideal_vs_osqp_warm", "compiled_typical_vs_slsqp"):
             res.bounds[name] = "not run (--no-fmu)"
         return
     profiles = {}
-    say("paper QP: compiled circuit (FMU, one doStep per QP)")
+    # each compiled path in turn with its target's baseline (interleaved_sequence_times): OSQP warm
+    # on the same sequence for the ideal board, SLSQP (stateless: the same as per QP) for the typical
+    baselines = {"ideal": ("osqp_warm_seq", seq_warm.solve), "typical": ("slsqp_seq", lambda q: solve_slsqp(q).u)}
     for circ in ("ideal", "typical"):
+        say(f"paper QP: compiled circuit, {circ} (FMU, one doStep per QP; ctypes kernel), in turn with "
+            f"{baselines[circ][0]}")
+        fns, closers = {baselines[circ][0]: baselines[circ][1]}, []
         inst, run, export_s = fmu_runner(qps[0], circ, tmp)
+        closers.append(inst.close)
+        fns[f"fmu_{circ}"] = run
+        res.paper[f"fmu_{circ}_export_s"] = export_s
+        kers = {}
         try:
-            res.paper[f"fmu_{circ}"], outs = sequence_time(run, qps, rounds)
-            res.paper[f"fmu_{circ}_export_s"] = export_s
-            if circ == "ideal" and not all(s and close(i, u) for i, (u, s) in enumerate(outs)):
-                res.notes.append("fmu_ideal did not meet tolerance")
-            profiles[f"fmu_{circ}"] = _profile(lambda: [run(q) for q in qps])
-        finally:
-            inst.close()
-    say("paper QP: compiled circuit (ctypes kernel)")
-    for circ in ("ideal", "typical"):
-        for cold in (False, True):
-            ker, run, build_s = kernel_runner(qps[0], circ, cold=cold)
-            name = f"kernel_{circ}" + ("_cold" if cold else "")
-            try:
-                res.paper[name], outs = sequence_time(run, qps, rounds if circ == "ideal" else 1)
+            for cold in (False, True):
+                ker, run, build_s = kernel_runner(qps[0], circ, cold=cold)
+                closers.append(ker.close)
+                name = f"kernel_{circ}" + ("_cold" if cold else "")
+                fns[name], kers[name] = run, (ker, run)
                 res.paper[name + "_build_s"] = build_s
-                if circ == "ideal" and not all(s and close(i, u) for i, (u, s) in enumerate(outs)):
+            meds, outs = interleaved_sequence_times(fns, qps, rounds)
+            res.paper.update(meds)
+            base = baselines[circ][0]
+            if not all(close(i, u) for i, u in enumerate(outs[base])):
+                res.notes.append(f"{base} did not meet tolerance")
+            for name in fns:
+                if name != base and circ == "ideal" and not all(s and close(i, u)
+                                                               for i, (u, s) in enumerate(outs[name])):
                     res.notes.append(f"{name} did not meet tolerance")
+            profiles[f"fmu_{circ}"] = _profile(lambda: [fns[f"fmu_{circ}"](q) for q in qps])
+            for name, (ker, run) in kers.items():
                 s0 = ker.outputs().steps
                 for q in qps:
                     run(q)
                 res.paper[name + "_steps_per_qp"] = (ker.outputs().steps - s0) / len(qps)
-                if not cold:
+                if not name.endswith("_cold"):
                     profiles[name] = _profile(lambda: [run(q) for q in qps])
-            finally:
-                ker.close()
+        finally:
+            for close_ in closers:
+                close_()
     for circ, target, base in (("ideal", "compiled_ideal_vs_osqp_warm", "osqp_warm_seq"),
-                               ("typical", "compiled_typical_vs_slsqp", "slsqp")):
+                               ("typical", "compiled_typical_vs_slsqp", "slsqp_seq")):
         paths = {name: res.paper[name] for name in (f"fmu_{circ}", f"kernel_{circ}") if name in res.paper}
         best = min(paths, key=paths.get)
         res.paper[f"compiled_{circ}"] = paths[best]
@@ -597,8 +639,9 @@ def _paper_section(res, qps, per_qp, close, say, tmp, quick, repeat, fmu):
             + ("" if best == f"kernel_{circ}" else f"; profile (kernel_{circ}): {profiles.get(f'kernel_{circ}', '')}"))
     res.notes.append(f"compiled circuit targets use {res.paper['compiled_ideal_path']} (ideal) and "
                      f"{res.paper['compiled_typical_path']} (typical): the fastest compiled path, QPs in sequence, "
-                     f"each warm from the previous QP's solution; OSQP warm on the same sequence: "
-                     f"{res.paper['osqp_warm_seq'] * 1e3:.3g} ms")
+                     f"each warm from the previous QP's solution, its passes taking turns with its baseline's "
+                     f"(OSQP warm on the same sequence {res.paper['osqp_warm_seq'] * 1e3:.3g} ms; SLSQP "
+                     f"{res.paper['slsqp_seq'] * 1e3:.3g} ms)")
 
 
 def _scaling_section(res, say, quick, repeat, fmu, tmp):

@@ -6,7 +6,7 @@ import shutil
 
 import pytest
 
-from pdnn_circuit.bench.suite import TARGETS, run_bench
+from pdnn_circuit.bench.suite import TARGETS, interleaved_sequence_times, run_bench
 from pdnn_circuit.crosscheck.common import tools_required
 
 
@@ -28,3 +28,26 @@ def test_quick_benchmark_runs_and_reports_every_target(tmp_path):
     res.plot(tmp_path / "scaling.png")
     assert (tmp_path / "scaling.png").stat().st_size > 0
     assert "Targets" in res.table()
+
+
+def test_interleaved_passes_take_turns_and_keep_each_functions_state():
+    calls = []
+
+    def make(name):
+        state = {"last": None}
+
+        def fn(q):
+            calls.append(name)
+            prev, state["last"] = state["last"], q
+            return (q, prev)  # the previous QP this function saw: its own warm start
+        return fn
+
+    qs = [1, 2, 3]
+    meds, outs = interleaved_sequence_times({"a": make("a"), "b": make("b")}, qs, rounds=3)
+    assert set(meds) == {"a", "b"} and all(v >= 0 for v in meds.values())
+    # one warm-up call each (the last QP), then passes in turns, the order rotated per round
+    assert calls == ["a", "b"] + ["a"] * 3 + ["b"] * 3 + ["b"] * 3 + ["a"] * 3 + ["a"] * 3 + ["b"] * 3
+    for name in ("a", "b"):  # every pass starts from the function's own result for the last QP
+        assert outs[name] == [(1, 3), (2, 1), (3, 2)]
+    with pytest.raises(ValueError, match="rounds"):
+        interleaved_sequence_times({"a": make("a")}, qs, rounds=0)

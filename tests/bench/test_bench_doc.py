@@ -26,7 +26,7 @@ def _result(quick=False, sections=SECTIONS):
     """A made-up run: every target measurable, some met and some missed."""
     res = BenchResult(quick=quick, sections=sections)
     res.paper.update(compiled_ideal=0.3e-3, osqp_warm_seq=0.15e-3, compiled_typical=1e-3, slsqp=2e-3,
-                     emulator_ideal=1.5e-3)
+                     slsqp_seq=2e-3, emulator_ideal=1.5e-3)
     res.scaling.update(kernel_ideal={30: 1e-4, 360: 8e-3}, osqp_cold={30: 1e-3, 360: 9e-3},
                        exponents_full={"kernel_ideal": 1.9})
     res.loop["n20_wall_40s"] = float("nan")
