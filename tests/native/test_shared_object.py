@@ -15,12 +15,9 @@ from pdnn_circuit.native.constants import SHARED_SOURCE, shared_source_inputs
 
 
 _CHILD = """
-import sys
 import numpy as np
 from pdnn_circuit import QP
 from pdnn_circuit.native.kernel import CircuitKernel
-from pdnn_circuit.export.fmu.runner import FMUInstance
-from pdnn_circuit.export.fmu.writer import export_fmu
 for n in (1, 2):
     qp = QP(W=np.eye(n), c=-np.arange(1.0, n + 1), lb=-2 * np.ones(n), ub=2 * np.ones(n))
     ker = CircuitKernel(qp, "ideal", seed=0, tol=1e-9)
@@ -28,27 +25,21 @@ for n in (1, 2):
     d = ker.lowered.unscale(out.d)[:n]
     ker.close()
     assert out.settled and np.allclose(d, np.arange(1.0, n + 1), atol=1e-6), (n, d)
-    path = sys.argv[1] + f"/k{n}.fmu"
-    export_fmu(qp, path, seed=0)
-    inst = FMUInstance(path)
-    inst.step(1e-3)
-    assert inst.outputs()[4], n  # settled
-    inst.close()
 """
 
 
-@pytest.mark.slow  # four builds and two objects in a fresh cache (~15 s)
-def test_builds_of_two_sizes_link_one_shared_object(tmp_path):
+@pytest.mark.slow  # two kernel builds and one object in a fresh cache (~10 s)
+def test_kernels_of_two_sizes_link_one_shared_object(tmp_path):
+    """(The FMU binaries link their object through the same cached_object: every FMU test
+    runs that path.)"""
     require_tool("gcc")
     # a fresh process: nothing of this one's in-memory library cache
     env = {**os.environ, "PDNN_CACHE_DIR": str(tmp_path / "cache")}
-    res = subprocess.run([sys.executable, "-c", _CHILD, str(tmp_path)], capture_output=True, text=True, env=env,
-                         timeout=300)
+    res = subprocess.run([sys.executable, "-c", _CHILD], capture_output=True, text=True, env=env, timeout=300)
     assert res.returncode == 0, res.stderr[-3000:]
-    for sub in ("kernels", "fmu-binaries"):
-        objs = sorted((tmp_path / "cache" / sub).glob("pdnn_stiff_*.o"))
-        libs = sorted((tmp_path / "cache" / sub).glob("*.so"))
-        assert len(objs) == 1 and len(libs) == 2, (sub, objs, libs)
+    objs = sorted((tmp_path / "cache" / "kernels").glob("pdnn_stiff_*.o"))
+    libs = sorted((tmp_path / "cache" / "kernels").glob("*.so"))
+    assert len(objs) == 1 and len(libs) == 2, (objs, libs)
 
 
 def test_shared_object_refuses_a_size_define_and_a_missing_source(tmp_path):
