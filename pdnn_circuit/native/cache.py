@@ -13,6 +13,7 @@ written beside it (``.sha256``) when it was built; otherwise it rebuilds it, wit
 
 from __future__ import annotations
 
+import functools
 import hashlib
 import os
 import stat
@@ -22,7 +23,7 @@ import threading
 import warnings
 
 __all__ = ["CACHE_ENV", "UnsafeCache", "user_cache_dir", "cache_dir", "private_dir", "read_private_file",
-           "cached_build", "cached_object"]
+           "cached_build", "cached_object", "compiler_identity"]
 
 CACHE_ENV = "PDNN_CACHE_DIR"
 _POSIX = os.name == "posix"
@@ -181,6 +182,23 @@ def _install(out: str, path: str) -> None:
     os.replace(out, path)  # atomic: concurrent builders leave one complete file
 
 
+@functools.lru_cache(maxsize=8)
+def compiler_identity(exe: str) -> str:
+    """What a cached build depends on of the compiler: its path and ``--version`` banner.
+
+    Raises
+    ------
+    RuntimeError — the compiler does not run
+    """
+    import subprocess
+
+    try:
+        res = subprocess.run([exe, "--version"], capture_output=True, text=True, timeout=30)
+        return exe + "\n" + res.stdout
+    except (OSError, subprocess.SubprocessError) as exc:
+        raise RuntimeError(f"{exe}: the C compiler does not run ({exc})") from None
+
+
 def cached_object(sub: str, exe: str, flags, c_file: str, sources: dict) -> str:
     """The object file of one C source of the core that does not depend on the board's size
     (e.g. ``stiff.c``), compiled once per compiler, flags and sources and cached in ``sub``
@@ -206,7 +224,7 @@ def cached_object(sub: str, exe: str, flags, c_file: str, sources: dict) -> str:
     flags = tuple(flags)
     if any(f.startswith("-DPDNN_FIXED_K") for f in flags):
         raise ValueError(f"flags: an object shared by every size cannot be built with {flags}")
-    digest = hashlib.sha256((exe + "\0" + " ".join(flags)).encode())
+    digest = hashlib.sha256((compiler_identity(exe) + "\0" + " ".join(flags)).encode())
     for name in sorted(sources):
         digest.update(name.encode() + b"\0" + sources[name].encode() + b"\0")
     stem = os.path.splitext(c_file)[0]

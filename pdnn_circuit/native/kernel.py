@@ -43,7 +43,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from pdnn_circuit.native.cache import CACHE_ENV, UnsafeCache, cache_dir, cached_build, cached_object, user_cache_dir
+from pdnn_circuit.native.cache import (CACHE_ENV, UnsafeCache, cache_dir, cached_build, cached_object, compiler_identity,
+                                       user_cache_dir)
 from pdnn_circuit.native.constants import (API_RETURNS, HEADER_NAME, KERNEL_OUTPUTS, KERNEL_STATE_OUTPUTS,
                                            PROFILE_COUNTERS, PROFILE_FIELDS, PROFILE_HEADER_NAME, SHARED_SOURCE,
                                            constants_header, profile_header, shared_source_inputs)
@@ -224,7 +225,8 @@ def load_kernel(board, cc=None, profile: bool = False) -> KernelLibrary:
         sources.update({name: source(name) for name in _PROFILE_SOURCES})
         sources[PROFILE_HEADER_NAME] = profile_header()
         sources["stiff_profiled.c"] = _profiled_stiff(sources["stiff.c"])
-    digest = hashlib.sha256(" ".join(flags).encode())
+    exe = _compiler(cc)
+    digest = hashlib.sha256(" ".join(flags).encode() + b"\0" + compiler_identity(exe).encode())
     if _NATIVE_FLAGS[0] in flags:
         digest.update(_cpu_identity().encode())
     for name in sorted(sources):
@@ -235,7 +237,7 @@ def load_kernel(board, cc=None, profile: bool = False) -> KernelLibrary:
         if key in _LIBS:
             return _LIBS[key].sized(net.k, net.n)
         files = _PROFILE_C_FILES if profile else _C_FILES
-        so = cached_build(KERNEL_CACHE, f"pdnn_kernel_{key}.so", lambda tmp: _build(sources, flags, tmp, cc, files, base),
+        so = cached_build(KERNEL_CACHE, f"pdnn_kernel_{key}.so", lambda tmp: _build(sources, flags, tmp, exe, files, base),
                           "kernel")
         # the folder is private (checked by cached_build), so the checked file is the one dlopen maps
         lib = KernelLibrary(so, net.k, net.n, profile=profile)
@@ -243,17 +245,24 @@ def load_kernel(board, cc=None, profile: bool = False) -> KernelLibrary:
         return lib.sized(net.k, net.n)
 
 
-def _build(sources: dict, flags: tuple, tmp: str, cc=None, files=_C_FILES, base_flags=None) -> str:
-    """Compile the kernel in the private folder ``tmp``; the library's path. The size-independent
-    source :data:`SHARED_SOURCE` is linked as the object cached for ``base_flags`` (the flags
-    without the size define; :func:`~pdnn_circuit.native.cache.cached_object`)."""
+def _compiler(cc=None) -> str:
+    """The C compiler's path (``cc``, else ``$CC``, else ``gcc``); RuntimeError when not found."""
     import shutil
-    import subprocess
 
     cc = cc or os.environ.get("CC", "gcc")
     exe = shutil.which(cc)
     if exe is None:
         raise RuntimeError(f"{cc}: C compiler not found (install gcc to use the compiled kernel)")
+    return exe
+
+
+def _build(sources: dict, flags: tuple, tmp: str, cc=None, files=_C_FILES, base_flags=None) -> str:
+    """Compile the kernel in the private folder ``tmp``; the library's path. The size-independent
+    source :data:`SHARED_SOURCE` is linked as the object cached for ``base_flags`` (the flags
+    without the size define; :func:`~pdnn_circuit.native.cache.cached_object`)."""
+    import subprocess
+
+    exe = _compiler(cc)
     for name, text in sources.items():
         with open(os.path.join(tmp, name), "w") as fh:
             fh.write(text)

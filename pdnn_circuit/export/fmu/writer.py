@@ -23,7 +23,6 @@ constants it shares with the Python code, ``pdnn_constants.h``
 
 from __future__ import annotations
 
-import functools
 import hashlib
 import os
 import shutil
@@ -37,7 +36,7 @@ import numpy as np
 
 from pdnn_circuit._version import __version__
 from pdnn_circuit.core.infinity import render_numbers_c
-from pdnn_circuit.native.cache import cached_build, cached_object
+from pdnn_circuit.native.cache import cached_build, cached_object, compiler_identity
 from pdnn_circuit.native.constants import (FMI_VARIABLES, HEADER_NAME, SHARED_SOURCE, constants_header,
                                            shared_source_inputs)
 from pdnn_circuit.native.formats import (BOARD_NAME, TOKEN_BUILD_GROUPS, TOKEN_CRC_GROUP, TOKEN_GROUPS,
@@ -385,16 +384,6 @@ def _compiler(cc=None) -> str:
     return exe
 
 
-@functools.lru_cache(maxsize=8)
-def _compiler_identity(exe: str) -> str:
-    """What a cached binary depends on of the compiler: its path and ``--version`` banner."""
-    try:
-        res = subprocess.run([exe, "--version"], capture_output=True, text=True, timeout=30)
-        return exe + "\n" + res.stdout
-    except (OSError, subprocess.SubprocessError) as exc:
-        raise RuntimeError(f"{exe}: the C compiler does not run ({exc})") from None
-
-
 def fmu_token(build_key: str, board_bin: bytes, model_identifier: str) -> str:
     """An FMU's GUID (FMI 2) / instantiationToken (FMI 3), ``{CCCCCCCC-BBBB-BBBB-HHHH-HHHHHHHHHHHH}``.
 
@@ -498,7 +487,7 @@ def export_fmu(lvi_or_qp, path, *, fmi_version: int = 2, circuit="ideal", seed: 
     build = hashlib.sha256()  # everything the binary is built from, nothing of the board
     for name in sorted(sources):
         build.update(name.encode() + b"\0" + sources[name].encode() + b"\0")
-    for part in (*CFLAGS, *defines, *_C_FILES[fmi_version], model_identifier, _compiler_identity(exe)):
+    for part in (*CFLAGS, *defines, *_C_FILES[fmi_version], model_identifier, compiler_identity(exe)):
         build.update(part.encode() + b"\0")
     build_key = build.hexdigest()
     build_id = build_key[:sum(TOKEN_GROUPS[g] for g in TOKEN_BUILD_GROUPS)]
