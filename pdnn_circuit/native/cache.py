@@ -199,7 +199,7 @@ def compiler_identity(exe: str) -> str:
         raise RuntimeError(f"{exe}: the C compiler does not run ({exc})") from None
 
 
-def cached_object(sub: str, exe: str, flags, c_file: str, sources: dict) -> str:
+def cached_object(sub: str, exe: str, flags, c_file: str, sources: dict, extra_key: str = "") -> str:
     """The object file of one C source of the core that does not depend on the board's size
     (e.g. ``stiff.c``), compiled once per compiler, flags and sources and cached in ``sub``
     (:func:`cached_build`), so that the builds of the sizes link it instead of compiling it again.
@@ -211,6 +211,7 @@ def cached_object(sub: str, exe: str, flags, c_file: str, sources: dict) -> str:
     flags : sequence of str — the compile flags (no size define: the object serves every k)
     c_file : str — the source's name, a key of ``sources``
     sources : dict — name → text of ``c_file`` and every header it may include
+    extra_key : str — whatever else the object depends on (e.g. the CPU, for ``-march=native``)
 
     Raises
     ------
@@ -224,7 +225,7 @@ def cached_object(sub: str, exe: str, flags, c_file: str, sources: dict) -> str:
     flags = tuple(flags)
     if any(f.startswith("-DPDNN_FIXED_K") for f in flags):
         raise ValueError(f"flags: an object shared by every size cannot be built with {flags}")
-    digest = hashlib.sha256((compiler_identity(exe) + "\0" + " ".join(flags)).encode())
+    digest = hashlib.sha256((compiler_identity(exe) + "\0" + " ".join(flags) + "\0" + extra_key).encode())
     for name in sorted(sources):
         digest.update(name.encode() + b"\0" + sources[name].encode() + b"\0")
     stem = os.path.splitext(c_file)[0]

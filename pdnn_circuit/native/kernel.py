@@ -85,7 +85,7 @@ def _kernel_flags() -> tuple:
     return tuple(CFLAGS) + _NATIVE_FLAGS
 _LOCK = threading.Lock()
 _LIBS: dict = {}
-_KEYS: dict = {}  # compiler flags -> cache key of the library built with them
+_KEYS: dict = {}  # (compiler flags, compiler) -> cache key of the library built with them
 _DP = ctypes.POINTER(ctypes.c_double)
 
 
@@ -215,8 +215,9 @@ def load_kernel(board, cc=None, profile: bool = False) -> KernelLibrary:
     net = board.structure()
     base = _kernel_flags() + ((_PROFILE_FLAG,) if profile else ())
     flags = base + size_defines(net.k)  # a build per small size: constant trip counts
-    with _LOCK:  # the sources do not change while the process runs: hash them once per flags
-        key = _KEYS.get(flags)
+    exe = _compiler(cc)
+    with _LOCK:  # the sources do not change while the process runs: hash them once per flags and compiler
+        key = _KEYS.get((flags, exe))
         if key is not None and key in _LIBS:
             return _LIBS[key].sized(net.k, net.n)
     sources = {name: source(name) for name in _SOURCES}
@@ -225,7 +226,6 @@ def load_kernel(board, cc=None, profile: bool = False) -> KernelLibrary:
         sources.update({name: source(name) for name in _PROFILE_SOURCES})
         sources[PROFILE_HEADER_NAME] = profile_header()
         sources["stiff_profiled.c"] = _profiled_stiff(sources["stiff.c"])
-    exe = _compiler(cc)
     digest = hashlib.sha256(" ".join(flags).encode() + b"\0" + compiler_identity(exe).encode())
     if _NATIVE_FLAGS[0] in flags:
         digest.update(_cpu_identity().encode())
@@ -233,7 +233,7 @@ def load_kernel(board, cc=None, profile: bool = False) -> KernelLibrary:
         digest.update(name.encode() + b"\0" + sources[name].encode() + b"\0")
     key = digest.hexdigest()[:24]
     with _LOCK:
-        _KEYS[flags] = key
+        _KEYS[(flags, exe)] = key
         if key in _LIBS:
             return _LIBS[key].sized(net.k, net.n)
         files = _PROFILE_C_FILES if profile else _C_FILES
@@ -266,16 +266,27 @@ def _build(sources: dict, flags: tuple, tmp: str, cc=None, files=_C_FILES, base_
     for name, text in sources.items():
         with open(os.path.join(tmp, name), "w") as fh:
             fh.write(text)
-    inputs = [os.path.join(tmp, f) for f in files]
-    if base_flags is not None and SHARED_SOURCE in files:
-        obj = cached_object(KERNEL_CACHE, exe, base_flags, SHARED_SOURCE, shared_source_inputs(sources))
-        inputs[files.index(SHARED_SOURCE)] = obj
     out = os.path.join(tmp, "kernel.so")
-    cmd = [exe, *flags, "-I", tmp, "-o", out, *inputs, "-lm"]
-    res = subprocess.run(cmd, capture_output=True, text=True)
-    if res.returncode != 0 and _NATIVE_FLAGS[0] in flags:  # a compiler without -march=native
-        cmd = [c for c in cmd if c not in _NATIVE_FLAGS]
-        res = subprocess.run(cmd, capture_output=True, text=True)
+
+    def attempt(flags, base_flags):
+        inputs = [os.path.join(tmp, f) for f in files]
+        if base_flags is not None and SHARED_SOURCE in files:  # -march=native: the object is this CPU's too
+            cpu = _cpu_identity() if _NATIVE_FLAGS[0] in base_flags else ""
+            inputs[files.index(SHARED_SOURCE)] = cached_object(KERNEL_CACHE, exe, base_flags, SHARED_SOURCE,
+                                                               shared_source_inputs(sources), extra_key=cpu)
+        cmd = [exe, *flags, "-I", tmp, "-o", out, *inputs, "-lm"]
+        return subprocess.run(cmd, capture_output=True, text=True), cmd
+
+    try:
+        res, cmd = attempt(flags, base_flags)
+    except RuntimeError:  # the shared object did not compile
+        if _NATIVE_FLAGS[0] not in flags:
+            raise
+        res = cmd = None
+    if (res is None or res.returncode != 0) and _NATIVE_FLAGS[0] in flags:  # a compiler without -march=native
+        def portable(fl):
+            return None if fl is None else tuple(f for f in fl if f not in _NATIVE_FLAGS)
+        res, cmd = attempt(portable(flags), portable(base_flags))
     if res.returncode != 0:
         raise RuntimeError(f"compiling the kernel failed:\n{' '.join(cmd)}\n{res.stderr}")
     return out

@@ -4,6 +4,7 @@ flags and linked into the kernel and FMU builds of every k (native.cache.cached_
 from __future__ import annotations
 
 import os
+import re
 import subprocess
 import sys
 
@@ -51,3 +52,56 @@ def test_shared_object_refuses_a_size_define_and_a_missing_source(tmp_path):
     with pytest.raises(ValueError, match="model.h"):
         shared_source_inputs({SHARED_SOURCE: "", "stiff.h": "", "pdnn_constants.h": ""})
     assert set(shared_source_inputs({**sources, "build.h": "", "model.c": ""})) == set(sources)
+
+
+def test_the_objects_key_covers_what_else_it_depends_on(tmp_path, monkeypatch):
+    gcc = require_tool("gcc")
+    monkeypatch.setenv("PDNN_CACHE_DIR", str(tmp_path / "cache"))
+    sources = {SHARED_SOURCE: "int pdnn_probe(void) { return 1; }\n", "stiff.h": "", "model.h": "",
+               "pdnn_constants.h": ""}
+    a = cached_object("objs", gcc, ("-O1", "-fPIC"), SHARED_SOURCE, sources, extra_key="cpu A")
+    assert cached_object("objs", gcc, ("-O1", "-fPIC"), SHARED_SOURCE, sources, extra_key="cpu A") == a
+    b = cached_object("objs", gcc, ("-O1", "-fPIC"), SHARED_SOURCE, sources, extra_key="cpu B")
+    c = cached_object("objs", gcc, ("-O2", "-fPIC"), SHARED_SOURCE, sources, extra_key="cpu A")
+    d = cached_object("objs", gcc, ("-O1", "-fPIC"), SHARED_SOURCE, {**sources, "model.h": "/* */"},
+                      extra_key="cpu A")
+    assert len({a, b, c, d}) == 4
+
+
+def test_the_shared_sources_list_is_what_stiff_c_includes_and_has_no_size():
+    from pdnn_circuit.native.constants import HEADER_NAME, SHARED_SOURCE_HEADERS
+    from pdnn_circuit.native.header import source
+
+    seen, todo = set(), [SHARED_SOURCE]
+    while todo:
+        name = todo.pop()
+        if name in seen or name == HEADER_NAME:
+            seen.add(name)
+            continue
+        seen.add(name)
+        text = source(name)
+        assert "PDNN_FIXED_K" not in text, f"{name} depends on the size: its object cannot serve every k"
+        todo += re.findall(r'^#include "([^"]+)"', text, re.M)
+    assert seen == {SHARED_SOURCE, *SHARED_SOURCE_HEADERS, HEADER_NAME}
+
+
+_NO_NATIVE_CC = """#!/bin/sh
+for a in "$@"; do
+  if [ "$a" = "-march=native" ]; then echo "error: unrecognized command-line option '-march=native'" >&2; exit 1; fi
+done
+exec {gcc} "$@"
+"""
+
+
+@pytest.mark.slow  # a kernel build in a fresh cache (~5 s)
+def test_a_compiler_without_march_native_still_builds_the_kernel(tmp_path):
+    gcc = require_tool("gcc")
+    cc = tmp_path / "cc-nonative"
+    cc.write_text(_NO_NATIVE_CC.format(gcc=gcc))
+    cc.chmod(0o755)
+    child = _CHILD.replace("for n in (1, 2):", "for n in (1,):")
+    env = {**os.environ, "PDNN_CACHE_DIR": str(tmp_path / "cache"), "CC": str(cc)}
+    res = subprocess.run([sys.executable, "-c", child], capture_output=True, text=True, env=env, timeout=300)
+    assert res.returncode == 0, res.stderr[-3000:]
+    objs = sorted((tmp_path / "cache" / "kernels").glob("pdnn_stiff_*.o"))
+    assert len(objs) == 1, objs  # the portable object (the native one never compiled)
