@@ -29,20 +29,6 @@ for n in (1, 2):
 """
 
 
-@pytest.mark.slow  # two kernel builds and one object in a fresh cache (~10 s)
-def test_kernels_of_two_sizes_link_one_shared_object(tmp_path):
-    """(The FMU binaries link their object through the same cached_object: every FMU test
-    runs that path.)"""
-    require_tool("gcc")
-    # a fresh process: nothing of this one's in-memory library cache
-    env = {**os.environ, "PDNN_CACHE_DIR": str(tmp_path / "cache")}
-    res = subprocess.run([sys.executable, "-c", _CHILD], capture_output=True, text=True, env=env, timeout=300)
-    assert res.returncode == 0, res.stderr[-3000:]
-    objs = sorted((tmp_path / "cache" / "kernels").glob("pdnn_stiff_*.o"))
-    libs = sorted((tmp_path / "cache" / "kernels").glob("*.so"))
-    assert len(objs) == 1 and len(libs) == 2, (objs, libs)
-
-
 def test_shared_object_refuses_a_size_define_and_a_missing_source(tmp_path):
     sources = {SHARED_SOURCE: "int x;\n", "stiff.h": "", "model.h": "", "pdnn_constants.h": ""}
     with pytest.raises(ValueError, match="flags"):
@@ -93,15 +79,20 @@ exec {gcc} "$@"
 """
 
 
-@pytest.mark.slow  # a kernel build in a fresh cache (~5 s)
-def test_a_compiler_without_march_native_still_builds_the_kernel(tmp_path):
+@pytest.mark.slow  # two kernel builds and one object in a fresh cache (~10 s)
+def test_kernels_of_two_sizes_link_one_shared_object_and_need_no_march_native(tmp_path):
+    """Two sizes, two libraries, one stiff.c object; built by a compiler that refuses
+    -march=native, so that the portable fallback is taken for the object and the libraries
+    alike. (The default, native build links its object through the same cached_object: every
+    kernel of the suite runs that path; the FMU binaries too.)"""
     gcc = require_tool("gcc")
     cc = tmp_path / "cc-nonative"
     cc.write_text(_NO_NATIVE_CC.format(gcc=gcc))
     cc.chmod(0o755)
-    child = _CHILD.replace("for n in (1, 2):", "for n in (1,):")
+    # a fresh process: nothing of this one's in-memory library cache
     env = {**os.environ, "PDNN_CACHE_DIR": str(tmp_path / "cache"), "CC": str(cc)}
-    res = subprocess.run([sys.executable, "-c", child], capture_output=True, text=True, env=env, timeout=300)
+    res = subprocess.run([sys.executable, "-c", _CHILD], capture_output=True, text=True, env=env, timeout=300)
     assert res.returncode == 0, res.stderr[-3000:]
     objs = sorted((tmp_path / "cache" / "kernels").glob("pdnn_stiff_*.o"))
-    assert len(objs) == 1, objs  # the portable object (the native one never compiled)
+    libs = sorted((tmp_path / "cache" / "kernels").glob("*.so"))
+    assert len(objs) == 1 and len(libs) == 2, (objs, libs)  # the native object never compiled
