@@ -601,7 +601,7 @@ def _paper_section(res, qps, per_qp, close, say, tmp, quick, repeat, fmu):
                 ker, run, build_s = kernel_runner(qps[0], circ, cold=cold)
                 closers.append(ker.close)
                 name = f"kernel_{circ}" + ("_cold" if cold else "")
-                fns[name], kers[name] = run, (ker, run)
+                fns[name], kers[name] = run, ker
                 res.paper[name + "_build_s"] = build_s
             meds, outs = interleaved_sequence_times(fns, qps, rounds)
             res.paper.update(meds)
@@ -613,7 +613,8 @@ def _paper_section(res, qps, per_qp, close, say, tmp, quick, repeat, fmu):
                                                                for i, (u, s) in enumerate(outs[name])):
                     res.notes.append(f"{name} did not meet tolerance")
             profiles[f"fmu_{circ}"] = _profile(lambda: [fns[f"fmu_{circ}"](q) for q in qps])
-            for name, (ker, run) in kers.items():
+            for name, ker in kers.items():
+                run = fns[name]
                 s0 = ker.outputs().steps
                 for q in qps:
                     run(q)

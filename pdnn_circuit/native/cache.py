@@ -23,7 +23,7 @@ import threading
 import warnings
 
 __all__ = ["CACHE_ENV", "UnsafeCache", "user_cache_dir", "cache_dir", "private_dir", "read_private_file",
-           "cached_build", "cached_object", "compiler_identity"]
+           "cached_build", "cached_object", "compiler_identity", "find_compiler"]
 
 CACHE_ENV = "PDNN_CACHE_DIR"
 _POSIX = os.name == "posix"
@@ -180,6 +180,22 @@ def _install(out: str, path: str) -> None:
     with atomic_write(path + ".sha256", private=True) as fh:
         fh.write(f"{digest}  {os.path.basename(path)}\n")
     os.replace(out, path)  # atomic: concurrent builders leave one complete file
+
+
+def find_compiler(cc=None, purpose: str = "build the compiled core") -> str:
+    """The C compiler's path: ``cc``, else ``$CC``, else ``gcc``.
+
+    Raises
+    ------
+    RuntimeError — not found (the message names ``purpose``)
+    """
+    import shutil
+
+    cc = cc or os.environ.get("CC", "gcc")
+    exe = shutil.which(cc)
+    if exe is None:
+        raise RuntimeError(f"{cc}: C compiler not found (install gcc to {purpose})")
+    return exe
 
 
 @functools.lru_cache(maxsize=8)

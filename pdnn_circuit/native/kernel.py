@@ -44,7 +44,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from pdnn_circuit.native.cache import (CACHE_ENV, UnsafeCache, cache_dir, cached_build, cached_object, compiler_identity,
-                                       user_cache_dir)
+                                       find_compiler, user_cache_dir)
 from pdnn_circuit.native.constants import (API_RETURNS, HEADER_NAME, KERNEL_OUTPUTS, KERNEL_STATE_OUTPUTS,
                                            PROFILE_COUNTERS, PROFILE_FIELDS, PROFILE_HEADER_NAME, SHARED_SOURCE,
                                            constants_header, profile_header, shared_source_inputs)
@@ -215,7 +215,7 @@ def load_kernel(board, cc=None, profile: bool = False) -> KernelLibrary:
     net = board.structure()
     base = _kernel_flags() + ((_PROFILE_FLAG,) if profile else ())
     flags = base + size_defines(net.k)  # a build per small size: constant trip counts
-    exe = _compiler(cc)
+    exe = find_compiler(cc, "use the compiled kernel")
     with _LOCK:  # the sources do not change while the process runs: hash them once per flags and compiler
         key = _KEYS.get((flags, exe))
         if key is not None and key in _LIBS:
@@ -245,24 +245,12 @@ def load_kernel(board, cc=None, profile: bool = False) -> KernelLibrary:
         return lib.sized(net.k, net.n)
 
 
-def _compiler(cc=None) -> str:
-    """The C compiler's path (``cc``, else ``$CC``, else ``gcc``); RuntimeError when not found."""
-    import shutil
-
-    cc = cc or os.environ.get("CC", "gcc")
-    exe = shutil.which(cc)
-    if exe is None:
-        raise RuntimeError(f"{cc}: C compiler not found (install gcc to use the compiled kernel)")
-    return exe
-
-
-def _build(sources: dict, flags: tuple, tmp: str, cc=None, files=_C_FILES, base_flags=None) -> str:
-    """Compile the kernel in the private folder ``tmp``; the library's path. The size-independent
+def _build(sources: dict, flags: tuple, tmp: str, exe: str, files=_C_FILES, base_flags=None) -> str:
+    """Compile the kernel with the compiler ``exe`` in the private folder ``tmp``; the library's path. The size-independent
     source :data:`SHARED_SOURCE` is linked as the object cached for ``base_flags`` (the flags
     without the size define; :func:`~pdnn_circuit.native.cache.cached_object`)."""
     import subprocess
 
-    exe = _compiler(cc)
     for name, text in sources.items():
         with open(os.path.join(tmp, name), "w") as fh:
             fh.write(text)

@@ -25,7 +25,6 @@ from __future__ import annotations
 
 import hashlib
 import os
-import shutil
 import subprocess
 import zipfile
 from dataclasses import dataclass
@@ -36,7 +35,7 @@ import numpy as np
 
 from pdnn_circuit._version import __version__
 from pdnn_circuit.core.infinity import render_numbers_c
-from pdnn_circuit.native.cache import cached_build, cached_object, compiler_identity
+from pdnn_circuit.native.cache import cached_build, cached_object, compiler_identity, find_compiler
 from pdnn_circuit.native.constants import (FMI_VARIABLES, HEADER_NAME, SHARED_SOURCE, constants_header,
                                            shared_source_inputs)
 from pdnn_circuit.native.formats import (BOARD_NAME, TOKEN_BUILD_GROUPS, TOKEN_CRC_GROUP, TOKEN_GROUPS,
@@ -375,15 +374,6 @@ def fmi_headers(version: int = 2) -> dict:
     return out
 
 
-def _compiler(cc=None) -> str:
-    """The C compiler's path: ``cc``, else ``$CC``, else ``gcc``; RuntimeError when not found."""
-    cc = cc or os.environ.get("CC", "gcc")
-    exe = shutil.which(cc)
-    if exe is None:
-        raise RuntimeError(f"{cc}: C compiler not found (install gcc to export FMUs)")
-    return exe
-
-
 def fmu_token(build_key: str, board_bin: bytes, model_identifier: str) -> str:
     """An FMU's GUID (FMI 2) / instantiationToken (FMI 3), ``{CCCCCCCC-BBBB-BBBB-HHHH-HHHHHHHHHHHH}``.
 
@@ -412,7 +402,7 @@ def compile_sources(src_dir, out_so, c_files=_C_FILES[2], cc=None, k=None, objec
     ``k`` up to :data:`~pdnn_circuit.native.header.FIXED_K_MAX`, specialised for boards of k
     neurons (``-DPDNN_FIXED_K=k``: the loops' trip counts known to the compiler); the sources
     build without it too, for any k. ``objects``: compiled object files linked in as well."""
-    exe = _compiler(cc)
+    exe = find_compiler(cc, "export FMUs")
     defines = list(size_defines(k)) if k is not None else []
     cmd = [exe, *CFLAGS, *defines, "-I", str(src_dir), "-o", str(out_so),
            *[os.path.join(src_dir, f) for f in c_files], *map(str, objects), "-lm"]
@@ -482,7 +472,7 @@ def export_fmu(lvi_or_qp, path, *, fmi_version: int = 2, circuit="ideal", seed: 
     sources = {name: _api_source(name) for name in _STATIC_SOURCES[fmi_version]}
     sources[HEADER_NAME] = constants_header()
     sources.update(fmi_headers(fmi_version))
-    exe = _compiler(cc)
+    exe = find_compiler(cc, "export FMUs")
     defines = size_defines(net.k)
     build = hashlib.sha256()  # everything the binary is built from, nothing of the board
     for name in sorted(sources):
